@@ -1,0 +1,89 @@
+# sonarslam: sonar feature-based SLAM (TBF point features and sonar-ring line features).
+#
+# One library target per stage; dependencies point one way:
+#   core -> io -> sim
+#   core -> detect -> slam -> smooth -> eval -> report
+# The command-line program in tools/sonarslam links the stages it exposes.
+cmake_minimum_required(VERSION 3.22)
+project(sonarslam VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# MRPT headers are heavy: reuse object files across clean builds when ccache exists.
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
+
+# No -march=native: Debian's MRPT is built without AVX and Eigen's alignment must match it.
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(MRPT 2.5 REQUIRED COMPONENTS
+  containers math poses obs io serialization config system random bayes maps slam opengl)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Ceres REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# sonarslam_add_stage(<stage> SOURCES ... LINK ...)
+# Builds the library target sonarslam_<stage> (alias sonarslam::<stage>) whose public
+# headers live in include/sonarslam/<stage>/.
+function(sonarslam_add_stage stage)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINK;PRIVATE_LINK" ${ARGN})
+  add_library(sonarslam_${stage} STATIC ${ARG_SOURCES})
+  add_library(sonarslam::${stage} ALIAS sonarslam_${stage})
+  target_include_directories(sonarslam_${stage} PUBLIC "${PROJECT_SOURCE_DIR}/include")
+  target_link_libraries(sonarslam_${stage} PUBLIC ${ARG_LINK} PRIVATE ${ARG_PRIVATE_LINK})
+endfunction()
+
+# Where tests find the committed data and the real logs kept outside the repository.
+set(SONARSLAM_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
+    "The shared/ folder with the real sonar logs (read by tests, never copied)")
+
+# sonarslam_add_test(<name> SOURCES ... LINK ...): one GoogleTest executable, each test a ctest entry.
+function(sonarslam_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LINK} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    SONARSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SONARSLAM_SHARED_DIR="${SONARSLAM_SHARED_DIR}"
+    SONARSLAM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${name} WORKING_DIRECTORY "${CMAKE_BINARY_DIR}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+include(GoogleTest)
+enable_testing()
+
+# Stages in dependency order; each has src/<stage> and usually tests/<stage>.
+set(SONARSLAM_STAGES core io sim detect slam smooth eval report)
+foreach(stage IN LISTS SONARSLAM_STAGES)
+  if(EXISTS "${PROJECT_SOURCE_DIR}/src/${stage}/CMakeLists.txt")
+    add_subdirectory(src/${stage})
+  endif()
+endforeach()
+add_subdirectory(tools/sonarslam)
+foreach(stage IN LISTS SONARSLAM_STAGES)
+  if(EXISTS "${PROJECT_SOURCE_DIR}/tests/${stage}/CMakeLists.txt")
+    add_subdirectory(tests/${stage})
+  endif()
+endforeach()
+if(EXISTS "${PROJECT_SOURCE_DIR}/tests/benchmarks/CMakeLists.txt")
+  add_subdirectory(tests/benchmarks)
+endif()
+if(EXISTS "${PROJECT_SOURCE_DIR}/tests/cli/CMakeLists.txt")
+  add_subdirectory(tests/cli)
+endif()

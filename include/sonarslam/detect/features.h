@@ -1,0 +1,43 @@
+#pragma once
+/// The features the detectors hand to SLAM: points (corners, edges, poles) and lines (walls).
+
+#include <sonarslam/core/pose.h>
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+namespace sonarslam::detect
+{
+/// A point reflector found by triangulation-based fusion, in the robot frame of the step that
+/// detected it (the robot's odometry pose at that step).
+struct PointFeature
+{
+  Point2 position;                                       ///< Robot frame.
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  ///< Of `position`, robot frame.
+  std::size_t supportingIntersections = 0;
+  std::size_t sensorIndex = 0;  ///< Ring index of the current reading that found it.
+};
+
+/// A wall seen by three adjacent sonars, in the robot frame: the points p with
+/// p.x cos(alpha) + p.y sin(alpha) = rho, rho >= 0, and the segment the middle beam covers.
+struct LineFeature
+{
+  double rho = 0;
+  double alpha = 0;
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  ///< Of (rho, alpha).
+  Point2 endpointA, endpointB;                           ///< Robot frame, on the line.
+  std::size_t clockwiseSensor = 0, middleSensor = 0, counterClockwiseSensor = 0;
+};
+
+/// Everything the detectors found in one step.
+struct StepFeatures
+{
+  std::size_t step = 0;
+  double time = 0;
+  Pose2 odometry;
+  std::vector<PointFeature> points;
+  std::vector<LineFeature> lines;
+};
+
+}  // namespace sonarslam::detect

@@ -1,0 +1,54 @@
+// The sonarslam command-line program: a thin shell of subcommands over the library stages.
+
+#include "command.h"
+
+#include <algorithm>
+#include <exception>
+#include <iostream>
+
+namespace sonarslam::cli
+{
+std::vector<std::pair<std::string, CommandInstaller>>& commandRegistry()
+{
+  static std::vector<std::pair<std::string, CommandInstaller>> registry;
+  return registry;
+}
+
+CommandRegistration::CommandRegistration(std::string name, CommandInstaller installer)
+{
+  commandRegistry().emplace_back(std::move(name), std::move(installer));
+}
+
+}  // namespace sonarslam::cli
+
+int main(int argc, char** argv)
+{
+  using namespace sonarslam::cli;
+  CLI::App program{
+      "sonarslam: sonar feature-based SLAM with TBF point features and sonar-ring line "
+      "features.\nRun 'sonarslam <command> --help' for the options of one command."};
+  program.require_subcommand(1);
+  auto registry = commandRegistry();
+  std::sort(registry.begin(), registry.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [name, install] : registry) install(program);
+  try
+  {
+    program.parse(argc, argv);
+  }
+  catch (const CLI::ParseError& e)
+  {
+    return program.exit(e);
+  }
+  catch (const UsageError& e)
+  {
+    std::cerr << "sonarslam: " << e.what() << "\n";
+    return 2;
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "sonarslam: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
