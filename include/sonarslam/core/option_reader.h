@@ -1,0 +1,64 @@
+#pragma once
+/// Strict reading of one INI section: typed values with ranges, and no unknown keys.
+
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mrpt::config
+{
+class CConfigFileBase;
+}
+
+namespace sonarslam
+{
+/// A configuration problem: names the file (when known), the section, the key and the issue.
+struct ConfigError : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads the options of one INI section and remembers which keys it asked for, so that a key
+/// nobody reads (a typo such as `theta_t_dg`) is reported instead of silently ignored.
+///
+/// Every options struct of sonarslam is an mrpt::config::CLoadableOptions whose
+/// loadFromConfigFile() reads through an OptionReader and ends with rejectUnknownKeys():
+///
+///     OptionReader in(config, section);
+///     thetaT = degToRad(in.real("theta_t_deg", radToDeg(thetaT), 0.0, 90.0));
+///     in.rejectUnknownKeys();
+///
+/// A missing key keeps the default; a value outside [min, max] or not a number is a
+/// ConfigError naming file, section and key.
+class OptionReader
+{
+ public:
+  OptionReader(const mrpt::config::CConfigFileBase& config, std::string section);
+
+  double real(const std::string& key, double defaultValue, double min, double max);
+  int integer(const std::string& key, int defaultValue, int min, int max);
+  bool flag(const std::string& key, bool defaultValue);
+  /// A word from `choices`.
+  std::string choice(const std::string& key, const std::string& defaultValue,
+                     const std::vector<std::string>& choices);
+  std::string text(const std::string& key, const std::string& defaultValue);
+
+  /// Throws ConfigError listing the keys of the section that were never read.
+  void rejectUnknownKeys() const;
+
+  /// "file.ini [section] key" for messages.
+  std::string where(const std::string& key) const;
+
+  bool present(const std::string& key) const;
+
+ private:
+  std::string raw(const std::string& key) const;
+
+  const mrpt::config::CConfigFileBase& config_;
+  std::string section_;
+  std::string source_;
+  std::set<std::string> known_;
+};
+
+}  // namespace sonarslam

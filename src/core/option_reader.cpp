@@ -1,0 +1,128 @@
+#include <mrpt/config/CConfigFile.h>
+#include <mrpt/config/CConfigFileBase.h>
+#include <sonarslam/core/option_reader.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <sstream>
+
+namespace sonarslam
+{
+namespace
+{
+std::string lowercase(std::string s)
+{
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+std::string trim(const std::string& s)
+{
+  const auto first = s.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return {};
+  return s.substr(first, s.find_last_not_of(" \t\r\n") - first + 1);
+}
+}  // namespace
+
+OptionReader::OptionReader(const mrpt::config::CConfigFileBase& config, std::string section)
+    : config_(config), section_(std::move(section))
+{
+  if (const auto* file = dynamic_cast<const mrpt::config::CConfigFile*>(&config))
+    source_ = file->getAssociatedFile();
+}
+
+std::string OptionReader::where(const std::string& key) const
+{
+  return (source_.empty() ? std::string() : source_ + " ") + "[" + section_ + "] " + key;
+}
+
+bool OptionReader::present(const std::string& key) const
+{
+  return config_.keyExists(section_, key);
+}
+
+std::string OptionReader::raw(const std::string& key) const
+{
+  return trim(config_.read_string(section_, key, "", false));
+}
+
+double OptionReader::real(const std::string& key, double defaultValue, double min, double max)
+{
+  known_.insert(key);
+  double value = defaultValue;
+  if (present(key))
+  {
+    const std::string text = raw(key);
+    std::size_t used = 0;
+    try
+    {
+      value = std::stod(text, &used);
+    }
+    catch (const std::exception&)
+    {
+      used = 0;
+    }
+    if (used == 0 || trim(text.substr(used)).size() > 0)
+      throw ConfigError(where(key) + ": '" + text + "' is not a number");
+  }
+  if (!std::isfinite(value) || value < min || value > max)
+  {
+    std::ostringstream msg;
+    msg << where(key) << ": " << value << " is outside the allowed range [" << min << ", "
+        << max << "]";
+    throw ConfigError(msg.str());
+  }
+  return value;
+}
+
+int OptionReader::integer(const std::string& key, int defaultValue, int min, int max)
+{
+  const double value = real(key, defaultValue, min, max);
+  if (value != std::floor(value))
+    throw ConfigError(where(key) + ": " + std::to_string(value) + " is not a whole number");
+  return static_cast<int>(value);
+}
+
+bool OptionReader::flag(const std::string& key, bool defaultValue)
+{
+  known_.insert(key);
+  if (!present(key)) return defaultValue;
+  const std::string text = lowercase(raw(key));
+  if (text == "true" || text == "1" || text == "yes" || text == "on") return true;
+  if (text == "false" || text == "0" || text == "no" || text == "off") return false;
+  throw ConfigError(where(key) + ": '" + text + "' is not a boolean (true/false)");
+}
+
+std::string OptionReader::choice(const std::string& key, const std::string& defaultValue,
+                                 const std::vector<std::string>& choices)
+{
+  known_.insert(key);
+  const std::string value = present(key) ? raw(key) : defaultValue;
+  if (std::find(choices.begin(), choices.end(), value) != choices.end()) return value;
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+  throw ConfigError(where(key) + ": '" + value + "' is not one of: " + list);
+}
+
+std::string OptionReader::text(const std::string& key, const std::string& defaultValue)
+{
+  known_.insert(key);
+  return present(key) ? raw(key) : defaultValue;
+}
+
+void OptionReader::rejectUnknownKeys() const
+{
+  std::vector<std::string> keys;
+  config_.getAllKeys(section_, keys);
+  std::string unknown;
+  for (const auto& key : keys)
+    if (!known_.count(key)) unknown += (unknown.empty() ? "" : ", ") + key;
+  if (unknown.empty()) return;
+  std::string knownList;
+  for (const auto& key : known_) knownList += (knownList.empty() ? "" : ", ") + key;
+  throw ConfigError((source_.empty() ? std::string() : source_ + " ") + "[" + section_ +
+                    "]: unknown key(s) " + unknown + " (known: " + knownList + ")");
+}
+
+}  // namespace sonarslam
