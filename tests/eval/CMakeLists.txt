@@ -1,0 +1,4 @@
+file(GLOB SONARSLAM_EVAL_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+if(SONARSLAM_EVAL_TEST_SOURCES AND TARGET sonarslam_eval)
+  sonarslam_add_test(eval_tests SOURCES ${SONARSLAM_EVAL_TEST_SOURCES} LINK sonarslam::eval)
+endif()
