@@ -111,6 +111,47 @@ std::string OptionReader::text(const std::string& key, const std::string& defaul
   return present(key) ? raw(key) : defaultValue;
 }
 
+std::vector<double> OptionReader::reals(const std::string& key,
+                                        const std::vector<double>& defaultValue, double min,
+                                        double max)
+{
+  known_.insert(key);
+  std::vector<double> values = defaultValue;
+  if (present(key))
+  {
+    values.clear();
+    std::string text = raw(key);
+    std::replace(text.begin(), text.end(), ',', ' ');
+    std::istringstream items(text);
+    std::string item;
+    while (items >> item)
+    {
+      std::size_t used = 0;
+      double value = 0;
+      try
+      {
+        value = std::stod(item, &used);
+      }
+      catch (const std::exception&)
+      {
+        used = 0;
+      }
+      if (used != item.size())
+        throw ConfigError(where(key) + ": '" + item + "' in the list is not a number");
+      values.push_back(value);
+    }
+  }
+  for (const double value : values)
+    if (!std::isfinite(value) || value < min || value > max)
+    {
+      std::ostringstream msg;
+      msg << where(key) << ": list value " << value << " is outside the allowed range [" << min
+          << ", " << max << "]";
+      throw ConfigError(msg.str());
+    }
+  return values;
+}
+
 void OptionReader::rejectUnknownKeys() const
 {
   std::vector<std::string> keys;

@@ -43,6 +43,9 @@ class OptionReader
   std::string choice(const std::string& key, const std::string& defaultValue,
                      const std::vector<std::string>& choices);
   std::string text(const std::string& key, const std::string& defaultValue);
+  /// A whitespace- or comma-separated list of numbers, each within [min, max].
+  std::vector<double> reals(const std::string& key, const std::vector<double>& defaultValue,
+                            double min, double max);
 
   /// Throws ConfigError listing the keys of the section that were never read.
   void rejectUnknownKeys() const;

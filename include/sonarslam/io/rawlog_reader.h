@@ -39,6 +39,7 @@ struct RawlogSummary
   std::map<std::string, std::size_t> sensorLabels;        ///< sensor label -> count
   bool truncated = false;        ///< Reading stopped early at a broken entry.
   std::string truncationReason;  ///< Why, when truncated.
+  std::size_t sonarBeforeOdometry = 0;  ///< Sonar observations skipped: no odometry yet.
   /// Scenario text the simulator embedded (a CObservationComment), so a simulated log carries
   /// its own ground-truth world.
   std::optional<std::string> scenarioText;
@@ -55,7 +56,8 @@ struct Run
 /// odometry pose (CObservationOdometry, or the accumulated CActionRobotMovement2D increments)
 /// and the latest ground-truth pose at or before it. Throws RawlogError for a missing or
 /// unreadable file, a truncated or corrupt entry (unless options.allowTruncated), a log without
-/// sonar observations, invalid ranges, missing sensor poses, or sonar before any odometry.
+/// sonar observations or without odometry, invalid ranges or missing sensor poses. Sonar
+/// observations that come before the first odometry reading are skipped and counted.
 Run readRun(const std::string& path, const RawlogReadOptions& options = {});
 
 }  // namespace sonarslam::io

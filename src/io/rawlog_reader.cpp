@@ -1,0 +1,196 @@
+// Reads a run from an MRPT rawlog: one Step per sonar ring observation.
+
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/obs/CObservationComment.h>
+#include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/obs/CObservationRange.h>
+#include <mrpt/obs/CObservationRobotPose.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/serialization/CArchive.h>
+#include <sonarslam/core/observation_conversion.h>
+#include <sonarslam/io/rawlog_reader.h>
+#include <sonarslam/io/scenario_comment.h>
+
+#include <filesystem>
+
+namespace sonarslam::io
+{
+namespace
+{
+using mrpt::obs::CObservation;
+
+/// MRPT exception texts carry a multi-line call trace; the first line says what happened.
+std::string firstLine(const std::string& text)
+{
+  const auto newline = text.find('\n');
+  return newline == std::string::npos ? text : text.substr(0, newline);
+}
+
+/// Turns the object stream of a rawlog into steps, whatever its format.
+class StepAssembler
+{
+ public:
+  StepAssembler(const RawlogReadOptions& options, Run& run) : options_(options), run_(run) {}
+
+  void onAction(const mrpt::obs::CActionCollection& actions)
+  {
+    noteFormat("action-sensoryframe");
+    for (const auto& action : actions)
+    {
+      const auto* motion = dynamic_cast<const mrpt::obs::CActionRobotMovement2D*>(action.get());
+      if (!motion) continue;
+      const auto increment = motion->poseChange->getMeanVal().asTPose();
+      odometry_ = compose(odometry_.value_or(Pose2(0, 0, 0)), increment);
+    }
+    if (!odometry_) odometry_ = Pose2(0, 0, 0);
+  }
+
+  void onSensoryFrame(const mrpt::obs::CSensoryFrame& frame)
+  {
+    noteFormat("action-sensoryframe");
+    // Truth and comments first: they describe the instant the ring fired.
+    for (const auto& obs : frame)
+      if (!IS_CLASS(*obs, mrpt::obs::CObservationRange)) onObservation(*obs);
+    for (const auto& obs : frame)
+      if (IS_CLASS(*obs, mrpt::obs::CObservationRange)) onObservation(*obs);
+  }
+
+  void onLooseObservation(const CObservation& obs)
+  {
+    noteFormat("observations");
+    onObservation(obs);
+  }
+
+ private:
+  void noteFormat(const char* format)
+  {
+    if (run_.summary.format.empty()) run_.summary.format = format;
+  }
+
+  void onObservation(const CObservation& obs)
+  {
+    run_.summary.observationClasses[obs.GetRuntimeClass()->className]++;
+    run_.summary.sensorLabels[obs.sensorLabel]++;
+    if (const auto* odo = dynamic_cast<const mrpt::obs::CObservationOdometry*>(&obs))
+      odometry_ = odo->odometry.asTPose();
+    else if (const auto* pose = dynamic_cast<const mrpt::obs::CObservationRobotPose*>(&obs))
+    {
+      if (obs.sensorLabel == options_.groundTruthLabel)
+      {
+        const auto p = pose->pose.mean.asTPose();
+        truth_ = Pose2(p.x, p.y, p.yaw);
+      }
+    }
+    else if (const auto* comment = dynamic_cast<const mrpt::obs::CObservationComment*>(&obs))
+    {
+      if (!run_.summary.scenarioText) run_.summary.scenarioText = scenarioTextOf(*comment);
+    }
+    else if (const auto* range = dynamic_cast<const mrpt::obs::CObservationRange*>(&obs))
+      onRange(*range);
+  }
+
+  void onRange(const mrpt::obs::CObservationRange& range)
+  {
+    if (!options_.sonarLabel.empty() && range.sensorLabel != options_.sonarLabel) return;
+    if (!odometry_)
+    {
+      run_.summary.sonarBeforeOdometry++;
+      return;
+    }
+    auto ring = ringFromObservation(range);
+    if (ring_ && ring_->sameGeometryAs(*ring)) ring = ring_;
+    ring_ = ring;
+    Step step;
+    step.index = run_.steps.size();
+    step.time = mrpt::Clock::toDouble(range.timestamp);
+    step.odometry = *odometry_;
+    step.scan = scanFromObservation(range, ring);
+    step.truth = truth_;
+    run_.steps.push_back(std::move(step));
+  }
+
+  const RawlogReadOptions& options_;
+  Run& run_;
+  std::optional<Pose2> odometry_, truth_;
+  std::shared_ptr<const SonarRing> ring_;
+};
+
+std::string entryContext(const std::string& path, std::size_t entry)
+{
+  return path + ": entry " + std::to_string(entry);
+}
+
+/// Reads objects until the end of the stream; returns false when the stream broke.
+bool readObjects(mrpt::serialization::CArchive& archive, const std::string& path,
+                 StepAssembler& assembler, Run& run, bool allowTruncated)
+{
+  for (std::size_t entry = 0;; ++entry)
+  {
+    mrpt::serialization::CSerializable::Ptr object;
+    try
+    {
+      object = archive.ReadObject();
+    }
+    catch (const mrpt::serialization::CExceptionEOF&)
+    {
+      run.summary.entries = entry;
+      return true;
+    }
+    catch (const std::exception& e)
+    {
+      const std::string reason =
+          entryContext(path, entry) + " is truncated or corrupt (" + firstLine(e.what()) + ")";
+      if (!allowTruncated)
+        throw RawlogError(reason + "; use --allow-truncated to keep the steps before it");
+      run.summary.entries = entry;
+      run.summary.truncated = true;
+      run.summary.truncationReason = reason;
+      return false;
+    }
+    try
+    {
+      if (const auto actions = std::dynamic_pointer_cast<mrpt::obs::CActionCollection>(object))
+        assembler.onAction(*actions);
+      else if (const auto frame = std::dynamic_pointer_cast<mrpt::obs::CSensoryFrame>(object))
+        assembler.onSensoryFrame(*frame);
+      else if (const auto obs = std::dynamic_pointer_cast<CObservation>(object))
+        assembler.onLooseObservation(*obs);
+      else
+        throw RawlogError(entryContext(path, entry) + " holds a " +
+                          object->GetRuntimeClass()->className +
+                          ", which is no action, sensory frame or observation");
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw RawlogError(entryContext(path, entry) + ": " + e.what());
+    }
+  }
+}
+}  // namespace
+
+Run readRun(const std::string& path, const RawlogReadOptions& options)
+{
+  if (!std::filesystem::is_regular_file(path))
+    throw RawlogError(path + ": no such rawlog file");
+  mrpt::io::CFileGZInputStream file;
+  if (!file.open(path)) throw RawlogError(path + ": cannot be opened for reading");
+  Run run;
+  run.summary.path = path;
+  StepAssembler assembler(options, run);
+  auto archive = mrpt::serialization::archiveFrom(file);
+  readObjects(archive, path, assembler, run, options.allowTruncated);
+  if (run.steps.empty())
+  {
+    std::string why = run.summary.entries == 0 ? "it is empty"
+                      : run.summary.sonarBeforeOdometry > 0
+                          ? "it has sonar observations but no odometry"
+                          : "it has no CObservationRange (sonar) observations";
+    if (!options.sonarLabel.empty()) why += " labelled '" + options.sonarLabel + "'";
+    throw RawlogError(path + ": no steps can be read: " + why);
+  }
+  return run;
+}
+
+}  // namespace sonarslam::io
