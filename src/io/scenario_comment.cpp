@@ -3,17 +3,24 @@
 
 namespace sonarslam::io
 {
+namespace
+{
+// CObservationComment serialises its text and timestamp only (not the sensor label), so the
+// text itself carries the marker line.
+const std::string kMarkerLine = "# sonarslam scenario\n";
+}  // namespace
+
 std::optional<std::string> scenarioTextOf(const mrpt::obs::CObservationComment& comment)
 {
-  if (comment.sensorLabel != kScenarioCommentLabel) return std::nullopt;
-  return comment.text;
+  if (comment.text.compare(0, kMarkerLine.size(), kMarkerLine) != 0) return std::nullopt;
+  return comment.text.substr(kMarkerLine.size());
 }
 
 void makeScenarioComment(const std::string& scenarioText, double time,
                          mrpt::obs::CObservationComment& comment)
 {
   comment.sensorLabel = kScenarioCommentLabel;
-  comment.text = scenarioText;
+  comment.text = kMarkerLine + scenarioText;
   comment.timestamp = mrpt::Clock::fromDouble(time);
 }
 
