@@ -2,7 +2,7 @@
 file(GLOB SONARSLAM_COMMAND_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/command_*.cpp")
 add_executable(sonarslam main.cpp ${SONARSLAM_COMMAND_SOURCES})
 target_include_directories(sonarslam PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(sonarslam PRIVATE CLI11::CLI11)
+target_link_libraries(sonarslam PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json mrpt::config)
 foreach(stage IN LISTS SONARSLAM_STAGES)
   if(TARGET sonarslam_${stage})
     target_link_libraries(sonarslam PRIVATE sonarslam::${stage})
