@@ -1,0 +1,56 @@
+#include "cli_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using namespace sonarslam::test_support;
+
+namespace
+{
+const std::string kRealLog =
+    std::string(SONARSLAM_SHARED_DIR) + "/datasets/real/udacity-robond-8sonar";
+}
+
+TEST(CliImportText, ConvertsTheRealUdacityLogAndInfoDescribesIt)
+{
+  if (!std::filesystem::exists(kRealLog)) GTEST_SKIP() << "no real log at " << kRealLog;
+  const auto out = freshFolder("import") + "/udacity.rawlog";
+  const auto imported = runSonarslam("import-text --ranges " + kRealLog + "/measurement.txt --poses " +
+                                     kRealLog + "/poses.txt --format " +
+                                     sourcePath("config/udacity_robond_8sonar.ini") + " --out " + out);
+  ASSERT_EQ(imported.exitCode, 0) << imported.output;
+  // 413 rows of 8 ranges (the log's README).
+  EXPECT_NE(imported.output.find("wrote 413 steps of 8 sonars"), std::string::npos)
+      << imported.output;
+  const auto info = runSonarslam("info --json " + out);
+  ASSERT_EQ(info.exitCode, 0) << info.output;
+  EXPECT_NE(info.output.find("\"steps\": 413"), std::string::npos) << info.output;
+  EXPECT_NE(info.output.find("\"ground_truth\": false"), std::string::npos) << info.output;
+  // MRPT's own tool reads the converted log too.
+  EXPECT_EQ(runShell("rawlog-edit --info -i " + out).exitCode, 0);
+}
+
+TEST(CliInfo, MissingAndCorruptFilesAreClearErrors)
+{
+  const auto missing = runSonarslam("info /nonexistent.rawlog");
+  EXPECT_NE(missing.exitCode, 0);
+  EXPECT_NE(missing.output.find("/nonexistent.rawlog"), std::string::npos) << missing.output;
+  const auto garbage = freshFolder("garbage") + "/garbage.rawlog";
+  runShell("echo 'not a rawlog' > " + garbage);
+  const auto corrupt = runSonarslam("info " + garbage);
+  EXPECT_NE(corrupt.exitCode, 0);
+  EXPECT_NE(corrupt.output.find(garbage), std::string::npos) << corrupt.output;
+  EXPECT_EQ(corrupt.output.find("terminate"), std::string::npos) << "crashed: " << corrupt.output;
+}
+
+TEST(CliHelp, EveryCommandHasHelp)
+{
+  const auto help = runSonarslam("--help");
+  ASSERT_EQ(help.exitCode, 0);
+  for (const std::string command : {"info", "import-text"})
+  {
+    EXPECT_NE(help.output.find(command), std::string::npos) << command;
+    EXPECT_EQ(runSonarslam(command + " --help").exitCode, 0) << command;
+  }
+}
