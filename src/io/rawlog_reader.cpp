@@ -21,11 +21,16 @@ namespace
 {
 using mrpt::obs::CObservation;
 
-/// MRPT exception texts carry a multi-line call trace; the first line says what happened.
-std::string firstLine(const std::string& text)
+/// MRPT exception texts nest "Message: ..." lines between call traces; the innermost (last)
+/// message says what actually went wrong.
+std::string innermostMessage(const std::string& text)
 {
-  const auto newline = text.find('\n');
-  return newline == std::string::npos ? text : text.substr(0, newline);
+  const auto at = text.rfind("Message:");
+  const std::size_t start = at == std::string::npos ? 0 : at + 8;
+  const auto end = text.find('\n', start);
+  const std::string line = text.substr(start, end == std::string::npos ? end : end - start);
+  const auto first = line.find_first_not_of(' ');
+  return first == std::string::npos ? line : line.substr(first);
 }
 
 /// Turns the object stream of a rawlog into steps, whatever its format.
@@ -141,7 +146,7 @@ bool readObjects(mrpt::serialization::CArchive& archive, const std::string& path
     catch (const std::exception& e)
     {
       const std::string reason =
-          entryContext(path, entry) + " is truncated or corrupt (" + firstLine(e.what()) + ")";
+          entryContext(path, entry) + " is truncated or corrupt (" + innermostMessage(e.what()) + ")";
       if (!allowTruncated)
         throw RawlogError(reason + "; use --allow-truncated to keep the steps before it");
       run.summary.entries = entry;
