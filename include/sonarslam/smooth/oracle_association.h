@@ -1,0 +1,70 @@
+#pragma once
+/// The oracle: the same smoothing problem with the true data associations of a simulated run.
+
+#include <sonarslam/core/pose.h>
+#include <sonarslam/smooth/association.h>
+#include <sonarslam/smooth/landmark.h>
+
+#include <mrpt/config/CLoadableOptions.h>
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace sonarslam::smooth
+{
+/// The true features of a simulated world, as the oracle needs them.
+struct TrueFeatures
+{
+  std::vector<std::array<Point2, 2>> walls;  ///< Wall segments, world frame.
+  std::vector<Point2> pointReflectors;       ///< Corners, edges and poles, world frame.
+};
+
+/// Gates of the oracle's matching (INI section `[smoother_oracle]`).
+struct OracleOptions : public mrpt::config::CLoadableOptions
+{
+  /// A point measurement placed with the true pose belongs to the nearest true reflector
+  /// within this distance (m).
+  double pointGate = 0.3;
+  /// A line measurement placed with the true pose belongs to the wall whose line is within
+  /// these offset (m) and angle (rad) gates, the nearest in offset.
+  double lineRhoGate = 0.3;
+  double lineAlphaGate = 0.2617993877991494;  ///< line_alpha_gate_deg = 15
+  /// How far (m) beyond a wall's end the foot of the perpendicular from the true robot
+  /// position may fall: a sonar sees a wall along its normal, so the foot lies on the wall.
+  double lineEndMargin = 0.3;
+
+  void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
+                          const std::string& section) override;
+  void saveToConfigFile(mrpt::config::CConfigFileBase& target,
+                        const std::string& section) const override;
+};
+
+/// The observations relabelled with true landmarks, and the landmarks' initial values.
+struct OracleAssociations
+{
+  std::vector<Association> associations;  ///< Only the rows matched to a true feature.
+  /// One landmark per true feature seen; initialised from its first observation placed with
+  /// the initial (EKF) pose of that step, so the oracle starts where the EKF problem starts.
+  /// A line's extent is its true wall (the oracle knows it; the smoother projects it onto the
+  /// estimated line).
+  std::vector<Landmark> landmarks;
+  /// For each landmark (same order): index into TrueFeatures::pointReflectors or ::walls.
+  std::vector<std::size_t> trueFeatureIndex;
+  std::size_t unmatched = 0;  ///< Rows that matched no true feature (false detections).
+  /// Matched rows whose true feature is not the one most rows of their EKF landmark point
+  /// at: the EKF's association errors, as the oracle sees them.
+  std::size_t associationErrors = 0;
+};
+
+/// Matches every row to the true feature its measurement points at (placed with the true pose
+/// of its step). Point landmark ids are the reflector's index; line ids are
+/// pointReflectors.size() + the wall's index. Throws std::invalid_argument when a row's step
+/// has no true or initial pose.
+OracleAssociations assignTrueAssociations(const std::vector<Association>& associations,
+                                          const std::vector<Pose2>& truePoses,
+                                          const std::vector<Pose2>& initialPoses,
+                                          const TrueFeatures& world,
+                                          const OracleOptions& options);
+
+}  // namespace sonarslam::smooth

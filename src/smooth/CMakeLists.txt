@@ -1,0 +1,10 @@
+# The Ceres offline smoother: factors, problem, covariance recovery, and the files it reads
+# and writes (map.json, associations.csv, metrics.json). Ceres stays private: no public
+# header includes it.
+sonarslam_add_stage(smooth
+  SOURCES
+    landmark.cpp whitening.cpp odometry_noise_model.cpp smoother_options.cpp
+    association_csv.cpp landmark_map_json.cpp metrics_merge.cpp smoother.cpp
+    oracle_association.cpp
+  LINK sonarslam::core Eigen3::Eigen mrpt::config nlohmann_json::nlohmann_json
+  PRIVATE_LINK Ceres::ceres)

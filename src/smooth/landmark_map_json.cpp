@@ -1,0 +1,146 @@
+#include <sonarslam/core/atomic_file.h>
+#include <sonarslam/smooth/landmark_map_json.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <stdexcept>
+
+namespace sonarslam::smooth
+{
+namespace
+{
+using nlohmann::json;
+
+/// Reads one landmark entry; every error names the file and the entry.
+class EntryReader
+{
+ public:
+  EntryReader(const std::string& path, std::size_t index, const json& entry)
+      : path_(path), index_(index), entry_(entry)
+  {
+  }
+
+  [[noreturn]] void fail(const std::string& problem) const
+  {
+    throw std::runtime_error(path_ + ": landmarks[" + std::to_string(index_) + "]: " + problem);
+  }
+
+  const json& field(const std::string& key) const
+  {
+    if (!entry_.contains(key)) fail("missing field '" + key + "'");
+    return entry_.at(key);
+  }
+
+  double number(const json& value, const std::string& what) const
+  {
+    if (!value.is_number()) fail("'" + what + "' is not a number");
+    const double x = value.get<double>();
+    if (!std::isfinite(x)) fail("'" + what + "' is not finite");
+    return x;
+  }
+
+  Eigen::Vector2d pair(const json& value, const std::string& what) const
+  {
+    if (!value.is_array() || value.size() != 2) fail("'" + what + "' is not an array of 2 numbers");
+    return {number(value[0], what + "[0]"), number(value[1], what + "[1]")};
+  }
+
+  Landmark read() const
+  {
+    if (!entry_.is_object()) fail("not an object");
+    Landmark landmark;
+    const json& id = field("id");
+    if (!id.is_number_integer()) fail("'id' is not an integer");
+    landmark.id = id.get<int>();
+    const json& type = field("type");
+    if (!type.is_string()) fail("'type' is not a string");
+    try
+    {
+      landmark.type = parseLandmarkType(type.get<std::string>());
+    }
+    catch (const std::invalid_argument& e)
+    {
+      fail(e.what());
+    }
+    landmark.params = pair(field("params"), "params");
+    const json& covariance = field("covariance");
+    if (!covariance.is_array() || covariance.size() != 2) fail("'covariance' is not 2x2");
+    landmark.covariance.row(0) = pair(covariance[0], "covariance[0]").transpose();
+    landmark.covariance.row(1) = pair(covariance[1], "covariance[1]").transpose();
+    if (landmark.type == LandmarkType::Line && entry_.contains("extent"))
+    {
+      const json& extent = entry_.at("extent");
+      if (!extent.is_array() || extent.size() != 2) fail("'extent' is not two points");
+      const Eigen::Vector2d a = pair(extent[0], "extent[0]"), b = pair(extent[1], "extent[1]");
+      landmark.extent = std::array<Point2, 2>{Point2{a[0], a[1]}, Point2{b[0], b[1]}};
+    }
+    if (entry_.contains("observations"))
+    {
+      const json& observations = entry_.at("observations");
+      if (!observations.is_number_integer() || observations.get<long long>() < 0)
+        fail("'observations' is not a non-negative integer");
+      landmark.observations = observations.get<int>();
+    }
+    return landmark;
+  }
+
+ private:
+  const std::string& path_;
+  std::size_t index_;
+  const json& entry_;
+};
+}  // namespace
+
+std::vector<Landmark> readLandmarkMap(const std::string& path)
+{
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the map file");
+  json document;
+  try
+  {
+    document = json::parse(in);
+  }
+  catch (const json::parse_error& e)
+  {
+    throw std::runtime_error(path + ": not valid JSON: " + e.what());
+  }
+  if (!document.is_object() || !document.contains("landmarks") || !document["landmarks"].is_array())
+    throw std::runtime_error(path + ": expected an object with a 'landmarks' array");
+  std::vector<Landmark> landmarks;
+  std::set<int> ids;
+  const json& entries = document["landmarks"];
+  for (std::size_t i = 0; i < entries.size(); ++i)
+  {
+    const EntryReader reader(path, i, entries[i]);
+    landmarks.push_back(reader.read());
+    if (!ids.insert(landmarks.back().id).second)
+      reader.fail("duplicate id " + std::to_string(landmarks.back().id));
+  }
+  return landmarks;
+}
+
+void writeLandmarkMap(const std::string& path, const std::vector<Landmark>& landmarks)
+{
+  json entries = json::array();
+  for (const auto& landmark : landmarks)
+  {
+    const Eigen::Matrix2d& c = landmark.covariance;
+    json entry = {{"id", landmark.id},
+                  {"type", toString(landmark.type)},
+                  {"params", {landmark.params[0], landmark.params[1]}},
+                  {"covariance", {{c(0, 0), c(0, 1)}, {c(1, 0), c(1, 1)}}}};
+    if (landmark.type == LandmarkType::Line && landmark.extent)
+    {
+      const auto& [a, b] = *landmark.extent;
+      entry["extent"] = {{a.x, a.y}, {b.x, b.y}};
+    }
+    entry["observations"] = landmark.observations;
+    entries.push_back(std::move(entry));
+  }
+  writeTextFileAtomically(path, json{{"landmarks", entries}}.dump(1) + "\n");
+}
+
+}  // namespace sonarslam::smooth

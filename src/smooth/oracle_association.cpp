@@ -1,0 +1,185 @@
+#include <mrpt/config/CConfigFileBase.h>
+#include <sonarslam/core/angle.h>
+#include <sonarslam/core/option_reader.h>
+#include <sonarslam/smooth/oracle_association.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <stdexcept>
+
+namespace sonarslam::smooth
+{
+void OracleOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
+                                       const std::string& section)
+{
+  OptionReader in(source, section);
+  pointGate = in.real("point_gate", pointGate, 1e-6, 10.0);
+  lineRhoGate = in.real("line_rho_gate", lineRhoGate, 1e-6, 10.0);
+  lineAlphaGate = degToRad(in.real("line_alpha_gate_deg", radToDeg(lineAlphaGate), 1e-6, 90.0));
+  lineEndMargin = in.real("line_end_margin", lineEndMargin, 0.0, 10.0);
+  in.rejectUnknownKeys();
+}
+
+void OracleOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
+                                     const std::string& section) const
+{
+  target.write(section, "point_gate", pointGate);
+  target.write(section, "line_rho_gate", lineRhoGate);
+  target.write(section, "line_alpha_gate_deg", radToDeg(lineAlphaGate));
+  target.write(section, "line_end_margin", lineEndMargin);
+}
+
+namespace
+{
+/// A true feature: a point reflector or a wall, by index.
+struct FeatureKey
+{
+  LandmarkType type;
+  std::size_t index;
+  bool operator<(const FeatureKey& o) const
+  {
+    return type != o.type ? type < o.type : index < o.index;
+  }
+  bool operator==(const FeatureKey& o) const { return type == o.type && index == o.index; }
+};
+
+Point2 toWorld(const Pose2& pose, const Eigen::Vector2d& local)
+{
+  const double c = std::cos(pose.phi), s = std::sin(pose.phi);
+  return {pose.x + c * local[0] - s * local[1], pose.y + s * local[0] + c * local[1]};
+}
+
+/// The world line (rho, alpha) of a robot-frame line measurement seen from `pose`.
+Eigen::Vector2d lineToWorld(const Pose2& pose, const Eigen::Vector2d& local)
+{
+  const double alpha = local[1] + pose.phi;
+  return normalisedLine(local[0] + pose.x * std::cos(alpha) + pose.y * std::sin(alpha), alpha);
+}
+
+/// The wall's line in the frame of `pose`, with rho >= 0.
+Eigen::Vector2d wallInRobotFrame(const std::array<Point2, 2>& wall, const Pose2& pose)
+{
+  const double dx = wall[1].x - wall[0].x, dy = wall[1].y - wall[0].y;
+  const double normal = std::atan2(dx, -dy);  // perpendicular to the wall's direction
+  const double rhoWorld = wall[0].x * std::cos(normal) + wall[0].y * std::sin(normal);
+  const double alphaLocal = normal - pose.phi;
+  return normalisedLine(rhoWorld - pose.x * std::cos(normal) - pose.y * std::sin(normal), alphaLocal);
+}
+
+/// Distance beyond the ends of the wall of the foot of the perpendicular from `position`.
+double footOutsideWall(const std::array<Point2, 2>& wall, const Point2& position)
+{
+  const double dx = wall[1].x - wall[0].x, dy = wall[1].y - wall[0].y;
+  const double length = std::hypot(dx, dy);
+  if (length <= 0) return std::numeric_limits<double>::infinity();
+  const double along = ((position.x - wall[0].x) * dx + (position.y - wall[0].y) * dy) / length;
+  if (along < 0) return -along;
+  if (along > length) return along - length;
+  return 0;
+}
+
+std::optional<FeatureKey> matchPoint(const Association& a, const Pose2& truePose,
+                                     const TrueFeatures& world, const OracleOptions& options)
+{
+  const Point2 seen = toWorld(truePose, a.measurement);
+  std::optional<FeatureKey> best;
+  double bestDistance = options.pointGate;
+  for (std::size_t i = 0; i < world.pointReflectors.size(); ++i)
+  {
+    const double d = std::hypot(seen.x - world.pointReflectors[i].x, seen.y - world.pointReflectors[i].y);
+    if (d <= bestDistance) best = FeatureKey{LandmarkType::Point, i}, bestDistance = d;
+  }
+  return best;
+}
+
+std::optional<FeatureKey> matchLine(const Association& a, const Pose2& truePose,
+                                    const TrueFeatures& world, const OracleOptions& options)
+{
+  std::optional<FeatureKey> best;
+  double bestOffset = options.lineRhoGate;
+  for (std::size_t i = 0; i < world.walls.size(); ++i)
+  {
+    const Eigen::Vector2d wall = wallInRobotFrame(world.walls[i], truePose);
+    const double offset = std::abs(wall[0] - a.measurement[0]);
+    if (std::abs(angleDifference(wall[1], a.measurement[1])) > options.lineAlphaGate) continue;
+    if (footOutsideWall(world.walls[i], {truePose.x, truePose.y}) > options.lineEndMargin) continue;
+    if (offset <= bestOffset) best = FeatureKey{LandmarkType::Line, i}, bestOffset = offset;
+  }
+  return best;
+}
+
+/// The EKF's association errors: rows whose true feature is not their EKF landmark's majority.
+std::size_t countAssociationErrors(const std::vector<std::pair<int, FeatureKey>>& ekfAndTrue)
+{
+  std::map<int, std::map<FeatureKey, std::size_t>> votes;
+  for (const auto& [ekfId, key] : ekfAndTrue) ++votes[ekfId][key];
+  std::size_t errors = 0;
+  for (const auto& [ekfId, counts] : votes)
+  {
+    std::size_t total = 0, majority = 0;
+    for (const auto& [key, n] : counts) total += n, majority = std::max(majority, n);
+    errors += total - majority;
+  }
+  return errors;
+}
+}  // namespace
+
+OracleAssociations assignTrueAssociations(const std::vector<Association>& associations,
+                                          const std::vector<Pose2>& truePoses,
+                                          const std::vector<Pose2>& initialPoses,
+                                          const TrueFeatures& world, const OracleOptions& options)
+{
+  OracleAssociations oracle;
+  std::map<FeatureKey, std::size_t> landmarkOf;
+  std::vector<std::pair<int, FeatureKey>> ekfAndTrue;
+  for (std::size_t row = 0; row < associations.size(); ++row)
+  {
+    const Association& a = associations[row];
+    if (a.step >= truePoses.size() || a.step >= initialPoses.size())
+      throw std::invalid_argument("oracle: association " + std::to_string(row) + " refers to step " +
+                                  std::to_string(a.step) + " which has no true or initial pose");
+    const Pose2& truePose = truePoses[a.step];
+    const auto key = a.type == LandmarkType::Point ? matchPoint(a, truePose, world, options)
+                                                   : matchLine(a, truePose, world, options);
+    if (!key)
+    {
+      ++oracle.unmatched;
+      continue;
+    }
+    ekfAndTrue.emplace_back(a.landmarkId, *key);
+    const int id = static_cast<int>(key->type == LandmarkType::Point
+                                        ? key->index
+                                        : world.pointReflectors.size() + key->index);
+    auto [found, isNew] = landmarkOf.emplace(*key, oracle.landmarks.size());
+    if (isNew)
+    {
+      Landmark landmark;
+      landmark.id = id;
+      landmark.type = a.type;
+      const Pose2& start = initialPoses[a.step];
+      if (a.type == LandmarkType::Point)
+      {
+        const Point2 p = toWorld(start, a.measurement);
+        landmark.params = {p.x, p.y};
+      }
+      else
+      {
+        landmark.params = lineToWorld(start, a.measurement);
+        landmark.extent = world.walls[key->index];
+      }
+      landmark.covariance = a.covariance;
+      oracle.landmarks.push_back(landmark);
+      oracle.trueFeatureIndex.push_back(key->index);
+    }
+    ++oracle.landmarks[found->second].observations;
+    Association relabelled = a;
+    relabelled.landmarkId = id;
+    oracle.associations.push_back(relabelled);
+  }
+  oracle.associationErrors = countAssociationErrors(ekfAndTrue);
+  return oracle;
+}
+
+}  // namespace sonarslam::smooth

@@ -1,0 +1,284 @@
+#include "angle_manifold.h"
+#include "factors.h"
+
+#include <sonarslam/core/angle.h>
+#include <sonarslam/smooth/smoother.h>
+#include <sonarslam/smooth/whitening.h>
+
+#include <ceres/ceres.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <stdexcept>
+
+namespace sonarslam::smooth
+{
+namespace
+{
+bool isFinite(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.phi); }
+
+/// Throws std::invalid_argument naming the first inconsistency of the input.
+void validate(const SmootherInput& input)
+{
+  if (input.initialPoses.empty()) throw std::invalid_argument("smoother: the run has no poses");
+  if (input.odometry.size() != input.initialPoses.size())
+    throw std::invalid_argument("smoother: " + std::to_string(input.odometry.size()) +
+                                " odometry poses but " + std::to_string(input.initialPoses.size()) +
+                                " initial poses");
+  for (std::size_t i = 0; i < input.initialPoses.size(); ++i)
+    if (!isFinite(input.initialPoses[i]) || !isFinite(input.odometry[i]))
+      throw std::invalid_argument("smoother: pose of step " + std::to_string(i) + " is not finite");
+  for (const auto& landmark : input.landmarks)
+    if (!landmark.params.allFinite())
+      throw std::invalid_argument("smoother: landmark " + std::to_string(landmark.id) +
+                                  " has non-finite parameters");
+}
+
+std::unique_ptr<ceres::LossFunction> makeLoss(const SmootherOptions& options)
+{
+  // Ceres's scale a puts the knee at squared norm a^2; ours is in standard deviations.
+  const double a = options.lossScale;
+  if (options.loss == "huber") return std::make_unique<ceres::HuberLoss>(a);
+  if (options.loss == "cauchy") return std::make_unique<ceres::CauchyLoss>(a);
+  if (options.loss == "none") return nullptr;
+  throw std::invalid_argument("smoother: unknown loss '" + options.loss + "'");
+}
+
+ceres::LinearSolverType linearSolverType(const std::string& name)
+{
+  if (name == "sparse_normal_cholesky") return ceres::SPARSE_NORMAL_CHOLESKY;
+  if (name == "sparse_schur") return ceres::SPARSE_SCHUR;
+  if (name == "dense_schur") return ceres::DENSE_SCHUR;
+  if (name == "dense_qr") return ceres::DENSE_QR;
+  if (name == "iterative_schur") return ceres::ITERATIVE_SCHUR;
+  throw std::invalid_argument("smoother: unknown linear solver '" + name + "'");
+}
+
+/// The parameter blocks Ceres optimises in place, and the problem over them.
+class SmoothingProblem
+{
+ public:
+  SmoothingProblem(const SmootherInput& input, const SmootherOptions& options)
+      : input_(input), loss_(makeLoss(options))
+  {
+    // The loss is shared by every observation factor: the problem must not delete it.
+    ceres::Problem::Options problemOptions;
+    problemOptions.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    problem_ = std::make_unique<ceres::Problem>(problemOptions);
+    addPoses();
+    addOdometryFactors();
+    indexLandmarks();
+    addObservationFactors();
+  }
+
+  ceres::Problem& problem() { return *problem_; }
+  std::size_t odometryFactors() const { return odometryFactors_; }
+  std::size_t pointFactors() const { return pointFactors_; }
+  std::size_t lineFactors() const { return lineFactors_; }
+
+  Pose2 pose(std::size_t i) const { return {poses_[i][0], poses_[i][1], wrapToPi(poses_[i][2])}; }
+  double* poseBlock(std::size_t i) { return poses_[i].data(); }
+  double* landmarkBlock(std::size_t i) { return landmarks_[i].data(); }
+  bool observed(std::size_t i) const { return observationCount_[i] > 0; }
+  int observationCount(std::size_t i) const { return observationCount_[i]; }
+
+ private:
+  void addPoses()
+  {
+    poses_.reserve(input_.initialPoses.size());
+    for (const auto& p : input_.initialPoses) poses_.push_back({p.x, p.y, wrapToPi(p.phi)});
+    ceres::Manifold* manifold = detail::newPoseManifold();  // shared; the problem owns it
+    for (auto& block : poses_) problem_->AddParameterBlock(block.data(), 3, manifold);
+    // Gauge: the first pose is where the run starts; everything else is relative to it.
+    problem_->SetParameterBlockConstant(poses_.front().data());
+  }
+
+  void addOdometryFactors()
+  {
+    for (std::size_t i = 1; i < poses_.size(); ++i)
+    {
+      const Pose2 increment = between(input_.odometry[i - 1], input_.odometry[i]);
+      const Eigen::Matrix3d covariance = input_.odometryNoise.covariance(increment);
+      problem_->AddResidualBlock(
+          detail::OdometryResidual::create({increment.x, increment.y, increment.phi},
+                                           squareRootInformation<3>(covariance)),
+          nullptr, poses_[i - 1].data(), poses_[i].data());
+      ++odometryFactors_;
+    }
+  }
+
+  void indexLandmarks()
+  {
+    for (std::size_t i = 0; i < input_.landmarks.size(); ++i)
+    {
+      const Landmark& landmark = input_.landmarks[i];
+      if (!indexOfId_.emplace(landmark.id, i).second)
+        throw std::invalid_argument("smoother: duplicate landmark id " + std::to_string(landmark.id));
+      landmarks_.push_back({landmark.params[0], landmark.params[1]});
+    }
+    observationCount_.assign(landmarks_.size(), 0);
+  }
+
+  void addObservationFactors()
+  {
+    ceres::Manifold* lineManifold = detail::newLineManifold();
+    bool lineManifoldUsed = false;
+    for (std::size_t row = 0; row < input_.associations.size(); ++row)
+    {
+      const Association& a = input_.associations[row];
+      const std::string where = "smoother: association " + std::to_string(row) + " (step " +
+                                std::to_string(a.step) + ", landmark " +
+                                std::to_string(a.landmarkId) + "): ";
+      if (a.step >= poses_.size())
+        throw std::invalid_argument(where + "step beyond the " + std::to_string(poses_.size()) +
+                                    " poses of the run");
+      const auto found = indexOfId_.find(a.landmarkId);
+      if (found == indexOfId_.end()) throw std::invalid_argument(where + "no such landmark in the map");
+      const std::size_t index = found->second;
+      if (input_.landmarks[index].type != a.type)
+        throw std::invalid_argument(where + "type " + toString(a.type) + " but the landmark is a " +
+                                    toString(input_.landmarks[index].type));
+      if (!a.measurement.allFinite()) throw std::invalid_argument(where + "measurement not finite");
+      Eigen::Matrix2d sqrtInformation;
+      try
+      {
+        sqrtInformation = squareRootInformation<2>(a.covariance);
+      }
+      catch (const std::invalid_argument& e)
+      {
+        throw std::invalid_argument(where + e.what());
+      }
+      double* landmark = landmarks_[index].data();
+      if (a.type == LandmarkType::Point)
+      {
+        problem_->AddResidualBlock(
+            detail::PointObservationResidual::create(a.measurement, sqrtInformation), loss_.get(),
+            poses_[a.step].data(), landmark);
+        ++pointFactors_;
+      }
+      else
+      {
+        problem_->AddResidualBlock(
+            detail::LineObservationResidual::create(a.measurement, sqrtInformation), loss_.get(),
+            poses_[a.step].data(), landmark);
+        if (observationCount_[index] == 0) problem_->SetManifold(landmark, lineManifold);
+        lineManifoldUsed = true;
+        ++lineFactors_;
+      }
+      ++observationCount_[index];
+    }
+    if (!lineManifoldUsed) delete lineManifold;
+  }
+
+  const SmootherInput& input_;
+  std::unique_ptr<ceres::LossFunction> loss_;
+  std::unique_ptr<ceres::Problem> problem_;
+  std::vector<std::array<double, 3>> poses_;
+  std::vector<std::array<double, 2>> landmarks_;
+  std::map<int, std::size_t> indexOfId_;
+  std::vector<int> observationCount_;
+  std::size_t odometryFactors_ = 0, pointFactors_ = 0, lineFactors_ = 0;
+};
+
+ceres::Solver::Options solverOptions(const SmootherOptions& options)
+{
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = linearSolverType(options.linearSolver);
+  solver.max_num_iterations = options.maxIterations;
+  solver.function_tolerance = options.functionTolerance;
+  solver.gradient_tolerance = options.gradientTolerance;
+  solver.parameter_tolerance = options.parameterTolerance;
+  solver.num_threads = options.threads;
+  solver.logging_type = ceres::SILENT;
+  solver.minimizer_progress_to_stdout = false;
+  return solver;
+}
+
+/// The landmark as the solver left it: parameters normalised, extent moved onto the new line.
+Landmark smoothedLandmark(const Landmark& initial, const double* params, int observations)
+{
+  Landmark landmark = initial;
+  landmark.observations = observations;
+  if (initial.type == LandmarkType::Point)
+  {
+    landmark.params = {params[0], params[1]};
+    return landmark;
+  }
+  landmark.params = normalisedLine(params[0], params[1]);
+  if (initial.extent)
+    for (Point2& end : *landmark.extent)
+      end = projectOntoLine(end, landmark.params[0], landmark.params[1]);
+  return landmark;
+}
+
+/// Recovers the final pose's covariance and (optionally) the landmarks'. Returns false when
+/// the Jacobian is rank deficient (some block not determined by the data).
+bool recoverCovariances(SmoothingProblem& smoothing, const SmootherInput& input,
+                        const SmootherOptions& options, SmootherResult& result)
+{
+  ceres::Covariance::Options covarianceOptions;
+  covarianceOptions.num_threads = options.threads;
+  covarianceOptions.algorithm_type = ceres::SPARSE_QR;
+  ceres::Covariance covariance(covarianceOptions);
+  const std::size_t last = result.poses.size() - 1;
+  std::vector<std::pair<const double*, const double*>> blocks{
+      {smoothing.poseBlock(last), smoothing.poseBlock(last)}};
+  if (options.landmarkCovariance)
+    for (std::size_t i = 0; i < input.landmarks.size(); ++i)
+      if (smoothing.observed(i)) blocks.emplace_back(smoothing.landmarkBlock(i), smoothing.landmarkBlock(i));
+  if (!covariance.Compute(blocks, &smoothing.problem())) return false;
+
+  Eigen::Matrix<double, 3, 3, Eigen::RowMajor> pose;
+  covariance.GetCovarianceBlockInTangentSpace(smoothing.poseBlock(last), smoothing.poseBlock(last),
+                                              pose.data());
+  result.finalPoseCovariance = Eigen::Matrix3d(pose);
+  if (!options.landmarkCovariance) return true;
+  for (std::size_t i = 0; i < input.landmarks.size(); ++i)
+  {
+    if (!smoothing.observed(i)) continue;
+    Eigen::Matrix<double, 2, 2, Eigen::RowMajor> block;
+    covariance.GetCovarianceBlockInTangentSpace(smoothing.landmarkBlock(i), smoothing.landmarkBlock(i),
+                                                block.data());
+    result.landmarks[i].covariance = Eigen::Matrix2d(block);
+  }
+  return true;
+}
+}  // namespace
+
+SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& options)
+{
+  const auto start = std::chrono::steady_clock::now();
+  validate(input);
+  SmoothingProblem smoothing(input, options);
+
+  ceres::Solver::Summary summary;
+  ceres::Solve(solverOptions(options), &smoothing.problem(), &summary);
+
+  SmootherResult result;
+  result.odometryFactors = smoothing.odometryFactors();
+  result.pointFactors = smoothing.pointFactors();
+  result.lineFactors = smoothing.lineFactors();
+  for (std::size_t i = 0; i < input.initialPoses.size(); ++i) result.poses.push_back(smoothing.pose(i));
+  for (std::size_t i = 0; i < input.landmarks.size(); ++i)
+  {
+    result.landmarks.push_back(
+        smoothedLandmark(input.landmarks[i], smoothing.landmarkBlock(i), smoothing.observationCount(i)));
+    if (!smoothing.observed(i)) ++result.unobservedLandmarks;
+  }
+
+  result.summary.initialCost = summary.initial_cost;
+  result.summary.finalCost = summary.final_cost;
+  result.summary.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
+  result.summary.converged = summary.termination_type == ceres::CONVERGENCE;
+  result.summary.report = summary.BriefReport();
+  if (summary.IsSolutionUsable() && !recoverCovariances(smoothing, input, options, result))
+    result.summary.report += " (covariance recovery failed: rank-deficient Jacobian)";
+  result.summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace sonarslam::smooth

@@ -1,0 +1,39 @@
+#include <mrpt/config/CConfigFileBase.h>
+#include <sonarslam/core/option_reader.h>
+#include <sonarslam/smooth/smoother_options.h>
+
+namespace sonarslam::smooth
+{
+void SmootherOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
+                                         const std::string& section)
+{
+  OptionReader in(source, section);
+  loss = in.choice("loss", loss, {"none", "huber", "cauchy"});
+  lossScale = in.real("loss_scale", lossScale, 1e-3, 1e3);
+  maxIterations = in.integer("max_iterations", maxIterations, 1, 100000);
+  functionTolerance = in.real("function_tolerance", functionTolerance, 0.0, 1.0);
+  gradientTolerance = in.real("gradient_tolerance", gradientTolerance, 0.0, 1.0);
+  parameterTolerance = in.real("parameter_tolerance", parameterTolerance, 0.0, 1.0);
+  linearSolver = in.choice("linear_solver", linearSolver,
+                           {"sparse_normal_cholesky", "sparse_schur", "dense_schur", "dense_qr",
+                            "iterative_schur"});
+  threads = in.integer("threads", threads, 1, 256);
+  landmarkCovariance = in.flag("landmark_covariance", landmarkCovariance);
+  in.rejectUnknownKeys();
+}
+
+void SmootherOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
+                                       const std::string& section) const
+{
+  target.write(section, "loss", loss);
+  target.write(section, "loss_scale", lossScale);
+  target.write(section, "max_iterations", maxIterations);
+  target.write(section, "function_tolerance", functionTolerance);
+  target.write(section, "gradient_tolerance", gradientTolerance);
+  target.write(section, "parameter_tolerance", parameterTolerance);
+  target.write(section, "linear_solver", linearSolver);
+  target.write(section, "threads", threads);
+  target.write(section, "landmark_covariance", landmarkCovariance);
+}
+
+}  // namespace sonarslam::smooth

@@ -1,0 +1,151 @@
+// The smoother's factors on hand-computed geometry, with non-diagonal covariances so that a
+// wrong whitening shows, and their automatic derivatives against numeric ones.
+#include "angle_manifold.h"
+#include "factors.h"
+
+#include <gtest/gtest.h>
+#include <sonarslam/core/angle.h>
+#include <sonarslam/smooth/whitening.h>
+
+#include <ceres/numeric_diff_cost_function.h>
+
+#include <memory>
+
+using namespace sonarslam;
+using namespace sonarslam::smooth;
+using namespace sonarslam::smooth::detail;
+
+namespace
+{
+Eigen::Matrix2d nonDiagonal2()
+{
+  Eigen::Matrix2d c;
+  c << 0.01, 0.004, 0.004, 0.0025;
+  return c;
+}
+
+Eigen::Matrix3d nonDiagonal3()
+{
+  Eigen::Matrix3d c;
+  c << 0.01, 0.003, 0.001, 0.003, 0.02, -0.002, 0.001, -0.002, 0.005;
+  return c;
+}
+
+template <int N>
+Eigen::Matrix<double, N, 1> evaluate(const ceres::CostFunction& f, std::vector<const double*> blocks)
+{
+  Eigen::Matrix<double, N, 1> residual;
+  EXPECT_TRUE(f.Evaluate(blocks.data(), residual.data(), nullptr));
+  return residual;
+}
+
+/// Compares the automatic Jacobians of `f` with central differences of the same functor.
+template <typename Functor, int R, int A, int B>
+void expectJacobiansMatchNumeric(const Functor& functor, const double* a, const double* b)
+{
+  ceres::AutoDiffCostFunction<Functor, R, A, B> automatic(new Functor(functor));
+  ceres::NumericDiffCostFunction<Functor, ceres::CENTRAL, R, A, B> numeric(new Functor(functor));
+  const double* blocks[] = {a, b};
+  Eigen::Matrix<double, R, A, Eigen::RowMajor> ja, na;
+  Eigen::Matrix<double, R, B, Eigen::RowMajor> jb, nb;
+  Eigen::Matrix<double, R, 1> r1, r2;
+  double* autoJ[] = {ja.data(), jb.data()};
+  double* numJ[] = {na.data(), nb.data()};
+  ASSERT_TRUE(automatic.Evaluate(blocks, r1.data(), autoJ));
+  ASSERT_TRUE(numeric.Evaluate(blocks, r2.data(), numJ));
+  EXPECT_TRUE(ja.isApprox(na, 1e-6)) << ja << "\nvs\n" << na;
+  EXPECT_TRUE(jb.isApprox(nb, 1e-6)) << jb << "\nvs\n" << nb;
+}
+}  // namespace
+
+// Poses a = (1, 1, 0) and b = (2, 2, 90 deg): b seen from a is (1, 1, 90 deg). Measured
+// (1.1, 0.9, 80 deg), so the raw residual is (-0.1, 0.1, 10 deg).
+TEST(SmoothFactors, OdometryResidualIsTheWhitenedIncrementError)
+{
+  const Eigen::Matrix3d covariance = nonDiagonal3();
+  const Eigen::Vector3d increment(1.1, 0.9, degToRad(80));
+  const std::unique_ptr<ceres::CostFunction> f(
+      OdometryResidual::create(increment, squareRootInformation<3>(covariance)));
+  const double a[] = {1, 1, 0}, b[] = {2, 2, degToRad(90)};
+  const Eigen::Vector3d residual = evaluate<3>(*f, {a, b});
+  const Eigen::Vector3d raw(-0.1, 0.1, degToRad(10));
+  EXPECT_NEAR(residual.squaredNorm(), raw.dot(covariance.inverse() * raw), 1e-9);
+}
+
+// Headings 179 deg and -179 deg differ by 2 deg, not 358: the residual must wrap.
+TEST(SmoothFactors, OdometryResidualWrapsTheHeadingDifference)
+{
+  const Eigen::Matrix3d covariance = Eigen::Vector3d(1, 1, 1).asDiagonal();
+  const std::unique_ptr<ceres::CostFunction> f(
+      OdometryResidual::create({0, 0, degToRad(2)}, squareRootInformation<3>(covariance)));
+  const double a[] = {0, 0, degToRad(179)}, b[] = {0, 0, degToRad(-179)};
+  EXPECT_NEAR(evaluate<3>(*f, {a, b}).norm(), 0.0, 1e-12);
+}
+
+// Robot at (1, 2) facing +y (90 deg); landmark at (1, 4) is 2 m straight ahead: (2, 0) in the
+// robot frame. Measured (1.9, 0.1): raw residual (0.1, -0.1).
+TEST(SmoothFactors, PointResidualIsTheWhitenedRobotFrameError)
+{
+  const Eigen::Matrix2d covariance = nonDiagonal2();
+  const std::unique_ptr<ceres::CostFunction> f(
+      PointObservationResidual::create({1.9, 0.1}, squareRootInformation<2>(covariance)));
+  const double pose[] = {1, 2, degToRad(90)}, point[] = {1, 4};
+  const Eigen::Vector2d residual = evaluate<2>(*f, {pose, point});
+  const Eigen::Vector2d raw(0.1, -0.1);
+  EXPECT_NEAR(residual.squaredNorm(), raw.dot(covariance.inverse() * raw), 1e-12);
+}
+
+// Robot at (1, 2) facing +y; the wall x = 3 (world rho 3, alpha 0) lies 2 m to its right:
+// robot-frame rho = 3 - 1 = 2, alpha = 0 - 90 deg = -90 deg. Measured (2.1, -88 deg): raw
+// residual (-0.1, -2 deg). The same wall written (rho -3, alpha 180 deg) must give the same.
+TEST(SmoothFactors, LineResidualIsTheWhitenedRobotFrameErrorForBothWritingsOfTheLine)
+{
+  const Eigen::Matrix2d covariance = nonDiagonal2();
+  const std::unique_ptr<ceres::CostFunction> f(LineObservationResidual::create(
+      {2.1, degToRad(-88)}, squareRootInformation<2>(covariance)));
+  const double pose[] = {1, 2, degToRad(90)};
+  const double line[] = {3, 0}, flipped[] = {-3, degToRad(180)};
+  const Eigen::Vector2d raw(-0.1, degToRad(-2));
+  const double expected = raw.dot(covariance.inverse() * raw);
+  EXPECT_NEAR(evaluate<2>(*f, {pose, line}).squaredNorm(), expected, 1e-12);
+  EXPECT_NEAR(evaluate<2>(*f, {pose, flipped}).squaredNorm(), expected, 1e-12);
+}
+
+// Robot at (4, 0) facing +x sees the wall x = 3 behind it: world (3, 0) gives robot-frame
+// (-1, 0), i.e. rho 1 at alpha 180 deg, which is what the sonar measures.
+TEST(SmoothFactors, LineSeenFromItsFarSideIsMatchedWithPositiveRho)
+{
+  const std::unique_ptr<ceres::CostFunction> f(LineObservationResidual::create(
+      {1.0, degToRad(180)}, Eigen::Matrix2d::Identity()));
+  const double pose[] = {4, 0, 0}, line[] = {3, 0};
+  EXPECT_NEAR(evaluate<2>(*f, {pose, line}).norm(), 0.0, 1e-12);
+}
+
+TEST(SmoothFactors, AutomaticJacobiansMatchNumericOnes)
+{
+  const double a[] = {0.3, -0.7, 0.4}, b[] = {1.2, 0.1, 1.3};
+  expectJacobiansMatchNumeric<OdometryResidual, 3, 3, 3>(
+      OdometryResidual({0.8, 0.5, 0.9}, squareRootInformation<3>(nonDiagonal3())), a, b);
+  const double point[] = {2.5, 1.5};
+  expectJacobiansMatchNumeric<PointObservationResidual, 2, 3, 2>(
+      PointObservationResidual({1.9, 0.2}, squareRootInformation<2>(nonDiagonal2())), a, point);
+  const double line[] = {3.0, 0.3};
+  expectJacobiansMatchNumeric<LineObservationResidual, 2, 3, 2>(
+      LineObservationResidual({2.5, -0.2}, squareRootInformation<2>(nonDiagonal2())), a, line);
+}
+
+TEST(SmoothFactors, AngleManifoldWrapsPlusAndTakesTheShortWayInMinus)
+{
+  const std::unique_ptr<ceres::Manifold> manifold(newPoseManifold());
+  EXPECT_EQ(manifold->AmbientSize(), 3);
+  EXPECT_EQ(manifold->TangentSize(), 3);
+  const double x[] = {1, 2, degToRad(170)}, delta[] = {0.5, -0.5, degToRad(20)};
+  double sum[3];
+  ASSERT_TRUE(manifold->Plus(x, delta, sum));
+  EXPECT_DOUBLE_EQ(sum[0], 1.5);
+  EXPECT_DOUBLE_EQ(sum[1], 1.5);
+  EXPECT_NEAR(sum[2], degToRad(-170), 1e-12);  // 190 deg wrapped
+  double back[3];
+  ASSERT_TRUE(manifold->Minus(sum, x, back));
+  EXPECT_NEAR(back[2], degToRad(20), 1e-12);  // not -340 deg
+}

@@ -1,0 +1,126 @@
+#include "hand_made_world.h"
+
+#include <gtest/gtest.h>
+#include <sonarslam/smooth/oracle_association.h>
+#include <sonarslam/smooth/smoother.h>
+
+#include <map>
+
+using namespace sonarslam;
+using namespace sonarslam::smooth;
+using namespace sonarslam::smooth::testing;
+
+namespace
+{
+/// A noise-free log of the square loop in the hand-made room: exact odometry and exact
+/// observations, with the associations an EKF might have made: reflectors 0 and 1 merged into
+/// one landmark (id 0) from step 10 on. Initial poses drifted, as an EKF's would be.
+struct NoiseFreeRun
+{
+  std::vector<Pose2> truth = squareLoop();
+  TrueFeatures world = handMadeRoom();
+  SmootherInput ekfProblem;
+  std::size_t mergedRows = 0;
+
+  NoiseFreeRun()
+  {
+    ekfProblem.odometry = truth;
+    for (std::size_t i = 0; i < truth.size(); ++i)
+      ekfProblem.initialPoses.push_back(
+          {truth[i].x + 0.01 * i, truth[i].y + 0.005 * i, truth[i].phi + degToRad(0.5) * i});
+    ekfProblem.initialPoses[0] = truth[0];
+    ekfProblem.associations = exactObservations(truth, world);
+    for (auto& a : ekfProblem.associations)
+      if (a.type == LandmarkType::Point && a.landmarkId == 1 && a.step >= 10)
+        a.landmarkId = 0, ++mergedRows;
+    std::map<int, bool> seen;
+    for (const auto& a : ekfProblem.associations)
+    {
+      if (seen[a.landmarkId] || (a.type == LandmarkType::Point && a.landmarkId == 1 && a.step >= 10))
+        continue;
+      seen[a.landmarkId] = true;
+      Landmark l;
+      l.id = a.landmarkId;
+      l.type = a.type;
+      const Pose2& p = ekfProblem.initialPoses[a.step];
+      if (a.type == LandmarkType::Point)
+        l.params = {p.x + std::cos(p.phi) * a.measurement[0] - std::sin(p.phi) * a.measurement[1],
+                    p.y + std::sin(p.phi) * a.measurement[0] + std::cos(p.phi) * a.measurement[1]};
+      else
+        l.params = normalisedLine(a.measurement[0] + p.x * std::cos(a.measurement[1] + p.phi) +
+                                      p.y * std::sin(a.measurement[1] + p.phi),
+                                  a.measurement[1] + p.phi);
+      ekfProblem.landmarks.push_back(l);
+    }
+  }
+};
+
+double maxPositionError(const std::vector<Pose2>& estimate, const std::vector<Pose2>& truth)
+{
+  double worst = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    worst = std::max(worst, std::hypot(estimate[i].x - truth[i].x, estimate[i].y - truth[i].y));
+  return worst;
+}
+}  // namespace
+
+TEST(SmoothOracle, MatchesEveryExactObservationToItsTrueFeature)
+{
+  const NoiseFreeRun run;
+  const OracleAssociations oracle = assignTrueAssociations(
+      run.ekfProblem.associations, run.truth, run.ekfProblem.initialPoses, run.world, {});
+  EXPECT_EQ(oracle.unmatched, 0u);
+  EXPECT_EQ(oracle.associations.size(), run.ekfProblem.associations.size());
+  // Every row whose EKF label was merged into reflector 0 belongs to reflector 1 really.
+  EXPECT_EQ(oracle.associationErrors, run.mergedRows);
+  const auto truthRows = exactObservations(run.truth, run.world);
+  for (std::size_t i = 0; i < truthRows.size(); ++i)
+  {
+    const int expected = truthRows[i].type == LandmarkType::Point
+                             ? truthRows[i].landmarkId
+                             : static_cast<int>(run.world.pointReflectors.size()) + truthRows[i].landmarkId - 100;
+    EXPECT_EQ(oracle.associations[i].landmarkId, expected) << "row " << i;
+  }
+  EXPECT_EQ(oracle.landmarks.size(), run.world.pointReflectors.size() + run.world.walls.size());
+}
+
+// With exact data the oracle's problem is consistent, so its optimum is the truth; the EKF's
+// merged landmark makes its problem inconsistent, so its optimum is not.
+TEST(SmoothOracle, RecoversTheTruthOnANoiseFreeLogWhereTheEkfAssociationsDoNot)
+{
+  const NoiseFreeRun run;
+  SmootherOptions options;
+  options.functionTolerance = options.gradientTolerance = options.parameterTolerance = 1e-14;
+  const SmootherResult ekf = smoothRun(run.ekfProblem, options);
+  EXPECT_GT(maxPositionError(ekf.poses, run.truth), 1e-3);
+
+  const OracleAssociations oracle = assignTrueAssociations(
+      run.ekfProblem.associations, run.truth, run.ekfProblem.initialPoses, run.world, {});
+  SmootherInput oracleProblem = run.ekfProblem;
+  oracleProblem.associations = oracle.associations;
+  oracleProblem.landmarks = oracle.landmarks;
+  const SmootherResult result = smoothRun(oracleProblem, options);
+  EXPECT_LT(result.summary.finalCost, 1e-12);
+  EXPECT_LT(maxPositionError(result.poses, run.truth), 1e-6);
+  for (std::size_t i = 0; i < result.landmarks.size(); ++i)
+    if (result.landmarks[i].type == LandmarkType::Point)
+    {
+      const Point2& p = run.world.pointReflectors[oracle.trueFeatureIndex[i]];
+      EXPECT_NEAR(result.landmarks[i].params[0], p.x, 1e-6);
+      EXPECT_NEAR(result.landmarks[i].params[1], p.y, 1e-6);
+    }
+}
+
+TEST(SmoothOracle, FalseDetectionsAreLeftOut)
+{
+  const NoiseFreeRun run;
+  std::vector<Association> rows = run.ekfProblem.associations;
+  Association ghost = rows.front();
+  ghost.type = LandmarkType::Point;
+  ghost.measurement = {0.4, -0.6};  // (0.4, -0.6) from (0, 0): nowhere near a reflector
+  rows.push_back(ghost);
+  const OracleAssociations oracle =
+      assignTrueAssociations(rows, run.truth, run.ekfProblem.initialPoses, run.world, {});
+  EXPECT_EQ(oracle.unmatched, 1u);
+  EXPECT_EQ(oracle.associations.size(), rows.size() - 1);
+}
