@@ -1,0 +1,69 @@
+#pragma once
+/// Line features from the current scan alone (paper section III).
+
+#include <sonarslam/core/angle.h>
+#include <sonarslam/core/sonar_scan.h>
+#include <sonarslam/detect/features.h>
+#include <sonarslam/detect/triplet_classifier.h>
+
+#include <mrpt/config/CLoadableOptions.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sonarslam::detect
+{
+/// Which points the line is fitted to.
+enum class LineFitMethod
+{
+  /// The paper's centreline model: each reading is a point on its sensor's axis. A specular
+  /// wall returns the perpendicular distance, so the side points fall short of the wall.
+  Centerline,
+  /// The line tangent to the three range circles (the perpendicular-foot echo model).
+  Tangent
+};
+
+/// Options of the line detector, INI section [line_detector]; defaults equal
+/// config/default.ini.
+struct LineDetectorOptions : public mrpt::config::CLoadableOptions
+{
+  bool enabled = true;                          ///< enabled
+  LineFitMethod fit = LineFitMethod::Tangent;   ///< fit = centerline | tangent
+  double beamAperture = degToRad(22.5);         ///< beam_aperture_deg: sets the endpoints.
+  RangeSimilarity similarity{0.10, 0.05};       ///< range_tolerance_m, range_tolerance_fraction
+  /// max_normal_deviation_deg: the fitted normal may differ at most this much from the middle
+  /// beam's axis (the middle beam is the one facing the wall most directly).
+  double maxNormalDeviation = degToRad(15.0);
+  double rangeStd = 0.01;          ///< range_std_m: constant part of a reading's error.
+  double rangeStdFraction = 0.01;  ///< range_std_fraction: part proportional to range.
+
+  void loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
+                          const std::string& section) override;
+  void saveToConfigFile(mrpt::config::CConfigFileBase& config,
+                        const std::string& section) const override;
+};
+
+/// Finds walls in one ring scan: every adjacent triplet (by heading) with similar ranges and
+/// its middle reading shortest gives a line, fitted by the centreline or the tangent model,
+/// with endpoints where the middle beam's edges (+-aperture/2) meet it.
+class LineDetector
+{
+ public:
+  explicit LineDetector(const LineDetectorOptions& options);
+
+  /// The line features of `scan`, in the robot frame.
+  std::vector<LineFeature> detect(const SonarScan& scan) const;
+
+  /// The line through one similar triplet, or none when the fit fails or its normal strays
+  /// from the middle beam.
+  std::optional<LineFeature> lineFromTriplet(const SonarRing& ring,
+                                             const SimilarTriplet& triplet) const;
+
+  const LineDetectorOptions& options() const { return options_; }
+
+ private:
+  LineDetectorOptions options_;
+};
+
+}  // namespace sonarslam::detect

@@ -1,0 +1,44 @@
+#pragma once
+/// Least-squares lines in (rho, alpha) form: through points (the centreline model) or tangent
+/// to range circles (specular echoes from the perpendicular foot).
+
+#include <sonarslam/core/pose.h>
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+namespace sonarslam::detect
+{
+/// The line of points p with p.x cos(alpha) + p.y sin(alpha) = rho, rho >= 0, in the frame of
+/// its inputs, with the covariance of (rho, alpha).
+struct FittedLine
+{
+  double rho = 0;
+  double alpha = 0;
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+};
+
+/// Weighted orthogonal (total) least squares through `points` with standard deviations
+/// `sigmas` (perpendicular to the line). Covariance: (J^T W J)^-1, scaled up by the residual
+/// when the points disagree more than their sigmas say. Empty for fewer than two points or
+/// coincident points.
+std::optional<FittedLine> fitLineThroughPoints(const std::vector<Point2>& points,
+                                               const std::vector<double>& sigmas);
+
+/// The line tangent to the circles (centre c_k, radius r_k) with every centre on the same
+/// side as the frame origin: rho - n(alpha).c_k = r_k in the least-squares sense, Gauss-Newton
+/// from `initialAlpha` (the middle beam's heading). A specular wall returns the perpendicular
+/// distance from each transducer, so this is the wall's exact line when the ranges are exact.
+/// Empty when the geometry leaves the line unobservable.
+std::optional<FittedLine> fitLineTangentToCircles(const std::vector<Point2>& centres,
+                                                  const std::vector<double>& radii,
+                                                  const std::vector<double>& sigmas,
+                                                  double initialAlpha);
+
+/// Where the ray from `origin` along `bearing` meets the line; empty when the ray runs
+/// parallel to the line or away from it.
+std::optional<Point2> rayMeetsLine(const Point2& origin, double bearing, double rho,
+                                   double alpha);
+
+}  // namespace sonarslam::detect

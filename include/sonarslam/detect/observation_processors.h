@@ -1,0 +1,87 @@
+#pragma once
+/// The detectors as MRPT observation processors: CObservationRange (+ odometry pose) in,
+/// features out; point features also as the CObservationBearingRange MRPT's EKF-SLAM reads.
+///
+/// Thin adapters over TbfPointDetector and LineDetector, which work on core types.
+
+#include <sonarslam/core/sonar_scan.h>
+#include <sonarslam/detect/features.h>
+#include <sonarslam/detect/line_detector.h>
+#include <sonarslam/detect/tbf_point_detector.h>
+
+#include <memory>
+#include <vector>
+
+namespace mrpt::obs
+{
+class CObservationRange;
+class CObservationBearingRange;
+}  // namespace mrpt::obs
+namespace mrpt::poses
+{
+class CPose2D;
+}
+
+namespace sonarslam::detect
+{
+/// Converts each observation to a scan on a ring cached from the first observation (rebuilt
+/// when a later observation describes another geometry).
+class ObservationScanner
+{
+ public:
+  SonarScan scan(const mrpt::obs::CObservationRange& observation);
+
+ private:
+  std::shared_ptr<const SonarRing> ring_;
+};
+
+/// TBF point features from a stream of sonar ring observations.
+class TbfObservationProcessor
+{
+ public:
+  TbfObservationProcessor(const TbfOptions& tbf, const WallRejectionOptions& wallRejection);
+
+  /// Point features (robot frame of `odometry`) of the next observation.
+  std::vector<PointFeature> process(const mrpt::obs::CObservationRange& observation,
+                                    const mrpt::poses::CPose2D& odometry);
+  std::vector<PointFeature> process(const mrpt::obs::CObservationRange& observation,
+                                    const Pose2& odometry);
+
+  /// Processes the observation and returns its point features as a bearing-range observation.
+  std::shared_ptr<mrpt::obs::CObservationBearingRange> processToBearingRange(
+      const mrpt::obs::CObservationRange& observation, const mrpt::poses::CPose2D& odometry);
+
+ private:
+  TbfPointDetector detector_;
+  ObservationScanner scanner_;
+  std::size_t processed_ = 0;
+};
+
+/// Line features from single sonar ring observations.
+class LineObservationProcessor
+{
+ public:
+  explicit LineObservationProcessor(const LineDetectorOptions& options);
+
+  /// Line features (robot frame) of one observation; lines need no pose.
+  std::vector<LineFeature> process(const mrpt::obs::CObservationRange& observation);
+
+ private:
+  LineDetector detector_;
+  ObservationScanner scanner_;
+};
+
+/// Point features as one CObservationBearingRange: per feature range = |p|, yaw = atan2,
+/// pitch = 0, landmarkID = -1 (unknown), with the range-yaw covariance of the feature's
+/// position. Sensor label and timestamp are those of `source`; the sensor sits at the robot
+/// origin, sees all around (field of view 360 degrees yaw, 0 pitch) up to `maxRange`.
+/// `time` is in seconds since the epoch (Step::time).
+std::shared_ptr<mrpt::obs::CObservationBearingRange> toBearingRange(
+    const std::vector<PointFeature>& points, const std::string& sensorLabel, double time,
+    double maxRange);
+
+/// Same, taking label, timestamp and maximum range from the sonar observation.
+std::shared_ptr<mrpt::obs::CObservationBearingRange> toBearingRange(
+    const std::vector<PointFeature>& points, const mrpt::obs::CObservationRange& source);
+
+}  // namespace sonarslam::detect

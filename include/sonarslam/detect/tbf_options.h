@@ -1,0 +1,58 @@
+#pragma once
+/// The options of the TBF point detector ([tbf]) and of wall rejection ([wall_rejection]).
+
+#include <sonarslam/core/angle.h>
+#include <sonarslam/detect/arc_window.h>
+#include <sonarslam/detect/triplet_classifier.h>
+
+#include <mrpt/config/CLoadableOptions.h>
+
+#include <string>
+
+namespace sonarslam::detect
+{
+/// How a point feature's position is computed from its agreeing intersections.
+enum class PointEstimateMethod
+{
+  Average,      ///< The paper's (and Wijk and Christensen's) mean of the intersections.
+  LeastSquares  ///< Triangulation over the supporting arcs (falls back to the average).
+};
+
+/// Triangulation-based fusion with the paper's improvements 1 and 2 switchable. INI section
+/// [tbf]; every value below is the default, equal to config/default.ini.
+struct TbfOptions : public mrpt::config::CLoadableOptions
+{
+  double arcAperture = degToRad(22.5);  ///< arc_aperture_deg: full angular extent of an arc.
+  int windowSize = 10;                  ///< window_size: scans kept in the sliding window.
+  /// window_update = robot (eq. 3, improvement 2) | sensor (eq. 2, original TBF).
+  WindowUpdateRule windowUpdate = WindowUpdateRule::RobotDisplacement;
+  double minDisplacement = 0.05;        ///< min_displacement_m: d'_t (robot) or d_t (sensor).
+  bool stableIntersections = true;      ///< stable_intersections: improvement 1 (eq. 1).
+  double thetaT = degToRad(15.0);       ///< theta_t_deg: least intersection angle kept.
+  int minIntersections = 3;             ///< min_intersections: agreeing ones for a feature.
+  double clusterGate = 0.10;            ///< cluster_gate_m: agreement radius.
+  /// position_estimate = average | least_squares.
+  PointEstimateMethod estimate = PointEstimateMethod::Average;
+  double rangeStd = 0.02;               ///< range_std_m: reading error for the LS covariance.
+  double positionStdFloor = 0.02;       ///< position_std_floor_m: added to every covariance.
+
+  void loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
+                          const std::string& section) override;
+  void saveToConfigFile(mrpt::config::CConfigFileBase& config,
+                        const std::string& section) const override;
+};
+
+/// Improvement 3 (paper section II-C): readings of adjacent-sonar triplets with similar ranges
+/// are left out of the intersections. INI section [wall_rejection].
+struct WallRejectionOptions : public mrpt::config::CLoadableOptions
+{
+  bool enabled = true;           ///< enabled
+  RangeSimilarity similarity;    ///< range_tolerance_m, range_tolerance_fraction
+
+  void loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
+                          const std::string& section) override;
+  void saveToConfigFile(mrpt::config::CConfigFileBase& config,
+                        const std::string& section) const override;
+};
+
+}  // namespace sonarslam::detect

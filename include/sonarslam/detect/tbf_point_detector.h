@@ -1,0 +1,55 @@
+#pragma once
+/// The TBF point detector (Wijk and Christensen's triangulation-based fusion) with the
+/// paper's three improvements, each switchable (paper section II).
+
+#include <sonarslam/core/sonar_scan.h>
+#include <sonarslam/detect/arc_window.h>
+#include <sonarslam/detect/features.h>
+#include <sonarslam/detect/tbf_options.h>
+
+#include <cstddef>
+#include <vector>
+
+namespace sonarslam::detect
+{
+/// Finds point reflectors (corners, edges, poles) from a stream of ring scans.
+///
+/// Per scan: every usable reading becomes an arc in the odometry frame; each current arc is
+/// intersected with every arc of the sliding window (crossings inside both angular extents,
+/// and with improvement 1 only those sharper than theta_t); when at least min_intersections
+/// of them agree within cluster_gate, their cluster gives one point feature. With improvement
+/// 3, readings of similar adjacent triplets (a wall seen by three beams) are neither
+/// intersected nor stored. Then the window takes the scan by its update rule (improvement 2).
+/// Features of one scan closer than cluster_gate are merged (the best supported is kept).
+class TbfPointDetector
+{
+ public:
+  TbfPointDetector(const TbfOptions& tbf, const WallRejectionOptions& wallRejection);
+
+  /// Processes the next scan, taken at odometry pose `odometry`; returns its point features
+  /// in the robot frame of that pose. Scans must come in time order.
+  std::vector<PointFeature> process(const Pose2& odometry, const SonarScan& scan,
+                                    std::size_t step = 0);
+
+  /// Forgets the window (e.g. at the start of another run).
+  void reset();
+
+  const SlidingArcWindow& window() const { return window_; }
+  const TbfOptions& options() const { return tbf_; }
+
+ private:
+  WindowEntry makeEntry(const Pose2& odometry, const SonarScan& scan, std::size_t step) const;
+  std::optional<PointFeature> featureFromReading(const SonarArc& current,
+                                                 std::size_t sensorIndex) const;
+
+  TbfOptions tbf_;
+  WallRejectionOptions wallRejection_;
+  SlidingArcWindow window_;
+};
+
+/// Expresses a world-frame (odometry-frame) position and covariance in the robot frame of
+/// `robotPose`.
+PointFeature toRobotFrame(const Pose2& robotPose, const Point2& worldPosition,
+                          const Eigen::Matrix2d& worldCovariance);
+
+}  // namespace sonarslam::detect

@@ -1,0 +1,130 @@
+#include <sonarslam/detect/arc_intersection.h>
+#include <sonarslam/detect/point_estimate.h>
+#include <sonarslam/detect/tbf_point_detector.h>
+#include <sonarslam/detect/triplet_classifier.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace sonarslam::detect
+{
+TbfPointDetector::TbfPointDetector(const TbfOptions& tbf,
+                                   const WallRejectionOptions& wallRejection)
+    : tbf_(tbf),
+      wallRejection_(wallRejection),
+      window_(static_cast<std::size_t>(tbf.windowSize), tbf.windowUpdate, tbf.minDisplacement)
+{
+}
+
+void TbfPointDetector::reset() { window_.clear(); }
+
+PointFeature toRobotFrame(const Pose2& robotPose, const Point2& worldPosition,
+                          const Eigen::Matrix2d& worldCovariance)
+{
+  const double c = std::cos(robotPose.phi), s = std::sin(robotPose.phi);
+  const double dx = worldPosition.x - robotPose.x, dy = worldPosition.y - robotPose.y;
+  Eigen::Matrix2d worldToRobot;
+  worldToRobot << c, s, -s, c;
+  PointFeature feature;
+  feature.position = {c * dx + s * dy, -s * dx + c * dy};
+  feature.covariance = worldToRobot * worldCovariance * worldToRobot.transpose();
+  return feature;
+}
+
+WindowEntry TbfPointDetector::makeEntry(const Pose2& odometry, const SonarScan& scan,
+                                        std::size_t step) const
+{
+  const SonarRing& ring = *scan.ring;
+  const std::vector<bool> onWall = wallRejection_.enabled
+                                       ? readingsInSimilarTriplets(scan, wallRejection_.similarity)
+                                       : std::vector<bool>(ring.size(), false);
+  WindowEntry entry;
+  entry.step = step;
+  entry.robotPose = odometry;
+  entry.arcs.resize(ring.size());
+  for (std::size_t i = 0; i < ring.size(); ++i)
+  {
+    const Pose2 sensor = compose(odometry, ring.sensor(i).onRobot);
+    entry.sensorPositions.push_back({sensor.x, sensor.y});
+    if (!scan.ranges.at(i) || onWall[i]) continue;
+    SonarArc arc = makeArc(odometry, ring, i, *scan.ranges[i]);
+    arc.halfAperture = 0.5 * tbf_.arcAperture;
+    entry.arcs[i] = arc;
+  }
+  return entry;
+}
+
+std::optional<PointFeature> TbfPointDetector::featureFromReading(const SonarArc& current,
+                                                                 std::size_t sensorIndex) const
+{
+  std::vector<Point2> points;
+  std::vector<const SonarArc*> partners;
+  for (const WindowEntry& entry : window_.entries())
+    for (const auto& past : entry.arcs)
+    {
+      if (!past) continue;
+      for (const ArcIntersection& crossing : intersectArcs(current, *past))
+      {
+        if (tbf_.stableIntersections && !(crossing.angle > tbf_.thetaT)) continue;
+        points.push_back(crossing.point);
+        partners.push_back(&*past);
+      }
+    }
+  const std::vector<std::size_t> cluster = largestCluster(points, tbf_.clusterGate);
+  if (cluster.size() < static_cast<std::size_t>(tbf_.minIntersections)) return std::nullopt;
+
+  std::vector<Point2> agreeing;
+  std::vector<SonarArc> supportingArcs{current};
+  for (std::size_t k : cluster)
+  {
+    agreeing.push_back(points[k]);
+    supportingArcs.push_back(*partners[k]);
+  }
+  PositionEstimate estimate = averageOfIntersections(agreeing, tbf_.positionStdFloor);
+  if (tbf_.estimate == PointEstimateMethod::LeastSquares)
+    if (const auto triangulated = triangulateArcs(supportingArcs, estimate.position,
+                                                  tbf_.rangeStd, tbf_.positionStdFloor))
+      estimate = *triangulated;
+  PointFeature feature;
+  feature.position = estimate.position;  // odometry frame for now
+  feature.covariance = estimate.covariance;
+  feature.supportingIntersections = cluster.size();
+  feature.sensorIndex = sensorIndex;
+  return feature;
+}
+
+std::vector<PointFeature> TbfPointDetector::process(const Pose2& odometry, const SonarScan& scan,
+                                                    std::size_t step)
+{
+  WindowEntry entry = makeEntry(odometry, scan, step);
+  std::vector<PointFeature> found;  // odometry frame
+  for (std::size_t i = 0; i < entry.arcs.size(); ++i)
+  {
+    if (!entry.arcs[i]) continue;
+    auto feature = featureFromReading(*entry.arcs[i], i);
+    if (!feature) continue;
+    // Several beams may find one reflector: keep the best supported of nearby features.
+    auto near = std::find_if(found.begin(), found.end(), [&](const PointFeature& other) {
+      return std::hypot(other.position.x - feature->position.x,
+                        other.position.y - feature->position.y) <= tbf_.clusterGate;
+    });
+    if (near == found.end())
+      found.push_back(*feature);
+    else if (feature->supportingIntersections > near->supportingIntersections)
+      *near = *feature;
+  }
+  window_.update(std::move(entry));
+
+  std::vector<PointFeature> inRobotFrame;
+  for (const PointFeature& f : found)
+  {
+    PointFeature local = toRobotFrame(odometry, f.position, f.covariance);
+    local.supportingIntersections = f.supportingIntersections;
+    local.sensorIndex = f.sensorIndex;
+    inRobotFrame.push_back(local);
+  }
+  return inRobotFrame;
+}
+
+}  // namespace sonarslam::detect

@@ -1,0 +1,11 @@
+# Unit tests of the detect stage (names prefixed Detect), the scenario-level figures, the
+# kf-slam interoperability check, and the per-scan benchmark (not a ctest).
+sonarslam_add_test(detect_tests
+  SOURCES
+    arc_intersection_test.cpp arc_window_test.cpp triplet_classifier_test.cpp
+    tbf_point_detector_test.cpp line_detector_test.cpp detector_options_test.cpp
+    observation_processors_test.cpp
+  LINK sonarslam::detect mrpt::config mrpt::obs mrpt::poses)
+
+add_executable(bench_detectors bench_detectors.cpp)
+target_link_libraries(bench_detectors PRIVATE sonarslam::detect benchmark::benchmark)

@@ -1,0 +1,134 @@
+// The line fits and the line detector on a hand-built three-sonar wall with exact ranges.
+#include <gtest/gtest.h>
+#include <sonarslam/core/angle.h>
+#include <sonarslam/detect/line_detector.h>
+#include <sonarslam/detect/line_fit.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "synthetic_scans.h"
+
+using namespace sonarslam;
+using namespace sonarslam::detect;
+
+namespace
+{
+// Three sonars on a 0.2 m ring at -22.5, 0 and 22.5 degrees facing a specular wall x = 2:
+// each reads its perpendicular distance 2 - c_k.x.
+const double kSide = degToRad(22.5);
+const std::vector<Point2> kCentres{{0.2 * std::cos(-kSide), 0.2 * std::sin(-kSide)},
+                                   {0.2, 0.0},
+                                   {0.2 * std::cos(kSide), 0.2 * std::sin(kSide)}};
+const double kSideRange = 2.0 - 0.2 * std::cos(kSide);
+const std::vector<double> kRanges{kSideRange, 1.8, kSideRange};
+const std::vector<double> kEqualSigmas{0.01, 0.01, 0.01};
+
+/// The x of the side sonars' centreline points: their axis, not the wall foot, at their range.
+double sideCentrelineX() { return 0.2 * std::cos(kSide) + kSideRange * std::cos(kSide); }
+}  // namespace
+
+TEST(DetectLineFit, TangentFitRecoversTheWallExactly)
+{
+  const auto line = fitLineTangentToCircles(kCentres, kRanges, kEqualSigmas, 0.0);
+  ASSERT_TRUE(line);
+  EXPECT_NEAR(line->rho, 2.0, 1e-9);
+  EXPECT_NEAR(line->alpha, 0.0, 1e-9);
+}
+
+TEST(DetectLineFit, CentrelineFitFallsShortOfTheWallByTheSidePointsBias)
+{
+  // The three points are symmetric about y = 0, so the least-squares line is x = mean x:
+  // (2 + 2 x_side) / 3 with x_side = 0.2 cos(22.5) + 1.8152 cos(22.5) = 1.8618, i.e.
+  // rho = 1.9079 m: 9 cm short of the wall.
+  std::vector<Point2> points{{sideCentrelineX(), -kSideRange * std::sin(kSide) - 0.2 * std::sin(kSide)},
+                             {2.0, 0.0},
+                             {sideCentrelineX(), kSideRange * std::sin(kSide) + 0.2 * std::sin(kSide)}};
+  const auto line = fitLineThroughPoints(points, kEqualSigmas);
+  ASSERT_TRUE(line);
+  EXPECT_NEAR(line->rho, (2.0 + 2.0 * sideCentrelineX()) / 3.0, 1e-9);
+  EXPECT_NEAR(line->alpha, 0.0, 1e-9);
+  EXPECT_LT(line->rho, 2.0 - 0.08);
+}
+
+TEST(DetectLineFit, TangentFitIsExactForAnOrientedWall)
+{
+  // Wall with normal at 30 degrees, 1.7 m from the origin, seen by sonars at 0, 22.5 and 45.
+  const double alpha = degToRad(30.0), rho = 1.7;
+  std::vector<Point2> centres;
+  std::vector<double> ranges;
+  for (double headingDeg : {0.0, 22.5, 45.0})
+  {
+    const double h = degToRad(headingDeg);
+    centres.push_back({0.2 * std::cos(h), 0.2 * std::sin(h)});
+    ranges.push_back(rho - centres.back().x * std::cos(alpha) - centres.back().y * std::sin(alpha));
+  }
+  const auto line = fitLineTangentToCircles(centres, ranges, kEqualSigmas, degToRad(22.5));
+  ASSERT_TRUE(line);
+  EXPECT_NEAR(line->rho, rho, 1e-9);
+  EXPECT_NEAR(line->alpha, alpha, 1e-9);
+}
+
+TEST(DetectLineFit, RayMeetsLineOnlyInFront)
+{
+  const auto hit = rayMeetsLine({0, 0}, degToRad(45.0), 1.0, 0.0);
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->x, 1.0, 1e-12);
+  EXPECT_NEAR(hit->y, 1.0, 1e-12);
+  EXPECT_FALSE(rayMeetsLine({0, 0}, kPi, 1.0, 0.0));       // pointing away
+  EXPECT_FALSE(rayMeetsLine({0, 0}, kPi / 2, 1.0, 0.0));   // parallel
+}
+
+TEST(DetectLineDetector, BothFitsOnTheHandBuiltWallWithEndpointsOnTheMiddleBeamEdges)
+{
+  const auto ring = synthetic::uniformRing();
+  const SonarScan scan = synthetic::wallEchoScan(ring, Pose2(0, 0, 0), 2.0, 0.0);
+  LineDetectorOptions options;
+  options.rangeStdFraction = 0;  // equal weights: the centreline result is the mean above
+  for (auto fit : {LineFitMethod::Tangent, LineFitMethod::Centerline})
+  {
+    options.fit = fit;
+    const auto lines = LineDetector(options).detect(scan);
+    ASSERT_EQ(lines.size(), 1u);
+    const LineFeature& line = lines[0];
+    const double expectedRho =
+        fit == LineFitMethod::Tangent ? 2.0 : (2.0 + 2.0 * sideCentrelineX()) / 3.0;
+    EXPECT_NEAR(line.rho, expectedRho, 1e-9);
+    EXPECT_NEAR(line.alpha, 0.0, 1e-9);
+    EXPECT_EQ(ring->sensor(line.middleSensor).id, 0);
+    // Endpoints: the middle beam's edges from (0.2, 0) at -+11.25 degrees meet x = rho.
+    const double halfWidth = (expectedRho - 0.2) * std::tan(degToRad(11.25));
+    EXPECT_NEAR(line.endpointA.x, expectedRho, 1e-9);
+    EXPECT_NEAR(line.endpointA.y, -halfWidth, 1e-9);
+    EXPECT_NEAR(line.endpointB.x, expectedRho, 1e-9);
+    EXPECT_NEAR(line.endpointB.y, halfWidth, 1e-9);
+    // Covariance of (rho, alpha): symmetric positive definite.
+    EXPECT_NEAR(line.covariance(0, 1), line.covariance(1, 0), 1e-15);
+    EXPECT_GT(line.covariance.determinant(), 0.0);
+  }
+}
+
+TEST(DetectLineDetector, NeedsTheMiddleReadingShortest)
+{
+  // Sensor 0 reads longer than both neighbours: similar ranges, but the surface faces a side
+  // beam more directly than the middle one (condition 2 of the paper), so no line.
+  const auto ring = synthetic::uniformRing();
+  SonarScan scan{ring, std::vector<std::optional<double>>(ring->size())};
+  const std::size_t right = *ring->indexOfId(15), middle = *ring->indexOfId(0),
+                    left = *ring->indexOfId(1);
+  scan.ranges[right] = 1.80;
+  scan.ranges[middle] = 1.85;
+  scan.ranges[left] = 1.80;
+  EXPECT_TRUE(LineDetector(LineDetectorOptions{}).detect(scan).empty());
+  scan.ranges[middle] = 1.78;
+  EXPECT_EQ(LineDetector(LineDetectorOptions{}).detect(scan).size(), 1u);
+}
+
+TEST(DetectLineDetector, DisabledFindsNothing)
+{
+  const auto ring = synthetic::uniformRing();
+  LineDetectorOptions options;
+  options.enabled = false;
+  EXPECT_TRUE(
+      LineDetector(options).detect(synthetic::wallEchoScan(ring, Pose2(0, 0, 0), 2.0, 0.0)).empty());
+}

@@ -1,0 +1,56 @@
+// Similar adjacent triplets: a wall seen by three beams, a point seen by one.
+#include <gtest/gtest.h>
+#include <sonarslam/core/angle.h>
+#include <sonarslam/detect/triplet_classifier.h>
+
+#include "synthetic_scans.h"
+
+using namespace sonarslam;
+using namespace sonarslam::detect;
+
+TEST(DetectTripletClassifier, SimilarityToleranceGrowsWithRange)
+{
+  const RangeSimilarity similarity{0.10, 0.05};
+  EXPECT_TRUE(similarity.similar(1.0, 1.1, 1.15));    // spread 0.15 <= 0.10 + 0.05
+  EXPECT_FALSE(similarity.similar(1.0, 1.1, 1.16));   // spread 0.16 > 0.15
+  EXPECT_TRUE(similarity.similar(4.0, 4.25, 4.3));    // spread 0.30 <= 0.10 + 0.20
+}
+
+TEST(DetectTripletClassifier, WallFacingSensorZeroFlagsItsTriplet)
+{
+  // Ring sensor 0 faces +x; a wall at x = 2 with a 25 degree lobe is read by sensors 15, 0
+  // and 1 (headings -22.5, 0, 22.5) at 2 - 0.2 cos(22.5 deg) = 1.815 m and 1.8 m.
+  const auto ring = synthetic::uniformRing();
+  const SonarScan scan = synthetic::wallEchoScan(ring, Pose2(0, 0, 0), 2.0, 0.0);
+  // (Ring indices follow headings from -180 degrees; the ids are the sensors' numbers.)
+  const auto triplets = similarTriplets(scan, RangeSimilarity{});
+  ASSERT_EQ(triplets.size(), 1u);
+  EXPECT_EQ(ring->sensor(triplets[0].sensors.middle).id, 0);
+  EXPECT_EQ(ring->sensor(triplets[0].sensors.clockwise).id, 15);
+  EXPECT_EQ(ring->sensor(triplets[0].sensors.counterClockwise).id, 1);
+  EXPECT_TRUE(triplets[0].middleIsShortest());
+  const auto flagged = readingsInSimilarTriplets(scan, RangeSimilarity{});
+  for (std::size_t i = 0; i < flagged.size(); ++i)
+  {
+    const int id = ring->sensor(i).id;
+    EXPECT_EQ(flagged[i], id == 0 || id == 1 || id == 15) << "sensor " << id;
+  }
+}
+
+TEST(DetectTripletClassifier, APointSeenByOneBeamIsNotFlagged)
+{
+  const auto ring = synthetic::uniformRing();
+  const SonarScan scan = synthetic::pointEchoScan(ring, Pose2(0, 0, 0), {2.0, 0.1});
+  EXPECT_TRUE(similarTriplets(scan, RangeSimilarity{}).empty());
+  for (bool f : readingsInSimilarTriplets(scan, RangeSimilarity{})) EXPECT_FALSE(f);
+}
+
+TEST(DetectTripletClassifier, DissimilarRangesAreNoTriplet)
+{
+  const auto ring = synthetic::uniformRing();
+  SonarScan scan{ring, std::vector<std::optional<double>>(ring->size())};
+  scan.ranges[*ring->indexOfId(15)] = 1.0;
+  scan.ranges[*ring->indexOfId(0)] = 1.0;
+  scan.ranges[*ring->indexOfId(1)] = 1.5;  // 0.5 m longer: a different surface
+  EXPECT_TRUE(similarTriplets(scan, RangeSimilarity{}).empty());
+}
