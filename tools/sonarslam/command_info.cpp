@@ -97,7 +97,8 @@ void printText(const nlohmann::json& info, const SonarRing& ring)
     std::cout << "  " << std::left << std::setw(40) << name << count << "\n";
   std::cout << "sensor labels:\n";
   for (const auto& [name, count] : info["sensor_labels"].items())
-    std::cout << "  " << std::left << std::setw(40) << name << count << "\n";
+    std::cout << "  " << std::left << std::setw(40) << (name.empty() ? "(no label)" : name)
+              << count << "\n";
   const auto& r = info["ranges"];
   std::cout << "ranges:          " << r["readings"] << " readings, no echo "
             << 100.0 * r["no_echo_fraction"].get<double>() << " %, echoes "
