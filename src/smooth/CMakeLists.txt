@@ -5,6 +5,6 @@ sonarslam_add_stage(smooth
   SOURCES
     landmark.cpp whitening.cpp odometry_noise_model.cpp smoother_options.cpp
     association_csv.cpp landmark_map_json.cpp metrics_merge.cpp smoother.cpp
-    oracle_association.cpp
-  LINK sonarslam::core Eigen3::Eigen mrpt::config nlohmann_json::nlohmann_json
+    oracle_association.cpp run_input.cpp
+  LINK sonarslam::core sonarslam::io Eigen3::Eigen mrpt::config nlohmann_json::nlohmann_json
   PRIVATE_LINK Ceres::ceres)

@@ -13,11 +13,11 @@ void OdometryNoiseModel::loadFromConfigFile(const mrpt::config::CConfigFileBase&
   // The section is the slam stage's: read our keys strictly (type and range) but leave the
   // rejection of unknown keys to the slam stage's own options, which know all of them.
   OptionReader in(source, section);
-  sigmaXyPerM = in.real("sigma_xy_per_m", sigmaXyPerM, 0.0, 1.0);
-  sigmaThetaPerRad = in.real("sigma_theta_per_rad", sigmaThetaPerRad, 0.0, 1.0);
-  sigmaThetaPerM = in.real("sigma_theta_per_m", sigmaThetaPerM, 0.0, 1.0);
-  sigmaXyMin = in.real("sigma_xy_min", sigmaXyMin, 1e-9, 1.0);
-  sigmaThetaMin = in.real("sigma_theta_min", sigmaThetaMin, 1e-9, 1.0);
+  sigmaXyPerM = in.real("sigma_xy_per_m", sigmaXyPerM, 0.0, 10.0);
+  sigmaThetaPerRad = in.real("sigma_theta_per_rad", sigmaThetaPerRad, 0.0, 10.0);
+  sigmaThetaPerM = in.real("sigma_theta_per_m", sigmaThetaPerM, 0.0, 10.0);
+  sigmaXyMin = in.real("sigma_xy_min", sigmaXyMin, 1e-9, 10.0);
+  sigmaThetaMin = in.real("sigma_theta_min", sigmaThetaMin, 1e-9, 10.0);
 }
 
 void OdometryNoiseModel::saveToConfigFile(mrpt::config::CConfigFileBase& target,
