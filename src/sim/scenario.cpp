@@ -1,0 +1,216 @@
+#include <sonarslam/core/angle.h>
+#include <sonarslam/core/option_reader.h>
+#include <sonarslam/sim/scenario.h>
+
+#include "number_lists.h"
+
+#include <mrpt/config/CConfigFileMemory.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace sonarslam::sim
+{
+namespace
+{
+// Sections every scenario has, may have, and the prefixes of world objects.
+const std::set<std::string> kRequiredSections = {"scenario", "ring", "path"};
+const std::set<std::string> kOptionalSections = {"physics", "odometry"};
+const std::vector<std::string> kObjectPrefixes = {"wall ", "box ", "pole "};
+
+std::string stem(const std::string& path)
+{
+  const auto slash = path.find_last_of('/');
+  std::string file = slash == std::string::npos ? path : path.substr(slash + 1);
+  const auto dot = file.find_last_of('.');
+  return dot == std::string::npos || dot == 0 ? file : file.substr(0, dot);
+}
+
+bool startsWith(const std::string& text, const std::string& prefix)
+{
+  return text.compare(0, prefix.size(), prefix) == 0;
+}
+
+std::uint64_t parseSeed(OptionReader& in, std::uint64_t defaultSeed)
+{
+  const std::string text = in.text("seed", "");
+  if (!in.present("seed")) return defaultSeed;
+  std::size_t used = 0;
+  unsigned long long value = 0;
+  try
+  {
+    value = std::stoull(text, &used);
+  }
+  catch (const std::exception&)
+  {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || text[0] == '-')
+    throw ConfigError(in.where("seed") + ": '" + text + "' is not a non-negative whole number");
+  return value;
+}
+
+std::shared_ptr<const SonarRing> readRing(const mrpt::config::CConfigFileBase& config)
+{
+  OptionReader in(config, "ring");
+  std::vector<SonarSensor> sensors;
+  const std::string layout = in.choice("layout", "uniform", {"uniform", "list"});
+  if (layout == "uniform")
+  {
+    const int count = in.integer("count", 16, 1, 256);
+    const double radius = in.real("radius", 0.2, 0.0, 5.0);
+    const double first = degToRad(in.real("first_heading_deg", 0.0, -360.0, 360.0));
+    for (int i = 0; i < count; ++i)
+    {
+      const double heading = wrapToPi(first + 2.0 * kPi * i / count);
+      sensors.push_back(
+          {i, {radius * std::cos(heading), radius * std::sin(heading), heading}});
+    }
+  }
+  else
+  {
+    for (const auto& entry : parseGroups(in, "sensors", 4))
+    {
+      if (entry[0] != std::floor(entry[0]) || entry[0] < 0)
+        throw ConfigError(in.where("sensors") + ": sensor id " + std::to_string(entry[0]) +
+                          " is not a non-negative whole number");
+      sensors.push_back({static_cast<int>(entry[0]), {entry[1], entry[2], degToRad(entry[3])}});
+    }
+  }
+  const double aperture = degToRad(in.real("aperture_deg", 22.5, 0.1, 179.0));
+  const double minRange = in.real("min_range", 0.15, 0.0, 10.0);
+  const double maxRange = in.real("max_range", 10.7, 0.01, 1000.0);
+  in.rejectUnknownKeys();
+  if (maxRange <= minRange)
+    throw ConfigError(in.where("max_range") + ": must be larger than min_range");
+  try
+  {
+    return std::make_shared<const SonarRing>(std::move(sensors), aperture, minRange, maxRange);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw ConfigError("[ring]: " + std::string(e.what()));
+  }
+}
+
+/// Adds the object of one `[wall|box|pole NAME]` section to the world.
+void readObject(const mrpt::config::CConfigFileBase& config, const std::string& section,
+                World& world)
+{
+  OptionReader in(config, section);
+  const std::string name = section.substr(section.find(' ') + 1);
+  if (name.find_first_not_of(" \t") == std::string::npos)
+    throw ConfigError("[" + section + "]: the object has no name");
+  try
+  {
+    if (startsWith(section, "wall "))
+    {
+      const auto points = parsePoints(in, "points");
+      const bool closed = in.flag("closed", false);
+      in.rejectUnknownKeys();
+      world.addPolyline(name, points, closed);
+    }
+    else if (startsWith(section, "box "))
+    {
+      const auto centre = parseNumbers(in, "centre", 2);
+      const auto size = parseNumbers(in, "size", 2);
+      const double yaw = degToRad(in.real("yaw_deg", 0.0, -360.0, 360.0));
+      in.rejectUnknownKeys();
+      world.addBox({name, {centre[0], centre[1]}, size[0], size[1], yaw});
+    }
+    else
+    {
+      const auto centre = parseNumbers(in, "centre", 2);
+      const double radius = in.real("radius", 0.025, 1e-4, 10.0);
+      in.rejectUnknownKeys();
+      world.addPole({name, {centre[0], centre[1]}, radius});
+    }
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw ConfigError("[" + section + "]: " + e.what());
+  }
+}
+
+void checkSections(const std::vector<std::string>& sections)
+{
+  std::set<std::string> missing = kRequiredSections;
+  for (const auto& section : sections)
+  {
+    missing.erase(section);
+    if (kRequiredSections.count(section) || kOptionalSections.count(section)) continue;
+    bool isObject = false;
+    for (const auto& prefix : kObjectPrefixes) isObject = isObject || startsWith(section, prefix);
+    if (!isObject)
+      throw ConfigError("unknown section [" + section +
+                        "] (known: [scenario], [ring], [path], [physics], [odometry], "
+                        "[wall NAME], [box NAME], [pole NAME])");
+  }
+  if (!missing.empty()) throw ConfigError("missing section [" + *missing.begin() + "]");
+}
+}  // namespace
+
+Scenario Scenario::fromFile(const std::string& path)
+{
+  std::ifstream file(path);
+  if (!file) throw ScenarioError(path + ": cannot open the scenario file");
+  std::ostringstream text;
+  text << file.rdbuf();
+  if (file.bad()) throw ScenarioError(path + ": cannot read the scenario file");
+  return fromText(text.str(), path);
+}
+
+Scenario Scenario::fromText(const std::string& text, const std::string& sourceName)
+{
+  Scenario scenario;
+  scenario.text_ = text;
+  scenario.sourceName_ = sourceName;
+  try
+  {
+    const mrpt::config::CConfigFileMemory config(text);
+    std::vector<std::string> sections;
+    config.getAllSections(sections);
+    checkSections(sections);
+
+    OptionReader run(config, "scenario");
+    scenario.name_ = run.text("name", stem(sourceName));
+    scenario.seed_ = parseSeed(run, scenario.seed_);
+    scenario.startTime_ = run.real("start_time", 0.0, 0.0, 1e10);
+    scenario.rateHz_ = run.real("rate_hz", 10.0, 0.1, 1000.0);
+    scenario.steps_ = static_cast<std::size_t>(run.integer("steps", 0, 0, 10000000));
+    run.rejectUnknownKeys();
+
+    scenario.ring_ = readRing(config);
+    PhysicsOptions physics;
+    physics.loadFromConfigFile(config, "physics");
+    scenario.physics_ = std::make_shared<const SonarPhysics>(
+        physics, scenario.ring_->minRange(), scenario.ring_->maxRange());
+    scenario.odometry_.loadFromConfigFile(config, "odometry");
+    scenario.path_.loadFromConfigFile(config, "path");
+    WaypointPath{scenario.path_};  // rejects zero-length legs now rather than when run
+
+    for (const auto& section : sections)
+      for (const auto& prefix : kObjectPrefixes)
+        if (startsWith(section, prefix)) readObject(config, section, scenario.world_);
+  }
+  catch (const ConfigError& e)
+  {
+    throw ScenarioError(sourceName + ": " + e.what());
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw ScenarioError(sourceName + ": " + e.what());
+  }
+  return scenario;
+}
+
+std::size_t Scenario::stepCount() const
+{
+  if (steps_ > 0) return steps_;
+  const double duration = WaypointPath(path_).duration();
+  return static_cast<std::size_t>(std::ceil(duration * rateHz_ - 1e-9)) + 1;
+}
+
+}  // namespace sonarslam::sim
