@@ -5,3 +5,9 @@ sonarslam_add_test(smooth_tests
           slam_files_test.cpp options_test.cpp
   LINK sonarslam::smooth Ceres::ceres mrpt::config)
 target_include_directories(smooth_tests PRIVATE "${PROJECT_SOURCE_DIR}/src/smooth")
+
+# `sonarslam smooth` run as a user would (needs the program and the io stage to write its input).
+sonarslam_add_test(smooth_command_tests
+  SOURCES smooth_command_test.cpp
+  LINK sonarslam::smooth sonarslam::io nlohmann_json::nlohmann_json)
+add_dependencies(smooth_command_tests sonarslam)

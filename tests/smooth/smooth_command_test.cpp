@@ -1,0 +1,209 @@
+// `sonarslam smooth` end to end on a hand-made simulated log: the rawlog (with its scenario
+// and ground truth) and a slam output folder written here, then the command run as a user would.
+#include "hand_made_world.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sonarslam/io/rawlog_writer.h>
+#include <sonarslam/io/tum_writer.h>
+#include <sonarslam/smooth/association.h>
+#include <sonarslam/smooth/landmark_map_json.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+using namespace sonarslam;
+using namespace sonarslam::smooth;
+using namespace sonarslam::smooth::testing;
+namespace fs = std::filesystem;
+
+namespace
+{
+/// The hand-made room as a scenario: the four walls and the three reflectors as thin poles.
+const char* const kScenario = R"([scenario]
+name = hand_made_room
+seed = 1
+start_time = 1700000000
+rate_hz = 10
+steps = 21
+[ring]
+layout = uniform
+count = 16
+radius = 0.2
+first_heading_deg = 0
+aperture_deg = 22.5
+min_range = 0.15
+max_range = 10.7
+[path]
+start = 0 0 0
+waypoints = 2 0, 2 2, 0 2, 0 0
+laps = 1
+speed = 0.2
+turn_rate_deg = 20
+[wall room]
+points = -1 -1, 5 -1, 5 3, -1 3
+closed = true
+[pole r0]
+centre = 1.0 1.0
+radius = 0.01
+[pole r1]
+centre = 3.0 1.2
+radius = 0.01
+[pole r2]
+centre = 2.0 2.5
+radius = 0.01
+)";
+
+struct CommandResult
+{
+  int exitCode = -1;
+  std::string output;
+};
+
+CommandResult runSonarslam(const std::string& arguments)
+{
+  const std::string command =
+      std::string(SONARSLAM_BINARY_DIR) + "/bin/sonarslam " + arguments + " 2>&1";
+  CommandResult result;
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+  std::array<char, 512> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe.get())) result.output += buffer.data();
+  const int status = pclose(pipe.release());
+  result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::shared_ptr<const SonarRing> ring()
+{
+  std::vector<SonarSensor> sensors;
+  for (int i = 0; i < 16; ++i)
+  {
+    const double heading = degToRad(22.5 * i);
+    sensors.push_back({i, {0.2 * std::cos(heading), 0.2 * std::sin(heading), heading}});
+  }
+  return std::make_shared<SonarRing>(sensors, degToRad(22.5), 0.15, 10.7);
+}
+
+nlohmann::json readJson(const fs::path& path)
+{
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+/// A run of the square loop (exact odometry, no echoes: the smoother reads no ranges) and
+/// the slam folder an EKF would have left: a drifted trajectory, one merged landmark.
+struct SlamFolder
+{
+  fs::path dir, rawlog;
+  std::vector<Pose2> truth = squareLoop();
+
+  explicit SlamFolder(const std::string& name)
+  {
+    dir = fs::path(SONARSLAM_BINARY_DIR) / "smooth_command_test" / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    rawlog = dir / "run.rawlog";
+    std::vector<Step> steps;
+    std::vector<io::StampedPose> ekf;
+    for (std::size_t i = 0; i < truth.size(); ++i)
+    {
+      Step step;
+      step.index = i;
+      step.time = 1700000000.0 + 0.1 * i;
+      step.odometry = truth[i];
+      step.truth = truth[i];
+      step.scan.ring = ring();
+      step.scan.ranges.assign(16, std::nullopt);
+      steps.push_back(step);
+      ekf.push_back({step.time, {truth[i].x + 0.01 * i, truth[i].y, truth[i].phi + degToRad(0.3) * i}});
+    }
+    ekf[0].pose = truth[0];
+    io::RawlogWriteOptions options;
+    options.scenarioText = kScenario;
+    io::writeRun(rawlog.string(), steps, options);
+    io::writeTum((dir / "ekf.tum").string(), ekf);
+
+    std::vector<Association> rows = exactObservations(truth, handMadeRoom());
+    std::vector<Landmark> map;
+    std::set<int> seen;
+    for (auto& a : rows)
+    {
+      a.time = steps[a.step].time;
+      if (a.type == LandmarkType::Point && a.landmarkId == 1 && a.step >= 10) a.landmarkId = 0;
+      if (!seen.insert(a.landmarkId).second) continue;
+      Landmark l;
+      l.id = a.landmarkId;
+      l.type = a.type;
+      l.params = a.type == LandmarkType::Point
+                     ? Eigen::Vector2d(handMadeRoom().pointReflectors[a.landmarkId].x + 0.05,
+                                       handMadeRoom().pointReflectors[a.landmarkId].y)
+                     : wallInRobotFrame({0, 0, 0}, handMadeRoom().walls[a.landmarkId - 100]);
+      l.covariance = Eigen::Matrix2d::Identity() * 0.01;
+      map.push_back(l);
+    }
+    writeAssociationsCsv((dir / "associations.csv").string(), rows);
+    writeLandmarkMap((dir / "map.json").string(), map);
+    std::ofstream(dir / "metrics.json") << R"({"ate_rmse_m":{"ekf":0.2},"steps":21})";
+  }
+
+  std::string arguments() const { return "smooth --rawlog " + rawlog.string() + " --slam " + dir.string(); }
+};
+}  // namespace
+
+TEST(SmoothCommand, WritesTrajectoryMapAndMetricsAndRunsTheOracleOnASimulatedLog)
+{
+  const SlamFolder folder("full");
+  const CommandResult run = runSonarslam(folder.arguments() + " --oracle");
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+
+  const auto smoothed = io::readTum((folder.dir / "smoother.tum").string());
+  ASSERT_EQ(smoothed.size(), folder.truth.size());
+  EXPECT_DOUBLE_EQ(smoothed[0].pose.x, 0.0) << "gauge: first pose is the EKF's";
+  ASSERT_TRUE(fs::exists(folder.dir / "smoothed_map.json"));
+  // Same landmarks as map.json: three points (1 exists before its rows are merged into 0) and
+  // four walls.
+  EXPECT_EQ(readLandmarkMap((folder.dir / "smoothed_map.json").string()).size(), 7u);
+  EXPECT_TRUE(fs::exists(folder.dir / "smoother_config.ini"));
+
+  // The oracle undoes the merge: exact data, true associations -> the truth (see oracle_test).
+  const auto oracle = io::readTum((folder.dir / "smoother_oracle.tum").string());
+  ASSERT_EQ(oracle.size(), folder.truth.size());
+  for (std::size_t i = 0; i < oracle.size(); ++i)
+  {
+    EXPECT_NEAR(oracle[i].pose.x, folder.truth[i].x, 1e-4) << i;
+    EXPECT_NEAR(oracle[i].pose.y, folder.truth[i].y, 1e-4) << i;
+  }
+
+  const nlohmann::json metrics = readJson(folder.dir / "metrics.json");
+  EXPECT_DOUBLE_EQ(metrics["ate_rmse_m"]["ekf"].get<double>(), 0.2) << "other keys kept";
+  EXPECT_EQ(metrics["steps"].get<int>(), 21);
+  EXPECT_LE(metrics["smoother"]["final_cost"].get<double>(), metrics["smoother"]["initial_cost"].get<double>());
+  EXPECT_GT(metrics["smoother"]["iterations"].get<int>(), 0);
+  EXPECT_EQ(metrics["smoother"]["final_pose_covariance"].size(), 3u);
+  EXPECT_GT(metrics["smoother_oracle"]["association_errors"].get<int>(), 0);
+  EXPECT_LT(metrics["smoother_oracle"]["final_cost"].get<double>(), 1e-6);
+}
+
+TEST(SmoothCommand, BadInputIsAUsageErrorNamingTheProblem)
+{
+  const SlamFolder folder("bad");
+  fs::remove(folder.dir / "map.json");
+  CommandResult run = runSonarslam(folder.arguments());
+  EXPECT_EQ(run.exitCode, 2) << run.output;
+  EXPECT_NE(run.output.find("map.json"), std::string::npos) << run.output;
+
+  const SlamFolder typo("typo");
+  std::ofstream(typo.dir / "smoother.ini") << "[smoother]\nlos = huber\n";
+  run = runSonarslam(typo.arguments() + " --config " + (typo.dir / "smoother.ini").string());
+  EXPECT_EQ(run.exitCode, 2) << run.output;
+  EXPECT_NE(run.output.find("los"), std::string::npos) << run.output;
+
+  const SlamFolder shortTrajectory("short");
+  std::ofstream(shortTrajectory.dir / "ekf.tum") << "1700000000.0 0 0 0 0 0 0 1\n";
+  run = runSonarslam(shortTrajectory.arguments());
+  EXPECT_EQ(run.exitCode, 2) << run.output;
+  EXPECT_NE(run.output.find("ekf.tum"), std::string::npos) << run.output;
+}
