@@ -186,7 +186,9 @@ std::optional<double> SonarPhysics::echoRange(const World& world, const Pose2& s
     const double latest = range ? std::min(*range, maxRange_) : maxRange_;
     range = minRange_ + uniform(rng) * (latest - minRange_);
   }
-  if (range && *range > maxRange_) return std::nullopt;
+  // At or past the end of the listening window nothing is heard (and a reading of exactly the
+  // maximum would read back as "no echo" under the max-range convention).
+  if (range && *range >= maxRange_) return std::nullopt;
   if (range && *range < minRange_) range = minRange_;
   return range;
 }

@@ -211,6 +211,44 @@ TEST(SimErrorModel, RangeNoiseHasTheConfiguredSpread)
   EXPECT_NEAR(mean, 2.0, 0.001);
 }
 
+TEST(SimErrorModel, DropoutsLoseTheConfiguredShareOfEchoes)
+{
+  const World world = wallAtYTwo();
+  PhysicsOptions lossy;
+  lossy.dropoutProbability = 0.2;
+  lossy.crosstalkProbability = lossy.ghostProbability = 0;
+  const SonarPhysics physics(lossy, kMinRange, kMaxRange);
+  Rng rng(5);
+  int lost = 0;
+  const int n = 5000;
+  for (int i = 0; i < n; ++i) lost += !physics.echoRange(world, sensorAt(0, 0, 90), rng);
+  // Binomial(5000, 0.2): standard deviation 28 readings, i.e. 0.0057 of the share.
+  EXPECT_NEAR(static_cast<double>(lost) / n, 0.2, 0.025);
+}
+
+TEST(SimErrorModel, CrosstalkOnlyEverShortensAReadingOrFillsASilence)
+{
+  // A stray echo shows only when it comes before the real one: readings never grow, and
+  // sensors that heard nothing now report something inside the window.
+  const World world = wallAtYTwo();
+  PhysicsOptions chatty;
+  chatty.crosstalkProbability = 1;
+  chatty.dropoutProbability = chatty.ghostProbability = 0;
+  chatty.rangeNoiseFraction = chatty.rangeNoiseFloor = 0;
+  const SonarPhysics physics(chatty, kMinRange, kMaxRange);
+  Rng rng(9);
+  for (int i = 0; i < 200; ++i)
+  {
+    const auto facing = physics.echoRange(world, sensorAt(0, 0, 90), rng);
+    ASSERT_TRUE(facing);
+    EXPECT_GE(*facing, kMinRange);
+    EXPECT_LE(*facing, 2.0);
+    const auto silent = physics.echoRange(world, sensorAt(0, 0, -90), rng);
+    ASSERT_TRUE(silent);
+    EXPECT_LT(*silent, kMaxRange);
+  }
+}
+
 TEST(SimErrorModel, SpecularMissesComeBackAsLongDoubleBounceGhosts)
 {
   // A 45 deg mirror 1 m ahead sends the beam up to a wall 2 m above it: a 3 m ghost, longer
