@@ -72,7 +72,7 @@ TEST(DetectTbf, ExactRangesGiveTheReflectorItself)
         const Point2 world = toWorld(robot, p.position);
         EXPECT_NEAR(world.x, reflector.x, 1e-6);
         EXPECT_NEAR(world.y, reflector.y, 1e-6);
-        EXPECT_GE(p.supportingIntersections, 3u);
+        EXPECT_GE(p.supportingIntersections, static_cast<std::size_t>(tbf.minIntersections));
         // The covariance is at least the floor and symmetric positive definite.
         EXPECT_GE(p.covariance(0, 0), tbf.positionStdFloor * tbf.positionStdFloor - 1e-12);
         EXPECT_NEAR(p.covariance(0, 1), p.covariance(1, 0), 1e-12);

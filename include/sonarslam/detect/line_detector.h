@@ -33,8 +33,10 @@ struct LineDetectorOptions : public mrpt::config::CLoadableOptions
   double beamAperture = degToRad(22.5);         ///< beam_aperture_deg: sets the endpoints.
   RangeSimilarity similarity{0.10, 0.05};       ///< range_tolerance_m, range_tolerance_fraction
   /// max_normal_deviation_deg: the fitted normal may differ at most this much from the middle
-  /// beam's axis (the middle beam is the one facing the wall most directly).
-  double maxNormalDeviation = degToRad(15.0);
+  /// beam's axis. Three beams 22.5 degrees apart all hear a specular wall only when its normal
+  /// lies within (wall lobe - 22.5 degrees) of the middle axis, about 5 degrees; a tangent fit
+  /// further off is range noise turning the short (0.15 m) baseline of the side sonars.
+  double maxNormalDeviation = degToRad(5.0);
   double rangeStd = 0.01;          ///< range_std_m: constant part of a reading's error.
   double rangeStdFraction = 0.01;  ///< range_std_fraction: part proportional to range.
 

@@ -28,8 +28,8 @@ struct TbfOptions : public mrpt::config::CLoadableOptions
   WindowUpdateRule windowUpdate = WindowUpdateRule::RobotDisplacement;
   double minDisplacement = 0.05;        ///< min_displacement_m: d'_t (robot) or d_t (sensor).
   bool stableIntersections = true;      ///< stable_intersections: improvement 1 (eq. 1).
-  double thetaT = degToRad(15.0);       ///< theta_t_deg: least intersection angle kept.
-  int minIntersections = 3;             ///< min_intersections: agreeing ones for a feature.
+  double thetaT = degToRad(20.0);       ///< theta_t_deg: least intersection angle kept.
+  int minIntersections = 2;             ///< min_intersections: agreeing ones for a feature.
   double clusterGate = 0.10;            ///< cluster_gate_m: agreement radius.
   /// position_estimate = average | least_squares.
   PointEstimateMethod estimate = PointEstimateMethod::Average;

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Regenerates the README's detection table: the paper's ablation (one row per config) on the
+# simulated `poles` and `home_like` scenarios, and the line detector with the centreline and
+# the tangent fit. Prints Markdown to stdout; progress goes to stderr.
+#
+#   tools/detection_table.sh [BUILD_DIR]      (default: build)
+#
+# Each scenario is simulated with its own seed (sonarslam simulate), then every config runs
+# through `sonarslam detect`, which scores against the scenario embedded in the rawlog.
+set -euo pipefail
+
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${1:-$repo/build}"
+sonarslam="$build/bin/sonarslam"
+[[ -x "$sonarslam" ]] || { echo "detection_table.sh: $sonarslam not built" >&2; exit 2; }
+command -v jq >/dev/null || { echo "detection_table.sh: needs jq" >&2; exit 2; }
+
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+
+# A config equal to default.ini but with the line fit switched: default.ini is the only
+# source of the values, so the two line rows differ in the fit alone.
+sed 's/^fit = tangent$/fit = centerline/' "$repo/config/default.ini" > "$work/centerline.ini"
+grep -q '^fit = centerline$' "$work/centerline.ini" ||
+  { echo "detection_table.sh: no 'fit = tangent' line in config/default.ini" >&2; exit 2; }
+
+fmt() { jq -r "$1 | if . == null then \"n/a\" else (. * 1000 | round / 1000 | tostring) end" "$2"; }
+
+echo "| scenario | config | steps with a point feature / steps | precision | recall | RMSE [m] | on-wall fraction |"
+echo "|---|---|---|---|---|---|---|"
+for scenario in poles home_like; do
+  rawlog="$work/$scenario.rawlog"
+  "$sonarslam" simulate --scenario "$repo/datasets/scenarios/$scenario.ini" --out "$rawlog" >&2
+  for config in tbf_original tbf_stable tbf_stable_window default; do
+    out="$work/$scenario-$config"
+    "$sonarslam" detect --rawlog "$rawlog" --config "$repo/config/$config.ini" --out "$out" >&2
+    j="$out/detection.json"
+    echo "| $scenario | $config | $(jq -r '.point.steps_with_feature' "$j") / $(jq -r '.steps' "$j")" \
+         "| $(fmt .point.precision "$j") | $(fmt .point.recall "$j") | $(fmt .point.rmse_m "$j")" \
+         "| $(fmt .point.on_wall_fraction "$j") |"
+  done
+  "$sonarslam" detect --rawlog "$rawlog" --config "$work/centerline.ini" --out "$work/$scenario-centerline" >&2
+done
+
+echo
+echo "| scenario | line fit | steps with a line / steps | lines | precision | angle RMSE [deg] | offset RMSE [m] | mean offset [m] | endpoint error [m] |"
+echo "|---|---|---|---|---|---|---|---|---|"
+for scenario in poles home_like; do
+  for fit in centerline tangent; do
+    if [[ $fit == tangent ]]; then j="$work/$scenario-default/detection.json"; else j="$work/$scenario-centerline/detection.json"; fi
+    echo "| $scenario | $fit | $(jq -r '.line.steps_with_feature' "$j") / $(jq -r '.steps' "$j")" \
+         "| $(jq -r '.line.count' "$j") | $(fmt .line.precision "$j") | $(fmt .line.angle_rmse_deg "$j")" \
+         "| $(fmt .line.offset_rmse_m "$j") | $(fmt .line.offset_mean_m "$j") | $(fmt .line.endpoint_error_m "$j") |"
+  done
+done
