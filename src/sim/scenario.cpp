@@ -6,6 +6,7 @@
 
 #include <mrpt/config/CConfigFileMemory.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -134,6 +135,24 @@ void readObject(const mrpt::config::CConfigFileBase& config, const std::string& 
   }
 }
 
+/// Throws ConfigError when a leg of the path runs through a face or a pole of the world: the
+/// simulated robot would drive through furniture and its readings would mean nothing.
+void checkPathIsFree(const PathOptions& path, const World& world)
+{
+  std::vector<Point2> stops = {{path.start.x, path.start.y}};
+  for (int lap = 0; lap < std::min(path.laps, 2); ++lap)
+    stops.insert(stops.end(), path.waypoints.begin(), path.waypoints.end());
+  for (std::size_t leg = 1; leg < stops.size(); ++leg)
+    if (world.pathBlocked(stops[leg - 1], stops[leg], {}, World::npos, 0.0))
+    {
+      std::ostringstream where;
+      where << "[path] waypoints: the leg from (" << stops[leg - 1].x << ", " << stops[leg - 1].y
+            << ") to (" << stops[leg].x << ", " << stops[leg].y
+            << ") runs through a wall, box or pole";
+      throw ConfigError(where.str());
+    }
+}
+
 void checkSections(const std::vector<std::string>& sections)
 {
   std::set<std::string> missing = kRequiredSections;
@@ -194,6 +213,7 @@ Scenario Scenario::fromText(const std::string& text, const std::string& sourceNa
     for (const auto& section : sections)
       for (const auto& prefix : kObjectPrefixes)
         if (startsWith(section, prefix)) readObject(config, section, scenario.world_);
+    checkPathIsFree(scenario.path_, scenario.world_);
   }
   catch (const ConfigError& e)
   {

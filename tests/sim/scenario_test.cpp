@@ -67,6 +67,22 @@ TEST(SimScenario, MinimalScenarioLoadsWithDefaults)
   EXPECT_EQ(scenario.stepCount(), 135u);
 }
 
+TEST(SimScenario, TheFormatExampleInTheHeaderIsAValidScenario)
+{
+  // The example in scenario.h's comment is the format's documentation: it must stay valid.
+  std::istringstream header(readFile(std::string(SONARSLAM_SOURCE_DIR) +
+                                     "/include/sonarslam/sim/scenario.h"));
+  const std::string prefix = "///     ";
+  std::string line, example;
+  while (std::getline(header, line))
+    if (line.compare(0, prefix.size(), prefix) == 0) example += line.substr(prefix.size()) + "\n";
+  ASSERT_NE(example.find("[scenario]"), std::string::npos);
+  const auto scenario = Scenario::fromText(example, "scenario.h");
+  EXPECT_EQ(scenario.name(), "home_like");
+  EXPECT_EQ(scenario.world().walls().size(), 4u + 4u);
+  EXPECT_EQ(scenario.world().poles().size(), 1u);
+}
+
 TEST(SimScenario, CommittedScenariosLoad)
 {
   for (const char* name : {"home_like", "poles", "pioneer_corridor"})
@@ -148,6 +164,9 @@ TEST(SimScenarioErrors, OutOfRangeAndMalformedValuesAreErrors)
 
   const std::string badRing = errorOf(replaced(kMinimal, "count = 8", "count = 8\nmax_range = 0.1"));
   EXPECT_NE(badRing.find("max_range"), std::string::npos) << badRing;
+
+  const std::string blocked = errorOf(kMinimal + "[pole post]\ncentre = 2 1\nradius = 0.05\n");
+  EXPECT_NE(blocked.find("runs through"), std::string::npos) << blocked;
 
   const std::string choice = errorOf(kMinimal + "[physics]\nno_echo = nothing\n");
   EXPECT_NE(choice.find("no_echo"), std::string::npos) << choice;

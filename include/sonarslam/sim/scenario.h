@@ -7,35 +7,52 @@
 /// unknown key or section, a missing required key or a value out of range is a ScenarioError
 /// naming the file, the section and the key.
 ///
+///     ; Comments stand on lines of their own: "key = 1 ; note" would make the value "1 ; note".
 ///     [scenario]
-///     name = home_like            ; optional, defaults to the file name without extension
-///     seed = 1                    ; default seed (sonarslam simulate --seed overrides it)
-///     start_time = 1700000000     ; time of step 0, seconds since the Unix epoch
-///     rate_hz = 10                ; ring firings (steps) per second
-///     steps = 0                   ; number of steps; 0 = until the path's end is reached
+///     ; name defaults to the file name without its extension
+///     name = home_like
+///     ; default seed (sonarslam simulate --seed overrides it)
+///     seed = 1
+///     ; time of step 0 in seconds since the Unix epoch; ring firings (steps) per second
+///     start_time = 1700000000
+///     rate_hz = 10
+///     ; number of steps; 0 = until the end of the path
+///     steps = 0
 ///
-///     [ring]                      ; the sonar ring
-///     layout = uniform            ; uniform: `count` sensors on a circle of `radius`, the
-///     count = 16                  ;   first at `first_heading_deg`, ids 0.. counter-clockwise
+///     [ring]
+///     ; uniform: `count` sensors on a circle of `radius`, the first at `first_heading_deg`,
+///     ; ids 0.. counter-clockwise. Or layout = list with
+///     ; sensors = id x y heading_deg, id x y heading_deg, ...
+///     layout = uniform
+///     count = 16
 ///     radius = 0.2
 ///     first_heading_deg = 0
-///     ; layout = list  with  sensors = id x y heading_deg, id x y heading_deg, ...
-///     aperture_deg = 22.5         ; beam cone, for the arcs of the detectors
-///     min_range = 0.15            ; blanking: echoes arriving earlier are masked
-///     max_range = 10.7            ; end of the listening window
+///     ; beam cone (for the detectors' arcs), blanking range, end of the listening window
+///     aperture_deg = 22.5
+///     min_range = 0.15
+///     max_range = 10.7
 ///
-///     [physics]                   ; optional: PhysicsOptions (physics_options.h)
-///     [odometry]                  ; optional: OdometryOptions (odometry_model.h)
-///     [path]                      ; PathOptions (waypoint_path.h): start, waypoints, laps, ...
+///     ; Optional: PhysicsOptions (physics_options.h) and OdometryOptions (odometry_model.h).
+///     [physics]
+///     [odometry]
+///     ; PathOptions (waypoint_path.h): start = x y heading_deg, waypoints = x y, x y, ...,
+///     ; laps, speed, turn_rate_deg, final_heading_deg. No leg may run through an object.
+///     [path]
+///     start = 1 1 0
+///     waypoints = 4 1, 4 3
 ///
-///     [wall room]                 ; a polyline of reflecting faces named "room"; the front
-///     points = 0 0, 6 0, 6 5, 0 5 ;   (reflecting) side is on the left of the walking
-///     closed = true               ;   direction: list rooms counter-clockwise
-///     [box sofa]                  ; a solid box, reflecting on its four outer faces
+///     ; A polyline of reflecting faces named "room". The front (reflecting) side is on the
+///     ; left of the walking direction: list a room counter-clockwise.
+///     [wall room]
+///     points = 0 0, 6 0, 6 5, 0 5
+///     closed = true
+///     ; A solid box reflecting on its four outer faces: length along its yaw, then width.
+///     [box sofa]
 ///     centre = 1.5 4.4
-///     size = 2.0 0.9              ; length (along its yaw) and width
+///     size = 2.0 0.9
 ///     yaw_deg = 0
-///     [pole leg_1]                ; a thin cylinder
+///     ; A thin cylinder.
+///     [pole leg_1]
 ///     centre = 2.5 2.0
 ///     radius = 0.025
 
