@@ -1,5 +1,6 @@
 #include <sonarslam/sim/world.h>
 
+#include "corner_derivation.h"
 #include "plane_geometry.h"
 
 #include <algorithm>
@@ -71,106 +72,9 @@ void World::addPole(const Pole& pole)
   deriveReflectors();
 }
 
-namespace
-{
-/// How two faces meeting at a point shape the free space there. `awayA` and `awayB` point from
-/// the meeting point along each face. Fronts facing each other enclose a concave corner; fronts
-/// turned away from each other leave a convex edge; a straight joint is neither.
-std::optional<ReflectorKind> classifyJoint(const Wall& a, const Point2& awayA, const Wall& b,
-                                           const Point2& awayB)
-{
-  const double aLooksAtB = dot(a.frontNormal(), awayB);
-  const double bLooksAtA = dot(b.frontNormal(), awayA);
-  if (aLooksAtB > kParallel && bLooksAtA > kParallel) return ReflectorKind::ConcaveCorner;
-  if (aLooksAtB < -kParallel && bLooksAtA < -kParallel) return ReflectorKind::ConvexEdge;
-  return std::nullopt;
-}
-
-/// Unit vector from endpoint `end` (0 = from, 1 = to) of `face` along the face.
-Point2 awayFromEnd(const Wall& face, int end)
-{
-  return end == 0 ? face.direction() : face.direction() * -1.0;
-}
-
-Point2 endpoint(const Wall& face, int end) { return end == 0 ? face.from : face.to; }
-
-/// True when `p` lies on `face` strictly between its endpoints.
-bool onFaceInterior(const Wall& face, const Point2& p)
-{
-  const double along = dot(p - face.from, face.direction());
-  return std::abs(face.signedDistance(p)) < kCoincidence && along > kCoincidence &&
-         along < face.length() - kCoincidence;
-}
-}  // namespace
-
 void World::deriveReflectors()
 {
-  std::vector<PointReflector> concave, convex;
-  auto record = [&](ReflectorKind kind, const Point2& at, std::vector<std::size_t> faces) {
-    auto& list = kind == ReflectorKind::ConcaveCorner ? concave : convex;
-    for (auto& existing : list)
-      if (norm(existing.position - at) < kCoincidence)
-      {
-        for (auto f : faces)
-          if (std::find(existing.faces.begin(), existing.faces.end(), f) == existing.faces.end())
-            existing.faces.push_back(f);
-        return;
-      }
-    std::string name;
-    for (auto f : faces) name += (name.empty() ? "" : "/") + walls_[f].name;
-    list.push_back({kind, name, at, 0.0, std::move(faces)});
-  };
-
-  for (std::size_t f = 0; f < walls_.size(); ++f)
-    for (int end = 0; end < 2; ++end)
-    {
-      const Point2 p = endpoint(walls_[f], end);
-      const Point2 awayF = awayFromEnd(walls_[f], end);
-      struct SharedEnd
-      {
-        std::size_t face;
-        int end;
-      };
-      std::vector<SharedEnd> sharers;
-      std::vector<std::size_t> supports;  // faces that p lies on, between their ends
-      for (std::size_t g = 0; g < walls_.size(); ++g)
-      {
-        if (g == f) continue;
-        for (int otherEnd = 0; otherEnd < 2; ++otherEnd)
-          if (norm(endpoint(walls_[g], otherEnd) - p) < kCoincidence)
-            sharers.push_back({g, otherEnd});
-        if (onFaceInterior(walls_[g], p)) supports.push_back(g);
-      }
-
-      if (!supports.empty())
-      {
-        // Face f ends on another face (furniture against a wall): a concave corner on the half
-        // of the supporting face that f's front looks at. Any edge here is pressed flat.
-        for (auto g : supports)
-        {
-          Point2 alongG = walls_[g].direction();
-          if (dot(walls_[f].frontNormal(), alongG) < 0) alongG = alongG * -1.0;
-          if (classifyJoint(walls_[f], awayF, walls_[g], alongG) == ReflectorKind::ConcaveCorner)
-            record(ReflectorKind::ConcaveCorner, p, {f, g});
-        }
-        continue;
-      }
-      if (sharers.empty())
-      {
-        record(ReflectorKind::ConvexEdge, p, {f});  // the free end of a wall
-        continue;
-      }
-      for (const auto& other : sharers)
-      {
-        if (other.face < f) continue;  // classified from the other face already
-        if (auto kind = classifyJoint(walls_[f], awayF, walls_[other.face],
-                                      awayFromEnd(walls_[other.face], other.end)))
-          record(*kind, p, {f, other.face});
-      }
-    }
-
-  reflectors_ = std::move(concave);
-  reflectors_.insert(reflectors_.end(), convex.begin(), convex.end());
+  reflectors_ = deriveCornersAndEdges(walls_);
   for (const auto& pole : poles_)
     reflectors_.push_back({ReflectorKind::Pole, pole.name, pole.centre, pole.radius, {}});
 }
