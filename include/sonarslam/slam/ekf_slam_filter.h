@@ -1,0 +1,155 @@
+#pragma once
+/// EKF-SLAM with point and line landmarks on MRPT's Kalman filter framework (paper section IV).
+///
+/// This header includes MRPT's CKalmanFilterCapable; code that only runs the filter should
+/// use SlamRun (slam_run.h), which keeps MRPT out of its includes.
+
+#include <sonarslam/detect/features.h>
+#include <sonarslam/slam/jcbb.h>
+#include <sonarslam/slam/odometry_noise.h>
+#include <sonarslam/slam/slam_options.h>
+#include <sonarslam/slam/slam_records.h>
+#include <sonarslam/slam/tentative_landmarks.h>
+
+#include <mrpt/bayes/CKalmanFilterCapable.h>
+
+#include <map>
+#include <vector>
+
+namespace sonarslam::slam
+{
+/// The EKF: state (x, y, theta) of the robot, then two parameters per landmark, points as
+/// world (x, y) and lines as world (rho, alpha), told apart by a per-landmark type table.
+///
+/// MRPT's CKalmanFilterCapable<3, 2, 2, 3> has one compile-time landmark size and one
+/// observation-noise matrix per iteration, while every feature comes with its own covariance.
+/// Each step therefore runs two iterations of the base class:
+///  1. prediction from the odometry increment, with no observations;
+///  2. after our own JCBB association, an update in which every used observation is
+///     transformed by T = V^T L^-1 (z' = T z, h' = T h): L^-1 whitens its own covariance
+///     R = L L^T, so that the single noise matrix the base class knows is the identity, and the
+///     rotation V makes the two components' innovations uncorrelated (given the observations
+///     before it). The second property makes MRPT's scalar-at-a-time update exact: it computes
+///     both components' innovations before updating with the first, which is only right when
+///     the first update does not move the second component's prediction. New landmarks enter in the same
+///     iteration through the six-argument OnInverseObservationModel with their own covariance.
+/// Unassociated observations go to a tentative list first and reach the base class only when
+/// confirmed, so the base class never adds a landmark we did not ask for. The update is the
+/// base class's sequential scalar update (kfEKFAlaDavison, O(n^2) per observation) or, with
+/// update_method = joint, its full-gain update (kfEKFNaive, O(n^3)).
+class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<3, 2, 2, 3>
+{
+ public:
+  EkfSlamFilter(const SlamOptions& options, const OdometryNoiseModel& odometryNoise);
+
+  /// Starts (or restarts) with an empty map and the robot at `pose` with the configured
+  /// initial uncertainty.
+  void start(const Pose2& pose);
+
+  /// Predicts with the robot-frame odometry increment (dx, dy, dtheta), associates the step's
+  /// features by JCBB, updates with at most the configured number of points and lines and
+  /// initialises confirmed tentative landmarks. Throws std::invalid_argument naming the step
+  /// for malformed features and DivergenceError when the state stops being a valid Gaussian.
+  StepReport processStep(const detect::StepFeatures& features, const Eigen::Vector3d& increment);
+
+  Pose2 robotPose() const;
+  Eigen::Matrix3d robotCovariance() const;
+  std::size_t landmarkCount() const { return landmarks_.size(); }
+  std::vector<LandmarkRecord> landmarks() const;
+  const TentativeLandmarks& tentativeLandmarks() const { return tentative_; }
+
+  /// The full state and covariance (read-only views of the base class's storage).
+  Eigen::VectorXd stateVector() const;
+  StateCovarianceRef stateCovariance() const;
+
+  /// The predicted measurement of landmark `index` at the current state (exposed for tests).
+  PredictedMeasurement predictLandmark(std::size_t index) const;
+
+ protected:
+  // CKalmanFilterCapable's interface.
+  void OnGetAction(KFArray_ACT& u) const override;
+  void OnTransitionModel(const KFArray_ACT& u, KFArray_VEH& x, bool& skipPrediction) const override;
+  void OnTransitionJacobian(KFMatrix_VxV& F) const override;
+  void OnTransitionNoise(KFMatrix_VxV& Q) const override;
+  void OnPreComputingPredictions(const vector_KFArray_OBS& predictions,
+                                 std::vector<size_t>& toPredict) const override;
+  void OnGetObservationNoise(KFMatrix_OxO& R) const override;
+  void OnGetObservationsAndDataAssociation(vector_KFArray_OBS& z, std::vector<int>& association,
+                                           const vector_KFArray_OBS& predictions, const KFMatrix& S,
+                                           const std::vector<size_t>& indicesInS,
+                                           const KFMatrix_OxO& R) override;
+  void OnObservationModel(const std::vector<size_t>& indices,
+                          vector_KFArray_OBS& predictions) const override;
+  void OnObservationJacobians(size_t index, KFMatrix_OxV& Hx, KFMatrix_OxF& Hy) const override;
+  void OnSubstractObservationVectors(KFArray_OBS& a, const KFArray_OBS& b) const override;
+  void OnInverseObservationModel(const KFArray_OBS& z, KFArray_FEAT& yn, KFMatrix_FxV& dyn_dxv,
+                                 KFMatrix_FxO& dyn_dhn, KFMatrix_FxF& dyn_dhn_R_dyn_dhnT,
+                                 bool& useJacobian) const override;
+  void OnNewLandmarkAddedToMap(size_t observationIndex, size_t landmarkIndex) override;
+  void OnNormalizeStateVector() override;
+
+ private:
+  /// Book-keeping the state vector does not hold.
+  struct LandmarkInfo
+  {
+    LandmarkType type = LandmarkType::Point;
+    Segment extent;  ///< Lines only, world frame.
+    int observations = 0;
+  };
+  /// An observation chosen to update landmark `landmark`, with its whitening.
+  struct PendingUpdate
+  {
+    std::size_t landmark = 0;
+    Measurement measurement;
+    Matrix2 whitening = Matrix2::Identity();  ///< T = V^T L^-1 (see the class comment).
+    Vector2 linearisedPrediction = Vector2::Zero();  ///< h at association time (unwrapping).
+  };
+  /// A confirmed candidate entering the map in this step's update.
+  struct PendingLandmark
+  {
+    Measurement measurement;
+    Segment extent;  ///< World frame, lines.
+    int observations = 0;
+  };
+  enum class Phase
+  {
+    Predict,
+    Update
+  };
+
+  Eigen::Vector3d robotState() const;
+  Vector2 landmarkState(std::size_t index) const;
+  PredictedMeasurement predictRaw(std::size_t index) const;
+  std::vector<Measurement> measurementsOf(const detect::StepFeatures& features,
+                                          std::vector<Segment>& robotFrameSegments) const;
+  Segment toWorld(const Segment& robotFrame) const;
+  void chooseUpdates(const AssociationProblem& problem, const JcbbResult& result,
+                     const std::vector<Segment>& segments, StepReport& report);
+  void computeWhitening(const AssociationProblem& problem);
+  void handleUnpaired(const AssociationProblem& problem, const JcbbResult& result,
+                      const std::vector<Segment>& segments, StepReport& report);
+  void finishStep(StepReport& report, const AssociationProblem& problem);
+  void growPairedLineExtents(const AssociationProblem& problem, const JcbbResult& result,
+                             const std::vector<Segment>& segments);
+  void checkHealth(bool full) const;
+
+  SlamOptions options_;
+  OdometryNoiseModel odometryNoise_;
+  TentativeLandmarks tentative_;
+  std::vector<LandmarkInfo> landmarks_;
+
+  // State of the step being processed.
+  Phase phase_ = Phase::Predict;
+  Eigen::Vector3d increment_ = Eigen::Vector3d::Zero();
+  std::size_t step_ = 0;
+  double time_ = 0;
+  std::size_t stepsProcessed_ = 0;
+  std::vector<PendingUpdate> updates_;
+  std::map<std::size_t, std::size_t> updateOfLandmark_;  ///< landmark index -> updates_ index
+  std::vector<std::pair<std::size_t, std::size_t>> updatePairs_;  ///< (measurement, prediction)
+  std::vector<PendingLandmark> newLandmarks_;
+  mutable std::size_t nextNewLandmark_ = 0;
+  std::vector<AssociationRecord> newLandmarkRecords_;
+};
+
+}  // namespace sonarslam::slam

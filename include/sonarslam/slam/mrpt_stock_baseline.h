@@ -1,0 +1,61 @@
+#pragma once
+/// MRPT's stock EKF-SLAM (CRangeBearingKFSLAM2D, points only, its own JCBB) run on the same
+/// point features: the peer the issue compares against.
+
+#include <sonarslam/detect/features.h>
+#include <sonarslam/slam/odometry_noise.h>
+#include <sonarslam/slam/slam_records.h>
+
+#include <mrpt/config/CLoadableOptions.h>
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace sonarslam::slam
+{
+/// The `[slam_mrpt_baseline]` section. The stock filter has one fixed range/bearing noise for
+/// every observation (it cannot use each feature's covariance) and gates with its own JCBB.
+struct MrptBaselineOptions : public mrpt::config::CLoadableOptions
+{
+  double stdSensorRangeM = 0.03;     ///< std_sensor_range_m
+  double stdSensorYawDeg = 2.0;      ///< std_sensor_yaw_deg
+  double icChi2Probability = 0.95;   ///< ic_chi2_probability: MRPT's data_assoc_IC_chi2_thres
+  std::string associationMethod = "jcbb";  ///< association_method: jcbb or nn (MRPT's assocJCBB / assocNN)
+  double maxRangeM = 5.0;            ///< max_range_m: the bearing-range sensor's reach
+
+  void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
+                          const std::string& section) override;
+  void saveToConfigFile(mrpt::config::CConfigFileBase& target,
+                        const std::string& section) const override;
+};
+
+/// Feeds each step to CRangeBearingKFSLAM2D as a CActionRobotMovement2D (the odometry
+/// increment with the covariance of OdometryNoiseModel) and a CSensoryFrame holding one
+/// CObservationBearingRange of the step's point features (pitch 0, landmarkID -1). Keeps MRPT
+/// out of this header.
+class MrptStockBaseline
+{
+ public:
+  MrptStockBaseline(const MrptBaselineOptions& options, const OdometryNoiseModel& odometryNoise);
+  ~MrptStockBaseline();
+  MrptStockBaseline(const MrptStockBaseline&) = delete;
+  MrptStockBaseline& operator=(const MrptStockBaseline&) = delete;
+
+  /// One step; the first one fixes the map frame at its odometry pose.
+  void process(const detect::StepFeatures& features);
+
+  const std::vector<PoseRecord>& trajectory() const { return trajectory_; }
+  std::size_t landmarkCount() const;
+
+ private:
+  struct Filter;
+  std::unique_ptr<Filter> filter_;
+  MrptBaselineOptions options_;
+  OdometryNoiseModel odometryNoise_;
+  std::optional<Pose2> previousOdometry_;
+  Pose2 start_;
+  std::vector<PoseRecord> trajectory_;
+};
+
+}  // namespace sonarslam::slam

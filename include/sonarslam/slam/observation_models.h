@@ -1,0 +1,52 @@
+#pragma once
+/// What the robot should measure of a landmark, and the landmark a measurement implies: the
+/// point and line observation models with their analytic Jacobians.
+///
+/// Robot pose x = (x, y, theta) in the world frame. Measurements are in the robot frame:
+/// a point as its (x, y) coordinates, a line as (rho, alpha) with rho >= 0 (the detectors'
+/// convention). Landmarks are in the world frame: a point (x, y), a line (rho, alpha).
+
+#include <Eigen/Core>
+
+namespace sonarslam::slam
+{
+using Vector2 = Eigen::Vector2d;
+using Vector3 = Eigen::Vector3d;
+using Matrix2 = Eigen::Matrix2d;
+using Matrix2x3 = Eigen::Matrix<double, 2, 3>;
+
+/// A predicted measurement h(x, y) with dh/dx (robot) and dh/dy (landmark).
+struct PredictedMeasurement
+{
+  Vector2 h = Vector2::Zero();
+  Matrix2x3 dhByRobot = Matrix2x3::Zero();
+  Matrix2 dhByLandmark = Matrix2::Zero();
+};
+
+/// A landmark initialised from a measurement: y = g(x, z) with dg/dx and dg/dz.
+struct InitialisedLandmark
+{
+  Vector2 y = Vector2::Zero();
+  Matrix2x3 dgByRobot = Matrix2x3::Zero();
+  Matrix2 dgByMeasurement = Matrix2::Zero();
+};
+
+/// The world point `landmark` seen from `robot`: R(theta)^T (p - t).
+PredictedMeasurement predictPoint(const Vector3& robot, const Vector2& landmark);
+
+/// The world line `landmark` seen from `robot`: (rho - x cos(alpha) - y sin(alpha), alpha - theta),
+/// flipped to rho >= 0 (rho -> -rho, alpha -> alpha + pi) when the robot is on the far side.
+/// The predicted alpha is wrapped into (-pi, pi].
+PredictedMeasurement predictLine(const Vector3& robot, const Vector2& landmark);
+
+/// The world point at robot-frame position `measurement`: t + R(theta) z.
+InitialisedLandmark pointFromMeasurement(const Vector3& robot, const Vector2& measurement);
+
+/// The world line of the robot-frame line `measurement`, normalised to rho >= 0 and alpha in
+/// (-pi, pi].
+InitialisedLandmark lineFromMeasurement(const Vector3& robot, const Vector2& measurement);
+
+/// z - h with the angle of a line measurement wrapped into (-pi, pi].
+Vector2 innovation(bool isLine, const Vector2& z, const Vector2& h);
+
+}  // namespace sonarslam::slam

@@ -1,0 +1,72 @@
+#pragma once
+/// The `[slam]` INI section: data association, update policy, landmark confirmation and the
+/// filter's start.
+
+#include <mrpt/config/CLoadableOptions.h>
+
+#include <string>
+
+namespace sonarslam::slam
+{
+/// Every threshold of the EKF-SLAM front end. Defaults equal the `[slam]` block of
+/// config/default.ini.
+struct SlamOptions : public mrpt::config::CLoadableOptions
+{
+  bool usePoints = true;  ///< use_points: feed point features to the filter (ablation switch).
+  bool useLines = true;   ///< use_lines: feed line features to the filter (ablation switch).
+
+  /// max_point_updates_per_step / max_line_updates_per_step: the paper updates with at most
+  /// one point and one line per step; the most informative associated ones (smallest
+  /// innovation covariance) are used.
+  int maxPointUpdatesPerStep = 1;
+  int maxLineUpdatesPerStep = 1;
+
+  /// individual_chi2_probability: a measurement may pair with a landmark when its squared
+  /// Mahalanobis distance is below the chi-square quantile of this probability (2 dof).
+  double individualChi2Probability = 0.95;
+  /// joint_chi2_probability: a set of k pairings is jointly compatible when its joint squared
+  /// Mahalanobis distance is below the quantile of this probability with 2k dof.
+  double jointChi2Probability = 0.95;
+  /// new_landmark_chi2_probability: a measurement individually compatible with some map
+  /// landmark at this (looser) level is ambiguous, so it never starts a new landmark.
+  double newLandmarkChi2Probability = 0.999;
+
+  /// line_extent_gap_m: an observed wall segment may pair with a map line only when the two
+  /// segments overlap along the line or leave a gap of at most this.
+  double lineExtentGapM = 0.5;
+
+  /// confirmations: observations (the first included) a tentative landmark needs before it
+  /// enters the map.
+  int confirmations = 3;
+  /// tentative_max_age_steps: a tentative landmark not seen again for this many steps is dropped.
+  int tentativeMaxAgeSteps = 30;
+  /// tentative_point_gate_m: a point observation confirms a tentative point this close to it.
+  double tentativePointGateM = 0.15;
+  /// tentative_line_rho_gate_m / tentative_line_alpha_gate_deg: gates for confirming a tentative line.
+  double tentativeLineRhoGateM = 0.10;
+  double tentativeLineAlphaGateDeg = 5.0;
+
+  /// initial_sigma_xy_m / initial_sigma_theta_deg: the start pose's uncertainty (the map frame is
+  /// the start pose, so this is small but positive to keep the covariance definite).
+  double initialSigmaXyM = 0.001;
+  double initialSigmaThetaDeg = 0.05;
+
+  /// symmetry_tolerance: largest |P - P^T| relative to the largest |P| before the divergence
+  /// guard stops the run.
+  double symmetryTolerance = 1e-6;
+  /// full_health_check_every_steps: the O(n) divergence checks run every step; the O(n^3)
+  /// symmetry and definiteness check of the whole covariance runs this often (and at the end).
+  int fullHealthCheckEverySteps = 25;
+
+  /// update_method: "sequential" (MRPT's scalar-at-a-time kfEKFAlaDavison, O(n^2) per
+  /// observation) or "joint" (MRPT's kfEKFNaive full-gain update, O(n^3)). Both give the same
+  /// result because each observation is decorrelated before the update (see EkfSlamFilter).
+  std::string updateMethod = "sequential";
+
+  void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
+                          const std::string& section) override;
+  void saveToConfigFile(mrpt::config::CConfigFileBase& target,
+                        const std::string& section) const override;
+};
+
+}  // namespace sonarslam::slam

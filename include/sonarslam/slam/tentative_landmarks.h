@@ -1,0 +1,61 @@
+#pragma once
+/// Candidate landmarks waiting for enough consistent observations to enter the map.
+
+#include <sonarslam/slam/landmark_type.h>
+#include <sonarslam/slam/line_extent.h>
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+namespace sonarslam::slam
+{
+/// A candidate in the world frame: the running mean of its observations (at the pose
+/// estimates they were made from), how often it was seen and, for a line, the seen segment.
+struct TentativeLandmark
+{
+  LandmarkType type = LandmarkType::Point;
+  Eigen::Vector2d params = Eigen::Vector2d::Zero();
+  int observations = 0;
+  std::size_t lastSeenStep = 0;
+  Segment extent;  ///< Lines only.
+};
+
+/// Gates for recognising a new observation as another sighting of a candidate.
+struct TentativeGates
+{
+  int confirmations = 3;
+  int maxAgeSteps = 30;
+  double pointGateM = 0.15;
+  double lineRhoGateM = 0.10;
+  double lineAlphaGateRad = 0.0873;
+  double lineExtentGapM = 0.5;
+};
+
+/// The tentative list of the paper's section IV practice: a single outlier never enters the
+/// map; a landmark is initialised only after `confirmations` consistent sightings.
+class TentativeLandmarks
+{
+ public:
+  explicit TentativeLandmarks(const TentativeGates& gates) : gates_(gates) {}
+
+  /// Records a sighting (world-frame parameters, and the world segment for a line). Returns
+  /// the candidate when this sighting completes its confirmations; it then leaves the list.
+  std::optional<TentativeLandmark> observe(LandmarkType type, const Eigen::Vector2d& params,
+                                           const Segment& extent, std::size_t step);
+
+  /// Drops candidates not seen for more than maxAgeSteps before `step`.
+  void expire(std::size_t step);
+
+  const std::vector<TentativeLandmark>& candidates() const { return candidates_; }
+
+ private:
+  bool matches(const TentativeLandmark& candidate, LandmarkType type,
+               const Eigen::Vector2d& params, const Segment& extent) const;
+
+  TentativeGates gates_;
+  std::vector<TentativeLandmark> candidates_;
+};
+
+}  // namespace sonarslam::slam

@@ -1,0 +1,498 @@
+#include <sonarslam/core/angle.h>
+#include <sonarslam/slam/chi_square.h>
+#include <sonarslam/slam/divergence_guard.h>
+#include <sonarslam/slam/ekf_slam_filter.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace sonarslam::slam
+{
+namespace
+{
+TentativeGates tentativeGatesOf(const SlamOptions& o)
+{
+  TentativeGates g;
+  g.confirmations = o.confirmations;
+  g.maxAgeSteps = o.tentativeMaxAgeSteps;
+  g.pointGateM = o.tentativePointGateM;
+  g.lineRhoGateM = o.tentativeLineRhoGateM;
+  g.lineAlphaGateRad = degToRad(o.tentativeLineAlphaGateDeg);
+  g.lineExtentGapM = o.lineExtentGapM;
+  return g;
+}
+
+Eigen::Vector2d toVector(const Point2& p) { return {p.x, p.y}; }
+
+/// A feature covariance must be a finite symmetric positive definite 2x2 matrix.
+void requireCovariance(const Eigen::Matrix2d& c, const std::string& what)
+{
+  if (!c.allFinite() || std::abs(c(0, 1) - c(1, 0)) > 1e-9 * (std::abs(c(0, 0)) + std::abs(c(1, 1))) ||
+      c(0, 0) <= 0 || c.determinant() <= 0)
+    throw std::invalid_argument(what + ": the covariance is not a finite symmetric positive definite matrix");
+}
+}  // namespace
+
+EkfSlamFilter::EkfSlamFilter(const SlamOptions& options, const OdometryNoiseModel& odometryNoise)
+    : options_(options), odometryNoise_(odometryNoise), tentative_(tentativeGatesOf(options))
+{
+  KF_options.method = options.updateMethod == "joint" ? mrpt::bayes::kfEKFNaive
+                                                      : mrpt::bayes::kfEKFAlaDavison;
+  KF_options.use_analytic_observation_jacobian = true;
+  KF_options.use_analytic_transition_jacobian = true;
+  start(Pose2(0, 0, 0));
+}
+
+void EkfSlamFilter::start(const Pose2& pose)
+{
+  m_xkk.resize(3);
+  m_xkk[0] = pose.x;
+  m_xkk[1] = pose.y;
+  m_xkk[2] = wrapToPi(pose.phi);
+  m_pkk.setSize(3, 3);
+  m_pkk.setZero();
+  const double sxy = options_.initialSigmaXyM, sth = degToRad(options_.initialSigmaThetaDeg);
+  m_pkk(0, 0) = m_pkk(1, 1) = sxy * sxy;
+  m_pkk(2, 2) = sth * sth;
+  landmarks_.clear();
+  tentative_ = TentativeLandmarks(tentativeGatesOf(options_));
+  stepsProcessed_ = 0;
+}
+
+Eigen::Vector3d EkfSlamFilter::robotState() const { return {m_xkk[0], m_xkk[1], m_xkk[2]}; }
+
+Vector2 EkfSlamFilter::landmarkState(std::size_t index) const
+{
+  return {m_xkk[3 + 2 * index], m_xkk[4 + 2 * index]};
+}
+
+Pose2 EkfSlamFilter::robotPose() const { return Pose2(m_xkk[0], m_xkk[1], m_xkk[2]); }
+
+Eigen::Matrix3d EkfSlamFilter::robotCovariance() const
+{
+  return m_pkk.asEigen().block<3, 3>(0, 0);
+}
+
+Eigen::VectorXd EkfSlamFilter::stateVector() const { return m_xkk.asEigen(); }
+
+StateCovarianceRef EkfSlamFilter::stateCovariance() const { return m_pkk.asEigen(); }
+
+std::vector<LandmarkRecord> EkfSlamFilter::landmarks() const
+{
+  std::vector<LandmarkRecord> out;
+  for (std::size_t i = 0; i < landmarks_.size(); ++i)
+  {
+    LandmarkRecord r;
+    r.id = int(i);
+    r.type = landmarks_[i].type;
+    r.params = landmarkState(i);
+    r.covariance = m_pkk.asEigen().block<2, 2>(3 + 2 * i, 3 + 2 * i);
+    if (r.type == LandmarkType::Line) r.extent = projectedOntoLine(landmarks_[i].extent, r.params);
+    r.observations = landmarks_[i].observations;
+    out.push_back(r);
+  }
+  return out;
+}
+
+PredictedMeasurement EkfSlamFilter::predictRaw(std::size_t index) const
+{
+  return landmarks_.at(index).type == LandmarkType::Point
+             ? predictPoint(robotState(), landmarkState(index))
+             : predictLine(robotState(), landmarkState(index));
+}
+
+PredictedMeasurement EkfSlamFilter::predictLandmark(std::size_t index) const
+{
+  return predictRaw(index);
+}
+
+Segment EkfSlamFilter::toWorld(const Segment& s) const
+{
+  const Eigen::Vector3d r = robotState();
+  const Eigen::Rotation2Dd rotation(r.z());
+  return {r.head<2>() + rotation * s.a, r.head<2>() + rotation * s.b};
+}
+
+// ---------------------------------------------------------------------------------------------
+// One step.
+
+std::vector<Measurement> EkfSlamFilter::measurementsOf(const detect::StepFeatures& f,
+                                                       std::vector<Segment>& segments) const
+{
+  std::vector<Measurement> out;
+  const std::string where = "step " + std::to_string(f.step);
+  if (options_.usePoints)
+    for (std::size_t i = 0; i < f.points.size(); ++i)
+    {
+      const auto& p = f.points[i];
+      const std::string what = where + " point feature " + std::to_string(i);
+      if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y))
+        throw std::invalid_argument(what + ": the position is not finite");
+      requireCovariance(p.covariance, what);
+      out.push_back({LandmarkType::Point, toVector(p.position), p.covariance});
+      segments.emplace_back();
+    }
+  if (options_.useLines)
+    for (std::size_t i = 0; i < f.lines.size(); ++i)
+    {
+      const auto& l = f.lines[i];
+      const std::string what = where + " line feature " + std::to_string(i);
+      if (!std::isfinite(l.rho) || !std::isfinite(l.alpha) || l.rho < 0)
+        throw std::invalid_argument(what + ": (rho, alpha) must be finite with rho >= 0");
+      requireCovariance(l.covariance, what);
+      out.push_back({LandmarkType::Line, Vector2(l.rho, wrapToPi(l.alpha)), l.covariance});
+      segments.push_back({toVector(l.endpointA), toVector(l.endpointB)});
+    }
+  return out;
+}
+
+StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
+                                      const Eigen::Vector3d& increment)
+{
+  step_ = features.step;
+  time_ = features.time;
+  StepReport report;
+
+  phase_ = Phase::Predict;
+  increment_ = increment;
+  runOneKalmanIteration();
+  checkHealth(false);
+
+  std::vector<Segment> segments;
+  std::vector<Measurement> measurements = measurementsOf(features, segments);
+  for (const auto& m : measurements)
+    (m.type == LandmarkType::Point ? report.pointsOffered : report.linesOffered)++;
+
+  std::vector<LandmarkPrediction> predictions;
+  predictions.reserve(landmarks_.size());
+  for (std::size_t j = 0; j < landmarks_.size(); ++j)
+    predictions.push_back({j, landmarks_[j].type, 3 + 2 * j, predictRaw(j)});
+  AssociationProblem problem(measurements, std::move(predictions), m_pkk.asEigen());
+  // An observed wall pairs only with map lines whose seen extent it overlaps or nearly touches,
+  // so that collinear walls of one room (and parallel ones) are not confused.
+  for (std::size_t i = 0; i < measurements.size(); ++i)
+  {
+    if (measurements[i].type != LandmarkType::Line) continue;
+    const Segment observed = toWorld(segments[i]);
+    for (std::size_t j = 0; j < landmarks_.size(); ++j)
+      if (landmarks_[j].type == LandmarkType::Line &&
+          gapAlongLine(landmarks_[j].extent, observed, landmarkState(j)) > options_.lineExtentGapM)
+        problem.forbid(i, j);
+  }
+  const JcbbResult result = jointCompatibilityBranchAndBound(
+      problem, {options_.individualChi2Probability, options_.jointChi2Probability});
+
+  updates_.clear();
+  updateOfLandmark_.clear();
+  updatePairs_.clear();
+  newLandmarks_.clear();
+  newLandmarkRecords_.clear();
+  nextNewLandmark_ = 0;
+  chooseUpdates(problem, result, segments, report);
+  handleUnpaired(problem, result, segments, report);
+
+  if (!updates_.empty() || !newLandmarks_.empty())
+  {
+    phase_ = Phase::Update;
+    runOneKalmanIteration();
+  }
+  finishStep(report, problem);
+  growPairedLineExtents(problem, result, segments);
+  ++stepsProcessed_;
+  checkHealth(stepsProcessed_ % std::size_t(options_.fullHealthCheckEverySteps) == 0);
+  return report;
+}
+
+void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbResult& result,
+                                  const std::vector<Segment>& segments, StepReport& report)
+{
+  // The paper updates with at most one point and one line per step. Take the most informative
+  // paired measurements per type: the smallest innovation covariance (determinant). Ranking
+  // by the innovation itself (the smallest Mahalanobis distance) would be a selection bias:
+  // the filter would keep the sightings that agree with it best, shrink its covariance as if
+  // it had been corrected, and become overconfident.
+  std::vector<std::pair<double, std::size_t>> ranked;
+  for (std::size_t i = 0; i < result.pairing.size(); ++i)
+    if (result.pairing[i])
+    {
+      ranked.emplace_back(problem.innovationCovariance(i, *result.pairing[i]).determinant(), i);
+      (problem.measurements()[i].type == LandmarkType::Point ? report.pointsPaired
+                                                             : report.linesPaired)++;
+    }
+  std::sort(ranked.begin(), ranked.end());
+  std::size_t points = 0, lines = 0;
+  for (const auto& [distance, i] : ranked)
+  {
+    const Measurement& m = problem.measurements()[i];
+    const bool isPoint = m.type == LandmarkType::Point;
+    if (isPoint && points >= std::size_t(options_.maxPointUpdatesPerStep)) continue;
+    if (!isPoint && lines >= std::size_t(options_.maxLineUpdatesPerStep)) continue;
+    (isPoint ? points : lines)++;
+    const std::size_t j = *result.pairing[i];
+    PendingUpdate u;
+    u.landmark = problem.predictions()[j].landmark;
+    u.measurement = m;
+    u.linearisedPrediction = problem.predictions()[j].prediction.h;
+    updateOfLandmark_[u.landmark] = updates_.size();
+    updates_.push_back(u);
+    updatePairs_.emplace_back(i, j);
+  }
+  report.pointUpdates = points;
+  report.lineUpdates = lines;
+  computeWhitening(problem);
+}
+
+void EkfSlamFilter::computeWhitening(const AssociationProblem& problem)
+{
+  for (std::size_t k = 0; k < updates_.size(); ++k)
+  {
+    const auto [i, j] = updatePairs_[k];
+    const Eigen::LLT<Matrix2> factor(problem.measurements()[i].covariance);
+    const Matrix2 whiten = factor.matrixL().solve(Matrix2::Identity());
+    // The innovation covariance this observation will have when its turn comes: conditioned
+    // on the observations the sequential update processes before it (a Schur complement).
+    Matrix2 S = problem.innovationCovariance(i, j);
+    if (k > 0)
+    {
+      const std::vector<std::pair<std::size_t, std::size_t>> earlier(updatePairs_.begin(),
+                                                                      updatePairs_.begin() + long(k));
+      Eigen::MatrixXd cross(2, 2 * k);
+      for (std::size_t l = 0; l < k; ++l)
+        cross.block<2, 2>(0, Eigen::Index(2 * l)) =
+            problem.predictionCrossCovariance(j, earlier[l].second);
+      const Eigen::LDLT<Eigen::MatrixXd> earlierS(problem.jointInnovationCovariance(earlier));
+      S -= cross * earlierS.solve(cross.transpose());
+    }
+    const Eigen::SelfAdjointEigenSolver<Matrix2> eigen(whiten * S * whiten.transpose());
+    updates_[k].whitening = eigen.eigenvectors().transpose() * whiten;
+  }
+}
+
+void EkfSlamFilter::handleUnpaired(const AssociationProblem& problem, const JcbbResult& result,
+                                   const std::vector<Segment>& segments, StepReport& report)
+{
+  tentative_.expire(step_);
+  const double ambiguityGate = chiSquareQuantile(options_.newLandmarkChi2Probability, 2);
+  for (std::size_t i = 0; i < result.pairing.size(); ++i)
+  {
+    if (result.pairing[i]) continue;
+    // A measurement that nearly fits a map landmark is more likely a poor sighting of it than a
+    // new landmark: it must not start a duplicate.
+    bool ambiguous = false;
+    for (std::size_t j = 0; j < problem.predictions().size() && !ambiguous; ++j)
+      ambiguous = problem.allowed(i, j) && problem.individualDistance(i, j) < ambiguityGate;
+    if (ambiguous) continue;
+    const Measurement& m = problem.measurements()[i];
+    const bool isPoint = m.type == LandmarkType::Point;
+    const InitialisedLandmark world = isPoint ? pointFromMeasurement(robotState(), m.z)
+                                              : lineFromMeasurement(robotState(), m.z);
+    const Segment worldSegment = isPoint ? Segment{} : toWorld(segments[i]);
+    const auto confirmed = tentative_.observe(m.type, world.y, worldSegment, step_);
+    if (!confirmed) continue;
+    PendingLandmark p;
+    p.measurement = m;
+    p.extent = isPoint ? Segment{} : grownExtent(confirmed->extent, worldSegment, confirmed->params);
+    p.observations = 1;
+    newLandmarks_.push_back(p);
+    (isPoint ? report.pointsInitialised : report.linesInitialised)++;
+  }
+}
+
+void EkfSlamFilter::finishStep(StepReport& report, const AssociationProblem& problem)
+{
+  for (std::size_t k = 0; k < updates_.size(); ++k)
+  {
+    const PendingUpdate& u = updates_[k];
+    const auto [i, j] = updatePairs_[k];
+    LandmarkInfo& info = landmarks_[u.landmark];
+    ++info.observations;
+    const Matrix2 S = problem.innovationCovariance(i, j);
+    report.innovations.push_back({step_, time_, int(u.landmark), info.type, problem.innovation(i, j),
+                                  Vector2(2 * std::sqrt(S(0, 0)), 2 * std::sqrt(S(1, 1)))});
+    report.associations.push_back(
+        {step_, time_, int(u.landmark), info.type, u.measurement.z, u.measurement.covariance, false});
+  }
+  for (const auto& r : newLandmarkRecords_) report.associations.push_back(r);
+}
+
+void EkfSlamFilter::growPairedLineExtents(const AssociationProblem& problem, const JcbbResult& result,
+                                          const std::vector<Segment>& segments)
+{
+  // Every jointly compatible sighting of a wall shows more of it, also those the per-step
+  // update limit leaves out of the update; otherwise a wall followed along would outrun its
+  // own extent and be mapped again.
+  for (std::size_t i = 0; i < result.pairing.size(); ++i)
+  {
+    if (!result.pairing[i] || problem.measurements()[i].type != LandmarkType::Line) continue;
+    const std::size_t j = problem.predictions()[*result.pairing[i]].landmark;
+    landmarks_[j].extent = grownExtent(landmarks_[j].extent, toWorld(segments[i]), landmarkState(j));
+  }
+}
+
+void EkfSlamFilter::checkHealth(bool full) const
+{
+  checkFilterHealth(m_xkk.asEigen(), m_pkk.asEigen(), step_, time_, options_.symmetryTolerance,
+                    full ? HealthCheck::Full : HealthCheck::Quick);
+}
+
+// ---------------------------------------------------------------------------------------------
+// CKalmanFilterCapable's interface.
+
+void EkfSlamFilter::OnGetAction(KFArray_ACT& u) const
+{
+  for (int k = 0; k < 3; ++k) u[k] = phase_ == Phase::Predict ? increment_[k] : 0.0;
+}
+
+void EkfSlamFilter::OnTransitionModel(const KFArray_ACT& u, KFArray_VEH& x, bool& skipPrediction) const
+{
+  const double c = std::cos(x[2]), s = std::sin(x[2]);
+  x[0] += c * u[0] - s * u[1];
+  x[1] += s * u[0] + c * u[1];
+  x[2] = wrapToPi(x[2] + u[2]);
+  // The update iteration must not predict a second time.
+  skipPrediction = phase_ == Phase::Update;
+}
+
+void EkfSlamFilter::OnTransitionJacobian(KFMatrix_VxV& F) const
+{
+  const double c = std::cos(m_xkk[2]), s = std::sin(m_xkk[2]);
+  const Eigen::Vector3d& u = increment_;
+  F.setIdentity();
+  F(0, 2) = -s * u[0] - c * u[1];
+  F(1, 2) = c * u[0] - s * u[1];
+}
+
+void EkfSlamFilter::OnTransitionNoise(KFMatrix_VxV& Q) const
+{
+  // The increment's noise is given in the robot frame at the start of the increment; rotate it
+  // into the world frame: Q = G U G^T with G = d(x (+) u)/du.
+  const double theta = m_xkk[2];
+  Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
+  G.block<2, 2>(0, 0) = Eigen::Rotation2Dd(theta).toRotationMatrix();
+  const Eigen::Matrix3d U = odometryNoise_.incrementCovariance(increment_[0], increment_[1], increment_[2]);
+  Q.asEigen() = G * U * G.transpose();
+}
+
+void EkfSlamFilter::OnPreComputingPredictions(const vector_KFArray_OBS&,
+                                              std::vector<size_t>& toPredict) const
+{
+  // The base class only needs the landmarks being updated: association is done before, by JCBB.
+  toPredict.clear();
+  if (phase_ == Phase::Update)
+    for (const auto& u : updates_) toPredict.push_back(u.landmark);
+}
+
+void EkfSlamFilter::OnGetObservationNoise(KFMatrix_OxO& R) const
+{
+  // Every observation is whitened by its own covariance: the noise is then the identity.
+  R.setIdentity();
+}
+
+void EkfSlamFilter::OnGetObservationsAndDataAssociation(
+    vector_KFArray_OBS& z, std::vector<int>& association, const vector_KFArray_OBS&,
+    const KFMatrix&, const std::vector<size_t>&, const KFMatrix_OxO&)
+{
+  z.clear();
+  association.clear();
+  if (phase_ != Phase::Update) return;
+  for (const auto& u : updates_)
+  {
+    // Whiten the measurement taken as h + wrapped innovation, so that the base class's plain
+    // subtraction z' - h' never meets an angle jump.
+    const bool isLine = u.measurement.type == LandmarkType::Line;
+    const Vector2 unwrapped =
+        u.linearisedPrediction + innovation(isLine, u.measurement.z, u.linearisedPrediction);
+    KFArray_OBS whitened;
+    whitened.asEigen() = u.whitening * unwrapped;
+    z.push_back(whitened);
+    association.push_back(int(u.landmark));
+  }
+  for (const auto& n : newLandmarks_)
+  {
+    KFArray_OBS raw;
+    raw.asEigen() = n.measurement.z;
+    z.push_back(raw);
+    association.push_back(-1);
+  }
+}
+
+void EkfSlamFilter::OnObservationModel(const std::vector<size_t>& indices,
+                                       vector_KFArray_OBS& predictions) const
+{
+  predictions.resize(indices.size());
+  for (std::size_t k = 0; k < indices.size(); ++k)
+  {
+    Vector2 h = predictRaw(indices[k]).h;
+    const auto pending = updateOfLandmark_.find(indices[k]);
+    if (phase_ == Phase::Update && pending != updateOfLandmark_.end())
+    {
+      const PendingUpdate& u = updates_[pending->second];
+      if (u.measurement.type == LandmarkType::Line)
+        h.y() = u.linearisedPrediction.y() + angleDifference(h.y(), u.linearisedPrediction.y());
+      h = u.whitening * h;
+    }
+    predictions[k].asEigen() = h;
+  }
+}
+
+void EkfSlamFilter::OnObservationJacobians(size_t index, KFMatrix_OxV& Hx, KFMatrix_OxF& Hy) const
+{
+  const PredictedMeasurement p = predictRaw(index);
+  Matrix2 W = Matrix2::Identity();
+  const auto pending = updateOfLandmark_.find(index);
+  if (phase_ == Phase::Update && pending != updateOfLandmark_.end())
+    W = updates_[pending->second].whitening;
+  Hx.asEigen() = W * p.dhByRobot;
+  Hy.asEigen() = W * p.dhByLandmark;
+}
+
+void EkfSlamFilter::OnSubstractObservationVectors(KFArray_OBS& a, const KFArray_OBS& b) const
+{
+  // Both are whitened and already unwrapped around the same linearisation point.
+  a -= b;
+}
+
+void EkfSlamFilter::OnInverseObservationModel(const KFArray_OBS& z, KFArray_FEAT& yn,
+                                              KFMatrix_FxV& dyn_dxv, KFMatrix_FxO& dyn_dhn,
+                                              KFMatrix_FxF& dyn_dhn_R_dyn_dhnT,
+                                              bool& useJacobian) const
+{
+  // The base class adds new landmarks in the order of the observations we returned.
+  if (nextNewLandmark_ >= newLandmarks_.size())
+    throw std::logic_error("EKF: the base class asked for a landmark that was not confirmed");
+  const PendingLandmark& n = newLandmarks_[nextNewLandmark_++];
+  if ((z.asEigen() - n.measurement.z).norm() > 1e-12)
+    throw std::logic_error("EKF: new landmark observations arrived out of order");
+  const InitialisedLandmark l = n.measurement.type == LandmarkType::Point
+                                    ? pointFromMeasurement(robotState(), n.measurement.z)
+                                    : lineFromMeasurement(robotState(), n.measurement.z);
+  yn.asEigen() = l.y;
+  dyn_dxv.asEigen() = l.dgByRobot;
+  dyn_dhn.asEigen() = l.dgByMeasurement;
+  // This observation's own covariance, not the identity the whitened updates use.
+  dyn_dhn_R_dyn_dhnT.asEigen() = l.dgByMeasurement * n.measurement.covariance * l.dgByMeasurement.transpose();
+  useJacobian = false;
+}
+
+void EkfSlamFilter::OnNewLandmarkAddedToMap(size_t observationIndex, size_t landmarkIndex)
+{
+  const PendingLandmark& n = newLandmarks_.at(observationIndex - updates_.size());
+  if (landmarkIndex != landmarks_.size())
+    throw std::logic_error("EKF: the base class numbered a new landmark unexpectedly");
+  landmarks_.push_back({n.measurement.type, n.extent, n.observations});
+  newLandmarkRecords_.push_back({step_, time_, int(landmarkIndex), n.measurement.type,
+                                 n.measurement.z, n.measurement.covariance, true});
+}
+
+void EkfSlamFilter::OnNormalizeStateVector()
+{
+  m_xkk[2] = wrapToPi(m_xkk[2]);
+  for (std::size_t j = 0; j < landmarks_.size(); ++j)
+    if (landmarks_[j].type == LandmarkType::Line) m_xkk[4 + 2 * j] = wrapToPi(m_xkk[4 + 2 * j]);
+}
+
+}  // namespace sonarslam::slam

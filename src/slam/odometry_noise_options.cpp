@@ -1,0 +1,33 @@
+#include <mrpt/config/CConfigFileBase.h>
+#include <sonarslam/core/option_reader.h>
+#include <sonarslam/slam/odometry_noise_options.h>
+
+namespace sonarslam::slam
+{
+void OdometryNoiseOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
+                                              const std::string& section)
+{
+  OptionReader in(source, section);
+  model.sigmaXyPerM = in.real("sigma_xy_per_m", model.sigmaXyPerM, 0.0, 10.0);
+  model.sigmaThetaPerRad = in.real("sigma_theta_per_rad", model.sigmaThetaPerRad, 0.0, 10.0);
+  model.sigmaThetaPerM = in.real("sigma_theta_per_m", model.sigmaThetaPerM, 0.0, 10.0);
+  model.sigmaXyMin = in.real("sigma_xy_min", model.sigmaXyMin, 0.0, 10.0);
+  model.sigmaThetaMin = in.real("sigma_theta_min", model.sigmaThetaMin, 0.0, 10.0);
+  in.rejectUnknownKeys();
+  if (model.sigmaXyMin <= 0.0 || model.sigmaThetaMin <= 0.0)
+    throw ConfigError(in.where("sigma_xy_min / sigma_theta_min") +
+                      ": the floors must be positive, or a standing robot would get a "
+                      "singular prediction covariance");
+}
+
+void OdometryNoiseOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
+                                            const std::string& section) const
+{
+  target.write(section, "sigma_xy_per_m", model.sigmaXyPerM);
+  target.write(section, "sigma_theta_per_rad", model.sigmaThetaPerRad);
+  target.write(section, "sigma_theta_per_m", model.sigmaThetaPerM);
+  target.write(section, "sigma_xy_min", model.sigmaXyMin);
+  target.write(section, "sigma_theta_min", model.sigmaThetaMin);
+}
+
+}  // namespace sonarslam::slam

@@ -1,0 +1,64 @@
+#include <mrpt/config/CConfigFileBase.h>
+#include <sonarslam/core/option_reader.h>
+#include <sonarslam/slam/slam_options.h>
+
+namespace sonarslam::slam
+{
+void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
+                                     const std::string& section)
+{
+  OptionReader in(source, section);
+  usePoints = in.flag("use_points", usePoints);
+  useLines = in.flag("use_lines", useLines);
+  maxPointUpdatesPerStep = in.integer("max_point_updates_per_step", maxPointUpdatesPerStep, 0, 100);
+  maxLineUpdatesPerStep = in.integer("max_line_updates_per_step", maxLineUpdatesPerStep, 0, 100);
+  // Probabilities of exactly 0 or 1 have no finite chi-square quantile.
+  individualChi2Probability =
+      in.real("individual_chi2_probability", individualChi2Probability, 0.5, 0.999999);
+  jointChi2Probability = in.real("joint_chi2_probability", jointChi2Probability, 0.5, 0.999999);
+  newLandmarkChi2Probability =
+      in.real("new_landmark_chi2_probability", newLandmarkChi2Probability, 0.5, 0.999999);
+  lineExtentGapM = in.real("line_extent_gap_m", lineExtentGapM, 0.0, 100.0);
+  confirmations = in.integer("confirmations", confirmations, 1, 1000);
+  tentativeMaxAgeSteps = in.integer("tentative_max_age_steps", tentativeMaxAgeSteps, 1, 100000);
+  tentativePointGateM = in.real("tentative_point_gate_m", tentativePointGateM, 0.0, 10.0);
+  tentativeLineRhoGateM = in.real("tentative_line_rho_gate_m", tentativeLineRhoGateM, 0.0, 10.0);
+  tentativeLineAlphaGateDeg =
+      in.real("tentative_line_alpha_gate_deg", tentativeLineAlphaGateDeg, 0.0, 90.0);
+  initialSigmaXyM = in.real("initial_sigma_xy_m", initialSigmaXyM, 1e-9, 100.0);
+  initialSigmaThetaDeg = in.real("initial_sigma_theta_deg", initialSigmaThetaDeg, 1e-9, 180.0);
+  symmetryTolerance = in.real("symmetry_tolerance", symmetryTolerance, 1e-15, 1.0);
+  fullHealthCheckEverySteps =
+      in.integer("full_health_check_every_steps", fullHealthCheckEverySteps, 1, 1000000);
+  updateMethod = in.choice("update_method", updateMethod, {"sequential", "joint"});
+  in.rejectUnknownKeys();
+  if (newLandmarkChi2Probability < individualChi2Probability)
+    throw ConfigError(in.where("new_landmark_chi2_probability") +
+                      ": must be at least individual_chi2_probability, or a measurement could "
+                      "both fail to associate and be barred from starting a landmark");
+}
+
+void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
+                                   const std::string& section) const
+{
+  target.write(section, "use_points", usePoints);
+  target.write(section, "use_lines", useLines);
+  target.write(section, "max_point_updates_per_step", maxPointUpdatesPerStep);
+  target.write(section, "max_line_updates_per_step", maxLineUpdatesPerStep);
+  target.write(section, "individual_chi2_probability", individualChi2Probability);
+  target.write(section, "joint_chi2_probability", jointChi2Probability);
+  target.write(section, "new_landmark_chi2_probability", newLandmarkChi2Probability);
+  target.write(section, "line_extent_gap_m", lineExtentGapM);
+  target.write(section, "confirmations", confirmations);
+  target.write(section, "tentative_max_age_steps", tentativeMaxAgeSteps);
+  target.write(section, "tentative_point_gate_m", tentativePointGateM);
+  target.write(section, "tentative_line_rho_gate_m", tentativeLineRhoGateM);
+  target.write(section, "tentative_line_alpha_gate_deg", tentativeLineAlphaGateDeg);
+  target.write(section, "initial_sigma_xy_m", initialSigmaXyM);
+  target.write(section, "initial_sigma_theta_deg", initialSigmaThetaDeg);
+  target.write(section, "symmetry_tolerance", symmetryTolerance);
+  target.write(section, "full_health_check_every_steps", fullHealthCheckEverySteps);
+  target.write(section, "update_method", updateMethod);
+}
+
+}  // namespace sonarslam::slam

@@ -1,0 +1,66 @@
+#include <sonarslam/core/angle.h>
+#include <sonarslam/slam/tentative_landmarks.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace sonarslam::slam
+{
+bool TentativeLandmarks::matches(const TentativeLandmark& candidate, LandmarkType type,
+                                 const Eigen::Vector2d& params, const Segment& extent) const
+{
+  if (candidate.type != type) return false;
+  if (type == LandmarkType::Point) return (candidate.params - params).norm() < gates_.pointGateM;
+  return std::abs(candidate.params.x() - params.x()) < gates_.lineRhoGateM &&
+         std::abs(angleDifference(candidate.params.y(), params.y())) < gates_.lineAlphaGateRad &&
+         gapAlongLine(candidate.extent, extent, candidate.params) <= gates_.lineExtentGapM;
+}
+
+std::optional<TentativeLandmark> TentativeLandmarks::observe(LandmarkType type,
+                                                             const Eigen::Vector2d& params,
+                                                             const Segment& extent,
+                                                             std::size_t step)
+{
+  auto found = std::find_if(candidates_.begin(), candidates_.end(), [&](const auto& c) {
+    return matches(c, type, params, extent);
+  });
+  if (found == candidates_.end())
+  {
+    TentativeLandmark fresh{type, params, 1, step,
+                            type == LandmarkType::Line ? projectedOntoLine(extent, params) : extent};
+    if (gates_.confirmations > 1)
+    {
+      candidates_.push_back(fresh);
+      return std::nullopt;
+    }
+    return fresh;
+  }
+  TentativeLandmark& c = *found;
+  ++c.observations;
+  c.lastSeenStep = step;
+  // Running mean; the angle of a line is averaged through its wrapped difference.
+  const double weight = 1.0 / c.observations;
+  if (type == LandmarkType::Point)
+    c.params += weight * (params - c.params);
+  else
+  {
+    c.params.x() += weight * (params.x() - c.params.x());
+    c.params.y() = wrapToPi(c.params.y() + weight * angleDifference(params.y(), c.params.y()));
+    c.extent = grownExtent(c.extent, extent, c.params);
+  }
+  if (c.observations < gates_.confirmations) return std::nullopt;
+  TentativeLandmark confirmed = c;
+  candidates_.erase(found);
+  return confirmed;
+}
+
+void TentativeLandmarks::expire(std::size_t step)
+{
+  candidates_.erase(std::remove_if(candidates_.begin(), candidates_.end(),
+                                   [&](const auto& c) {
+                                     return step > c.lastSeenStep + std::size_t(gates_.maxAgeSteps);
+                                   }),
+                    candidates_.end());
+}
+
+}  // namespace sonarslam::slam

@@ -1,0 +1,211 @@
+// The EKF on synthetic feature streams from a hand-made world with known noise.
+
+#include "synthetic_world.h"
+
+#include <sonarslam/core/angle.h>
+#include <sonarslam/slam/divergence_guard.h>
+#include <sonarslam/slam/ekf_slam_filter.h>
+#include <sonarslam/slam/slam_options.h>
+#include <sonarslam/slam/slam_run.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+using namespace sonarslam;
+using namespace sonarslam::slam;
+using namespace sonarslam::slam::testing;
+
+namespace
+{
+// The filter's odometry model matching the synthetic odometry: 0.002 m per 0.05 m step
+// (0.04 per metre) and 0.002 rad random plus 0.0005 rad bias per step, covered by a 0.003 rad
+// floor (the bias is not white noise, so the model is a little pessimistic on purpose).
+OdometryNoiseModel syntheticOdometryModel()
+{
+  OdometryNoiseModel m;
+  m.sigmaXyPerM = 0.04;
+  m.sigmaXyMin = 0.002;
+  m.sigmaThetaPerRad = 0.0;
+  m.sigmaThetaPerM = 0.0;
+  m.sigmaThetaMin = 0.003;
+  return m;
+}
+
+struct LoopRun
+{
+  std::vector<SyntheticStep> steps;
+  std::unique_ptr<SlamRun> run;
+};
+
+LoopRun runLoops(const SlamOptions& options, int loops, unsigned seed)
+{
+  LoopRun r;
+  r.steps = driveLoops(roomWorld(), loops, SyntheticNoise{}, seed);
+  r.run = std::make_unique<SlamRun>(options, syntheticOdometryModel());
+  for (const auto& s : r.steps) r.run->process(s.features);
+  return r;
+}
+
+double positionError(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+}  // namespace
+
+TEST(SlamEkfFilter, ThreeLoopsEndFarCloserToTruthThanOdometry)
+{
+  const LoopRun r = runLoops(SlamOptions{}, 3, 7);
+  const Pose2 truth = r.steps.back().truth;
+  const double odometryError = positionError(r.steps.back().odometry, truth);
+  const double ekfError = positionError(r.run->trajectory().back().pose, truth);
+  // The odometry heading bias alone (0.0005 rad x ~1200 steps = 0.6 rad) throws the odometry
+  // far off; with 5 poles and 4 walls always in view the EKF stays within a few centimetres
+  // (its final sigma is about 2 cm, 0.1 m is 5 sigma).
+  EXPECT_GT(odometryError, 0.5);
+  EXPECT_LT(ekfError, 0.10);
+  EXPECT_LT(std::abs(angleDifference(r.run->trajectory().back().pose.phi, truth.phi)), degToRad(2.0));
+}
+
+TEST(SlamEkfFilter, MapHasExactlyTheWorldsLandmarksAndNoDuplicates)
+{
+  const LoopRun r = runLoops(SlamOptions{}, 3, 11);
+  const auto map = r.run->map();
+  const SyntheticWorld world = roomWorld();
+  std::size_t points = 0, lines = 0;
+  for (const auto& l : map)
+  {
+    if (l.type == LandmarkType::Point)
+    {
+      ++points;
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const auto& p : world.points) nearest = std::min(nearest, (p - l.params).norm());
+      EXPECT_LT(nearest, 0.10) << "point landmark " << l.id << " is not near any pole";
+    }
+    else
+    {
+      ++lines;
+      ASSERT_TRUE(l.extent.has_value());
+    }
+  }
+  // Five poles and four walls, each entered once: the tentative list and the ambiguity gate
+  // must keep re-sightings from starting duplicates.
+  EXPECT_EQ(points, world.points.size());
+  EXPECT_EQ(lines, world.walls.size());
+}
+
+TEST(SlamEkfFilter, InnovationsStayInsideTwoSigmaWithACorrectNoiseModel)
+{
+  const LoopRun r = runLoops(SlamOptions{}, 2, 3);
+  std::size_t inside = 0, total = 0;
+  for (const auto& i : r.run->innovations())
+    for (int k = 0; k < 2; ++k)
+    {
+      ++total;
+      inside += std::abs(i.innovation[k]) <= i.bound2Sigma[k];
+    }
+  ASSERT_GT(total, 500u);
+  // 95.4% of a Gaussian lies inside 2 sigma; a consistent filter shows at least 90% (the
+  // margin covers linearisation and the not-quite-white heading bias).
+  EXPECT_GT(double(inside) / double(total), 0.90);
+}
+
+TEST(SlamEkfFilter, AtMostOnePointAndOneLineUpdatePerStepByDefault)
+{
+  const LoopRun r = runLoops(SlamOptions{}, 1, 5);
+  std::map<std::size_t, std::pair<int, int>> perStep;  // step -> (point updates, line updates)
+  for (const auto& a : r.run->associations())
+    if (!a.initialised) (a.type == LandmarkType::Point ? perStep[a.step].first : perStep[a.step].second)++;
+  ASSERT_FALSE(perStep.empty());
+  for (const auto& [step, counts] : perStep)
+  {
+    EXPECT_LE(counts.first, 1) << "step " << step;
+    EXPECT_LE(counts.second, 1) << "step " << step;
+  }
+}
+
+TEST(SlamEkfFilter, SequentialAndJointUpdatesAgree)
+{
+  // MRPT's scalar-at-a-time update is exact only for uncorrelated innovation components; the
+  // filter decorrelates them, so it must reproduce the full-gain update. The one remaining
+  // difference is second order: the base class predicts the second observation of a step at
+  // the state the first one updated (the joint update predicts both at the prior). Over a loop
+  // of 300 steps that stays below 0.05 mm, against estimation errors of centimetres; a wrong
+  // decorrelation shows up as millimetres within a few steps.
+  SlamOptions sequential, joint;
+  joint.updateMethod = "joint";
+  const LoopRun a = runLoops(sequential, 1, 9);
+  const LoopRun b = runLoops(joint, 1, 9);
+  const Eigen::VectorXd xa = a.run->filter().stateVector(), xb = b.run->filter().stateVector();
+  ASSERT_EQ(xa.size(), xb.size());
+  EXPECT_LT((xa - xb).cwiseAbs().maxCoeff(), 5e-5);
+  EXPECT_LT((a.run->filter().robotCovariance() - b.run->filter().robotCovariance()).cwiseAbs().maxCoeff(),
+            1e-9);
+}
+
+TEST(SlamEkfFilter, ASingleOutlierNeverEntersTheMap)
+{
+  auto steps = driveLoops(roomWorld(), 1, SyntheticNoise{}, 13);
+  // A ghost point 1.5 m ahead at one step only.
+  detect::PointFeature ghost;
+  ghost.position = Point2(1.5, 0.2);
+  ghost.covariance = Eigen::Matrix2d::Identity() * 4e-4;
+  steps[40].features.points.push_back(ghost);
+  SlamRun run(SlamOptions{}, syntheticOdometryModel());
+  for (const auto& s : steps) run.process(s.features);
+  EXPECT_EQ(run.map().size(), roomWorld().points.size() + roomWorld().walls.size());
+}
+
+TEST(SlamEkfFilter, AblationSwitchesKeepOneFeatureTypeOut)
+{
+  SlamOptions noLines;
+  noLines.useLines = false;
+  const LoopRun r = runLoops(noLines, 1, 5);
+  for (const auto& l : r.run->map()) EXPECT_EQ(l.type, LandmarkType::Point);
+  EXPECT_EQ(r.run->counts().linesOffered, 0u);
+}
+
+TEST(SlamEkfFilter, DivergenceGuardNamesTheStepOfACorruptedOdometry)
+{
+  auto steps = driveLoops(roomWorld(), 1, SyntheticNoise{}, 17);
+  steps[50].features.odometry.x = std::numeric_limits<double>::quiet_NaN();
+  SlamRun run(SlamOptions{}, syntheticOdometryModel());
+  try
+  {
+    for (const auto& s : steps) run.process(s.features);
+    FAIL() << "a NaN odometry pose must stop the run";
+  }
+  catch (const DivergenceError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("step 50"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SlamEkfFilter, DivergenceGuardRejectsAnIndefiniteCovariance)
+{
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(5);
+  StateCovariance P = StateCovariance::Identity(5, 5);
+  EXPECT_NO_THROW(checkFilterHealth(x, P, 3, 0.3, 1e-6, HealthCheck::Full));
+  // Every diagonal entry and 2x2 block is fine, but the robot's y and the landmark's x are
+  // "correlated" beyond 1: the matrix has a negative eigenvalue only the full check sees.
+  P(1, 3) = P(3, 1) = 1.5;
+  EXPECT_NO_THROW(checkFilterHealth(x, P, 3, 0.3, 1e-6, HealthCheck::Quick));
+  EXPECT_THROW(checkFilterHealth(x, P, 3, 0.3, 1e-6, HealthCheck::Full), DivergenceError);
+  P(1, 3) = 0.0;  // now asymmetric
+  EXPECT_THROW(checkFilterHealth(x, P, 3, 0.3, 1e-6, HealthCheck::Full), DivergenceError);
+}
+
+TEST(SlamEkfFilter, MalformedFeaturesAreRejectedWithTheStep)
+{
+  auto steps = driveLoops(roomWorld(), 1, SyntheticNoise{}, 19);
+  steps[5].features.points.at(0).covariance(1, 1) = -1.0;
+  SlamRun run(SlamOptions{}, syntheticOdometryModel());
+  try
+  {
+    for (const auto& s : steps) run.process(s.features);
+    FAIL() << "a negative variance must be rejected";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("step 5 point feature 0"), std::string::npos) << e.what();
+  }
+}

@@ -1,0 +1,69 @@
+// Segment extents of line landmarks: the overlap test that keeps collinear walls apart.
+
+#include <sonarslam/slam/line_extent.h>
+#include <sonarslam/slam/tentative_landmarks.h>
+
+#include <gtest/gtest.h>
+
+using namespace sonarslam::slam;
+
+namespace
+{
+// The wall y = 3 as a world line: normal (0, 1), rho = 3, alpha = 90 deg. Its direction
+// (-sin(alpha), cos(alpha)) = (-1, 0), so coordinates along it are -x.
+const Eigen::Vector2d kWall(3.0, M_PI / 2);
+}  // namespace
+
+TEST(SlamLineExtent, GapAlongTheLineOfCollinearSegments)
+{
+  const Segment left{{-1.0, 3.0}, {0.0, 3.0}};
+  const Segment right{{4.0, 3.0}, {5.0, 3.0}};
+  const Segment middle{{-0.5, 3.02}, {4.5, 2.98}};
+  EXPECT_NEAR(gapAlongLine(left, right, kWall), 4.0, 1e-12);    // 0 .. 4 apart
+  EXPECT_NEAR(gapAlongLine(left, middle, kWall), -0.5, 1e-12);  // overlapping by 0.5 m
+}
+
+TEST(SlamLineExtent, GrownExtentIsTheUnionOnTheLine)
+{
+  const Segment seen{{0.0, 3.0}, {1.0, 3.0}};
+  const Segment next{{0.8, 3.1}, {2.5, 2.9}};  // off the line by 0.1 m: projected onto it
+  const Segment grown = grownExtent(seen, next, kWall);
+  const double x0 = std::min(grown.a.x(), grown.b.x()), x1 = std::max(grown.a.x(), grown.b.x());
+  EXPECT_NEAR(x0, 0.0, 1e-12);
+  EXPECT_NEAR(x1, 2.5, 1e-12);
+  EXPECT_NEAR(grown.a.y(), 3.0, 1e-12);
+  EXPECT_NEAR(grown.b.y(), 3.0, 1e-12);
+}
+
+TEST(SlamTentativeLandmarks, ConfirmsAfterTheConfiguredSightingsOnly)
+{
+  TentativeGates gates;
+  gates.confirmations = 3;
+  TentativeLandmarks list(gates);
+  const Segment none;
+  EXPECT_FALSE(list.observe(LandmarkType::Point, {1.0, 1.0}, none, 0));
+  EXPECT_FALSE(list.observe(LandmarkType::Point, {1.05, 1.0}, none, 1));
+  // Another point 1 m away is a different candidate, not a confirmation.
+  EXPECT_FALSE(list.observe(LandmarkType::Point, {2.0, 1.0}, none, 1));
+  const auto confirmed = list.observe(LandmarkType::Point, {0.97, 1.0}, none, 2);
+  ASSERT_TRUE(confirmed.has_value());
+  EXPECT_EQ(confirmed->observations, 3);
+  EXPECT_NEAR(confirmed->params.x(), (1.0 + 1.05 + 0.97) / 3, 1e-12);  // running mean
+  EXPECT_EQ(list.candidates().size(), 1u);                               // the other one is left
+  list.expire(2 + std::size_t(gates.maxAgeSteps) + 1);
+  EXPECT_TRUE(list.candidates().empty());
+}
+
+TEST(SlamTentativeLandmarks, CollinearButDistantWallPiecesStaySeparate)
+{
+  TentativeGates gates;
+  gates.confirmations = 2;
+  gates.lineExtentGapM = 0.5;
+  TentativeLandmarks list(gates);
+  EXPECT_FALSE(list.observe(LandmarkType::Line, kWall, {{-1.0, 3.0}, {0.0, 3.0}}, 0));
+  // Same (rho, alpha) but 4 m further along the wall: another piece of wall (another room's
+  // side of a doorway), so it must not confirm the first.
+  EXPECT_FALSE(list.observe(LandmarkType::Line, kWall, {{4.0, 3.0}, {5.0, 3.0}}, 1));
+  EXPECT_EQ(list.candidates().size(), 2u);
+  EXPECT_TRUE(list.observe(LandmarkType::Line, kWall, {{0.2, 3.0}, {0.9, 3.0}}, 2).has_value());
+}

@@ -1,0 +1,67 @@
+// The [slam] and [odometry_noise] sections: defaults equal config/default.ini, strict reading.
+
+#include <sonarslam/core/option_reader.h>
+#include <sonarslam/slam/odometry_noise_options.h>
+#include <sonarslam/slam/slam_options.h>
+
+#include <mrpt/config/CConfigFile.h>
+#include <mrpt/config/CConfigFileMemory.h>
+#include <gtest/gtest.h>
+
+using namespace sonarslam;
+using namespace sonarslam::slam;
+
+namespace
+{
+const std::string kDefaultIni = std::string(SONARSLAM_SOURCE_DIR) + "/config/default.ini";
+}
+
+TEST(SlamOptions, DefaultsInCodeEqualDefaultIni)
+{
+  mrpt::config::CConfigFile file(kDefaultIni);
+  SlamOptions fromFile;
+  fromFile.loadFromConfigFile(file, "slam");
+  mrpt::config::CConfigFileMemory codeDefaults, fileValues;
+  SlamOptions{}.saveToConfigFile(codeDefaults, "slam");
+  fromFile.saveToConfigFile(fileValues, "slam");
+  EXPECT_EQ(codeDefaults.getContent(), fileValues.getContent());
+  // Every key the code knows is written in the file (none left to the code's default).
+  std::vector<std::string> keys;
+  codeDefaults.getAllKeys("slam", keys);
+  for (const auto& k : keys) EXPECT_TRUE(file.keyExists("slam", k)) << k;
+
+  OdometryNoiseOptions noiseFromFile;
+  noiseFromFile.loadFromConfigFile(file, "odometry_noise");
+  mrpt::config::CConfigFileMemory noiseCode, noiseFile;
+  OdometryNoiseOptions{}.saveToConfigFile(noiseCode, "odometry_noise");
+  noiseFromFile.saveToConfigFile(noiseFile, "odometry_noise");
+  EXPECT_EQ(noiseCode.getContent(), noiseFile.getContent());
+}
+
+TEST(SlamOptions, UnknownKeysAndOutOfRangeValuesAreErrors)
+{
+  mrpt::config::CConfigFileMemory typo(std::string("[slam]\nconfirmation = 3\n"));
+  SlamOptions o;
+  EXPECT_THROW(o.loadFromConfigFile(typo, "slam"), ConfigError);
+  mrpt::config::CConfigFileMemory range(std::string("[slam]\njoint_chi2_probability = 1.0\n"));
+  EXPECT_THROW(o.loadFromConfigFile(range, "slam"), ConfigError);
+  mrpt::config::CConfigFileMemory method(std::string("[slam]\nupdate_method = magic\n"));
+  EXPECT_THROW(o.loadFromConfigFile(method, "slam"), ConfigError);
+  mrpt::config::CConfigFileMemory floor(std::string("[odometry_noise]\nsigma_xy_min = 0\n"));
+  OdometryNoiseOptions n;
+  EXPECT_THROW(n.loadFromConfigFile(floor, "odometry_noise"), ConfigError);
+}
+
+TEST(SlamOdometryNoise, ModelFollowsItsFormula)
+{
+  OdometryNoiseModel m;  // 0.02 m/m, 0.02 rad/rad, 0.0175 rad/m, floors 0.001 m, 0.0005 rad
+  // 1 m straight: sigma_xy = 0.02, sigma_theta = 0.0175.
+  const Eigen::Matrix3d c = m.incrementCovariance(0.6, 0.8, 0.0);
+  EXPECT_NEAR(std::sqrt(c(0, 0)), 0.02, 1e-15);
+  EXPECT_NEAR(std::sqrt(c(2, 2)), 0.0175, 1e-15);
+  // Turning on the spot by 0.5 rad: the xy floor, and 0.02 * 0.5 = 0.01 rad.
+  const Eigen::Matrix3d t = m.incrementCovariance(0.0, 0.0, -0.5);
+  EXPECT_NEAR(std::sqrt(t(1, 1)), 0.001, 1e-15);
+  EXPECT_NEAR(std::sqrt(t(2, 2)), 0.01, 1e-15);
+  EXPECT_DOUBLE_EQ(t(0, 1), 0.0);
+}
