@@ -107,6 +107,27 @@ TEST(SimHomeLike, FinalOdometryErrorIsAboutThePapersTableOne)
   EXPECT_LE(headingErrorDeg, 15.0);
 }
 
+TEST(SimHomeLike, OdometryErrorStaysInTheBoundsForOtherSeedsToo)
+{
+  // The systematic errors (wheelbase 0.5 % long, wheel radii 0.02 % apart) set the figures;
+  // the slip noise only moves them a little, so the bounds hold whatever the seed.
+  const auto& scenario = homeLike().scenario;
+  for (std::uint64_t seed = 2; seed <= 6; ++seed)
+  {
+    const auto final = simulate(scenario, seed).back();
+    const double headingErrorDeg =
+        radToDeg(std::abs(angleDifference(final.odometry.phi, final.truth->phi)));
+    EXPECT_GE(headingErrorDeg, 5.0) << seed;
+    EXPECT_LE(headingErrorDeg, 15.0) << seed;
+    for (double errorMm : {1000 * std::abs(final.odometry.x - final.truth->x),
+                           1000 * std::abs(final.odometry.y - final.truth->y)})
+    {
+      EXPECT_GE(errorMm, 100.0) << seed;
+      EXPECT_LE(errorMm, 500.0) << seed;
+    }
+  }
+}
+
 /// True when no point reflector (corner, edge, pole) lies within `cone` of the axis of sensor
 /// `index` and nearer than `range`: nothing but the wall can answer first. Pure geometry.
 bool beamClearOfPointReflectors(const World& world, const SonarRing& ring, std::size_t index,

@@ -1,4 +1,5 @@
 // Scenario files: the committed ones load, and bad input is a clear error naming file and key.
+#include <sonarslam/core/angle.h>
 #include <sonarslam/sim/scenario.h>
 
 #include <gtest/gtest.h>
@@ -105,6 +106,33 @@ TEST(SimScenario, PioneerRingIsTheNonUniformP3dxRing)
   EXPECT_NEAR(s7.onRobot.phi, s8.onRobot.phi, 1e-12);
   EXPECT_NEAR(s7.onRobot.x, 0.069, 1e-12);
   EXPECT_NEAR(s8.onRobot.x, -0.157, 1e-12);
+}
+
+TEST(SimScenario, PioneerCorridorDoorwayIsSilentAndDoorFramesEcho)
+{
+  const auto scenario = Scenario::fromFile(kScenarioDir + "pioneer_corridor.ini");
+  const auto& physics = scenario.physics();
+  // Looking up through the open doorway (x from 2 to 3 in the upper wall): nothing behind it.
+  EXPECT_FALSE(physics.firstEcho(scenario.world(), {2.5, 1.0, degToRad(90)}));
+  // Looking up at the wall beside it: the wall, 1 m away.
+  const auto wall = physics.firstEcho(scenario.world(), {1.0, 1.0, degToRad(90)});
+  ASSERT_TRUE(wall);
+  EXPECT_NEAR(wall->range, 1.0, 1e-12);
+  // Looking down at the first recessed door (x from 3 to 3.9, 0.15 m deep) from 1 m: its
+  // back face at 1.15 m.
+  const auto door = physics.firstEcho(scenario.world(), {3.45, 1.0, degToRad(-90)});
+  ASSERT_TRUE(door);
+  EXPECT_NEAR(door->range, 1.15, 1e-12);
+  // The door frame's edges are convex edges, the recess's inner corners concave ones.
+  std::size_t edges = 0, corners = 0;
+  for (const auto& r : scenario.world().pointReflectors())
+  {
+    edges += r.kind == ReflectorKind::ConvexEdge;
+    corners += r.kind == ReflectorKind::ConcaveCorner;
+  }
+  // 4 recessed doors x (2 edges + 2 corners), the doorway's 2 free ends, 4 corridor corners.
+  EXPECT_EQ(edges, 4u * 2u + 2u);
+  EXPECT_EQ(corners, 4u * 2u + 4u);
 }
 
 TEST(SimScenarioErrors, TypoInAKeyNamesFileSectionAndKey)
