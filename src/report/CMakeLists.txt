@@ -1,0 +1,28 @@
+# The comparison report: result-folder readers, a small OpenCV plotting layer (plot/), one
+# source file per figure (figures/), the HTML/Markdown document and the .3Dscene export.
+# OpenCV and MRPT's opengl module stay private: no public header includes them.
+set(report_sources
+  csv_table.cpp map_json.cpp innovations_csv.cpp pose_covariance_csv.cpp detected_features.cpp
+  result_folder.cpp trajectory_error.cpp world_to_pixel.cpp true_world.cpp
+  json_values.cpp metrics_sections.cpp document_sections.cpp
+  html_renderer.cpp markdown_renderer.cpp scene_export.cpp report_writer.cpp
+  plot/style.cpp plot/axes.cpp plot/legend.cpp plot/primitives.cpp
+  figures/figure_context.cpp figures/world_layers.cpp figures/panels.cpp
+  figures/map_figure.cpp figures/trajectories_figure.cpp figures/innovations_figure.cpp
+  figures/pose_error_figure.cpp figures/detections_figure.cpp)
+
+# The true world of a simulated log comes from the sim stage's scenario parser, when the
+# build has it.
+if(TARGET sonarslam_sim AND EXISTS "${PROJECT_SOURCE_DIR}/include/sonarslam/sim/scenario.h")
+  list(APPEND report_sources scenario_world.cpp)
+  set(report_sim sonarslam::sim)
+else()
+  list(APPEND report_sources scenario_world_unavailable.cpp)
+  set(report_sim "")
+endif()
+
+sonarslam_add_stage(report
+  SOURCES ${report_sources}
+  LINK sonarslam::core sonarslam::io nlohmann_json::nlohmann_json
+  PRIVATE_LINK ${report_sim} ${OpenCV_LIBS} Eigen3::Eigen mrpt::opengl mrpt::math)
+target_include_directories(sonarslam_report PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")

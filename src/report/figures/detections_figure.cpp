@@ -1,0 +1,64 @@
+// detections.png: what the detectors reported, placed in the world with the odometry pose.
+
+#include "figures/figures.h"
+#include "figures/world_layers.h"
+#include "plot/axes.h"
+#include "plot/legend.h"
+#include "plot/primitives.h"
+#include "plot/style.h"
+
+#include <sonarslam/report/detected_features.h>
+
+namespace sonarslam::report
+{
+FigureOutcome drawDetectionsFigure(const FigureContext& context)
+{
+  FigureOutcome outcome{"detections.png", std::nullopt, ""};
+  if (!context.folder.features)
+  {
+    outcome.omittedBecause = "features.csv is not in the result folder";
+    return outcome;
+  }
+  const DetectedFeatures features = worldFeatures(*context.folder.features);
+  if (!features.hasWorldColumns)
+  {
+    outcome.omittedBecause = "features.csv has no world-frame columns (world_x, world_y or "
+                             "world_x0, world_y0, world_x1, world_y1)";
+    return outcome;
+  }
+  Bounds bounds;
+  if (context.world) includeWorld(bounds, *context.world);
+  for (const auto& p : features.points) bounds.include(p.x, p.y);
+  for (const auto& line : features.lines)
+    for (const auto& end : line) bounds.include(end.x, end.y);
+  const WorldToPixel transform = mapTransform(bounds);
+
+  cv::Mat image = plot::blankFigure();
+  plot::drawTitle(image, "Feature detections in the world frame");
+  plot::drawAxes(image, transform, "x [m]", "y [m]");
+  std::vector<plot::LegendEntry> legend;
+  if (context.world)
+  {
+    drawTrueWorld(image, transform, *context.world);
+    legend.push_back({"true walls", plot::kTrueWorld, plot::Marker::Line});
+    legend.push_back({"true point reflectors", plot::kTrueWorld, plot::Marker::Square});
+  }
+  for (const auto& line : features.lines)
+    plot::drawSegment(image, transform, line[0], line[1], plot::kLineDetection, 2);
+  for (const auto& p : features.points) plot::drawDot(image, transform, p, 3, plot::kPointDetection);
+  legend.push_back({"line features", plot::kLineDetection, plot::Marker::Line});
+  legend.push_back({"point features", plot::kPointDetection, plot::Marker::Dot});
+  const std::string caption =
+      "Every feature of features.csv placed with the odometry pose of its step: " +
+      std::to_string(features.points.size()) + " point features (blue dots) and " +
+      std::to_string(features.lines.size()) +
+      " line features (green segments); odometry drift spreads them over the run. " +
+      describeWorld(context.world, context.worldUnknownBecause) + ".";
+  plot::drawScaleBar(image, transform);
+  plot::drawLegend(image, legend);
+  plot::writePng(context.outputPath(outcome.file), image);
+  outcome.figure = Figure{outcome.file, "Feature detections", caption};
+  return outcome;
+}
+
+}  // namespace sonarslam::report

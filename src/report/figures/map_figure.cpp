@@ -1,0 +1,63 @@
+// map.png: the estimated maps over the true world.
+
+#include "figures/figures.h"
+#include "figures/world_layers.h"
+#include "plot/axes.h"
+#include "plot/legend.h"
+#include "plot/primitives.h"
+#include "plot/style.h"
+
+namespace sonarslam::report
+{
+FigureOutcome drawMapFigure(const FigureContext& context)
+{
+  const ResultFolder& folder = context.folder;
+  FigureOutcome outcome{"map.png", std::nullopt, ""};
+  if (!folder.ekfMap && !folder.smoothedMap)
+  {
+    outcome.omittedBecause = "neither map.json nor smoothed_map.json is in the result folder";
+    return outcome;
+  }
+  Bounds bounds;
+  if (context.world) includeWorld(bounds, *context.world);
+  if (folder.ekfMap) includeLandmarks(bounds, *folder.ekfMap);
+  if (folder.smoothedMap) includeLandmarks(bounds, *folder.smoothedMap);
+  const WorldToPixel transform = mapTransform(bounds);
+
+  cv::Mat image = plot::blankFigure();
+  plot::drawTitle(image, "Landmark map");
+  plot::drawAxes(image, transform, "x [m]", "y [m]");
+  std::vector<plot::LegendEntry> legend;
+  if (context.world)
+  {
+    drawTrueWorld(image, transform, *context.world);
+    legend.push_back({"true walls", plot::kTrueWorld, plot::Marker::Line});
+    legend.push_back({"true point reflectors", plot::kTrueWorld, plot::Marker::Square});
+  }
+  std::string caption = "Landmarks in the world frame; points with their 2-sigma ellipses, lines "
+                        "drawn along the extent that was seen. ";
+  if (folder.ekfMap)
+  {
+    drawLandmarks(image, transform, *folder.ekfMap, plot::kMapEkf);
+    legend.push_back({"EKF landmarks (map.json)", plot::kMapEkf, plot::Marker::Dot});
+    caption += "EKF map (magenta): " + describeLandmarks(*folder.ekfMap) + ". ";
+  }
+  else
+    caption += "No EKF map (map.json missing). ";
+  if (folder.smoothedMap)
+  {
+    drawLandmarks(image, transform, *folder.smoothedMap, plot::kMapSmoother);
+    legend.push_back({"smoothed landmarks", plot::kMapSmoother, plot::Marker::Dot});
+    caption += "Smoothed map (orange): " + describeLandmarks(*folder.smoothedMap) + ". ";
+  }
+  else
+    caption += "No smoothed map (smoothed_map.json missing). ";
+  caption += describeWorld(context.world, context.worldUnknownBecause) + ".";
+  plot::drawScaleBar(image, transform);
+  plot::drawLegend(image, legend);
+  plot::writePng(context.outputPath(outcome.file), image);
+  outcome.figure = Figure{outcome.file, "Landmark map", caption};
+  return outcome;
+}
+
+}  // namespace sonarslam::report

@@ -1,0 +1,98 @@
+#include "figures/world_layers.h"
+#include "plot/primitives.h"
+#include "plot/style.h"
+
+#include <sonarslam/report/figure.h>
+
+namespace sonarslam::report
+{
+void includeWorld(Bounds& bounds, const TrueWorld& world)
+{
+  for (const auto& wall : world.walls)
+  {
+    bounds.include(wall.from.x, wall.from.y);
+    bounds.include(wall.to.x, wall.to.y);
+  }
+  for (const auto& p : world.reflectors) bounds.include(p.x, p.y);
+}
+
+void includeLandmarks(Bounds& bounds, const std::vector<MapLandmark>& landmarks)
+{
+  for (const auto& landmark : landmarks)
+    if (landmark.type == MapLandmark::Type::Point)
+      bounds.include(landmark.params[0], landmark.params[1]);
+    else if (landmark.extent)
+      for (const auto& end : *landmark.extent) bounds.include(end.x, end.y);
+}
+
+void includePoses(Bounds& bounds, const std::vector<io::StampedPose>& poses)
+{
+  for (const auto& sample : poses) bounds.include(sample.pose.x, sample.pose.y);
+}
+
+WorldToPixel mapTransform(const Bounds& bounds)
+{
+  return WorldToPixel::equalAspect(bounds.padded(0.05, 1.0),
+                                   plot::panelArea(kFigureWidth, kFigureHeight, 0, 1));
+}
+
+void drawTrueWorld(cv::Mat& image, const WorldToPixel& transform, const TrueWorld& world)
+{
+  for (const auto& wall : world.walls)
+    plot::drawSegment(image, transform, wall.from, wall.to, plot::kTrueWorld, 4);
+  for (const auto& p : world.reflectors) plot::drawSquare(image, transform, p, 6, plot::kTrueWorld);
+}
+
+void drawLandmarks(cv::Mat& image, const WorldToPixel& transform,
+                   const std::vector<MapLandmark>& landmarks, const cv::Scalar& colour)
+{
+  for (const auto& landmark : landmarks)
+  {
+    if (landmark.type == MapLandmark::Type::Point)
+    {
+      const Point2 p(landmark.params[0], landmark.params[1]);
+      plot::drawDot(image, transform, p, 3, colour);
+      plot::drawCovarianceEllipse(image, transform, p, landmark.covariance, 2.0, colour);
+    }
+    else if (landmark.extent)
+      plot::drawSegment(image, transform, (*landmark.extent)[0], (*landmark.extent)[1], colour, 2);
+  }
+}
+
+void drawTrajectory(cv::Mat& image, const WorldToPixel& transform,
+                    const std::vector<io::StampedPose>& poses, const cv::Scalar& colour,
+                    int thickness)
+{
+  std::vector<Point2> points;
+  for (const auto& sample : poses) points.emplace_back(sample.pose.x, sample.pose.y);
+  plot::drawPolyline(image, transform, points, colour, thickness);
+  if (!points.empty()) plot::drawDot(image, transform, points.back(), 5, colour);
+}
+
+std::string describeLandmarks(const std::vector<MapLandmark>& landmarks)
+{
+  std::size_t points = 0, lines = 0, placeable = 0;
+  for (const auto& landmark : landmarks)
+  {
+    if (landmark.type == MapLandmark::Type::Point)
+      ++points;
+    else
+    {
+      ++lines;
+      if (landmark.extent) ++placeable;
+    }
+  }
+  std::string text = std::to_string(points) + " points, " + std::to_string(lines) + " lines";
+  if (placeable < lines)
+    text += " (" + std::to_string(lines - placeable) + " without an extent, not drawn)";
+  return text;
+}
+
+std::string describeWorld(const TrueWorld* world, const std::string& unknownBecause)
+{
+  if (!world) return "true world not shown (" + unknownBecause + ")";
+  return "true world: " + std::to_string(world->walls.size()) + " walls and " +
+         std::to_string(world->reflectors.size()) + " point reflectors in gold";
+}
+
+}  // namespace sonarslam::report

@@ -1,0 +1,26 @@
+#pragma once
+/// Looking up and printing values of metrics.json and detection.json, whose keys are optional.
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sonarslam::report
+{
+/// The value at a dotted path ("final_pose_error.ekf.x_mm"), or null when any part is absent.
+const nlohmann::json* lookup(const std::optional<nlohmann::json>& document, const std::string& path);
+
+/// A number with up to five significant digits ("218.7", "0.0123", "12"); "-" for NaN.
+std::string formatNumber(double value);
+/// Any JSON value as a table cell: numbers via formatNumber, booleans as yes/no, strings as
+/// they are, short arrays as "[a, b]", objects as "key=value" pairs.
+std::string formatValue(const nlohmann::json& value);
+
+/// Every leaf of `value` as (dotted path, formatted value), in key order; arrays are leaves.
+std::vector<std::pair<std::string, std::string>> flatten(const nlohmann::json& value,
+                                                         const std::string& prefix = "");
+
+}  // namespace sonarslam::report

@@ -1,0 +1,203 @@
+// The whole report from a hand-made result folder: files, figures, and the text.
+
+#include "result_folder_fixture.h"
+
+#include <sonarslam/report/figure.h>
+#include <sonarslam/report/input_error.h>
+#include <sonarslam/report/report_document.h>
+#include <sonarslam/report/report_writer.h>
+#include <sonarslam/report/result_folder.h>
+
+#include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace sonarslam;
+using namespace sonarslam::report;
+namespace fs = std::filesystem;
+
+namespace
+{
+std::string readText(const std::string& path)
+{
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+bool contains(const std::string& text, const std::string& part)
+{
+  return text.find(part) != std::string::npos;
+}
+
+/// Pixels of exactly this colour (B, G, R) in an image.
+int pixelsOfColour(const cv::Mat& image, const cv::Vec3b& colour)
+{
+  int count = 0;
+  for (int v = 0; v < image.rows; ++v)
+    for (int u = 0; u < image.cols; ++u) count += image.at<cv::Vec3b>(v, u) == colour;
+  return count;
+}
+
+const char* kFigures[] = {"map.png", "trajectories.png", "innovations.png", "pose_error.png",
+                          "detections.png"};
+
+ReportInputs withWorld(const std::string& dir)
+{
+  ReportInputs inputs;
+  inputs.folder = dir;
+  inputs.world = test_support::roomWorld();
+  return inputs;
+}
+}  // namespace
+
+TEST(ReportWriter, CompleteFolderGivesEveryFileAndFigureOfTheDocumentedSize)
+{
+  const auto dir = test_support::freshReportFolder("writer_complete");
+  test_support::writeCompleteResultFolder(dir);
+  const ReportSummary summary = writeReport(withWorld(dir));
+  for (const char* file : {"report.html", "report.md", "scene.3Dscene"})
+    EXPECT_TRUE(fs::exists(dir + "/" + file)) << file;
+  ASSERT_EQ(summary.figures.size(), 5u);
+  for (const auto& outcome : summary.figures)
+    EXPECT_TRUE(outcome.figure) << outcome.file << ": " << outcome.omittedBecause;
+  for (const char* file : kFigures)
+  {
+    const cv::Mat image = cv::imread(dir + "/" + file);
+    ASSERT_FALSE(image.empty()) << file << " does not decode";
+    EXPECT_EQ(image.cols, kFigureWidth) << file;
+    EXPECT_EQ(image.rows, kFigureHeight) << file;
+  }
+  // No temporary files of the atomic writes are left behind: 12 inputs (no oracle trajectory)
+  // + 5 figures + scene + 2 documents.
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) files += entry.is_regular_file();
+  EXPECT_EQ(files, 11u + 5u + 1u + 2u);
+}
+
+TEST(ReportWriter, HtmlAndMarkdownShowTheMetricsTheyWereGiven)
+{
+  const auto dir = test_support::freshReportFolder("writer_metrics");
+  test_support::writeCompleteResultFolder(dir);
+  writeReport(withWorld(dir));
+  for (const char* file : {"report.html", "report.md"})
+  {
+    const std::string text = readText(dir + "/" + file);
+    // Table I of this run (metrics.json) and of the paper.
+    for (const char* value : {"123.45", "67.89", "1.2345", "250.5", "310.25", "9.125", "218.7",
+                              "283.4", "9.6", "29.6", "21.5"})
+      EXPECT_TRUE(contains(text, value)) << file << " lacks " << value;
+    // ATE and RPE, consistency (metrics and the innovations counted by the report: 11/12 =
+    // 91.667 %), smoother, detection figures.
+    for (const char* value : {"0.4321", "0.0456", "0.0099", "2.875", "91.667 %", "87.5 %",
+                              "final_cost", "3.25", "0.8125", "angle_rmse_deg", "jcbb_confidence"})
+      EXPECT_TRUE(contains(text, value)) << file << " lacks " << value;
+    for (const char* figure : kFigures) EXPECT_TRUE(contains(text, figure)) << file;
+  }
+  const std::string html = readText(dir + "/report.html");
+  EXPECT_TRUE(contains(html, "<img src=\"map.png\""));
+  EXPECT_TRUE(contains(html, "<style>"));
+  EXPECT_FALSE(contains(html, "<script"));  // self-contained, nothing fetched from the net
+  EXPECT_TRUE(contains(readText(dir + "/report.md"), "![Landmark map](map.png)"));
+}
+
+TEST(ReportWriter, MissingInputLeavesItsFigureOutWithANote)
+{
+  const auto dir = test_support::freshReportFolder("writer_missing");
+  test_support::writeCompleteResultFolder(dir);
+  fs::remove(dir + "/innovations.csv");
+  fs::remove(dir + "/ground_truth.tum");
+  const ReportSummary summary = writeReport(withWorld(dir));
+  EXPECT_FALSE(fs::exists(dir + "/innovations.png"));
+  EXPECT_FALSE(fs::exists(dir + "/pose_error.png"));
+  EXPECT_TRUE(fs::exists(dir + "/map.png"));
+  EXPECT_TRUE(fs::exists(dir + "/trajectories.png"));
+  const std::string html = readText(dir + "/report.html");
+  EXPECT_TRUE(contains(html, "innovations.png left out: innovations.csv is not in the result folder"))
+      << html;
+  EXPECT_TRUE(contains(html, "pose_error.png left out: ground_truth.tum is not in the result"));
+  EXPECT_FALSE(contains(html, "<img src=\"innovations.png\""));
+}
+
+TEST(ReportWriter, EmptyFolderStillGivesAReportThatSaysWhatIsMissing)
+{
+  const auto dir = test_support::freshReportFolder("writer_empty");
+  ReportInputs inputs;
+  inputs.folder = dir;
+  inputs.worldUnknownBecause = "no --rawlog given";
+  const ReportSummary summary = writeReport(inputs);
+  for (const auto& outcome : summary.figures) EXPECT_FALSE(outcome.figure) << outcome.file;
+  EXPECT_EQ(summary.sceneObjects, std::vector<std::string>{"grid"});
+  const std::string md = readText(dir + "/report.md");
+  EXPECT_TRUE(contains(md, "12 result file(s) not found"));
+  EXPECT_TRUE(contains(md, "no --rawlog given"));
+  // The paper's reference rows are there even without figures of this run.
+  EXPECT_TRUE(contains(md, "| Paper: EKF-SLAM | 29.6 | 21.5 | 0.5 |"));
+}
+
+TEST(ReportWriter, MalformedInputIsAnErrorAndWritesNoReport)
+{
+  const auto dir = test_support::freshReportFolder("writer_malformed");
+  test_support::writeCompleteResultFolder(dir);
+  test_support::writeFile(dir, "ekf.tum", "0 1 2\n");
+  ReportInputs inputs;
+  inputs.folder = dir;
+  EXPECT_THROW(writeReport(inputs), ReportInputError);
+  EXPECT_FALSE(fs::exists(dir + "/report.html"));
+}
+
+// The true world is drawn in its own colour (gold, BGR 0,180,230): with the world given,
+// map.png has many pixels of exactly it; without, none (nothing else is drawn in that colour,
+// and anti-aliased edges of other strokes blend towards white, not towards it).
+TEST(ReportWriter, MapShowsTheTrueWorldOnlyWhenKnown)
+{
+  const cv::Vec3b trueWorldGold(0, 180, 230);
+  const auto withDir = test_support::freshReportFolder("writer_world");
+  test_support::writeCompleteResultFolder(withDir);
+  writeReport(withWorld(withDir));
+  EXPECT_GT(pixelsOfColour(cv::imread(withDir + "/map.png"), trueWorldGold), 1000);
+
+  const auto withoutDir = test_support::freshReportFolder("writer_no_world");
+  test_support::writeCompleteResultFolder(withoutDir);
+  ReportInputs inputs;
+  inputs.folder = withoutDir;
+  inputs.worldUnknownBecause = "no --rawlog given";
+  writeReport(inputs);
+  EXPECT_EQ(pixelsOfColour(cv::imread(withoutDir + "/map.png"), trueWorldGold), 0);
+  EXPECT_TRUE(contains(readText(withoutDir + "/report.html"),
+                       "true world not shown (no --rawlog given)"));
+}
+
+// Without final_pose_error in metrics.json, Table I is computed from the files: the last EKF
+// pose (0.05 + 0, 0.05 + 0 rotated by 0.008 rad, heading 0.008 rad after 8 s of 0.001 rad/s
+// drift) against the true final pose (0, 0, 0): |x| = |y| = 50 mm to within the rotation of
+// the origin (which is at (0,0), so none), |theta| = 0.008 rad = 0.45837 deg.
+TEST(ReportWriter, FinalPoseErrorIsComputedFromTheFilesWhenMetricsLackIt)
+{
+  const auto dir = test_support::freshReportFolder("writer_computed_table1");
+  test_support::writeCompleteResultFolder(dir);
+  fs::remove(dir + "/metrics.json");
+  const ResultFolder folder = readResultFolder(dir);
+  ReportInputs inputs;
+  inputs.folder = dir;
+  const Document document = buildDocument(folder, inputs, {}, {"grid"});
+  const auto& section = document.sections.at(1);
+  ASSERT_EQ(section.heading, "Final pose error (the paper's Table I)");
+  const auto& table = std::get<Table>(section.blocks.at(0));
+  bool foundEkf = false;
+  for (const auto& row : table.rows)
+    if (row[0] == "EKF-SLAM")
+    {
+      foundEkf = true;
+      EXPECT_EQ(row[1], "50");
+      EXPECT_EQ(row[2], "50");
+      EXPECT_EQ(row[3], "0.45837");
+      EXPECT_EQ(row[4], "ekf.tum vs ground_truth.tum");
+    }
+  EXPECT_TRUE(foundEkf);
+}
