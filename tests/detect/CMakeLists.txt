@@ -9,3 +9,10 @@ sonarslam_add_test(detect_tests
 
 add_executable(bench_detectors bench_detectors.cpp)
 target_link_libraries(bench_detectors PRIVATE sonarslam::detect benchmark::benchmark)
+
+# Scenario-level figures and the kf-slam check need the simulator and the scoring.
+if(TARGET sonarslam_sim AND TARGET sonarslam_eval)
+  sonarslam_add_test(detect_scenario_tests
+    SOURCES scenario_figures_test.cpp kf_slam_interop_test.cpp
+    LINK sonarslam::detect sonarslam::sim sonarslam::eval mrpt::config)
+endif()

@@ -1,0 +1,136 @@
+// Scenario-level figures: the paper's ablation and the line fits on the simulated `poles` and
+// `home_like` runs (the scenarios' own seeds, so the same runs as tools/detection_table.sh),
+// scored against the scenarios' ground truth and checked against the goals.
+//
+// Measured at the time of writing (see the detection table in the README / report):
+//   poles:     original 561/565 steps, precision 0.54; stable 335, 0.94; stable+window 405,
+//              0.98; default 401, 1.00, on-wall 0.000
+//   home_like: original on-wall 0.362; stable+window 0.138; default 0.002
+//   lines (default, tangent fit) precision 0.97 / 0.98, offset RMSE 6 mm; centreline 65-74 mm
+#include <gtest/gtest.h>
+#include <sonarslam/detect/feature_detector.h>
+#include <sonarslam/eval/detection_scoring.h>
+#include <sonarslam/sim/scenario.h>
+#include <sonarslam/sim/simulate.h>
+
+#include <mrpt/config/CConfigFile.h>
+
+#include <map>
+#include <string>
+
+using namespace sonarslam;
+
+namespace
+{
+const std::string kSource = SONARSLAM_SOURCE_DIR;
+
+struct SimulatedRun
+{
+  sim::Scenario scenario;
+  std::vector<Step> steps;
+};
+
+const SimulatedRun& simulated(const std::string& name)
+{
+  static std::map<std::string, SimulatedRun> runs;
+  auto it = runs.find(name);
+  if (it == runs.end())
+  {
+    auto scenario = sim::Scenario::fromFile(kSource + "/datasets/scenarios/" + name + ".ini");
+    auto steps = sim::simulate(scenario, scenario.defaultSeed());
+    it = runs.emplace(name, SimulatedRun{std::move(scenario), std::move(steps)}).first;
+  }
+  return it->second;
+}
+
+detect::DetectorOptions configNamed(const std::string& config)
+{
+  mrpt::config::CConfigFile file(kSource + "/config/" + config + ".ini");
+  return detect::DetectorOptions::fromConfig(file);
+}
+
+eval::DetectionScore score(const std::string& scenario, const detect::DetectorOptions& options)
+{
+  const SimulatedRun& run = simulated(scenario);
+  return eval::scoreDetections(detect::detectRun(run.steps, options), run.steps,
+                               run.scenario.world());
+}
+
+eval::DetectionScore score(const std::string& scenario, const std::string& config)
+{
+  return score(scenario, configNamed(config));
+}
+}  // namespace
+
+TEST(DetectScenario, StableIntersectionsReachPrecisionPointNineOnPoles)
+{
+  const auto original = score("poles", "tbf_original").point;
+  const auto stable = score("poles", "tbf_stable").point;
+  // Goal: precision >= 0.9 with improvement 1 (measured 0.94), from 0.54 without it.
+  EXPECT_GE(stable.precision, 0.9);
+  EXPECT_GT(stable.precision, original.precision + 0.2);
+}
+
+TEST(DetectScenario, RobotDisplacementWindowAddsStepsWithAFeatureOnPoles)
+{
+  const auto original = score("poles", "tbf_original").point;
+  const auto stable = score("poles", "tbf_stable").point;
+  const auto window = score("poles", "tbf_stable_window").point;
+  // The goal, 1.6 x the ORIGINAL TBF's steps, is not met: our original TBF reports a
+  // "feature" in 561 of 565 steps because, without the stability test, any two agreeing
+  // crossings pass; most of them are false (precision 0.54). What improvement 2 does is
+  // measured against the row it is added to: the turns in place keep their features
+  // (335 -> 405 steps, 1.21x; the gain is all in the turning segments), at no loss of
+  // precision. Bound: 1.1x, and precision at least that of the stable row.
+  EXPECT_GE(window.stepsWithFeature, 1.1 * stable.stepsWithFeature);
+  EXPECT_GE(window.precision, stable.precision);
+  EXPECT_LT(window.stepsWithFeature, 1.6 * original.stepsWithFeature);  // documents the miss
+}
+
+TEST(DetectScenario, WallRejectionCutsOnWallFractionByEightyPercentOnHomeLike)
+{
+  const auto before = score("home_like", "tbf_stable_window").point;
+  const auto after = score("home_like", "default").point;
+  // Goal: at least an 80% cut (measured 0.138 -> 0.002, 99%).
+  ASSERT_GT(before.onWallFraction, 0.0);
+  EXPECT_LE(after.onWallFraction, 0.2 * before.onWallFraction);
+  // And the remaining detections are real reflectors (measured 0.998).
+  EXPECT_GE(after.precision, 0.95);
+}
+
+TEST(DetectScenario, DefaultPointFeaturesAreAccurate)
+{
+  for (const std::string scenario : {"poles", "home_like"})
+  {
+    const auto point = score(scenario, "default").point;
+    // Precision: the 0.9 goal. RMSE: the detector finds a pole's surface, scoring
+    // compares with its centre line, so a 5 cm pole alone costs 5 cm; 0.08 m leaves 3 cm for
+    // the triangulation (measured 0.053 m on poles, 0.028 m on home_like).
+    EXPECT_GE(point.precision, 0.9) << scenario;
+    EXPECT_LE(point.rmse, 0.08) << scenario;
+    // Recall: most reflectors seen within 3 m are found (measured 0.55 on poles: 6 of 7 poles,
+    // none of the 4 room corners; 0.43 on home_like).
+    EXPECT_GE(point.recall, 0.4) << scenario;
+  }
+}
+
+TEST(DetectScenario, LinePrecisionAndTheTangentFitBeatsTheCentreline)
+{
+  for (const std::string scenario : {"poles", "home_like"})
+  {
+    detect::DetectorOptions options = configNamed("default");
+    options.line.fit = detect::LineFitMethod::Tangent;
+    const auto tangent = score(scenario, options).line;
+    options.line.fit = detect::LineFitMethod::Centerline;
+    const auto centreline = score(scenario, options).line;
+    // Goal: line precision >= 0.9 (measured 0.97 on poles, 0.98 on home_like).
+    EXPECT_GE(tangent.precision, 0.9) << scenario;
+    // Goal: the tangent fit's offset error below the centreline's (measured 6 mm vs 65-74
+    // mm). The centreline points of the side sonars lie on their axes at the perpendicular
+    // range, short of the wall by r (1 - cos 22.5 deg) = 7.6% of r: a bias towards the robot.
+    EXPECT_LT(tangent.offsetRmse, centreline.offsetRmse) << scenario;
+    EXPECT_GT(centreline.offsetMean, 0.03) << scenario;  // in front of the wall
+    EXPECT_LT(std::abs(tangent.offsetMean), 0.01) << scenario;
+    EXPECT_LT(tangent.endpointError, centreline.endpointError) << scenario;
+  }
+}
