@@ -195,6 +195,7 @@ Scenario Scenario::fromText(const std::string& text, const std::string& sourceNa
 
     OptionReader run(config, "scenario");
     scenario.name_ = run.text("name", stem(sourceName));
+    if (scenario.name_.empty()) throw ConfigError(run.where("name") + ": empty name");
     scenario.seed_ = parseSeed(run, scenario.seed_);
     scenario.startTime_ = run.real("start_time", 0.0, 0.0, 1e10);
     scenario.rateHz_ = run.real("rate_hz", 10.0, 0.1, 1000.0);
