@@ -185,6 +185,12 @@ TEST(SmoothCommand, WritesTrajectoryMapAndMetricsAndRunsTheOracleOnASimulatedLog
   EXPECT_EQ(metrics["smoother"]["final_pose_covariance"].size(), 3u);
   EXPECT_GT(metrics["smoother_oracle"]["association_errors"].get<int>(), 0);
   EXPECT_LT(metrics["smoother_oracle"]["final_cost"].get<double>(), 1e-6);
+  // The truth metrics of both: the oracle's trajectory is the truth (to the solver's precision).
+  EXPECT_LT(metrics["ate_rmse_m"]["smoother_oracle"].get<double>(), 1e-6);
+  EXPECT_LT(metrics["final_pose_error"]["smoother_oracle"]["x_mm"].get<double>(), 1e-3);
+  EXPECT_TRUE(metrics["ate_rmse_m"]["smoother"].is_number());
+  EXPECT_TRUE(metrics["rpe_per_m"]["smoother"].is_number());
+  EXPECT_TRUE(metrics["final_pose_error"]["smoother"]["theta_deg"].is_number());
 }
 
 TEST(SmoothCommand, BadInputIsAUsageErrorNamingTheProblem)

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <sonarslam/core/atomic_file.h>
 #include <sonarslam/core/option_reader.h>
+#include <sonarslam/eval/trajectory_metrics.h>
 #include <sonarslam/io/rawlog_reader.h>
 #include <sonarslam/io/tum_writer.h>
 #include <sonarslam/sim/scenario.h>
@@ -127,6 +128,21 @@ nlohmann::json summaryJson(const SmootherResult& result)
   return summary;
 }
 
+/// The trajectory metrics of `name` against the truth, as metrics.json keys:
+/// final_pose_error.<name>.{x_mm,y_mm,theta_deg}, ate_rmse_m.<name> (after SE(2) alignment)
+/// and rpe_per_m.<name> (translational RPE RMSE over 1 m segments, metres per metre).
+nlohmann::json trajectoryMetrics(const std::string& name, const std::vector<Pose2>& estimate,
+                                 const std::vector<Pose2>& truth)
+{
+  const eval::FinalPoseError final = eval::finalPoseError(estimate, truth);
+  const eval::RelativePoseError rpe = eval::relativePoseError(estimate, truth, 1.0);
+  nlohmann::json metrics = {
+      {"final_pose_error", {{name, {{"x_mm", final.xMm}, {"y_mm", final.yMm}, {"theta_deg", final.thetaDeg}}}}},
+      {"ate_rmse_m", {{name, eval::absoluteTrajectoryRmse(estimate, truth)}}}};
+  if (rpe.pairs > 0) metrics["rpe_per_m"] = {{name, rpe.translationRmse}};
+  return metrics;
+}
+
 void writeResult(const SmoothArguments& args, const io::Run& run, const SmootherResult& result,
                  const std::string& trajectoryName, const std::string& mapName)
 {
@@ -209,7 +225,9 @@ nlohmann::json runOracle(const SmoothArguments& args, const SmoothConfiguration&
   entry["association_errors"] = oracle.associationErrors;
   entry["unmatched_observations"] = oracle.unmatched;
   entry["landmarks"] = oracle.landmarks.size();
-  return {{"smoother_oracle", entry}};
+  nlohmann::json metrics = trajectoryMetrics("smoother_oracle", result.poses, *truth);
+  metrics["smoother_oracle"] = entry;
+  return metrics;
 }
 
 void runSmooth(const SmoothArguments& args)
@@ -239,6 +257,7 @@ void runSmooth(const SmoothArguments& args)
   printSummary("smoother", result);
 
   nlohmann::json metrics = {{"smoother", summaryJson(result)}};
+  if (const auto truth = truePoses(run)) metrics.merge_patch(trajectoryMetrics("smoother", result.poses, *truth));
   metrics.merge_patch(runOracle(args, configuration, run, input));
   mergeIntoMetricsJson((fs::path(args.slamDir) / "metrics.json").string(), metrics);
 }
