@@ -16,3 +16,11 @@ if(TARGET sonarslam_sim AND TARGET sonarslam_eval)
     SOURCES scenario_figures_test.cpp kf_slam_interop_test.cpp
     LINK sonarslam::detect sonarslam::sim sonarslam::eval mrpt::config)
 endif()
+
+# `sonarslam detect` end to end (runs the program, so it must be built first).
+if(TARGET sonarslam_sim AND TARGET sonarslam_eval AND TARGET sonarslam_io)
+  sonarslam_add_test(detect_command_tests
+    SOURCES detect_command_test.cpp
+    LINK sonarslam::detect sonarslam::sim sonarslam::eval sonarslam::io nlohmann_json::nlohmann_json)
+  add_dependencies(detect_command_tests sonarslam)
+endif()

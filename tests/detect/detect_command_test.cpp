@@ -1,0 +1,142 @@
+// `sonarslam detect` end to end: a simulated rawlog in, features.csv and detection.json out,
+// with the keys the issue lists and the figures the library computes; bad input is exit 2.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sonarslam/detect/feature_detector.h>
+#include <sonarslam/eval/detection_scoring.h>
+#include <sonarslam/io/rawlog_writer.h>
+#include <sonarslam/sim/scenario.h>
+#include <sonarslam/sim/simulate.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace sonarslam;
+namespace fs = std::filesystem;
+
+namespace
+{
+const fs::path kBinary = fs::path(SONARSLAM_BINARY_DIR) / "bin" / "sonarslam";
+const fs::path kOutput = fs::path(SONARSLAM_BINARY_DIR) / "test_output" / "detect_command";
+
+/// Exit status of the shell command (stdout and stderr to `log`).
+int runCommand(const std::string& arguments, const fs::path& log)
+{
+  const std::string command = kBinary.string() + " " + arguments + " > " + log.string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string readText(const fs::path& path)
+{
+  std::stringstream text;
+  text << std::ifstream(path).rdbuf();
+  return text.str();
+}
+
+/// The poles run as a rawlog with its scenario embedded (what `sonarslam simulate` writes).
+struct PolesRawlog
+{
+  sim::Scenario scenario;
+  std::vector<Step> steps;
+  fs::path path;
+};
+
+const PolesRawlog& polesRawlog()
+{
+  static const PolesRawlog run = [] {
+    auto scenario = sim::Scenario::fromFile(std::string(SONARSLAM_SOURCE_DIR) +
+                                            "/datasets/scenarios/poles.ini");
+    auto steps = sim::simulate(scenario, scenario.defaultSeed());
+    fs::create_directories(kOutput);
+    const fs::path path = kOutput / "poles.rawlog";
+    io::RawlogWriteOptions options;
+    options.scenarioText = scenario.text();
+    io::writeRun(path.string(), steps, options);
+    return PolesRawlog{std::move(scenario), std::move(steps), path};
+  }();
+  return run;
+}
+}  // namespace
+
+TEST(DetectCommand, WritesFeaturesAndScoredFiguresWithTheIssuesKeys)
+{
+  ASSERT_TRUE(fs::exists(kBinary)) << kBinary;
+  const auto& run = polesRawlog();
+  const fs::path out = kOutput / "default";
+  fs::remove_all(out);
+  const std::string config = std::string(SONARSLAM_SOURCE_DIR) + "/config/default.ini";
+  ASSERT_EQ(runCommand("detect --rawlog " + run.path.string() + " --config " + config +
+                           " --out " + out.string(),
+                       kOutput / "default.log"),
+            0)
+      << readText(kOutput / "default.log");
+  const auto json = nlohmann::json::parse(readText(out / "detection.json"));
+  for (const char* key : {"steps_with_feature", "count", "precision", "recall", "rmse_m",
+                          "on_wall_fraction"})
+    EXPECT_TRUE(json["point"].contains(key)) << "point." << key;
+  for (const char* key : {"steps_with_feature", "count", "precision", "angle_rmse_deg",
+                          "offset_rmse_m", "endpoint_error_m"})
+    EXPECT_TRUE(json["line"].contains(key)) << "line." << key;
+  EXPECT_EQ(json["config"]["tbf"]["window_update"], "robot");
+  EXPECT_EQ(json["config"]["line_detector"]["fit"], "tangent");
+
+  // The figures are the library's for the same steps (the rawlog keeps ranges as float, so
+  // counts may differ by a hair: compare within 1%).
+  const auto expected = eval::scoreDetections(
+      detect::detectRun(run.steps, detect::DetectorOptions{}), run.steps, run.scenario.world());
+  EXPECT_EQ(json["steps"], run.steps.size());
+  EXPECT_NEAR(json["point"]["steps_with_feature"].get<double>(), expected.point.stepsWithFeature,
+              0.01 * run.steps.size());
+  EXPECT_NEAR(json["point"]["precision"].get<double>(), expected.point.precision, 0.01);
+  EXPECT_NEAR(json["line"]["precision"].get<double>(), expected.line.precision, 0.01);
+
+  // One CSV row per feature.
+  std::ifstream csv(out / "features.csv");
+  std::string line;
+  std::size_t rows = 0;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("step,time,type,", 0), 0u);
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, json["point"]["count"].get<std::size_t>() + json["line"]["count"].get<std::size_t>());
+}
+
+TEST(DetectCommand, BadConfigIsAUsageErrorNamingTheKey)
+{
+  ASSERT_TRUE(fs::exists(kBinary)) << kBinary;
+  const auto& run = polesRawlog();
+  const fs::path config = kOutput / "typo.ini";
+  std::ofstream(config) << "[tbf]\ntheta_t_dg = 10\n";
+  const fs::path log = kOutput / "typo.log";
+  EXPECT_EQ(runCommand("detect --rawlog " + run.path.string() + " --config " + config.string() +
+                           " --out " + (kOutput / "typo").string(),
+                       log),
+            2);
+  EXPECT_NE(readText(log).find("theta_t_dg"), std::string::npos) << readText(log);
+  EXPECT_FALSE(fs::exists(kOutput / "typo" / "detection.json"));
+
+  EXPECT_EQ(runCommand("detect --rawlog " + run.path.string() + " --config " +
+                           (kOutput / "missing.ini").string() + " --out " +
+                           (kOutput / "missing").string(),
+                       log),
+            2);
+  EXPECT_NE(readText(log).find("missing.ini"), std::string::npos) << readText(log);
+}
+
+TEST(DetectCommand, CorruptRawlogIsAUsageError)
+{
+  ASSERT_TRUE(fs::exists(kBinary)) << kBinary;
+  fs::create_directories(kOutput);
+  const fs::path broken = kOutput / "broken.rawlog";
+  std::ofstream(broken) << "not a rawlog";
+  const fs::path log = kOutput / "broken.log";
+  EXPECT_EQ(runCommand("detect --rawlog " + broken.string() + " --out " +
+                           (kOutput / "broken").string(),
+                       log),
+            2);
+  EXPECT_NE(readText(log).find("broken.rawlog"), std::string::npos) << readText(log);
+}
