@@ -200,7 +200,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
     phase_ = Phase::Update;
     runOneKalmanIteration();
   }
-  finishStep(report, problem);
+  finishStep(report);
   growPairedLineExtents(problem, result, segments);
   ++stepsProcessed_;
   checkHealth(stepsProcessed_ % std::size_t(options_.fullHealthCheckEverySteps) == 0);
@@ -237,6 +237,11 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     u.landmark = problem.predictions()[j].landmark;
     u.measurement = m;
     u.linearisedPrediction = problem.predictions()[j].prediction.h;
+    // The innovation and its bounds before the update (the problem's covariance view is not
+    // valid after the update: adding landmarks reallocates the base class's matrix).
+    u.innovation = problem.innovation(i, j);
+    const Matrix2 S = problem.innovationCovariance(i, j);
+    u.bound2Sigma = Vector2(2 * std::sqrt(S(0, 0)), 2 * std::sqrt(S(1, 1)));
     updateOfLandmark_[u.landmark] = updates_.size();
     updates_.push_back(u);
     updatePairs_.emplace_back(i, j);
@@ -302,17 +307,14 @@ void EkfSlamFilter::handleUnpaired(const AssociationProblem& problem, const Jcbb
   }
 }
 
-void EkfSlamFilter::finishStep(StepReport& report, const AssociationProblem& problem)
+void EkfSlamFilter::finishStep(StepReport& report)
 {
-  for (std::size_t k = 0; k < updates_.size(); ++k)
+  for (const PendingUpdate& u : updates_)
   {
-    const PendingUpdate& u = updates_[k];
-    const auto [i, j] = updatePairs_[k];
     LandmarkInfo& info = landmarks_[u.landmark];
     ++info.observations;
-    const Matrix2 S = problem.innovationCovariance(i, j);
-    report.innovations.push_back({step_, time_, int(u.landmark), info.type, problem.innovation(i, j),
-                                  Vector2(2 * std::sqrt(S(0, 0)), 2 * std::sqrt(S(1, 1)))});
+    report.innovations.push_back(
+        {step_, time_, int(u.landmark), info.type, u.innovation, u.bound2Sigma});
     report.associations.push_back(
         {step_, time_, int(u.landmark), info.type, u.measurement.z, u.measurement.covariance, false});
   }

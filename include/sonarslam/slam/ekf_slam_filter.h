@@ -103,6 +103,8 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<3, 2, 2, 3>
     Measurement measurement;
     Matrix2 whitening = Matrix2::Identity();  ///< T = V^T L^-1 (see the class comment).
     Vector2 linearisedPrediction = Vector2::Zero();  ///< h at association time (unwrapping).
+    Vector2 innovation = Vector2::Zero();            ///< z - h before the update.
+    Vector2 bound2Sigma = Vector2::Zero();           ///< 2 sqrt(S_kk) before the update.
   };
   /// A confirmed candidate entering the map in this step's update.
   struct PendingLandmark
@@ -128,7 +130,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<3, 2, 2, 3>
   void computeWhitening(const AssociationProblem& problem);
   void handleUnpaired(const AssociationProblem& problem, const JcbbResult& result,
                       const std::vector<Segment>& segments, StepReport& report);
-  void finishStep(StepReport& report, const AssociationProblem& problem);
+  void finishStep(StepReport& report);
   void growPairedLineExtents(const AssociationProblem& problem, const JcbbResult& result,
                              const std::vector<Segment>& segments);
   void checkHealth(bool full) const;

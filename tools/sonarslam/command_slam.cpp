@@ -1,0 +1,288 @@
+// sonarslam slam: the detectors and the EKF-SLAM over a rawlog; writes the trajectories (TUM),
+// the map, the associations, the innovations, the pose covariances, the metrics and the
+// effective configuration. With --baseline mrpt, MRPT's stock EKF-SLAM runs on the same point
+// features beside it.
+
+#include "command.h"
+
+#include <nlohmann/json.hpp>
+#include <sonarslam/core/angle.h>
+#include <sonarslam/core/atomic_file.h>
+#include <sonarslam/core/option_reader.h>
+#include <sonarslam/detect/feature_detector.h>
+#include <sonarslam/eval/consistency.h>
+#include <sonarslam/eval/trajectory_metrics.h>
+#include <sonarslam/io/rawlog_reader.h>
+#include <sonarslam/io/tum_writer.h>
+#include <sonarslam/slam/mrpt_stock_baseline.h>
+#include <sonarslam/slam/odometry_noise_options.h>
+#include <sonarslam/slam/output_files.h>
+#include <sonarslam/slam/slam_options.h>
+#include <sonarslam/slam/slam_run.h>
+
+#include <mrpt/config/CConfigFile.h>
+#include <mrpt/config/CConfigFileMemory.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+
+namespace sonarslam::cli
+{
+namespace
+{
+struct SlamArguments
+{
+  std::string rawlog, config, out, baseline;
+};
+
+/// Every section the command uses, read strictly from --config (defaults without it).
+struct EffectiveOptions
+{
+  detect::DetectorOptions detectors;
+  slam::SlamOptions slam;
+  slam::OdometryNoiseOptions odometryNoise;
+  slam::MrptBaselineOptions mrptBaseline;
+
+  void saveTo(mrpt::config::CConfigFileBase& target, bool withBaseline) const
+  {
+    detectors.saveTo(target);
+    slam.saveToConfigFile(target, "slam");
+    odometryNoise.saveToConfigFile(target, "odometry_noise");
+    if (withBaseline) mrptBaseline.saveToConfigFile(target, "slam_mrpt_baseline");
+  }
+};
+
+EffectiveOptions loadOptions(const std::string& path)
+{
+  EffectiveOptions options;
+  if (path.empty()) return options;
+  if (!std::filesystem::is_regular_file(path))
+    throw UsageError("slam: config file " + path + " does not exist");
+  try
+  {
+    mrpt::config::CConfigFile file(path);
+    options.detectors = detect::DetectorOptions::fromConfig(file);
+    options.slam.loadFromConfigFile(file, "slam");
+    options.odometryNoise.loadFromConfigFile(file, "odometry_noise");
+    options.mrptBaseline.loadFromConfigFile(file, "slam_mrpt_baseline");
+  }
+  catch (const ConfigError& e)
+  {
+    throw UsageError(std::string("slam: ") + e.what());
+  }
+  return options;
+}
+
+/// {section: {key: value}} of an INI text, numbers and booleans typed.
+nlohmann::json configAsJson(const mrpt::config::CConfigFileMemory& memory)
+{
+  std::vector<std::string> sections;
+  memory.getAllSections(sections);
+  nlohmann::json json = nlohmann::json::object();
+  for (const auto& section : sections)
+  {
+    std::vector<std::string> keys;
+    memory.getAllKeys(section, keys);
+    for (const auto& key : keys)
+    {
+      const std::string text = memory.read_string(section, key, "");
+      std::size_t used = 0;
+      double number = 0;
+      try
+      {
+        number = std::stod(text, &used);
+      }
+      catch (const std::exception&)
+      {
+        used = 0;
+      }
+      if (text == "true" || text == "false")
+        json[section][key] = text == "true";
+      else if (used == text.size() && used > 0)
+        json[section][key] = number;
+      else
+        json[section][key] = text;
+    }
+  }
+  return json;
+}
+
+std::vector<io::StampedPose> stamped(const std::vector<Step>& steps, const std::vector<Pose2>& poses)
+{
+  std::vector<io::StampedPose> out;
+  for (std::size_t k = 0; k < steps.size(); ++k) out.push_back({steps[k].time, poses[k]});
+  return out;
+}
+
+nlohmann::json finalErrorJson(const eval::FinalPoseError& e)
+{
+  return {{"x_mm", e.xMm}, {"y_mm", e.yMm}, {"theta_deg", e.thetaDeg}};
+}
+
+/// The figures of one estimated trajectory against the truth.
+void addTrajectoryFigures(nlohmann::json& metrics, const std::string& name,
+                          const std::vector<Pose2>& estimate, const std::vector<Pose2>& truth)
+{
+  metrics["final_pose_error"][name] = finalErrorJson(eval::finalPoseError(estimate, truth));
+  metrics["ate_rmse_m"][name] = eval::absoluteTrajectoryRmse(estimate, truth);
+  const eval::RelativePoseError rpe = eval::relativePoseError(estimate, truth, 1.0);
+  metrics["rpe_per_m"][name] = rpe.translationRmse;
+  metrics["rpe_rot_deg_per_m"][name] = rpe.rotationRmseDeg;
+}
+
+struct RunTimes
+{
+  double detectMs = 0, slamMs = 0, baselineMs = 0;
+};
+
+void run(const SlamArguments& args)
+{
+  const EffectiveOptions options = loadOptions(args.config);
+  const bool withBaseline = args.baseline == "mrpt";
+  io::Run input;
+  try
+  {
+    input = io::readRun(args.rawlog);
+  }
+  catch (const io::RawlogError& e)
+  {
+    throw UsageError(std::string("slam: ") + e.what());
+  }
+  const std::vector<Step>& steps = input.steps;
+  std::filesystem::create_directories(args.out);
+  const std::string dir = args.out + "/";
+
+  detect::FeatureDetector detector(options.detectors);
+  slam::SlamRun slamRun(options.slam, options.odometryNoise.model);
+  std::optional<slam::MrptStockBaseline> baseline;
+  if (withBaseline) baseline.emplace(options.mrptBaseline, options.odometryNoise.model);
+  RunTimes times;
+  using Clock = std::chrono::steady_clock;
+  for (const Step& step : steps)
+  {
+    const auto t0 = Clock::now();
+    const detect::StepFeatures features = detector.process(step);
+    const auto t1 = Clock::now();
+    slamRun.process(features);
+    const auto t2 = Clock::now();
+    if (baseline) baseline->process(features);
+    const auto t3 = Clock::now();
+    times.detectMs += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    times.slamMs += std::chrono::duration<double, std::milli>(t2 - t1).count();
+    times.baselineMs += std::chrono::duration<double, std::milli>(t3 - t2).count();
+  }
+
+  std::vector<Pose2> odometry, ekf, truth;
+  for (const Step& s : steps)
+  {
+    odometry.push_back(s.odometry);
+    if (s.truth) truth.push_back(*s.truth);
+  }
+  for (const auto& p : slamRun.trajectory()) ekf.push_back(p.pose);
+  const bool hasTruth = !truth.empty() && truth.size() == steps.size();
+
+  io::writeTum(dir + "odometry.tum", stamped(steps, odometry));
+  io::writeTum(dir + "ekf.tum", stamped(steps, ekf));
+  if (hasTruth) io::writeTum(dir + "ground_truth.tum", stamped(steps, truth));
+  const auto map = slamRun.map();
+  slam::writeMapJson(dir + "map.json", map);
+  slam::writeAssociationsCsv(dir + "associations.csv", slamRun.associations());
+  slam::writeInnovationsCsv(dir + "innovations.csv", slamRun.innovations());
+  slam::writePoseCovarianceCsv(dir + "ekf_covariance.csv", slamRun.trajectory());
+  mrpt::config::CConfigFileMemory effective;
+  options.saveTo(effective, withBaseline);
+  writeTextFileAtomically(dir + "config.ini", effective.getContent());
+
+  const auto& counts = slamRun.counts();
+  nlohmann::json metrics;
+  metrics["steps"] = steps.size();
+  metrics["rawlog"] = args.rawlog;
+  if (hasTruth)
+  {
+    addTrajectoryFigures(metrics, "odometry", odometry, truth);
+    addTrajectoryFigures(metrics, "ekf", ekf, truth);
+    std::vector<double> nees;
+    for (std::size_t k = 0; k < steps.size(); ++k)
+      nees.push_back(eval::poseNees(ekf[k], slamRun.trajectory()[k].covariance, truth[k]));
+    const eval::NeesSummary n = eval::summariseNees(nees);
+    metrics["nees"] = {{"mean", n.mean},
+                       {"lower_bound_95", n.lowerBound},
+                       {"upper_bound_95", n.upperBound},
+                       {"samples", n.samples},
+                       {"fraction_inside_step_bounds", n.fractionInsideStepBounds},
+                       {"step_lower_bound_95", n.stepLowerBound},
+                       {"step_upper_bound_95", n.stepUpperBound},
+                       {"dof", 3},
+                       {"note", "bounds of the mean treat the run's steps as independent samples"}};
+    if (baseline)
+    {
+      std::vector<Pose2> stock;
+      for (const auto& p : baseline->trajectory()) stock.push_back(p.pose);
+      addTrajectoryFigures(metrics, "mrpt_stock", stock, truth);
+    }
+  }
+  std::vector<Eigen::Vector2d> nu, bounds;
+  for (const auto& i : slamRun.innovations())
+  {
+    nu.push_back(i.innovation);
+    bounds.push_back(i.bound2Sigma);
+  }
+  metrics["innovation"] = {{"within_2sigma", eval::fractionWithinBounds(nu, bounds)},
+                           {"updates", slamRun.innovations().size()}};
+  std::size_t points = 0, lines = 0;
+  for (const auto& l : map) (l.type == slam::LandmarkType::Point ? points : lines)++;
+  metrics["landmarks"] = {{"points", points}, {"lines", lines}};
+  if (baseline) metrics["landmarks"]["mrpt_stock_points"] = baseline->landmarkCount();
+  metrics["associations"] = {{"point_updates", counts.pointUpdates},
+                             {"line_updates", counts.lineUpdates},
+                             {"points_initialised", counts.pointsInitialised},
+                             {"lines_initialised", counts.linesInitialised},
+                             {"points_detected", counts.pointsOffered},
+                             {"lines_detected", counts.linesOffered},
+                             {"points_paired", counts.pointsPaired},
+                             {"lines_paired", counts.linesPaired},
+                             {"rows", slamRun.associations().size()}};
+  const double n = double(std::max<std::size_t>(1, steps.size()));
+  metrics["timing"] = {{"ms_per_step", times.slamMs / n}, {"detect_ms_per_step", times.detectMs / n}};
+  if (baseline) metrics["timing"]["mrpt_stock_ms_per_step"] = times.baselineMs / n;
+  metrics["config"] = configAsJson(effective);
+  metrics["config"]["file"] = args.config;
+  writeTextFileAtomically(dir + "metrics.json", metrics.dump(2) + "\n");
+
+  std::printf("slam: %zu steps, %zu point and %zu line landmarks, %zu point and %zu line updates\n",
+              steps.size(), points, lines, counts.pointUpdates, counts.lineUpdates);
+  if (hasTruth)
+  {
+    const auto& e = metrics["final_pose_error"];
+    for (const char* name : {"odometry", "ekf", "mrpt_stock"})
+      if (e.contains(name))
+        std::printf("final pose error %-10s x %7.1f mm  y %7.1f mm  theta %5.2f deg  ATE %.3f m\n", name,
+                    e[name]["x_mm"].get<double>(), e[name]["y_mm"].get<double>(),
+                    e[name]["theta_deg"].get<double>(), metrics["ate_rmse_m"][name].get<double>());
+  }
+  std::printf("wrote %s\n", args.out.c_str());
+}
+
+const CommandRegistration registration{"slam", [](CLI::App& program) {
+  auto* command = program.add_subcommand(
+      "slam", "Run the point and line detectors and the EKF-SLAM (JCBB association) over a "
+              "rawlog; write trajectories, map, associations, innovations and metrics");
+  auto args = std::make_shared<SlamArguments>();
+  command->add_option("--rawlog", args->rawlog, "Input rawlog (either MRPT format)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("--config", args->config,
+                      "INI file with the [tbf], [wall_rejection], [line_detector], [slam], "
+                      "[odometry_noise] and [slam_mrpt_baseline] sections (default: built-in "
+                      "defaults, equal to config/default.ini)");
+  command->add_option("--out", args->out, "Output folder")->required();
+  command->add_option("--baseline", args->baseline,
+                      "Also run a peer on the same point features: 'mrpt' = MRPT's stock "
+                      "CRangeBearingKFSLAM2D with JCBB")
+      ->check(CLI::IsMember({"mrpt"}));
+  command->callback([=] { run(*args); });
+}};
+}  // namespace
+}  // namespace sonarslam::cli
