@@ -110,19 +110,33 @@ std::optional<FeatureKey> matchLine(const Association& a, const Pose2& truePose,
   return best;
 }
 
-/// The EKF's association errors: rows whose true feature is not their EKF landmark's majority.
-std::size_t countAssociationErrors(const std::vector<std::pair<int, FeatureKey>>& ekfAndTrue)
+/// How the EKF's landmarks relate to the true features their rows point at.
+struct EkfLandmarkAudit
+{
+  std::size_t associationErrors = 0;    ///< Rows not pointing at their landmark's majority.
+  std::size_t duplicatedLandmarks = 0;  ///< Landmarks sharing their majority with another.
+};
+
+EkfLandmarkAudit auditEkfLandmarks(const std::vector<std::pair<int, FeatureKey>>& ekfAndTrue)
 {
   std::map<int, std::map<FeatureKey, std::size_t>> votes;
   for (const auto& [ekfId, key] : ekfAndTrue) ++votes[ekfId][key];
-  std::size_t errors = 0;
+  EkfLandmarkAudit audit;
+  std::map<FeatureKey, std::size_t> landmarksPerFeature;
   for (const auto& [ekfId, counts] : votes)
   {
     std::size_t total = 0, majority = 0;
-    for (const auto& [key, n] : counts) total += n, majority = std::max(majority, n);
-    errors += total - majority;
+    const FeatureKey* majorityFeature = nullptr;
+    for (const auto& [key, n] : counts)
+    {
+      total += n;
+      if (n > majority) majority = n, majorityFeature = &key;
+    }
+    audit.associationErrors += total - majority;
+    ++landmarksPerFeature[*majorityFeature];
   }
-  return errors;
+  for (const auto& [key, landmarks] : landmarksPerFeature) audit.duplicatedLandmarks += landmarks - 1;
+  return audit;
 }
 }  // namespace
 
@@ -178,7 +192,9 @@ OracleAssociations assignTrueAssociations(const std::vector<Association>& associ
     relabelled.landmarkId = id;
     oracle.associations.push_back(relabelled);
   }
-  oracle.associationErrors = countAssociationErrors(ekfAndTrue);
+  const EkfLandmarkAudit audit = auditEkfLandmarks(ekfAndTrue);
+  oracle.associationErrors = audit.associationErrors;
+  oracle.duplicatedLandmarks = audit.duplicatedLandmarks;
   return oracle;
 }
 

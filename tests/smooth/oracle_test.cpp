@@ -73,6 +73,7 @@ TEST(SmoothOracle, MatchesEveryExactObservationToItsTrueFeature)
   EXPECT_EQ(oracle.associations.size(), run.ekfProblem.associations.size());
   // Every row whose EKF label was merged into reflector 0 belongs to reflector 1 really.
   EXPECT_EQ(oracle.associationErrors, run.mergedRows);
+  EXPECT_EQ(oracle.duplicatedLandmarks, 0u);
   const auto truthRows = exactObservations(run.truth, run.world);
   for (std::size_t i = 0; i < truthRows.size(); ++i)
   {
@@ -109,6 +110,20 @@ TEST(SmoothOracle, RecoversTheTruthOnANoiseFreeLogWhereTheEkfAssociationsDoNot)
       EXPECT_NEAR(result.landmarks[i].params[0], p.x, 1e-6);
       EXPECT_NEAR(result.landmarks[i].params[1], p.y, 1e-6);
     }
+}
+
+// Reflector 2's rows split between its own EKF landmark and a second one from step 12 on: the
+// map holds it twice (one duplicate), but every row still points at its landmark's feature.
+TEST(SmoothOracle, CountsLandmarksTheEkfMappedTwice)
+{
+  const NoiseFreeRun run;
+  std::vector<Association> rows = run.ekfProblem.associations;
+  for (auto& a : rows)
+    if (a.type == LandmarkType::Point && a.landmarkId == 2 && a.step >= 12) a.landmarkId = 50;
+  const OracleAssociations oracle =
+      assignTrueAssociations(rows, run.truth, run.ekfProblem.initialPoses, run.world, {});
+  EXPECT_EQ(oracle.duplicatedLandmarks, 1u);
+  EXPECT_EQ(oracle.associationErrors, run.mergedRows) << "the split adds no wrong row";
 }
 
 TEST(SmoothOracle, FalseDetectionsAreLeftOut)

@@ -220,9 +220,11 @@ nlohmann::json runOracle(const SmoothArguments& args, const SmoothConfiguration&
   writeResult(args, run, result, "smoother_oracle.tum", "smoothed_map_oracle.json");
   printSummary("oracle", result);
   std::cout << "oracle: " << oracle.associationErrors << " EKF association errors, "
-            << oracle.unmatched << " observations of no true feature\n";
+            << oracle.duplicatedLandmarks << " duplicated EKF landmarks, " << oracle.unmatched
+            << " observations of no true feature\n";
   nlohmann::json entry = summaryJson(result);
   entry["association_errors"] = oracle.associationErrors;
+  entry["duplicated_landmarks"] = oracle.duplicatedLandmarks;
   entry["unmatched_observations"] = oracle.unmatched;
   entry["landmarks"] = oracle.landmarks.size();
   nlohmann::json metrics = trajectoryMetrics("smoother_oracle", result.poses, *truth);

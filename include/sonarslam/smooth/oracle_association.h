@@ -55,6 +55,9 @@ struct OracleAssociations
   /// Matched rows whose true feature is not the one most rows of their EKF landmark point
   /// at: the EKF's association errors, as the oracle sees them.
   std::size_t associationErrors = 0;
+  /// EKF landmarks beyond the first whose rows mostly point at a true feature another EKF
+  /// landmark already stands for (the map holds that feature twice or more).
+  std::size_t duplicatedLandmarks = 0;
 };
 
 /// Matches every row to the true feature its measurement points at (placed with the true pose
