@@ -1,7 +1,6 @@
 #include <sonarslam/report/csv_table.h>
 #include <sonarslam/report/input_error.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -114,15 +113,24 @@ std::optional<double> CsvTable::optionalNumber(std::size_t row, std::size_t colu
   return number(row, column);
 }
 
-double CsvTable::number(std::size_t row, std::size_t column) const
+double CsvTable::anyNumber(std::size_t row, std::size_t column) const
 {
   const std::string& cell = text(row, column);
-  errno = 0;
   char* end = nullptr;
   const double value = std::strtod(cell.c_str(), &end);
-  if (cell.empty() || end != cell.c_str() + cell.size() || errno == ERANGE || !std::isfinite(value))
+  if (cell.empty() || end != cell.c_str() + cell.size())
     throw ReportInputError(path_ + ":" + std::to_string(lines_[row]) + ": column '" +
-                           header_[column] + "': '" + cell + "' is not a finite number");
+                           header_[column] + "': '" + cell + "' is not a number");
+  return value;
+}
+
+double CsvTable::number(std::size_t row, std::size_t column) const
+{
+  const double value = anyNumber(row, column);
+  if (!std::isfinite(value))
+    throw ReportInputError(path_ + ":" + std::to_string(lines_[row]) + ": column '" +
+                           header_[column] + "': '" + text(row, column) +
+                           "' is not a finite number");
   return value;
 }
 

@@ -32,7 +32,11 @@ std::optional<std::vector<std::size_t>> columnsOf(const CsvTable& table,
 DetectedFeatures worldFeatures(const CsvTable& table)
 {
   const auto pointColumns = columnsOf(table, {"world_x", "world_y"});
-  const auto lineColumns = columnsOf(table, {"world_x0", "world_y0", "world_x1", "world_y1"});
+  // The contract's names, or those `sonarslam detect` writes.
+  auto lineColumns = columnsOf(table, {"world_x0", "world_y0", "world_x1", "world_y1"});
+  if (!lineColumns)
+    lineColumns =
+        columnsOf(table, {"world_end_a_x", "world_end_a_y", "world_end_b_x", "world_end_b_y"});
   const auto typeColumn = table.column("type");
   DetectedFeatures features;
   features.hasWorldColumns = pointColumns || lineColumns;

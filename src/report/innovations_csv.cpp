@@ -7,14 +7,14 @@
 
 namespace sonarslam::report
 {
-std::vector<InnovationRow> readInnovations(const std::string& path)
+InnovationLog readInnovations(const std::string& path)
 {
   const CsvTable table = CsvTable::read(path);
   const std::size_t step = table.requiredColumn("step"), time = table.requiredColumn("time"),
                     id = table.requiredColumn("landmark_id"), type = table.requiredColumn("type");
   const std::size_t nu[2] = {table.requiredColumn("nu0"), table.requiredColumn("nu1")};
   const std::size_t bound[2] = {table.requiredColumn("bound0"), table.requiredColumn("bound1")};
-  std::vector<InnovationRow> rows;
+  InnovationLog log;
   for (std::size_t r = 0; r < table.rowCount(); ++r)
   {
     const auto where = path + ":" + std::to_string(table.lineOf(r)) + ": ";
@@ -28,15 +28,20 @@ std::vector<InnovationRow> readInnovations(const std::string& path)
     row.type = table.text(r, type);
     if (row.type != "point" && row.type != "line")
       throw ReportInputError(where + "type must be 'point' or 'line', not '" + row.type + "'");
+    bool finite = true;
     for (int k = 0; k < 2; ++k)
     {
-      row.innovation[k] = table.number(r, nu[k]);
-      row.bound2Sigma[k] = table.number(r, bound[k]);
+      row.innovation[k] = table.anyNumber(r, nu[k]);
+      row.bound2Sigma[k] = table.anyNumber(r, bound[k]);
+      finite = finite && std::isfinite(row.innovation[k]) && std::isfinite(row.bound2Sigma[k]);
       if (row.bound2Sigma[k] < 0) throw ReportInputError(where + "negative bound");
     }
-    rows.push_back(row);
+    if (finite)
+      log.rows.push_back(row);
+    else
+      log.nonFiniteLines.push_back(table.lineOf(r));
   }
-  return rows;
+  return log;
 }
 
 double fractionWithinBounds(const std::vector<InnovationRow>& rows, const std::string& type)

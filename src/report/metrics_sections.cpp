@@ -54,6 +54,18 @@ std::optional<std::array<double, 3>> finalErrorFromFiles(const Trajectory& traje
 std::vector<std::string> row(std::initializer_list<std::string> cells) { return cells; }
 }  // namespace
 
+std::string nonFiniteNote(const InnovationLog& log)
+{
+  std::string lines;
+  for (std::size_t i = 0; i < log.nonFiniteLines.size() && i < 10; ++i)
+    lines += (i ? ", " : "") + std::to_string(log.nonFiniteLines[i]);
+  if (log.nonFiniteLines.size() > 10) lines += ", ...";
+  return std::to_string(log.nonFiniteLines.size()) +
+         " update(s) of innovations.csv have a NaN or infinite innovation or bound (a filter "
+         "fault, such as a negative innovation variance) and are left out of the figures and "
+         "fractions: line(s) " + lines + ".";
+}
+
 std::string estimatorLabel(const std::string& key)
 {
   if (key == "mrpt_stock") return "MRPT stock EKF-SLAM (points only)";
@@ -130,7 +142,7 @@ Section consistencySection(const ResultFolder& folder)
   if (folder.innovations)
     for (const std::string type : {"", "point", "line"})
     {
-      const double fraction = fractionWithinBounds(*folder.innovations, type);
+      const double fraction = fractionWithinBounds(folder.innovations->rows, type);
       if (std::isnan(fraction)) continue;
       table.rows.push_back(row({"innovation components inside 2 sigma" +
                                     (type.empty() ? std::string(", all") : ", " + type + "s"),
@@ -145,6 +157,8 @@ Section consistencySection(const ResultFolder& folder)
                                      "metrics.json has no innovation or nees entries."});
   else
     section.blocks.emplace_back(table);
+  if (folder.innovations && !folder.innovations->nonFiniteLines.empty())
+    section.blocks.emplace_back(Note{nonFiniteNote(*folder.innovations)});
   return section;
 }
 

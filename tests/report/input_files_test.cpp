@@ -54,7 +54,8 @@ TEST(ReportInputs, CompleteFolderIsReadWithNothingMissing)
   EXPECT_DOUBLE_EQ((*(*folder.ekfMap)[2].extent)[1].x, 3.5);
   EXPECT_DOUBLE_EQ((*folder.ekfMap)[0].covariance[0][1], 0.002);
   ASSERT_TRUE(folder.innovations);
-  EXPECT_EQ(folder.innovations->size(), 6u);
+  EXPECT_EQ(folder.innovations->rows.size(), 6u);
+  EXPECT_TRUE(folder.innovations->nonFiniteLines.empty());
   ASSERT_TRUE(folder.ekfCovariance);
   EXPECT_EQ(folder.ekfCovariance->size(), 17u);
 }
@@ -127,11 +128,26 @@ TEST(ReportInputs, InnovationFractionsAreHandCounted)
 {
   const auto dir = freshReportFolder("inputs_fractions");
   test_support::writeCompleteResultFolder(dir);
-  const auto rows = readInnovations(dir + "/innovations.csv");
+  const auto rows = readInnovations(dir + "/innovations.csv").rows;
   EXPECT_DOUBLE_EQ(fractionWithinBounds(rows, "point"), 7.0 / 8.0);
   EXPECT_DOUBLE_EQ(fractionWithinBounds(rows, "line"), 1.0);
   EXPECT_DOUBLE_EQ(fractionWithinBounds(rows, ""), 11.0 / 12.0);
   EXPECT_TRUE(std::isnan(fractionWithinBounds({}, "")));
+}
+
+// A NaN bound (sqrt of a negative innovation variance, as a faulty filter writes "-nan") is
+// not a reason to refuse the report: the row is set aside and its line reported.
+TEST(ReportInputs, NonFiniteInnovationRowsAreSetAsideWithTheirLines)
+{
+  const auto dir = freshReportFolder("inputs_nan_innovation");
+  writeFile(dir, "innovations.csv",
+            "step,time,landmark_id,type,nu0,nu1,bound0,bound1\n"
+            "1,0.5,0,point,0.01,-0.02,0.1,0.1\n"
+            "2,1.0,3,line,0.006,-0.03,-nan,0.33\n"
+            "3,1.5,3,line,inf,-0.03,0.1,0.33\n");
+  const auto log = readInnovations(dir + "/innovations.csv");
+  ASSERT_EQ(log.rows.size(), 1u);
+  EXPECT_EQ(log.nonFiniteLines, (std::vector<std::size_t>{3, 4}));
 }
 
 TEST(ReportInputs, WorldFeaturesFollowTheTypeColumn)
@@ -144,6 +160,24 @@ TEST(ReportInputs, WorldFeaturesFollowTheTypeColumn)
   EXPECT_DOUBLE_EQ(features.points[1].x, 4.45);
   ASSERT_EQ(features.lines.size(), 1u);
   EXPECT_DOUBLE_EQ(features.lines[0][1].x, 3.0);
+}
+
+// `sonarslam detect` names the line end points world_end_a_x ... world_end_b_y and leaves the
+// point cells of line rows empty (and the line cells of point rows).
+TEST(ReportInputs, WorldFeaturesReadTheDetectStagesColumnNames)
+{
+  const auto dir = freshReportFolder("inputs_features_detect_names");
+  writeFile(dir, "features.csv",
+            "step,time,type,x,y,world_x,world_y,world_end_a_x,world_end_a_y,world_end_b_x,"
+            "world_end_b_y\n"
+            "1,0.1,line,,,,,1.5,0.01,2.0,-0.004\n"
+            "2,0.2,point,1,2,3.25,4.5,,,,\n");
+  const auto features = worldFeatures(CsvTable::read(dir + "/features.csv"));
+  ASSERT_EQ(features.lines.size(), 1u);
+  EXPECT_DOUBLE_EQ(features.lines[0][0].x, 1.5);
+  EXPECT_DOUBLE_EQ(features.lines[0][1].y, -0.004);
+  ASSERT_EQ(features.points.size(), 1u);
+  EXPECT_DOUBLE_EQ(features.points[0].x, 3.25);
 }
 
 TEST(ReportInputs, FeaturesWithoutWorldColumnsHaveNothingToDraw)

@@ -30,6 +30,9 @@ class CsvTable
   const std::string& text(std::size_t row, std::size_t column) const;
   /// The cell as a finite number; throws ReportInputError naming file, line and column otherwise.
   double number(std::size_t row, std::size_t column) const;
+  /// The cell as a number that may be NaN or infinite ("nan", "-nan", "inf"); throws
+  /// ReportInputError naming file, line and column for text that is no number at all.
+  double anyNumber(std::size_t row, std::size_t column) const;
   /// The cell as a finite number, or nothing when the cell is empty.
   std::optional<double> optionalNumber(std::size_t row, std::size_t column) const;
 

@@ -12,7 +12,8 @@ namespace sonarslam::report
 class CsvTable;
 
 /// Point features at (world_x, world_y) and line features from (world_x0, world_y0) to
-/// (world_x1, world_y1), placed with the odometry pose of their step.
+/// (world_x1, world_y1) -- or, as `sonarslam detect` names them, (world_end_a_x, world_end_a_y)
+/// to (world_end_b_x, world_end_b_y) -- placed with the odometry pose of their step.
 struct DetectedFeatures
 {
   std::vector<Point2> points;

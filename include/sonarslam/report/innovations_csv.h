@@ -19,9 +19,18 @@ struct InnovationRow
   std::array<double, 2> bound2Sigma{};
 };
 
+/// The rows of innovations.csv, and the lines whose innovation or bound is NaN or infinite (a
+/// filter fault worth showing, e.g. a negative innovation variance); those rows are set aside.
+struct InnovationLog
+{
+  std::vector<InnovationRow> rows;
+  std::vector<std::size_t> nonFiniteLines;
+};
+
 /// Reads innovations.csv (columns found by name). Throws ReportInputError naming the file,
-/// line and column for a missing column, a non-number, a negative bound or an unknown type.
-std::vector<InnovationRow> readInnovations(const std::string& path);
+/// line and column for a missing column, text that is not a number, a negative bound or an
+/// unknown type.
+InnovationLog readInnovations(const std::string& path);
 
 /// Fraction of the components |nu_k| <= bound_k over the rows of one type ("" for all); NaN
 /// when there are none. A consistent filter keeps about 95 % inside its 2-sigma bounds.

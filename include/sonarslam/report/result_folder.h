@@ -43,7 +43,7 @@ struct ResultFolder
   std::vector<Trajectory> trajectories;  ///< Estimates present, in trajectoryFiles() order.
   std::optional<std::vector<io::StampedPose>> groundTruth;
   std::optional<std::vector<MapLandmark>> ekfMap, smoothedMap;
-  std::optional<std::vector<InnovationRow>> innovations;
+  std::optional<InnovationLog> innovations;
   std::optional<std::vector<PoseCovarianceRow>> ekfCovariance;
   std::optional<nlohmann::json> metrics, detection;
   std::optional<CsvTable> features;

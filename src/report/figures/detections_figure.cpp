@@ -23,7 +23,8 @@ FigureOutcome drawDetectionsFigure(const FigureContext& context)
   if (!features.hasWorldColumns)
   {
     outcome.omittedBecause = "features.csv has no world-frame columns (world_x, world_y or "
-                             "world_x0, world_y0, world_x1, world_y1)";
+                             "world_x0, world_y0, world_x1, world_y1 or world_end_a_x, "
+                             "world_end_a_y, world_end_b_x, world_end_b_y)";
     return outcome;
   }
   Bounds bounds;

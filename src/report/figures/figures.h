@@ -19,6 +19,9 @@ struct FigureContext
 
   /// Path of a file in the result folder.
   std::string outputPath(const std::string& file) const;
+  /// The earliest time stamp of the run's files (trajectories, truth, innovations, covariance),
+  /// so that time axes read "seconds since the start", not seconds since 1970; 0 without any.
+  double runStartTime() const;
 };
 
 /// map.png: true walls and reflectors, the EKF's and the smoother's landmarks with their

@@ -31,7 +31,7 @@ std::string percent(double fraction)
 
 /// The innovation of one component and its two bounds (+2 sigma, -2 sigma) as series.
 std::vector<Series> componentSeries(const std::vector<InnovationRow>& rows, const Component& c,
-                                    double& inside)
+                                    double startTime, double& inside)
 {
   Series nu{{}, {}, plot::kEkf, true}, upper{{}, {}, plot::kBound, true},
       lower{{}, {}, plot::kBound, true};
@@ -39,11 +39,11 @@ std::vector<Series> componentSeries(const std::vector<InnovationRow>& rows, cons
   for (const auto& row : rows)
   {
     if (row.type != c.type) continue;
-    nu.time.push_back(row.time);
+    nu.time.push_back(row.time - startTime);
     nu.value.push_back(row.innovation[c.index]);
-    upper.time.push_back(row.time);
+    upper.time.push_back(row.time - startTime);
     upper.value.push_back(row.bound2Sigma[c.index]);
-    lower.time.push_back(row.time);
+    lower.time.push_back(row.time - startTime);
     lower.value.push_back(-row.bound2Sigma[c.index]);
     if (std::abs(row.innovation[c.index]) <= row.bound2Sigma[c.index]) ++within;
   }
@@ -61,7 +61,7 @@ FigureOutcome drawInnovationsFigure(const FigureContext& context)
     outcome.omittedBecause = "innovations.csv is not in the result folder";
     return outcome;
   }
-  const auto& rows = *context.folder.innovations;
+  const auto& rows = context.folder.innovations->rows;
   std::vector<Component> components;
   for (const std::string type : {"point", "line"})
   {
@@ -87,12 +87,15 @@ FigureOutcome drawInnovationsFigure(const FigureContext& context)
   for (int i = 0; i < count; ++i)
   {
     double inside = 0;
-    const auto series = componentSeries(rows, components[i], inside);
-    drawPanel(image, i, count, series, i + 1 == count ? "time [s]" : "",
+    const auto series = componentSeries(rows, components[i], context.runStartTime(), inside);
+    drawPanel(image, i, count, series, i + 1 == count ? "time since start [s]" : "",
               components[i].name + ": " + percent(inside) + " inside 2 sigma");
     caption += " " + components[i].name + " " + percent(inside) + (i + 1 < count ? "," : ".");
   }
   caption += " A consistent filter keeps about 95 % inside.";
+  if (const auto setAside = context.folder.innovations->nonFiniteLines.size())
+    caption += " " + std::to_string(setAside) +
+               " update(s) with a NaN or infinite value are not drawn (see Consistency).";
   plot::drawLegend(image,
                    {{"innovation", plot::kEkf, plot::Marker::Dot},
                     {"+-2 sigma", plot::kBound, plot::Marker::Dot}});

@@ -29,16 +29,17 @@ double componentOf(const PoseError& e, int component)
 }
 
 /// +-2 sqrt(variance) of the EKF's pose covariance for one component (heading in degrees).
-std::pair<Series, Series> ekfBounds(const std::vector<PoseCovarianceRow>& rows, int component)
+std::pair<Series, Series> ekfBounds(const std::vector<PoseCovarianceRow>& rows, int component,
+                                    double startTime)
 {
   Series upper{{}, {}, plot::kBound, false}, lower{{}, {}, plot::kBound, false};
   for (const auto& row : rows)
   {
     const double variance = component == X ? row.pxx : component == Y ? row.pyy : row.ptt;
     const double bound = 2.0 * std::sqrt(variance) * (component == Heading ? radToDeg(1.0) : 1.0);
-    upper.time.push_back(row.time);
+    upper.time.push_back(row.time - startTime);
     upper.value.push_back(bound);
-    lower.time.push_back(row.time);
+    lower.time.push_back(row.time - startTime);
     lower.value.push_back(-bound);
   }
   return {upper, lower};
@@ -67,13 +68,14 @@ FigureOutcome drawPoseErrorFigure(const FigureContext& context)
 
   cv::Mat image = plot::blankFigure();
   plot::drawTitle(image, "Pose error against ground truth");
+  const double startTime = context.runStartTime();
   const char* names[] = {"x error [m]", "y error [m]", "heading error [deg]"};
   for (int component = X; component <= Heading; ++component)
   {
     std::vector<Series> series;
     if (folder.ekfCovariance)
     {
-      auto [upper, lower] = ekfBounds(*folder.ekfCovariance, component);
+      auto [upper, lower] = ekfBounds(*folder.ekfCovariance, component, startTime);
       series.push_back(std::move(upper));
       series.push_back(std::move(lower));
     }
@@ -82,12 +84,12 @@ FigureOutcome drawPoseErrorFigure(const FigureContext& context)
       Series s{{}, {}, plot::trajectoryColour(trajectory->source.key), false};
       for (const auto& e : trajectoryErrors)
       {
-        s.time.push_back(e.time);
+        s.time.push_back(e.time - startTime);
         s.value.push_back(componentOf(e, component));
       }
       series.push_back(std::move(s));
     }
-    drawPanel(image, component, 3, series, component == Heading ? "time [s]" : "",
+    drawPanel(image, component, 3, series, component == Heading ? "time since start [s]" : "",
               names[component]);
   }
   std::vector<plot::LegendEntry> legend;
