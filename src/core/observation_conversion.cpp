@@ -64,7 +64,8 @@ SonarScan scanFromObservation(const mrpt::obs::CObservationRange& obs,
   return scan;
 }
 
-void scanToObservation(const SonarScan& scan, mrpt::obs::CObservationRange& obs)
+void scanToObservation(const SonarScan& scan, mrpt::obs::CObservationRange& obs,
+                       double noEchoValue)
 {
   const SonarRing& ring = *scan.ring;
   obs.sensorConeApperture = static_cast<float>(ring.aperture());
@@ -78,7 +79,7 @@ void scanToObservation(const SonarScan& scan, mrpt::obs::CObservationRange& obs)
     m.sensorID = static_cast<uint16_t>(sensor.id);
     m.sensorPose = mrpt::math::TPose3D(sensor.onRobot.x, sensor.onRobot.y, 0.0,
                                        sensor.onRobot.phi, 0.0, 0.0);
-    m.sensedDistance = scan.ranges[i] ? static_cast<float>(*scan.ranges[i]) : 0.0f;
+    m.sensedDistance = static_cast<float>(scan.ranges[i] ? *scan.ranges[i] : noEchoValue);
     obs.sensedData.push_back(m);
   }
 }

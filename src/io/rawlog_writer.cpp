@@ -26,7 +26,7 @@ mrpt::obs::CObservationRange::Ptr rangeObservation(const Step& step,
                                                   const RawlogWriteOptions& options)
 {
   auto obs = mrpt::obs::CObservationRange::Create();
-  scanToObservation(step.scan, *obs);
+  scanToObservation(step.scan, *obs, options.noEchoValue);
   obs->sensorLabel = options.sonarLabel;
   obs->timestamp = timestampOf(step.time);
   return obs;

@@ -41,6 +41,13 @@ TEST(ObservationConversion, RoundTripKeepsRangesAndNoEcho)
   mrpt::obs::CObservationRange back;
   scanToObservation(scan, back);
   EXPECT_TRUE(ringFromObservation(back)->sameGeometryAs(*ring));
+  // Hardware convention: no echo written as the maximum range, read back as no echo.
+  mrpt::obs::CObservationRange atMax;
+  scanToObservation(scan, atMax, ring->maxRange());
+  for (const auto& m : atMax.sensedData)
+    if (m.sensorID != 10) EXPECT_FLOAT_EQ(m.sensedDistance, 5.0f);
+  const SonarScan again = scanFromObservation(atMax, ringFromObservation(atMax));
+  EXPECT_EQ(again.echoCount(), 1u);
 }
 
 TEST(ObservationConversion, RejectsNaNAndNegativeRangesNamingTheSensor)

@@ -48,6 +48,7 @@ void run(const SimulateArguments& args)
   io::RawlogWriteOptions options;
   options.format = io::parseRawlogFormat(args.format);
   options.scenarioText = scenario.text();
+  options.noEchoValue = scenario.physics().reportedValue(std::nullopt);
   io::writeRun(args.out, steps, options);
   printSummary(scenario, steps, seed, args.out);
 }

@@ -26,7 +26,9 @@ std::shared_ptr<const SonarRing> ringFromObservation(const mrpt::obs::CObservati
 SonarScan scanFromObservation(const mrpt::obs::CObservationRange& obs,
                               std::shared_ptr<const SonarRing> ring);
 
-/// Fills `obs` with the ring geometry and the ranges of `scan` (0 for no echo).
-void scanToObservation(const SonarScan& scan, mrpt::obs::CObservationRange& obs);
+/// Fills `obs` with the ring geometry and the ranges of `scan`, writing `noEchoValue` for a
+/// reading without echo (MRPT's convention is 0; much hardware reports its maximum range).
+void scanToObservation(const SonarScan& scan, mrpt::obs::CObservationRange& obs,
+                       double noEchoValue = 0.0);
 
 }  // namespace sonarslam

@@ -29,6 +29,9 @@ struct RawlogWriteOptions
   /// Embedded as a CObservationComment at the start of the log (the simulator's scenario).
   std::optional<std::string> scenarioText;
   int compressionLevel = 9;
+  /// Range written for a reading without echo: 0 (MRPT's convention) or the maximum range
+  /// (what much hardware reports). The reader takes both as no echo.
+  double noEchoValue = 0.0;
 };
 
 /// Writes the steps to `path` (atomically: a temporary file renamed on success). Steps must
