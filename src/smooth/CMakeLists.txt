@@ -3,8 +3,8 @@
 # header includes it.
 sonarslam_add_stage(smooth
   SOURCES
-    landmark.cpp whitening.cpp odometry_noise_model.cpp smoother_options.cpp
+    landmark.cpp whitening.cpp smoother_options.cpp
     association_csv.cpp landmark_map_json.cpp metrics_merge.cpp smoother.cpp
     oracle_association.cpp run_input.cpp
-  LINK sonarslam::core sonarslam::io Eigen3::Eigen mrpt::config nlohmann_json::nlohmann_json
+  LINK sonarslam::core sonarslam::io sonarslam::slam Eigen3::Eigen mrpt::config nlohmann_json::nlohmann_json
   PRIVATE_LINK Ceres::ceres)

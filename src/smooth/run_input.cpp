@@ -9,7 +9,7 @@ SmootherInput makeSmootherInput(const std::vector<Step>& steps,
                                 const std::vector<io::StampedPose>& ekfTrajectory,
                                 const std::string& trajectoryName, std::vector<Landmark> map,
                                 std::vector<Association> associations,
-                                const OdometryNoiseModel& odometryNoise, double timeTolerance)
+                                const slam::OdometryNoiseModel& odometryNoise, double timeTolerance)
 {
   if (ekfTrajectory.size() != steps.size())
     throw std::runtime_error(trajectoryName + ": " + std::to_string(ekfTrajectory.size()) +

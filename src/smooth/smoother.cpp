@@ -101,7 +101,8 @@ class SmoothingProblem
     for (std::size_t i = 1; i < poses_.size(); ++i)
     {
       const Pose2 increment = between(input_.odometry[i - 1], input_.odometry[i]);
-      const Eigen::Matrix3d covariance = input_.odometryNoise.covariance(increment);
+      const Eigen::Matrix3d covariance =
+          input_.odometryNoise.incrementCovariance(increment.x, increment.y, increment.phi);
       problem_->AddResidualBlock(
           detail::OdometryResidual::create({increment.x, increment.y, increment.phi},
                                            squareRootInformation<3>(covariance)),

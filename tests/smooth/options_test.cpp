@@ -3,7 +3,6 @@
 #include <mrpt/config/CConfigFileMemory.h>
 #include <sonarslam/core/angle.h>
 #include <sonarslam/core/option_reader.h>
-#include <sonarslam/smooth/odometry_noise_model.h>
 #include <sonarslam/smooth/oracle_association.h>
 #include <sonarslam/smooth/smoother_options.h>
 
@@ -77,39 +76,4 @@ TEST(SmoothOptions, SavedOptionsLoadBackEqual)
   EXPECT_EQ(back.maxIterations, 42);
   EXPECT_EQ(back.linearSolver, "dense_schur");
   EXPECT_FALSE(back.landmarkCovariance);
-}
-
-// The slam stage owns [odometry_noise]: the smoother reads its five keys and leaves the others.
-TEST(SmoothOptions, OdometryNoiseReadsItsKeysAndToleratesTheSlamStagesOthers)
-{
-  OdometryNoiseModel model;
-  model.loadFromConfigFile(mrpt::config::CConfigFileMemory(
-                               "[odometry_noise]\nsigma_xy_per_m = 0.05\nsigma_theta_min = 0.001\n"
-                               "some_slam_only_key = 3\n"),
-                           "odometry_noise");
-  EXPECT_DOUBLE_EQ(model.sigmaXyPerM, 0.05);
-  EXPECT_DOUBLE_EQ(model.sigmaThetaMin, 0.001);
-  EXPECT_THROW(model.loadFromConfigFile(
-                   mrpt::config::CConfigFileMemory("[odometry_noise]\nsigma_xy_per_m = -1\n"),
-                   "odometry_noise"),
-               ConfigError);
-}
-
-// An increment of 2 m and 90 degrees with 0.05 m/m, 0.1 rad/rad and 0.01 rad/m:
-// sigma_xy = 0.1 m, sigma_theta = 0.1 * pi/2 + 0.02 = 0.17708 rad; a 0 m, 0 rad increment gets
-// the floors.
-TEST(SmoothOptions, OdometryCovarianceGrowsWithDistanceAndTurn)
-{
-  OdometryNoiseModel model;
-  model.sigmaXyPerM = 0.05;
-  model.sigmaThetaPerRad = 0.1;
-  model.sigmaThetaPerM = 0.01;
-  const Eigen::Matrix3d c = model.covariance({2.0, 0.0, kPi / 2});
-  EXPECT_NEAR(c(0, 0), 0.01, 1e-12);
-  EXPECT_NEAR(c(1, 1), 0.01, 1e-12);
-  EXPECT_NEAR(std::sqrt(c(2, 2)), 0.1 * kPi / 2 + 0.02, 1e-12);
-  EXPECT_DOUBLE_EQ(c(0, 1), 0.0);
-  const Eigen::Matrix3d still = model.covariance({0, 0, 0});
-  EXPECT_DOUBLE_EQ(still(0, 0), model.sigmaXyMin * model.sigmaXyMin);
-  EXPECT_DOUBLE_EQ(still(2, 2), model.sigmaThetaMin * model.sigmaThetaMin);
 }

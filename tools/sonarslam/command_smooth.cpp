@@ -6,7 +6,7 @@
 // Reads   DIR/ekf.tum, DIR/map.json, DIR/associations.csv (the slam command's output) and the
 //         rawlog's odometry and times; options from --config FILE, else DIR/config.ini (the
 //         slam run's effective configuration), else the defaults: [smoother],
-//         [smoother_oracle] and the five model keys of [odometry_noise] (the EKF's).
+//         [smoother_oracle] and the slam stage's [odometry_noise] (the EKF's odometry model).
 // Writes  DIR/smoother.tum, DIR/smoothed_map.json, DIR/smoother_config.ini (effective options)
 //         and, when the rawlog carries ground truth and its scenario (a simulated log), the
 //         oracle: DIR/smoother_oracle.tum and DIR/smoothed_map_oracle.json, the same problem
@@ -23,6 +23,7 @@
 #include <sonarslam/eval/trajectory_metrics.h>
 #include <sonarslam/io/rawlog_reader.h>
 #include <sonarslam/io/tum_writer.h>
+#include <sonarslam/slam/odometry_noise_options.h>
 #include <sonarslam/sim/scenario.h>
 #include <sonarslam/smooth/landmark_map_json.h>
 #include <sonarslam/smooth/metrics_merge.h>
@@ -51,7 +52,7 @@ struct SmoothConfiguration
 {
   SmootherOptions smoother;
   OracleOptions oracle;
-  OdometryNoiseModel odometryNoise;
+  slam::OdometryNoiseOptions odometryNoise;  ///< The EKF's model: both weigh odometry alike.
   std::string source = "(defaults)";
 };
 
@@ -246,7 +247,7 @@ void runSmooth(const SmoothArguments& args)
   {
     run = io::readRun(args.rawlog);
     input = makeSmootherInput(run.steps, io::readTum(ekfPath), ekfPath, readLandmarkMap(mapPath),
-                              readAssociationsCsv(associationsPath), configuration.odometryNoise);
+                              readAssociationsCsv(associationsPath), configuration.odometryNoise.model);
   }
   catch (const std::runtime_error& e)
   {

@@ -19,7 +19,7 @@ SmootherInput makeSmootherInput(const std::vector<Step>& steps,
                                 const std::vector<io::StampedPose>& ekfTrajectory,
                                 const std::string& trajectoryName, std::vector<Landmark> map,
                                 std::vector<Association> associations,
-                                const OdometryNoiseModel& odometryNoise,
+                                const slam::OdometryNoiseModel& odometryNoise,
                                 double timeTolerance = 1e-3);
 
 /// The smoothed poses stamped with the times of the steps.

@@ -4,8 +4,8 @@
 #include <sonarslam/core/pose.h>
 #include <sonarslam/smooth/association.h>
 #include <sonarslam/smooth/landmark.h>
-#include <sonarslam/smooth/odometry_noise_model.h>
 #include <sonarslam/smooth/smoother_options.h>
+#include <sonarslam/slam/odometry_noise.h>
 
 #include <Eigen/Core>
 #include <optional>
@@ -22,7 +22,9 @@ struct SmootherInput
   std::vector<Pose2> initialPoses;  ///< Initial estimate of each step's pose (the EKF's).
   std::vector<Landmark> landmarks;  ///< Initial landmark estimates (the EKF's map).
   std::vector<Association> associations;  ///< Association::step indexes the two vectors above.
-  OdometryNoiseModel odometryNoise;
+  /// The EKF's odometry noise model (the slam stage's `[odometry_noise]`), so that both
+  /// estimators weigh the odometry alike.
+  slam::OdometryNoiseModel odometryNoise;
 };
 
 /// How the solve went, in Ceres's terms (cost = half the sum of squared whitened residuals).
