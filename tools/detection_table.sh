@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates the README's detection table: the paper's ablation (one row per config) on the
 # simulated `poles` and `home_like` scenarios, and the line detector with the centreline and
-# the tangent fit. Prints Markdown to stdout; progress goes to stderr.
+# the tangent fit (and the hybrid: centreline direction, tangent offset). Prints Markdown to
+# stdout; progress goes to stderr.
 #
 #   tools/detection_table.sh [BUILD_DIR]      (default: build)
 #
@@ -18,11 +19,13 @@ command -v jq >/dev/null || { echo "detection_table.sh: needs jq" >&2; exit 2; }
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-# A config equal to default.ini but with the line fit switched: default.ini is the only
-# source of the values, so the two line rows differ in the fit alone.
-sed 's/^fit = tangent$/fit = centerline/' "$repo/config/default.ini" > "$work/centerline.ini"
-grep -q '^fit = centerline$' "$work/centerline.ini" ||
+# Configs equal to default.ini but with the line fit switched: default.ini is the only
+# source of the values, so the line rows differ in the fit alone.
+grep -q '^fit = tangent$' "$repo/config/default.ini" ||
   { echo "detection_table.sh: no 'fit = tangent' line in config/default.ini" >&2; exit 2; }
+for fit in centerline hybrid; do
+  sed "s/^fit = tangent\$/fit = $fit/" "$repo/config/default.ini" > "$work/$fit.ini"
+done
 
 fmt() { jq -r "$1 | if . == null then \"n/a\" else (. * 1000 | round / 1000 | tostring) end" "$2"; }
 
@@ -39,15 +42,17 @@ for scenario in poles home_like; do
          "| $(fmt .point.precision "$j") | $(fmt .point.recall "$j") | $(fmt .point.rmse_m "$j")" \
          "| $(fmt .point.on_wall_fraction "$j") |"
   done
-  "$sonarslam" detect --rawlog "$rawlog" --config "$work/centerline.ini" --out "$work/$scenario-centerline" >&2
+  for fit in centerline hybrid; do
+    "$sonarslam" detect --rawlog "$rawlog" --config "$work/$fit.ini" --out "$work/$scenario-$fit" >&2
+  done
 done
 
 echo
 echo "| scenario | line fit | steps with a line / steps | lines | precision | angle RMSE [deg] | offset RMSE [m] | mean offset [m] | endpoint error [m] |"
 echo "|---|---|---|---|---|---|---|---|---|"
 for scenario in poles home_like; do
-  for fit in centerline tangent; do
-    if [[ $fit == tangent ]]; then j="$work/$scenario-default/detection.json"; else j="$work/$scenario-centerline/detection.json"; fi
+  for fit in centerline tangent hybrid; do
+    if [[ $fit == tangent ]]; then j="$work/$scenario-default/detection.json"; else j="$work/$scenario-$fit/detection.json"; fi
     echo "| $scenario | $fit | $(jq -r '.line.steps_with_feature' "$j") / $(jq -r '.steps' "$j")" \
          "| $(jq -r '.line.count' "$j") | $(fmt .line.precision "$j") | $(fmt .line.angle_rmse_deg "$j")" \
          "| $(fmt .line.offset_rmse_m "$j") | $(fmt .line.offset_mean_m "$j") | $(fmt .line.endpoint_error_m "$j") |"

@@ -8,15 +8,33 @@
 
 namespace sonarslam::detect
 {
+namespace
+{
+const char* fitName(LineFitMethod fit)
+{
+  switch (fit)
+  {
+    case LineFitMethod::Centerline: return "centerline";
+    case LineFitMethod::Tangent: return "tangent";
+    case LineFitMethod::Hybrid: return "hybrid";
+  }
+  return "tangent";
+}
+
+LineFitMethod fitNamed(const std::string& name)
+{
+  if (name == "centerline") return LineFitMethod::Centerline;
+  if (name == "hybrid") return LineFitMethod::Hybrid;
+  return LineFitMethod::Tangent;
+}
+}  // namespace
+
 void LineDetectorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
                                              const std::string& section)
 {
   OptionReader in(config, section);
   enabled = in.flag("enabled", enabled);
-  fit = in.choice("fit", fit == LineFitMethod::Tangent ? "tangent" : "centerline",
-                  {"centerline", "tangent"}) == "tangent"
-            ? LineFitMethod::Tangent
-            : LineFitMethod::Centerline;
+  fit = fitNamed(in.choice("fit", fitName(fit), {"centerline", "tangent", "hybrid"}));
   beamAperture = degToRad(in.real("beam_aperture_deg", radToDeg(beamAperture), 1.0, 90.0));
   similarity.absolute = in.real("range_tolerance_m", similarity.absolute, 0.0, 10.0);
   similarity.fraction = in.real("range_tolerance_fraction", similarity.fraction, 0.0, 1.0);
@@ -31,8 +49,7 @@ void LineDetectorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config
                                            const std::string& section) const
 {
   config.write(section, "enabled", enabled);
-  config.write(section, "fit",
-               std::string(fit == LineFitMethod::Tangent ? "tangent" : "centerline"));
+  config.write(section, "fit", std::string(fitName(fit)));
   config.write(section, "beam_aperture_deg", radToDeg(beamAperture));
   config.write(section, "range_tolerance_m", similarity.absolute);
   config.write(section, "range_tolerance_fraction", similarity.fraction);
@@ -62,9 +79,15 @@ std::optional<LineFeature> LineDetector::lineFromTriplet(const SonarRing& ring,
     sigmas.push_back(options_.rangeStd + options_.rangeStdFraction * ranges[k]);
   }
   const Pose2& middle = ring.sensor(triplet.sensors.middle).onRobot;
-  const auto fitted = options_.fit == LineFitMethod::Tangent
-                          ? fitLineTangentToCircles(centres, radii, sigmas, middle.phi)
-                          : fitLineThroughPoints(axisPoints, sigmas);
+  std::optional<FittedLine> fitted;
+  switch (options_.fit)
+  {
+    case LineFitMethod::Centerline: fitted = fitLineThroughPoints(axisPoints, sigmas); break;
+    case LineFitMethod::Tangent:
+      fitted = fitLineTangentToCircles(centres, radii, sigmas, middle.phi);
+      break;
+    case LineFitMethod::Hybrid: fitted = fitLineHybrid(axisPoints, centres, radii, sigmas); break;
+  }
   if (!fitted) return std::nullopt;
   if (std::abs(angleDifference(fitted->alpha, middle.phi)) > options_.maxNormalDeviation)
     return std::nullopt;

@@ -145,6 +145,36 @@ std::optional<FittedLine> fitLineTangentToCircles(const std::vector<Point2>& cen
   return line;
 }
 
+std::optional<FittedLine> fitLineHybrid(const std::vector<Point2>& axisPoints,
+                                        const std::vector<Point2>& centres,
+                                        const std::vector<double>& radii,
+                                        const std::vector<double>& sigmas)
+{
+  checkSizes(centres.size(), radii.size(), "fitLineHybrid");
+  checkSizes(centres.size(), sigmas.size(), "fitLineHybrid");
+  const auto direction = fitLineThroughPoints(axisPoints, sigmas);
+  if (!direction) return std::nullopt;
+  const double alpha = direction->alpha, c = std::cos(alpha), s = std::sin(alpha);
+  double rho = 0, totalWeight = 0, rhoSlope = 0;  // rhoSlope = d rho / d alpha
+  for (std::size_t k = 0; k < centres.size(); ++k)
+  {
+    const double w = 1.0 / (sigmas[k] * sigmas[k]);
+    rho += w * (centres[k].x * c + centres[k].y * s + radii[k]);
+    rhoSlope += w * (-centres[k].x * s + centres[k].y * c);
+    totalWeight += w;
+  }
+  rho /= totalWeight;
+  rhoSlope /= totalWeight;
+  const double alphaVariance = direction->covariance(1, 1);
+  FittedLine line;
+  line.rho = rho;
+  line.alpha = alpha;
+  line.covariance << 1.0 / totalWeight + rhoSlope * rhoSlope * alphaVariance,
+      rhoSlope * alphaVariance, rhoSlope * alphaVariance, alphaVariance;
+  normalise(line);
+  return line;
+}
+
 std::optional<Point2> rayMeetsLine(const Point2& origin, double bearing, double rho,
                                    double alpha)
 {

@@ -50,6 +50,8 @@ TEST(DetectOptions, SaveThenLoadRoundTrips)
   options.wallRejection.enabled = false;
   options.line.fit = LineFitMethod::Centerline;
   EXPECT_EQ(saved(load(saved(options))), saved(options));
+  options.line.fit = LineFitMethod::Hybrid;
+  EXPECT_EQ(load(saved(options)).line.fit, LineFitMethod::Hybrid);
 }
 
 TEST(DetectOptions, UnknownKeysAndBadValuesAreErrorsNamingTheKey)

@@ -69,6 +69,38 @@ TEST(DetectLineFit, TangentFitIsExactForAnOrientedWall)
   EXPECT_NEAR(line->alpha, alpha, 1e-9);
 }
 
+TEST(DetectLineFit, HybridTakesTheCentrelineDirectionAndTheTangentOffset)
+{
+  // The wall x = 2 turned by 3 degrees about (2, 0): the ranges are its perpendicular
+  // distances. For the centreline's direction alpha_c, the hybrid's offset must be the mean
+  // of n(alpha_c).c_k + r_k (equal weights).
+  const double alpha = degToRad(3.0), rho = 2.0 * std::cos(alpha);
+  std::vector<double> ranges;
+  std::vector<Point2> axisPoints;
+  for (std::size_t k = 0; k < 3; ++k)
+  {
+    ranges.push_back(rho - kCentres[k].x * std::cos(alpha) - kCentres[k].y * std::sin(alpha));
+    const double heading = std::atan2(kCentres[k].y, kCentres[k].x);
+    axisPoints.push_back({kCentres[k].x + ranges[k] * std::cos(heading),
+                          kCentres[k].y + ranges[k] * std::sin(heading)});
+  }
+  const auto centreline = fitLineThroughPoints(axisPoints, kEqualSigmas);
+  const auto hybrid = fitLineHybrid(axisPoints, kCentres, ranges, kEqualSigmas);
+  ASSERT_TRUE(centreline && hybrid);
+  EXPECT_NEAR(hybrid->alpha, centreline->alpha, 1e-12);
+  double expectedRho = 0;
+  for (std::size_t k = 0; k < 3; ++k)
+    expectedRho += (kCentres[k].x * std::cos(hybrid->alpha) +
+                    kCentres[k].y * std::sin(hybrid->alpha) + ranges[k]) / 3.0;
+  EXPECT_NEAR(hybrid->rho, expectedRho, 1e-12);
+  // Its offset error is far below the centreline's (about 9 cm, see the test above).
+  EXPECT_LT(std::abs(hybrid->rho - rho), 0.01);
+  EXPECT_GT(std::abs(centreline->rho - rho), 0.05);
+  // Covariance: alpha's variance is the centreline's; the matrix is positive definite.
+  EXPECT_NEAR(hybrid->covariance(1, 1), centreline->covariance(1, 1), 1e-15);
+  EXPECT_GT(hybrid->covariance.determinant(), 0.0);
+}
+
 TEST(DetectLineFit, RayMeetsLineOnlyInFront)
 {
   const auto hit = rayMeetsLine({0, 0}, degToRad(45.0), 1.0, 0.0);
@@ -85,14 +117,16 @@ TEST(DetectLineDetector, BothFitsOnTheHandBuiltWallWithEndpointsOnTheMiddleBeamE
   const SonarScan scan = synthetic::wallEchoScan(ring, Pose2(0, 0, 0), 2.0, 0.0);
   LineDetectorOptions options;
   options.rangeStdFraction = 0;  // equal weights: the centreline result is the mean above
-  for (auto fit : {LineFitMethod::Tangent, LineFitMethod::Centerline})
+  // Tangent: exact. Centreline: the biased mean. Hybrid: the centreline's direction (exact
+  // here by symmetry) with the tangent offset, so exact too.
+  for (auto fit : {LineFitMethod::Tangent, LineFitMethod::Centerline, LineFitMethod::Hybrid})
   {
     options.fit = fit;
     const auto lines = LineDetector(options).detect(scan);
     ASSERT_EQ(lines.size(), 1u);
     const LineFeature& line = lines[0];
     const double expectedRho =
-        fit == LineFitMethod::Tangent ? 2.0 : (2.0 + 2.0 * sideCentrelineX()) / 3.0;
+        fit == LineFitMethod::Centerline ? (2.0 + 2.0 * sideCentrelineX()) / 3.0 : 2.0;
     EXPECT_NEAR(line.rho, expectedRho, 1e-9);
     EXPECT_NEAR(line.alpha, 0.0, 1e-9);
     EXPECT_EQ(ring->sensor(line.middleSensor).id, 0);

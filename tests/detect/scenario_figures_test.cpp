@@ -134,3 +134,22 @@ TEST(DetectScenario, LinePrecisionAndTheTangentFitBeatsTheCentreline)
     EXPECT_LT(tangent.endpointError, centreline.endpointError) << scenario;
   }
 }
+
+TEST(DetectScenario, HybridLineFitKeepsPrecisionWithTheCentrelinesAngles)
+{
+  for (const std::string scenario : {"poles", "home_like"})
+  {
+    detect::DetectorOptions options = configNamed("default");
+    options.line.fit = detect::LineFitMethod::Tangent;
+    const auto tangent = score(scenario, options).line;
+    options.line.fit = detect::LineFitMethod::Hybrid;
+    const auto hybrid = score(scenario, options).line;
+    // Measured: precision 0.97 / 0.93, angle RMSE 1.5 / 1.3 deg (tangent 2.5 / 2.4), offset
+    // RMSE 6 / 8 mm, and more correct lines than the tangent fit (it keeps the triplets whose
+    // noisy tangent direction strays more than 5 degrees from the middle beam).
+    EXPECT_GE(hybrid.precision, 0.9) << scenario;
+    EXPECT_LT(hybrid.angleRmseDeg, tangent.angleRmseDeg) << scenario;
+    EXPECT_LT(hybrid.offsetRmse, 0.015) << scenario;
+    EXPECT_GT(hybrid.correct, tangent.correct) << scenario;
+  }
+}

@@ -21,7 +21,9 @@ enum class LineFitMethod
   /// wall returns the perpendicular distance, so the side points fall short of the wall.
   Centerline,
   /// The line tangent to the three range circles (the perpendicular-foot echo model).
-  Tangent
+  Tangent,
+  /// The centreline fit's direction with the tangent model's offset (see fitLineHybrid).
+  Hybrid
 };
 
 /// Options of the line detector, INI section [line_detector]; defaults equal
@@ -29,7 +31,7 @@ enum class LineFitMethod
 struct LineDetectorOptions : public mrpt::config::CLoadableOptions
 {
   bool enabled = true;                          ///< enabled
-  LineFitMethod fit = LineFitMethod::Tangent;   ///< fit = centerline | tangent
+  LineFitMethod fit = LineFitMethod::Tangent;   ///< fit = centerline | tangent | hybrid
   double beamAperture = degToRad(22.5);         ///< beam_aperture_deg: sets the endpoints.
   RangeSimilarity similarity{0.10, 0.05};       ///< range_tolerance_m, range_tolerance_fraction
   /// max_normal_deviation_deg: the fitted normal may differ at most this much from the middle

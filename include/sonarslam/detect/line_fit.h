@@ -36,6 +36,17 @@ std::optional<FittedLine> fitLineTangentToCircles(const std::vector<Point2>& cen
                                                   const std::vector<double>& sigmas,
                                                   double initialAlpha);
 
+/// The hybrid of the two: the direction of the centreline fit through `axisPoints` (the
+/// bearings of the three beams pin it down well; range noise over the 0.15 m baseline of the
+/// side sonars makes the tangent fit's direction noisy) and, for that direction, the offset
+/// that makes the line tangent to the range circles (free of the centreline's bias):
+/// rho = weighted mean of n(alpha).c_k + r_k. Covariance: alpha's variance from the
+/// centreline fit, propagated into rho, plus rho's own variance from the ranges.
+std::optional<FittedLine> fitLineHybrid(const std::vector<Point2>& axisPoints,
+                                        const std::vector<Point2>& centres,
+                                        const std::vector<double>& radii,
+                                        const std::vector<double>& sigmas);
+
 /// Where the ray from `origin` along `bearing` meets the line; empty when the ray runs
 /// parallel to the line or away from it.
 std::optional<Point2> rayMeetsLine(const Point2& origin, double bearing, double rho,
