@@ -1,10 +1,11 @@
-# The Ceres offline smoother: factors, problem, covariance recovery, and the files it reads
-# and writes (map.json, associations.csv, metrics.json). Ceres stays private: no public
+# The Ceres offline smoother: factors, problem, covariance recovery, the oracle (true
+# associations from a simulated log's scenario), and the slam folder it reads and writes
+# (ekf.tum, map.json, associations.csv, metrics.json). Ceres stays private: no public
 # header includes it.
 sonarslam_add_stage(smooth
   SOURCES
     landmark.cpp whitening.cpp smoother_options.cpp
     association_csv.cpp landmark_map_json.cpp metrics_merge.cpp smoother.cpp
-    oracle_association.cpp run_input.cpp
-  LINK sonarslam::core sonarslam::io sonarslam::slam Eigen3::Eigen mrpt::config nlohmann_json::nlohmann_json
+    oracle_association.cpp run_input.cpp slam_folder.cpp
+  LINK sonarslam::core sonarslam::io sonarslam::sim sonarslam::slam Eigen3::Eigen mrpt::config nlohmann_json::nlohmann_json
   PRIVATE_LINK Ceres::ceres)

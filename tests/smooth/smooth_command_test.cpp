@@ -100,7 +100,7 @@ struct SlamFolder
   fs::path dir, rawlog;
   std::vector<Pose2> truth = squareLoop();
 
-  explicit SlamFolder(const std::string& name)
+  explicit SlamFolder(const std::string& name, bool withScenario = true)
   {
     dir = fs::path(SONARSLAM_BINARY_DIR) / "smooth_command_test" / name;
     fs::remove_all(dir);
@@ -122,7 +122,7 @@ struct SlamFolder
     }
     ekf[0].pose = truth[0];
     io::RawlogWriteOptions options;
-    options.scenarioText = kScenario;
+    if (withScenario) options.scenarioText = kScenario;
     io::writeRun(rawlog.string(), steps, options);
     io::writeTum((dir / "ekf.tum").string(), ekf);
 
@@ -191,6 +191,26 @@ TEST(SmoothCommand, WritesTrajectoryMapAndMetricsAndRunsTheOracleOnASimulatedLog
   EXPECT_TRUE(metrics["ate_rmse_m"]["smoother"].is_number());
   EXPECT_TRUE(metrics["rpe_per_m"]["smoother"].is_number());
   EXPECT_TRUE(metrics["final_pose_error"]["smoother"]["theta_deg"].is_number());
+}
+
+TEST(SmoothCommand, OracleRunsOnlyWhenTheLogSupportsItAndIsAskedFor)
+{
+  const SlamFolder noScenario("no_scenario", false);
+  CommandResult run = runSonarslam(noScenario.arguments() + " --oracle");
+  EXPECT_EQ(run.exitCode, 2) << run.output;
+  EXPECT_NE(run.output.find("scenario"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(noScenario.dir / "smoother.tum")) << "refused before writing anything";
+
+  run = runSonarslam(noScenario.arguments());  // without --oracle: the smoother alone
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  EXPECT_TRUE(fs::exists(noScenario.dir / "smoother.tum"));
+  EXPECT_FALSE(fs::exists(noScenario.dir / "smoother_oracle.tum"));
+
+  const SlamFolder skipped("skipped");
+  run = runSonarslam(skipped.arguments() + " --no-oracle");
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  EXPECT_FALSE(fs::exists(skipped.dir / "smoother_oracle.tum"));
+  EXPECT_TRUE(readJson(skipped.dir / "metrics.json")["ate_rmse_m"]["smoother"].is_number());
 }
 
 TEST(SmoothCommand, BadInputIsAUsageErrorNamingTheProblem)

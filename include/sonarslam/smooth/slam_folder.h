@@ -1,0 +1,75 @@
+#pragma once
+/// Smoothing a slam output folder: read the EKF's files, run the smoother (and, on a simulated
+/// log, the oracle), write the results next to them. What `sonarslam smooth` does, as a library
+/// call so that other programs (`sonarslam run`) do the same.
+
+#include <sonarslam/io/rawlog_reader.h>
+#include <sonarslam/slam/odometry_noise_options.h>
+#include <sonarslam/smooth/oracle_association.h>
+#include <sonarslam/smooth/smoother.h>
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sonarslam::smooth
+{
+/// Bad input to smoothing a folder: a missing or malformed file, options that do not load,
+/// files that do not belong together. The message names the file and the problem.
+struct SlamFolderError : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+/// Every option smoothing a folder reads.
+struct SmoothFolderOptions
+{
+  SmootherOptions smoother;
+  OracleOptions oracle;
+  /// The EKF's odometry model (the slam stage's section): both estimators weigh odometry alike.
+  slam::OdometryNoiseOptions odometryNoise;
+  std::string source = "(defaults)";  ///< The file they were read from.
+};
+
+/// Reads `[smoother]`, `[smoother_oracle]` and `[odometry_noise]` from `configPath`; when it
+/// is empty, from `slamDir`/config.ini (the slam run's effective configuration) if that exists;
+/// otherwise keeps the defaults. Throws SlamFolderError for a missing file or a ConfigError.
+SmoothFolderOptions loadSmoothFolderOptions(const std::string& configPath, const std::string& slamDir);
+
+/// Whether to run the oracle (the same problem with the true associations).
+enum class OracleMode
+{
+  WhenPossible,  ///< When the log has ground truth at every step and its scenario embedded.
+  Required,      ///< As WhenPossible, but a log that cannot support it is a SlamFolderError.
+  Off
+};
+
+/// The oracle's solve and how it relabelled the EKF's observations.
+struct OracleRun
+{
+  SmootherResult result;
+  OracleAssociations associations;
+};
+
+/// What smoothing a folder produced.
+struct FolderSmoothing
+{
+  SmootherResult smoother;
+  std::optional<OracleRun> oracle;
+  std::optional<std::vector<Pose2>> truth;  ///< Every step's true pose, when the log has them.
+};
+
+/// Reads `slamDir`/{ekf.tum, map.json, associations.csv}, smooths with the EKF's associations
+/// from the EKF's estimate, and writes `slamDir`/{smoother.tum, smoothed_map.json,
+/// smoother_config.ini}; with the oracle also smoother_oracle.tum and smoothed_map_oracle.json.
+/// Merges the solver entries `smoother` and `smoother_oracle` (costs, iterations, seconds,
+/// factor counts, final pose covariance; the oracle's association audit) into
+/// `slamDir`/metrics.json. Metrics against the truth are the caller's: the eval stage is
+/// downstream of this one. `run` is the rawlog the slam run read; `rawlogName` names it in
+/// errors. Throws SlamFolderError for bad input.
+FolderSmoothing smoothSlamFolder(const io::Run& run, const std::string& rawlogName,
+                                 const std::string& slamDir, const SmoothFolderOptions& options,
+                                 OracleMode oracleMode = OracleMode::WhenPossible);
+
+}  // namespace sonarslam::smooth

@@ -1,0 +1,215 @@
+#include <mrpt/config/CConfigFile.h>
+#include <mrpt/config/CConfigFileMemory.h>
+#include <sonarslam/core/atomic_file.h>
+#include <sonarslam/core/option_reader.h>
+#include <sonarslam/io/tum_writer.h>
+#include <sonarslam/sim/scenario.h>
+#include <sonarslam/smooth/landmark_map_json.h>
+#include <sonarslam/smooth/metrics_merge.h>
+#include <sonarslam/smooth/run_input.h>
+#include <sonarslam/smooth/slam_folder.h>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+namespace sonarslam::smooth
+{
+namespace
+{
+namespace fs = std::filesystem;
+
+std::string inputFile(const std::string& slamDir, const std::string& name)
+{
+  const fs::path path = fs::path(slamDir) / name;
+  if (!fs::is_regular_file(path))
+    throw SlamFolderError(path.string() + " is missing (run 'sonarslam slam --out " + slamDir +
+                          "' first)");
+  return path.string();
+}
+
+/// The smoother, with inconsistent input reported as bad input.
+SmootherResult solve(const SmootherInput& input, const SmootherOptions& options)
+{
+  try
+  {
+    return smoothRun(input, options);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw SlamFolderError(std::string("the slam output is inconsistent: ") + e.what());
+  }
+}
+
+SmootherInput readEkfOutput(const io::Run& run, const std::string& slamDir,
+                            const SmoothFolderOptions& options)
+{
+  const std::string ekfPath = inputFile(slamDir, "ekf.tum");
+  const std::string mapPath = inputFile(slamDir, "map.json");
+  const std::string associationsPath = inputFile(slamDir, "associations.csv");
+  try
+  {
+    return makeSmootherInput(run.steps, io::readTum(ekfPath), ekfPath, readLandmarkMap(mapPath),
+                             readAssociationsCsv(associationsPath), options.odometryNoise.model);
+  }
+  catch (const std::runtime_error& e)
+  {
+    throw SlamFolderError(e.what());
+  }
+}
+
+void writeResult(const io::Run& run, const std::string& slamDir, const SmootherResult& result,
+                 const std::string& trajectoryName, const std::string& mapName)
+{
+  io::writeTum((fs::path(slamDir) / trajectoryName).string(),
+               stampedTrajectory(run.steps, result.poses));
+  writeLandmarkMap((fs::path(slamDir) / mapName).string(), result.landmarks);
+}
+
+void writeEffectiveOptions(const std::string& slamDir, const SmoothFolderOptions& options)
+{
+  mrpt::config::CConfigFileMemory ini;
+  options.smoother.saveToConfigFile(ini, "smoother");
+  options.oracle.saveToConfigFile(ini, "smoother_oracle");
+  options.odometryNoise.saveToConfigFile(ini, "odometry_noise");
+  std::string text;
+  ini.getContent(text);
+  writeTextFileAtomically((fs::path(slamDir) / "smoother_config.ini").string(),
+                          "; effective options of the smoother (read from " + options.source +
+                              ")\n" + text);
+}
+
+std::optional<std::vector<Pose2>> truePoses(const io::Run& run)
+{
+  std::vector<Pose2> poses;
+  for (const auto& step : run.steps)
+  {
+    if (!step.truth) return std::nullopt;
+    poses.push_back(*step.truth);
+  }
+  return poses;
+}
+
+/// The true walls and point reflectors of the scenario a simulated rawlog embeds.
+TrueFeatures trueFeaturesOf(const io::Run& run, const std::string& rawlogName)
+{
+  try
+  {
+    const sim::Scenario scenario = sim::Scenario::fromText(*run.summary.scenarioText, rawlogName);
+    TrueFeatures features;
+    for (const auto& wall : scenario.world().walls()) features.walls.push_back({wall.from, wall.to});
+    for (const auto& reflector : scenario.world().pointReflectors())
+      features.pointReflectors.push_back(reflector.position);
+    return features;
+  }
+  catch (const sim::ScenarioError& e)
+  {
+    throw SlamFolderError(std::string("the rawlog's embedded scenario: ") + e.what());
+  }
+}
+
+/// Throws SlamFolderError when the oracle is required but the log cannot support it.
+void checkOracleIsPossible(const io::Run& run, const std::string& rawlogName,
+                           const std::optional<std::vector<Pose2>>& truth, OracleMode mode)
+{
+  if (mode != OracleMode::Required || (truth && run.summary.scenarioText)) return;
+  throw SlamFolderError("the oracle needs a simulated rawlog with ground truth at every step "
+                        "and its embedded scenario; " + rawlogName + " has " +
+                        (truth ? "no scenario" : "steps without ground truth"));
+}
+
+std::optional<OracleRun> runOracle(const io::Run& run, const std::string& rawlogName,
+                                   const std::optional<std::vector<Pose2>>& truth,
+                                   const SmootherInput& ekfInput, const SmoothFolderOptions& options,
+                                   OracleMode mode)
+{
+  if (mode == OracleMode::Off || !truth || !run.summary.scenarioText) return std::nullopt;
+  OracleRun oracle;
+  oracle.associations = assignTrueAssociations(ekfInput.associations, *truth, ekfInput.initialPoses,
+                                               trueFeaturesOf(run, rawlogName), options.oracle);
+  SmootherInput input = ekfInput;
+  input.associations = oracle.associations.associations;
+  input.landmarks = oracle.associations.landmarks;
+  oracle.result = solve(input, options.smoother);
+  return oracle;
+}
+
+nlohmann::json solverMetrics(const SmootherResult& result)
+{
+  nlohmann::json summary = {{"initial_cost", result.summary.initialCost},
+                            {"final_cost", result.summary.finalCost},
+                            {"iterations", result.summary.iterations},
+                            {"seconds", result.summary.seconds},
+                            {"converged", result.summary.converged},
+                            {"odometry_factors", result.odometryFactors},
+                            {"point_factors", result.pointFactors},
+                            {"line_factors", result.lineFactors}};
+  if (result.finalPoseCovariance)
+  {
+    const Eigen::Matrix3d& c = *result.finalPoseCovariance;
+    summary["final_pose_covariance"] = {{c(0, 0), c(0, 1), c(0, 2)},
+                                        {c(1, 0), c(1, 1), c(1, 2)},
+                                        {c(2, 0), c(2, 1), c(2, 2)}};
+  }
+  return summary;
+}
+
+nlohmann::json oracleMetrics(const OracleRun& oracle)
+{
+  nlohmann::json entry = solverMetrics(oracle.result);
+  entry["association_errors"] = oracle.associations.associationErrors;
+  entry["duplicated_landmarks"] = oracle.associations.duplicatedLandmarks;
+  entry["unmatched_observations"] = oracle.associations.unmatched;
+  entry["landmarks"] = oracle.associations.landmarks.size();
+  return entry;
+}
+}  // namespace
+
+SmoothFolderOptions loadSmoothFolderOptions(const std::string& configPath, const std::string& slamDir)
+{
+  SmoothFolderOptions options;
+  std::string path = configPath;
+  if (path.empty() && fs::exists(fs::path(slamDir) / "config.ini"))
+    path = (fs::path(slamDir) / "config.ini").string();
+  if (path.empty()) return options;
+  if (!fs::is_regular_file(path)) throw SlamFolderError("no configuration file '" + path + "'");
+  const mrpt::config::CConfigFile ini(path);
+  try
+  {
+    options.smoother.loadFromConfigFile(ini, "smoother");
+    options.oracle.loadFromConfigFile(ini, "smoother_oracle");
+    options.odometryNoise.loadFromConfigFile(ini, "odometry_noise");
+  }
+  catch (const ConfigError& e)
+  {
+    throw SlamFolderError(e.what());
+  }
+  options.source = path;
+  return options;
+}
+
+FolderSmoothing smoothSlamFolder(const io::Run& run, const std::string& rawlogName,
+                                 const std::string& slamDir, const SmoothFolderOptions& options,
+                                 OracleMode oracleMode)
+{
+  if (!fs::is_directory(slamDir)) throw SlamFolderError("no folder '" + slamDir + "'");
+  FolderSmoothing folder;
+  folder.truth = truePoses(run);
+  checkOracleIsPossible(run, rawlogName, folder.truth, oracleMode);
+  const SmootherInput input = readEkfOutput(run, slamDir, options);
+  folder.smoother = solve(input, options.smoother);
+  writeResult(run, slamDir, folder.smoother, "smoother.tum", "smoothed_map.json");
+  writeEffectiveOptions(slamDir, options);
+  nlohmann::json metrics = {{"smoother", solverMetrics(folder.smoother)}};
+
+  folder.oracle = runOracle(run, rawlogName, folder.truth, input, options, oracleMode);
+  if (folder.oracle)
+  {
+    writeResult(run, slamDir, folder.oracle->result, "smoother_oracle.tum", "smoothed_map_oracle.json");
+    metrics["smoother_oracle"] = oracleMetrics(*folder.oracle);
+  }
+  mergeIntoMetricsJson((fs::path(slamDir) / "metrics.json").string(), metrics);
+  return folder;
+}
+
+}  // namespace sonarslam::smooth
