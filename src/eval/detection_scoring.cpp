@@ -5,6 +5,7 @@
 
 #include <mrpt/config/CConfigFileBase.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -53,6 +54,23 @@ Point2 toWorld(const Pose2& pose, const Point2& local)
 }
 
 double distance(const Point2& a, const Point2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+/// e^T P^-1 e, or NaN when P is not positive definite.
+double normalisedErrorSquared(const Eigen::Vector2d& error, const Eigen::Matrix2d& covariance)
+{
+  const Eigen::LLT<Eigen::Matrix2d> llt(covariance);
+  if (llt.info() != Eigen::Success) return kNaN;
+  return error.dot(llt.solve(error));
+}
+
+/// A robot-frame covariance rotated into the world frame of `pose`.
+Eigen::Matrix2d toWorldCovariance(const Pose2& pose, const Eigen::Matrix2d& covariance)
+{
+  const double c = std::cos(pose.phi), s = std::sin(pose.phi);
+  Eigen::Matrix2d rotation;
+  rotation << c, -s, s, c;
+  return rotation * covariance * rotation.transpose();
+}
 
 /// Distance from p to the segment of a wall face.
 double distanceToFace(const sim::Wall& face, const Point2& p)
@@ -124,7 +142,8 @@ void scorePoints(const std::vector<detect::StepFeatures>& features,
 {
   const auto& reflectors = world.pointReflectors();
   std::vector<bool> detected(reflectors.size(), false);
-  double squaredErrors = 0;
+  double squaredErrors = 0, nees = 0;
+  std::size_t neesCount = 0;
   for (const auto& stepFeatures : features)
   {
     if (stepFeatures.points.empty()) continue;
@@ -146,6 +165,11 @@ void scorePoints(const std::vector<detect::StepFeatures>& features,
         ++score.correct;
         squaredErrors += nearest * nearest;
         detected[nearestIndex] = true;
+        const Point2& truthPoint = reflectors[nearestIndex].position;
+        const double d2 = normalisedErrorSquared(
+            Eigen::Vector2d(world_.x - truthPoint.x, world_.y - truthPoint.y),
+            toWorldCovariance(truth, point.covariance));
+        if (std::isfinite(d2)) nees += d2, ++neesCount;
         continue;
       }
       for (const auto& face : world.walls())
@@ -167,6 +191,7 @@ void scorePoints(const std::vector<detect::StepFeatures>& features,
   score.recall = ratio(score.reflectorsDetected, score.reflectorsSeen);
   score.rmse = score.correct ? std::sqrt(squaredErrors / score.correct) : kNaN;
   score.onWallFraction = ratio(score.onWall, score.count);
+  score.neesMean = neesCount ? nees / neesCount : kNaN;
 }
 
 /// Angle between two undirected lines, in [0, pi/2].
@@ -221,8 +246,8 @@ void scoreLines(const std::vector<detect::StepFeatures>& features,
                 const std::map<std::size_t, const Step*>& byIndex, const sim::World& world,
                 const DetectionScoringOptions& options, LineDetectionScore& score)
 {
-  double squaredAngles = 0, squaredOffsets = 0, signedOffsets = 0, endpointErrors = 0;
-  std::size_t endpoints = 0;
+  double squaredAngles = 0, squaredOffsets = 0, signedOffsets = 0, endpointErrors = 0, nees = 0;
+  std::size_t endpoints = 0, neesCount = 0;
   for (const auto& stepFeatures : features)
   {
     if (stepFeatures.lines.empty()) continue;
@@ -239,6 +264,14 @@ void scoreLines(const std::vector<detect::StepFeatures>& features,
       squaredAngles += match->angle * match->angle;
       squaredOffsets += match->offset * match->offset;
       signedOffsets += match->signedOffset;
+      // The true face in the true robot frame: normal from the robot towards the face.
+      const Point2 front = match->face->frontNormal();
+      const double trueAlpha = std::atan2(-front.y, -front.x) - truth.phi;
+      const double trueRho = match->face->signedDistance({truth.x, truth.y});
+      const double d2 = normalisedErrorSquared(
+          Eigen::Vector2d(line.rho - trueRho, angleDifference(line.alpha, trueAlpha)),
+          line.covariance);
+      if (std::isfinite(d2)) nees += d2, ++neesCount;
       if (!step.scan.ring) continue;
       const Pose2& mount = step.scan.ring->sensor(line.middleSensor).onRobot;
       const Pose2 sensor = compose(truth, mount);
@@ -258,6 +291,7 @@ void scoreLines(const std::vector<detect::StepFeatures>& features,
   score.offsetRmse = score.correct ? std::sqrt(squaredOffsets / score.correct) : kNaN;
   score.offsetMean = score.correct ? signedOffsets / score.correct : kNaN;
   score.endpointError = endpoints ? endpointErrors / endpoints : kNaN;
+  score.neesMean = neesCount ? nees / neesCount : kNaN;
 }
 }  // namespace
 

@@ -4,6 +4,7 @@
 #include <sonarslam/eval/detection_scoring.h>
 #include <sonarslam/sim/world.h>
 
+#include <Eigen/Core>
 #include <cmath>
 #include <stdexcept>
 
@@ -63,6 +64,7 @@ TEST(DetectionScoring, PointsPrecisionRmseOnWallAndRecall)
   // (2, 0.1) is 0.1 m from the wall y = 0 and 2 m from any corner: on a wall; (1.5, 1.5) is
   // neither.
   features[0].points = {point(1.05, 1.0), point(1.0, -0.9), point(0.5, 0.5)};
+  features[0].points[0].covariance = Eigen::Vector2d(0.01 * 0.01, 0.02 * 0.02).asDiagonal();
   const DetectionScore score = scoreDetections(features, steps, room());
   EXPECT_EQ(score.point.steps, 2u);
   EXPECT_EQ(score.point.stepsWithFeature, 1u);
@@ -76,6 +78,8 @@ TEST(DetectionScoring, PointsPrecisionRmseOnWallAndRecall)
   EXPECT_EQ(score.point.reflectorsSeen, 2u);
   EXPECT_EQ(score.point.reflectorsDetected, 1u);
   EXPECT_NEAR(score.point.recall, 0.5, 1e-12);
+  // NEES of the one correct detection: error (0.05, 0) against sigma_x = 0.01: 25.
+  EXPECT_NEAR(score.point.neesMean, 25.0, 1e-9);
 }
 
 TEST(DetectionScoring, LinesAngleOffsetAndEndpointErrors)
@@ -92,6 +96,7 @@ TEST(DetectionScoring, LinesAngleOffsetAndEndpointErrors)
   near.endpointA = {2.96, -0.5};
   near.endpointB = {2.96, 0.5};
   near.middleSensor = forward;
+  near.covariance = Eigen::Vector2d(0.02 * 0.02, 0.01 * 0.01).asDiagonal();
   // The same wall seen 10 degrees off: wrong (gate 5 degrees).
   detect::LineFeature turned = near;
   turned.endpointA = {2.96 - 0.5 * std::sin(degToRad(10.0)), -0.5 * std::cos(degToRad(10.0))};
@@ -108,6 +113,8 @@ TEST(DetectionScoring, LinesAngleOffsetAndEndpointErrors)
   // 2.8 m to the wall, where it is 0.5 * 2.8 / 2.76 off the axis.
   const double expected = std::hypot(0.04, 0.5 * 2.8 / 2.76 - 0.5);
   EXPECT_NEAR(score.line.endpointError, expected, 1e-9);
+  // NEES: (rho, alpha) error (2.96 - 3, 0) against sigma_rho = 0.02: 4.
+  EXPECT_NEAR(score.line.neesMean, 4.0, 1e-9);
 }
 
 TEST(DetectionScoring, NothingDetectedGivesUndefinedRatios)

@@ -179,6 +179,7 @@ nlohmann::json detectionJson(const std::vector<detect::StepFeatures>& features,
     json["point"]["recall"] = figure(p.recall);
     json["point"]["rmse_m"] = figure(p.rmse);
     json["point"]["on_wall_fraction"] = figure(p.onWallFraction);
+    json["point"]["nees_mean"] = figure(p.neesMean);
     json["point"]["reflectors_seen"] = p.reflectorsSeen;
     json["point"]["reflectors_detected"] = p.reflectorsDetected;
     const auto& l = score->line;
@@ -188,6 +189,7 @@ nlohmann::json detectionJson(const std::vector<detect::StepFeatures>& features,
     json["line"]["offset_rmse_m"] = figure(l.offsetRmse);
     json["line"]["offset_mean_m"] = figure(l.offsetMean);
     json["line"]["endpoint_error_m"] = figure(l.endpointError);
+    json["line"]["nees_mean"] = figure(l.neesMean);
   }
   json["config"] = options.asJson();
   return json;

@@ -23,6 +23,10 @@
 ///    of the face, towards the robot: the centreline model's bias); endpoint_error_m: mean
 ///    distance of each endpoint of a correct line to where the same beam-edge ray (from the
 ///    middle sensor, under the true pose) meets the true face's line.
+///  - nees_mean (points and lines): the mean normalised estimation error squared of the correct
+///    detections, e^T P^-1 e with e the error against the true reflector (world frame) or the
+///    true face's (rho, alpha) in the true robot frame, and P the detector's covariance. A
+///    consistent 2-dof covariance gives 2; more means the covariance is too small.
 
 #include <sonarslam/core/sonar_scan.h>
 #include <sonarslam/detect/features.h>
@@ -64,6 +68,7 @@ struct PointDetectionScore
   std::size_t steps = 0, stepsWithFeature = 0, count = 0, correct = 0, onWall = 0;
   std::size_t reflectorsSeen = 0, reflectorsDetected = 0;
   double precision = 0, recall = 0, rmse = 0, onWallFraction = 0;
+  double neesMean = 0;
 };
 
 /// Line-detector figures. Ratios and errors are NaN when nothing was there to measure.
@@ -71,6 +76,7 @@ struct LineDetectionScore
 {
   std::size_t stepsWithFeature = 0, count = 0, correct = 0;
   double precision = 0, angleRmseDeg = 0, offsetRmse = 0, offsetMean = 0, endpointError = 0;
+  double neesMean = 0;
 };
 
 struct DetectionScore
