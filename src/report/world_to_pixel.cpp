@@ -21,11 +21,11 @@ void Bounds::include(double x, double y)
   yMax = std::max(yMax, y);
 }
 
-Bounds Bounds::padded(double fraction, double minimumSpan) const
+Bounds Bounds::padded(double fraction, double minimumSpanX, double minimumSpanY) const
 {
   Bounds out = *this;
   if (!valid) out = Bounds{0, 0, 0, 0, true};
-  auto widen = [&](double& low, double& high) {
+  auto widen = [&](double& low, double& high, double minimumSpan) {
     if (high - low < minimumSpan)
     {
       const double centre = 0.5 * (low + high);
@@ -36,8 +36,8 @@ Bounds Bounds::padded(double fraction, double minimumSpan) const
     low -= margin;
     high += margin;
   };
-  widen(out.xMin, out.xMax);
-  widen(out.yMin, out.yMax);
+  widen(out.xMin, out.xMax, minimumSpanX);
+  widen(out.yMin, out.yMax, minimumSpanY);
   return out;
 }
 

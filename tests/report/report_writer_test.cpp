@@ -151,6 +151,29 @@ TEST(ReportWriter, MalformedInputIsAnErrorAndWritesNoReport)
   EXPECT_FALSE(fs::exists(dir + "/report.html"));
 }
 
+// A diverging innovation covariance gives absurd bounds (the slam stage wrote 3e123 on
+// home_like): the figure keeps its range for the other values and its caption says how many
+// it drew on the edge and the largest, instead of squashing every panel to a line.
+TEST(ReportWriter, AbsurdBoundsAreDrawnOnTheEdgeAndNamedInTheCaption)
+{
+  const auto dir = test_support::freshReportFolder("writer_outlier_bound");
+  test_support::writeCompleteResultFolder(dir);
+  std::string rows = "step,time,landmark_id,type,nu0,nu1,bound0,bound1\n";
+  for (int k = 0; k < 200; ++k)
+    rows += std::to_string(k) + "," + std::to_string(0.1 * k) + ",0,point,0.01,-0.01,0.05,0.05\n";
+  rows += "200,20.0,0,point,0.01,-0.01,3e123,0.05\n";
+  test_support::writeFile(dir, "innovations.csv", rows);
+  const ReportSummary summary = writeReport(withWorld(dir));
+  const auto& innovations = summary.figures.at(2);
+  ASSERT_EQ(innovations.file, "innovations.png");
+  ASSERT_TRUE(innovations.figure);
+  // +3e123 and -3e123 of the one row: two values on the edge of the nu0 panel.
+  EXPECT_TRUE(contains(innovations.figure->caption,
+                       "point nu0 100.0 % (2 bound values beyond the plotted range are drawn on "
+                       "its edge; the largest is 3e+123)"))
+      << innovations.figure->caption;
+}
+
 // The true world is drawn in its own colour (gold, BGR 0,180,230): with the world given,
 // map.png has many pixels of exactly it; without, none (nothing else is drawn in that colour,
 // and anti-aliased edges of other strokes blend towards white, not towards it).
@@ -170,7 +193,7 @@ TEST(ReportWriter, MapShowsTheTrueWorldOnlyWhenKnown)
   writeReport(inputs);
   EXPECT_EQ(pixelsOfColour(cv::imread(withoutDir + "/map.png"), trueWorldGold), 0);
   EXPECT_TRUE(contains(readText(withoutDir + "/report.html"),
-                       "true world not shown (no --rawlog given)"));
+                       "True world not shown (no --rawlog given)"));
 }
 
 // Without final_pose_error in metrics.json, Table I is computed from the files: the last EKF

@@ -77,3 +77,17 @@ TEST(ReportWorldToPixel, PaddingWidensADegenerateBox)
   EXPECT_DOUBLE_EQ(p.yMin, 2.4);
   EXPECT_DOUBLE_EQ(p.yMax, 3.6);
 }
+
+// Axes of different units widen independently: a flat series over [0, 450] s keeps its time
+// span (0.05 x 450 = 22.5 s margins) while its value span of 0 becomes 0.002, padded by 0.0001.
+TEST(ReportWorldToPixel, PaddingWidensEachAxisByItsOwnMinimum)
+{
+  Bounds b;
+  b.include(0, 5);
+  b.include(450, 5);
+  const Bounds p = b.padded(0.05, 1.0, 0.002);
+  EXPECT_DOUBLE_EQ(p.xMin, -22.5);
+  EXPECT_DOUBLE_EQ(p.xMax, 472.5);
+  EXPECT_NEAR(p.yMin, 5 - 0.001 - 0.0001, 1e-12);
+  EXPECT_NEAR(p.yMax, 5 + 0.001 + 0.0001, 1e-12);
+}

@@ -13,7 +13,12 @@ struct Bounds
   void include(double x, double y);
   /// The box grown by `fraction` of its size on every side. A side of zero length (one point,
   /// or a horizontal series) is first widened to `minimumSpan`, centred on its value.
-  Bounds padded(double fraction, double minimumSpan) const;
+  Bounds padded(double fraction, double minimumSpan) const
+  {
+    return padded(fraction, minimumSpan, minimumSpan);
+  }
+  /// The same with a minimum span per axis (for plots whose axes have different units).
+  Bounds padded(double fraction, double minimumSpanX, double minimumSpanY) const;
 };
 
 /// A rectangle of an image: `left`, `top` of its top-left pixel, and its size in pixels.

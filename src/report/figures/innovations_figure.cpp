@@ -29,12 +29,19 @@ std::string percent(double fraction)
   return text;
 }
 
+std::string scientific(double value)
+{
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
+}
+
 /// The innovation of one component and its two bounds (+2 sigma, -2 sigma) as series.
 std::vector<Series> componentSeries(const std::vector<InnovationRow>& rows, const Component& c,
                                     double startTime, double& inside)
 {
-  Series nu{{}, {}, plot::kEkf, true}, upper{{}, {}, plot::kBound, true},
-      lower{{}, {}, plot::kBound, true};
+  Series nu{{}, {}, plot::kEkf, true, false}, upper{{}, {}, plot::kBound, true, true},
+      lower{{}, {}, plot::kBound, true, true};
   std::size_t within = 0;
   for (const auto& row : rows)
   {
@@ -88,9 +95,15 @@ FigureOutcome drawInnovationsFigure(const FigureContext& context)
   {
     double inside = 0;
     const auto series = componentSeries(rows, components[i], context.runStartTime(), inside);
-    drawPanel(image, i, count, series, i + 1 == count ? "time since start [s]" : "",
-              components[i].name + ": " + percent(inside) + " inside 2 sigma");
-    caption += " " + components[i].name + " " + percent(inside) + (i + 1 < count ? "," : ".");
+    const PanelClipping clipped =
+        drawPanel(image, i, count, series, i + 1 == count ? "time since start [s]" : "",
+                  components[i].name + ": " + percent(inside) + " inside 2 sigma");
+    caption += " " + components[i].name + " " + percent(inside);
+    if (clipped.values)
+      caption += " (" + std::to_string(clipped.values) +
+                 " bound values beyond the plotted range are drawn on its edge; the largest is " +
+                 scientific(clipped.largestMagnitude) + ")";
+    caption += i + 1 < count ? "," : ".";
   }
   caption += " A consistent filter keeps about 95 % inside.";
   if (const auto setAside = context.folder.innovations->nonFiniteLines.size())

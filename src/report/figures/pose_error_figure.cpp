@@ -32,7 +32,7 @@ double componentOf(const PoseError& e, int component)
 std::pair<Series, Series> ekfBounds(const std::vector<PoseCovarianceRow>& rows, int component,
                                     double startTime)
 {
-  Series upper{{}, {}, plot::kBound, false}, lower{{}, {}, plot::kBound, false};
+  Series upper{{}, {}, plot::kBound, false, true}, lower{{}, {}, plot::kBound, false, true};
   for (const auto& row : rows)
   {
     const double variance = component == X ? row.pxx : component == Y ? row.pyy : row.ptt;
@@ -69,6 +69,7 @@ FigureOutcome drawPoseErrorFigure(const FigureContext& context)
   cv::Mat image = plot::blankFigure();
   plot::drawTitle(image, "Pose error against ground truth");
   const double startTime = context.runStartTime();
+  std::size_t clipped = 0;
   const char* names[] = {"x error [m]", "y error [m]", "heading error [deg]"};
   for (int component = X; component <= Heading; ++component)
   {
@@ -89,18 +90,21 @@ FigureOutcome drawPoseErrorFigure(const FigureContext& context)
       }
       series.push_back(std::move(s));
     }
-    drawPanel(image, component, 3, series, component == Heading ? "time since start [s]" : "",
-              names[component]);
+    clipped += drawPanel(image, component, 3, series,
+                         component == Heading ? "time since start [s]" : "", names[component])
+                   .values;
   }
   std::vector<plot::LegendEntry> legend;
   std::string caption = "Estimate minus truth over time (truth interpolated at each estimate's "
                         "time; heading wrapped to +-180 deg) for";
+  const char* separator = " ";
   for (const auto& [trajectory, trajectoryErrors] : errors)
   {
     legend.push_back({trajectory->source.label, plot::trajectoryColour(trajectory->source.key),
                       plot::Marker::Line});
-    caption += " " + trajectory->source.label + " (" + std::to_string(trajectoryErrors.size()) +
-               " poses)";
+    caption += separator + trajectory->source.label + " (" +
+               std::to_string(trajectoryErrors.size()) + " poses)";
+    separator = ", ";
   }
   if (folder.ekfCovariance)
   {
@@ -110,6 +114,9 @@ FigureOutcome drawPoseErrorFigure(const FigureContext& context)
   }
   else
     caption += "; the EKF's 2-sigma bounds are not shown (ekf_covariance.csv absent).";
+  if (clipped)
+    caption += " " + std::to_string(clipped) +
+               " bound values beyond the plotted range are drawn on its edge.";
   plot::drawLegend(image, legend);
   plot::writePng(context.outputPath(outcome.file), image);
   outcome.figure = Figure{outcome.file, "Pose error", caption};

@@ -90,8 +90,8 @@ std::string describeLandmarks(const std::vector<MapLandmark>& landmarks)
 
 std::string describeWorld(const TrueWorld* world, const std::string& unknownBecause)
 {
-  if (!world) return "true world not shown (" + unknownBecause + ")";
-  return "true world: " + std::to_string(world->walls.size()) + " walls and " +
+  if (!world) return "True world not shown (" + unknownBecause + ")";
+  return "True world: " + std::to_string(world->walls.size()) + " walls and " +
          std::to_string(world->reflectors.size()) + " point reflectors in gold";
 }
 

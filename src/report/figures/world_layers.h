@@ -36,7 +36,7 @@ void drawTrajectory(cv::Mat& image, const WorldToPixel& transform,
 /// "12 points, 5 lines" of a map.
 std::string describeLandmarks(const std::vector<MapLandmark>& landmarks);
 
-/// "<n> walls and <m> point reflectors" or "not shown (<reason>)".
+/// "True world: <n> walls and <m> point reflectors in gold" or "True world not shown (<reason>)".
 std::string describeWorld(const TrueWorld* world, const std::string& unknownBecause);
 
 }  // namespace sonarslam::report
