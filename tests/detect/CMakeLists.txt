@@ -9,6 +9,11 @@ sonarslam_add_test(detect_tests
 
 add_executable(bench_detectors bench_detectors.cpp)
 target_link_libraries(bench_detectors PRIVATE sonarslam::detect benchmark::benchmark)
+if(TARGET sonarslam_sim)
+  target_link_libraries(bench_detectors PRIVATE sonarslam::sim)
+  target_compile_definitions(bench_detectors PRIVATE SONARSLAM_BENCH_WITH_SIM
+                             SONARSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 # Scenario-level figures and the kf-slam check need the simulator and the scoring.
 if(TARGET sonarslam_sim AND TARGET sonarslam_eval)

@@ -1,7 +1,9 @@
 // Per-scan cost of each detector on a 16-sonar ring (Google Benchmark; not a ctest).
 //
-// The run: the robot drives 0.015 m per scan (0.15 m/s at 10 Hz, the paper's robot) past a
-// pole, along a wall; every scan has echoes from both, so the TBF window stays full.
+// Two inputs: (1) a synthetic run, the robot driving 0.015 m per scan (0.15 m/s at 10 Hz, the
+// paper's robot) past a pole, along a wall, so that the TBF window stays full; (2) when the
+// simulator is built, the first 1000 steps of the simulated `home_like` run (the paper's
+// home-like room with its sonar physics), the realistic mix of walls, corners and legs.
 #include <benchmark/benchmark.h>
 #include <sonarslam/core/angle.h>
 #include <sonarslam/detect/line_detector.h>
@@ -9,6 +11,11 @@
 #include <sonarslam/detect/triplet_classifier.h>
 
 #include "synthetic_scans.h"
+
+#ifdef SONARSLAM_BENCH_WITH_SIM
+#include <sonarslam/sim/scenario.h>
+#include <sonarslam/sim/simulate.h>
+#endif
 
 using namespace sonarslam;
 using namespace sonarslam::detect;
@@ -22,7 +29,7 @@ struct Scene
 };
 
 /// Pole echoes merged with wall echoes (shortest wins), along 600 scans.
-const Scene& scene()
+const Scene& syntheticScene()
 {
   static const Scene built = [] {
     Scene s;
@@ -43,10 +50,39 @@ const Scene& scene()
   return built;
 }
 
+#ifdef SONARSLAM_BENCH_WITH_SIM
+const Scene& homeLikeScene()
+{
+  static const Scene built = [] {
+    const auto scenario = sim::Scenario::fromFile(std::string(SONARSLAM_SOURCE_DIR) +
+                                                  "/datasets/scenarios/home_like.ini");
+    const auto steps = sim::simulate(scenario, scenario.defaultSeed());
+    Scene s;
+    for (std::size_t k = 0; k < steps.size() && k < 1000; ++k)
+    {
+      s.poses.push_back(steps[k].odometry);
+      s.scans.push_back(steps[k].scan);
+    }
+    return s;
+  }();
+  return built;
+}
+#endif
+
+/// The scene a benchmark runs on: 0 = synthetic, 1 = simulated home_like.
+const Scene& scene(const benchmark::State& state)
+{
+#ifdef SONARSLAM_BENCH_WITH_SIM
+  if (state.range(0) == 1) return homeLikeScene();
+#endif
+  (void)state;
+  return syntheticScene();
+}
+
 void benchTbf(benchmark::State& state, TbfOptions tbf, WallRejectionOptions rejection)
 {
   TbfPointDetector detector(tbf, rejection);
-  const Scene& s = scene();
+  const Scene& s = scene(state);
   std::size_t k = 0;
   for (auto _ : state)
   {
@@ -83,7 +119,7 @@ void benchLines(benchmark::State& state, LineFitMethod fit)
   LineDetectorOptions options;
   options.fit = fit;
   const LineDetector detector(options);
-  const Scene& s = scene();
+  const Scene& s = scene(state);
   std::size_t k = 0;
   for (auto _ : state)
   {
@@ -94,10 +130,11 @@ void benchLines(benchmark::State& state, LineFitMethod fit)
 
 void BM_LineTangent(benchmark::State& state) { benchLines(state, LineFitMethod::Tangent); }
 void BM_LineCenterline(benchmark::State& state) { benchLines(state, LineFitMethod::Centerline); }
+void BM_LineHybrid(benchmark::State& state) { benchLines(state, LineFitMethod::Hybrid); }
 
 void BM_TripletClassifier(benchmark::State& state)
 {
-  const Scene& s = scene();
+  const Scene& s = scene(state);
   std::size_t k = 0;
   for (auto _ : state)
   {
@@ -107,10 +144,17 @@ void BM_TripletClassifier(benchmark::State& state)
 }
 }  // namespace
 
-BENCHMARK(BM_TbfDefault);
-BENCHMARK(BM_TbfOriginal);
-BENCHMARK(BM_TbfLeastSquares);
-BENCHMARK(BM_LineTangent);
-BENCHMARK(BM_LineCenterline);
-BENCHMARK(BM_TripletClassifier);
+// Argument: 0 = synthetic scene, 1 = simulated home_like (when built with the simulator).
+#ifdef SONARSLAM_BENCH_WITH_SIM
+#define SONARSLAM_SCENES ->Arg(0)->Arg(1)
+#else
+#define SONARSLAM_SCENES ->Arg(0)
+#endif
+BENCHMARK(BM_TbfDefault) SONARSLAM_SCENES;
+BENCHMARK(BM_TbfOriginal) SONARSLAM_SCENES;
+BENCHMARK(BM_TbfLeastSquares) SONARSLAM_SCENES;
+BENCHMARK(BM_LineTangent) SONARSLAM_SCENES;
+BENCHMARK(BM_LineCenterline) SONARSLAM_SCENES;
+BENCHMARK(BM_LineHybrid) SONARSLAM_SCENES;
+BENCHMARK(BM_TripletClassifier) SONARSLAM_SCENES;
 BENCHMARK_MAIN();
