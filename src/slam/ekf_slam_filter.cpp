@@ -133,7 +133,7 @@ std::vector<Measurement> EkfSlamFilter::measurementsOf(const detect::StepFeature
       if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y))
         throw std::invalid_argument(what + ": the position is not finite");
       requireCovariance(p.covariance, what);
-      out.push_back({LandmarkType::Point, toVector(p.position), p.covariance});
+      out.push_back({LandmarkType::Point, toVector(p.position), options_.pointCovarianceScale * p.covariance});
       segments.emplace_back();
     }
   if (options_.useLines)
@@ -144,7 +144,7 @@ std::vector<Measurement> EkfSlamFilter::measurementsOf(const detect::StepFeature
       if (!std::isfinite(l.rho) || !std::isfinite(l.alpha) || l.rho < 0)
         throw std::invalid_argument(what + ": (rho, alpha) must be finite with rho >= 0");
       requireCovariance(l.covariance, what);
-      out.push_back({LandmarkType::Line, Vector2(l.rho, wrapToPi(l.alpha)), l.covariance});
+      out.push_back({LandmarkType::Line, Vector2(l.rho, wrapToPi(l.alpha)), options_.lineCovarianceScale * l.covariance});
       segments.push_back({toVector(l.endpointA), toVector(l.endpointB)});
     }
   return out;

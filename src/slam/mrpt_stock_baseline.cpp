@@ -63,9 +63,6 @@ std::size_t MrptStockBaseline::landmarkCount() const
 
 void MrptStockBaseline::process(const detect::StepFeatures& features)
 {
-  // The stock filter starts at the origin: run it in the frame of the first odometry pose and
-  // map its poses back into the world frame afterwards.
-  if (!previousOdometry_) start_ = features.odometry;
   const Pose2 increment = previousOdometry_ ? between(*previousOdometry_, features.odometry) : Pose2(0, 0, 0);
   previousOdometry_ = features.odometry;
 
@@ -104,7 +101,17 @@ void MrptStockBaseline::process(const detect::StepFeatures& features)
   auto frame = mrpt::obs::CSensoryFrame::Create();
   frame->insert(observation);
 
+  const bool hadMap = filter_->kf.getNumberOfLandmarksInTheMap() > 0;
   filter_->kf.processActionObservation(actions, frame);
+  if (filter_->kf.getNumberOfLandmarksInTheMap() == 0)
+  {
+    // The stock filter skips its prediction while its map is empty (it stays at the origin),
+    // so until it has a landmark the robot is where odometry says.
+    trajectory_.push_back({features.step, features.time, features.odometry, Eigen::Matrix3d::Zero()});
+    return;
+  }
+  // Its origin is the pose of the step that created its first landmarks.
+  if (!hadMap) start_ = features.odometry;
 
   mrpt::poses::CPosePDFGaussian estimate;
   filter_->kf.getCurrentRobotPose(estimate);

@@ -3,3 +3,13 @@ sonarslam_add_test(slam_tests
   SOURCES observation_models_test.cpp jcbb_test.cpp ekf_slam_filter_test.cpp line_extent_test.cpp
           slam_options_test.cpp
   LINK sonarslam::slam mrpt::config)
+
+# The whole chain on a short simulated run (needs the simulator and the detectors).
+if(TARGET sonarslam_sim AND TARGET sonarslam_detect)
+  sonarslam_add_test(slam_scenario_tests SOURCES scenario_run_test.cpp
+    LINK sonarslam::slam sonarslam::sim sonarslam::detect)
+endif()
+
+# Google Benchmark of one filter step against the map size (not a ctest test).
+add_executable(bench_filter_step bench_filter_step.cpp)
+target_link_libraries(bench_filter_step PRIVATE sonarslam::slam benchmark::benchmark)

@@ -186,6 +186,12 @@ void run(const SlamArguments& args)
   io::writeTum(dir + "odometry.tum", stamped(steps, odometry));
   io::writeTum(dir + "ekf.tum", stamped(steps, ekf));
   if (hasTruth) io::writeTum(dir + "ground_truth.tum", stamped(steps, truth));
+  std::vector<Pose2> stock;
+  if (baseline)
+  {
+    for (const auto& p : baseline->trajectory()) stock.push_back(p.pose);
+    io::writeTum(dir + "mrpt_stock.tum", stamped(steps, stock));
+  }
   const auto map = slamRun.map();
   slam::writeMapJson(dir + "map.json", map);
   slam::writeAssociationsCsv(dir + "associations.csv", slamRun.associations());
@@ -216,12 +222,7 @@ void run(const SlamArguments& args)
                        {"step_upper_bound_95", n.stepUpperBound},
                        {"dof", 3},
                        {"note", "bounds of the mean treat the run's steps as independent samples"}};
-    if (baseline)
-    {
-      std::vector<Pose2> stock;
-      for (const auto& p : baseline->trajectory()) stock.push_back(p.pose);
-      addTrajectoryFigures(metrics, "mrpt_stock", stock, truth);
-    }
+    if (baseline) addTrajectoryFigures(metrics, "mrpt_stock", stock, truth);
   }
   std::vector<Eigen::Vector2d> nu, bounds;
   for (const auto& i : slamRun.innovations())

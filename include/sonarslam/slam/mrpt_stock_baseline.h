@@ -32,8 +32,10 @@ struct MrptBaselineOptions : public mrpt::config::CLoadableOptions
 
 /// Feeds each step to CRangeBearingKFSLAM2D as a CActionRobotMovement2D (the odometry
 /// increment with the covariance of OdometryNoiseModel) and a CSensoryFrame holding one
-/// CObservationBearingRange of the step's point features (pitch 0, landmarkID -1). Keeps MRPT
-/// out of this header.
+/// CObservationBearingRange of the step's point features (pitch 0, landmarkID -1). The stock
+/// filter skips its prediction while its map is empty, so until its first landmark the
+/// trajectory is the odometry, and its frame starts at the odometry pose of that step. Keeps
+/// MRPT out of this header.
 class MrptStockBaseline
 {
  public:

@@ -21,6 +21,12 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   int maxPointUpdatesPerStep = 1;
   int maxLineUpdatesPerStep = 1;
 
+  /// point_covariance_scale / line_covariance_scale: the filter uses scale x the detector's
+  /// covariance of each feature, to calibrate the detectors' noise models against the
+  /// innovations they actually produce (1 = trust them as they are).
+  double pointCovarianceScale = 1.0;
+  double lineCovarianceScale = 1.0;
+
   /// individual_chi2_probability: a measurement may pair with a landmark when its squared
   /// Mahalanobis distance is below the chi-square quantile of this probability (2 dof).
   double individualChi2Probability = 0.95;
