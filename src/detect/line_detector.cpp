@@ -112,6 +112,7 @@ std::optional<LineFeature> LineDetector::lineFromTriplet(const SonarRing& ring,
 
 std::vector<LineFeature> LineDetector::detect(const SonarScan& scan) const
 {
+  checkScan(scan, "LineDetector");
   std::vector<LineFeature> lines;
   if (!options_.enabled) return lines;
   for (const SimilarTriplet& triplet : similarTriplets(scan, options_.similarity))

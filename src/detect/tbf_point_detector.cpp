@@ -35,6 +35,7 @@ PointFeature toRobotFrame(const Pose2& robotPose, const Point2& worldPosition,
 WindowEntry TbfPointDetector::makeEntry(const Pose2& odometry, const SonarScan& scan,
                                         std::size_t step) const
 {
+  checkScan(scan, "TbfPointDetector");
   const SonarRing& ring = *scan.ring;
   const std::vector<bool> onWall = wallRejection_.enabled
                                        ? readingsInSimilarTriplets(scan, wallRejection_.similarity)

@@ -1,6 +1,8 @@
 #include <sonarslam/detect/triplet_classifier.h>
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 namespace sonarslam::detect
 {
@@ -10,9 +12,19 @@ bool RangeSimilarity::similar(double a, double b, double c) const
   return longest - shortest <= absolute + fraction * shortest;
 }
 
+void checkScan(const SonarScan& scan, const char* user)
+{
+  if (!scan.ring) throw std::invalid_argument(std::string(user) + ": scan without a ring");
+  if (scan.ranges.size() != scan.ring->size())
+    throw std::invalid_argument(std::string(user) + ": scan has " +
+                                std::to_string(scan.ranges.size()) + " ranges for a ring of " +
+                                std::to_string(scan.ring->size()) + " sonars");
+}
+
 std::vector<SimilarTriplet> similarTriplets(const SonarScan& scan,
                                             const RangeSimilarity& similarity)
 {
+  checkScan(scan, "similarTriplets");
   std::vector<SimilarTriplet> found;
   for (const auto& t : scan.ring->adjacentTriplets())
   {

@@ -3,6 +3,8 @@
 #include <sonarslam/core/angle.h>
 #include <sonarslam/detect/triplet_classifier.h>
 
+#include <stdexcept>
+
 #include "synthetic_scans.h"
 
 using namespace sonarslam;
@@ -53,4 +55,13 @@ TEST(DetectTripletClassifier, DissimilarRangesAreNoTriplet)
   scan.ranges[*ring->indexOfId(0)] = 1.0;
   scan.ranges[*ring->indexOfId(1)] = 1.5;  // 0.5 m longer: a different surface
   EXPECT_TRUE(similarTriplets(scan, RangeSimilarity{}).empty());
+}
+
+TEST(DetectTripletClassifier, MalformedScansAreRejected)
+{
+  const auto ring = synthetic::uniformRing();
+  SonarScan wrongSize{ring, std::vector<std::optional<double>>(3)};
+  EXPECT_THROW(similarTriplets(wrongSize, RangeSimilarity{}), std::invalid_argument);
+  SonarScan noRing{nullptr, std::vector<std::optional<double>>(16)};
+  EXPECT_THROW(readingsInSimilarTriplets(noRing, RangeSimilarity{}), std::invalid_argument);
 }

@@ -33,6 +33,10 @@ struct SimilarTriplet
   }
 };
 
+/// Throws std::invalid_argument (naming `user`) for a scan without a ring or whose number of
+/// ranges differs from its ring's size.
+void checkScan(const SonarScan& scan, const char* user);
+
 /// Every adjacent triplet of the scan's ring with three echoes of similar range.
 std::vector<SimilarTriplet> similarTriplets(const SonarScan& scan,
                                             const RangeSimilarity& similarity);
