@@ -6,8 +6,9 @@
 #
 #   tools/detection_table.sh [BUILD_DIR]      (default: build)
 #
-# Each scenario is simulated with its own seed (sonarslam simulate), then every config runs
-# through `sonarslam detect`, which scores against the scenario embedded in the rawlog.
+# The runs are the committed simulated rawlogs datasets/<scenario>.rawlog (when one is missing
+# the scenario is simulated with its own seed); every config runs through `sonarslam detect`,
+# which scores against the scenario embedded in the rawlog.
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -32,8 +33,11 @@ fmt() { jq -r "$1 | if . == null then \"n/a\" else (. * 1000 | round / 1000 | to
 echo "| scenario | config | steps with a point feature / steps | precision | recall | RMSE [m] | on-wall fraction |"
 echo "|---|---|---|---|---|---|---|"
 for scenario in poles home_like; do
-  rawlog="$work/$scenario.rawlog"
-  "$sonarslam" simulate --scenario "$repo/datasets/scenarios/$scenario.ini" --out "$rawlog" >&2
+  rawlog="$repo/datasets/$scenario.rawlog"
+  if [[ ! -f "$rawlog" ]]; then
+    rawlog="$work/$scenario.rawlog"
+    "$sonarslam" simulate --scenario "$repo/datasets/scenarios/$scenario.ini" --out "$rawlog" >&2
+  fi
   for config in tbf_original tbf_stable tbf_stable_window default; do
     out="$work/$scenario-$config"
     "$sonarslam" detect --rawlog "$rawlog" --config "$repo/config/$config.ini" --out "$out" >&2

@@ -15,11 +15,11 @@ if(TARGET sonarslam_sim)
                              SONARSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
-# Scenario-level figures and the kf-slam check need the simulator and the scoring.
-if(TARGET sonarslam_sim AND TARGET sonarslam_eval)
+# Scenario-level figures (committed rawlogs) and the kf-slam check need io, sim and scoring.
+if(TARGET sonarslam_sim AND TARGET sonarslam_eval AND TARGET sonarslam_io)
   sonarslam_add_test(detect_scenario_tests
     SOURCES scenario_figures_test.cpp kf_slam_interop_test.cpp
-    LINK sonarslam::detect sonarslam::sim sonarslam::eval mrpt::config)
+    LINK sonarslam::detect sonarslam::sim sonarslam::eval sonarslam::io mrpt::config)
 endif()
 
 # `sonarslam detect` end to end (runs the program, so it must be built first).

@@ -1,6 +1,7 @@
-// Scenario-level figures: the paper's ablation and the line fits on the simulated `poles` and
-// `home_like` runs (the scenarios' own seeds, so the same runs as tools/detection_table.sh),
-// scored against the scenarios' ground truth and checked against the goals.
+// Scenario-level figures: the paper's ablation and the line fits on the committed simulated
+// rawlogs datasets/poles.rawlog and datasets/home_like.rawlog (the runs tools/detection_table.sh
+// tabulates), scored against the scenario each rawlog embeds and checked against the issue's
+// goals.
 //
 // Measured at the time of writing (see the detection table in the README / report):
 //   poles:     original 561/565 steps, precision 0.54; stable 335, 0.94; stable+window 405,
@@ -10,12 +11,13 @@
 #include <gtest/gtest.h>
 #include <sonarslam/detect/feature_detector.h>
 #include <sonarslam/eval/detection_scoring.h>
+#include <sonarslam/io/rawlog_reader.h>
 #include <sonarslam/sim/scenario.h>
-#include <sonarslam/sim/simulate.h>
 
 #include <mrpt/config/CConfigFile.h>
 
 #include <map>
+#include <stdexcept>
 #include <string>
 
 using namespace sonarslam;
@@ -36,9 +38,11 @@ const SimulatedRun& simulated(const std::string& name)
   auto it = runs.find(name);
   if (it == runs.end())
   {
-    auto scenario = sim::Scenario::fromFile(kSource + "/datasets/scenarios/" + name + ".ini");
-    auto steps = sim::simulate(scenario, scenario.defaultSeed());
-    it = runs.emplace(name, SimulatedRun{std::move(scenario), std::move(steps)}).first;
+    const std::string path = kSource + "/datasets/" + name + ".rawlog";
+    auto run = io::readRun(path);
+    if (!run.summary.scenarioText) throw std::runtime_error(path + " embeds no scenario");
+    auto scenario = sim::Scenario::fromText(*run.summary.scenarioText, path);
+    it = runs.emplace(name, SimulatedRun{std::move(scenario), std::move(run.steps)}).first;
   }
   return it->second;
 }
