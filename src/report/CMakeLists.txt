@@ -4,7 +4,8 @@
 set(report_sources
   csv_table.cpp map_json.cpp innovations_csv.cpp pose_covariance_csv.cpp detected_features.cpp
   result_folder.cpp trajectory_error.cpp world_to_pixel.cpp true_world.cpp
-  json_values.cpp metrics_sections.cpp document_sections.cpp
+  json_values.cpp metrics_sections.cpp document_sections.cpp estimate_comparison.cpp
+  comparison_section.cpp
   html_renderer.cpp markdown_renderer.cpp scene_export.cpp report_writer.cpp
   plot/style.cpp plot/axes.cpp plot/legend.cpp plot/primitives.cpp
   figures/figure_context.cpp figures/world_layers.cpp figures/panels.cpp

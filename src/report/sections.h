@@ -19,6 +19,8 @@ Section inputsSection(const ResultFolder& folder, const std::string& worldStatus
 Section finalPoseErrorSection(const ResultFolder& folder);
 /// ATE RMSE and RPE per metre per estimator.
 Section trajectoryAccuracySection(const ResultFolder& folder);
+/// The EKF's trajectory and map against the smoother's (works without ground truth).
+Section comparisonSection(const ResultFolder& folder);
 /// Says which updates of innovations.csv had non-finite values and were set aside.
 std::string nonFiniteNote(const InnovationLog& log);
 /// Innovations inside their 2-sigma bounds, NEES.

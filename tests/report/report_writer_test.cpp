@@ -98,6 +98,9 @@ TEST(ReportWriter, HtmlAndMarkdownShowTheMetricsTheyWereGiven)
                               "final_cost", "3.25", "0.8125", "angle_rmse_deg", "jcbb_confidence"})
       EXPECT_TRUE(contains(text, value)) << file << " lacks " << value;
     for (const char* figure : kFigures) EXPECT_TRUE(contains(text, figure)) << file;
+    // The EKF against the smoother, and the maps pairing all 4 landmarks.
+    EXPECT_TRUE(contains(text, "Online estimate against the offline optimum")) << file;
+    EXPECT_TRUE(contains(text, "landmarks without a partner")) << file;
   }
   const std::string html = readText(dir + "/report.html");
   EXPECT_TRUE(contains(html, "<img src=\"map.png\""));

@@ -1,0 +1,78 @@
+#include <sonarslam/core/angle.h>
+#include <sonarslam/report/estimate_comparison.h>
+#include <sonarslam/report/trajectory_error.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace sonarslam::report
+{
+std::optional<TrajectoryDifference> compareTrajectories(
+    const std::vector<io::StampedPose>& estimate, const std::vector<io::StampedPose>& reference)
+{
+  const auto errors = trajectoryErrors(estimate, reference);
+  if (errors.empty()) return std::nullopt;
+  TrajectoryDifference d;
+  d.poses = errors.size();
+  double positionSquares = 0, headingSquares = 0;
+  for (const auto& e : errors)
+  {
+    const double distance = std::hypot(e.dx, e.dy);
+    positionSquares += distance * distance;
+    headingSquares += e.dtheta * e.dtheta;
+    d.largestPositionM = std::max(d.largestPositionM, distance);
+  }
+  d.rmsPositionM = std::sqrt(positionSquares / errors.size());
+  d.rmsHeadingDeg = radToDeg(std::sqrt(headingSquares / errors.size()));
+  d.finalXMm = 1000 * std::abs(errors.back().dx);
+  d.finalYMm = 1000 * std::abs(errors.back().dy);
+  d.finalHeadingDeg = radToDeg(std::abs(errors.back().dtheta));
+  return d;
+}
+
+LineDifference lineDifference(double rhoA, double alphaA, double rhoB, double alphaB)
+{
+  const LineDifference same{rhoA - rhoB, angleDifference(alphaA, alphaB)};
+  const LineDifference flipped{rhoA + rhoB, angleDifference(alphaA, alphaB + kPi)};
+  return std::abs(same.angle) <= std::abs(flipped.angle) ? same : flipped;
+}
+
+MapDifference compareMaps(const std::vector<MapLandmark>& a, const std::vector<MapLandmark>& b)
+{
+  std::map<int, const MapLandmark*> byId;
+  for (const auto& landmark : b) byId[landmark.id] = &landmark;
+  MapDifference d;
+  double pointSquares = 0, offsetSquares = 0, angleSquares = 0;
+  std::size_t paired = 0;
+  for (const auto& landmark : a)
+  {
+    const auto partner = byId.find(landmark.id);
+    if (partner == byId.end() || partner->second->type != landmark.type) continue;
+    const auto& p = landmark.params;
+    const auto& q = partner->second->params;
+    ++paired;
+    if (landmark.type == MapLandmark::Type::Point)
+    {
+      ++d.pairedPoints;
+      pointSquares += std::pow(p[0] - q[0], 2) + std::pow(p[1] - q[1], 2);
+    }
+    else
+    {
+      ++d.pairedLines;
+      const LineDifference line = lineDifference(p[0], p[1], q[0], q[1]);
+      offsetSquares += line.offset * line.offset;
+      angleSquares += line.angle * line.angle;
+    }
+  }
+  d.unpaired = a.size() + b.size() - 2 * paired;
+  if (d.pairedPoints) d.rmsPointDistanceM = std::sqrt(pointSquares / d.pairedPoints);
+  if (d.pairedLines)
+  {
+    d.rmsLineOffsetM = std::sqrt(offsetSquares / d.pairedLines);
+    d.rmsLineAngleDeg = radToDeg(std::sqrt(angleSquares / d.pairedLines));
+  }
+  return d;
+}
+
+}  // namespace sonarslam::report
