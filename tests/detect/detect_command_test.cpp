@@ -69,12 +69,17 @@ TEST(DetectCommand, WritesFeaturesAndScoredFiguresWithTheIssuesKeys)
   const auto& run = polesRawlog();
   const fs::path out = kOutput / "default";
   fs::remove_all(out);
+  fs::create_directories(out);
   const std::string config = std::string(SONARSLAM_SOURCE_DIR) + "/config/default.ini";
+  const fs::path bearingRange = out / "points.rawlog";
   ASSERT_EQ(runCommand("detect --rawlog " + run.path.string() + " --config " + config +
-                           " --out " + out.string(),
+                           " --out " + out.string() + " --export-bearing-range " +
+                           bearingRange.string(),
                        kOutput / "default.log"),
             0)
       << readText(kOutput / "default.log");
+  // The export itself is checked against kf-slam in kf_slam_interop_test.cpp; here: written.
+  EXPECT_GT(fs::file_size(bearingRange), 0u);
   const auto json = nlohmann::json::parse(readText(out / "detection.json"));
   for (const char* key : {"steps_with_feature", "count", "precision", "recall", "rmse_m",
                           "on_wall_fraction"})
