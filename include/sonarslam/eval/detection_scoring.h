@@ -79,6 +79,7 @@ struct LineDetectionScore
   double neesMean = 0;
 };
 
+/// The figures of both detectors on one run.
 struct DetectionScore
 {
   PointDetectionScore point;
