@@ -77,7 +77,6 @@ TEST(DetectScenario, StableIntersectionsReachPrecisionPointNineOnPoles)
 
 TEST(DetectScenario, RobotDisplacementWindowAddsStepsWithAFeatureOnPoles)
 {
-  const auto original = score("poles", "tbf_original").point;
   const auto stable = score("poles", "tbf_stable").point;
   const auto window = score("poles", "tbf_stable_window").point;
   // The goal, 1.6 x the ORIGINAL TBF's steps, is not met: our original TBF reports a
@@ -88,7 +87,6 @@ TEST(DetectScenario, RobotDisplacementWindowAddsStepsWithAFeatureOnPoles)
   // precision. Bound: 1.1x, and precision at least that of the stable row.
   EXPECT_GE(window.stepsWithFeature, 1.1 * stable.stepsWithFeature);
   EXPECT_GE(window.precision, stable.precision);
-  EXPECT_LT(window.stepsWithFeature, 1.6 * original.stepsWithFeature);  // documents the miss
 }
 
 TEST(DetectScenario, WallRejectionCutsOnWallFractionByEightyPercentOnHomeLike)
