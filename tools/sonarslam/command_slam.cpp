@@ -1,6 +1,6 @@
 // sonarslam slam: the detectors and the EKF-SLAM over a rawlog; writes the trajectories (TUM),
 // the map, the associations, the innovations, the pose covariances, the metrics and the
-// effective configuration. With --baseline mrpt, MRPT's stock EKF-SLAM runs on the same point
+// effective configuration (and nees.csv, the robot pose NEES per step, when there is truth). With --baseline mrpt, MRPT's stock EKF-SLAM runs on the same point
 // features beside it.
 
 #include "command.h"
@@ -27,6 +27,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <sstream>
 
 namespace sonarslam::cli
 {
@@ -213,6 +214,11 @@ void run(const SlamArguments& args)
     for (std::size_t k = 0; k < steps.size(); ++k)
       nees.push_back(eval::poseNees(ekf[k], slamRun.trajectory()[k].covariance, truth[k]));
     const eval::NeesSummary n = eval::summariseNees(nees);
+    std::ostringstream neesCsv;
+    neesCsv.precision(17);
+    neesCsv << "step,time,nees\n";
+    for (std::size_t k = 0; k < steps.size(); ++k) neesCsv << steps[k].index << ',' << steps[k].time << ',' << nees[k] << '\n';
+    writeTextFileAtomically(dir + "nees.csv", neesCsv.str());
     metrics["nees"] = {{"mean", n.mean},
                        {"lower_bound_95", n.lowerBound},
                        {"upper_bound_95", n.upperBound},
