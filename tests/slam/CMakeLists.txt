@@ -8,6 +8,10 @@ sonarslam_add_test(slam_tests
 if(TARGET sonarslam_sim AND TARGET sonarslam_detect)
   sonarslam_add_test(slam_scenario_tests SOURCES scenario_run_test.cpp
     LINK sonarslam::slam sonarslam::sim sonarslam::detect)
+  # The command's output contract; runs the sonarslam program, so it is built first.
+  sonarslam_add_test(slam_command_tests SOURCES command_outputs_test.cpp
+    LINK sonarslam::slam mrpt::config nlohmann_json::nlohmann_json)
+  add_dependencies(slam_command_tests sonarslam)
 endif()
 
 # Google Benchmark of one filter step against the map size (not a ctest test).

@@ -36,6 +36,7 @@ namespace
 struct SlamArguments
 {
   std::string rawlog, config, out, baseline;
+  bool allowTruncated = false;
 };
 
 /// Every section the command uses, read strictly from --config (defaults without it).
@@ -145,7 +146,9 @@ void run(const SlamArguments& args)
   io::Run input;
   try
   {
-    input = io::readRun(args.rawlog);
+    io::RawlogReadOptions read;
+    read.allowTruncated = args.allowTruncated;
+    input = io::readRun(args.rawlog, read);
   }
   catch (const io::RawlogError& e)
   {
@@ -285,6 +288,8 @@ const CommandRegistration registration{"slam", [](CLI::App& program) {
                       "[odometry_noise] and [slam_mrpt_baseline] sections (default: built-in "
                       "defaults, equal to config/default.ini)");
   command->add_option("--out", args->out, "Output folder")->required();
+  command->add_flag("--allow-truncated", args->allowTruncated,
+                    "Keep the steps before a truncated or corrupt rawlog entry instead of failing");
   command->add_option("--baseline", args->baseline,
                       "Also run a peer on the same point features: 'mrpt' = MRPT's stock "
                       "CRangeBearingKFSLAM2D with JCBB")

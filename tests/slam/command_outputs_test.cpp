@@ -1,0 +1,157 @@
+// `sonarslam slam` end to end: the output files are a contract with the smoother and the
+// report (names, CSV headers, JSON keys), and bad input exits with status 2.
+
+#include <sonarslam/slam/odometry_noise_options.h>
+#include <sonarslam/slam/slam_options.h>
+
+#include <mrpt/config/CConfigFile.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace
+{
+const std::string kProgram = std::string(SONARSLAM_BINARY_DIR) + "/bin/sonarslam";
+
+std::string read(const fs::path& path)
+{
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string firstLine(const fs::path& path)
+{
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+int run(const std::string& arguments)
+{
+  const int status = std::system((kProgram + " " + arguments + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// A 400-step piece of home_like simulated once for the whole suite.
+class SlamCommand : public ::testing::Test
+{
+ protected:
+  static void SetUpTestSuite()
+  {
+    dir_ = fs::temp_directory_path() / ("sonarslam_slam_command_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    const std::string scenario =
+        read(std::string(SONARSLAM_SOURCE_DIR) + "/datasets/scenarios/home_like.ini");
+    std::ofstream(dir_ / "short.ini") << std::regex_replace(scenario, std::regex("\nsteps = 0"), "\nsteps = 400");
+    ASSERT_EQ(run("simulate --scenario " + (dir_ / "short.ini").string() + " --out " +
+                  (dir_ / "short.rawlog").string()),
+              0);
+    ASSERT_EQ(run("slam --rawlog " + (dir_ / "short.rawlog").string() + " --config " +
+                  SONARSLAM_SOURCE_DIR + "/config/default.ini --out " + (dir_ / "out").string() +
+                  " --baseline mrpt"),
+              0);
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static fs::path out(const std::string& name) { return dir_ / "out" / name; }
+  static fs::path dir_;
+};
+fs::path SlamCommand::dir_;
+}  // namespace
+
+TEST_F(SlamCommand, WritesEveryFileWithItsContractHeader)
+{
+  for (const char* name : {"odometry.tum", "ekf.tum", "ground_truth.tum", "mrpt_stock.tum", "map.json",
+                           "metrics.json", "config.ini", "nees.csv"})
+    EXPECT_TRUE(fs::is_regular_file(out(name))) << name;
+  EXPECT_EQ(firstLine(out("associations.csv")), "step,time,landmark_id,type,z0,z1,r00,r01,r11,initialised");
+  EXPECT_EQ(firstLine(out("innovations.csv")), "step,time,landmark_id,type,nu0,nu1,bound0,bound1");
+  EXPECT_EQ(firstLine(out("ekf_covariance.csv")), "step,time,pxx,pxy,pxt,pyy,pyt,ptt");
+}
+
+TEST_F(SlamCommand, MetricsHaveTheIssuesKeys)
+{
+  const auto m = nlohmann::json::parse(read(out("metrics.json")));
+  for (const char* who : {"odometry", "ekf", "mrpt_stock"})
+  {
+    for (const char* axis : {"x_mm", "y_mm", "theta_deg"})
+      EXPECT_TRUE(m["final_pose_error"][who][axis].is_number()) << who << " " << axis;
+    EXPECT_TRUE(m["ate_rmse_m"][who].is_number()) << who;
+  }
+  EXPECT_TRUE(m["rpe_per_m"]["odometry"].is_number());
+  EXPECT_TRUE(m["rpe_per_m"]["ekf"].is_number());
+  EXPECT_TRUE(m["innovation"]["within_2sigma"].is_number());
+  for (const char* key : {"mean", "lower_bound_95", "upper_bound_95"}) EXPECT_TRUE(m["nees"][key].is_number()) << key;
+  EXPECT_TRUE(m["landmarks"]["points"].is_number());
+  EXPECT_TRUE(m["landmarks"]["lines"].is_number());
+  EXPECT_TRUE(m["associations"].is_object());
+  EXPECT_TRUE(m["timing"]["ms_per_step"].is_number());
+  EXPECT_TRUE(m["config"]["slam"].is_object());
+  EXPECT_EQ(m["steps"].get<int>(), 400);
+}
+
+TEST_F(SlamCommand, MapAndAssociationsAgree)
+{
+  const auto map = nlohmann::json::parse(read(out("map.json")))["landmarks"];
+  ASSERT_FALSE(map.empty());
+  std::set<int> ids;
+  for (const auto& l : map)
+  {
+    ids.insert(l["id"].get<int>());
+    EXPECT_EQ(l["params"].size(), 2u);
+    EXPECT_EQ(l["covariance"].size(), 2u);
+    EXPECT_EQ(l["covariance"][0][1].get<double>(), l["covariance"][1][0].get<double>());
+    EXPECT_EQ(l.contains("extent"), l["type"] == "line");
+    EXPECT_GE(l["observations"].get<int>(), 1);
+  }
+  // Every landmark was created by exactly one row with initialised = 1, and every row names
+  // a landmark of the map.
+  std::ifstream csv(out("associations.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::map<int, int> created;
+  while (std::getline(csv, line))
+  {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 10u) << line;
+    const int id = std::stoi(cells[2]);
+    EXPECT_TRUE(ids.count(id)) << line;
+    created[id] += std::stoi(cells[9]);
+  }
+  for (int id : ids) EXPECT_EQ(created[id], 1) << "landmark " << id;
+}
+
+TEST_F(SlamCommand, EffectiveConfigurationReadsBackStrictly)
+{
+  // The smoother and the report rebuild the odometry noise model from config.ini: it must be
+  // a complete, strictly readable configuration.
+  mrpt::config::CConfigFile config(out("config.ini").string());
+  sonarslam::slam::SlamOptions slam;
+  sonarslam::slam::OdometryNoiseOptions noise;
+  EXPECT_NO_THROW(slam.loadFromConfigFile(config, "slam"));
+  EXPECT_NO_THROW(noise.loadFromConfigFile(config, "odometry_noise"));
+  for (const char* key : {"sigma_xy_per_m", "sigma_theta_per_rad", "sigma_theta_per_m", "sigma_xy_min", "sigma_theta_min"})
+    EXPECT_TRUE(config.keyExists("odometry_noise", key)) << key;
+}
+
+TEST_F(SlamCommand, BadInputExitsWithStatusTwo)
+{
+  std::ofstream(dir_ / "typo.ini") << "[slam]\nconfirmation = 2\n";
+  EXPECT_EQ(run("slam --rawlog " + (dir_ / "short.rawlog").string() + " --config " + (dir_ / "typo.ini").string() +
+                " --out " + (dir_ / "bad").string()),
+            2);
+  std::ofstream(dir_ / "broken.rawlog") << "not a rawlog";
+  EXPECT_EQ(run("slam --rawlog " + (dir_ / "broken.rawlog").string() + " --out " + (dir_ / "bad").string()), 2);
+}
