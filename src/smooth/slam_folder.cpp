@@ -140,6 +140,7 @@ nlohmann::json solverMetrics(const SmootherResult& result)
                             {"final_cost", result.summary.finalCost},
                             {"iterations", result.summary.iterations},
                             {"seconds", result.summary.seconds},
+                            {"covariance_seconds", result.summary.covarianceSeconds},
                             {"converged", result.summary.converged},
                             {"odometry_factors", result.odometryFactors},
                             {"point_factors", result.pointFactors},

@@ -275,8 +275,11 @@ SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& opti
   result.summary.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
   result.summary.converged = summary.termination_type == ceres::CONVERGENCE;
   result.summary.report = summary.BriefReport();
+  const auto covarianceStart = std::chrono::steady_clock::now();
   if (summary.IsSolutionUsable() && !recoverCovariances(smoothing, input, options, result))
     result.summary.report += " (covariance recovery failed: rank-deficient Jacobian)";
+  result.summary.covarianceSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - covarianceStart).count();
   result.summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

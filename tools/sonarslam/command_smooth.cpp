@@ -65,7 +65,8 @@ void printSummary(const std::string& name, const SmootherResult& result)
             << " landmarks, " << result.pointFactors << " point and " << result.lineFactors
             << " line observations; cost " << result.summary.initialCost << " -> "
             << result.summary.finalCost << " in " << result.summary.iterations
-            << " iterations, " << result.summary.seconds << " s"
+            << " iterations, " << result.summary.seconds << " s (covariances "
+            << result.summary.covarianceSeconds << " s)"
             << (result.summary.converged ? "" : " (NOT converged: " + result.summary.report + ")")
             << "\n";
 }

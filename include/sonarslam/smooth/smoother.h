@@ -34,6 +34,7 @@ struct SolveSummary
   double finalCost = 0;
   int iterations = 0;
   double seconds = 0;  ///< Wall time of building, solving and recovering covariances.
+  double covarianceSeconds = 0;  ///< The part of `seconds` spent recovering covariances.
   bool converged = false;
   std::string report;  ///< Ceres's one-line summary.
 };
