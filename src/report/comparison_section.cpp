@@ -13,11 +13,12 @@ std::vector<std::string> row(std::initializer_list<std::string> cells) { return 
 
 void addTrajectoryTable(Section& section, const ResultFolder& folder, const Trajectory& reference)
 {
-  Table table{"Trajectories against the smoother's (smoother.tum, interpolated at each pose's "
-              "time; no alignment, all start in the frame of the first pose).",
-              {"Estimate", "Poses", "RMS position [m]", "Largest position [m]",
-               "RMS heading [deg]", "Final |x| [mm]", "Final |y| [mm]", "Final |theta| [deg]"},
-              {}};
+  Table table{
+      "Trajectories against the smoother's (smoother.tum, interpolated at each pose's "
+      "time; no alignment, all start in the frame of the first pose).",
+      {"Estimate", "Poses", "RMS position [m]", "Largest position [m]", "RMS heading [deg]",
+       "Final |x| [mm]", "Final |y| [mm]", "Final |theta| [deg]"},
+      {}};
   for (const auto& trajectory : folder.trajectories)
   {
     if (trajectory.source.key == reference.source.key) continue;
@@ -38,22 +39,22 @@ void addMapTable(Section& section, const std::vector<MapLandmark>& ekf,
                  const std::vector<MapLandmark>& smoothed)
 {
   const MapDifference d = compareMaps(ekf, smoothed);
-  Table table{"The EKF's map (map.json) against the smoothed map (smoothed_map.json), landmark "
-              "by landmark of equal id and type; a line's offset and angle difference take the "
-              "closer of its two (rho, alpha) forms.",
-              {"Figure", "Value"},
-              {}};
+  Table table{
+      "The EKF's map (map.json) against the smoothed map (smoothed_map.json), landmark "
+      "by landmark of equal id and type; a line's offset and angle difference take the "
+      "closer of its two (rho, alpha) forms.",
+      {"Figure", "Value"},
+      {}};
   // An RMS over no pairs is no number.
   const auto rms = [](std::size_t pairs, double value) {
     return pairs ? formatNumber(value) : std::string("-");
   };
-  table.rows = {
-      row({"paired point landmarks", std::to_string(d.pairedPoints)}),
-      row({"RMS point distance [m]", rms(d.pairedPoints, d.rmsPointDistanceM)}),
-      row({"paired line landmarks", std::to_string(d.pairedLines)}),
-      row({"RMS line offset difference [m]", rms(d.pairedLines, d.rmsLineOffsetM)}),
-      row({"RMS line angle difference [deg]", rms(d.pairedLines, d.rmsLineAngleDeg)}),
-      row({"landmarks without a partner", std::to_string(d.unpaired)})};
+  table.rows = {row({"paired point landmarks", std::to_string(d.pairedPoints)}),
+                row({"RMS point distance [m]", rms(d.pairedPoints, d.rmsPointDistanceM)}),
+                row({"paired line landmarks", std::to_string(d.pairedLines)}),
+                row({"RMS line offset difference [m]", rms(d.pairedLines, d.rmsLineOffsetM)}),
+                row({"RMS line angle difference [deg]", rms(d.pairedLines, d.rmsLineAngleDeg)}),
+                row({"landmarks without a partner", std::to_string(d.unpaired)})};
   section.blocks.emplace_back(table);
 }
 }  // namespace
@@ -69,8 +70,9 @@ Section comparisonSection(const ResultFolder& folder)
   if (folder.ekfMap && folder.smoothedMap)
     addMapTable(section, *folder.ekfMap, *folder.smoothedMap);
   else
-    section.blocks.emplace_back(Note{"map.json and smoothed_map.json are both needed for the map "
-                                     "comparison."});
+    section.blocks.emplace_back(
+        Note{"map.json and smoothed_map.json are both needed for the map "
+             "comparison."});
   return section;
 }
 

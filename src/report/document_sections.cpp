@@ -46,9 +46,10 @@ Section inputsSection(const ResultFolder& folder, const std::string& worldStatus
   Table table{"Result files not found, and what the report leaves out because of them.",
               {"File", "Left out"},
               {}};
-  for (const auto& file : folder.missing) table.rows.push_back(row({file, consequences().at(file)}));
-  section.blocks.emplace_back(Note{std::to_string(folder.missing.size()) +
-                                   " result file(s) not found; see the table."});
+  for (const auto& file : folder.missing)
+    table.rows.push_back(row({file, consequences().at(file)}));
+  section.blocks.emplace_back(
+      Note{std::to_string(folder.missing.size()) + " result file(s) not found; see the table."});
   section.blocks.emplace_back(table);
   return section;
 }
@@ -58,8 +59,9 @@ Section detectionSection(const ResultFolder& folder)
   Section section{"Feature detection", {}};
   if (!folder.detection)
   {
-    section.blocks.emplace_back(Note{"detection.json is not in the result folder: no detection "
-                                     "statistics."});
+    section.blocks.emplace_back(
+        Note{"detection.json is not in the result folder: no detection "
+             "statistics."});
     return section;
   }
   const auto* points = lookup(folder.detection, "point");
@@ -69,19 +71,21 @@ Section detectionSection(const ResultFolder& folder)
     if (group && group->is_object())
       for (const auto& [key, value] : group->items()) keys.insert(key);
   if (const auto* steps = lookup(folder.detection, "steps"))
-    section.blocks.emplace_back(Paragraph{"Steps processed by the detectors: " +
-                                          formatValue(*steps) +
-                                          " (the paper: point features at 418 of 565 steps with "
-                                          "stable intersections and the new window update)."});
-  Table table{"Detector figures (precision: fraction of detections near a true reflector or "
-              "wall; recall, errors against ground truth when the log had it).",
-              {"Figure", "Point features", "Line features"},
-              {}};
+    section.blocks.emplace_back(
+        Paragraph{"Steps processed by the detectors: " + formatValue(*steps) +
+                  " (the paper: point features at 418 of 565 steps with "
+                  "stable intersections and the new window update)."});
+  Table table{
+      "Detector figures (precision: fraction of detections near a true reflector or "
+      "wall; recall, errors against ground truth when the log had it).",
+      {"Figure", "Point features", "Line features"},
+      {}};
   auto cell = [](const nlohmann::json* group, const std::string& key) {
     return group && group->is_object() && group->contains(key) ? formatValue((*group)[key])
                                                                : std::string("-");
   };
-  for (const auto& key : keys) table.rows.push_back(row({key, cell(points, key), cell(lines, key)}));
+  for (const auto& key : keys)
+    table.rows.push_back(row({key, cell(points, key), cell(lines, key)}));
   if (table.rows.empty())
     section.blocks.emplace_back(Note{"detection.json has no point or line entries."});
   else
@@ -109,9 +113,10 @@ Section sceneSection(const std::vector<std::string>& sceneObjects)
   Section section{"3D scene", {}};
   std::string names;
   for (const auto& name : sceneObjects) names += (names.empty() ? "" : ", ") + name;
-  section.blocks.emplace_back(Paragraph{
-      "scene.3Dscene holds the run for MRPT's SceneViewer3D (open it with "
-      "`SceneViewer3D scene.3Dscene`): " + names + "."});
+  section.blocks.emplace_back(
+      Paragraph{"scene.3Dscene holds the run for MRPT's SceneViewer3D (open it with "
+                "`SceneViewer3D scene.3Dscene`): " +
+                names + "."});
   return section;
 }
 
@@ -133,9 +138,9 @@ Section appendixSection(const ResultFolder& folder)
   for (const auto& [document, file] :
        {std::pair{&folder.metrics, "metrics.json"}, std::pair{&folder.detection, "detection.json"}})
     if (const auto* config = lookup(*document, "config"))
-      section.blocks.emplace_back(Preformatted{
-          std::string("Configuration recorded in ") + file + ":\n" +
-          (config->is_string() ? config->get<std::string>() : config->dump(2))});
+      section.blocks.emplace_back(
+          Preformatted{std::string("Configuration recorded in ") + file + ":\n" +
+                       (config->is_string() ? config->get<std::string>() : config->dump(2))});
   return section;
 }
 

@@ -11,14 +11,22 @@ namespace
 std::string escaped(const std::string& text)
 {
   std::string out;
-  for (const char c : text)
-    switch (c)
+  for (const char c : text) switch (c)
     {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   return out;
 }
@@ -31,8 +39,8 @@ table { border-collapse: collapse; margin: 1em 0; }
 caption { caption-side: top; text-align: left; font-style: italic; padding-bottom: 0.3em; }
 th, td { border: 1px solid #bbb; padding: 0.25em 0.7em; }
 th { background: #eee; }
-td { text-align: right; font-variant-numeric: tabular-nums; }
-td:first-child { text-align: left; }
+td { text-align: left; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; }
 figure { margin: 1.5em 0; }
 figure img { max-width: 100%; border: 1px solid #ccc; }
 figcaption { font-size: 0.95em; color: #333; }
@@ -61,7 +69,8 @@ struct BlockWriter
     for (const auto& row : t.rows)
     {
       out << "<tr>";
-      for (const auto& cell : row) out << "<td>" << escaped(cell) << "</td>";
+      for (const auto& cell : row)
+        out << (isNumericCell(cell) ? "<td class=\"num\">" : "<td>") << escaped(cell) << "</td>";
       out << "</tr>\n";
     }
     out << "</table>\n";

@@ -11,7 +11,8 @@
 namespace sonarslam::report
 {
 /// The value at a dotted path ("final_pose_error.ekf.x_mm"), or null when any part is absent.
-const nlohmann::json* lookup(const std::optional<nlohmann::json>& document, const std::string& path);
+const nlohmann::json* lookup(const std::optional<nlohmann::json>& document,
+                             const std::string& path);
 
 /// A number with up to five significant digits ("218.7", "0.0123", "12"); "-" for NaN.
 std::string formatNumber(double value);

@@ -92,8 +92,7 @@ std::vector<MapLandmark> readMapJson(const std::string& path)
   {
     throw ReportInputError(path + ": not valid JSON: " + e.what());
   }
-  if (!document.is_object() || !document.contains("landmarks") ||
-      !document["landmarks"].is_array())
+  if (!document.is_object() || !document.contains("landmarks") || !document["landmarks"].is_array())
     throw ReportInputError(path + ": expected an object with a \"landmarks\" array");
   LandmarkParser parser(path);
   std::vector<MapLandmark> landmarks;

@@ -24,6 +24,15 @@ std::string cell(const std::string& text)
   return out;
 }
 
+/// A column whose cells are all numbers (and not empty) is right-aligned.
+bool numericColumn(const Table& table, std::size_t column)
+{
+  if (table.rows.empty()) return false;
+  for (const auto& row : table.rows)
+    if (!isNumericCell(row[column])) return false;
+  return true;
+}
+
 struct BlockWriter
 {
   std::ostringstream& out;
@@ -33,15 +42,15 @@ struct BlockWriter
   void operator()(const Preformatted& p) { out << "```\n" << p.text << "\n```\n\n"; }
   void operator()(const FigureBlock& f)
   {
-    out << "![" << f.title << "](" << f.file << ")\n\n*" << f.title << ".* " << f.caption
-        << "\n\n";
+    out << "![" << f.title << "](" << f.file << ")\n\n*" << f.title << ".* " << f.caption << "\n\n";
   }
   void operator()(const Table& t)
   {
     out << "*" << t.caption << "*\n\n|";
     for (const auto& c : t.header) out << " " << cell(c) << " |";
     out << "\n|";
-    for (std::size_t i = 0; i < t.header.size(); ++i) out << (i == 0 ? " --- |" : " ---: |");
+    for (std::size_t i = 0; i < t.header.size(); ++i)
+      out << (numericColumn(t, i) ? " ---: |" : " --- |");
     out << "\n";
     for (const auto& row : t.rows)
     {

@@ -63,7 +63,8 @@ std::string nonFiniteNote(const InnovationLog& log)
   return std::to_string(log.nonFiniteLines.size()) +
          " update(s) of innovations.csv have a NaN or infinite innovation or bound (a filter "
          "fault, such as a negative innovation variance) and are left out of the figures and "
-         "fractions: line(s) " + lines + ".";
+         "fractions: line(s) " +
+         lines + ".";
 }
 
 std::string estimatorLabel(const std::string& key)
@@ -77,17 +78,18 @@ std::string estimatorLabel(const std::string& key)
 Section finalPoseErrorSection(const ResultFolder& folder)
 {
   Section section{"Final pose error (the paper's Table I)", {}};
-  Table table{"Final pose error: |x|, |y| and |theta| between the last estimated pose and the "
-              "true final pose.",
-              {"Estimate", "|x| [mm]", "|y| [mm]", "|theta| [deg]", "Source"},
-              {}};
+  Table table{
+      "Final pose error: |x|, |y| and |theta| between the last estimated pose and the "
+      "true final pose.",
+      {"Estimate", "|x| [mm]", "|y| [mm]", "|theta| [deg]", "Source"},
+      {}};
   std::set<std::string> shown;
   for (const auto& key : estimatorKeys(folder, {"final_pose_error"}))
   {
     const std::string base = "final_pose_error." + key + ".";
-    table.rows.push_back(row({estimatorLabel(key), cellAt(folder, base + "x_mm"),
-                              cellAt(folder, base + "y_mm"), cellAt(folder, base + "theta_deg"),
-                              "metrics.json"}));
+    table.rows.push_back(
+        row({estimatorLabel(key), cellAt(folder, base + "x_mm"), cellAt(folder, base + "y_mm"),
+             cellAt(folder, base + "theta_deg"), "metrics.json"}));
     shown.insert(key);
   }
   // Estimates whose errors metrics.json lacks but the trajectory files give.
@@ -95,18 +97,18 @@ Section finalPoseErrorSection(const ResultFolder& folder)
     for (const auto& trajectory : folder.trajectories)
       if (!shown.count(trajectory.source.key))
         if (const auto e = finalErrorFromFiles(trajectory, *folder.groundTruth))
-          table.rows.push_back(row({trajectory.source.label, formatNumber((*e)[0]),
-                                    formatNumber((*e)[1]), formatNumber((*e)[2]),
-                                    trajectory.source.file + " vs ground_truth.tum"}));
+          table.rows.push_back(
+              row({trajectory.source.label, formatNumber((*e)[0]), formatNumber((*e)[1]),
+                   formatNumber((*e)[2]), trajectory.source.file + " vs ground_truth.tum"}));
   const bool ownRows = !table.rows.empty();
   // Published figures (BSR-I robot, 5 loops of a home-like room, about 50 m), for reference.
   table.rows.push_back(row({"Paper: odometry", "218.7", "283.4", "9.6", "paper, Table I"}));
   table.rows.push_back(row({"Paper: EKF-SLAM", "29.6", "21.5", "0.5", "paper, Table I"}));
   section.blocks.emplace_back(table);
   if (!ownRows)
-    section.blocks.emplace_back(Note{
-        "This run's final pose errors are not shown: metrics.json has no final_pose_error and "
-        "there is no ground_truth.tum to compute them from."});
+    section.blocks.emplace_back(
+        Note{"This run's final pose errors are not shown: metrics.json has no final_pose_error and "
+             "there is no ground_truth.tum to compute them from."});
   return section;
 }
 
@@ -121,10 +123,11 @@ Section trajectoryAccuracySection(const ResultFolder& folder)
                             : "metrics.json is not in the result folder: no ATE or RPE."});
     return section;
   }
-  Table table{"Absolute trajectory error (RMSE of position after alignment) and relative pose "
-              "error per metre driven, as computed by the eval stage (metrics.json).",
-              {"Estimate", "ATE RMSE [m]", "RPE per m"},
-              {}};
+  Table table{
+      "Absolute trajectory error (RMSE of position after alignment) and relative pose "
+      "error per metre driven, as computed by the eval stage (metrics.json).",
+      {"Estimate", "ATE RMSE [m]", "RPE per m"},
+      {}};
   for (const auto& key : keys)
     table.rows.push_back(row({estimatorLabel(key), cellAt(folder, "ate_rmse_m." + key),
                               cellAt(folder, "rpe_per_m." + key)}));
@@ -135,10 +138,11 @@ Section trajectoryAccuracySection(const ResultFolder& folder)
 Section consistencySection(const ResultFolder& folder)
 {
   Section section{"Consistency", {}};
-  Table table{"Filter consistency: a consistent EKF keeps about 95 % of its innovations inside "
-              "their 2-sigma bounds and its NEES (3 dof) mostly inside the chi-square bounds.",
-              {"Figure", "Value", "Source"},
-              {}};
+  Table table{
+      "Filter consistency: a consistent EKF keeps about 95 % of its innovations inside "
+      "their 2-sigma bounds and its NEES (3 dof) mostly inside the chi-square bounds.",
+      {"Figure", "Value", "Source"},
+      {}};
   if (folder.innovations)
     for (const std::string type : {"", "point", "line"})
     {
@@ -153,8 +157,9 @@ Section consistencySection(const ResultFolder& folder)
       for (const auto& [key, value] : flatten(*node, group))
         table.rows.push_back(row({key, value, "metrics.json"}));
   if (table.rows.empty())
-    section.blocks.emplace_back(Note{"No consistency figures: innovations.csv is absent and "
-                                     "metrics.json has no innovation or nees entries."});
+    section.blocks.emplace_back(
+        Note{"No consistency figures: innovations.csv is absent and "
+             "metrics.json has no innovation or nees entries."});
   else
     section.blocks.emplace_back(table);
   if (folder.innovations && !folder.innovations->nonFiniteLines.empty())
@@ -165,8 +170,10 @@ Section consistencySection(const ResultFolder& folder)
 Section mapAndSolverSection(const ResultFolder& folder)
 {
   Section section{"Map, data association and solver", {}};
-  Table table{"Map size, associations, smoother statistics and timing.", {"Figure", "Value", "Source"}, {}};
-  auto countRows = [&](const std::optional<std::vector<MapLandmark>>& map, const std::string& file) {
+  Table table{
+      "Map size, associations, smoother statistics and timing.", {"Figure", "Value", "Source"}, {}};
+  auto countRows = [&](const std::optional<std::vector<MapLandmark>>& map,
+                       const std::string& file) {
     if (!map) return;
     std::size_t points = 0;
     for (const auto& landmark : *map) points += landmark.type == MapLandmark::Type::Point;
@@ -180,8 +187,9 @@ Section mapAndSolverSection(const ResultFolder& folder)
       for (const auto& [key, value] : flatten(*node, group))
         table.rows.push_back(row({key, value, "metrics.json"}));
   if (table.rows.empty())
-    section.blocks.emplace_back(Note{"No map or solver figures: map.json, smoothed_map.json and "
-                                     "metrics.json are all absent."});
+    section.blocks.emplace_back(
+        Note{"No map or solver figures: map.json, smoothed_map.json and "
+             "metrics.json are all absent."});
   else
     section.blocks.emplace_back(table);
   return section;

@@ -27,8 +27,8 @@ Document buildDocument(const ResultFolder& folder, const ReportInputs& inputs,
                        const std::vector<std::string>& sceneObjects)
 {
   Document document;
-  document.title = "sonarslam comparison report: " +
-                   std::filesystem::path(folder.path).filename().string();
+  document.title =
+      "sonarslam comparison report: " + std::filesystem::path(folder.path).filename().string();
   document.sections = {inputsSection(folder, worldStatus(inputs)),
                        finalPoseErrorSection(folder),
                        trajectoryAccuracySection(folder),

@@ -90,8 +90,7 @@ std::vector<io::StampedPose> readTrajectory(const std::string& path)
 
 ResultFolder readResultFolder(const std::string& folderPath)
 {
-  if (!fs::is_directory(folderPath))
-    throw ReportInputError(folderPath + ": no such result folder");
+  if (!fs::is_directory(folderPath)) throw ReportInputError(folderPath + ": no such result folder");
   ResultFolder folder;
   folder.path = folderPath;
   for (const auto& source : trajectoryFiles())

@@ -66,7 +66,8 @@ void addWorld(COpenGLScene& scene, const TrueWorld& world, std::vector<std::stri
   {
     auto walls = named<CSetOfLines>(CSetOfLines::Create(), "true_walls", kWallColour);
     walls->setLineWidth(3);
-    for (const auto& w : world.walls) walls->appendLine(w.from.x, w.from.y, kWorldZ, w.to.x, w.to.y, kWorldZ);
+    for (const auto& w : world.walls)
+      walls->appendLine(w.from.x, w.from.y, kWorldZ, w.to.x, w.to.y, kWorldZ);
     scene.insert(walls);
     names.push_back("true_walls");
   }

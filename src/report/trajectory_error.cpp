@@ -7,12 +7,11 @@ namespace sonarslam::report
 {
 std::optional<Pose2> truthAt(const std::vector<io::StampedPose>& truth, double time)
 {
-  if (truth.empty() || time < truth.front().time || time > truth.back().time)
-    return std::nullopt;
+  if (truth.empty() || time < truth.front().time || time > truth.back().time) return std::nullopt;
   // First sample at or after `time`.
-  const auto after = std::lower_bound(
-      truth.begin(), truth.end(), time,
-      [](const io::StampedPose& sample, double t) { return sample.time < t; });
+  const auto after =
+      std::lower_bound(truth.begin(), truth.end(), time,
+                       [](const io::StampedPose& sample, double t) { return sample.time < t; });
   if (after->time == time || after == truth.begin()) return after->pose;
   const auto& a = *(after - 1);
   const auto& b = *after;

@@ -66,8 +66,8 @@ WorldToPixel WorldToPixel::stretched(const Bounds& bounds, const PixelRect& area
 {
   const double sx = area.width / (bounds.xMax - bounds.xMin);
   const double sy = area.height / (bounds.yMax - bounds.yMin);
-  return WorldToPixel(sx, sy, area.left - sx * bounds.xMin, area.top + area.height + sy * bounds.yMin,
-                      area);
+  return WorldToPixel(sx, sy, area.left - sx * bounds.xMin,
+                      area.top + area.height + sy * bounds.yMin, area);
 }
 
 void WorldToPixel::toWorld(const Pixel& pixel, double& x, double& y) const

@@ -116,8 +116,7 @@ TEST(ReportInputs, CsvMissingColumnAndRaggedRowAreErrors)
 {
   const auto dir = freshReportFolder("inputs_bad_csv2");
   writeFile(dir, "c.csv", "step,time,pxx,pxy,pxt,pyy,pyt\n1,0.5,1,0,0,1,0\n");
-  EXPECT_NE(errorOf([&] { readPoseCovariances(dir + "/c.csv"); }).find("'ptt'"),
-            std::string::npos);
+  EXPECT_NE(errorOf([&] { readPoseCovariances(dir + "/c.csv"); }).find("'ptt'"), std::string::npos);
   writeFile(dir, "d.csv", "a,b\n1,2\n3\n");
   EXPECT_NE(errorOf([&] { CsvTable::read(dir + "/d.csv"); }).find("d.csv:3"), std::string::npos);
 }

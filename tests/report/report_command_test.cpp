@@ -37,9 +37,9 @@ bool contains(const std::string& text, const std::string& part)
 std::string simulatedRawlog(const std::string& folder)
 {
   const std::string rawlog = folder + "/poles.rawlog";
-  const auto result = runSonarslam("simulate --scenario " +
-                                   test_support::sourcePath("datasets/scenarios/poles.ini") +
-                                   " --out " + rawlog);
+  const auto result =
+      runSonarslam("simulate --scenario " +
+                   test_support::sourcePath("datasets/scenarios/poles.ini") + " --out " + rawlog);
   EXPECT_EQ(result.exitCode, 0) << result.output;
   return rawlog;
 }
@@ -51,9 +51,9 @@ TEST(ReportCommand, WritesTheReportOfAResultFolder)
   test_support::writeCompleteResultFolder(dir);
   const auto result = runSonarslam("report --slam " + dir);
   ASSERT_EQ(result.exitCode, 0) << result.output;
-  for (const char* file : {"report.html", "report.md", "scene.3Dscene", "map.png",
-                           "trajectories.png", "innovations.png", "pose_error.png",
-                           "detections.png"})
+  for (const char* file :
+       {"report.html", "report.md", "scene.3Dscene", "map.png", "trajectories.png",
+        "innovations.png", "pose_error.png", "detections.png"})
   {
     EXPECT_TRUE(fs::exists(dir + "/" + file)) << file;
     EXPECT_TRUE(contains(result.output, "wrote " + dir + "/" + file)) << result.output;
@@ -72,10 +72,9 @@ TEST(ReportCommand, SimulatedRawlogBringsItsTrueWorld)
       sim::Scenario::fromFile(test_support::sourcePath("datasets/scenarios/poles.ini"));
   const auto result = runSonarslam("report --slam " + dir + " --rawlog " + rawlog);
   ASSERT_EQ(result.exitCode, 0) << result.output;
-  const std::string expected = "True world: " + std::to_string(scenario.world().walls().size()) +
-                               " walls and " +
-                               std::to_string(scenario.world().pointReflectors().size()) +
-                               " point reflectors";
+  const std::string expected =
+      "True world: " + std::to_string(scenario.world().walls().size()) + " walls and " +
+      std::to_string(scenario.world().pointReflectors().size()) + " point reflectors";
   EXPECT_TRUE(contains(readText(dir + "/report.md"), expected)) << expected;
 }
 
@@ -87,8 +86,7 @@ TEST(ReportCommand, RawlogWithoutScenarioIsReportedAsARealLog)
   io::writeRun(plain, io::readRun(simulatedRawlog(dir)).steps);  // the same steps, no scenario
   const auto result = runSonarslam("report --slam " + dir + " --rawlog " + plain);
   ASSERT_EQ(result.exitCode, 0) << result.output;
-  EXPECT_TRUE(contains(readText(dir + "/report.md"),
-                       "carries no simulator scenario (a real log)"));
+  EXPECT_TRUE(contains(readText(dir + "/report.md"), "carries no simulator scenario (a real log)"));
 }
 
 TEST(ReportCommand, MalformedInputIsAUsageErrorNamingTheFile)

@@ -121,7 +121,8 @@ TEST(ReportWriter, MissingInputLeavesItsFigureOutWithANote)
   EXPECT_TRUE(fs::exists(dir + "/map.png"));
   EXPECT_TRUE(fs::exists(dir + "/trajectories.png"));
   const std::string html = readText(dir + "/report.html");
-  EXPECT_TRUE(contains(html, "innovations.png left out: innovations.csv is not in the result folder"))
+  EXPECT_TRUE(
+      contains(html, "innovations.png left out: innovations.csv is not in the result folder"))
       << html;
   EXPECT_TRUE(contains(html, "pose_error.png left out: ground_truth.tum is not in the result"));
   EXPECT_FALSE(contains(html, "<img src=\"innovations.png\""));
@@ -195,8 +196,8 @@ TEST(ReportWriter, MapShowsTheTrueWorldOnlyWhenKnown)
   inputs.worldUnknownBecause = "no --rawlog given";
   writeReport(inputs);
   EXPECT_EQ(pixelsOfColour(cv::imread(withoutDir + "/map.png"), trueWorldGold), 0);
-  EXPECT_TRUE(contains(readText(withoutDir + "/report.html"),
-                       "True world not shown (no --rawlog given)"));
+  EXPECT_TRUE(
+      contains(readText(withoutDir + "/report.html"), "True world not shown (no --rawlog given)"));
 }
 
 // Without final_pose_error in metrics.json, Table I is computed from the files: the last EKF

@@ -14,10 +14,10 @@ namespace sonarslam::report
 /// each pose's time; no alignment: both are in the frame of the run's first pose).
 struct TrajectoryDifference
 {
-  std::size_t poses = 0;           ///< Poses within the reference's time span.
-  double rmsPositionM = 0;         ///< RMS of the position difference.
-  double largestPositionM = 0;     ///< Its largest value.
-  double rmsHeadingDeg = 0;        ///< RMS of the wrapped heading difference.
+  std::size_t poses = 0;        ///< Poses within the reference's time span.
+  double rmsPositionM = 0;      ///< RMS of the position difference.
+  double largestPositionM = 0;  ///< Its largest value.
+  double rmsHeadingDeg = 0;     ///< RMS of the wrapped heading difference.
   double finalXMm = 0, finalYMm = 0, finalHeadingDeg = 0;  ///< |difference| at the last pose.
 };
 
@@ -38,10 +38,10 @@ LineDifference lineDifference(double rhoA, double alphaA, double rhoB, double al
 struct MapDifference
 {
   std::size_t pairedPoints = 0, pairedLines = 0;
-  std::size_t unpaired = 0;        ///< Landmarks of either map without a partner.
-  double rmsPointDistanceM = 0;    ///< RMS distance between paired points.
-  double rmsLineOffsetM = 0;       ///< RMS offset difference between paired lines.
-  double rmsLineAngleDeg = 0;      ///< RMS angle difference between paired lines.
+  std::size_t unpaired = 0;      ///< Landmarks of either map without a partner.
+  double rmsPointDistanceM = 0;  ///< RMS distance between paired points.
+  double rmsLineOffsetM = 0;     ///< RMS offset difference between paired lines.
+  double rmsLineAngleDeg = 0;    ///< RMS angle difference between paired lines.
 };
 MapDifference compareMaps(const std::vector<MapLandmark>& a, const std::vector<MapLandmark>& b);
 

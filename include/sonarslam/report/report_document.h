@@ -58,6 +58,10 @@ struct Document
   std::vector<Section> sections;
 };
 
+/// True for a cell that reads as a number ("12", "-0.5", "3e+05", "91.7 %") or "-" (no value):
+/// such columns are right-aligned so that digits line up.
+bool isNumericCell(const std::string& cell);
+
 /// A complete HTML page with inline CSS and no scripts; figures are <img> of the PNG files.
 std::string renderHtml(const Document& document);
 /// The same content in Markdown (GitHub flavour tables); figures are image links.

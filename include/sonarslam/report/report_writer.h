@@ -27,9 +27,9 @@ struct ReportInputs
 /// What writeReport wrote.
 struct ReportSummary
 {
-  std::vector<std::string> filesWritten;   ///< Paths, in the order written.
-  std::vector<FigureOutcome> figures;      ///< Every figure, drawn or left out.
-  std::vector<std::string> sceneObjects;   ///< Names of the objects in scene.3Dscene.
+  std::vector<std::string> filesWritten;  ///< Paths, in the order written.
+  std::vector<FigureOutcome> figures;     ///< Every figure, drawn or left out.
+  std::vector<std::string> sceneObjects;  ///< Names of the objects in scene.3Dscene.
 };
 
 /// Draws every figure the folder's files allow (map.png, trajectories.png, innovations.png,

@@ -22,9 +22,10 @@ FigureOutcome drawDetectionsFigure(const FigureContext& context)
   const DetectedFeatures features = worldFeatures(*context.folder.features);
   if (!features.hasWorldColumns)
   {
-    outcome.omittedBecause = "features.csv has no world-frame columns (world_x, world_y or "
-                             "world_x0, world_y0, world_x1, world_y1 or world_end_a_x, "
-                             "world_end_a_y, world_end_b_x, world_end_b_y)";
+    outcome.omittedBecause =
+        "features.csv has no world-frame columns (world_x, world_y or "
+        "world_x0, world_y0, world_x1, world_y1 or world_end_a_x, "
+        "world_end_a_y, world_end_b_x, world_end_b_y)";
     return outcome;
   }
   Bounds bounds;
@@ -46,7 +47,8 @@ FigureOutcome drawDetectionsFigure(const FigureContext& context)
   }
   for (const auto& line : features.lines)
     plot::drawSegment(image, transform, line[0], line[1], plot::kLineDetection, 2);
-  for (const auto& p : features.points) plot::drawDot(image, transform, p, 3, plot::kPointDetection);
+  for (const auto& p : features.points)
+    plot::drawDot(image, transform, p, 3, plot::kPointDetection);
   legend.push_back({"line features", plot::kLineDetection, plot::Marker::Line});
   legend.push_back({"point features", plot::kPointDetection, plot::Marker::Dot});
   const std::string caption =

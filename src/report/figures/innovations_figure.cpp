@@ -86,10 +86,13 @@ FigureOutcome drawInnovationsFigure(const FigureContext& context)
   }
   cv::Mat image = plot::blankFigure();
   plot::drawTitle(image, "Innovations with their 2-sigma bounds");
-  std::string caption = "Each EKF update's innovation (blue dots) against +-2 sigma of its "
-                        "predicted covariance (grey), one panel per component, from "
-                        "innovations.csv (" + std::to_string(rows.size()) + " updates). "
-                        "Inside the bounds:";
+  std::string caption =
+      "Each EKF update's innovation (blue dots) against +-2 sigma of its "
+      "predicted covariance (grey), one panel per component, from "
+      "innovations.csv (" +
+      std::to_string(rows.size()) +
+      " updates). "
+      "Inside the bounds:";
   const int count = static_cast<int>(components.size());
   for (int i = 0; i < count; ++i)
   {
@@ -109,9 +112,8 @@ FigureOutcome drawInnovationsFigure(const FigureContext& context)
   if (const auto setAside = context.folder.innovations->nonFiniteLines.size())
     caption += " " + std::to_string(setAside) +
                " update(s) with a NaN or infinite value are not drawn (see Consistency).";
-  plot::drawLegend(image,
-                   {{"innovation", plot::kEkf, plot::Marker::Dot},
-                    {"+-2 sigma", plot::kBound, plot::Marker::Dot}});
+  plot::drawLegend(image, {{"innovation", plot::kEkf, plot::Marker::Dot},
+                           {"+-2 sigma", plot::kBound, plot::Marker::Dot}});
   plot::writePng(context.outputPath(outcome.file), image);
   outcome.figure = Figure{outcome.file, "Innovations", caption};
   return outcome;

@@ -22,6 +22,8 @@ FigureOutcome drawMapFigure(const FigureContext& context)
   if (context.world) includeWorld(bounds, *context.world);
   if (folder.ekfMap) includeLandmarks(bounds, *folder.ekfMap);
   if (folder.smoothedMap) includeLandmarks(bounds, *folder.smoothedMap);
+  const Trajectory* ekf = folder.trajectory("ekf");
+  if (ekf) includePoses(bounds, ekf->poses);
   const WorldToPixel transform = mapTransform(bounds);
 
   cv::Mat image = plot::blankFigure();
@@ -34,8 +36,15 @@ FigureOutcome drawMapFigure(const FigureContext& context)
     legend.push_back({"true walls", plot::kTrueWorld, plot::Marker::Line});
     legend.push_back({"true point reflectors", plot::kTrueWorld, plot::Marker::Square});
   }
-  std::string caption = "Landmarks in the world frame; points with their 2-sigma ellipses, lines "
-                        "drawn along the extent that was seen. ";
+  std::string caption =
+      "Landmarks in the world frame; points with their 2-sigma ellipses, lines "
+      "drawn along the extent that was seen. ";
+  if (ekf)
+  {
+    drawTrajectory(image, transform, ekf->poses, plot::kContextPath, 1);
+    legend.push_back({"EKF trajectory", plot::kContextPath, plot::Marker::Line});
+    caption += "The EKF's trajectory (light blue) for context. ";
+  }
   if (folder.ekfMap)
   {
     drawLandmarks(image, transform, *folder.ekfMap, plot::kMapEkf);

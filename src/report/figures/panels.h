@@ -25,7 +25,7 @@ struct Series
 /// What drawPanel drew outside the panel's range.
 struct PanelClipping
 {
-  std::size_t values = 0;  ///< Values drawn on the edge instead of where they lie.
+  std::size_t values = 0;       ///< Values drawn on the edge instead of where they lie.
   double largestMagnitude = 0;  ///< The largest |value| among them.
 };
 

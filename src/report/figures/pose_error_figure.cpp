@@ -52,14 +52,16 @@ FigureOutcome drawPoseErrorFigure(const FigureContext& context)
   FigureOutcome outcome{"pose_error.png", std::nullopt, ""};
   if (!folder.groundTruth)
   {
-    outcome.omittedBecause = "ground_truth.tum is not in the result folder (a real log, or "
-                             "one without truth)";
+    outcome.omittedBecause =
+        "ground_truth.tum is not in the result folder (a real log, or "
+        "one without truth)";
     return outcome;
   }
   if (folder.trajectories.empty())
   {
-    outcome.omittedBecause = "no estimated trajectory (odometry.tum, ekf.tum, smoother.tum) is "
-                             "in the result folder";
+    outcome.omittedBecause =
+        "no estimated trajectory (odometry.tum, ekf.tum, smoother.tum) is "
+        "in the result folder";
     return outcome;
   }
   std::vector<std::pair<const Trajectory*, std::vector<PoseError>>> errors;
@@ -95,8 +97,9 @@ FigureOutcome drawPoseErrorFigure(const FigureContext& context)
                    .values;
   }
   std::vector<plot::LegendEntry> legend;
-  std::string caption = "Estimate minus truth over time (truth interpolated at each estimate's "
-                        "time; heading wrapped to +-180 deg) for";
+  std::string caption =
+      "Estimate minus truth over time (truth interpolated at each estimate's "
+      "time; heading wrapped to +-180 deg) for";
   const char* separator = " ";
   for (const auto& [trajectory, trajectoryErrors] : errors)
   {
@@ -109,8 +112,9 @@ FigureOutcome drawPoseErrorFigure(const FigureContext& context)
   if (folder.ekfCovariance)
   {
     legend.push_back({"EKF +-2 sigma", plot::kBound, plot::Marker::Line});
-    caption += "; grey: +-2 sigma of the EKF's own pose covariance (ekf_covariance.csv), which a "
-               "consistent EKF error stays inside about 95 % of the time.";
+    caption +=
+        "; grey: +-2 sigma of the EKF's own pose covariance (ekf_covariance.csv), which a "
+        "consistent EKF error stays inside about 95 % of the time.";
   }
   else
     caption += "; the EKF's 2-sigma bounds are not shown (ekf_covariance.csv absent).";

@@ -15,8 +15,9 @@ FigureOutcome drawTrajectoriesFigure(const FigureContext& context)
   FigureOutcome outcome{"trajectories.png", std::nullopt, ""};
   if (folder.trajectories.empty() && !folder.groundTruth)
   {
-    outcome.omittedBecause = "no trajectory file (odometry.tum, ekf.tum, smoother.tum, "
-                             "ground_truth.tum) is in the result folder";
+    outcome.omittedBecause =
+        "no trajectory file (odometry.tum, ekf.tum, smoother.tum, "
+        "ground_truth.tum) is in the result folder";
     return outcome;
   }
   Bounds bounds;

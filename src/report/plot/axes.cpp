@@ -84,8 +84,7 @@ void drawAxes(cv::Mat& image, const WorldToPixel& transform, const std::string& 
     cv::line(image, {area.left - 5, v}, {area.left, v}, kAxisGrey, 1);
     const std::string label = tickLabel(y, yTicks.size() > 1 ? yTicks[1] - yTicks[0] : 1.0);
     const cv::Size size = cv::getTextSize(label, kFont, kTickScale, 1, &baseline);
-    drawText(image, label, area.left - 8 - size.width, v + size.height / 2, kTickScale,
-             kAxisGrey);
+    drawText(image, label, area.left - 8 - size.width, v + size.height / 2, kTickScale, kAxisGrey);
   }
   cv::rectangle(image, {area.left, area.top}, {right, bottom}, kAxisGrey, 1);
   const cv::Size xSize = cv::getTextSize(xLabel, kFont, kLabelScale, 1, &baseline);

@@ -83,8 +83,7 @@ void writePng(const std::string& path, const cv::Mat& image)
   // cv::imwrite picks the format from the file name, and the atomic write's temporary name
   // does not end in .png: encode in memory, then write the bytes atomically.
   std::vector<uchar> bytes;
-  if (!cv::imencode(".png", image, bytes))
-    throw std::runtime_error(path + ": PNG encoding failed");
+  if (!cv::imencode(".png", image, bytes)) throw std::runtime_error(path + ": PNG encoding failed");
   writeTextFileAtomically(path, std::string(bytes.begin(), bytes.end()));
 }
 

@@ -13,15 +13,17 @@ inline const cv::Scalar kWhite{255, 255, 255};
 inline const cv::Scalar kBlack{0, 0, 0};
 inline const cv::Scalar kGridGrey{225, 225, 225};
 inline const cv::Scalar kAxisGrey{90, 90, 90};
-inline const cv::Scalar kTrueWorld{0, 180, 230};     ///< True walls, reflectors (gold, as the paper's yellow laser map).
-inline const cv::Scalar kTruth{40, 40, 40};          ///< Ground-truth trajectory.
-inline const cv::Scalar kOdometry{40, 40, 220};      ///< Red, as in the paper's Fig. 8a.
-inline const cv::Scalar kEkf{200, 90, 20};           ///< Blue, as in the paper's Fig. 8a.
-inline const cv::Scalar kSmoother{40, 160, 40};      ///< Green.
-inline const cv::Scalar kOracle{160, 160, 0};        ///< Teal.
-inline const cv::Scalar kBound{90, 90, 90};          ///< 2-sigma bounds (dark grey).
-inline const cv::Scalar kMapEkf{200, 0, 200};        ///< Magenta, the paper's map colour.
-inline const cv::Scalar kMapSmoother{0, 140, 255};   ///< Orange.
+inline const cv::Scalar kTrueWorld{
+    0, 180, 230};  ///< True walls, reflectors (gold, as the paper's yellow laser map).
+inline const cv::Scalar kTruth{40, 40, 40};           ///< Ground-truth trajectory.
+inline const cv::Scalar kOdometry{40, 40, 220};       ///< Red, as in the paper's Fig. 8a.
+inline const cv::Scalar kEkf{200, 90, 20};            ///< Blue, as in the paper's Fig. 8a.
+inline const cv::Scalar kSmoother{40, 160, 40};       ///< Green.
+inline const cv::Scalar kOracle{160, 160, 0};         ///< Teal.
+inline const cv::Scalar kBound{90, 90, 90};           ///< 2-sigma bounds (dark grey).
+inline const cv::Scalar kContextPath{235, 200, 160};  ///< Light blue: a path behind a map.
+inline const cv::Scalar kMapEkf{200, 0, 200};         ///< Magenta, the paper's map colour.
+inline const cv::Scalar kMapSmoother{0, 140, 255};    ///< Orange.
 inline const cv::Scalar kPointDetection{200, 90, 20};
 inline const cv::Scalar kLineDetection{40, 160, 40};
 
