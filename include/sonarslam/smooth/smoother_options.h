@@ -22,6 +22,7 @@ struct SmootherOptions : public mrpt::config::CLoadableOptions
   double gradientTolerance = 1e-10;
   double parameterTolerance = 1e-8;
   /// "sparse_normal_cholesky", "sparse_schur", "dense_schur", "dense_qr" or "iterative_schur".
+  /// The dense ones factor a matrix of (3 x poses)^2 entries: only for short runs.
   std::string linearSolver = "sparse_normal_cholesky";
   int threads = 1;
   /// Also recover the 2x2 covariance of every landmark (the final pose's is always recovered).
