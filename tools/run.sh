@@ -1,13 +1,12 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds, runs sonarslam on the bundled default dataset
-# and prints where the results are.
+# The main job: installs what is missing, builds, runs the whole pipeline (detect, slam, smooth,
+# report) on the bundled home_like dataset with the default configuration, and prints where the
+# results are.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 tools/build.sh
 out=results/home_like
-mkdir -p "$out"
-build/bin/sonarslam simulate --scenario datasets/scenarios/home_like.ini --out "$out/home_like.rawlog"
-build/bin/sonarslam info "$out/home_like.rawlog" | tee "$out/info.txt"
+build/bin/sonarslam run datasets/home_like.rawlog --config config/default.ini --baseline --out "$out"
 echo
-echo "Results are in $out/ (home_like.rawlog, info.txt)"
+echo "Results are in $out/: open $out/report.html (or read $out/report.md)"
