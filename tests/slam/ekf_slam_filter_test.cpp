@@ -130,7 +130,7 @@ TEST(SlamEkfFilter, SequentialAndJointUpdatesAgree)
   // difference is second order: the base class predicts the second observation of a step at
   // the state the first one updated (the joint update predicts both at the prior). Over a loop
   // of 300 steps that stays below 0.05 mm, against estimation errors of centimetres; a wrong
-  // decorrelation shows up as millimetres within a few steps.
+  // decorrelation (whitening alone, no rotation) shows up as 10 mm over the same loop.
   SlamOptions sequential, joint;
   joint.updateMethod = "joint";
   const LoopRun a = runLoops(sequential, 1, 9);
