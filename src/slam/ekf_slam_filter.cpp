@@ -172,17 +172,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   for (std::size_t j = 0; j < landmarks_.size(); ++j)
     predictions.push_back({j, landmarks_[j].type, 3 + 2 * j, predictRaw(j)});
   AssociationProblem problem(measurements, std::move(predictions), m_pkk.asEigen());
-  // An observed wall pairs only with map lines whose seen extent it overlaps or nearly touches,
-  // so that collinear walls of one room (and parallel ones) are not confused.
-  for (std::size_t i = 0; i < measurements.size(); ++i)
-  {
-    if (measurements[i].type != LandmarkType::Line) continue;
-    const Segment observed = toWorld(segments[i]);
-    for (std::size_t j = 0; j < landmarks_.size(); ++j)
-      if (landmarks_[j].type == LandmarkType::Line &&
-          gapAlongLine(landmarks_[j].extent, observed, landmarkState(j)) > options_.lineExtentGapM)
-        problem.forbid(i, j);
-  }
+  forbidDistantWallPieces(problem, segments);
   const JcbbResult result = jointCompatibilityBranchAndBound(
       problem, {options_.individualChi2Probability, options_.jointChi2Probability});
 
@@ -192,7 +182,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   newLandmarks_.clear();
   newLandmarkRecords_.clear();
   nextNewLandmark_ = 0;
-  chooseUpdates(problem, result, segments, report);
+  chooseUpdates(problem, result, report);
   handleUnpaired(problem, result, segments, report);
 
   if (!updates_.empty() || !newLandmarks_.empty())
@@ -207,8 +197,24 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   return report;
 }
 
+void EkfSlamFilter::forbidDistantWallPieces(AssociationProblem& problem,
+                                            const std::vector<Segment>& segments) const
+{
+  // An observed wall pairs only with map lines whose seen extent it overlaps or nearly touches,
+  // so that collinear walls of one room (and parallel ones) are not confused.
+  for (std::size_t i = 0; i < problem.measurements().size(); ++i)
+  {
+    if (problem.measurements()[i].type != LandmarkType::Line) continue;
+    const Segment observed = toWorld(segments[i]);
+    for (std::size_t j = 0; j < landmarks_.size(); ++j)
+      if (landmarks_[j].type == LandmarkType::Line &&
+          gapAlongLine(landmarks_[j].extent, observed, landmarkState(j)) > options_.lineExtentGapM)
+        problem.forbid(i, j);
+  }
+}
+
 void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbResult& result,
-                                  const std::vector<Segment>& segments, StepReport& report)
+                                  StepReport& report)
 {
   // The paper updates with at most one point and one line per step. Take the most informative
   // paired measurements per type: the smallest innovation covariance (determinant). Ranking
@@ -225,8 +231,9 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     }
   std::sort(ranked.begin(), ranked.end());
   std::size_t points = 0, lines = 0;
-  for (const auto& [distance, i] : ranked)
+  for (const auto& [uncertainty, i] : ranked)
   {
+    (void)uncertainty;
     const Measurement& m = problem.measurements()[i];
     const bool isPoint = m.type == LandmarkType::Point;
     if (isPoint && points >= std::size_t(options_.maxPointUpdatesPerStep)) continue;

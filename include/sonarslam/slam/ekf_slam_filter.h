@@ -125,8 +125,8 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<3, 2, 2, 3>
   std::vector<Measurement> measurementsOf(const detect::StepFeatures& features,
                                           std::vector<Segment>& robotFrameSegments) const;
   Segment toWorld(const Segment& robotFrame) const;
-  void chooseUpdates(const AssociationProblem& problem, const JcbbResult& result,
-                     const std::vector<Segment>& segments, StepReport& report);
+  void forbidDistantWallPieces(AssociationProblem& problem, const std::vector<Segment>& segments) const;
+  void chooseUpdates(const AssociationProblem& problem, const JcbbResult& result, StepReport& report);
   void computeWhitening(const AssociationProblem& problem);
   void handleUnpaired(const AssociationProblem& problem, const JcbbResult& result,
                       const std::vector<Segment>& segments, StepReport& report);
