@@ -65,6 +65,9 @@ void WallRejectionOptions::loadFromConfigFile(const mrpt::config::CConfigFileBas
   enabled = in.flag("enabled", enabled);
   similarity.absolute = in.real("range_tolerance_m", similarity.absolute, 0.0, 10.0);
   similarity.fraction = in.real("range_tolerance_fraction", similarity.fraction, 0.0, 1.0);
+  parallelPairs = in.flag("parallel_pairs", parallelPairs);
+  parallelPairMaxHeadingGap = degToRad(in.real(
+      "parallel_pair_max_heading_gap_deg", radToDeg(parallelPairMaxHeadingGap), 0.0, 45.0));
   in.rejectUnknownKeys();
 }
 
@@ -74,6 +77,8 @@ void WallRejectionOptions::saveToConfigFile(mrpt::config::CConfigFileBase& confi
   config.write(section, "enabled", enabled);
   config.write(section, "range_tolerance_m", similarity.absolute);
   config.write(section, "range_tolerance_fraction", similarity.fraction);
+  config.write(section, "parallel_pairs", parallelPairs);
+  config.write(section, "parallel_pair_max_heading_gap_deg", radToDeg(parallelPairMaxHeadingGap));
 }
 
 }  // namespace sonarslam::detect

@@ -37,9 +37,17 @@ WindowEntry TbfPointDetector::makeEntry(const Pose2& odometry, const SonarScan& 
 {
   checkScan(scan, "TbfPointDetector");
   const SonarRing& ring = *scan.ring;
-  const std::vector<bool> onWall = wallRejection_.enabled
-                                       ? readingsInSimilarTriplets(scan, wallRejection_.similarity)
-                                       : std::vector<bool>(ring.size(), false);
+  std::vector<bool> onWall(ring.size(), false);
+  if (wallRejection_.enabled)
+  {
+    onWall = readingsInSimilarTriplets(scan, wallRejection_.similarity);
+    if (wallRejection_.parallelPairs)
+    {
+      const auto paired = readingsInParallelPairs(scan, wallRejection_.similarity,
+                                                  wallRejection_.parallelPairMaxHeadingGap);
+      for (std::size_t i = 0; i < ring.size(); ++i) onWall[i] = onWall[i] || paired[i];
+    }
+  }
   WindowEntry entry;
   entry.step = step;
   entry.robotPose = odometry;

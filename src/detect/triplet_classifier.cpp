@@ -1,6 +1,8 @@
+#include <sonarslam/core/angle.h>
 #include <sonarslam/detect/triplet_classifier.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -45,6 +47,26 @@ std::vector<bool> readingsInSimilarTriplets(const SonarScan& scan,
     onSurface[t.sensors.clockwise] = onSurface[t.sensors.middle] =
         onSurface[t.sensors.counterClockwise] = true;
   return onSurface;
+}
+
+std::vector<bool> readingsInParallelPairs(const SonarScan& scan,
+                                          const RangeSimilarity& similarity,
+                                          double maxHeadingGap)
+{
+  checkScan(scan, "readingsInParallelPairs");
+  const SonarRing& ring = *scan.ring;
+  std::vector<bool> paired(ring.size(), false);
+  for (std::size_t i = 0; i < ring.size(); ++i)
+  {
+    const auto next = ring.counterClockwiseNeighbour(i);
+    if (!next || *next == i) continue;
+    const double gap =
+        std::abs(angleDifference(ring.sensor(*next).onRobot.phi, ring.sensor(i).onRobot.phi));
+    const auto &a = scan.ranges[i], &b = scan.ranges[*next];
+    if (gap > maxHeadingGap || !a || !b || !similarity.similar(*a, *b, *b)) continue;
+    paired[i] = paired[*next] = true;
+  }
+  return paired;
 }
 
 }  // namespace sonarslam::detect

@@ -155,3 +155,18 @@ TEST(DetectScenario, HybridLineFitKeepsPrecisionWithTheCentrelinesAngles)
     EXPECT_GT(hybrid.correct, tangent.correct) << scenario;
   }
 }
+
+TEST(DetectScenario, ParallelPairRejectionCleansThePioneerCorridor)
+{
+  // The Pioneer ring's side pairs (two sonars at +-90 degrees) hear the corridor walls alone,
+  // so the paper's triplet test never rejects them. Measured: precision 0.56 -> 0.98, on-wall
+  // fraction 0.44 -> 0.015, recall unchanged (0.45).
+  detect::DetectorOptions options = configNamed("default");
+  options.wallRejection.parallelPairs = false;
+  const auto tripletsOnly = score("pioneer_corridor", options).point;
+  options.wallRejection.parallelPairs = true;
+  const auto withPairs = score("pioneer_corridor", options).point;
+  EXPECT_GE(withPairs.precision, 0.9);
+  EXPECT_LE(withPairs.onWallFraction, 0.2 * tripletsOnly.onWallFraction);
+  EXPECT_GE(withPairs.recall, tripletsOnly.recall);
+}

@@ -43,11 +43,15 @@ struct TbfOptions : public mrpt::config::CLoadableOptions
 };
 
 /// Improvement 3 (paper section II-C): readings of adjacent-sonar triplets with similar ranges
-/// are left out of the intersections. INI section [wall_rejection].
+/// are left out of the intersections; optionally also those of parallel neighbour pairs (see
+/// readingsInParallelPairs). INI section [wall_rejection].
 struct WallRejectionOptions : public mrpt::config::CLoadableOptions
 {
   bool enabled = true;           ///< enabled
   RangeSimilarity similarity;    ///< range_tolerance_m, range_tolerance_fraction
+  bool parallelPairs = true;     ///< parallel_pairs: also reject similar parallel pairs.
+  /// parallel_pair_max_heading_gap_deg: neighbours this close in heading count as parallel.
+  double parallelPairMaxHeadingGap = degToRad(5.0);
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
                           const std::string& section) override;

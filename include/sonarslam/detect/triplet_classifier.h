@@ -47,4 +47,13 @@ std::vector<SimilarTriplet> similarTriplets(const SonarScan& scan,
 std::vector<bool> readingsInSimilarTriplets(const SonarScan& scan,
                                             const RangeSimilarity& similarity);
 
+/// By ring index: true for readings of neighbouring sonars that face the same way (heading gap
+/// at most `maxHeadingGap`, like the Pioneer's side pairs at +-90 degrees) with similar ranges.
+/// A wall along the robot is heard by such a pair alone (its 40 degree gaps to the next
+/// sonars exceed the wall lobe), so the triplet test never sees it; this pair test extends
+/// wall rejection to such rings. It has no effect on rings without parallel neighbours.
+std::vector<bool> readingsInParallelPairs(const SonarScan& scan,
+                                          const RangeSimilarity& similarity,
+                                          double maxHeadingGap);
+
 }  // namespace sonarslam::detect
