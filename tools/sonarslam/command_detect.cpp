@@ -1,6 +1,13 @@
 // sonarslam detect: the TBF point detector and the line detector over a rawlog; writes the
 // features (CSV), their figures against ground truth (JSON) and optionally the point features
 // as a bearing-range rawlog for MRPT's kf-slam.
+//
+// features.csv columns: step, time, type (point | line); points: x, y (robot frame), world_x,
+// world_y (odometry frame), cov_xx, cov_xy, cov_yy (robot frame), support (agreeing
+// intersections); lines: rho, alpha (robot frame), world_rho, world_alpha (odometry frame),
+// cov_rho_rho, cov_rho_alpha, cov_alpha_alpha, end_a/end_b (robot frame), world_end_a/b
+// (odometry frame); sensor_id: the bus id of the reading that found a point, or of a line's
+// middle sonar. Columns that do not apply to a row are empty.
 
 #include "command.h"
 
@@ -117,23 +124,33 @@ Point2 toWorld(const Pose2& pose, const Point2& local)
   return {p.x, p.y};
 }
 
-std::string featuresCsv(const std::vector<detect::StepFeatures>& features)
+/// Bus id of ring sensor `index` of the step's ring (-1 when unknown).
+int sensorId(const Step& step, std::size_t index)
+{
+  return step.scan.ring && index < step.scan.ring->size() ? step.scan.ring->sensor(index).id : -1;
+}
+
+/// One row per feature; `steps[k]` is the step of `features[k]` (detectRun's order).
+std::string featuresCsv(const std::vector<detect::StepFeatures>& features,
+                        const std::vector<Step>& steps)
 {
   std::ostringstream csv;
   csv.precision(9);
   csv << "step,time,type,x,y,world_x,world_y,cov_xx,cov_xy,cov_yy,support,"
          "rho,alpha,world_rho,world_alpha,cov_rho_rho,cov_rho_alpha,cov_alpha_alpha,"
          "end_a_x,end_a_y,end_b_x,end_b_y,world_end_a_x,world_end_a_y,world_end_b_x,"
-         "world_end_b_y\n";
+         "world_end_b_y,sensor_id\n";
   csv << std::fixed;
-  for (const auto& f : features)
+  for (std::size_t k = 0; k < features.size(); ++k)
   {
+    const auto& f = features[k];
     for (const auto& p : f.points)
     {
       const Point2 w = toWorld(f.odometry, p.position);
       csv << f.step << ',' << f.time << ",point," << p.position.x << ',' << p.position.y << ','
           << w.x << ',' << w.y << ',' << p.covariance(0, 0) << ',' << p.covariance(0, 1) << ','
-          << p.covariance(1, 1) << ',' << p.supportingIntersections << ",,,,,,,,,,,,,,,\n";
+          << p.covariance(1, 1) << ',' << p.supportingIntersections << ",,,,,,,,,,,,,,,"
+          << sensorId(steps[k], p.sensorIndex) << '\n';
     }
     for (const auto& l : f.lines)
     {
@@ -145,7 +162,7 @@ std::string featuresCsv(const std::vector<detect::StepFeatures>& features)
           << worldRho << ',' << worldAlpha << ',' << l.covariance(0, 0) << ','
           << l.covariance(0, 1) << ',' << l.covariance(1, 1) << ',' << l.endpointA.x << ','
           << l.endpointA.y << ',' << l.endpointB.x << ',' << l.endpointB.y << ',' << a.x << ','
-          << a.y << ',' << b.x << ',' << b.y << '\n';
+          << a.y << ',' << b.x << ',' << b.y << ',' << sensorId(steps[k], l.middleSensor) << '\n';
     }
   }
   return csv.str();
@@ -225,7 +242,7 @@ void run(const DetectArguments& args)
   }
 
   std::filesystem::create_directories(args.out);
-  writeTextFileAtomically(args.out + "/features.csv", featuresCsv(features));
+  writeTextFileAtomically(args.out + "/features.csv", featuresCsv(features, run.steps));
   const nlohmann::json json = detectionJson(features, score, options, truthSource);
   writeTextFileAtomically(args.out + "/detection.json", json.dump(2) + "\n");
   if (!args.exportBearingRange.empty())
