@@ -238,8 +238,10 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     const bool isPoint = m.type == LandmarkType::Point;
     if (isPoint && points >= std::size_t(options_.maxPointUpdatesPerStep)) continue;
     if (!isPoint && lines >= std::size_t(options_.maxLineUpdatesPerStep)) continue;
-    (isPoint ? points : lines)++;
     const std::size_t j = *result.pairing[i];
+    const auto& last = landmarks_[problem.predictions()[j].landmark].lastUpdateStep;
+    if (isPoint && last && step_ < *last + std::size_t(options_.pointUpdateIntervalSteps)) continue;
+    (isPoint ? points : lines)++;
     PendingUpdate u;
     u.landmark = problem.predictions()[j].landmark;
     u.measurement = m;
@@ -320,6 +322,7 @@ void EkfSlamFilter::finishStep(StepReport& report)
   {
     LandmarkInfo& info = landmarks_[u.landmark];
     ++info.observations;
+    info.lastUpdateStep = step_;
     report.innovations.push_back(
         {step_, time_, int(u.landmark), info.type, u.innovation, u.bound2Sigma});
     report.associations.push_back(

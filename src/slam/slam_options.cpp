@@ -14,6 +14,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   maxLineUpdatesPerStep = in.integer("max_line_updates_per_step", maxLineUpdatesPerStep, 0, 100);
   pointCovarianceScale = in.real("point_covariance_scale", pointCovarianceScale, 1e-6, 1e6);
   lineCovarianceScale = in.real("line_covariance_scale", lineCovarianceScale, 1e-6, 1e6);
+  pointUpdateIntervalSteps = in.integer("point_update_interval_steps", pointUpdateIntervalSteps, 1, 100000);
   // Probabilities of exactly 0 or 1 have no finite chi-square quantile.
   individualChi2Probability =
       in.real("individual_chi2_probability", individualChi2Probability, 0.5, 0.999999);
@@ -49,6 +50,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "max_line_updates_per_step", maxLineUpdatesPerStep);
   target.write(section, "point_covariance_scale", pointCovarianceScale);
   target.write(section, "line_covariance_scale", lineCovarianceScale);
+  target.write(section, "point_update_interval_steps", pointUpdateIntervalSteps);
   target.write(section, "individual_chi2_probability", individualChi2Probability);
   target.write(section, "joint_chi2_probability", jointChi2Probability);
   target.write(section, "new_landmark_chi2_probability", newLandmarkChi2Probability);

@@ -209,3 +209,21 @@ TEST(SlamEkfFilter, MalformedFeaturesAreRejectedWithTheStep)
     EXPECT_NE(std::string(e.what()).find("step 5 point feature 0"), std::string::npos) << e.what();
   }
 }
+
+TEST(SlamEkfFilter, PointUpdateIntervalSpacesTheUpdatesOfEachPoint)
+{
+  SlamOptions spaced;
+  spaced.pointUpdateIntervalSteps = 5;
+  const LoopRun r = runLoops(spaced, 1, 5);
+  std::map<int, std::size_t> lastUpdate;
+  std::size_t updates = 0;
+  for (const auto& a : r.run->associations())
+  {
+    if (a.type != LandmarkType::Point || a.initialised) continue;
+    ++updates;
+    if (lastUpdate.count(a.landmarkId)) EXPECT_GE(a.step - lastUpdate[a.landmarkId], 5u) << "landmark " << a.landmarkId;
+    lastUpdate[a.landmarkId] = a.step;
+  }
+  // Five poles share the steps: still an update on most steps.
+  EXPECT_GT(updates, r.steps.size() / 2);
+}

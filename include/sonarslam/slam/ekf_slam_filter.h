@@ -14,6 +14,7 @@
 #include <mrpt/bayes/CKalmanFilterCapable.h>
 
 #include <map>
+#include <optional>
 #include <vector>
 
 namespace sonarslam::slam
@@ -95,6 +96,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<3, 2, 2, 3>
     LandmarkType type = LandmarkType::Point;
     Segment extent;  ///< Lines only, world frame.
     int observations = 0;
+    std::optional<std::size_t> lastUpdateStep;
   };
   /// An observation chosen to update landmark `landmark`, with its whitening.
   struct PendingUpdate

@@ -27,6 +27,12 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   double pointCovarianceScale = 1.0;
   double lineCovarianceScale = 1.0;
 
+  /// point_update_interval_steps: a point landmark updates the filter at most once in this
+  /// many steps. TBF features of consecutive steps reuse most of the sliding window's arcs, so
+  /// their errors are strongly correlated; the EKF treats every update as independent and
+  /// counting the same arcs again and again makes it overconfident (1 = every step).
+  int pointUpdateIntervalSteps = 1;
+
   /// individual_chi2_probability: a measurement may pair with a landmark when its squared
   /// Mahalanobis distance is below the chi-square quantile of this probability (2 dof).
   double individualChi2Probability = 0.95;
