@@ -7,7 +7,7 @@ packages=(
   g++ cmake ninja-build ccache pkg-config
   libmrpt-dev mrpt-apps            # MRPT 2.5 and its tools (rawlog-edit, kf-slam: real clients in tests)
   libeigen3-dev libceres-dev libopencv-dev libboost-dev zlib1g-dev
-  libcli11-dev nlohmann-json3-dev
+  libcli11-dev nlohmann-json3-dev jq   # jq: the table scripts read metrics with it
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 
