@@ -1,5 +1,6 @@
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileBase.h>
+#include <sonarslam/core/number_text.h>
 #include <sonarslam/core/option_reader.h>
 
 #include <algorithm>
@@ -54,17 +55,9 @@ double OptionReader::real(const std::string& key, double defaultValue, double mi
   if (present(key))
   {
     const std::string text = raw(key);
-    std::size_t used = 0;
-    try
-    {
-      value = std::stod(text, &used);
-    }
-    catch (const std::exception&)
-    {
-      used = 0;
-    }
-    if (used == 0 || trim(text.substr(used)).size() > 0)
-      throw ConfigError(where(key) + ": '" + text + "' is not a number");
+    const auto number = parseNumber(text);
+    if (!number) throw ConfigError(where(key) + ": '" + text + "' is not a number");
+    value = *number;
   }
   if (!std::isfinite(value) || value < min || value > max)
   {
@@ -126,19 +119,9 @@ std::vector<double> OptionReader::reals(const std::string& key,
     std::string item;
     while (items >> item)
     {
-      std::size_t used = 0;
-      double value = 0;
-      try
-      {
-        value = std::stod(item, &used);
-      }
-      catch (const std::exception&)
-      {
-        used = 0;
-      }
-      if (used != item.size())
-        throw ConfigError(where(key) + ": '" + item + "' in the list is not a number");
-      values.push_back(value);
+      const auto value = parseNumber(item);
+      if (!value) throw ConfigError(where(key) + ": '" + item + "' in the list is not a number");
+      values.push_back(*value);
     }
   }
   for (const double value : values)

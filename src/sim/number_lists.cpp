@@ -1,5 +1,7 @@
 #include "number_lists.h"
 
+#include <sonarslam/core/number_text.h>
+
 #include <cmath>
 #include <sstream>
 
@@ -14,19 +16,9 @@ std::vector<double> numbersIn(const std::string& text, const std::string& where)
   std::string word;
   while (words >> word)
   {
-    std::size_t used = 0;
-    double value = 0;
-    try
-    {
-      value = std::stod(word, &used);
-    }
-    catch (const std::exception&)
-    {
-      used = 0;
-    }
-    if (used != word.size() || !std::isfinite(value))
-      throw ConfigError(where + ": '" + word + "' is not a number");
-    numbers.push_back(value);
+    const auto value = parseNumber(word);
+    if (!value) throw ConfigError(where + ": '" + word + "' is not a number");
+    numbers.push_back(*value);
   }
   return numbers;
 }

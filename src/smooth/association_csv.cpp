@@ -1,3 +1,4 @@
+#include <sonarslam/core/number_text.h>
 #include <sonarslam/core/atomic_file.h>
 #include <sonarslam/smooth/association.h>
 #include <sonarslam/smooth/whitening.h>
@@ -49,19 +50,9 @@ class RowParser
   double real(std::size_t index, const std::string& column) const
   {
     const std::string text = trimmed(fields_.at(index));
-    std::size_t used = 0;
-    double value = 0;
-    try
-    {
-      value = std::stod(text, &used);
-    }
-    catch (const std::exception&)
-    {
-      used = 0;
-    }
-    if (used == 0 || used != text.size()) fail(column, "'" + text + "' is not a number");
-    if (!std::isfinite(value)) fail(column, "'" + text + "' is not finite");
-    return value;
+    const auto value = parseNumber(text);
+    if (!value) fail(column, "'" + text + "' is not a finite number");
+    return *value;
   }
 
   long long whole(std::size_t index, const std::string& column) const

@@ -1,6 +1,6 @@
 # One file per subcommand (command_<name>.cpp), each registering itself; see command.h.
 file(GLOB SONARSLAM_COMMAND_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/command_*.cpp")
-add_executable(sonarslam main.cpp ${SONARSLAM_COMMAND_SOURCES})
+add_executable(sonarslam main.cpp config_json.cpp ${SONARSLAM_COMMAND_SOURCES})
 target_include_directories(sonarslam PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(sonarslam PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json mrpt::config)
 foreach(stage IN LISTS SONARSLAM_STAGES)

@@ -10,6 +10,7 @@
 // middle sonar. Columns that do not apply to a row are empty.
 
 #include "command.h"
+#include "config_json.h"
 
 #include <nlohmann/json.hpp>
 #include <sonarslam/core/angle.h>
@@ -52,35 +53,7 @@ struct EffectiveOptions
     mrpt::config::CConfigFileMemory memory;
     detectors.saveTo(memory);
     scoring.saveToConfigFile(memory, "detection_scoring");
-    std::vector<std::string> sections;
-    memory.getAllSections(sections);
-    nlohmann::json json = nlohmann::json::object();
-    for (const auto& section : sections)
-    {
-      std::vector<std::string> keys;
-      memory.getAllKeys(section, keys);
-      for (const auto& key : keys)
-      {
-        const std::string text = memory.read_string(section, key, "");
-        std::size_t used = 0;
-        double number = 0;
-        try
-        {
-          number = std::stod(text, &used);
-        }
-        catch (const std::exception&)
-        {
-          used = 0;
-        }
-        if (text == "true" || text == "false")
-          json[section][key] = text == "true";
-        else if (used == text.size() && used > 0)
-          json[section][key] = number;
-        else
-          json[section][key] = text;
-      }
-    }
-    return json;
+    return configAsJson(memory);
   }
 };
 

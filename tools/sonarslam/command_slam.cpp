@@ -4,6 +4,7 @@
 // features beside it.
 
 #include "command.h"
+#include "config_json.h"
 
 #include <nlohmann/json.hpp>
 #include <sonarslam/core/angle.h>
@@ -75,40 +76,6 @@ EffectiveOptions loadOptions(const std::string& path)
     throw UsageError(std::string("slam: ") + e.what());
   }
   return options;
-}
-
-/// {section: {key: value}} of an INI text, numbers and booleans typed.
-nlohmann::json configAsJson(const mrpt::config::CConfigFileMemory& memory)
-{
-  std::vector<std::string> sections;
-  memory.getAllSections(sections);
-  nlohmann::json json = nlohmann::json::object();
-  for (const auto& section : sections)
-  {
-    std::vector<std::string> keys;
-    memory.getAllKeys(section, keys);
-    for (const auto& key : keys)
-    {
-      const std::string text = memory.read_string(section, key, "");
-      std::size_t used = 0;
-      double number = 0;
-      try
-      {
-        number = std::stod(text, &used);
-      }
-      catch (const std::exception&)
-      {
-        used = 0;
-      }
-      if (text == "true" || text == "false")
-        json[section][key] = text == "true";
-      else if (used == text.size() && used > 0)
-        json[section][key] = number;
-      else
-        json[section][key] = text;
-    }
-  }
-  return json;
 }
 
 std::vector<io::StampedPose> stamped(const std::vector<Step>& steps, const std::vector<Pose2>& poses)
