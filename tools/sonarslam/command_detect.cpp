@@ -104,42 +104,87 @@ int sensorId(const Step& step, std::size_t index)
   return step.scan.ring && index < step.scan.ring->size() ? step.scan.ring->sensor(index).id : -1;
 }
 
+/// The columns of features.csv. Points fill the point columns, lines the line columns; the
+/// others stay empty, so every row has every column.
+const std::vector<std::string> kFeatureColumns = {
+    "step", "time", "type", "x", "y", "world_x", "world_y", "cov_xx", "cov_xy", "cov_yy",
+    "support", "rho", "alpha", "world_rho", "world_alpha", "cov_rho_rho", "cov_rho_alpha",
+    "cov_alpha_alpha", "end_a_x", "end_a_y", "end_b_x", "end_b_y", "world_end_a_x",
+    "world_end_a_y", "world_end_b_x", "world_end_b_y", "sensor_id"};
+
+/// One CSV row, filled by column name.
+class FeatureRow
+{
+ public:
+  FeatureRow() : fields_(kFeatureColumns.size()) {}
+
+  template <typename Value>
+  FeatureRow& set(const std::string& column, const Value& value)
+  {
+    const auto at = std::find(kFeatureColumns.begin(), kFeatureColumns.end(), column);
+    std::ostringstream text;
+    text.precision(9);
+    text << std::fixed << value;
+    fields_.at(static_cast<std::size_t>(at - kFeatureColumns.begin())) = text.str();
+    return *this;
+  }
+
+  std::string line() const
+  {
+    std::string joined;
+    for (std::size_t i = 0; i < fields_.size(); ++i) joined += (i ? "," : "") + fields_[i];
+    return joined + "\n";
+  }
+
+ private:
+  std::vector<std::string> fields_;
+};
+
+std::string pointRow(const detect::StepFeatures& f, const detect::PointFeature& p, const Step& step)
+{
+  const Point2 w = toWorld(f.odometry, p.position);
+  return FeatureRow()
+      .set("step", f.step).set("time", f.time).set("type", "point")
+      .set("x", p.position.x).set("y", p.position.y).set("world_x", w.x).set("world_y", w.y)
+      .set("cov_xx", p.covariance(0, 0)).set("cov_xy", p.covariance(0, 1))
+      .set("cov_yy", p.covariance(1, 1)).set("support", p.supportingIntersections)
+      .set("sensor_id", sensorId(step, p.sensorIndex))
+      .line();
+}
+
+std::string lineRow(const detect::StepFeatures& f, const detect::LineFeature& l, const Step& step)
+{
+  const double worldAlpha = wrapToPi(l.alpha + f.odometry.phi);
+  const double worldRho =
+      l.rho + f.odometry.x * std::cos(worldAlpha) + f.odometry.y * std::sin(worldAlpha);
+  const Point2 a = toWorld(f.odometry, l.endpointA), b = toWorld(f.odometry, l.endpointB);
+  return FeatureRow()
+      .set("step", f.step).set("time", f.time).set("type", "line")
+      .set("rho", l.rho).set("alpha", l.alpha).set("world_rho", worldRho)
+      .set("world_alpha", worldAlpha).set("cov_rho_rho", l.covariance(0, 0))
+      .set("cov_rho_alpha", l.covariance(0, 1)).set("cov_alpha_alpha", l.covariance(1, 1))
+      .set("end_a_x", l.endpointA.x).set("end_a_y", l.endpointA.y)
+      .set("end_b_x", l.endpointB.x).set("end_b_y", l.endpointB.y)
+      .set("world_end_a_x", a.x).set("world_end_a_y", a.y)
+      .set("world_end_b_x", b.x).set("world_end_b_y", b.y)
+      .set("sensor_id", sensorId(step, l.middleSensor))
+      .line();
+}
+
 /// One row per feature; `steps[k]` is the step of `features[k]` (detectRun's order).
 std::string featuresCsv(const std::vector<detect::StepFeatures>& features,
                         const std::vector<Step>& steps)
 {
-  std::ostringstream csv;
-  csv.precision(9);
-  csv << "step,time,type,x,y,world_x,world_y,cov_xx,cov_xy,cov_yy,support,"
-         "rho,alpha,world_rho,world_alpha,cov_rho_rho,cov_rho_alpha,cov_alpha_alpha,"
-         "end_a_x,end_a_y,end_b_x,end_b_y,world_end_a_x,world_end_a_y,world_end_b_x,"
-         "world_end_b_y,sensor_id\n";
-  csv << std::fixed;
+  std::string csv;
+  for (std::size_t i = 0; i < kFeatureColumns.size(); ++i)
+    csv += (i ? "," : "") + kFeatureColumns[i];
+  csv += "\n";
   for (std::size_t k = 0; k < features.size(); ++k)
   {
-    const auto& f = features[k];
-    for (const auto& p : f.points)
-    {
-      const Point2 w = toWorld(f.odometry, p.position);
-      csv << f.step << ',' << f.time << ",point," << p.position.x << ',' << p.position.y << ','
-          << w.x << ',' << w.y << ',' << p.covariance(0, 0) << ',' << p.covariance(0, 1) << ','
-          << p.covariance(1, 1) << ',' << p.supportingIntersections << ",,,,,,,,,,,,,,,"
-          << sensorId(steps[k], p.sensorIndex) << '\n';
-    }
-    for (const auto& l : f.lines)
-    {
-      const double worldAlpha = wrapToPi(l.alpha + f.odometry.phi);
-      const double worldRho = l.rho + f.odometry.x * std::cos(worldAlpha) +
-                              f.odometry.y * std::sin(worldAlpha);
-      const Point2 a = toWorld(f.odometry, l.endpointA), b = toWorld(f.odometry, l.endpointB);
-      csv << f.step << ',' << f.time << ",line,,,,,,,,," << l.rho << ',' << l.alpha << ','
-          << worldRho << ',' << worldAlpha << ',' << l.covariance(0, 0) << ','
-          << l.covariance(0, 1) << ',' << l.covariance(1, 1) << ',' << l.endpointA.x << ','
-          << l.endpointA.y << ',' << l.endpointB.x << ',' << l.endpointB.y << ',' << a.x << ','
-          << a.y << ',' << b.x << ',' << b.y << ',' << sensorId(steps[k], l.middleSensor) << '\n';
-    }
+    for (const auto& p : features[k].points) csv += pointRow(features[k], p, steps[k]);
+    for (const auto& l : features[k].lines) csv += lineRow(features[k], l, steps[k]);
   }
-  return csv.str();
+  return csv;
 }
 
 /// A figure, or null when it is undefined (NaN: nothing to measure).

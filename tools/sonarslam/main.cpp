@@ -1,6 +1,7 @@
 // The sonarslam command-line program: a thin shell of subcommands over the library stages.
 
 #include "command.h"
+#include "config_sections.h"
 
 #include <algorithm>
 #include <exception>
@@ -32,6 +33,7 @@ int main(int argc, char** argv)
   std::sort(registry.begin(), registry.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
   for (const auto& [name, install] : registry) install(program);
+  checkConfigSectionsOfEveryCommand(program);
   try
   {
     program.parse(argc, argv);

@@ -1,0 +1,47 @@
+#include "cli_runner.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+using namespace sonarslam::test_support;
+
+TEST(CliRun, WholePipelineOnPolesWritesEveryStagesOutputs)
+{
+  const auto out = freshFolder("run") + "/poles";
+  const auto result = runSonarslam("run " + sourcePath("datasets/poles.rawlog") + " --config " +
+                                   sourcePath("config/default.ini") + " --out " + out);
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  // One file of each stage: detect, slam, smooth, report.
+  for (const char* file : {"features.csv", "detection.json", "ekf.tum", "map.json",
+                           "innovations.csv", "smoother.tum", "report.html", "report.md",
+                           "map.png", "scene.3Dscene"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
+  // features.csv is read by other tools by column name: every row has every column.
+  std::ifstream csv(out + "/features.csv");
+  std::string header, row;
+  std::getline(csv, header);
+  const auto columns = std::count(header.begin(), header.end(), ',');
+  for (int line = 2; std::getline(csv, row); ++line)
+    ASSERT_EQ(std::count(row.begin(), row.end(), ','), columns) << "features.csv:" << line;
+  std::ifstream in(out + "/metrics.json");
+  const auto metrics = nlohmann::json::parse(in);
+  EXPECT_TRUE(metrics["final_pose_error"].contains("ekf"));
+  EXPECT_TRUE(metrics["final_pose_error"].contains("smoother"));
+  // The smoother starts from the EKF and only descends: its final cost is below its initial.
+  EXPECT_LT(metrics["smoother"]["final_cost"].get<double>(),
+            metrics["smoother"]["initial_cost"].get<double>());
+  // The summary table names each estimate, and the report's path is printed.
+  EXPECT_NE(result.output.find("smoother"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find(out + "/report.html"), std::string::npos) << result.output;
+}
+
+TEST(CliRun, MissingRawlogIsRefused)
+{
+  const auto result = runSonarslam("run /nonexistent.rawlog --out " + freshFolder("run_missing"));
+  EXPECT_NE(result.exitCode, 0);
+  EXPECT_NE(result.output.find("/nonexistent.rawlog"), std::string::npos) << result.output;
+}

@@ -1,0 +1,49 @@
+#include "config_sections.h"
+
+#include "command.h"
+
+#include <mrpt/config/CConfigFile.h>
+
+#include <algorithm>
+
+namespace sonarslam::cli
+{
+const std::vector<std::string>& knownConfigSections()
+{
+  static const std::vector<std::string> sections = {
+      "tbf",          "wall_rejection", "line_detector",      "detection_scoring",  // detect
+      "slam",         "odometry_noise", "slam_mrpt_baseline",                       // slam
+      "smoother",     "smoother_oracle",                                            // smooth
+      "text_log"};                                                                  // import-text
+  return sections;
+}
+
+void rejectUnknownSections(const std::string& path)
+{
+  const mrpt::config::CConfigFile file(path);
+  std::vector<std::string> sections;
+  file.getAllSections(sections);
+  const auto& known = knownConfigSections();
+  for (const auto& section : sections)
+  {
+    if (section.empty() || std::find(known.begin(), known.end(), section) != known.end())
+      continue;
+    std::string list;
+    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+    throw UsageError(path + ": unknown section [" + section + "] (sonarslam reads: " + list + ")");
+  }
+}
+
+void checkConfigSectionsOfEveryCommand(CLI::App& program)
+{
+  for (CLI::App* command : program.get_subcommands({}))
+  {
+    CLI::Option* config = command->get_option_no_throw("--config");
+    if (!config) continue;
+    command->parse_complete_callback([config] {
+      if (config->count() > 0) rejectUnknownSections(config->as<std::string>());
+    });
+  }
+}
+
+}  // namespace sonarslam::cli
