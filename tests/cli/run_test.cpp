@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <zlib.h>
 
 using namespace sonarslam::test_support;
 
@@ -44,4 +45,39 @@ TEST(CliRun, MissingRawlogIsRefused)
   const auto result = runSonarslam("run /nonexistent.rawlog --out " + freshFolder("run_missing"));
   EXPECT_NE(result.exitCode, 0);
   EXPECT_NE(result.output.find("/nonexistent.rawlog"), std::string::npos) << result.output;
+}
+
+namespace
+{
+/// A copy of `source` cut at two thirds of its uncompressed bytes, as a crash mid-recording
+/// leaves a log.
+std::string truncatedCopy(const std::string& source, const std::string& target)
+{
+  gzFile in = gzopen(source.c_str(), "rb");
+  std::string bytes;
+  char buffer[1 << 16];
+  for (int n; (n = gzread(in, buffer, sizeof buffer)) > 0;) bytes.append(buffer, n);
+  gzclose(in);
+  gzFile out = gzopen(target.c_str(), "wb");
+  gzwrite(out, bytes.data(), static_cast<unsigned>(bytes.size() * 2 / 3));
+  gzclose(out);
+  return target;
+}
+}  // namespace
+
+TEST(CliRun, TruncatedLogFailsClearlyUnlessAllowed)
+{
+  const auto folder = freshFolder("run_truncated");
+  const auto cut = truncatedCopy(sourcePath("datasets/poles.rawlog"), folder + "/cut.rawlog");
+  const auto refused = runSonarslam("run " + cut + " --out " + folder + "/refused");
+  EXPECT_EQ(refused.exitCode, 2) << refused.output;
+  EXPECT_NE(refused.output.find("truncated"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("--allow-truncated"), std::string::npos) << refused.output;
+  const auto allowed = runSonarslam("run " + cut + " --allow-truncated --out " + folder + "/ok");
+  ASSERT_EQ(allowed.exitCode, 0) << allowed.output;
+  std::ifstream in(folder + "/ok/metrics.json");
+  const auto metrics = nlohmann::json::parse(in);
+  // Two thirds of the 565 steps survive the cut (each step's three objects are about equal).
+  EXPECT_GT(metrics["steps"].get<int>(), 300);
+  EXPECT_LT(metrics["steps"].get<int>(), 565);
 }

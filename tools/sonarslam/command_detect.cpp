@@ -39,6 +39,7 @@ namespace
 struct DetectArguments
 {
   std::string rawlog, config, out, scenario, exportBearingRange;
+  bool allowTruncated = false;
 };
 
 /// The options of the detectors and of the scoring, from --config (defaults without it).
@@ -237,7 +238,9 @@ void run(const DetectArguments& args)
   io::Run run;
   try
   {
-    run = io::readRun(args.rawlog);
+    io::RawlogReadOptions reading;
+    reading.allowTruncated = args.allowTruncated;
+    run = io::readRun(args.rawlog, reading);
   }
   catch (const io::RawlogError& e)
   {
@@ -295,6 +298,8 @@ const CommandRegistration registration{"detect", [](CLI::App& program) {
   command->add_option("--scenario", args->scenario,
                       "Ground-truth scenario (default: the one embedded in the rawlog)")
       ->check(CLI::ExistingFile);
+  command->add_flag("--allow-truncated", args->allowTruncated,
+                    "Process a truncated rawlog up to its break instead of failing");
   command->add_option("--export-bearing-range", args->exportBearingRange,
                       "Also write the point features as a CObservationBearingRange rawlog for "
                       "MRPT's kf-slam");

@@ -21,7 +21,7 @@ namespace
 struct RunArguments
 {
   std::string rawlog, config, out;
-  bool baseline = false;
+  bool baseline = false, allowTruncated = false;
 };
 
 /// Runs one registered subcommand with `arguments` (as typed after `sonarslam`).
@@ -35,16 +35,17 @@ void runSubcommand(const std::vector<std::string>& arguments)
 
 std::vector<std::vector<std::string>> stagesOf(const RunArguments& args)
 {
-  std::vector<std::string> config;
-  if (!args.config.empty()) config = {"--config", args.config};
+  std::vector<std::string> common;  // options every stage that reads the rawlog takes
+  if (!args.config.empty()) common = {"--config", args.config};
+  if (args.allowTruncated) common.push_back("--allow-truncated");
   auto with = [](std::vector<std::string> a, const std::vector<std::string>& b) {
     a.insert(a.end(), b.begin(), b.end());
     return a;
   };
-  std::vector<std::string> slam = with({"slam", "--rawlog", args.rawlog, "--out", args.out}, config);
+  std::vector<std::string> slam = with({"slam", "--rawlog", args.rawlog, "--out", args.out}, common);
   if (args.baseline) slam = with(slam, {"--baseline", "mrpt"});
-  return {with({"detect", "--rawlog", args.rawlog, "--out", args.out}, config), slam,
-          with({"smooth", "--rawlog", args.rawlog, "--slam", args.out}, config),
+  return {with({"detect", "--rawlog", args.rawlog, "--out", args.out}, common), slam,
+          with({"smooth", "--rawlog", args.rawlog, "--slam", args.out}, common),
           {"report", "--slam", args.out, "--rawlog", args.rawlog}};
 }
 
@@ -131,6 +132,8 @@ const CommandRegistration registration{"run", [](CLI::App& program) {
                       "INI configuration (default: the built-in defaults, as config/default.ini)")
       ->check(CLI::ExistingFile);
   command->add_option("--out", args->out, "Output folder")->required();
+  command->add_flag("--allow-truncated", args->allowTruncated,
+                    "Process a truncated rawlog up to its break instead of failing");
   command->add_flag("--baseline", args->baseline,
                     "Also run MRPT's stock CRangeBearingKFSLAM2D on the point features");
   command->callback([=] { run(*args); });

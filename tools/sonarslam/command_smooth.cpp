@@ -42,7 +42,7 @@ using namespace sonarslam::smooth;
 struct SmoothArguments
 {
   std::string rawlog, slamDir, config;
-  bool oracle = false, noOracle = false;
+  bool oracle = false, noOracle = false, allowTruncated = false;
 };
 
 /// The trajectory metrics of `name` against the truth, as metrics.json entries.
@@ -89,7 +89,9 @@ void runSmooth(const SmoothArguments& args)
   try
   {
     const SmoothFolderOptions options = loadSmoothFolderOptions(args.config, args.slamDir);
-    const io::Run run = io::readRun(args.rawlog);
+    io::RawlogReadOptions reading;
+    reading.allowTruncated = args.allowTruncated;
+    const io::Run run = io::readRun(args.rawlog, reading);
     folder = smoothSlamFolder(run, args.rawlog, args.slamDir, options, mode);
   }
   catch (const io::RawlogError& e)
@@ -126,6 +128,8 @@ static CommandRegistration reg{"smooth", [](CLI::App& program) {
   cmd->add_option("--config", args->config,
                   "INI file with [smoother], [smoother_oracle], [odometry_noise] "
                   "(default: DIR/config.ini)");
+  cmd->add_flag("--allow-truncated", args->allowTruncated,
+                "Read a truncated rawlog up to its break (as the slam run did) instead of failing");
   cmd->add_flag("--oracle", args->oracle,
                 "Require the oracle (true associations); it runs anyway when the log has truth "
                 "and its scenario");
