@@ -4,8 +4,10 @@
 #   EKF-SLAM peer; a Monte Carlo over SEEDS noise seeds of home_like with the issue's goals;
 #   the lines-off and points-off ablations over the same seeds; pioneer_corridor.
 #
-#   tools/slam_tables.sh [BUILD_DIR] [SEEDS]      (defaults: build, 10)
+#   tools/slam_tables.sh [BUILD_DIR] [SEEDS] [FIRST_SEED]      (defaults: build, 10, 1)
 #
+# The Monte Carlo runs seeds FIRST_SEED .. FIRST_SEED + SEEDS - 1 (e.g. `11` after `10` for a
+# held-out check of settings tuned on seeds 1-10).
 # Every run is `sonarslam simulate --seed N` then `sonarslam slam --config config/default.ini`;
 # the ablations change only use_lines / use_points in a copy of default.ini.
 set -euo pipefail
@@ -13,10 +15,13 @@ set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$repo/build}"
 seeds="${2:-10}"
+first_seed="${3:-1}"
+last_seed=$((first_seed + seeds - 1))
 sonarslam="$build/bin/sonarslam"
 [[ -x "$sonarslam" ]] || { echo "slam_tables.sh: $sonarslam not built" >&2; exit 2; }
 command -v jq >/dev/null || { echo "slam_tables.sh: needs jq" >&2; exit 2; }
 (( seeds >= 1 )) || { echo "slam_tables.sh: SEEDS must be at least 1" >&2; exit 2; }
+(( first_seed >= 1 )) || { echo "slam_tables.sh: FIRST_SEED must be at least 1" >&2; exit 2; }
 
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
@@ -65,12 +70,12 @@ echo "Innovations inside 2 sigma: $(r .innovation.within_2sigma "$j" 10000); rob
      "filter $(r .timing.ms_per_step "$j" 1000) ms/step, stock $(r .timing.mrpt_stock_ms_per_step "$j" 1000) ms/step."
 
 # ---- Monte Carlo and ablations ---------------------------------------------------------------
-for seed in $(seq 1 "$seeds"); do
+for seed in $(seq "$first_seed" "$last_seed"); do
   run home_like "$seed" default "$default_ini" --baseline mrpt
   run home_like "$seed" lines_off "$work/lines_off.ini"
   run home_like "$seed" points_off "$work/points_off.ini"
 done
-all() { for seed in $(seq 1 "$seeds"); do m home_like "$seed" "$1"; done; }
+all() { for seed in $(seq "$first_seed" "$last_seed"); do m home_like "$seed" "$1"; done; }
 # stat NAME JQ_EXPR: median and worst (max) over seeds of a per-run number.
 stat() {
   jq -s "[.[] | $2] | sort | {median: (if length % 2 == 1 then .[length/2|floor] else (.[length/2-1] + .[length/2]) / 2 end), worst: max}" $(all "$1")
@@ -83,7 +88,7 @@ mc_row() {  # label name estimator
   echo "| $1 | $(fmtstat "$x" 10) | $(fmtstat "$y" 10) | $(fmtstat "$t" 100) | $(fmtstat "$a" 1000) |"
 }
 echo
-echo "**Monte Carlo, home_like over seeds 1..$seeds** (median / worst over seeds)"
+echo "**Monte Carlo, home_like over seeds $first_seed..$last_seed** (median / worst over seeds)"
 echo
 echo "| estimate | x_err [mm] | y_err [mm] | theta_err [deg] | ATE RMSE [m] |"
 echo "|---|---|---|---|---|"

@@ -4,6 +4,7 @@
 
 #include <mrpt/config/CConfigFileBase.h>
 
+#include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
 
 namespace sonarslam::detect
@@ -27,6 +28,16 @@ LineFitMethod fitNamed(const std::string& name)
   if (name == "hybrid") return LineFitMethod::Hybrid;
   return LineFitMethod::Tangent;
 }
+
+/// Whether the fit's readings are compatible with the perpendicular-echo model.
+bool residualsAcceptable(const FittedLine& fitted, const LineDetectorOptions& options)
+{
+  if (options.fit == LineFitMethod::Centerline || options.residualChi2Probability >= 1.0 ||
+      fitted.residualDof < 1)
+    return true;
+  const boost::math::chi_squared_distribution<double> chiSquare(fitted.residualDof);
+  return fitted.residualChiSquare <= boost::math::quantile(chiSquare, options.residualChi2Probability);
+}
 }  // namespace
 
 void LineDetectorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
@@ -42,6 +53,8 @@ void LineDetectorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase
       degToRad(in.real("max_normal_deviation_deg", radToDeg(maxNormalDeviation), 0.0, 90.0));
   rangeStd = in.real("range_std_m", rangeStd, 1e-4, 10.0);
   rangeStdFraction = in.real("range_std_fraction", rangeStdFraction, 0.0, 1.0);
+  residualChi2Probability =
+      in.real("residual_chi2_probability", residualChi2Probability, 0.5, 1.0);
   in.rejectUnknownKeys();
 }
 
@@ -56,6 +69,7 @@ void LineDetectorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config
   config.write(section, "max_normal_deviation_deg", radToDeg(maxNormalDeviation));
   config.write(section, "range_std_m", rangeStd);
   config.write(section, "range_std_fraction", rangeStdFraction);
+  config.write(section, "residual_chi2_probability", residualChi2Probability);
 }
 
 LineDetector::LineDetector(const LineDetectorOptions& options) : options_(options) {}
@@ -88,7 +102,7 @@ std::optional<LineFeature> LineDetector::lineFromTriplet(const SonarRing& ring,
       break;
     case LineFitMethod::Hybrid: fitted = fitLineHybrid(axisPoints, centres, radii, sigmas); break;
   }
-  if (!fitted) return std::nullopt;
+  if (!fitted || !residualsAcceptable(*fitted, options_)) return std::nullopt;
   if (std::abs(angleDifference(fitted->alpha, middle.phi)) > options_.maxNormalDeviation)
     return std::nullopt;
   const Point2 middleCentre{middle.x, middle.y};

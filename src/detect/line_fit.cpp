@@ -23,10 +23,23 @@ void normalise(FittedLine& line)
   line.alpha = wrapToPi(line.alpha);
 }
 
-/// (J^T W J)^-1, inflated by the reduced chi-square when it exceeds one.
+/// Whether the covariance of a fit takes the residuals into account.
+enum class ResidualScaling
+{
+  None,           ///< (J^T W J)^-1: the reading noise propagated through the fit.
+  InflateIfLarge  ///< ... times the reduced chi-square when it exceeds one.
+};
+
+double weightedSquaredSum(const Eigen::VectorXd& residuals, const Eigen::VectorXd& sigmas)
+{
+  return (residuals.array() / sigmas.array()).square().sum();
+}
+
+/// The fit's covariance; empty when the information matrix is (nearly) singular.
 std::optional<Eigen::Matrix2d> covarianceFromJacobian(const Eigen::MatrixX2d& jacobian,
                                                       const Eigen::VectorXd& residuals,
-                                                      const Eigen::VectorXd& sigmas)
+                                                      const Eigen::VectorXd& sigmas,
+                                                      ResidualScaling scaling)
 {
   const Eigen::VectorXd weights = sigmas.array().square().inverse();
   const Eigen::Matrix2d information = jacobian.transpose() * weights.asDiagonal() * jacobian;
@@ -34,8 +47,8 @@ std::optional<Eigen::Matrix2d> covarianceFromJacobian(const Eigen::MatrixX2d& ja
   if (!(eigen.eigenvalues()(0) > 1e-9 * eigen.eigenvalues()(1))) return std::nullopt;
   double scale = 1.0;
   const auto dof = residuals.size() - 2;
-  if (dof > 0)
-    scale = std::max(1.0, (residuals.array().square() * weights.array()).sum() / dof);
+  if (scaling == ResidualScaling::InflateIfLarge && dof > 0)
+    scale = std::max(1.0, weightedSquaredSum(residuals, sigmas) / double(dof));
   return Eigen::Matrix2d(scale * information.inverse());
 }
 
@@ -84,9 +97,12 @@ std::optional<FittedLine> fitLineThroughPoints(const std::vector<Point2>& points
     jacobian(k, 1) = -p.x * s + p.y * c;
     sigma(k) = sigmas[k];
   }
-  const auto covariance = covarianceFromJacobian(jacobian, residuals, sigma);
+  const auto covariance =
+      covarianceFromJacobian(jacobian, residuals, sigma, ResidualScaling::InflateIfLarge);
   if (!covariance) return std::nullopt;
   line.covariance = *covariance;
+  line.residualChiSquare = weightedSquaredSum(residuals, sigma);
+  line.residualDof = int(points.size()) - 2;
   return line;
 }
 
@@ -138,9 +154,9 @@ std::optional<FittedLine> fitLineTangentToCircles(const std::vector<Point2>& cen
     if (step.norm() < 1e-10) break;
   }
   evaluate(rho, alpha, e, j);
-  const auto covariance = covarianceFromJacobian(j, e, sigma);
+  const auto covariance = covarianceFromJacobian(j, e, sigma, ResidualScaling::None);
   if (!covariance || !std::isfinite(rho) || !std::isfinite(alpha)) return std::nullopt;
-  FittedLine line{rho, alpha, *covariance};
+  FittedLine line{rho, alpha, *covariance, weightedSquaredSum(e, sigma), int(n) - 2};
   normalise(line);
   return line;
 }
@@ -171,6 +187,12 @@ std::optional<FittedLine> fitLineHybrid(const std::vector<Point2>& axisPoints,
   line.alpha = alpha;
   line.covariance << 1.0 / totalWeight + rhoSlope * rhoSlope * alphaVariance,
       rhoSlope * alphaVariance, rhoSlope * alphaVariance, alphaVariance;
+  for (std::size_t k = 0; k < centres.size(); ++k)
+  {
+    const double residual = rho - centres[k].x * c - centres[k].y * s - radii[k];
+    line.residualChiSquare += residual * residual / (sigmas[k] * sigmas[k]);
+  }
+  line.residualDof = int(centres.size()) - 2;
   normalise(line);
   return line;
 }

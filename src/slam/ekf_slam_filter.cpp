@@ -61,6 +61,7 @@ void EkfSlamFilter::start(const Pose2& pose)
   landmarks_.clear();
   tentative_ = TentativeLandmarks(tentativeGatesOf(options_));
   stepsProcessed_ = 0;
+  travel_ = 0;
 }
 
 Eigen::Vector3d EkfSlamFilter::robotState() const { return {m_xkk[0], m_xkk[1], m_xkk[2]}; }
@@ -159,6 +160,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
 
   phase_ = Phase::Predict;
   increment_ = increment;
+  travel_ += std::hypot(increment.x(), increment.y());
   runOneKalmanIteration();
   checkHealth(false);
 
@@ -245,11 +247,16 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     PendingUpdate u;
     u.landmark = problem.predictions()[j].landmark;
     u.measurement = m;
+    if (isPoint)
+    {
+      u.addedCovariance = (correlationFactor(landmarks_[u.landmark]) - 1.0) * m.covariance;
+      u.measurement.covariance += u.addedCovariance;
+    }
     u.linearisedPrediction = problem.predictions()[j].prediction.h;
     // The innovation and its bounds before the update (the problem's covariance view is not
     // valid after the update: adding landmarks reallocates the base class's matrix).
     u.innovation = problem.innovation(i, j);
-    const Matrix2 S = problem.innovationCovariance(i, j);
+    const Matrix2 S = problem.innovationCovariance(i, j) + u.addedCovariance;
     u.bound2Sigma = Vector2(2 * std::sqrt(S(0, 0)), 2 * std::sqrt(S(1, 1)));
     updateOfLandmark_[u.landmark] = updates_.size();
     updates_.push_back(u);
@@ -260,16 +267,25 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
   computeWhitening(problem);
 }
 
+double EkfSlamFilter::correlationFactor(const LandmarkInfo& landmark) const
+{
+  if (options_.pointCorrelationTravelM <= 0) return 1.0;
+  const auto sharing = std::count_if(
+      landmark.recentUpdateTravel.begin(), landmark.recentUpdateTravel.end(),
+      [&](double t) { return travel_ - t < options_.pointCorrelationTravelM; });
+  return 1.0 + double(sharing);
+}
+
 void EkfSlamFilter::computeWhitening(const AssociationProblem& problem)
 {
   for (std::size_t k = 0; k < updates_.size(); ++k)
   {
     const auto [i, j] = updatePairs_[k];
-    const Eigen::LLT<Matrix2> factor(problem.measurements()[i].covariance);
+    const Eigen::LLT<Matrix2> factor(updates_[k].measurement.covariance);
     const Matrix2 whiten = factor.matrixL().solve(Matrix2::Identity());
     // The innovation covariance this observation will have when its turn comes: conditioned
     // on the observations the sequential update processes before it (a Schur complement).
-    Matrix2 S = problem.innovationCovariance(i, j);
+    Matrix2 S = problem.innovationCovariance(i, j) + updates_[k].addedCovariance;
     if (k > 0)
     {
       const std::vector<std::pair<std::size_t, std::size_t>> earlier(updatePairs_.begin(),
@@ -278,7 +294,10 @@ void EkfSlamFilter::computeWhitening(const AssociationProblem& problem)
       for (std::size_t l = 0; l < k; ++l)
         cross.block<2, 2>(0, Eigen::Index(2 * l)) =
             problem.predictionCrossCovariance(j, earlier[l].second);
-      const Eigen::LDLT<Eigen::MatrixXd> earlierS(problem.jointInnovationCovariance(earlier));
+      Eigen::MatrixXd earlierJointS = problem.jointInnovationCovariance(earlier);
+      for (std::size_t l = 0; l < k; ++l)
+        earlierJointS.block<2, 2>(Eigen::Index(2 * l), Eigen::Index(2 * l)) += updates_[l].addedCovariance;
+      const Eigen::LDLT<Eigen::MatrixXd> earlierS(earlierJointS);
       S -= cross * earlierS.solve(cross.transpose());
     }
     const Eigen::SelfAdjointEigenSolver<Matrix2> eigen(whiten * S * whiten.transpose());
@@ -323,6 +342,13 @@ void EkfSlamFilter::finishStep(StepReport& report)
     LandmarkInfo& info = landmarks_[u.landmark];
     ++info.observations;
     info.lastUpdateStep = step_;
+    if (info.type == LandmarkType::Point)
+    {
+      info.recentUpdateTravel.push_back(travel_);
+      while (!info.recentUpdateTravel.empty() &&
+             travel_ - info.recentUpdateTravel.front() >= options_.pointCorrelationTravelM)
+        info.recentUpdateTravel.pop_front();
+    }
     report.innovations.push_back(
         {step_, time_, int(u.landmark), info.type, u.innovation, u.bound2Sigma});
     report.associations.push_back(

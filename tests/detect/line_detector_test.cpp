@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <random>
 
 #include "synthetic_scans.h"
 
@@ -165,4 +166,67 @@ TEST(DetectLineDetector, DisabledFindsNothing)
   options.enabled = false;
   EXPECT_TRUE(
       LineDetector(options).detect(synthetic::wallEchoScan(ring, Pose2(0, 0, 0), 2.0, 0.0)).empty());
+}
+
+TEST(DetectLineFit, TangentCovarianceIsTheRangeNoisePropagatedThroughTheFit)
+{
+  // Monte Carlo: the wall x = 2 turned by 3 degrees, read by the three sonars with Gaussian
+  // range noise of the given sigmas. The sample covariance of the fitted (rho, alpha) over
+  // 4000 trials must match the reported covariance (the first-order propagation, no residual
+  // scaling): each variance within 10 % (the sampling error of a variance from 4000 draws is
+  // about 2.2 %, the linearisation error far smaller at these noise levels).
+  const double alpha = degToRad(3.0), rho = 2.0 * std::cos(alpha);
+  const std::vector<double> sigmas{0.012, 0.011, 0.012};
+  std::vector<double> exact;
+  for (std::size_t k = 0; k < 3; ++k)
+    exact.push_back(rho - kCentres[k].x * std::cos(alpha) - kCentres[k].y * std::sin(alpha));
+  const auto reported = fitLineTangentToCircles(kCentres, exact, sigmas, 0.0);
+  ASSERT_TRUE(reported);
+  std::mt19937 rng(42);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  constexpr int kTrials = 4000;
+  std::vector<Eigen::Vector2d> fits;
+  for (int trial = 0; trial < kTrials; ++trial)
+  {
+    std::vector<double> noisy = exact;
+    for (std::size_t k = 0; k < 3; ++k) noisy[k] += sigmas[k] * unit(rng);
+    const auto line = fitLineTangentToCircles(kCentres, noisy, sigmas, 0.0);
+    ASSERT_TRUE(line);
+    fits.emplace_back(line->rho, angleDifference(line->alpha, alpha));
+  }
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& f : fits) mean += f / kTrials;
+  Eigen::Matrix2d sample = Eigen::Matrix2d::Zero();
+  for (const auto& f : fits) sample += (f - mean) * (f - mean).transpose() / (kTrials - 1);
+  EXPECT_NEAR(sample(0, 0) / reported->covariance(0, 0), 1.0, 0.10);
+  EXPECT_NEAR(sample(1, 1) / reported->covariance(1, 1), 1.0, 0.10);
+  const double correlation = sample(0, 1) / std::sqrt(sample(0, 0) * sample(1, 1));
+  const double reportedCorrelation =
+      reported->covariance(0, 1) / std::sqrt(reported->covariance(0, 0) * reported->covariance(1, 1));
+  EXPECT_NEAR(correlation, reportedCorrelation, 0.05);
+  // Three readings, two parameters: one degree of freedom in the residual.
+  EXPECT_EQ(reported->residualDof, 1);
+  EXPECT_NEAR(reported->residualChiSquare, 0.0, 1e-12);  // exact ranges
+}
+
+TEST(DetectLineDetector, RejectsTripletsThatNoWallExplains)
+{
+  // Middle 1.80 m, both sides 1.88 m: similar (within 0.1 m + 5 %) and the middle shortest,
+  // but a wall facing the middle sonar makes the sides read only 0.015 m longer (0.2 m ring,
+  // 22.5 degrees): 6.5 cm too long for both, which no line tangent to the three circles
+  // explains (residual chi-square about 23 with 1 dof, above the 99 % quantile 6.63 under the
+  // default range noise). With the test off (probability 1) the triplet gives a line.
+  const auto ring = synthetic::uniformRing();
+  SonarScan scan{ring, std::vector<std::optional<double>>(ring->size())};
+  scan.ranges[*ring->indexOfId(15)] = 1.88;
+  scan.ranges[*ring->indexOfId(0)] = 1.80;
+  scan.ranges[*ring->indexOfId(1)] = 1.88;
+  LineDetectorOptions options;
+  EXPECT_TRUE(LineDetector(options).detect(scan).empty());
+  options.residualChi2Probability = 1.0;
+  EXPECT_EQ(LineDetector(options).detect(scan).size(), 1u);
+  // A reading pattern a wall does produce passes the test: the sides 0.0152 m longer.
+  options.residualChi2Probability = 0.99;
+  scan.ranges[*ring->indexOfId(15)] = scan.ranges[*ring->indexOfId(1)] = 1.80 + 0.2 * (1 - std::cos(kSide));
+  EXPECT_EQ(LineDetector(options).detect(scan).size(), 1u);
 }

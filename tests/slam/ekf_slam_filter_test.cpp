@@ -227,3 +227,70 @@ TEST(SlamEkfFilter, PointUpdateIntervalSpacesTheUpdatesOfEachPoint)
   // Five poles share the steps: still an update on most steps.
   EXPECT_GT(updates, r.steps.size() / 2);
 }
+
+namespace
+{
+/// One point feature of the pole at world (2, 1) seen from the robot at (x, 0, 0).
+detect::StepFeatures poleSeenFrom(std::size_t step, double x, const Eigen::Matrix2d& covariance)
+{
+  detect::StepFeatures f;
+  f.step = step;
+  f.time = 0.1 * double(step);
+  detect::PointFeature p;
+  p.position = {2.0 - x, 1.0};
+  p.covariance = covariance;
+  f.points.push_back(p);
+  return f;
+}
+
+/// The covariances the filter used for the point updates (not initialisations), in order.
+std::vector<Eigen::Matrix2d> pointUpdateCovariances(const std::vector<AssociationRecord>& records)
+{
+  std::vector<Eigen::Matrix2d> out;
+  for (const auto& a : records)
+    if (a.type == LandmarkType::Point && !a.initialised) out.push_back(a.covariance);
+  return out;
+}
+}  // namespace
+
+TEST(SlamEkfFilter, PointUpdatesWithinTheCorrelationTravelCountAsOneSighting)
+{
+  // A robot standing still sees one pole again and again: TBF would give it the same window
+  // arcs each time, so the n-th update within point_correlation_travel_m uses n x R, and
+  // after driving farther than that the next update is independent again (R). With the
+  // inflation off every update uses R.
+  const Eigen::Matrix2d R = (Eigen::Matrix2d() << 4e-4, 1e-4, 1e-4, 2e-4).finished();
+  for (const double correlationTravel : {1.0, 0.0})
+  {
+    SlamOptions options;
+    options.pointCorrelationTravelM = correlationTravel;
+    options.useLines = false;
+    EkfSlamFilter filter(options, OdometryNoiseModel{});
+    filter.start(Pose2(0, 0, 0));
+    std::vector<AssociationRecord> records;
+    auto keep = [&](const StepReport& report) {
+      records.insert(records.end(), report.associations.begin(), report.associations.end());
+    };
+    std::size_t step = 0;
+    for (; step < 8; ++step) keep(filter.processStep(poleSeenFrom(step, 0.0, R), Eigen::Vector3d::Zero()));
+    const std::size_t standingUpdates = pointUpdateCovariances(records).size();
+    // Three sightings confirm the pole (the third initialises it), the next five update it.
+    ASSERT_EQ(standingUpdates, 5u);
+    double x = 0.0;
+    for (int k = 0; k < 12; ++k, ++step)  // 1.2 m without seeing the pole
+    {
+      x += 0.1;
+      keep(filter.processStep(detect::StepFeatures{step, 0.1 * double(step), {}, {}, {}},
+                              Eigen::Vector3d(0.1, 0, 0)));
+    }
+    keep(filter.processStep(poleSeenFrom(step, x, R), Eigen::Vector3d::Zero()));
+    const auto used = pointUpdateCovariances(records);
+    ASSERT_EQ(used.size(), standingUpdates + 1);
+    for (std::size_t n = 0; n < standingUpdates; ++n)
+    {
+      const double factor = correlationTravel > 0 ? double(n + 1) : 1.0;
+      EXPECT_NEAR((used[n] - factor * R).norm(), 0.0, 1e-15) << "update " << n + 1;
+    }
+    EXPECT_NEAR((used.back() - R).norm(), 0.0, 1e-15);
+  }
+}

@@ -39,8 +39,17 @@ struct LineDetectorOptions : public mrpt::config::CLoadableOptions
   /// lies within (wall lobe - 22.5 degrees) of the middle axis, about 5 degrees; a tangent fit
   /// further off is range noise turning the short (0.15 m) baseline of the side sonars.
   double maxNormalDeviation = degToRad(5.0);
-  double rangeStd = 0.01;          ///< range_std_m: constant part of a reading's error.
-  double rangeStdFraction = 0.01;  ///< range_std_fraction: part proportional to range.
+  /// range_std_m + range_std_fraction x range: a reading's standard deviation, propagated
+  /// into the line's covariance. The Polaroid module's +-1 % of reading taken as a 2-sigma
+  /// bound, and 2 mm; the detection NEES of the tangent fit is then 1.7 on home_like (2 dof).
+  double rangeStd = 0.002;          ///< range_std_m: constant part of a reading's error.
+  double rangeStdFraction = 0.005;  ///< range_std_fraction: part proportional to range.
+  /// residual_chi2_probability: a tangent or hybrid fit whose readings disagree with the
+  /// perpendicular-echo model more than this quantile of chi-square (1 dof for three readings)
+  /// allows, under the range noise above, is no wall (e.g. a stray or crosstalk reading within
+  /// the similarity tolerance): no line. 1 turns the test off; the centreline fit is not
+  /// tested (its residuals are the model's own error).
+  double residualChi2Probability = 0.99;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
                           const std::string& section) override;

@@ -11,18 +11,23 @@
 namespace sonarslam::detect
 {
 /// The line of points p with p.x cos(alpha) + p.y sin(alpha) = rho, rho >= 0, in the frame of
-/// its inputs, with the covariance of (rho, alpha).
+/// its inputs, with the covariance of (rho, alpha) and how well the readings agree with it.
 struct FittedLine
 {
   double rho = 0;
   double alpha = 0;
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  /// Sum of the squared residuals, each divided by its reading's variance: chi-square with
+  /// `residualDof` degrees of freedom when the fitted model is the readings' true model.
+  double residualChiSquare = 0;
+  int residualDof = 0;  ///< Readings minus the two line parameters.
 };
 
 /// Weighted orthogonal (total) least squares through `points` with standard deviations
 /// `sigmas` (perpendicular to the line). Covariance: (J^T W J)^-1, scaled up by the residual
-/// when the points disagree more than their sigmas say. Empty for fewer than two points or
-/// coincident points.
+/// when the points disagree more than their sigmas say (the centreline model is not how a
+/// wall echoes, so its residuals measure the model's error, not the range noise). Empty for
+/// fewer than two points or coincident points.
 std::optional<FittedLine> fitLineThroughPoints(const std::vector<Point2>& points,
                                                const std::vector<double>& sigmas);
 
@@ -30,7 +35,11 @@ std::optional<FittedLine> fitLineThroughPoints(const std::vector<Point2>& points
 /// side as the frame origin: rho - n(alpha).c_k = r_k in the least-squares sense, Gauss-Newton
 /// from `initialAlpha` (the middle beam's heading). A specular wall returns the perpendicular
 /// distance from each transducer, so this is the wall's exact line when the ranges are exact.
-/// Empty when the geometry leaves the line unobservable.
+/// Covariance: the range noise propagated through the fit, (J^T W J)^-1 at the solution. It is
+/// not scaled by the residuals: with three readings they have one degree of freedom, too few
+/// to estimate a variance, and readings that disagree with the model are rejected by testing
+/// `residualChiSquare` instead (LineDetector). Empty when the geometry leaves the line
+/// unobservable.
 std::optional<FittedLine> fitLineTangentToCircles(const std::vector<Point2>& centres,
                                                   const std::vector<double>& radii,
                                                   const std::vector<double>& sigmas,
@@ -41,7 +50,8 @@ std::optional<FittedLine> fitLineTangentToCircles(const std::vector<Point2>& cen
 /// side sonars makes the tangent fit's direction noisy) and, for that direction, the offset
 /// that makes the line tangent to the range circles (free of the centreline's bias):
 /// rho = weighted mean of n(alpha).c_k + r_k. Covariance: alpha's variance from the
-/// centreline fit, propagated into rho, plus rho's own variance from the ranges.
+/// centreline fit, propagated into rho, plus rho's own variance from the ranges. Residuals:
+/// those of the tangent model, rho - n(alpha).c_k - r_k.
 std::optional<FittedLine> fitLineHybrid(const std::vector<Point2>& axisPoints,
                                         const std::vector<Point2>& centres,
                                         const std::vector<double>& radii,

@@ -13,6 +13,7 @@
 
 #include <mrpt/bayes/CKalmanFilterCapable.h>
 
+#include <deque>
 #include <map>
 #include <optional>
 #include <vector>
@@ -97,12 +98,16 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<3, 2, 2, 3>
     Segment extent;  ///< Lines only, world frame.
     int observations = 0;
     std::optional<std::size_t> lastUpdateStep;
+    /// Points: the robot's travel at each update within the last point_correlation_travel_m.
+    std::deque<double> recentUpdateTravel;
   };
   /// An observation chosen to update landmark `landmark`, with its whitening.
   struct PendingUpdate
   {
     std::size_t landmark = 0;
-    Measurement measurement;
+    Measurement measurement;  ///< With the covariance the update uses (see correlationFactor).
+    /// What the update adds to the detector's covariance (the problem's measurement).
+    Matrix2 addedCovariance = Matrix2::Zero();
     Matrix2 whitening = Matrix2::Identity();  ///< T = V^T L^-1 (see the class comment).
     Vector2 linearisedPrediction = Vector2::Zero();  ///< h at association time (unwrapping).
     Vector2 innovation = Vector2::Zero();            ///< z - h before the update.
@@ -129,6 +134,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<3, 2, 2, 3>
   Segment toWorld(const Segment& robotFrame) const;
   void forbidDistantWallPieces(AssociationProblem& problem, const std::vector<Segment>& segments) const;
   void chooseUpdates(const AssociationProblem& problem, const JcbbResult& result, StepReport& report);
+  double correlationFactor(const LandmarkInfo& landmark) const;
   void computeWhitening(const AssociationProblem& problem);
   void handleUnpaired(const AssociationProblem& problem, const JcbbResult& result,
                       const std::vector<Segment>& segments, StepReport& report);
@@ -148,6 +154,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<3, 2, 2, 3>
   std::size_t step_ = 0;
   double time_ = 0;
   std::size_t stepsProcessed_ = 0;
+  double travel_ = 0;  ///< Distance driven since start(), by odometry (m).
   std::vector<PendingUpdate> updates_;
   std::map<std::size_t, std::size_t> updateOfLandmark_;  ///< landmark index -> updates_ index
   std::vector<std::pair<std::size_t, std::size_t>> updatePairs_;  ///< (measurement, prediction)

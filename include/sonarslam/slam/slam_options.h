@@ -33,6 +33,17 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// counting the same arcs again and again makes it overconfident (1 = every step).
   int pointUpdateIntervalSteps = 1;
 
+  /// point_correlation_travel_m: the errors of one landmark's TBF features are correlated
+  /// over this much robot travel. They share arcs of the sliding window (it spans window_size
+  /// x min_displacement_m = 0.5 m by default), and a pole answers from its surface point facing
+  /// the robot, which moves round the pole only as the view changes. Measured on home_like
+  /// (table legs, errors against their centres): correlation 0.55-0.6 within 0.5 m of travel,
+  /// 0.18 at 0.5-1 m, none or negative beyond. Each point update therefore uses the
+  /// detector's covariance times the number of that landmark's updates within this travel
+  /// (itself included): together they count about as one independent sighting. 0 = every
+  /// update independent.
+  double pointCorrelationTravelM = 1.0;
+
   /// individual_chi2_probability: a measurement may pair with a landmark when its squared
   /// Mahalanobis distance is below the chi-square quantile of this probability (2 dof).
   double individualChi2Probability = 0.95;
