@@ -24,7 +24,8 @@ bool definite(const Eigen::Matrix2d& block)
 }  // namespace
 
 void checkFilterHealth(const Eigen::Ref<const Eigen::VectorXd>& state, StateCovarianceRef P,
-                       std::size_t step, double time, double symmetryTolerance, HealthCheck depth)
+                       std::size_t step, double time, double symmetryTolerance, HealthCheck depth,
+                       Eigen::Index vehicleSize)
 {
   const Eigen::Index n = state.size();
   if (P.rows() != n || P.cols() != n)
@@ -43,10 +44,10 @@ void checkFilterHealth(const Eigen::Ref<const Eigen::VectorXd>& state, StateCova
   Eigen::LLT<Eigen::Matrix3d> robotFactor(0.5 * (robot + robot.transpose()));
   if (robotFactor.info() != Eigen::Success)
     diverged(step, time, "the robot pose covariance is not positive definite");
-  for (Eigen::Index i = 3; i + 1 < n; i += 2)
+  for (Eigen::Index i = vehicleSize; i + 1 < n; i += 2)
     if (!definite(P.block<2, 2>(i, i)))
-      diverged(step, time,
-               "the covariance of landmark " + std::to_string((i - 3) / 2) + " is not positive definite");
+      diverged(step, time, "the covariance of landmark " + std::to_string((i - vehicleSize) / 2) +
+                               " is not positive definite");
   if (depth == HealthCheck::Quick) return;
 
   if (!P.allFinite()) diverged(step, time, "the covariance has non-finite entries");

@@ -49,15 +49,17 @@ EkfSlamFilter::EkfSlamFilter(const SlamOptions& options, const OdometryNoiseMode
 
 void EkfSlamFilter::start(const Pose2& pose)
 {
-  m_xkk.resize(3);
+  m_xkk.resize(kVehicleSize);
   m_xkk[0] = pose.x;
   m_xkk[1] = pose.y;
   m_xkk[2] = wrapToPi(pose.phi);
-  m_pkk.setSize(3, 3);
+  m_xkk[kTurnScaleError] = 0.0;  // the odometry's turns taken as calibrated, until seen otherwise
+  m_pkk.setSize(kVehicleSize, kVehicleSize);
   m_pkk.setZero();
   const double sxy = options_.initialSigmaXyM, sth = degToRad(options_.initialSigmaThetaDeg);
   m_pkk(0, 0) = m_pkk(1, 1) = sxy * sxy;
   m_pkk(2, 2) = sth * sth;
+  m_pkk(kTurnScaleError, kTurnScaleError) = options_.initialSigmaTurnScale * options_.initialSigmaTurnScale;
   landmarks_.clear();
   tentative_ = TentativeLandmarks(tentativeGatesOf(options_));
   stepsProcessed_ = 0;
@@ -68,7 +70,15 @@ Eigen::Vector3d EkfSlamFilter::robotState() const { return {m_xkk[0], m_xkk[1], 
 
 Vector2 EkfSlamFilter::landmarkState(std::size_t index) const
 {
-  return {m_xkk[3 + 2 * index], m_xkk[4 + 2 * index]};
+  const std::size_t offset = landmarkOffset(index);
+  return {m_xkk[offset], m_xkk[offset + 1]};
+}
+
+double EkfSlamFilter::turnScaleError() const { return m_xkk[kTurnScaleError]; }
+
+double EkfSlamFilter::turnScaleErrorSigma() const
+{
+  return std::sqrt(m_pkk(kTurnScaleError, kTurnScaleError));
 }
 
 Pose2 EkfSlamFilter::robotPose() const { return Pose2(m_xkk[0], m_xkk[1], m_xkk[2]); }
@@ -91,7 +101,7 @@ std::vector<LandmarkRecord> EkfSlamFilter::landmarks() const
     r.id = int(i);
     r.type = landmarks_[i].type;
     r.params = landmarkState(i);
-    r.covariance = m_pkk.asEigen().block<2, 2>(3 + 2 * i, 3 + 2 * i);
+    r.covariance = m_pkk.asEigen().block<2, 2>(landmarkOffset(i), landmarkOffset(i));
     if (r.type == LandmarkType::Line) r.extent = projectedOntoLine(landmarks_[i].extent, r.params);
     r.observations = landmarks_[i].observations;
     out.push_back(r);
@@ -172,7 +182,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   std::vector<LandmarkPrediction> predictions;
   predictions.reserve(landmarks_.size());
   for (std::size_t j = 0; j < landmarks_.size(); ++j)
-    predictions.push_back({j, landmarks_[j].type, 3 + 2 * j, predictRaw(j)});
+    predictions.push_back({j, landmarks_[j].type, landmarkOffset(j), predictRaw(j)});
   AssociationProblem problem(measurements, std::move(predictions), m_pkk.asEigen());
   forbidDistantWallPieces(problem, segments);
   const JcbbResult result = jointCompatibilityBranchAndBound(
@@ -324,6 +334,14 @@ void EkfSlamFilter::handleUnpaired(const AssociationProblem& problem, const Jcbb
     const InitialisedLandmark world = isPoint ? pointFromMeasurement(robotState(), m.z)
                                               : lineFromMeasurement(robotState(), m.z);
     const Segment worldSegment = isPoint ? Segment{} : toWorld(segments[i]);
+    if (!isPoint)
+      if (const auto wall = retracedMapLine(world.y, worldSegment))
+      {
+        // It shows more of that wall (as a paired sighting would), so that the following
+        // pieces of the drive along it are recognised too.
+        landmarks_[*wall].extent = grownExtent(landmarks_[*wall].extent, worldSegment, landmarkState(*wall));
+        continue;
+      }
     const auto confirmed = tentative_.observe(m.type, world.y, worldSegment, step_);
     if (!confirmed) continue;
     PendingLandmark p;
@@ -333,6 +351,32 @@ void EkfSlamFilter::handleUnpaired(const AssociationProblem& problem, const Jcbb
     newLandmarks_.push_back(p);
     (isPoint ? report.pointsInitialised : report.linesInitialised)++;
   }
+}
+
+std::optional<std::size_t> EkfSlamFilter::retracedMapLine(const Vector2& line,
+                                                          const Segment& segment) const
+{
+  // Two faces of a room do not lie on top of each other: a wall piece that overlaps a map
+  // line's seen extent, runs within the retrace angle of it and whose middle lies within the
+  // retrace offset of it is that wall, seen when the filter's estimate had drifted past the
+  // association gate. Compared where the piece is seen (not by rho, the offset at the map
+  // origin, which a small angle error moves far), and modulo the normal's sign.
+  const double rhoGate = options_.retraceLineRhoGateM;
+  const double alphaGate = degToRad(options_.retraceLineAlphaGateDeg);
+  const Eigen::Vector2d middle = 0.5 * (segment.a + segment.b);
+  for (std::size_t j = 0; j < landmarks_.size(); ++j)
+  {
+    if (landmarks_[j].type != LandmarkType::Line) continue;
+    const Vector2 mapped = landmarkState(j);
+    const double angle = std::abs(angleDifference(mapped.y(), line.y()));
+    const bool parallel = std::min(angle, kPi - angle) < alphaGate;
+    const double offset =
+        std::abs(middle.x() * std::cos(mapped.y()) + middle.y() * std::sin(mapped.y()) - mapped.x());
+    if (parallel && offset < rhoGate &&
+        gapAlongLine(landmarks_[j].extent, segment, mapped) <= options_.lineExtentGapM)
+      return j;
+  }
+  return std::nullopt;
 }
 
 void EkfSlamFilter::finishStep(StepReport& report)
@@ -374,7 +418,7 @@ void EkfSlamFilter::growPairedLineExtents(const AssociationProblem& problem, con
 void EkfSlamFilter::checkHealth(bool full) const
 {
   checkFilterHealth(m_xkk.asEigen(), m_pkk.asEigen(), step_, time_, options_.symmetryTolerance,
-                    full ? HealthCheck::Full : HealthCheck::Quick);
+                    full ? HealthCheck::Full : HealthCheck::Quick, kVehicleSize);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -390,7 +434,8 @@ void EkfSlamFilter::OnTransitionModel(const KFArray_ACT& u, KFArray_VEH& x, bool
   const double c = std::cos(x[2]), s = std::sin(x[2]);
   x[0] += c * u[0] - s * u[1];
   x[1] += s * u[0] + c * u[1];
-  x[2] = wrapToPi(x[2] + u[2]);
+  // The odometry's turn, corrected by the estimated scale error of its wheelbase.
+  x[2] = wrapToPi(x[2] + u[2] * (1.0 + x[kTurnScaleError]));
   // The update iteration must not predict a second time.
   skipPrediction = phase_ == Phase::Update;
 }
@@ -402,6 +447,7 @@ void EkfSlamFilter::OnTransitionJacobian(KFMatrix_VxV& F) const
   F.setIdentity();
   F(0, 2) = -s * u[0] - c * u[1];
   F(1, 2) = c * u[0] - s * u[1];
+  F(2, kTurnScaleError) = u[2];
 }
 
 void EkfSlamFilter::OnTransitionNoise(KFMatrix_VxV& Q) const
@@ -412,7 +458,8 @@ void EkfSlamFilter::OnTransitionNoise(KFMatrix_VxV& Q) const
   Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
   G.block<2, 2>(0, 0) = Eigen::Rotation2Dd(theta).toRotationMatrix();
   const Eigen::Matrix3d U = odometryNoise_.incrementCovariance(increment_[0], increment_[1], increment_[2]);
-  Q.asEigen() = G * U * G.transpose();
+  Q.setZero();  // the turn scale is a calibration constant: no process noise
+  Q.asEigen().block<3, 3>(0, 0) = G * U * G.transpose();
 }
 
 void EkfSlamFilter::OnPreComputingPredictions(const vector_KFArray_OBS&,
@@ -484,7 +531,8 @@ void EkfSlamFilter::OnObservationJacobians(size_t index, KFMatrix_OxV& Hx, KFMat
   const auto pending = updateOfLandmark_.find(index);
   if (phase_ == Phase::Update && pending != updateOfLandmark_.end())
     W = updates_[pending->second].whitening;
-  Hx.asEigen() = W * p.dhByRobot;
+  Hx.setZero();  // the turn scale does not enter the observation
+  Hx.asEigen().block<2, 3>(0, 0) = W * p.dhByRobot;
   Hy.asEigen() = W * p.dhByLandmark;
 }
 
@@ -509,7 +557,8 @@ void EkfSlamFilter::OnInverseObservationModel(const KFArray_OBS& z, KFArray_FEAT
                                     ? pointFromMeasurement(robotState(), n.measurement.z)
                                     : lineFromMeasurement(robotState(), n.measurement.z);
   yn.asEigen() = l.y;
-  dyn_dxv.asEigen() = l.dgByRobot;
+  dyn_dxv.setZero();
+  dyn_dxv.asEigen().block<2, 3>(0, 0) = l.dgByRobot;
   dyn_dhn.asEigen() = l.dgByMeasurement;
   // This observation's own covariance, not the identity the whitened updates use.
   dyn_dhn_R_dyn_dhnT.asEigen() = l.dgByMeasurement * n.measurement.covariance * l.dgByMeasurement.transpose();
@@ -530,7 +579,8 @@ void EkfSlamFilter::OnNormalizeStateVector()
 {
   m_xkk[2] = wrapToPi(m_xkk[2]);
   for (std::size_t j = 0; j < landmarks_.size(); ++j)
-    if (landmarks_[j].type == LandmarkType::Line) m_xkk[4 + 2 * j] = wrapToPi(m_xkk[4 + 2 * j]);
+    if (landmarks_[j].type == LandmarkType::Line)
+      m_xkk[landmarkOffset(j) + 1] = wrapToPi(m_xkk[landmarkOffset(j) + 1]);
 }
 
 }  // namespace sonarslam::slam

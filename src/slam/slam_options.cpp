@@ -30,8 +30,11 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   tentativeLineRhoGateM = in.real("tentative_line_rho_gate_m", tentativeLineRhoGateM, 0.0, 10.0);
   tentativeLineAlphaGateDeg =
       in.real("tentative_line_alpha_gate_deg", tentativeLineAlphaGateDeg, 0.0, 90.0);
+  retraceLineRhoGateM = in.real("retrace_line_rho_gate_m", retraceLineRhoGateM, 0.0, 10.0);
+  retraceLineAlphaGateDeg = in.real("retrace_line_alpha_gate_deg", retraceLineAlphaGateDeg, 0.0, 90.0);
   initialSigmaXyM = in.real("initial_sigma_xy_m", initialSigmaXyM, 1e-9, 100.0);
   initialSigmaThetaDeg = in.real("initial_sigma_theta_deg", initialSigmaThetaDeg, 1e-9, 180.0);
+  initialSigmaTurnScale = in.real("initial_sigma_turn_scale", initialSigmaTurnScale, 1e-9, 1.0);
   symmetryTolerance = in.real("symmetry_tolerance", symmetryTolerance, 1e-15, 1.0);
   fullHealthCheckEverySteps =
       in.integer("full_health_check_every_steps", fullHealthCheckEverySteps, 1, 1000000);
@@ -63,8 +66,11 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "tentative_point_gate_m", tentativePointGateM);
   target.write(section, "tentative_line_rho_gate_m", tentativeLineRhoGateM);
   target.write(section, "tentative_line_alpha_gate_deg", tentativeLineAlphaGateDeg);
+  target.write(section, "retrace_line_rho_gate_m", retraceLineRhoGateM);
+  target.write(section, "retrace_line_alpha_gate_deg", retraceLineAlphaGateDeg);
   target.write(section, "initial_sigma_xy_m", initialSigmaXyM);
   target.write(section, "initial_sigma_theta_deg", initialSigmaThetaDeg);
+  target.write(section, "initial_sigma_turn_scale", initialSigmaTurnScale);
   target.write(section, "symmetry_tolerance", symmetryTolerance);
   target.write(section, "full_health_check_every_steps", fullHealthCheckEverySteps);
   target.write(section, "update_method", updateMethod);

@@ -294,3 +294,79 @@ TEST(SlamEkfFilter, PointUpdatesWithinTheCorrelationTravelCountAsOneSighting)
     EXPECT_NEAR((used.back() - R).norm(), 0.0, 1e-15);
   }
 }
+
+TEST(SlamEkfFilter, EstimatesTheScaleErrorOfTheOdometrysTurns)
+{
+  // A robot turning on the spot among four poles 2 m away; its odometry reports every true
+  // turn of 0.1 rad as 0.105 (a wheelbase 5 % short), the scenario's kind of error. The
+  // filter models true turn = reported x (1 + s), so s must converge to 1/1.05 - 1 = -0.0476,
+  // well inside its prior (sigma 0.1 here), and the heading stay right after 20 rad of turning
+  // (uncorrected, the scale error alone would be 1 rad off).
+  SlamOptions options;
+  options.initialSigmaTurnScale = 0.1;
+  options.pointCorrelationTravelM = 0;  // exact features here, no TBF window behind them
+  options.maxPointUpdatesPerStep = 4;
+  options.useLines = false;
+  EkfSlamFilter filter(options, OdometryNoiseModel{});
+  filter.start(Pose2(0, 0, 0));
+  const std::vector<Eigen::Vector2d> poles{{2, 0}, {0, 2}, {-2, 0}, {0, -2}};
+  double trueHeading = 0;
+  for (std::size_t step = 0; step < 200; ++step)
+  {
+    detect::StepFeatures f;
+    f.step = step;
+    f.time = 0.1 * double(step);
+    for (const auto& p : poles)
+    {
+      detect::PointFeature feature;
+      const Eigen::Vector2d inRobot = Eigen::Rotation2Dd(-trueHeading) * p;
+      feature.position = {inRobot.x(), inRobot.y()};
+      feature.covariance = 1e-4 * Eigen::Matrix2d::Identity();
+      f.points.push_back(feature);
+    }
+    filter.processStep(f, Eigen::Vector3d(0, 0, step == 0 ? 0.0 : 0.105));
+    if (step > 0) trueHeading += 0.1;
+  }
+  const double truth = 1.0 / 1.05 - 1.0;
+  EXPECT_NEAR(filter.turnScaleError(), truth, 3 * filter.turnScaleErrorSigma());
+  EXPECT_NEAR(filter.turnScaleError(), truth, 0.002);
+  EXPECT_LT(filter.turnScaleErrorSigma(), 0.01);  // learnt, not left at the prior
+  EXPECT_LT(std::abs(angleDifference(filter.robotPose().phi, trueHeading)), degToRad(0.5));
+}
+
+TEST(SlamEkfFilter, AWallSeenAfterTheEstimateDriftedStartsNoSecondLine)
+{
+  // The robot drives along the wall y = -1 seeing it every step; then its odometry claims a
+  // 0.15 m sideways jump that did not happen. The wall, measured 1 m away as before, no
+  // longer fits the association gate (predicted 1.15 m, sigma about 1 cm): without the
+  // retrace test its sightings would confirm a second, parallel line; with it (offset gate
+  // 0.25 m) the map keeps one line, whose extent the retraced pieces keep growing (else the
+  // drive would leave it behind and start a line beyond its end). Retrace gate 0 shows the
+  // second line does appear.
+  for (const double retraceGate : {0.25, 0.0})
+  {
+    SlamOptions options;
+    options.retraceLineRhoGateM = retraceGate;
+    options.usePoints = false;
+    EkfSlamFilter filter(options, OdometryNoiseModel{});
+    filter.start(Pose2(0, 0, 0));
+    for (std::size_t step = 0; step < 30; ++step)
+    {
+      detect::StepFeatures f;
+      f.step = step;
+      f.time = 0.1 * double(step);
+      detect::LineFeature wall;
+      wall.rho = 1.0;
+      wall.alpha = -kPi / 2;
+      wall.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+      wall.endpointA = {-0.2, -1.0};
+      wall.endpointB = {0.2, -1.0};
+      f.lines.push_back(wall);
+      const Eigen::Vector3d increment(step == 0 ? 0.0 : 0.1, step == 15 ? 0.15 : 0.0, 0.0);
+      filter.processStep(f, increment);
+    }
+    std::size_t lines = 0;
+    for (const auto& l : filter.landmarks()) lines += l.type == LandmarkType::Line;
+    EXPECT_EQ(lines, retraceGate > 0 ? 1u : 2u) << "retrace gate " << retraceGate;
+  }
+}

@@ -22,8 +22,10 @@ enum class HealthCheck
 
 /// Throws DivergenceError naming `step` and `time` and what is wrong when the state is not
 /// finite or the covariance is not symmetric positive definite. `symmetryTolerance` is
-/// relative to the largest diagonal entry.
+/// relative to the largest diagonal entry. The state is `vehicleSize` vehicle entries (the
+/// pose first) followed by two per landmark.
 void checkFilterHealth(const Eigen::Ref<const Eigen::VectorXd>& state, StateCovarianceRef covariance,
-                       std::size_t step, double time, double symmetryTolerance, HealthCheck depth);
+                       std::size_t step, double time, double symmetryTolerance, HealthCheck depth,
+                       Eigen::Index vehicleSize = 3);
 
 }  // namespace sonarslam::slam

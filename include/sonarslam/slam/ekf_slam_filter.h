@@ -20,10 +20,17 @@
 
 namespace sonarslam::slam
 {
-/// The EKF: state (x, y, theta) of the robot, then two parameters per landmark, points as
-/// world (x, y) and lines as world (rho, alpha), told apart by a per-landmark type table.
+/// The EKF: state (x, y, theta) of the robot and the scale error s of the odometry's turns,
+/// then two parameters per landmark, points as world (x, y) and lines as world (rho, alpha),
+/// told apart by a per-landmark type table.
 ///
-/// MRPT's CKalmanFilterCapable<3, 2, 2, 3> has one compile-time landmark size and one
+/// The odometry's heading error is mostly systematic: a wheelbase that is not the nominal one
+/// scales every turn (0.5 % in the simulated home_like, about 1.8 degrees a lap). White
+/// increment noise cannot represent an error that repeats at every turn, so the filter
+/// estimates it: a turn dtheta reported by the odometry is taken as dtheta (1 + s), with s a
+/// constant starting at 0 with sigma initial_sigma_turn_scale.
+///
+/// MRPT's CKalmanFilterCapable<4, 2, 2, 3> has one compile-time landmark size and one
 /// observation-noise matrix per iteration, while every feature comes with its own covariance.
 /// Each step therefore runs two iterations of the base class:
 ///  1. prediction from the odometry increment, with no observations;
@@ -39,9 +46,13 @@ namespace sonarslam::slam
 /// confirmed, so the base class never adds a landmark we did not ask for. The update is the
 /// base class's sequential scalar update (kfEKFAlaDavison, O(n^2) per observation) or, with
 /// update_method = joint, its full-gain update (kfEKFNaive, O(n^3)).
-class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<3, 2, 2, 3>
+class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
 {
  public:
+  /// Vehicle part of the state: x, y, theta, turn scale error.
+  static constexpr std::size_t kVehicleSize = 4;
+  static constexpr std::size_t kTurnScaleError = 3;  ///< Index of s in the state.
+
   EkfSlamFilter(const SlamOptions& options, const OdometryNoiseModel& odometryNoise);
 
   /// Starts (or restarts) with an empty map and the robot at `pose` with the configured
@@ -55,6 +66,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<3, 2, 2, 3>
   StepReport processStep(const detect::StepFeatures& features, const Eigen::Vector3d& increment);
 
   Pose2 robotPose() const;
+  /// The estimated scale error s of the odometry's turns (true turn = reported x (1 + s)).
+  double turnScaleError() const;
+  double turnScaleErrorSigma() const;
   Eigen::Matrix3d robotCovariance() const;
   std::size_t landmarkCount() const { return landmarks_.size(); }
   std::vector<LandmarkRecord> landmarks() const;
@@ -126,6 +140,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<3, 2, 2, 3>
     Update
   };
 
+  static std::size_t landmarkOffset(std::size_t index) { return kVehicleSize + 2 * index; }
   Eigen::Vector3d robotState() const;
   Vector2 landmarkState(std::size_t index) const;
   PredictedMeasurement predictRaw(std::size_t index) const;
@@ -138,6 +153,8 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<3, 2, 2, 3>
   void computeWhitening(const AssociationProblem& problem);
   void handleUnpaired(const AssociationProblem& problem, const JcbbResult& result,
                       const std::vector<Segment>& segments, StepReport& report);
+  /// The map line an unpaired wall piece retraces (see retrace_line_rho_gate_m), if any.
+  std::optional<std::size_t> retracedMapLine(const Vector2& worldLine, const Segment& worldSegment) const;
   void finishStep(StepReport& report);
   void growPairedLineExtents(const AssociationProblem& problem, const JcbbResult& result,
                              const std::vector<Segment>& segments);

@@ -68,11 +68,21 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// tentative_line_rho_gate_m / tentative_line_alpha_gate_deg: gates for confirming a tentative line.
   double tentativeLineRhoGateM = 0.10;
   double tentativeLineAlphaGateDeg = 5.0;
+  /// retrace_line_rho_gate_m / retrace_line_alpha_gate_deg: an unpaired wall piece that
+  /// overlaps a map line's extent (within line_extent_gap_m) and lies this close to it in
+  /// offset and angle starts no new line: it is that wall seen while the estimate had drifted
+  /// past the association gate (faces of furniture in front of a wall are farther apart,
+  /// e.g. 0.9 m for home_like's sofa).
+  double retraceLineRhoGateM = 0.25;
+  double retraceLineAlphaGateDeg = 10.0;
 
   /// initial_sigma_xy_m / initial_sigma_theta_deg: the start pose's uncertainty (the map frame is
   /// the start pose, so this is small but positive to keep the covariance definite).
   double initialSigmaXyM = 0.001;
   double initialSigmaThetaDeg = 0.05;
+  /// initial_sigma_turn_scale: prior standard deviation of the odometry's turn scale error,
+  /// which the filter estimates (a wheelbase calibrated to better than about 1 %).
+  double initialSigmaTurnScale = 0.01;
 
   /// symmetry_tolerance: largest |P - P^T| relative to the largest |P| before the divergence
   /// guard stops the run.
