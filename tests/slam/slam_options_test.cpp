@@ -54,15 +54,15 @@ TEST(SlamOptions, UnknownKeysAndOutOfRangeValuesAreErrors)
 
 TEST(SlamOdometryNoise, ModelFollowsItsFormula)
 {
-  OdometryNoiseModel m;  // 0.003 m/m, 0.04 rad/rad, 0.015 rad/m, floors 3e-5 m, 1e-4 rad
+  OdometryNoiseModel m;  // 0.003 m/m, 0.005 rad/rad, 0.015 rad/m, floors 3e-5 m, 1e-4 rad
   // 1 m straight: sigma_xy = 0.003, sigma_theta = 0.015.
   const Eigen::Matrix3d c = m.incrementCovariance(0.6, 0.8, 0.0);
   EXPECT_NEAR(std::sqrt(c(0, 0)), 0.003, 1e-15);
   EXPECT_NEAR(std::sqrt(c(2, 2)), 0.015, 1e-15);
-  // Turning on the spot by 0.5 rad: the xy floor, and 0.04 * 0.5 = 0.02 rad.
+  // Turning on the spot by 0.5 rad: the xy floor, and 0.005 * 0.5 = 0.0025 rad.
   const Eigen::Matrix3d t = m.incrementCovariance(0.0, 0.0, -0.5);
   EXPECT_NEAR(std::sqrt(t(1, 1)), 0.00003, 1e-15);
-  EXPECT_NEAR(std::sqrt(t(2, 2)), 0.02, 1e-15);
+  EXPECT_NEAR(std::sqrt(t(2, 2)), 0.0025, 1e-15);
   EXPECT_DOUBLE_EQ(t(0, 1), 0.0);
   // A 1 mm step straight ahead: 0.003 * 0.001 = 3e-6 m is below the floor, so the floor; its
   // heading, 0.015 * 0.001 = 1.5e-5 rad, likewise.

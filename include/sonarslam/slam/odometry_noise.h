@@ -18,12 +18,11 @@ struct OdometryNoiseModel
   // The defaults are what the simulated home_like odometry does per 0.1 s step (measured
   // against truth over five seeds, see config/default.ini): 1.5 cm straight steps err by
   // 4.4e-5 m along and 2.2e-4 rad in heading; 1.5-degree turn-in-place steps by 2.6e-5 m and
-  // 1.8e-4 rad (rms; 1.3e-4 of it is the systematic 0.5 % wheelbase error).
+  // 1.3e-4 rad about a mean of 1.3e-4 rad, the systematic 0.5 % wheelbase error, which is
+  // not noise: EkfSlamFilter estimates it (its turn scale state).
   double sigmaXyPerM = 0.003;      ///< sigma_xy_per_m: metres of position noise per metre.
-  /// sigma_theta_per_rad: radians per radian turned. The turn error is mostly systematic, so
-  /// white noise covers it over a whole 90-degree turn in place only at 0.04 (0.005 x 1.571
-  /// rad accumulated over 60 steps of 0.026 rad needs 0.04 x 0.026 x sqrt(60)).
-  double sigmaThetaPerRad = 0.04;
+  /// sigma_theta_per_rad: radians per radian turned, the random part only (1.3e-4 / 0.026).
+  double sigmaThetaPerRad = 0.005;
   double sigmaThetaPerM = 0.015;   ///< sigma_theta_per_m: radians of heading noise per metre.
   double sigmaXyMin = 0.00003;     ///< sigma_xy_min: floor for short increments (m).
   double sigmaThetaMin = 0.0001;   ///< sigma_theta_min: floor for short increments (rad).
