@@ -85,12 +85,16 @@ void printSummary(const std::string& out)
   if (!in) return;
   const nlohmann::json metrics = nlohmann::json::parse(in, nullptr, false);
   if (metrics.is_discarded()) return;
-  std::printf("\n%-16s %10s %10s %10s %10s %10s\n", "estimate", "x [mm]", "y [mm]", "th [deg]",
-              "ATE [m]", "RPE [/m]");
-  for (const char* estimate : {"odometry", "ekf", "smoother", "smoother_oracle", "mrpt_stock"})
+  const char* estimates[] = {"odometry", "ekf", "smoother", "smoother_oracle", "mrpt_stock"};
+  bool header = false;
+  for (const char* estimate : estimates)
   {
     if (!find(metrics, {"final_pose_error", estimate}) && !find(metrics, {"ate_rmse_m", estimate}))
       continue;
+    if (!header)
+      std::printf("\n%-16s %10s %10s %10s %10s %10s\n", "estimate", "x [mm]", "y [mm]",
+                  "th [deg]", "ATE [m]", "RPE [/m]");
+    header = true;
     std::printf("%-16s %10s %10s %10s %10s %10s\n", estimate,
                 number(metrics, {"final_pose_error", estimate, "x_mm"}, "%.1f").c_str(),
                 number(metrics, {"final_pose_error", estimate, "y_mm"}, "%.1f").c_str(),
@@ -98,6 +102,7 @@ void printSummary(const std::string& out)
                 number(metrics, {"ate_rmse_m", estimate}, "%.4f").c_str(),
                 number(metrics, {"rpe_per_m", estimate}, "%.4f").c_str());
   }
+  if (!header) std::printf("\nno ground truth in the log: no error figures\n");
   std::printf("\nlandmarks: %s points, %s lines; innovations inside 2 sigma: %s; %s ms per step\n",
               number(metrics, {"landmarks", "points"}, "%.0f").c_str(),
               number(metrics, {"landmarks", "lines"}, "%.0f").c_str(),
