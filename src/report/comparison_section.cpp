@@ -57,11 +57,22 @@ void addMapTable(Section& section, const std::vector<MapLandmark>& ekf,
                 row({"landmarks without a partner", std::to_string(d.unpaired)})};
   section.blocks.emplace_back(table);
 }
+std::optional<double> ateOf(const ResultFolder& folder, const std::string& estimate)
+{
+  const nlohmann::json* value = lookup(folder.metrics, "ate_rmse_m." + estimate);
+  if (!value || !value->is_number()) return std::nullopt;
+  return value->get<double>();
+}
+
 }  // namespace
 
 Section comparisonSection(const ResultFolder& folder)
 {
   Section section{"Online estimate against the offline optimum", {}};
+  const auto ekf = ateOf(folder, "ekf"), smoother = ateOf(folder, "smoother");
+  if (ekf && smoother && *smoother > 0)
+    section.blocks.emplace_back(
+        Note{comparisonVerdict(*ekf, *smoother, ateOf(folder, "smoother_oracle"))});
   if (const Trajectory* smoother = folder.trajectory("smoother"))
     addTrajectoryTable(section, folder, *smoother);
   else

@@ -1,3 +1,5 @@
+#include "json_values.h"
+
 #include <sonarslam/core/angle.h>
 #include <sonarslam/report/estimate_comparison.h>
 #include <sonarslam/report/trajectory_error.h>
@@ -73,6 +75,44 @@ MapDifference compareMaps(const std::vector<MapLandmark>& a, const std::vector<M
     d.rmsLineAngleDeg = radToDeg(std::sqrt(angleSquares / d.pairedLines));
   }
   return d;
+}
+
+std::string comparisonVerdict(double ekfAte, double smootherAte, std::optional<double> oracleAte)
+{
+  // The ratio of the online to the offline ATE says how much the filter's one pass, its
+  // linearisation and its jumps at re-observations cost; the oracle separates what its
+  // association choices cost from what estimation costs.
+  const double ratio = ekfAte / smootherAte;
+  std::string text;
+  if (ratio < 1.0)
+    text = "The EKF's ATE (" + formatNumber(ekfAte) + " m) is below the smoother's (" +
+           formatNumber(smootherAte) +
+           " m): the optimum of the same factors is further from the truth than the filter, so "
+           "the factors themselves (biased measurements, odometry weights, the robust loss) "
+           "do not describe this run well.";
+  else if (ratio <= 1.1)
+    text = "The EKF comes within 10 % of the offline optimum (ATE " + formatNumber(ekfAte) +
+           " m against " + formatNumber(smootherAte) +
+           " m): on this run the filter loses little by using each measurement once and "
+           "linearising at its current estimate; the run has few or weak re-observations for "
+           "the smoother to spread over the past.";
+  else
+    text = "The EKF's ATE is " + formatNumber(ratio) + " times the offline optimum's (" +
+           formatNumber(ekfAte) + " m against " + formatNumber(smootherAte) +
+           " m): the filter corrects its pose in jumps at re-observations, the smoother "
+           "spreads each correction over the whole past.";
+  if (oracleAte)
+  {
+    if (*oracleAte < 0.9 * smootherAte)
+      text += " With the true associations the smoother reaches " + formatNumber(*oracleAte) +
+              " m: the EKF's association choices (wrong pairings, landmarks mapped twice) cost " +
+              formatNumber(smootherAte - *oracleAte) + " m of ATE.";
+    else
+      text += " With the true associations the smoother reaches " + formatNumber(*oracleAte) +
+              " m, no better: the EKF's data association costs nothing here, the remaining "
+              "error is in the measurements and the estimation.";
+  }
+  return text;
 }
 
 }  // namespace sonarslam::report

@@ -6,6 +6,7 @@
 #include <sonarslam/report/map_json.h>
 
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace sonarslam::report
@@ -44,5 +45,11 @@ struct MapDifference
   double rmsLineAngleDeg = 0;    ///< RMS angle difference between paired lines.
 };
 MapDifference compareMaps(const std::vector<MapLandmark>& a, const std::vector<MapLandmark>& b);
+
+/// What the ATE of the online estimate against the offline optimum says about a run, in a
+/// sentence for the report: below the optimum (the factors misdescribe the run), within 10 % of
+/// it (little lost online), or k times it; with the oracle's ATE, whether the EKF's association
+/// errors cost anything.
+std::string comparisonVerdict(double ekfAte, double smootherAte, std::optional<double> oracleAte);
 
 }  // namespace sonarslam::report
