@@ -1,8 +1,7 @@
 # sonarslam: sonar feature-based SLAM (TBF point features and sonar-ring line features).
 #
-# One library target per stage; dependencies point one way:
-#   core -> io -> sim
-#   core -> detect -> slam -> smooth -> eval -> report
+# One library target per stage; dependencies point one way (a stage links only stages
+# listed before it in SONARSLAM_STAGES below; see the README's layout table).
 # The command-line program in tools/sonarslam links the stages it exposes.
 cmake_minimum_required(VERSION 3.22)
 project(sonarslam VERSION 0.1.0 LANGUAGES CXX)
