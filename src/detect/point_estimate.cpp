@@ -89,4 +89,14 @@ std::optional<PositionEstimate> triangulateArcs(const std::vector<SonarArc>& arc
   return estimate;
 }
 
+void addRadialUncertainty(PositionEstimate& estimate, const Point2& viewpoint, double radialStd)
+{
+  const Eigen::Vector2d lineOfSight(estimate.position.x - viewpoint.x,
+                                    estimate.position.y - viewpoint.y);
+  const double length = lineOfSight.norm();
+  if (length <= 1e-9) return;
+  const Eigen::Vector2d radial = lineOfSight / length;
+  estimate.covariance += radialStd * radialStd * radial * radial.transpose();
+}
+
 }  // namespace sonarslam::detect

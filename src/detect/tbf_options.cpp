@@ -39,6 +39,7 @@ void TbfOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
                  : PointEstimateMethod::LeastSquares;
   rangeStd = in.real("range_std_m", rangeStd, 1e-4, 10.0);
   positionStdFloor = in.real("position_std_floor_m", positionStdFloor, 0.0, 10.0);
+  reflectorRadiusStd = in.real("reflector_radius_std_m", reflectorRadiusStd, 0.0, 10.0);
   in.rejectUnknownKeys();
 }
 
@@ -56,6 +57,7 @@ void TbfOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config,
   config.write(section, "position_estimate", std::string(estimateName(estimate)));
   config.write(section, "range_std_m", rangeStd);
   config.write(section, "position_std_floor_m", positionStdFloor);
+  config.write(section, "reflector_radius_std_m", reflectorRadiusStd);
 }
 
 void WallRejectionOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& config,

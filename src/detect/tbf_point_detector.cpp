@@ -95,6 +95,7 @@ std::optional<PointFeature> TbfPointDetector::featureFromReading(const SonarArc&
     if (const auto triangulated = triangulateArcs(supportingArcs, estimate.position,
                                                   tbf_.rangeStd, tbf_.positionStdFloor))
       estimate = *triangulated;
+  addRadialUncertainty(estimate, current.centre, tbf_.reflectorRadiusStd);
   PointFeature feature;
   feature.position = estimate.position;  // odometry frame for now
   feature.covariance = estimate.covariance;

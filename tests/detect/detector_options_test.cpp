@@ -47,6 +47,7 @@ TEST(DetectOptions, SaveThenLoadRoundTrips)
   options.tbf.thetaT = degToRad(25.0);
   options.tbf.windowUpdate = WindowUpdateRule::SensorDisplacement;
   options.tbf.estimate = PointEstimateMethod::LeastSquares;
+  options.tbf.reflectorRadiusStd = 0.07;
   options.wallRejection.enabled = false;
   options.line.fit = LineFitMethod::Centerline;
   EXPECT_EQ(saved(load(saved(options))), saved(options));
@@ -71,6 +72,7 @@ TEST(DetectOptions, UnknownKeysAndBadValuesAreErrorsNamingTheKey)
   failsWith("[tbf]\ntheta_t_deg = 120\n", "theta_t_deg");
   failsWith("[tbf]\nwindow_update = rbot\n", "window_update");
   failsWith("[tbf]\nwindow_size = 0\n", "window_size");
+  failsWith("[tbf]\nreflector_radius_std_m = -0.01\n", "reflector_radius_std_m");
   failsWith("[wall_rejection]\nrange_tolerance_m = -1\n", "range_tolerance_m");
   failsWith("[line_detector]\nfit = hough\n", "fit");
   failsWith("[line_detector]\nenabled = maybe\n", "enabled");

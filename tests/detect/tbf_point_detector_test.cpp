@@ -2,6 +2,7 @@
 // the paper's three improvements doing what it is for (and nothing when switched off).
 #include <gtest/gtest.h>
 #include <sonarslam/core/angle.h>
+#include <sonarslam/detect/point_estimate.h>
 #include <sonarslam/detect/tbf_point_detector.h>
 
 #include <Eigen/Dense>
@@ -154,4 +155,63 @@ TEST(DetectTbf, WallRejectionRemovesFeaturesOnAPlainWall)
     else
       EXPECT_GT(features, 10);
   }
+}
+
+TEST(DetectTbf, RadialUncertaintyLiesAlongTheLineOfSightOnly)
+{
+  // A 3-4-5 line of sight: u = (0.6, 0.8), so sigma^2 u u^T = 0.01 [0.36 0.48; 0.48 0.64] is
+  // added, and across it (along (-0.8, 0.6)) nothing.
+  PositionEstimate estimate;
+  estimate.position = {3.0, 4.0};
+  estimate.covariance = 1e-4 * Eigen::Matrix2d::Identity();
+  addRadialUncertainty(estimate, Point2{0.0, 0.0}, 0.1);
+  EXPECT_NEAR(estimate.covariance(0, 0), 1e-4 + 0.0036, 1e-12);
+  EXPECT_NEAR(estimate.covariance(0, 1), 0.0048, 1e-12);
+  EXPECT_NEAR(estimate.covariance(1, 0), 0.0048, 1e-12);
+  EXPECT_NEAR(estimate.covariance(1, 1), 1e-4 + 0.0064, 1e-12);
+  const Eigen::Vector2d across(-0.8, 0.6);
+  EXPECT_NEAR(across.dot(estimate.covariance * across), 1e-4, 1e-12);
+  // No line of sight (the estimate on the viewpoint): nothing to add along.
+  PositionEstimate onViewpoint;
+  onViewpoint.covariance = Eigen::Matrix2d::Identity();
+  addRadialUncertainty(onViewpoint, onViewpoint.position, 0.1);
+  EXPECT_EQ(onViewpoint.covariance, Eigen::Matrix2d::Identity());
+}
+
+TEST(DetectTbf, ReflectorRadiusStdWidensFeaturesAlongTheSensorsLineOfSight)
+{
+  // The same noise-free run with and without reflector_radius_std_m: every feature is at the
+  // same place, and its covariance differs by exactly sigma^2 u u^T, u the unit direction from
+  // the sensor whose reading found it to the feature (robot frame).
+  const auto ring = uniformRing();
+  const Point2 reflector{2.0, 1.0};
+  TbfOptions tight;
+  tight.stableIntersections = false;
+  tight.reflectorRadiusStd = 0.0;
+  TbfOptions wide = tight;
+  wide.reflectorRadiusStd = 0.05;
+  TbfPointDetector withoutExtent(tight, WallRejectionOptions{});
+  TbfPointDetector withExtent(wide, WallRejectionOptions{});
+  int compared = 0;
+  for (int k = 0; k < 30; ++k)
+  {
+    const Pose2 robot(0.05 * k, 0.0, degToRad(2.0 * k));
+    const auto scan = pointEchoScan(ring, robot, reflector);
+    const auto plain = withoutExtent.process(robot, scan, k);
+    const auto widened = withExtent.process(robot, scan, k);
+    ASSERT_EQ(plain.size(), widened.size());
+    for (std::size_t f = 0; f < plain.size(); ++f)
+    {
+      EXPECT_NEAR(plain[f].position.x, widened[f].position.x, 1e-12);
+      EXPECT_NEAR(plain[f].position.y, widened[f].position.y, 1e-12);
+      const Pose2& sensor = ring->sensor(widened[f].sensorIndex).onRobot;
+      const Eigen::Vector2d u =
+          Eigen::Vector2d(widened[f].position.x - sensor.x, widened[f].position.y - sensor.y)
+              .normalized();
+      const Eigen::Matrix2d added = widened[f].covariance - plain[f].covariance;
+      EXPECT_LT((added - 0.05 * 0.05 * u * u.transpose()).norm(), 1e-9);
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 20);  // as in ExactRangesGiveTheReflectorItself
 }

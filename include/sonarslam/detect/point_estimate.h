@@ -37,4 +37,9 @@ std::optional<PositionEstimate> triangulateArcs(const std::vector<SonarArc>& arc
                                                 const Point2& initial, double rangeStd,
                                                 double stdFloor);
 
+/// Adds `radialStd`^2 along the direction from `viewpoint` to the estimate (nothing across
+/// it): the uncertainty of where on an extended reflector the echo came from, which lies along
+/// the line of sight. No change when the estimate sits on the viewpoint.
+void addRadialUncertainty(PositionEstimate& estimate, const Point2& viewpoint, double radialStd);
+
 }  // namespace sonarslam::detect

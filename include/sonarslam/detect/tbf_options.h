@@ -35,6 +35,10 @@ struct TbfOptions : public mrpt::config::CLoadableOptions
   PointEstimateMethod estimate = PointEstimateMethod::Average;
   double rangeStd = 0.02;               ///< range_std_m: reading error for the LS covariance.
   double positionStdFloor = 0.02;       ///< position_std_floor_m: added to every covariance.
+  /// reflector_radius_std_m: TBF finds the reflector's surface point facing the sensor, not
+  /// its centre (a pole of radius r moves by up to 2r between opposite views); this much
+  /// standard deviation is added along the sensor-to-feature direction only.
+  double reflectorRadiusStd = 0.04;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
                           const std::string& section) override;
