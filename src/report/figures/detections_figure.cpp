@@ -35,16 +35,8 @@ FigureOutcome drawDetectionsFigure(const FigureContext& context)
     for (const auto& end : line) bounds.include(end.x, end.y);
   const WorldToPixel transform = mapTransform(bounds);
 
-  cv::Mat image = plot::blankFigure();
-  plot::drawTitle(image, "Feature detections in the world frame");
-  plot::drawAxes(image, transform, "x [m]", "y [m]");
   std::vector<plot::LegendEntry> legend;
-  if (context.world)
-  {
-    drawTrueWorld(image, transform, *context.world);
-    legend.push_back({"true walls", plot::kTrueWorld, plot::Marker::Line});
-    legend.push_back({"true point reflectors", plot::kTrueWorld, plot::Marker::Square});
-  }
+  cv::Mat image = startMapFigure("Feature detections in the world frame", transform, context.world, legend);
   for (const auto& line : features.lines)
     plot::drawSegment(image, transform, line[0], line[1], plot::kLineDetection, 2);
   for (const auto& p : features.points)

@@ -26,16 +26,8 @@ FigureOutcome drawMapFigure(const FigureContext& context)
   if (ekf) includePoses(bounds, ekf->poses);
   const WorldToPixel transform = mapTransform(bounds);
 
-  cv::Mat image = plot::blankFigure();
-  plot::drawTitle(image, "Landmark map");
-  plot::drawAxes(image, transform, "x [m]", "y [m]");
   std::vector<plot::LegendEntry> legend;
-  if (context.world)
-  {
-    drawTrueWorld(image, transform, *context.world);
-    legend.push_back({"true walls", plot::kTrueWorld, plot::Marker::Line});
-    legend.push_back({"true point reflectors", plot::kTrueWorld, plot::Marker::Square});
-  }
+  cv::Mat image = startMapFigure("Landmark map", transform, context.world, legend);
   std::string caption =
       "Landmarks in the world frame; points with their 2-sigma ellipses, lines "
       "drawn along the extent that was seen. ";

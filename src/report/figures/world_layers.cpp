@@ -1,5 +1,6 @@
 #include "figures/world_layers.h"
 #include "plot/primitives.h"
+#include "plot/axes.h"
 #include "plot/style.h"
 
 #include <sonarslam/report/figure.h>
@@ -41,6 +42,21 @@ void drawTrueWorld(cv::Mat& image, const WorldToPixel& transform, const TrueWorl
   for (const auto& wall : world.walls)
     plot::drawSegment(image, transform, wall.from, wall.to, plot::kTrueWorld, 4);
   for (const auto& p : world.reflectors) plot::drawSquare(image, transform, p, 6, plot::kTrueWorld);
+}
+
+cv::Mat startMapFigure(const std::string& title, const WorldToPixel& transform,
+                       const TrueWorld* world, std::vector<plot::LegendEntry>& legend)
+{
+  cv::Mat image = plot::blankFigure();
+  plot::drawTitle(image, title);
+  plot::drawAxes(image, transform, "x [m]", "y [m]");
+  if (world)
+  {
+    drawTrueWorld(image, transform, *world);
+    legend.push_back({"true walls", plot::kTrueWorld, plot::Marker::Line});
+    legend.push_back({"true point reflectors", plot::kTrueWorld, plot::Marker::Square});
+  }
+  return image;
 }
 
 void drawLandmarks(cv::Mat& image, const WorldToPixel& transform,

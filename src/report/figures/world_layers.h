@@ -7,6 +7,8 @@
 #include <sonarslam/report/true_world.h>
 #include <sonarslam/report/world_to_pixel.h>
 
+#include "plot/legend.h"
+
 #include <opencv2/core.hpp>
 
 #include <string>
@@ -24,6 +26,11 @@ WorldToPixel mapTransform(const Bounds& bounds);
 
 /// Walls as thick gold segments, reflectors as gold squares.
 void drawTrueWorld(cv::Mat& image, const WorldToPixel& transform, const TrueWorld& world);
+
+/// A map figure's start: a blank figure with `title`, metre axes and, when known, the true
+/// world underneath, whose legend entries are added to `legend`.
+cv::Mat startMapFigure(const std::string& title, const WorldToPixel& transform,
+                       const TrueWorld* world, std::vector<plot::LegendEntry>& legend);
 /// Points as dots with their 2-sigma ellipses, lines along their extents (lines without an
 /// extent cannot be placed and are skipped).
 void drawLandmarks(cv::Mat& image, const WorldToPixel& transform,
