@@ -16,22 +16,12 @@
 
 using namespace sonarslam;
 using sonarslam::test_support::runSonarslam;
+using sonarslam::test_support::contains;
+using sonarslam::test_support::readText;
 namespace fs = std::filesystem;
 
 namespace
 {
-std::string readText(const std::string& path)
-{
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-bool contains(const std::string& text, const std::string& part)
-{
-  return text.find(part) != std::string::npos;
-}
 
 /// The poles scenario (the smallest: 565 steps) simulated into `folder`/poles.rawlog.
 std::string simulatedRawlog(const std::string& folder)

@@ -18,22 +18,12 @@
 
 using namespace sonarslam;
 using namespace sonarslam::report;
+using sonarslam::test_support::contains;
+using sonarslam::test_support::readText;
 namespace fs = std::filesystem;
 
 namespace
 {
-std::string readText(const std::string& path)
-{
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-bool contains(const std::string& text, const std::string& part)
-{
-  return text.find(part) != std::string::npos;
-}
 
 /// Pixels of exactly this colour (B, G, R) in an image.
 int pixelsOfColour(const cv::Mat& image, const cv::Vec3b& colour)

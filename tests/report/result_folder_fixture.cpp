@@ -1,3 +1,4 @@
+#include <sstream>
 #include "result_folder_fixture.h"
 
 #include <sonarslam/io/tum_writer.h>
@@ -123,6 +124,19 @@ report::TrueWorld roomWorld()
     world.reflectors.push_back(corners[i]);
   }
   return world;
+}
+
+std::string readText(const std::string& path)
+{
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+bool contains(const std::string& text, const std::string& part)
+{
+  return text.find(part) != std::string::npos;
 }
 
 }  // namespace sonarslam::test_support

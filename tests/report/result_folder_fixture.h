@@ -27,4 +27,9 @@ void writeCompleteResultFolder(const std::string& folder);
 /// concave corners.
 report::TrueWorld roomWorld();
 
+/// The whole text of a file ("" when it cannot be read).
+std::string readText(const std::string& path);
+
+bool contains(const std::string& text, const std::string& part);
+
 }  // namespace sonarslam::test_support
