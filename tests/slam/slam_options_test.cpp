@@ -1,6 +1,7 @@
 // The [slam] and [odometry_noise] sections: defaults equal config/default.ini, strict reading.
 
 #include <sonarslam/core/option_reader.h>
+#include <sonarslam/slam/mrpt_stock_baseline.h>
 #include <sonarslam/slam/odometry_noise_options.h>
 #include <sonarslam/slam/slam_options.h>
 
@@ -36,6 +37,16 @@ TEST(SlamOptions, DefaultsInCodeEqualDefaultIni)
   OdometryNoiseOptions{}.saveToConfigFile(noiseCode, "odometry_noise");
   noiseFromFile.saveToConfigFile(noiseFile, "odometry_noise");
   EXPECT_EQ(noiseCode.getContent(), noiseFile.getContent());
+
+  MrptBaselineOptions baselineFromFile;
+  baselineFromFile.loadFromConfigFile(file, "slam_mrpt_baseline");
+  mrpt::config::CConfigFileMemory baselineCode, baselineFile;
+  MrptBaselineOptions{}.saveToConfigFile(baselineCode, "slam_mrpt_baseline");
+  baselineFromFile.saveToConfigFile(baselineFile, "slam_mrpt_baseline");
+  EXPECT_EQ(baselineCode.getContent(), baselineFile.getContent());
+  std::vector<std::string> baselineKeys;
+  baselineCode.getAllKeys("slam_mrpt_baseline", baselineKeys);
+  for (const auto& k : baselineKeys) EXPECT_TRUE(file.keyExists("slam_mrpt_baseline", k)) << k;
 }
 
 TEST(SlamOptions, UnknownKeysAndOutOfRangeValuesAreErrors)
