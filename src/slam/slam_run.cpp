@@ -40,4 +40,8 @@ const StepReport& SlamRun::process(const detect::StepFeatures& features)
 
 std::vector<LandmarkRecord> SlamRun::map() const { return filter_->landmarks(); }
 
+double SlamRun::turnScaleError() const { return filter_->turnScaleError(); }
+
+double SlamRun::turnScaleErrorSigma() const { return filter_->turnScaleErrorSigma(); }
+
 }  // namespace sonarslam::slam

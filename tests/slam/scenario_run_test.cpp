@@ -64,4 +64,11 @@ TEST(SlamScenarioRun, TwoLapsOfHomeLikeEndCloseToTheTruth)
   EXPECT_GE(points, 3u);
   EXPECT_GE(lines, 3u);
   EXPECT_LT(points + lines, 60u);
+  // The scenario's robot has a wheelbase 1.005 times the nominal one, so a reported turn is
+  // 1/1.005 of the true one: the turn-scale error the filter learns (d_true = d (1 + s)) should
+  // be s = 1/1.005 - 1 = -0.004975, within three of its own standard deviations.
+  const double trueScaleError = 1.0 / 1.005 - 1.0;
+  EXPECT_NEAR(run.turnScaleError(), trueScaleError, 3.0 * run.turnScaleErrorSigma())
+      << "sigma " << run.turnScaleErrorSigma();
+  EXPECT_LT(run.turnScaleErrorSigma(), 0.002);  // two laps of turning pin it down
 }

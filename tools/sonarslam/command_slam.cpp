@@ -212,6 +212,10 @@ void run(const SlamArguments& args)
   for (const auto& l : map) (l.type == slam::LandmarkType::Point ? points : lines)++;
   metrics["landmarks"] = {{"points", points}, {"lines", lines}};
   if (baseline) metrics["landmarks"]["mrpt_stock_points"] = baseline->landmarkCount();
+  // The odometry's turn-scale error the filter learned (a reported turn d is taken as
+  // d (1 + s)): a wrong value here explains heading drift during turns.
+  metrics["turn_scale_error"] = {{"estimate", slamRun.turnScaleError()},
+                                 {"sigma", slamRun.turnScaleErrorSigma()}};
   metrics["associations"] = {{"point_updates", counts.pointUpdates},
                              {"line_updates", counts.lineUpdates},
                              {"points_initialised", counts.pointsInitialised},

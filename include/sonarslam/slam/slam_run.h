@@ -45,6 +45,9 @@ class SlamRun
   std::vector<LandmarkRecord> map() const;
   const SlamCounts& counts() const { return counts_; }
   const EkfSlamFilter& filter() const { return *filter_; }
+  /// The odometry turn-scale error the filter estimates, and its standard deviation.
+  double turnScaleError() const;
+  double turnScaleErrorSigma() const;
 
  private:
   std::unique_ptr<EkfSlamFilter> filter_;
