@@ -15,38 +15,30 @@ using namespace sonarslam::slam;
 namespace
 {
 const std::string kDefaultIni = std::string(SONARSLAM_SOURCE_DIR) + "/config/default.ini";
+
+/// The options in `section` of default.ini, read and written back, equal the code's defaults
+/// written the same way; and the file spells out every key (none left to the code's default).
+template <typename Options>
+void expectDefaultsEqualTheFile(const std::string& section)
+{
+  mrpt::config::CConfigFile file(kDefaultIni);
+  Options fromFile;
+  fromFile.loadFromConfigFile(file, section);
+  mrpt::config::CConfigFileMemory codeDefaults, fileValues;
+  Options{}.saveToConfigFile(codeDefaults, section);
+  fromFile.saveToConfigFile(fileValues, section);
+  EXPECT_EQ(codeDefaults.getContent(), fileValues.getContent()) << section;
+  std::vector<std::string> keys;
+  codeDefaults.getAllKeys(section, keys);
+  for (const auto& k : keys) EXPECT_TRUE(file.keyExists(section, k)) << section << " " << k;
 }
+}  // namespace
 
 TEST(SlamOptions, DefaultsInCodeEqualDefaultIni)
 {
-  mrpt::config::CConfigFile file(kDefaultIni);
-  SlamOptions fromFile;
-  fromFile.loadFromConfigFile(file, "slam");
-  mrpt::config::CConfigFileMemory codeDefaults, fileValues;
-  SlamOptions{}.saveToConfigFile(codeDefaults, "slam");
-  fromFile.saveToConfigFile(fileValues, "slam");
-  EXPECT_EQ(codeDefaults.getContent(), fileValues.getContent());
-  // Every key the code knows is written in the file (none left to the code's default).
-  std::vector<std::string> keys;
-  codeDefaults.getAllKeys("slam", keys);
-  for (const auto& k : keys) EXPECT_TRUE(file.keyExists("slam", k)) << k;
-
-  OdometryNoiseOptions noiseFromFile;
-  noiseFromFile.loadFromConfigFile(file, "odometry_noise");
-  mrpt::config::CConfigFileMemory noiseCode, noiseFile;
-  OdometryNoiseOptions{}.saveToConfigFile(noiseCode, "odometry_noise");
-  noiseFromFile.saveToConfigFile(noiseFile, "odometry_noise");
-  EXPECT_EQ(noiseCode.getContent(), noiseFile.getContent());
-
-  MrptBaselineOptions baselineFromFile;
-  baselineFromFile.loadFromConfigFile(file, "slam_mrpt_baseline");
-  mrpt::config::CConfigFileMemory baselineCode, baselineFile;
-  MrptBaselineOptions{}.saveToConfigFile(baselineCode, "slam_mrpt_baseline");
-  baselineFromFile.saveToConfigFile(baselineFile, "slam_mrpt_baseline");
-  EXPECT_EQ(baselineCode.getContent(), baselineFile.getContent());
-  std::vector<std::string> baselineKeys;
-  baselineCode.getAllKeys("slam_mrpt_baseline", baselineKeys);
-  for (const auto& k : baselineKeys) EXPECT_TRUE(file.keyExists("slam_mrpt_baseline", k)) << k;
+  expectDefaultsEqualTheFile<SlamOptions>("slam");
+  expectDefaultsEqualTheFile<OdometryNoiseOptions>("odometry_noise");
+  expectDefaultsEqualTheFile<MrptBaselineOptions>("slam_mrpt_baseline");
 }
 
 TEST(SlamOptions, UnknownKeysAndOutOfRangeValuesAreErrors)
