@@ -47,12 +47,8 @@ FigureOutcome drawDetectionsFigure(const FigureContext& context)
       "Every feature of features.csv placed with the odometry pose of its step: " +
       std::to_string(features.points.size()) + " point features (blue dots) and " +
       std::to_string(features.lines.size()) +
-      " line features (green segments); odometry drift spreads them over the run. " +
-      describeWorld(context.world, context.worldUnknownBecause) + ".";
-  plot::drawScaleBar(image, transform);
-  plot::drawLegend(image, legend);
-  plot::writePng(context.outputPath(outcome.file), image);
-  outcome.figure = Figure{outcome.file, "Feature detections", caption};
+      " line features (green segments); odometry drift spreads them over the run. ";
+  finishMapFigure(image, transform, legend, context, "Feature detections", caption, outcome);
   return outcome;
 }
 

@@ -53,11 +53,7 @@ FigureOutcome drawMapFigure(const FigureContext& context)
   }
   else
     caption += "No smoothed map (smoothed_map.json missing). ";
-  caption += describeWorld(context.world, context.worldUnknownBecause) + ".";
-  plot::drawScaleBar(image, transform);
-  plot::drawLegend(image, legend);
-  plot::writePng(context.outputPath(outcome.file), image);
-  outcome.figure = Figure{outcome.file, "Landmark map", caption};
+  finishMapFigure(image, transform, legend, context, "Landmark map", caption, outcome);
   return outcome;
 }
 

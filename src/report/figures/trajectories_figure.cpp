@@ -60,11 +60,7 @@ FigureOutcome drawTrajectoriesFigure(const FigureContext& context)
     for (const auto& file : absent) caption += " " + file;
     caption += "; ";
   }
-  caption += describeWorld(context.world, context.worldUnknownBecause) + ".";
-  plot::drawScaleBar(image, transform);
-  plot::drawLegend(image, legend);
-  plot::writePng(context.outputPath(outcome.file), image);
-  outcome.figure = Figure{outcome.file, "Trajectories", caption};
+  finishMapFigure(image, transform, legend, context, "Trajectories", caption, outcome);
   return outcome;
 }
 

@@ -59,6 +59,18 @@ cv::Mat startMapFigure(const std::string& title, const WorldToPixel& transform,
   return image;
 }
 
+void finishMapFigure(cv::Mat& image, const WorldToPixel& transform,
+                     const std::vector<plot::LegendEntry>& legend, const FigureContext& context,
+                     const std::string& title, const std::string& caption,
+                     FigureOutcome& outcome)
+{
+  plot::drawScaleBar(image, transform);
+  plot::drawLegend(image, legend);
+  plot::writePng(context.outputPath(outcome.file), image);
+  outcome.figure = Figure{outcome.file, title,
+                          caption + describeWorld(context.world, context.worldUnknownBecause) + "."};
+}
+
 void drawLandmarks(cv::Mat& image, const WorldToPixel& transform,
                    const std::vector<MapLandmark>& landmarks, const cv::Scalar& colour)
 {

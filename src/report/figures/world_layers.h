@@ -7,6 +7,7 @@
 #include <sonarslam/report/true_world.h>
 #include <sonarslam/report/world_to_pixel.h>
 
+#include "figures/figures.h"
 #include "plot/legend.h"
 
 #include <opencv2/core.hpp>
@@ -31,6 +32,13 @@ void drawTrueWorld(cv::Mat& image, const WorldToPixel& transform, const TrueWorl
 /// world underneath, whose legend entries are added to `legend`.
 cv::Mat startMapFigure(const std::string& title, const WorldToPixel& transform,
                        const TrueWorld* world, std::vector<plot::LegendEntry>& legend);
+
+/// A map figure's end: scale bar and legend drawn, the true world's description appended to
+/// `caption`, the PNG written to `outcome.file`, and `outcome.figure` filled.
+void finishMapFigure(cv::Mat& image, const WorldToPixel& transform,
+                     const std::vector<plot::LegendEntry>& legend, const FigureContext& context,
+                     const std::string& title, const std::string& caption,
+                     FigureOutcome& outcome);
 /// Points as dots with their 2-sigma ellipses, lines along their extents (lines without an
 /// extent cannot be placed and are skipped).
 void drawLandmarks(cv::Mat& image, const WorldToPixel& transform,
