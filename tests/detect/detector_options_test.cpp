@@ -80,25 +80,26 @@ TEST(DetectOptions, UnknownKeysAndBadValuesAreErrorsNamingTheKey)
 
 TEST(DetectOptions, AblationConfigsSwitchOneImprovementAtATime)
 {
+  // The paper's ablation, one row per file: improvements 1 (stable intersections),
+  // 2 (window by robot displacement) and 3 (wall rejection) switched on one after the other.
+  struct Row
+  {
+    const char* file;
+    bool stable, robotWindow, wallRejection;
+  };
+  for (const Row& row : {Row{"tbf_original.ini", false, false, false},
+                         Row{"tbf_stable.ini", true, false, false},
+                         Row{"tbf_stable_window.ini", true, true, false},
+                         Row{"default.ini", true, true, true}})
+  {
+    const auto options = loadFile(row.file);
+    EXPECT_EQ(options.tbf.stableIntersections, row.stable) << row.file;
+    EXPECT_EQ(options.tbf.windowUpdate == WindowUpdateRule::RobotDisplacement, row.robotWindow)
+        << row.file;
+    EXPECT_EQ(options.wallRejection.enabled, row.wallRejection) << row.file;
+  }
   const auto original = loadFile("tbf_original.ini");
-  EXPECT_FALSE(original.tbf.stableIntersections);
-  EXPECT_EQ(original.tbf.windowUpdate, WindowUpdateRule::SensorDisplacement);
-  EXPECT_FALSE(original.wallRejection.enabled);
-
-  const auto stable = loadFile("tbf_stable.ini");
-  EXPECT_TRUE(stable.tbf.stableIntersections);
-  EXPECT_EQ(stable.tbf.windowUpdate, WindowUpdateRule::SensorDisplacement);
-  EXPECT_FALSE(stable.wallRejection.enabled);
-
-  const auto window = loadFile("tbf_stable_window.ini");
-  EXPECT_TRUE(window.tbf.stableIntersections);
-  EXPECT_EQ(window.tbf.windowUpdate, WindowUpdateRule::RobotDisplacement);
-  EXPECT_FALSE(window.wallRejection.enabled);
-
   const auto full = loadFile("default.ini");
-  EXPECT_TRUE(full.tbf.stableIntersections);
-  EXPECT_EQ(full.tbf.windowUpdate, WindowUpdateRule::RobotDisplacement);
-  EXPECT_TRUE(full.wallRejection.enabled);
   EXPECT_TRUE(full.line.enabled);
   // Everything else is shared, so a row of the ablation differs from the next in one switch.
   EXPECT_EQ(original.tbf.thetaT, full.tbf.thetaT);

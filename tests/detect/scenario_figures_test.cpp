@@ -19,6 +19,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 using namespace sonarslam;
 
@@ -60,9 +61,30 @@ eval::DetectionScore score(const std::string& scenario, const detect::DetectorOp
                                run.scenario.world());
 }
 
-eval::DetectionScore score(const std::string& scenario, const std::string& config)
+/// The score of a shipped config on a scenario, computed once: several tests compare the same
+/// runs, and a detector pass over a whole scenario is what these tests spend their time on.
+const eval::DetectionScore& score(const std::string& scenario, const std::string& config)
 {
-  return score(scenario, configNamed(config));
+  static std::map<std::string, eval::DetectionScore> scores;
+  const std::string key = scenario + "/" + config;
+  auto it = scores.find(key);
+  if (it == scores.end()) it = scores.emplace(key, score(scenario, configNamed(config))).first;
+  return it->second;
+}
+
+/// The line figures of config/default.ini on a scenario with the line fit switched to `fit`.
+const eval::LineDetectionScore& lineScore(const std::string& scenario, detect::LineFitMethod fit)
+{
+  static std::map<std::pair<std::string, int>, eval::LineDetectionScore> scores;
+  const auto key = std::make_pair(scenario, static_cast<int>(fit));
+  auto it = scores.find(key);
+  if (it == scores.end())
+  {
+    detect::DetectorOptions options = configNamed("default");
+    options.line.fit = fit;
+    it = scores.emplace(key, score(scenario, options).line).first;
+  }
+  return it->second;
 }
 }  // namespace
 
@@ -120,11 +142,8 @@ TEST(DetectScenario, LinePrecisionAndTheTangentFitBeatsTheCentreline)
 {
   for (const std::string scenario : {"poles", "home_like"})
   {
-    detect::DetectorOptions options = configNamed("default");
-    options.line.fit = detect::LineFitMethod::Tangent;
-    const auto tangent = score(scenario, options).line;
-    options.line.fit = detect::LineFitMethod::Centerline;
-    const auto centreline = score(scenario, options).line;
+    const auto& tangent = lineScore(scenario, detect::LineFitMethod::Tangent);
+    const auto& centreline = lineScore(scenario, detect::LineFitMethod::Centerline);
     // Goal: line precision >= 0.9 (measured 0.97 on poles, 0.98 on home_like).
     EXPECT_GE(tangent.precision, 0.9) << scenario;
     // Goal: the tangent fit's offset error below the centreline's (measured 6 mm vs 65-74
@@ -141,11 +160,8 @@ TEST(DetectScenario, HybridLineFitKeepsPrecisionWithTheCentrelinesAngles)
 {
   for (const std::string scenario : {"poles", "home_like"})
   {
-    detect::DetectorOptions options = configNamed("default");
-    options.line.fit = detect::LineFitMethod::Tangent;
-    const auto tangent = score(scenario, options).line;
-    options.line.fit = detect::LineFitMethod::Hybrid;
-    const auto hybrid = score(scenario, options).line;
+    const auto& tangent = lineScore(scenario, detect::LineFitMethod::Tangent);
+    const auto& hybrid = lineScore(scenario, detect::LineFitMethod::Hybrid);
     // Measured: precision 0.97 / 0.93, angle RMSE 1.5 / 1.3 deg (tangent 2.5 / 2.4), offset
     // RMSE 6 / 8 mm, and more correct lines than the tangent fit (it keeps the triplets whose
     // noisy tangent direction strays more than 5 degrees from the middle beam).
