@@ -6,13 +6,7 @@
 #   tools/comparison_table.sh [BUILD_DIR]      (default: build)
 set -euo pipefail
 
-repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${1:-$repo/build}"
-sonarslam="$build/bin/sonarslam"
-[[ -x "$sonarslam" ]] || { echo "comparison_table.sh: $sonarslam not built" >&2; exit 2; }
-command -v jq >/dev/null || { echo "comparison_table.sh: needs jq" >&2; exit 2; }
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
 
 # jq filters: millimetres and degrees of the final pose error, ATE in mm.
 fpe() { jq -r "[.final_pose_error.$1 | .x_mm, .y_mm, .theta_deg] | map(. * 10 | round / 10) | \"\(.[0]) / \(.[1]) / \(.[2])\"" "$2"; }

@@ -11,14 +11,8 @@
 # which scores against the scenario embedded in the rawlog.
 set -euo pipefail
 
-repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${1:-$repo/build}"
-sonarslam="$build/bin/sonarslam"
-[[ -x "$sonarslam" ]] || { echo "detection_table.sh: $sonarslam not built" >&2; exit 2; }
-command -v jq >/dev/null || { echo "detection_table.sh: needs jq" >&2; exit 2; }
+source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
 
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
 
 # Configs equal to default.ini but with the line fit switched: default.ini is the only
 # source of the values, so the line rows differ in the fit alone.

@@ -12,19 +12,13 @@
 # the ablations change only use_lines / use_points in a copy of default.ini.
 set -euo pipefail
 
-repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build="${1:-$repo/build}"
+source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
 seeds="${2:-10}"
 first_seed="${3:-1}"
 last_seed=$((first_seed + seeds - 1))
-sonarslam="$build/bin/sonarslam"
-[[ -x "$sonarslam" ]] || { echo "slam_tables.sh: $sonarslam not built" >&2; exit 2; }
-command -v jq >/dev/null || { echo "slam_tables.sh: needs jq" >&2; exit 2; }
 (( seeds >= 1 )) || { echo "slam_tables.sh: SEEDS must be at least 1" >&2; exit 2; }
 (( first_seed >= 1 )) || { echo "slam_tables.sh: FIRST_SEED must be at least 1" >&2; exit 2; }
 
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
 default_ini="$repo/config/default.ini"
 sed 's/^use_lines = true$/use_lines = false/' "$default_ini" > "$work/lines_off.ini"
 sed 's/^use_points = true$/use_points = false/' "$default_ini" > "$work/points_off.ini"
