@@ -86,8 +86,10 @@ double FiringSchedule::latestFiring(std::size_t index, double time) const
   const double first = origin_ + slot_.at(index);
   const double cycles = std::floor((time - first) / cycle_);
   double fired = first + cycles * cycle_;
-  // Guard the floor against rounding: the answer must not lie after `time`.
+  // Guard the floor against rounding both ways: the answer must not lie after `time`, nor a
+  // whole cycle before it (a ping at `time` itself when the quotient rounds just below).
   if (fired > time) fired -= cycle_;
+  else if (fired + cycle_ <= time) fired += cycle_;
   return fired;
 }
 

@@ -28,6 +28,10 @@ void PhysicsOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& sou
                      {"zero", "max_range"}) == "zero"
                ? NoEchoConvention::Zero
                : NoEchoConvention::MaxRange;
+  clipRange = in.real("clip_range", clipRange, 0.0, 1e4);
+  diffuseMaxRange = in.real("diffuse_max_range", diffuseMaxRange, 0.0, 1e4);
+  diffuseIncidenceExponent =
+      in.real("diffuse_incidence_exponent", diffuseIncidenceExponent, 0.0, 10.0);
   in.rejectUnknownKeys();
 }
 
@@ -50,6 +54,9 @@ void PhysicsOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "ghost_probability", ghostProbability);
   target.write(section, "no_echo",
                std::string(noEcho == NoEchoConvention::Zero ? "zero" : "max_range"));
+  target.write(section, "clip_range", clipRange);
+  target.write(section, "diffuse_max_range", diffuseMaxRange);
+  target.write(section, "diffuse_incidence_exponent", diffuseIncidenceExponent);
 }
 
 }  // namespace sonarslam::sim

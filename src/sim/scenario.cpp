@@ -18,7 +18,7 @@ namespace
 {
 // Sections every scenario has, may have, and the prefixes of world objects.
 const std::set<std::string> kRequiredSections = {"scenario", "ring", "path"};
-const std::set<std::string> kOptionalSections = {"physics", "odometry"};
+const std::set<std::string> kOptionalSections = {"physics", "odometry", "ring_timing"};
 const std::vector<std::string> kObjectPrefixes = {"wall ", "box ", "pole "};
 
 std::string stem(const std::string& path)
@@ -164,7 +164,8 @@ void checkSections(const std::vector<std::string>& sections)
     for (const auto& prefix : kObjectPrefixes) isObject = isObject || startsWith(section, prefix);
     if (!isObject)
       throw ConfigError("unknown section [" + section +
-                        "] (known: [scenario], [ring], [path], [physics], [odometry], "
+                        "] (known: [scenario], [ring], [ring_timing], [path], [physics], "
+                        "[odometry], "
                         "[wall NAME], [box NAME], [pole NAME])");
   }
   if (!missing.empty()) throw ConfigError("missing section [" + *missing.begin() + "]");
@@ -206,7 +207,11 @@ Scenario Scenario::fromText(const std::string& text, const std::string& sourceNa
     PhysicsOptions physics;
     physics.loadFromConfigFile(config, "physics");
     scenario.physics_ = std::make_shared<const SonarPhysics>(
-        physics, scenario.ring_->minRange(), scenario.ring_->maxRange());
+        physics, scenario.ring_->minRange(), scenario.ring_->maxRange(),
+        scenario.ring_->aperture());
+    scenario.ringTiming_.loadFromConfigFile(config, "ring_timing");
+    // Checks ping_order against the ring now (a ConfigError naming the key), not when run.
+    FiringSchedule(scenario.ringTiming_, *scenario.ring_, scenario.startTime_);
     scenario.odometry_.loadFromConfigFile(config, "odometry");
     scenario.path_.loadFromConfigFile(config, "path");
     WaypointPath{scenario.path_};  // rejects zero-length legs now rather than when run

@@ -42,11 +42,14 @@ bool facesAllowView(const World& world, const PointReflector& reflector, const P
 }
 }  // namespace
 
-SonarPhysics::SonarPhysics(PhysicsOptions options, double minRange, double maxRange)
-    : options_(std::move(options)), minRange_(minRange), maxRange_(maxRange)
+SonarPhysics::SonarPhysics(PhysicsOptions options, double minRange, double maxRange,
+                           double aperture)
+    : options_(std::move(options)), minRange_(minRange), maxRange_(maxRange), aperture_(aperture)
 {
   if (!(minRange_ >= 0 && maxRange_ > minRange_))
     throw std::invalid_argument("sonar physics needs 0 <= min range < max range");
+  if (!(aperture_ > 0 && aperture_ < kPi))
+    throw std::invalid_argument("sonar physics needs a beam aperture in (0, 180) degrees");
 }
 
 double SonarPhysics::onAxisMaxRange(EchoSource source, double poleRadius) const
@@ -54,6 +57,7 @@ double SonarPhysics::onAxisMaxRange(EchoSource source, double poleRadius) const
   switch (source)
   {
     case EchoSource::Wall: return options_.wallMaxRange;
+    case EchoSource::DiffuseWall: return options_.diffuseMaxRange;
     case EchoSource::ConcaveCorner: return options_.concaveCornerMaxRange;
     case EchoSource::ConvexEdge: return options_.convexEdgeMaxRange;
     case EchoSource::Pole:
@@ -100,6 +104,52 @@ std::optional<Echo> SonarPhysics::wallEcho(const World& world, const Point2& at,
   return Echo{distance, EchoSource::Wall, face};
 }
 
+double SonarPhysics::diffuseStrength(double range, double offAxis, double incidence) const
+{
+  if (options_.diffuseMaxRange <= 0) return 0.0;
+  const double cosine = std::max(0.0, std::cos(incidence));
+  return relativeStrength(EchoSource::DiffuseWall, range, offAxis) *
+         std::pow(cosine, options_.diffuseIncidenceExponent);
+}
+
+std::optional<Echo> SonarPhysics::diffuseEcho(const World& world, const Point2& at,
+                                              double heading, std::size_t face) const
+{
+  const Wall& wall = world.walls()[face];
+  if (wall.signedDistance(at) <= 0) return std::nullopt;
+  // The part of the face inside the cone: P(u) = from + u (to - from) with both cone edges
+  // on the proper side, each a linear condition in u.
+  const double half = 0.5 * aperture_;
+  const Point2 edgeRight = headingVector(heading - half), edgeLeft = headingVector(heading + half);
+  const Point2 a = wall.from - at, ab = wall.to - wall.from;
+  double lo = 0.0, hi = 1.0;
+  // Keeps the u with c0 + c1 u >= 0 in [lo, hi].
+  auto keep = [&lo, &hi](double c0, double c1) {
+    if (std::abs(c1) < kParallel)
+    {
+      if (c0 < 0) hi = -1.0;
+      return;
+    }
+    const double u = -c0 / c1;
+    if (c1 > 0) lo = std::max(lo, u);
+    else hi = std::min(hi, u);
+  };
+  keep(cross(edgeRight, a), cross(edgeRight, ab));  // left of the right edge
+  keep(cross(a, edgeLeft), cross(ab, edgeLeft));    // right of the left edge
+  if (lo > hi) return std::nullopt;
+  // The nearest point of that part: distance is convex along the face, so clamp the foot.
+  const double foot = -dot(a, ab) / dot(ab, ab);
+  const Point2 p = wall.from + ab * std::clamp(foot, lo, hi);
+  const double range = norm(p - at);
+  if (range <= 0 || !inRangeWindow(range)) return std::nullopt;
+  const double offAxis = angleDifference(bearing(at, p), heading);
+  if (std::abs(offAxis) > half + 1e-9) return std::nullopt;  // the wedge behind the apex
+  const double cosIncidence = std::clamp(dot((at - p) / range, wall.frontNormal()), 0.0, 1.0);
+  if (diffuseStrength(range, offAxis, std::acos(cosIncidence)) < 1) return std::nullopt;
+  if (world.pathBlocked(at, p, {face}, World::npos)) return std::nullopt;
+  return Echo{range, EchoSource::DiffuseWall, face};
+}
+
 std::optional<Echo> SonarPhysics::pointEcho(const World& world, const Point2& at, double heading,
                                             std::size_t index) const
 {
@@ -131,8 +181,12 @@ std::optional<Echo> SonarPhysics::firstEcho(const World& world, const Pose2& sen
   auto keepEarliest = [&first](const std::optional<Echo>& candidate) {
     if (candidate && (!first || candidate->range < first->range)) first = candidate;
   };
+  const bool diffuse = options_.diffuseMaxRange > 0;
   for (std::size_t f = 0; f < world.walls().size(); ++f)
-    keepEarliest(wallEcho(world, at, heading, f));
+  {
+    const auto specular = wallEcho(world, at, heading, f);
+    keepEarliest(specular || !diffuse ? specular : diffuseEcho(world, at, heading, f));
+  }
   for (std::size_t r = 0; r < world.pointReflectors().size(); ++r)
     keepEarliest(pointEcho(world, at, heading, r));
   return first;
@@ -190,6 +244,8 @@ std::optional<double> SonarPhysics::echoRange(const World& world, const Pose2& s
   // maximum would read back as "no echo" under the max-range convention).
   if (range && *range >= maxRange_) return std::nullopt;
   if (range && *range < minRange_) range = minRange_;
+  // The driver's clip: what it reports above clip_range means "no echo" (RosAria: 5 m).
+  if (range && options_.clipRange > 0 && *range > options_.clipRange) return std::nullopt;
   return range;
 }
 

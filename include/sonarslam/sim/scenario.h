@@ -32,6 +32,12 @@
 ///     min_range = 0.15
 ///     max_range = 10.7
 ///
+///     ; Optional: when each transducer fires (RingTimingOptions, core/ring_timing.h). The
+///     ; default fires the whole ring at every step; sequential pings one sensor after another
+///     ; from start_time on, and each step reports every sensor's latest ping.
+///     [ring_timing]
+///     firing = simultaneous
+///
 ///     ; Optional: PhysicsOptions (physics_options.h) and OdometryOptions (odometry_model.h).
 ///     [physics]
 ///     [odometry]
@@ -56,6 +62,7 @@
 ///     centre = 2.5 2.0
 ///     radius = 0.025
 
+#include <sonarslam/core/ring_timing.h>
 #include <sonarslam/core/sonar_ring.h>
 #include <sonarslam/sim/odometry_model.h>
 #include <sonarslam/sim/sonar_physics.h>
@@ -95,6 +102,9 @@ class Scenario
   const SonarPhysics& physics() const { return *physics_; }
   const PathOptions& path() const { return path_; }
   const OdometryOptions& odometry() const { return odometry_; }
+  /// The optional [ring_timing] section (simultaneous firing when absent), checked against
+  /// the ring.
+  const RingTimingOptions& ringTiming() const { return ringTiming_; }
 
   std::uint64_t defaultSeed() const { return seed_; }
   double startTime() const { return startTime_; }  ///< Seconds since the Unix epoch.
@@ -111,6 +121,7 @@ class Scenario
   std::shared_ptr<const SonarPhysics> physics_;
   PathOptions path_;
   OdometryOptions odometry_;
+  RingTimingOptions ringTiming_;
   std::uint64_t seed_ = 1;
   double startTime_ = 0, rateHz_ = 10;
   std::size_t steps_ = 0;

@@ -12,8 +12,13 @@ class Scenario;
 
 /// Simulates every step of `scenario`: step i at time start_time + i / rate_hz holds the true
 /// pose, the odometry pose (starting at the true start pose and drifting with the odometry
-/// error model) and the ring's readings at the true pose (nothing = no echo). The same seed
-/// gives the same steps, bit for bit; odometry and sonar draw from separate random streams.
+/// error model) and the ring's readings (nothing = no echo). With simultaneous firing (the
+/// default [ring_timing]) the whole ring fires at the step's true pose. With sequential firing
+/// each sensor pings at its schedule times (FiringSchedule with origin start_time), from the
+/// true pose at that time, and each step reports every sensor's latest ping at or before the
+/// step's time, repeated unchanged while no new ping came (as ARIA/RosAria do); before its
+/// first ping a sensor reports no echo. The same seed gives the same steps, bit for bit;
+/// odometry and sonar draw from separate random streams, the sonar's in firing order.
 std::vector<Step> simulate(const Scenario& scenario, std::uint64_t seed);
 
 }  // namespace sonarslam::sim
