@@ -48,7 +48,8 @@ TEST_P(DatasetsRegenerate, CommittedRawlogIsWhatItsScenarioAndSeedProduce)
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryScenario, DatasetsRegenerate,
-                         ::testing::Values("poles", "home_like", "pioneer_corridor"));
+                         ::testing::Values("poles", "home_like", "pioneer_corridor",
+                                           "pioneer_office"));
 
 TEST(CliSimulate, ActionSensoryFrameFormatAndSeedOverride)
 {
