@@ -69,6 +69,33 @@ double OptionReader::real(const std::string& key, double defaultValue, double mi
   return value;
 }
 
+std::optional<double> OptionReader::realOrAuto(const std::string& key,
+                                              std::optional<double> defaultValue, double min,
+                                              double max)
+{
+  known_.insert(key);
+  if (present(key) ? lowercase(raw(key)) == "auto" : !defaultValue) return std::nullopt;
+  return real(key, defaultValue.value_or(min), min, max);
+}
+
+std::optional<double> OptionReader::degreesOrAuto(const std::string& key,
+                                                 std::optional<double> defaultRad,
+                                                 double minDeg, double maxDeg)
+{
+  const auto deg = realOrAuto(
+      key, defaultRad ? std::optional<double>(*defaultRad * 180.0 / M_PI) : std::nullopt,
+      minDeg, maxDeg);
+  return deg ? std::optional<double>(*deg * M_PI / 180.0) : std::nullopt;
+}
+
+std::string degreesOrAutoText(std::optional<double> radians)
+{
+  if (!radians) return "auto";
+  std::ostringstream text;
+  text << *radians * 180.0 / M_PI;
+  return text.str();
+}
+
 int OptionReader::integer(const std::string& key, int defaultValue, int min, int max)
 {
   const double value = real(key, defaultValue, min, max);

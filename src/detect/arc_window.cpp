@@ -1,5 +1,6 @@
 #include <sonarslam/detect/arc_window.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -14,40 +15,65 @@ SlidingArcWindow::SlidingArcWindow(std::size_t capacity, WindowUpdateRule rule,
     throw std::invalid_argument("sliding arc window displacement threshold must be >= 0");
 }
 
-void SlidingArcWindow::clear() { entries_.clear(); }
+void SlidingArcWindow::clear() { slots_.clear(); }
 
-bool SlidingArcWindow::movedEnough(const WindowEntry& entry) const
+std::vector<WindowArc> SlidingArcWindow::arcsOf(std::size_t sensor) const
 {
-  if (entries_.empty()) return true;
-  const WindowEntry& newest = entries_.back();
+  std::vector<WindowArc> arcs;
+  forEachArc([&](const WindowArc& arc) {
+    if (arc.sensor == sensor) arcs.push_back(arc);
+  });
+  return arcs;
+}
+
+std::size_t SlidingArcWindow::size() const
+{
+  std::size_t total = 0;
+  for (const Slot& slot : slots_) total += slot.arcs.size();
+  return total;
+}
+
+bool SlidingArcWindow::startsSlot(const Pose2& robot, const std::vector<WindowArc>& arcs) const
+{
+  if (slots_.empty()) return true;
   if (rule_ == WindowUpdateRule::RobotDisplacement)
-    return std::hypot(entry.robotPose.x - newestAnchor_.x, entry.robotPose.y - newestAnchor_.y) >
+    return std::hypot(robot.x - slots_.back().anchor.x, robot.y - slots_.back().anchor.y) >
            minDisplacement_;
-  if (entry.sensorPositions.size() != newest.sensorPositions.size())
-    throw std::invalid_argument("sliding arc window: scans with different ring sizes");
-  for (std::size_t i = 0; i < entry.sensorPositions.size(); ++i)
+  // Equation 2, per transducer: has one of them moved d_t since its newest stored arc?
+  for (const WindowArc& arc : arcs)
   {
-    const Point2 &now = entry.sensorPositions[i], &then = newest.sensorPositions[i];
-    if (std::hypot(now.x - then.x, now.y - then.y) > minDisplacement_) return true;
+    const WindowArc* newest = nullptr;
+    for (auto slot = slots_.rbegin(); slot != slots_.rend() && !newest; ++slot)
+      for (const WindowArc& stored : slot->arcs)
+        if (stored.sensor == arc.sensor) newest = &stored;
+    if (!newest || std::hypot(arc.arc.centre.x - newest->arc.centre.x,
+                              arc.arc.centre.y - newest->arc.centre.y) > minDisplacement_)
+      return true;
   }
   return false;
 }
 
-SlidingArcWindow::Update SlidingArcWindow::update(WindowEntry entry)
+SlidingArcWindow::Update SlidingArcWindow::update(const Pose2& robot,
+                                                  const std::vector<WindowArc>& arcs)
 {
-  if (movedEnough(entry))
+  if (startsSlot(robot, arcs))
   {
-    newestAnchor_ = {entry.robotPose.x, entry.robotPose.y};
-    entries_.push_back(std::move(entry));
-    if (entries_.size() > capacity_) entries_.pop_front();
+    slots_.push_back({arcs, {robot.x, robot.y}});
+    if (slots_.size() > capacity_) slots_.pop_front();
     return Update::Appended;
   }
-  if (rule_ == WindowUpdateRule::RobotDisplacement)
+  if (rule_ == WindowUpdateRule::SensorDisplacement) return Update::Discarded;
+  std::vector<WindowArc>& newest = slots_.back().arcs;
+  for (const WindowArc& arc : arcs)
   {
-    entries_.back() = std::move(entry);
-    return Update::ReplacedNewest;
+    auto same = std::find_if(newest.begin(), newest.end(),
+                             [&](const WindowArc& a) { return a.sensor == arc.sensor; });
+    if (same == newest.end())
+      newest.push_back(arc);
+    else
+      *same = arc;
   }
-  return Update::Discarded;
+  return Update::ReplacedNewest;
 }
 
 }  // namespace sonarslam::detect

@@ -7,21 +7,28 @@ namespace sonarslam::detect
 DetectorOptions DetectorOptions::fromConfig(const mrpt::config::CConfigFileBase& config)
 {
   DetectorOptions options;
+  options.ringTiming.loadFromConfigFile(config, "ring_timing");
+  options.input.loadFromConfigFile(config, "input");
   options.tbf.loadFromConfigFile(config, "tbf");
   options.wallRejection.loadFromConfigFile(config, "wall_rejection");
   options.line.loadFromConfigFile(config, "line_detector");
+  options.motionLines.loadFromConfigFile(config, "motion_lines");
   return options;
 }
 
 void DetectorOptions::saveTo(mrpt::config::CConfigFileBase& config) const
 {
+  ringTiming.saveToConfigFile(config, "ring_timing");
+  input.saveToConfigFile(config, "input");
   tbf.saveToConfigFile(config, "tbf");
   wallRejection.saveToConfigFile(config, "wall_rejection");
   line.saveToConfigFile(config, "line_detector");
+  motionLines.saveToConfigFile(config, "motion_lines");
 }
 
 FeatureDetector::FeatureDetector(const DetectorOptions& options)
-    : points_(options.tbf, options.wallRejection), lines_(options.line)
+    : timeline_(options.ringTiming, options.input), points_(options.tbf, options.wallRejection), lines_(options.line),
+      motionLines_(options.motionLines, options.line.wallLobe)
 {
 }
 
@@ -31,8 +38,24 @@ StepFeatures FeatureDetector::process(const Step& step)
   features.step = step.index;
   features.time = step.time;
   features.odometry = step.odometry;
-  features.points = points_.process(step.odometry, step.scan, step.index);
-  features.lines = lines_.detect(step.scan);
+  const StepReadings readings = timeline_.next(step);
+  features.freshReadings = readings.fresh.size() - readings.repeated;
+  features.repeatedReadings = readings.repeated;
+  features.points = points_.process(step.odometry, step.scan, readings.echoes);
+  features.lines = lines_.detect(step.odometry, step.scan, readings);
+  // Motion lines where the triplet detector cannot see a wall, and never from readings that
+  // already made a triplet line.
+  const SonarRing& ring = *step.scan.ring;
+  std::vector<bool> skip(ring.size(), false);
+  if (!motionLines_.options().allSensors)
+    for (const SonarRing::Triplet& triplet : ring.adjacentTriplets())
+      if (lines_.normalTolerance(ring, triplet)) skip[triplet.middle] = true;
+  if (motionLines_.options().skipTripletReadings)
+    for (const LineFeature& line : features.lines)
+      skip[line.clockwiseSensor] = skip[line.middleSensor] =
+          skip[line.counterClockwiseSensor] = true;
+  for (LineFeature& line : motionLines_.process(step.odometry, readings, skip))
+    features.lines.push_back(line);
   return features;
 }
 

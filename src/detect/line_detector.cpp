@@ -5,6 +5,7 @@
 #include <mrpt/config/CConfigFileBase.h>
 
 #include <boost/math/distributions/chi_squared.hpp>
+#include <algorithm>
 #include <cmath>
 
 namespace sonarslam::detect
@@ -46,11 +47,12 @@ void LineDetectorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase
   OptionReader in(config, section);
   enabled = in.flag("enabled", enabled);
   fit = fitNamed(in.choice("fit", fitName(fit), {"centerline", "tangent", "hybrid"}));
-  beamAperture = degToRad(in.real("beam_aperture_deg", radToDeg(beamAperture), 1.0, 90.0));
+  beamAperture = in.degreesOrAuto("beam_aperture_deg", beamAperture, 1.0, 90.0);
   similarity.absolute = in.real("range_tolerance_m", similarity.absolute, 0.0, 10.0);
   similarity.fraction = in.real("range_tolerance_fraction", similarity.fraction, 0.0, 1.0);
+  wallLobe = degToRad(in.real("wall_lobe_deg", radToDeg(wallLobe), 1.0, 90.0));
   maxNormalDeviation =
-      degToRad(in.real("max_normal_deviation_deg", radToDeg(maxNormalDeviation), 0.0, 90.0));
+      in.degreesOrAuto("max_normal_deviation_deg", maxNormalDeviation, 0.0, 90.0);
   rangeStd = in.real("range_std_m", rangeStd, 1e-4, 10.0);
   rangeStdFraction = in.real("range_std_fraction", rangeStdFraction, 0.0, 1.0);
   residualChi2Probability =
@@ -63,10 +65,11 @@ void LineDetectorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config
 {
   config.write(section, "enabled", enabled);
   config.write(section, "fit", std::string(fitName(fit)));
-  config.write(section, "beam_aperture_deg", radToDeg(beamAperture));
+  config.write(section, "beam_aperture_deg", degreesOrAutoText(beamAperture));
   config.write(section, "range_tolerance_m", similarity.absolute);
   config.write(section, "range_tolerance_fraction", similarity.fraction);
-  config.write(section, "max_normal_deviation_deg", radToDeg(maxNormalDeviation));
+  config.write(section, "wall_lobe_deg", radToDeg(wallLobe));
+  config.write(section, "max_normal_deviation_deg", degreesOrAutoText(maxNormalDeviation));
   config.write(section, "range_std_m", rangeStd);
   config.write(section, "range_std_fraction", rangeStdFraction);
   config.write(section, "residual_chi2_probability", residualChi2Probability);
@@ -74,25 +77,47 @@ void LineDetectorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config
 
 LineDetector::LineDetector(const LineDetectorOptions& options) : options_(options) {}
 
+std::optional<double> LineDetector::normalTolerance(const SonarRing& ring,
+                                                    const SonarRing::Triplet& triplet) const
+{
+  if (options_.maxNormalDeviation) return options_.maxNormalDeviation;
+  const double middle = ring.sensor(triplet.middle).onRobot.phi;
+  const double gap =
+      std::max(std::abs(angleDifference(ring.sensor(triplet.clockwise).onRobot.phi, middle)),
+               std::abs(angleDifference(ring.sensor(triplet.counterClockwise).onRobot.phi, middle)));
+  if (gap >= options_.wallLobe) return std::nullopt;
+  return options_.wallLobe - gap;
+}
+
 std::optional<LineFeature> LineDetector::lineFromTriplet(const SonarRing& ring,
                                                          const SimilarTriplet& triplet) const
 {
-  const std::size_t sensors[3] = {triplet.sensors.clockwise, triplet.sensors.middle,
-                                  triplet.sensors.counterClockwise};
+  const Pose2 mounts[3] = {ring.sensor(triplet.sensors.clockwise).onRobot,
+                           ring.sensor(triplet.sensors.middle).onRobot,
+                           ring.sensor(triplet.sensors.counterClockwise).onRobot};
+  return fitTriplet(ring, triplet, mounts);
+}
+
+std::optional<LineFeature> LineDetector::fitTriplet(const SonarRing& ring,
+                                                    const SimilarTriplet& triplet,
+                                                    const Pose2 transducers[3]) const
+{
+  const auto tolerance = normalTolerance(ring, triplet.sensors);
+  if (!tolerance) return std::nullopt;
   const double ranges[3] = {triplet.clockwiseRange, triplet.middleRange,
                             triplet.counterClockwiseRange};
   std::vector<Point2> centres, axisPoints;
   std::vector<double> radii, sigmas;
   for (int k = 0; k < 3; ++k)
   {
-    const Pose2& mount = ring.sensor(sensors[k]).onRobot;
+    const Pose2& mount = transducers[k];
     centres.push_back({mount.x, mount.y});
     axisPoints.push_back(
         {mount.x + ranges[k] * std::cos(mount.phi), mount.y + ranges[k] * std::sin(mount.phi)});
     radii.push_back(ranges[k]);
     sigmas.push_back(options_.rangeStd + options_.rangeStdFraction * ranges[k]);
   }
-  const Pose2& middle = ring.sensor(triplet.sensors.middle).onRobot;
+  const Pose2& middle = transducers[1];
   std::optional<FittedLine> fitted;
   switch (options_.fit)
   {
@@ -103,10 +128,9 @@ std::optional<LineFeature> LineDetector::lineFromTriplet(const SonarRing& ring,
     case LineFitMethod::Hybrid: fitted = fitLineHybrid(axisPoints, centres, radii, sigmas); break;
   }
   if (!fitted || !residualsAcceptable(*fitted, options_)) return std::nullopt;
-  if (std::abs(angleDifference(fitted->alpha, middle.phi)) > options_.maxNormalDeviation)
-    return std::nullopt;
+  if (std::abs(angleDifference(fitted->alpha, middle.phi)) > *tolerance) return std::nullopt;
   const Point2 middleCentre{middle.x, middle.y};
-  const double halfAperture = 0.5 * options_.beamAperture;
+  const double halfAperture = 0.5 * options_.beamAperture.value_or(ring.aperture());
   const auto endA = rayMeetsLine(middleCentre, middle.phi - halfAperture, fitted->rho,
                                  fitted->alpha);
   const auto endB = rayMeetsLine(middleCentre, middle.phi + halfAperture, fitted->rho,
@@ -133,6 +157,29 @@ std::vector<LineFeature> LineDetector::detect(const SonarScan& scan) const
   {
     if (!triplet.middleIsShortest()) continue;
     if (auto line = lineFromTriplet(*scan.ring, triplet)) lines.push_back(*line);
+  }
+  return lines;
+}
+
+std::vector<LineFeature> LineDetector::detect(const Pose2& odometry, const SonarScan& scan,
+                                              const StepReadings& readings) const
+{
+  checkScan(scan, "LineDetector");
+  std::vector<LineFeature> lines;
+  if (!options_.enabled) return lines;
+  for (const SimilarTriplet& triplet : similarTriplets(scan, options_.similarity))
+  {
+    if (!triplet.middleIsShortest() || !readings.fresh.at(triplet.sensors.middle)) continue;
+    const std::size_t sensors[3] = {triplet.sensors.clockwise, triplet.sensors.middle,
+                                    triplet.sensors.counterClockwise};
+    Pose2 transducers[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      const auto& reading = readings.latest.at(sensors[k]);
+      transducers[k] = reading ? between(odometry, reading->transducer)
+                               : scan.ring->sensor(sensors[k]).onRobot;
+    }
+    if (auto line = fitTriplet(*scan.ring, triplet, transducers)) lines.push_back(*line);
   }
   return lines;
 }

@@ -17,6 +17,22 @@ SonarScan ObservationScanner::scan(const mrpt::obs::CObservationRange& observati
   return scanFromObservation(observation, ring_);
 }
 
+SonarObservationProcessor::SonarObservationProcessor(const DetectorOptions& options)
+    : detector_(options)
+{
+}
+
+StepFeatures SonarObservationProcessor::process(const mrpt::obs::CObservationRange& observation,
+                                                const mrpt::poses::CPose2D& odometry)
+{
+  Step step;
+  step.index = processed_++;
+  step.time = mrpt::Clock::toDouble(observation.timestamp);
+  step.odometry = odometry.asTPose();
+  step.scan = scanner_.scan(observation);
+  return detector_.process(step);
+}
+
 TbfObservationProcessor::TbfObservationProcessor(const TbfOptions& tbf,
                                                  const WallRejectionOptions& wallRejection)
     : detector_(tbf, wallRejection)

@@ -22,7 +22,7 @@ void TbfOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
                                     const std::string& section)
 {
   OptionReader in(config, section);
-  arcAperture = degToRad(in.real("arc_aperture_deg", radToDeg(arcAperture), 1.0, 90.0));
+  arcAperture = in.degreesOrAuto("arc_aperture_deg", arcAperture, 1.0, 90.0);
   windowSize = in.integer("window_size", windowSize, 1, 1000);
   windowUpdate = in.choice("window_update", windowRuleName(windowUpdate), {"robot", "sensor"}) ==
                          "robot"
@@ -46,7 +46,7 @@ void TbfOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
 void TbfOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config,
                                   const std::string& section) const
 {
-  config.write(section, "arc_aperture_deg", radToDeg(arcAperture));
+  config.write(section, "arc_aperture_deg", degreesOrAutoText(arcAperture));
   config.write(section, "window_size", windowSize);
   config.write(section, "window_update", std::string(windowRuleName(windowUpdate)));
   config.write(section, "min_displacement_m", minDisplacement);

@@ -32,36 +32,19 @@ PointFeature toRobotFrame(const Pose2& robotPose, const Point2& worldPosition,
   return feature;
 }
 
-WindowEntry TbfPointDetector::makeEntry(const Pose2& odometry, const SonarScan& scan,
-                                        std::size_t step) const
+std::vector<bool> TbfPointDetector::wallReadings(const SonarScan& scan) const
 {
   checkScan(scan, "TbfPointDetector");
-  const SonarRing& ring = *scan.ring;
-  std::vector<bool> onWall(ring.size(), false);
-  if (wallRejection_.enabled)
+  std::vector<bool> onWall(scan.ring->size(), false);
+  if (!wallRejection_.enabled) return onWall;
+  onWall = readingsInSimilarTriplets(scan, wallRejection_.similarity);
+  if (wallRejection_.parallelPairs)
   {
-    onWall = readingsInSimilarTriplets(scan, wallRejection_.similarity);
-    if (wallRejection_.parallelPairs)
-    {
-      const auto paired = readingsInParallelPairs(scan, wallRejection_.similarity,
-                                                  wallRejection_.parallelPairMaxHeadingGap);
-      for (std::size_t i = 0; i < ring.size(); ++i) onWall[i] = onWall[i] || paired[i];
-    }
+    const auto paired = readingsInParallelPairs(scan, wallRejection_.similarity,
+                                                wallRejection_.parallelPairMaxHeadingGap);
+    for (std::size_t i = 0; i < onWall.size(); ++i) onWall[i] = onWall[i] || paired[i];
   }
-  WindowEntry entry;
-  entry.step = step;
-  entry.robotPose = odometry;
-  entry.arcs.resize(ring.size());
-  for (std::size_t i = 0; i < ring.size(); ++i)
-  {
-    const Pose2 sensor = compose(odometry, ring.sensor(i).onRobot);
-    entry.sensorPositions.push_back({sensor.x, sensor.y});
-    if (!scan.ranges.at(i) || onWall[i]) continue;
-    SonarArc arc = makeArc(odometry, ring, i, *scan.ranges[i]);
-    arc.halfAperture = 0.5 * tbf_.arcAperture;
-    entry.arcs[i] = arc;
-  }
-  return entry;
+  return onWall;
 }
 
 std::optional<PointFeature> TbfPointDetector::featureFromReading(const SonarArc& current,
@@ -69,17 +52,14 @@ std::optional<PointFeature> TbfPointDetector::featureFromReading(const SonarArc&
 {
   std::vector<Point2> points;
   std::vector<const SonarArc*> partners;
-  for (const WindowEntry& entry : window_.entries())
-    for (const auto& past : entry.arcs)
+  window_.forEachArc([&](const WindowArc& past) {
+    for (const ArcIntersection& crossing : intersectArcs(current, past.arc))
     {
-      if (!past) continue;
-      for (const ArcIntersection& crossing : intersectArcs(current, *past))
-      {
-        if (tbf_.stableIntersections && !(crossing.angle > tbf_.thetaT)) continue;
-        points.push_back(crossing.point);
-        partners.push_back(&*past);
-      }
+      if (tbf_.stableIntersections && !(crossing.angle > tbf_.thetaT)) continue;
+      points.push_back(crossing.point);
+      partners.push_back(&past.arc);
     }
+  });
   const std::vector<std::size_t> cluster = largestCluster(points, tbf_.clusterGate);
   if (cluster.size() < static_cast<std::size_t>(tbf_.minIntersections)) return std::nullopt;
 
@@ -107,12 +87,29 @@ std::optional<PointFeature> TbfPointDetector::featureFromReading(const SonarArc&
 std::vector<PointFeature> TbfPointDetector::process(const Pose2& odometry, const SonarScan& scan,
                                                     std::size_t step)
 {
-  WindowEntry entry = makeEntry(odometry, scan, step);
-  std::vector<PointFeature> found;  // odometry frame
-  for (std::size_t i = 0; i < entry.arcs.size(); ++i)
+  return process(odometry, scan, simultaneousReadings(odometry, scan, step));
+}
+
+std::vector<PointFeature> TbfPointDetector::process(const Pose2& odometry, const SonarScan& scan,
+                                                    const std::vector<SonarReading>& readings)
+{
+  const std::vector<bool> onWall = wallReadings(scan);
+  std::vector<WindowArc> arcs;
+  for (const SonarReading& reading : readings)
   {
-    if (!entry.arcs[i]) continue;
-    auto feature = featureFromReading(*entry.arcs[i], i);
+    if (onWall.at(reading.sensor)) continue;
+    WindowArc entry;
+    entry.step = reading.step;
+    entry.sensor = reading.sensor;
+    entry.robotPose = reading.robot;
+    entry.arc = makeArc(reading.robot, *scan.ring, reading.sensor, reading.range);
+    entry.arc.halfAperture = 0.5 * tbf_.arcAperture.value_or(scan.ring->aperture());
+    arcs.push_back(entry);
+  }
+  std::vector<PointFeature> found;  // odometry frame
+  for (const WindowArc& current : arcs)
+  {
+    auto feature = featureFromReading(current.arc, current.sensor);
     if (!feature) continue;
     // Several beams may find one reflector: keep the best supported of nearby features.
     auto near = std::find_if(found.begin(), found.end(), [&](const PointFeature& other) {
@@ -124,7 +121,7 @@ std::vector<PointFeature> TbfPointDetector::process(const Pose2& odometry, const
     else if (feature->supportingIntersections > near->supportingIntersections)
       *near = *feature;
   }
-  window_.update(std::move(entry));
+  window_.update(odometry, arcs);
 
   std::vector<PointFeature> inRobotFrame;
   for (const PointFeature& f : found)

@@ -14,6 +14,7 @@
 #include <sonarslam/io/scenario_comment.h>
 
 #include <filesystem>
+#include <sstream>
 
 namespace sonarslam::io
 {
@@ -110,6 +111,15 @@ class StepAssembler
     Step step;
     step.index = run_.steps.size();
     step.time = mrpt::Clock::toDouble(range.timestamp);
+    if (!run_.steps.empty() && step.time < run_.steps.back().time)
+    {
+      std::ostringstream msg;
+      msg.precision(15);
+      msg << "the sonar observation's timestamp " << step.time << " s is earlier than the "
+          << "previous one's (" << run_.steps.back().time << " s, step "
+          << run_.steps.back().index << "): timestamps go backwards";
+      throw std::invalid_argument(msg.str());
+    }
     step.odometry = *odometry_;
     step.scan = scanFromObservation(range, ring);
     step.truth = truth_;

@@ -175,14 +175,17 @@ TEST(DetectScenario, HybridLineFitKeepsPrecisionWithTheCentrelinesAngles)
 TEST(DetectScenario, ParallelPairRejectionCleansThePioneerCorridor)
 {
   // The Pioneer ring's side pairs (two sonars at +-90 degrees) hear the corridor walls alone,
-  // so the paper's triplet test never rejects them. Measured: precision 0.56 -> 0.98, on-wall
-  // fraction 0.44 -> 0.015, recall unchanged (0.45).
-  detect::DetectorOptions options = configNamed("default");
+  // so the paper's triplet test never rejects them. The log fires its ring as ARIA does
+  // (sequentially, values repeated between pings): config/pioneer_p3dx.ini says so. Measured
+  // with it: precision 0.974 -> 0.985, on-wall fraction 0.023 -> 0.011, recall unchanged
+  // (0.82). (Before the timing model, with every value fresh at the publish pose, the same
+  // test measured precision 0.56 -> 0.98: most wall arcs now leave the window as repeats.)
+  detect::DetectorOptions options = configNamed("pioneer_p3dx");
   options.wallRejection.parallelPairs = false;
   const auto tripletsOnly = score("pioneer_corridor", options).point;
   options.wallRejection.parallelPairs = true;
   const auto withPairs = score("pioneer_corridor", options).point;
   EXPECT_GE(withPairs.precision, 0.9);
-  EXPECT_LE(withPairs.onWallFraction, 0.2 * tripletsOnly.onWallFraction);
+  EXPECT_LE(withPairs.onWallFraction, 0.6 * tripletsOnly.onWallFraction);
   EXPECT_GE(withPairs.recall, tripletsOnly.recall);
 }

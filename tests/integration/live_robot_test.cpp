@@ -1,5 +1,5 @@
-// How an MRPT-based robot uses sonarslam live: each CObservationRange goes through the two
-// observation processors with the odometry pose it was taken at, and the features update the
+// How an MRPT-based robot uses sonarslam live: each CObservationRange goes through the
+// observation processor with the odometry pose it was taken at, and the features update the
 // EKF-SLAM at once. The README quotes the loop in LiveSonarSlam::onSonar.
 //
 // The test checks that the live path (MRPT observations, one at a time) gives exactly the
@@ -26,8 +26,7 @@ class LiveSonarSlam
 {
  public:
   explicit LiveSonarSlam(const detect::DetectorOptions& options)
-      : points_(options.tbf, options.wallRejection),
-        lines_(options.line),
+      : detector_(options),
         slam_(slam::SlamOptions{}, slam::OdometryNoiseOptions{}.model)
   {
   }
@@ -35,21 +34,15 @@ class LiveSonarSlam
   /// Called for every sonar ring observation, with the odometry pose at its time.
   Pose2 onSonar(const mrpt::obs::CObservationRange& sonar, const mrpt::poses::CPose2D& odometry)
   {
-    detect::StepFeatures features;
-    features.step = step_++;
-    features.time = mrpt::Clock::toDouble(sonar.timestamp);
-    features.odometry = odometry.asTPose();
-    features.points = points_.process(sonar, odometry);  // robot frame, with covariances
-    features.lines = lines_.process(sonar);
+    // Fresh readings placed at their firing time, points and lines in the robot frame.
+    const detect::StepFeatures features = detector_.process(sonar, odometry);
     slam_.process(features);
     return slam_.trajectory().back().pose;  // the corrected pose, for the robot's navigation
   }
 
  private:
-  detect::TbfObservationProcessor points_;
-  detect::LineObservationProcessor lines_;
+  detect::SonarObservationProcessor detector_;
   slam::SlamRun slam_;
-  std::size_t step_ = 0;
 };
 
 /// The poles rawlog as a robot would receive it: odometry, then the sonar ring.

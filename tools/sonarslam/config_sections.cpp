@@ -11,6 +11,7 @@ namespace sonarslam::cli
 const std::vector<std::string>& knownConfigSections()
 {
   static const std::vector<std::string> sections = {
+      "ring_timing",  "input",          "motion_lines",                               // readings
       "tbf",          "wall_rejection", "line_detector",      "detection_scoring",  // detect
       "slam",         "odometry_noise", "slam_mrpt_baseline",                       // slam
       "smoother",     "smoother_oracle",                                            // smooth

@@ -1,6 +1,7 @@
 #pragma once
 /// Strict reading of one INI section: typed values with ranges, and no unknown keys.
 
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -37,6 +38,13 @@ class OptionReader
   OptionReader(const mrpt::config::CConfigFileBase& config, std::string section);
 
   double real(const std::string& key, double defaultValue, double min, double max);
+  /// A number within [min, max], or the word `auto` (returned as no value): a threshold the
+  /// caller derives from the data (e.g. the beam aperture from the observation) unless set.
+  std::optional<double> realOrAuto(const std::string& key, std::optional<double> defaultValue,
+                                   double min, double max);
+  /// An angle in degrees within [minDeg, maxDeg], or `auto`; radians in and out.
+  std::optional<double> degreesOrAuto(const std::string& key, std::optional<double> defaultRad,
+                                      double minDeg, double maxDeg);
   int integer(const std::string& key, int defaultValue, int min, int max);
   bool flag(const std::string& key, bool defaultValue);
   /// A word from `choices`.
@@ -63,5 +71,8 @@ class OptionReader
   std::string source_;
   std::set<std::string> known_;
 };
+
+/// How an angle read by OptionReader::degreesOrAuto is written back: degrees, or `auto`.
+std::string degreesOrAutoText(std::optional<double> radians);
 
 }  // namespace sonarslam

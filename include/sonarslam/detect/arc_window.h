@@ -6,65 +6,92 @@
 
 #include <cstddef>
 #include <deque>
-#include <optional>
 #include <vector>
 
 namespace sonarslam::detect
 {
-/// When the window takes a new scan (paper section II-B.2).
+/// When the window takes a new arc (paper section II-B.2), applied to each transducer's arcs
+/// on their own.
 enum class WindowUpdateRule
 {
-  /// Original TBF (equation 2): a scan enters when some transducer has moved more than d_t
-  /// since the newest entry; otherwise the scan is not stored. Turning in place moves the
-  /// transducers, so the window fills with scans taken from one robot position.
+  /// Original TBF (equation 2): an arc enters when its transducer has moved more than d_t
+  /// since that transducer's newest arc; otherwise it is not stored. Turning in place moves
+  /// the transducers, so the window fills with arcs taken from one robot position.
   SensorDisplacement,
-  /// The paper's update (equation 3): a scan enters when the robot has moved more than d'_t
-  /// since the newest entry was first stored; otherwise it replaces the newest entry. Turning
-  /// in place thus keeps the older entries, taken from other positions, in the window.
+  /// The paper's update (equation 3): an arc enters when the robot has moved more than d'_t
+  /// since the transducer's newest arc was first stored; otherwise it replaces that newest
+  /// arc. Turning in place thus keeps the older arcs, taken from other positions.
   RobotDisplacement
 };
 
-/// The arcs of one scan in the odometry frame, as the window stores them.
-struct WindowEntry
+/// One fresh reading's arc in the odometry frame, as the window stores it.
+struct WindowArc
 {
-  std::size_t step = 0;
-  Pose2 robotPose;                             ///< Odometry pose when the scan was taken.
-  std::vector<Point2> sensorPositions;         ///< Every transducer, by ring index.
-  std::vector<std::optional<SonarArc>> arcs;   ///< By ring index; none = no usable reading.
+  std::size_t step = 0;    ///< Step that published the reading.
+  std::size_t sensor = 0;  ///< Ring index of its transducer.
+  Pose2 robotPose;         ///< Odometry pose of the robot when the reading was taken.
+  SonarArc arc;            ///< Centred on the transducer at that time.
 };
 
-/// A bounded window of past scans with one of the two update rules.
+/// A window of past arcs in `capacity` slots, with one of the two update rules.
+///
+/// The paper states the rule for whole scans: a scan enters as a new entry or replaces the
+/// newest. A real ring's scan mixes fresh readings with repeats and fires its transducers at
+/// different times, so the window keeps readings, in slots: the rule decides per step whether
+/// a new slot starts (the robot moved d'_t since the newest slot began; with the sensor rule,
+/// one of the step's transducers moved d_t since its newest stored arc), and a fresh arc that
+/// joins the newest slot replaces only its own transducer's arc there, never another
+/// transducer's fresh reading. On a ring that fires at once and always echoes this is the
+/// paper's scan window; the oldest slot leaves when `capacity` are full.
 class SlidingArcWindow
 {
  public:
-  /// What update() did with the scan it was given.
+  /// What update() did with a step's arcs.
   enum class Update
   {
-    Appended,        ///< Stored as a new entry (the oldest dropped when the window was full).
-    ReplacedNewest,  ///< Took the place of the newest entry (robot-displacement rule only).
-    Discarded        ///< Not stored (sensor-displacement rule only).
+    Appended,        ///< They started a new slot (the oldest dropped when the window was full).
+    ReplacedNewest,  ///< They joined the newest slot, each replacing its transducer's arc there.
+    Discarded        ///< Not stored (sensor rule only).
   };
 
-  /// `minDisplacement` is d_t or d'_t (metres) depending on `rule`; capacity >= 1.
+  /// `minDisplacement` is d_t or d'_t (metres) depending on `rule`; capacity >= 1 slots.
   SlidingArcWindow(std::size_t capacity, WindowUpdateRule rule, double minDisplacement);
 
-  /// Applies the update rule to a new scan.
-  Update update(WindowEntry entry);
+  /// Applies the update rule to the arcs of one step, taken with the robot at `robot`
+  /// (odometry pose of the step).
+  Update update(const Pose2& robot, const std::vector<WindowArc>& arcs);
+  /// One arc as a step of its own, at its robot pose.
+  Update update(const WindowArc& arc) { return update(arc.robotPose, {arc}); }
 
-  const std::deque<WindowEntry>& entries() const { return entries_; }
+  /// Calls `visit(const WindowArc&)` for every stored arc.
+  template <typename Visit>
+  void forEachArc(Visit&& visit) const
+  {
+    for (const Slot& slot : slots_)
+      for (const WindowArc& arc : slot.arcs) visit(arc);
+  }
+
+  /// The stored arcs of ring sensor `sensor`, oldest first.
+  std::vector<WindowArc> arcsOf(std::size_t sensor) const;
+  std::size_t size() const;  ///< Arcs stored, all transducers together.
+  std::size_t slots() const { return slots_.size(); }
   std::size_t capacity() const { return capacity_; }
   void clear();
 
  private:
-  bool movedEnough(const WindowEntry& entry) const;
+  struct Slot
+  {
+    std::vector<WindowArc> arcs;  ///< At most one per transducer.
+    /// Robot position when the slot began: joining it keeps it, so slow driving still starts
+    /// a slot every d'_t metres.
+    Point2 anchor;
+  };
+  bool startsSlot(const Pose2& robot, const std::vector<WindowArc>& arcs) const;
 
   std::size_t capacity_;
   WindowUpdateRule rule_;
   double minDisplacement_;
-  std::deque<WindowEntry> entries_;
-  /// Robot position when the newest entry was first stored: replacing the entry keeps it,
-  /// so slow driving still adds an entry every d'_t metres.
-  Point2 newestAnchor_;
+  std::deque<Slot> slots_;
 };
 
 }  // namespace sonarslam::detect

@@ -1,9 +1,12 @@
 #pragma once
 /// Both detectors over a run: the stage's entry point for the CLI and for SLAM.
 
+#include <sonarslam/core/ring_timing.h>
+#include <sonarslam/core/sonar_readings.h>
 #include <sonarslam/core/sonar_scan.h>
 #include <sonarslam/detect/features.h>
 #include <sonarslam/detect/line_detector.h>
+#include <sonarslam/detect/motion_line_detector.h>
 #include <sonarslam/detect/tbf_options.h>
 #include <sonarslam/detect/tbf_point_detector.h>
 
@@ -16,20 +19,25 @@ class CConfigFileBase;
 
 namespace sonarslam::detect
 {
-/// The options of every detector: sections [tbf], [wall_rejection] and [line_detector].
+/// The options of every detector and of what feeds them: sections [ring_timing], [input],
+/// [tbf], [wall_rejection], [line_detector] and [motion_lines].
 struct DetectorOptions
 {
+  RingTimingOptions ringTiming;
+  InputOptions input;
   TbfOptions tbf;
   WallRejectionOptions wallRejection;
   LineDetectorOptions line;
+  MotionLineOptions motionLines;
 
-  /// Reads the three sections (absent ones keep their defaults); throws ConfigError.
+  /// Reads the sections (absent ones keep their defaults); throws ConfigError.
   static DetectorOptions fromConfig(const mrpt::config::CConfigFileBase& config);
-  /// Writes the three sections with every effective value.
+  /// Writes the sections with every effective value.
   void saveTo(mrpt::config::CConfigFileBase& config) const;
 };
 
-/// Runs the TBF point detector and the line detector on each step in turn.
+/// Turns each step into fresh, timed readings (ReadingTimeline) and runs the TBF point
+/// detector and the line detector on them.
 class FeatureDetector
 {
  public:
@@ -37,11 +45,20 @@ class FeatureDetector
 
   /// The features of the next step (steps must come in time order).
   StepFeatures process(const Step& step);
-  void reset() { points_.reset(); }
+  void reset()
+  {
+    points_.reset();
+    timeline_.reset();
+    motionLines_.reset();
+  }
+
+  const ReadingTimeline& timeline() const { return timeline_; }
 
  private:
+  ReadingTimeline timeline_;
   TbfPointDetector points_;
   LineDetector lines_;
+  MotionLineDetector motionLines_;
 };
 
 /// The features of every step of a run, from a fresh detector.

@@ -19,7 +19,14 @@ struct PointFeature
   std::size_t sensorIndex = 0;  ///< Ring index of the current reading that found it.
 };
 
-/// A wall seen by three adjacent sonars, in the robot frame: the points p with
+/// How a line feature was found.
+enum class LineOrigin
+{
+  Triplet,  ///< Three adjacent sonars of one scan (the paper's section III).
+  Motion    ///< One sonar's consecutive readings while the robot moved (MotionLineDetector).
+};
+
+/// A wall seen by three adjacent sonars, or by one sonar in motion, in the robot frame: the points p with
 /// p.x cos(alpha) + p.y sin(alpha) = rho, rho >= 0, and the segment the middle beam covers.
 struct LineFeature
 {
@@ -27,7 +34,10 @@ struct LineFeature
   double alpha = 0;
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  ///< Of (rho, alpha).
   Point2 endpointA, endpointB;                           ///< Robot frame, on the line.
+  /// The triplet's sensors (ring indices); for a motion line all three name its one sonar.
   std::size_t clockwiseSensor = 0, middleSensor = 0, counterClockwiseSensor = 0;
+  LineOrigin origin = LineOrigin::Triplet;
+  std::size_t readings = 3;  ///< Readings the line was fitted to.
 };
 
 /// Everything the detectors found in one step.
@@ -38,6 +48,8 @@ struct StepFeatures
   Pose2 odometry;
   std::vector<PointFeature> points;
   std::vector<LineFeature> lines;
+  std::size_t freshReadings = 0;     ///< New pings in this step's ring (echo or not).
+  std::size_t repeatedReadings = 0;  ///< Values the driver repeated from earlier pings.
 };
 
 }  // namespace sonarslam::detect

@@ -2,6 +2,7 @@
 /// Line features from the current scan alone (paper section III).
 
 #include <sonarslam/core/angle.h>
+#include <sonarslam/core/sonar_readings.h>
 #include <sonarslam/core/sonar_scan.h>
 #include <sonarslam/detect/features.h>
 #include <sonarslam/detect/triplet_classifier.h>
@@ -32,13 +33,21 @@ struct LineDetectorOptions : public mrpt::config::CLoadableOptions
 {
   bool enabled = true;                          ///< enabled
   LineFitMethod fit = LineFitMethod::Tangent;   ///< fit = centerline | tangent | hybrid
-  double beamAperture = degToRad(22.5);         ///< beam_aperture_deg: sets the endpoints.
+  /// beam_aperture_deg: sets the endpoints; auto (the default) takes the aperture the
+  /// observation carries (CObservationRange::sensorConeApperture, the ring's aperture).
+  std::optional<double> beamAperture;
   RangeSimilarity similarity{0.10, 0.05};       ///< range_tolerance_m, range_tolerance_fraction
+  /// wall_lobe_deg: how far off its axis a transducer still hears a specular wall (the
+  /// strong-echo lobe; about 27.5 degrees for the Polaroid and the Pioneer's transducers).
+  double wallLobe = degToRad(27.5);
   /// max_normal_deviation_deg: the fitted normal may differ at most this much from the middle
-  /// beam's axis. Three beams 22.5 degrees apart all hear a specular wall only when its normal
-  /// lies within (wall lobe - 22.5 degrees) of the middle axis, about 5 degrees; a tangent fit
-  /// further off is range noise turning the short (0.15 m) baseline of the side sonars.
-  double maxNormalDeviation = degToRad(5.0);
+  /// beam's axis. Three beams all hear a specular wall only when its normal lies within the
+  /// wall lobe of both side axes, that is within (wall lobe - heading gap) of the middle axis:
+  /// 5 degrees on a 16-ring (22.5 degree gaps), 7.5 on the Pioneer's 20 degree front gaps, 12.5
+  /// on a 24-ring. auto (the default) computes that per triplet from the ring's headings, and a
+  /// triplet whose gap reaches the lobe (the Pioneer's 40 degree gaps at +-50 degrees) gives no
+  /// line. A tangent fit further off is range noise turning the side sonars' short baseline.
+  std::optional<double> maxNormalDeviation;
   /// range_std_m + range_std_fraction x range: a reading's standard deviation, propagated
   /// into the line's covariance. The Polaroid module's +-1 % of reading taken as a 2-sigma
   /// bound, and 2 mm; the detection NEES of the tangent fit is then 1.7 on home_like (2 dof).
@@ -65,17 +74,32 @@ class LineDetector
  public:
   explicit LineDetector(const LineDetectorOptions& options);
 
-  /// The line features of `scan`, in the robot frame.
+  /// The line features of `scan` (a ring that fired at once), in the robot frame.
   std::vector<LineFeature> detect(const SonarScan& scan) const;
 
-  /// The line through one similar triplet, or none when the fit fails or its normal strays
-  /// from the middle beam.
+  /// The line features of a step of a timed ring: each triplet's readings are placed where
+  /// their transducers were when they fired (`readings.latest`, in the robot frame of
+  /// `odometry`), and a triplet gives a line only when its middle reading is fresh, so that
+  /// one reading makes at most one line even when the driver repeats it.
+  std::vector<LineFeature> detect(const Pose2& odometry, const SonarScan& scan,
+                                  const StepReadings& readings) const;
+
+  /// The line through one similar triplet of a ring that fired at once, or none when the fit
+  /// fails or its normal strays from the middle beam.
   std::optional<LineFeature> lineFromTriplet(const SonarRing& ring,
                                              const SimilarTriplet& triplet) const;
+
+  /// The normal tolerance for a triplet (max_normal_deviation_deg, or its auto value); none
+  /// when the triplet's heading gaps leave no direction all three beams hear.
+  std::optional<double> normalTolerance(const SonarRing& ring,
+                                        const SonarRing::Triplet& triplet) const;
 
   const LineDetectorOptions& options() const { return options_; }
 
  private:
+  std::optional<LineFeature> fitTriplet(const SonarRing& ring, const SimilarTriplet& triplet,
+                                        const Pose2 transducers[3]) const;
+
   LineDetectorOptions options_;
 };
 

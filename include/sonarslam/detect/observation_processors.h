@@ -5,6 +5,7 @@
 /// Thin adapters over TbfPointDetector and LineDetector, which work on core types.
 
 #include <sonarslam/core/sonar_scan.h>
+#include <sonarslam/detect/feature_detector.h>
 #include <sonarslam/detect/features.h>
 #include <sonarslam/detect/line_detector.h>
 #include <sonarslam/detect/tbf_point_detector.h>
@@ -35,7 +36,28 @@ class ObservationScanner
   std::shared_ptr<const SonarRing> ring_;
 };
 
-/// TBF point features from a stream of sonar ring observations.
+/// Every feature of a stream of sonar ring observations, as `sonarslam detect` finds them:
+/// repeated values dropped, each fresh reading placed at its firing time ([ring_timing],
+/// [input]), TBF points, triplet lines and motion lines. What a robot program uses.
+class SonarObservationProcessor
+{
+ public:
+  explicit SonarObservationProcessor(const DetectorOptions& options);
+
+  /// The features of the next observation, with `odometry` the robot's odometry pose at the
+  /// observation's timestamp; features are in the robot frame of that pose. Throws
+  /// ReadingStreamError when observations come out of time order.
+  StepFeatures process(const mrpt::obs::CObservationRange& observation,
+                       const mrpt::poses::CPose2D& odometry);
+
+ private:
+  FeatureDetector detector_;
+  ObservationScanner scanner_;
+  std::size_t processed_ = 0;
+};
+
+/// TBF point features from a stream of sonar ring observations of a ring that fires at once,
+/// every value fresh (see SonarObservationProcessor for timed rings and repeats).
 class TbfObservationProcessor
 {
  public:
@@ -57,7 +79,7 @@ class TbfObservationProcessor
   std::size_t processed_ = 0;
 };
 
-/// Line features from single sonar ring observations.
+/// Triplet line features from single sonar ring observations of a ring that fires at once.
 class LineObservationProcessor
 {
  public:

@@ -7,6 +7,7 @@
 
 #include <mrpt/config/CLoadableOptions.h>
 
+#include <optional>
 #include <string>
 
 namespace sonarslam::detect
@@ -22,7 +23,9 @@ enum class PointEstimateMethod
 /// [tbf]; every value below is the default, equal to config/default.ini.
 struct TbfOptions : public mrpt::config::CLoadableOptions
 {
-  double arcAperture = degToRad(22.5);  ///< arc_aperture_deg: full angular extent of an arc.
+  /// arc_aperture_deg: full angular extent of an arc; auto (the default) takes the aperture
+  /// the observation carries (CObservationRange::sensorConeApperture).
+  std::optional<double> arcAperture;
   int windowSize = 10;                  ///< window_size: scans kept in the sliding window.
   /// window_update = robot (eq. 3, improvement 2) | sensor (eq. 2, original TBF).
   WindowUpdateRule windowUpdate = WindowUpdateRule::RobotDisplacement;

@@ -2,6 +2,7 @@
 /// The TBF point detector (Wijk and Christensen's triangulation-based fusion) with the
 /// paper's three improvements, each switchable (paper section II).
 
+#include <sonarslam/core/sonar_readings.h>
 #include <sonarslam/core/sonar_scan.h>
 #include <sonarslam/detect/arc_window.h>
 #include <sonarslam/detect/features.h>
@@ -14,20 +15,25 @@ namespace sonarslam::detect
 {
 /// Finds point reflectors (corners, edges, poles) from a stream of ring scans.
 ///
-/// Per scan: every usable reading becomes an arc in the odometry frame; each current arc is
-/// intersected with every arc of the sliding window (crossings inside both angular extents,
+/// Per step: every fresh reading becomes an arc in the odometry frame, centred on its
+/// transducer at its firing time; each is intersected with every arc of the sliding window (crossings inside both angular extents,
 /// and with improvement 1 only those sharper than theta_t); when at least min_intersections
 /// of them agree within cluster_gate, their cluster gives one point feature. With improvement
 /// 3, readings of similar adjacent triplets (a wall seen by three beams) are neither
-/// intersected nor stored. Then the window takes the scan by its update rule (improvement 2).
+/// intersected nor stored. Then the window takes the arcs by its update rule (improvement 2).
 /// Features of one scan closer than cluster_gate are merged (the best supported is kept).
 class TbfPointDetector
 {
  public:
   TbfPointDetector(const TbfOptions& tbf, const WallRejectionOptions& wallRejection);
 
-  /// Processes the next scan, taken at odometry pose `odometry`; returns its point features
-  /// in the robot frame of that pose. Scans must come in time order.
+  /// Processes the fresh readings of the next step (see ReadingTimeline); `scan` is the whole
+  /// published ring, which wall rejection looks at. Returns the point features in the robot
+  /// frame of `odometry`, the step's odometry pose. Steps must come in time order.
+  std::vector<PointFeature> process(const Pose2& odometry, const SonarScan& scan,
+                                    const std::vector<SonarReading>& readings);
+
+  /// A ring that fired at once at `odometry`, every value fresh (simultaneousReadings).
   std::vector<PointFeature> process(const Pose2& odometry, const SonarScan& scan,
                                     std::size_t step = 0);
 
@@ -38,7 +44,7 @@ class TbfPointDetector
   const TbfOptions& options() const { return tbf_; }
 
  private:
-  WindowEntry makeEntry(const Pose2& odometry, const SonarScan& scan, std::size_t step) const;
+  std::vector<bool> wallReadings(const SonarScan& scan) const;
   std::optional<PointFeature> featureFromReading(const SonarArc& current,
                                                  std::size_t sensorIndex) const;
 

@@ -1,0 +1,149 @@
+#include <sonarslam/core/option_reader.h>
+#include <sonarslam/detect/line_fit.h>
+#include <sonarslam/detect/motion_line_detector.h>
+
+#include <mrpt/config/CConfigFileBase.h>
+
+#include <boost/math/distributions/chi_squared.hpp>
+#include <cmath>
+
+namespace sonarslam::detect
+{
+void MotionLineOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
+                                           const std::string& section)
+{
+  OptionReader in(config, section);
+  enabled = in.flag("enabled", enabled);
+  minReadings = in.integer("min_readings", minReadings, 3, 1000);
+  minTravel = in.real("min_travel_m", minTravel, 0.01, 100.0);
+  maxTravel = in.real("max_travel_m", maxTravel, minTravel, 100.0);
+  maxRangeJump = in.real("max_range_jump_m", maxRangeJump, 0.0, 10.0);
+  rangeStd = in.real("range_std_m", rangeStd, 1e-4, 10.0);
+  rangeStdFraction = in.real("range_std_fraction", rangeStdFraction, 0.0, 1.0);
+  odometryStdPerM = in.real("odometry_std_per_m", odometryStdPerM, 0.0, 1.0);
+  maxAlphaStd = degToRad(in.real("max_alpha_std_deg", radToDeg(maxAlphaStd), 0.01, 90.0));
+  residualChi2Probability =
+      in.real("residual_chi2_probability", residualChi2Probability, 0.5, 1.0);
+  skipTripletReadings = in.flag("skip_triplet_readings", skipTripletReadings);
+  allSensors = in.choice("sensors", allSensors ? "all" : "auto", {"auto", "all"}) == "all";
+  in.rejectUnknownKeys();
+}
+
+void MotionLineOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config,
+                                         const std::string& section) const
+{
+  config.write(section, "enabled", enabled);
+  config.write(section, "min_readings", minReadings);
+  config.write(section, "min_travel_m", minTravel);
+  config.write(section, "max_travel_m", maxTravel);
+  config.write(section, "max_range_jump_m", maxRangeJump);
+  config.write(section, "range_std_m", rangeStd);
+  config.write(section, "range_std_fraction", rangeStdFraction);
+  config.write(section, "odometry_std_per_m", odometryStdPerM);
+  config.write(section, "max_alpha_std_deg", radToDeg(maxAlphaStd));
+  config.write(section, "residual_chi2_probability", residualChi2Probability);
+  config.write(section, "skip_triplet_readings", skipTripletReadings);
+  config.write(section, "sensors", std::string(allSensors ? "all" : "auto"));
+}
+
+MotionLineDetector::MotionLineDetector(const MotionLineOptions& options, double wallLobe)
+    : options_(options), wallLobe_(wallLobe)
+{
+}
+
+namespace
+{
+double travel(const SonarReading& a, const SonarReading& b)
+{
+  return std::hypot(b.transducer.x - a.transducer.x, b.transducer.y - a.transducer.y);
+}
+}  // namespace
+
+std::optional<LineFeature> MotionLineDetector::fitRun(const Pose2& odometry,
+                                                      const std::vector<SonarReading>& run) const
+{
+  // Fit in the robot frame of the step: the robot is on the transducers' side of the wall,
+  // as the tangent fit's (rho >= 0) convention needs.
+  std::vector<Point2> centres;
+  std::vector<Pose2> transducers;
+  std::vector<double> radii, sigmas;
+  const SonarReading& newest = run.back();
+  for (const SonarReading& reading : run)
+  {
+    const Pose2 local = between(odometry, reading.transducer);
+    transducers.push_back(local);
+    centres.push_back({local.x, local.y});
+    radii.push_back(reading.range);
+    const double range = options_.rangeStd + options_.rangeStdFraction * reading.range;
+    const double odometry = options_.odometryStdPerM * travel(reading, newest);
+    sigmas.push_back(std::sqrt(range * range + odometry * odometry));
+  }
+  const auto fitted = fitLineTangentToCircles(centres, radii, sigmas, transducers.back().phi);
+  if (!fitted || !(std::sqrt(fitted->covariance(1, 1)) <= options_.maxAlphaStd)) return std::nullopt;
+  if (options_.residualChi2Probability < 1.0 && fitted->residualDof >= 1)
+  {
+    const boost::math::chi_squared_distribution<double> chiSquare(fitted->residualDof);
+    if (fitted->residualChiSquare > boost::math::quantile(chiSquare, options_.residualChi2Probability))
+      return std::nullopt;
+  }
+  // Every reading must have heard the wall inside its lobe, from the wall's near side.
+  const double c = std::cos(fitted->alpha), s = std::sin(fitted->alpha);
+  for (const Pose2& t : transducers)
+    if (std::abs(angleDifference(fitted->alpha, t.phi)) > wallLobe_ ||
+        fitted->rho - (t.x * c + t.y * s) <= 0.0)
+      return std::nullopt;
+  auto foot = [&](const Pose2& t) {
+    const double d = fitted->rho - (t.x * c + t.y * s);
+    return Point2{t.x + d * c, t.y + d * s};
+  };
+  LineFeature line;
+  line.rho = fitted->rho;
+  line.alpha = fitted->alpha;
+  line.covariance = fitted->covariance;
+  line.endpointA = foot(transducers.front());
+  line.endpointB = foot(transducers.back());
+  line.clockwiseSensor = line.middleSensor = line.counterClockwiseSensor = newest.sensor;
+  line.origin = LineOrigin::Motion;
+  line.readings = run.size();
+  return line;
+}
+
+std::vector<LineFeature> MotionLineDetector::process(const Pose2& odometry,
+                                                     const StepReadings& readings,
+                                                     const std::vector<bool>& skip)
+{
+  std::vector<LineFeature> lines;
+  if (!options_.enabled) return lines;
+  if (runs_.size() != readings.fresh.size()) runs_.assign(readings.fresh.size(), {});
+  std::vector<bool> echoed(readings.fresh.size(), false);
+  for (const SonarReading& reading : readings.echoes)
+  {
+    echoed[reading.sensor] = true;
+    std::vector<SonarReading>& run = runs_[reading.sensor];
+    if (skip.at(reading.sensor))
+    {
+      run.clear();
+      continue;
+    }
+    if (!run.empty() && std::abs(reading.range - run.back().range) >
+                            options_.maxRangeJump + travel(run.back(), reading))
+      run.clear();
+    run.push_back(reading);
+    while (run.size() > 1 && travel(run.front(), run.back()) > options_.maxTravel)
+      run.erase(run.begin());
+    if (run.size() < static_cast<std::size_t>(options_.minReadings) ||
+        travel(run.front(), run.back()) < options_.minTravel)
+      continue;
+    if (auto line = fitRun(odometry, run))
+    {
+      lines.push_back(*line);
+      run.clear();
+    }
+  }
+  // A fresh ping without an echo ends the sonar's run (a doorway, the end of the wall).
+  for (std::size_t i = 0; i < readings.fresh.size(); ++i)
+    if (readings.fresh[i] && !echoed[i]) runs_[i].clear();
+  return lines;
+}
+
+}  // namespace sonarslam::detect

@@ -1,0 +1,96 @@
+// Lines from motion: one sonar's consecutive fresh readings along a wall make one line; a
+// point reflector's readings do not.
+#include <gtest/gtest.h>
+#include <sonarslam/core/angle.h>
+#include <sonarslam/detect/motion_line_detector.h>
+
+#include <cmath>
+#include <functional>
+
+using namespace sonarslam;
+using namespace sonarslam::detect;
+
+namespace
+{
+/// One sonar (ring index 0) facing left (+90 degrees), 0.2 m left of the robot centre; the
+/// robot drives +x in steps of 0.1 m and the sonar reads `range(transducer x)` each step.
+std::vector<std::vector<LineFeature>> driveAlong(const std::function<double(double)>& range,
+                                                 int steps, std::vector<Pose2>* poses = nullptr)
+{
+  MotionLineDetector detector(MotionLineOptions{}, degToRad(27.5));
+  std::vector<std::vector<LineFeature>> found;
+  for (int k = 0; k < steps; ++k)
+  {
+    const Pose2 robot(0.1 * k, 0, 0);
+    SonarReading reading;
+    reading.sensor = 0;
+    reading.robot = robot;
+    reading.transducer = compose(robot, Pose2(0, 0.2, kPi / 2));
+    reading.range = range(reading.transducer.x);
+    reading.step = k;
+    StepReadings step;
+    step.echoes = {reading};
+    step.fresh = {true};
+    step.latest = {reading};
+    found.push_back(detector.process(robot, step, {false}));
+    if (poses) poses->push_back(robot);
+  }
+  return found;
+}
+}  // namespace
+
+TEST(DetectMotionLines, AWallBesideTheRobotBecomesOneLinePerRun)
+{
+  // Wall y = 1: the sonar at y = 0.2 reads 0.8 m everywhere. The default run needs 4 readings
+  // and 0.6 m of transducer travel: readings at x = 0 .. 0.6 (7 readings) complete the first
+  // line at step 6, in the robot frame of (0.6, 0, 0): rho = 1, alpha = 90 degrees, from the
+  // foot of the first reading (-0.6, 1) to the last (0, 1). The run then starts afresh, so
+  // steps 7..13 make the second line at step 13 and no reading is used twice.
+  std::vector<Pose2> poses;
+  const auto found = driveAlong([](double) { return 0.8; }, 14, &poses);
+  for (int k = 0; k < 14; ++k)
+    EXPECT_EQ(found[k].size(), (k == 6 || k == 13) ? 1u : 0u) << "step " << k;
+  const LineFeature& line = found[6].at(0);
+  EXPECT_NEAR(line.rho, 1.0, 1e-9);
+  EXPECT_NEAR(line.alpha, kPi / 2, 1e-9);
+  EXPECT_EQ(line.origin, LineOrigin::Motion);
+  EXPECT_EQ(line.readings, 7u);
+  EXPECT_NEAR(line.endpointA.x, -0.6, 1e-9);
+  EXPECT_NEAR(line.endpointA.y, 1.0, 1e-9);
+  EXPECT_NEAR(line.endpointB.x, 0.0, 1e-9);
+  // Covariance from 2 mm + 0.5 % (6 mm) per reading plus 1 cm/m of odometry over the run:
+  // rho's standard deviation below that of one reading, alpha's well under a degree.
+  EXPECT_LT(std::sqrt(line.covariance(0, 0)), 0.006);
+  EXPECT_LT(std::sqrt(line.covariance(1, 1)), degToRad(1.0));
+}
+
+TEST(DetectMotionLines, AnObliqueWallGivesItsDirection)
+{
+  // Wall through (0, 1) rising 10 degrees: the perpendicular range from (x, 0.2) is
+  // (1 + x tan(10) - 0.2) cos(10). The fitted normal is 100 degrees in the robot frame.
+  const double t = degToRad(10.0);
+  const auto found =
+      driveAlong([&](double x) { return (1.0 + x * std::tan(t) - 0.2) * std::cos(t); }, 7);
+  ASSERT_EQ(found[6].size(), 1u);
+  EXPECT_NEAR(found[6][0].alpha, kPi / 2 + t, 1e-9);
+}
+
+TEST(DetectMotionLines, APointReflectorGivesNoLine)
+{
+  // A pole at (0.3, 1.0): ranges sqrt((x - 0.3)^2 + 0.8^2) bend by up to 5 cm over the run,
+  // far more than the 6 mm range noise a wall would leave: the residual test rejects it.
+  const auto found =
+      driveAlong([](double x) { return std::hypot(x - 0.3, 0.8); }, 7);
+  for (const auto& lines : found) EXPECT_TRUE(lines.empty());
+}
+
+TEST(DetectMotionLines, ARangeJumpStartsANewRun)
+{
+  // A door recess 0.2 m deep from x = 0.25 to 0.45 (readings at x = 0.3, 0.4): each jump
+  // (0.2 m > 0.05 m + 0.1 m of travel) starts a new run, and the run after the recess needs
+  // its own 0.6 m (x = 0.5 .. 1.1), so nothing comes before step 11.
+  const auto found =
+      driveAlong([](double x) { return x > 0.25 && x < 0.45 ? 1.0 : 0.8; }, 12);
+  for (int k = 0; k < 11; ++k) EXPECT_TRUE(found[k].empty()) << "step " << k;
+  EXPECT_EQ(found[11].size(), 1u);
+}
