@@ -33,6 +33,14 @@ std::size_t SlidingArcWindow::size() const
   return total;
 }
 
+void SlidingArcWindow::remove(std::size_t step, std::size_t sensor)
+{
+  for (Slot& slot : slots_)
+    slot.arcs.erase(std::remove_if(slot.arcs.begin(), slot.arcs.end(),
+                                   [&](const WindowArc& a) { return a.step == step && a.sensor == sensor; }),
+                    slot.arcs.end());
+}
+
 bool SlidingArcWindow::startsSlot(const Pose2& robot, const std::vector<WindowArc>& arcs) const
 {
   if (slots_.empty()) return true;

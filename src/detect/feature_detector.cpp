@@ -41,7 +41,6 @@ StepFeatures FeatureDetector::process(const Step& step)
   const StepReadings readings = timeline_.next(step);
   features.freshReadings = readings.fresh.size() - readings.repeated;
   features.repeatedReadings = readings.repeated;
-  features.points = points_.process(step.odometry, step.scan, readings.echoes);
   features.lines = lines_.detect(step.odometry, step.scan, readings);
   // Motion lines where the triplet detector cannot see a wall, and never from readings that
   // already made a triplet line.
@@ -54,8 +53,14 @@ StepFeatures FeatureDetector::process(const Step& step)
     for (const LineFeature& line : features.lines)
       skip[line.clockwiseSensor] = skip[line.middleSensor] =
           skip[line.counterClockwiseSensor] = true;
+  motionLines_.setAperture(ring.aperture());
   for (LineFeature& line : motionLines_.process(step.odometry, readings, skip))
     features.lines.push_back(line);
+  // Wall readings the footprint test found stay out of TBF, like those of similar triplets.
+  const bool footprint = points_.wallRejection().enabled && points_.wallRejection().motionFootprint;
+  features.points = points_.process(step.odometry, step.scan, readings.echoes,
+                                    footprint ? motionLines_.wallReadings()
+                                              : std::vector<SonarReading>{});
   return features;
 }
 

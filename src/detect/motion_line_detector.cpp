@@ -113,8 +113,17 @@ std::vector<LineFeature> MotionLineDetector::process(const Pose2& odometry,
                                                      const std::vector<bool>& skip)
 {
   std::vector<LineFeature> lines;
+  wallReadings_.clear();
   if (!options_.enabled) return lines;
-  if (runs_.size() != readings.fresh.size()) runs_.assign(readings.fresh.size(), {});
+  if (runs_.size() != readings.fresh.size())
+  {
+    runs_.assign(readings.fresh.size(), {});
+    runOnWall_.assign(readings.fresh.size(), false);
+  }
+  auto clearRun = [&](std::size_t sensor) {
+    runs_[sensor].clear();
+    runOnWall_[sensor] = false;
+  };
   std::vector<bool> echoed(readings.fresh.size(), false);
   for (const SonarReading& reading : readings.echoes)
   {
@@ -122,13 +131,22 @@ std::vector<LineFeature> MotionLineDetector::process(const Pose2& odometry,
     std::vector<SonarReading>& run = runs_[reading.sensor];
     if (skip.at(reading.sensor))
     {
-      run.clear();
+      clearRun(reading.sensor);
       continue;
     }
     if (!run.empty() && std::abs(reading.range - run.back().range) >
                             options_.maxRangeJump + travel(run.back(), reading))
-      run.clear();
+      clearRun(reading.sensor);
     run.push_back(reading);
+    // Footprint test: one surface heard over more travel than a point stays in the beam.
+    const double footprint = 2.0 * reading.range * std::tan(0.5 * aperture_);
+    if (runOnWall_[reading.sensor])
+      wallReadings_.push_back(reading);
+    else if (travel(run.front(), run.back()) > footprint)
+    {
+      runOnWall_[reading.sensor] = true;
+      wallReadings_.insert(wallReadings_.end(), run.begin(), run.end());
+    }
     while (run.size() > 1 && travel(run.front(), run.back()) > options_.maxTravel)
       run.erase(run.begin());
     if (run.size() < static_cast<std::size_t>(options_.minReadings) ||
@@ -137,12 +155,12 @@ std::vector<LineFeature> MotionLineDetector::process(const Pose2& odometry,
     if (auto line = fitRun(odometry, run))
     {
       lines.push_back(*line);
-      run.clear();
+      run.clear();  // each reading in one line; the surface is still known to be a wall
     }
   }
   // A fresh ping without an echo ends the sonar's run (a doorway, the end of the wall).
   for (std::size_t i = 0; i < readings.fresh.size(); ++i)
-    if (readings.fresh[i] && !echoed[i]) runs_[i].clear();
+    if (readings.fresh[i] && !echoed[i]) clearRun(i);
   return lines;
 }
 

@@ -70,6 +70,7 @@ void WallRejectionOptions::loadFromConfigFile(const mrpt::config::CConfigFileBas
   parallelPairs = in.flag("parallel_pairs", parallelPairs);
   parallelPairMaxHeadingGap = degToRad(in.real(
       "parallel_pair_max_heading_gap_deg", radToDeg(parallelPairMaxHeadingGap), 0.0, 45.0));
+  motionFootprint = in.flag("motion_footprint", motionFootprint);
   in.rejectUnknownKeys();
 }
 
@@ -81,6 +82,7 @@ void WallRejectionOptions::saveToConfigFile(mrpt::config::CConfigFileBase& confi
   config.write(section, "range_tolerance_fraction", similarity.fraction);
   config.write(section, "parallel_pairs", parallelPairs);
   config.write(section, "parallel_pair_max_heading_gap_deg", radToDeg(parallelPairMaxHeadingGap));
+  config.write(section, "motion_footprint", motionFootprint);
 }
 
 }  // namespace sonarslam::detect

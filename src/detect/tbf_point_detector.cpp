@@ -91,9 +91,17 @@ std::vector<PointFeature> TbfPointDetector::process(const Pose2& odometry, const
 }
 
 std::vector<PointFeature> TbfPointDetector::process(const Pose2& odometry, const SonarScan& scan,
-                                                    const std::vector<SonarReading>& readings)
+                                                    const std::vector<SonarReading>& readings,
+                                                    const std::vector<SonarReading>& walls)
 {
-  const std::vector<bool> onWall = wallReadings(scan);
+  std::vector<bool> onWall = wallReadings(scan);
+  for (const SonarReading& wall : walls)
+  {
+    window_.remove(wall.step, wall.sensor);  // stored in an earlier step
+    for (const SonarReading& reading : readings)
+      if (reading.step == wall.step && reading.sensor == wall.sensor)
+        onWall.at(reading.sensor) = true;
+  }
   std::vector<WindowArc> arcs;
   for (const SonarReading& reading : readings)
   {

@@ -63,6 +63,10 @@ class SlidingArcWindow
   /// One arc as a step of its own, at its robot pose.
   Update update(const WindowArc& arc) { return update(arc.robotPose, {arc}); }
 
+  /// Removes the arc of ring sensor `sensor` published in step `step`, if stored (a reading
+  /// found to be a wall's after it entered the window).
+  void remove(std::size_t step, std::size_t sensor);
+
   /// Calls `visit(const WindowArc&)` for every stored arc.
   template <typename Visit>
   void forEachArc(Visit&& visit) const

@@ -71,6 +71,9 @@ class MotionLineDetector
   /// wall_lobe_deg); the wall's normal must lie within it for every reading of a run.
   MotionLineDetector(const MotionLineOptions& options, double wallLobe);
 
+  /// The full beam aperture the footprint test uses (the ring's, set by FeatureDetector).
+  void setAperture(double aperture) { aperture_ = aperture; }
+
   /// The lines that the step's fresh readings complete, in the robot frame of `odometry`.
   /// `skip` (by ring index) marks the sensors whose readings are not to be used in this step
   /// (see FeatureDetector: sonars the triplet detector covers, or whose readings made a
@@ -78,7 +81,18 @@ class MotionLineDetector
   std::vector<LineFeature> process(const Pose2& odometry, const StepReadings& readings,
                                    const std::vector<bool>& skip);
 
-  void reset() { runs_.clear(); }
+  /// The readings that this step showed to lie on an extended surface: a sonar that heard one
+  /// surface without a range jump over more travel than its beam's footprint there
+  /// (2 r tan(aperture / 2)) heard a wall, since a point reflector leaves the beam within
+  /// that travel. Wall rejection for TBF (improvement 3) on sonars no triplet covers; it
+  /// names the run's earlier readings too, when the run first grows past the footprint.
+  const std::vector<SonarReading>& wallReadings() const { return wallReadings_; }
+
+  void reset()
+  {
+    runs_.clear();
+    wallReadings_.clear();
+  }
   const MotionLineOptions& options() const { return options_; }
 
  private:
@@ -88,6 +102,9 @@ class MotionLineDetector
   MotionLineOptions options_;
   double wallLobe_;
   std::vector<std::vector<SonarReading>> runs_;  ///< By ring index.
+  std::vector<bool> runOnWall_;                  ///< By ring index: the run passed the footprint.
+  std::vector<SonarReading> wallReadings_;
+  double aperture_ = degToRad(22.5);
 };
 
 }  // namespace sonarslam::detect

@@ -59,6 +59,11 @@ struct WallRejectionOptions : public mrpt::config::CLoadableOptions
   bool parallelPairs = true;     ///< parallel_pairs: also reject similar parallel pairs.
   /// parallel_pair_max_heading_gap_deg: neighbours this close in heading count as parallel.
   double parallelPairMaxHeadingGap = degToRad(5.0);
+  /// motion_footprint: also reject the readings of a sonar that heard one surface, without a
+  /// range jump, over more travel than its beam's footprint there (MotionLineDetector::
+  /// wallReadings): a point reflector leaves the beam sooner. Works on the sonars the motion
+  /// line detector watches ([motion_lines] sensors), as the Pioneer's side sonars.
+  bool motionFootprint = true;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
                           const std::string& section) override;

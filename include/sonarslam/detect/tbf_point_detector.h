@@ -30,8 +30,11 @@ class TbfPointDetector
   /// Processes the fresh readings of the next step (see ReadingTimeline); `scan` is the whole
   /// published ring, which wall rejection looks at. Returns the point features in the robot
   /// frame of `odometry`, the step's odometry pose. Steps must come in time order.
+  /// `walls` (optional) lists readings known from elsewhere to come from a wall (the
+  /// motion-line footprint test): they are not intersected, and leave the window if stored.
   std::vector<PointFeature> process(const Pose2& odometry, const SonarScan& scan,
-                                    const std::vector<SonarReading>& readings);
+                                    const std::vector<SonarReading>& readings,
+                                    const std::vector<SonarReading>& walls = {});
 
   /// A ring that fired at once at `odometry`, every value fresh (simultaneousReadings).
   std::vector<PointFeature> process(const Pose2& odometry, const SonarScan& scan,
@@ -42,6 +45,7 @@ class TbfPointDetector
 
   const SlidingArcWindow& window() const { return window_; }
   const TbfOptions& options() const { return tbf_; }
+  const WallRejectionOptions& wallRejection() const { return wallRejection_; }
 
  private:
   std::vector<bool> wallReadings(const SonarScan& scan) const;
