@@ -14,9 +14,9 @@ ate() { jq -r ".ate_rmse_m.$1 * 10000 | round / 10" "$2"; }
 
 echo "| scenario | ATE odometry [mm] | ATE EKF [mm] | ATE smoother [mm] | ATE oracle [mm] | EKF / smoother | final error EKF [mm/mm/deg] | final error smoother | smoother cost initial -> final (iterations) | smoother time [s] |"
 echo "|---|---|---|---|---|---|---|---|---|---|"
-for scenario in home_like poles pioneer_corridor; do
+for scenario in home_like poles pioneer_corridor pioneer_office; do
   out="$work/$scenario"
-  "$sonarslam" run "$repo/datasets/$scenario.rawlog" --config "$repo/config/default.ini" --out "$out" > "$work/$scenario.log" 2>&1 ||
+  "$sonarslam" run "$repo/datasets/$scenario.rawlog" --config "$(config_for "$scenario")" --out "$out" > "$work/$scenario.log" 2>&1 ||
     { cat "$work/$scenario.log" >&2; exit 1; }
   m="$out/metrics.json"
   ratio=$(jq -r '(.ate_rmse_m.ekf / .ate_rmse_m.smoother) * 100 | round / 100' "$m")

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Regenerates the README's detection table: the paper's ablation (one row per config) on the
-# simulated `poles` and `home_like` scenarios (and `pioneer_corridor`, the Pioneer ring), and
+# simulated `poles` and `home_like` scenarios, and
 # the line detector with the centreline and the tangent fit (and the hybrid: centreline
-# direction, tangent offset). Prints Markdown to stdout; progress goes to stderr.
+# direction, tangent offset). Prints Markdown to stdout; progress goes to stderr. The Pioneer
+# scenarios, which need their ring's timing, are in tools/real_rings_table.sh.
 #
 #   tools/detection_table.sh [BUILD_DIR]      (default: build)
 #
@@ -26,7 +27,7 @@ fmt() { jq -r "$1 | if . == null then \"n/a\" else (. * 1000 | round / 1000 | to
 
 echo "| scenario | config | steps with a point feature / steps | precision | recall | RMSE [m] | on-wall fraction |"
 echo "|---|---|---|---|---|---|---|"
-for scenario in poles home_like pioneer_corridor; do
+for scenario in poles home_like; do
   rawlog="$repo/datasets/$scenario.rawlog"
   if [[ ! -f "$rawlog" ]]; then
     rawlog="$work/$scenario.rawlog"
@@ -48,7 +49,7 @@ done
 echo
 echo "| scenario | line fit | steps with a line / steps | lines | precision | angle RMSE [deg] | offset RMSE [m] | mean offset [m] | endpoint error [m] |"
 echo "|---|---|---|---|---|---|---|---|---|"
-for scenario in poles home_like pioneer_corridor; do
+for scenario in poles home_like; do
   for fit in centerline tangent hybrid; do
     if [[ $fit == tangent ]]; then j="$work/$scenario-default/detection.json"; else j="$work/$scenario-$fit/detection.json"; fi
     echo "| $scenario | $fit | $(jq -r '.line.steps_with_feature' "$j") / $(jq -r '.steps' "$j")" \

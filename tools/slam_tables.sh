@@ -125,10 +125,10 @@ echo "Robot pose NEES (3 dof): mean over each run's steps, median / worst over s
 
 # ---- pioneer_corridor ------------------------------------------------------------------------
 pc_seed="$(scenario_seed pioneer_corridor)"
-run pioneer_corridor "$pc_seed" default "$default_ini" --baseline mrpt
+run pioneer_corridor "$pc_seed" default "$(config_for pioneer_corridor)" --baseline mrpt
 j="$(m pioneer_corridor "$pc_seed" default)"
 echo
-echo "**pioneer_corridor (seed $pc_seed, $(jq -r .steps "$j") steps, Pioneer P3-DX ring, non-uniform)**"
+echo "**pioneer_corridor (seed $pc_seed, $(jq -r .steps "$j") steps, Pioneer P3-DX ring, non-uniform, sequential firing; config/pioneer_p3dx.ini)**"
 echo
 echo "| estimate | x_err [mm] | y_err [mm] | theta_err [deg] | ATE RMSE [m] | RPE [m/m] |"
 echo "|---|---|---|---|---|---|"

@@ -1,4 +1,6 @@
-// Per-scan cost of each detector on a 16-sonar ring (Google Benchmark; not a ctest).
+// Per-scan cost of each detector on a 16-sonar ring (Google Benchmark; not a ctest), and of
+// the whole detection of a step (readings, TBF, triplet and motion lines) on the 16-ring of
+// home_like against the Pioneer's 8-sonar front ring of pioneer_office.
 //
 // Two inputs: (1) a synthetic run, the robot driving 0.015 m per scan (0.15 m/s at 10 Hz, the
 // paper's robot) past a pole, along a wall, so that the TBF window stays full; (2) when the
@@ -13,6 +15,8 @@
 #include "synthetic_scans.h"
 
 #ifdef SONARSLAM_BENCH_WITH_SIM
+#include <mrpt/config/CConfigFile.h>
+#include <sonarslam/detect/feature_detector.h>
 #include <sonarslam/sim/scenario.h>
 #include <sonarslam/sim/simulate.h>
 #endif
@@ -66,6 +70,52 @@ const Scene& homeLikeScene()
     return s;
   }();
   return built;
+}
+#endif
+
+#ifdef SONARSLAM_BENCH_WITH_SIM
+/// Whole steps of a committed scenario, and the detector options of its ring's config.
+struct StepScene
+{
+  std::vector<Step> steps;
+  detect::DetectorOptions options;
+};
+
+const StepScene& stepScene(int which)
+{
+  static const auto load = [](const char* scenarioName, const char* config) {
+    const std::string source = SONARSLAM_SOURCE_DIR;
+    const auto scenario =
+        sim::Scenario::fromFile(source + "/datasets/scenarios/" + scenarioName + ".ini");
+    StepScene s;
+    s.steps = sim::simulate(scenario, scenario.defaultSeed());
+    if (s.steps.size() > 1500) s.steps.resize(1500);
+    s.options = detect::DetectorOptions::fromConfig(
+        mrpt::config::CConfigFile(source + "/config/" + config + ".ini"));
+    return s;
+  };
+  static const StepScene homeLike = load("home_like", "default");
+  static const StepScene office = load("pioneer_office", "pioneer_p3dx");
+  return which == 0 ? homeLike : office;
+}
+
+/// One step of the whole detection: repeats dropped, readings timed, TBF, triplet and motion
+/// lines. Argument 0: home_like (16 sonars, default.ini); 1: pioneer_office (8 front sonars,
+/// sequential firing, pioneer_p3dx.ini).
+void BM_DetectStep(benchmark::State& state)
+{
+  const StepScene& s = stepScene(int(state.range(0)));
+  FeatureDetector detector(s.options);
+  std::size_t k = 0;
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(detector.process(s.steps[k]));
+    if (++k == s.steps.size())
+    {
+      k = 0;
+      detector.reset();
+    }
+  }
 }
 #endif
 
@@ -157,4 +207,7 @@ BENCHMARK(BM_LineTangent) SONARSLAM_SCENES;
 BENCHMARK(BM_LineCenterline) SONARSLAM_SCENES;
 BENCHMARK(BM_LineHybrid) SONARSLAM_SCENES;
 BENCHMARK(BM_TripletClassifier) SONARSLAM_SCENES;
+#ifdef SONARSLAM_BENCH_WITH_SIM
+BENCHMARK(BM_DetectStep)->Arg(0)->Arg(1);
+#endif
 BENCHMARK_MAIN();

@@ -145,3 +145,60 @@ TEST(DetectCommand, CorruptRawlogIsAUsageError)
             2);
   EXPECT_NE(readText(log).find("broken.rawlog"), std::string::npos) << readText(log);
 }
+
+TEST(DetectCommand, RingTimingThatDoesNotMatchTheRingIsAUsageErrorNamingTheKey)
+{
+  // poles has a 16-sonar ring with ids 0..15: a ping order naming id 99 cannot be its schedule.
+  ASSERT_TRUE(fs::exists(kBinary)) << kBinary;
+  const auto& run = polesRawlog();
+  const fs::path config = kOutput / "timing.ini";
+  std::ofstream(config) << "[ring_timing]\nfiring = sequential\nping_order = 0 1 2 99\n";
+  const fs::path log = kOutput / "timing.log";
+  EXPECT_EQ(runCommand("detect --rawlog " + run.path.string() + " --config " + config.string() +
+                           " --out " + (kOutput / "timing").string(),
+                       log),
+            2);
+  const std::string text = readText(log);
+  EXPECT_NE(text.find("timing.ini [ring_timing] ping_order: sensor id 99 is not in the ring"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("poles.rawlog"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(kOutput / "timing" / "detection.json"));
+}
+
+TEST(DetectCommand, TimestampsGoingBackwardsAndOdometryGapsAreUsageErrors)
+{
+  ASSERT_TRUE(fs::exists(kBinary)) << kBinary;
+  const auto& poles = polesRawlog();
+  // Step 100 stamped before step 99: the reader names the rawlog entry.
+  std::vector<Step> backwards = poles.steps;
+  backwards[100].time = backwards[99].time - 0.05;
+  const fs::path backwardsLog = kOutput / "backwards.rawlog";
+  io::writeRun(backwardsLog.string(), backwards, io::RawlogWriteOptions{});
+  const fs::path log = kOutput / "backwards.log";
+  EXPECT_EQ(runCommand("detect --rawlog " + backwardsLog.string() + " --out " +
+                           (kOutput / "backwards").string(),
+                       log),
+            2);
+  std::string text = readText(log);
+  EXPECT_NE(text.find("backwards.rawlog: entry"), std::string::npos) << text;
+  EXPECT_NE(text.find("timestamps go backwards"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(kOutput / "backwards" / "detection.json"));
+
+  // A 3 s silence after step 200 with a ring that fires sequentially: readings fired inside
+  // it cannot be placed (max_odometry_gap_s = 1).
+  std::vector<Step> gapped = poles.steps;
+  for (std::size_t k = 201; k < gapped.size(); ++k) gapped[k].time += 3.0;
+  const fs::path gappedLog = kOutput / "gapped.rawlog";
+  io::writeRun(gappedLog.string(), gapped, io::RawlogWriteOptions{});
+  const fs::path config = kOutput / "sequential.ini";
+  std::ofstream(config) << "[ring_timing]\nfiring = sequential\nping_period_s = 0.04\n";
+  EXPECT_EQ(runCommand("detect --rawlog " + gappedLog.string() + " --config " + config.string() +
+                           " --out " + (kOutput / "gapped").string(),
+                       log),
+            2);
+  text = readText(log);
+  EXPECT_NE(text.find("gapped.rawlog: step 201"), std::string::npos) << text;
+  EXPECT_NE(text.find("odometry gap"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(kOutput / "gapped" / "detection.json"));
+}

@@ -5,6 +5,8 @@
 /// static CommandRegistration, so adding a stage's command touches no other file.
 
 #include <CLI/CLI.hpp>
+#include <sonarslam/core/option_reader.h>
+#include <sonarslam/core/sonar_readings.h>
 
 #include <functional>
 #include <string>
@@ -30,5 +32,26 @@ struct UsageError : std::runtime_error
 {
   using std::runtime_error::runtime_error;
 };
+
+/// Runs `detection` (the detectors over a rawlog's steps) and turns what the step stream and
+/// the [ring_timing] schedule reject (time going backwards, a reading in an odometry gap, a
+/// ping order that does not match the ring) into a UsageError naming the command and the
+/// rawlog, before any output is written.
+template <typename Detection>
+auto detectingOn(const std::string& command, const std::string& rawlog, Detection&& detection)
+{
+  try
+  {
+    return detection();
+  }
+  catch (const ReadingStreamError& e)
+  {
+    throw UsageError(command + ": " + rawlog + ": " + e.what());
+  }
+  catch (const ConfigError& e)
+  {
+    throw UsageError(command + ": " + rawlog + ": " + e.what());
+  }
+}
 
 }  // namespace sonarslam::cli

@@ -7,7 +7,9 @@
 // intersections); lines: rho, alpha (robot frame), world_rho, world_alpha (odometry frame),
 // cov_rho_rho, cov_rho_alpha, cov_alpha_alpha, end_a/end_b (robot frame), world_end_a/b
 // (odometry frame); sensor_id: the bus id of the reading that found a point, or of a line's
-// middle sonar. Columns that do not apply to a row are empty.
+// middle sonar (a motion line's one sonar); line_origin: triplet (three adjacent sonars) or
+// motion (one sonar's readings while the robot moved). Columns that do not apply to a row
+// are empty.
 
 #include "command.h"
 #include "config_json.h"
@@ -111,7 +113,7 @@ const std::vector<std::string> kFeatureColumns = {
     "step", "time", "type", "x", "y", "world_x", "world_y", "cov_xx", "cov_xy", "cov_yy",
     "support", "rho", "alpha", "world_rho", "world_alpha", "cov_rho_rho", "cov_rho_alpha",
     "cov_alpha_alpha", "end_a_x", "end_a_y", "end_b_x", "end_b_y", "world_end_a_x",
-    "world_end_a_y", "world_end_b_x", "world_end_b_y", "sensor_id"};
+    "world_end_a_y", "world_end_b_x", "world_end_b_y", "sensor_id", "line_origin"};
 
 /// One CSV row, filled by column name.
 class FeatureRow
@@ -169,6 +171,7 @@ std::string lineRow(const detect::StepFeatures& f, const detect::LineFeature& l,
       .set("world_end_a_x", a.x).set("world_end_a_y", a.y)
       .set("world_end_b_x", b.x).set("world_end_b_y", b.y)
       .set("sensor_id", sensorId(step, l.middleSensor))
+      .set("line_origin", l.origin == detect::LineOrigin::Motion ? "motion" : "triplet")
       .line();
 }
 
@@ -197,16 +200,23 @@ nlohmann::json detectionJson(const std::vector<detect::StepFeatures>& features,
 {
   nlohmann::json json;
   json["steps"] = features.size();
-  std::size_t pointSteps = 0, points = 0, lineSteps = 0, lines = 0;
+  std::size_t pointSteps = 0, points = 0, lineSteps = 0, lines = 0, motionLines = 0;
+  std::size_t fresh = 0, repeated = 0;
   for (const auto& f : features)
   {
     pointSteps += !f.points.empty();
     points += f.points.size();
     lineSteps += !f.lines.empty();
     lines += f.lines.size();
+    for (const auto& l : f.lines) motionLines += l.origin == detect::LineOrigin::Motion;
+    fresh += f.freshReadings;
+    repeated += f.repeatedReadings;
   }
   json["point"] = {{"steps_with_feature", pointSteps}, {"count", points}};
-  json["line"] = {{"steps_with_feature", lineSteps}, {"count", lines}};
+  json["line"] = {{"steps_with_feature", lineSteps}, {"count", lines}, {"motion_count", motionLines}};
+  json["readings"] = {{"fresh", fresh},
+                      {"repeated", repeated},
+                      {"fresh_fraction", figure(double(fresh) / double(fresh + repeated))}};
   json["ground_truth"] = truthSource.empty() ? nlohmann::json() : nlohmann::json(truthSource);
   if (score)
   {
@@ -246,7 +256,8 @@ void run(const DetectArguments& args)
   {
     throw UsageError(std::string("detect: ") + e.what());
   }
-  const auto features = detect::detectRun(run.steps, options.detectors);
+  const auto features = detectingOn("detect", args.rawlog,
+                                    [&] { return detect::detectRun(run.steps, options.detectors); });
 
   std::optional<eval::DetectionScore> score;
   std::string truthSource;

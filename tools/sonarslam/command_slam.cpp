@@ -13,8 +13,10 @@
 #include <sonarslam/detect/feature_detector.h>
 #include <sonarslam/eval/consistency.h>
 #include <sonarslam/eval/trajectory_metrics.h>
+#include <sonarslam/eval/wall_coverage.h>
 #include <sonarslam/io/rawlog_reader.h>
 #include <sonarslam/io/tum_writer.h>
+#include <sonarslam/sim/scenario.h>
 #include <sonarslam/slam/mrpt_stock_baseline.h>
 #include <sonarslam/slam/odometry_noise_options.h>
 #include <sonarslam/slam/output_files.h>
@@ -25,6 +27,7 @@
 #include <mrpt/config/CConfigFileMemory.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -101,6 +104,46 @@ void addTrajectoryFigures(nlohmann::json& metrics, const std::string& name,
   metrics["rpe_rot_deg_per_m"][name] = rpe.rotationRmseDeg;
 }
 
+/// Issue 8's goal, measured: which wall stretches of at least 3 m the robot drove along are
+/// line landmarks (eval/wall_coverage.h has the definitions). The map's lines are moved into the
+/// true world frame by anchoring the first odometry pose (where the filter starts) onto the
+/// first true pose: the identity on simulated logs, whose odometry starts at the true start.
+nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& truth, const Pose2& odometryStart,
+                         const std::vector<slam::LandmarkRecord>& map)
+{
+  std::vector<eval::TrueFace> faces;
+  for (const auto& wall : world.walls()) faces.push_back({wall.from, wall.to});
+  const Pose2 toWorld = compose(truth.front(), between(odometryStart, Pose2(0, 0, 0)));
+  const double c = std::cos(toWorld.phi), s = std::sin(toWorld.phi);
+  const auto point = [&](const Eigen::Vector2d& p) {
+    return Point2(toWorld.x + c * p.x() - s * p.y(), toWorld.y + s * p.x() + c * p.y());
+  };
+  std::vector<eval::MapLine> lines;
+  for (const auto& l : map)
+  {
+    if (l.type != slam::LandmarkType::Line) continue;
+    eval::MapLine line;
+    line.alpha = l.params.y() + toWorld.phi;
+    line.rho = l.params.x() + toWorld.x * std::cos(line.alpha) + toWorld.y * std::sin(line.alpha);
+    const slam::Segment extent = l.extent.value_or(slam::Segment{});  // none: overlaps nothing
+    line.extentFrom = point(extent.a);
+    line.extentTo = point(extent.b);
+    line.id = l.id;
+    lines.push_back(line);
+  }
+  const eval::WallCoverage coverage = eval::wallCoverage(faces, truth, lines);
+  const auto cm = [](double v) { return std::round(v * 100) / 100; };
+  nlohmann::json unmapped = nlohmann::json::array();
+  for (const auto& st : coverage.stretches)
+    if (!st.mapped) unmapped.push_back({cm(st.from.x), cm(st.from.y), cm(st.to.x), cm(st.to.y)});
+  return {{"stretches", coverage.stretches.size()},
+          {"mapped", coverage.mapped},
+          {"mapped_fraction", coverage.mappedFraction},
+          {"length_m", cm(coverage.length)},
+          {"mapped_length_m", cm(coverage.mappedLength)},
+          {"unmapped", unmapped}};
+}
+
 struct RunTimes
 {
   double detectMs = 0, slamMs = 0, baselineMs = 0;
@@ -122,8 +165,6 @@ void run(const SlamArguments& args)
     throw UsageError(std::string("slam: ") + e.what());
   }
   const std::vector<Step>& steps = input.steps;
-  std::filesystem::create_directories(args.out);
-  const std::string dir = args.out + "/";
 
   detect::FeatureDetector detector(options.detectors);
   slam::SlamRun slamRun(options.slam, options.odometryNoise.model);
@@ -131,19 +172,23 @@ void run(const SlamArguments& args)
   if (withBaseline) baseline.emplace(options.mrptBaseline, options.odometryNoise.model);
   RunTimes times;
   using Clock = std::chrono::steady_clock;
-  for (const Step& step : steps)
-  {
-    const auto t0 = Clock::now();
-    const detect::StepFeatures features = detector.process(step);
-    const auto t1 = Clock::now();
-    slamRun.process(features);
-    const auto t2 = Clock::now();
-    if (baseline) baseline->process(features);
-    const auto t3 = Clock::now();
-    times.detectMs += std::chrono::duration<double, std::milli>(t1 - t0).count();
-    times.slamMs += std::chrono::duration<double, std::milli>(t2 - t1).count();
-    times.baselineMs += std::chrono::duration<double, std::milli>(t3 - t2).count();
-  }
+  detectingOn("slam", args.rawlog, [&] {
+    for (const Step& step : steps)
+    {
+      const auto t0 = Clock::now();
+      const detect::StepFeatures features = detector.process(step);
+      const auto t1 = Clock::now();
+      slamRun.process(features);
+      const auto t2 = Clock::now();
+      if (baseline) baseline->process(features);
+      const auto t3 = Clock::now();
+      times.detectMs += std::chrono::duration<double, std::milli>(t1 - t0).count();
+      times.slamMs += std::chrono::duration<double, std::milli>(t2 - t1).count();
+      times.baselineMs += std::chrono::duration<double, std::milli>(t3 - t2).count();
+    }
+  });
+  std::filesystem::create_directories(args.out);
+  const std::string dir = args.out + "/";
 
   std::vector<Pose2> odometry, ekf, truth;
   for (const Step& s : steps)
@@ -199,6 +244,18 @@ void run(const SlamArguments& args)
                        {"dof", 3},
                        {"note", "bounds of the mean treat the run's steps as independent samples"}};
     if (baseline) addTrajectoryFigures(metrics, "mrpt_stock", stock, truth);
+    if (input.summary.scenarioText)
+    {
+      try
+      {
+        const sim::Scenario scenario = sim::Scenario::fromText(*input.summary.scenarioText, args.rawlog);
+        metrics["walls"] = wallsJson(scenario.world(), truth, odometry.front(), map);
+      }
+      catch (const sim::ScenarioError& e)
+      {
+        throw UsageError(std::string("slam: the rawlog's embedded scenario: ") + e.what());
+      }
+    }
   }
   std::vector<Eigen::Vector2d> nu, bounds;
   for (const auto& i : slamRun.innovations())

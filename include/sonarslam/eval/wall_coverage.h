@@ -1,0 +1,97 @@
+#pragma once
+/// Which wall stretches the robot drove along became line landmarks (issue 8's goal: "every
+/// corridor wall stretch of 3 m or more that the robot drives along is a line landmark").
+///
+/// Plain types only: the caller converts its world (the simulator's faces) and its map (the
+/// EKF's line landmarks) into them. Everything is in the TRUE world frame. The map frame of
+/// sonarslam starts at the first odometry pose, and a simulated log's odometry starts at the true
+/// start pose, so for simulated logs the map frame is the world frame; for other logs the caller
+/// must move the map lines into the world frame first (`sonarslam slam` anchors the first odometry
+/// pose onto the first true pose, which is the identity on simulated logs).
+///
+/// Definitions (the defaults are in WallCoverageOptions):
+///
+/// - A point q of a true face is *driven along* when the robot's true path, taken as the polyline
+///   through its poses, passes abreast of q: some path segment between two consecutive poses
+///   k, k+1 covers q's position along the face (q's parameter along the face lies between the
+///   projections of the two poses onto the face's line), and both poses
+///     * lie on the face's reflecting side (signed distance > 0, the left of from -> to),
+///     * at a perpendicular distance of at most `maxDistance` from the face's line,
+///     * with a heading within `maxHeadingDeg` of parallel to the face (either direction; both
+///       poses in the same direction, so a reversal in place does not count).
+///   So the driven-along set of a face is the union, over such pose pairs, of the intervals
+///   [s_k, s_k+1] (the poses' projections along the face), clipped to the face.
+/// - A *stretch* is a maximal connected part of that set of length >= `minLength`.
+/// - A stretch is *mapped* when some map line
+///     * has its normal within `angleGateDeg` of the face's normal, modulo the normal's sign,
+///     * passes within `offsetGate` of the stretch's midpoint (perpendicular distance), and
+///     * has a seen extent whose projection onto the face's direction overlaps at least
+///       `minOverlapFraction` of the stretch's length.
+///   Among the lines passing both gates the one with the largest overlap is reported (also for
+///   an unmapped stretch, to tell "a line, too short" from "no line").
+///
+/// Not modelled: occlusion (a face hidden behind another one within `maxDistance` still counts)
+/// and the sonar's range; a robot abreast of a face 2 m away is taken to be driving along it.
+
+#include <sonarslam/core/pose.h>
+
+#include <cstddef>
+#include <vector>
+
+namespace sonarslam::eval
+{
+/// One reflecting plane face of the true world: it reflects on its left when walking from
+/// `from` to `to` (the simulator's sim::Wall convention).
+struct TrueFace
+{
+  Point2 from, to;
+};
+
+/// One line landmark in the true world frame: the line x cos(alpha) + y sin(alpha) = rho and the
+/// part of it the robot has seen (extentFrom..extentTo, points on or near the line). A line
+/// without a seen extent should be given a zero-length extent: it overlaps nothing.
+struct MapLine
+{
+  double rho = 0, alpha = 0;
+  Point2 extentFrom, extentTo;
+  int id = -1;  ///< The caller's landmark id, copied into the result.
+};
+
+struct WallCoverageOptions
+{
+  double minLength = 3.0;           ///< m: shorter driven-along parts are not stretches
+  double maxDistance = 2.0;         ///< m: perpendicular distance of the robot from the face
+  double maxHeadingDeg = 20.0;      ///< robot heading from parallel to the face, either direction
+  double angleGateDeg = 5.0;        ///< map line normal against the face normal, modulo sign
+  double offsetGate = 0.15;         ///< m: map line from the stretch's midpoint
+  double minOverlapFraction = 0.5;  ///< of the stretch's length, by the map line's seen extent
+};
+
+struct WallStretch
+{
+  std::size_t face = 0;    ///< Index into the faces given.
+  Point2 from, to;         ///< On the face, in the face's from -> to direction.
+  double length = 0;       ///< m
+  bool mapped = false;
+  /// The best map line passing both gates (largest overlap): index into the map lines given, or
+  /// -1 when no line passes the gates; mapLineId is that line's MapLine::id.
+  int mapLine = -1;
+  int mapLineId = -1;
+  double overlapFraction = 0;  ///< of the best gated line (0 when none)
+};
+
+struct WallCoverage
+{
+  std::vector<WallStretch> stretches;  ///< By face index, then along the face.
+  std::size_t mapped = 0;
+  double mappedFraction = 0;  ///< mapped / stretches; 0 when there is no stretch
+  double length = 0;          ///< m, all stretches
+  double mappedLength = 0;    ///< m, mapped stretches
+};
+
+/// The stretches of `faces` driven along by `truePath` and which of them `mapLines` cover (see
+/// the definitions above). Throws std::invalid_argument for non-positive or non-finite options.
+WallCoverage wallCoverage(const std::vector<TrueFace>& faces, const std::vector<Pose2>& truePath,
+                          const std::vector<MapLine>& mapLines, const WallCoverageOptions& options = {});
+
+}  // namespace sonarslam::eval

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# Regenerates the README's real-rings tables (issue 8): the simulated Pioneer logs, whose rings
+# fire one transducer after another and whose drivers repeat old values, through `sonarslam
+# run` with config/pioneer_p3dx.ini, with the repeats dropped (the default) and kept; the same
+# pioneer_office run simulated without repeats (every sonar fresh at every publish); and the
+# real Udacity RoboND log when ../shared/datasets/real/ has it. Markdown on stdout, progress on
+# stderr.
+#
+#   tools/real_rings_table.sh [BUILD_DIR]      (default: build)
+set -euo pipefail
+
+source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
+
+p3dx="$repo/config/pioneer_p3dx.ini"
+sed 's/^repeated_readings = drop$/repeated_readings = keep/' "$p3dx" > "$work/keep.ini"
+sed 's/^firing = sequential$/firing = simultaneous/' "$p3dx" > "$work/simultaneous.ini"
+grep -q '^repeated_readings = keep$' "$work/keep.ini" && grep -q '^firing = simultaneous$' "$work/simultaneous.ini" ||
+  { echo "real_rings_table.sh: config/pioneer_p3dx.ini lost its [input] or [ring_timing] line" >&2; exit 2; }
+# pioneer_office without repeats: every sonar pings at every publish (simultaneous firing).
+sed 's/^firing = sequential$/firing = simultaneous/' "$repo/datasets/scenarios/pioneer_office.ini" \
+  > "$work/pioneer_office_no_repeats.ini"
+"$sonarslam" simulate --scenario "$work/pioneer_office_no_repeats.ini" --out "$work/no_repeats.rawlog" >&2
+
+r() { jq -r "$1 | if . == null then \"n/a\" else (. * ${3:-1000} | round / ${3:-1000} | tostring) end" "$2"; }
+
+# run NAME RAWLOG CONFIG: detect and the whole job into $work/NAME.
+run() {
+  "$sonarslam" detect --rawlog "$2" --config "$3" --out "$work/$1-detect" >&2
+  "$sonarslam" run "$2" --config "$3" --baseline --out "$work/$1" > "$work/$1.log" 2>&1 ||
+    { cat "$work/$1.log" >&2; exit 1; }
+}
+run corridor "$repo/datasets/pioneer_corridor.rawlog" "$p3dx"
+run office "$repo/datasets/pioneer_office.rawlog" "$p3dx"
+run office_keep "$repo/datasets/pioneer_office.rawlog" "$work/keep.ini"
+run office_default "$repo/datasets/pioneer_office.rawlog" "$repo/config/default.ini"
+run office_no_repeats "$work/no_repeats.rawlog" "$work/simultaneous.ini"
+
+echo "| log | config | fresh readings | steps with a point / steps | point precision | recall | on-wall | lines (motion) | line precision | EKF ATE [m] | odometry ATE [m] | stock ATE [m] | oracle ATE [m] | map points / lines |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+row() {
+  local d="$work/$1-detect/detection.json" m="$work/$1/metrics.json"
+  echo "| $2 | $3 | $(r .readings.fresh_fraction "$d") | $(jq -r .point.steps_with_feature "$d") / $(jq -r .steps "$d")" \
+       "| $(r .point.precision "$d") | $(r .point.recall "$d") | $(r .point.on_wall_fraction "$d")" \
+       "| $(jq -r .line.count "$d") ($(jq -r .line.motion_count "$d")) | $(r .line.precision "$d")" \
+       "| $(r .ate_rmse_m.ekf "$m") | $(r .ate_rmse_m.odometry "$m") | $(r .ate_rmse_m.mrpt_stock "$m")" \
+       "| $(r .ate_rmse_m.smoother_oracle "$m") | $(jq -r .landmarks.points "$m") / $(jq -r .landmarks.lines "$m") |"
+}
+row corridor pioneer_corridor "pioneer_p3dx"
+row office pioneer_office "pioneer_p3dx"
+row office_keep pioneer_office "pioneer_p3dx, repeats kept"
+row office_default pioneer_office "default (timing and repeats ignored)"
+row office_no_repeats "pioneer_office, no repeats" "pioneer_p3dx, simultaneous"
+
+udacity="$repo/../shared/datasets/real/udacity-robond-8sonar"
+if [[ -f "$udacity/measurement.txt" ]]; then
+  "$sonarslam" import-text --ranges "$udacity/measurement.txt" --poses "$udacity/poses.txt" \
+    --format "$repo/config/udacity_robond_8sonar.ini" --out "$work/udacity.rawlog" >&2
+  printf '[input]\nrepeated_readings = keep\n' > "$work/udacity_keep.ini"
+  echo
+  echo "| real Udacity log | fresh readings | steps with a point | points | lines (motion) | map points / lines |"
+  echo "|---|---|---|---|---|---|"
+  for config in "$repo/config/default.ini" "$work/udacity_keep.ini"; do
+    name=$(basename "$config" .ini)
+    "$sonarslam" detect --rawlog "$work/udacity.rawlog" --config "$config" --out "$work/u-$name-detect" >&2
+    "$sonarslam" slam --rawlog "$work/udacity.rawlog" --config "$config" --out "$work/u-$name" >&2
+    d="$work/u-$name-detect/detection.json" m="$work/u-$name/metrics.json"
+    label=$([[ $name == default ]] && echo "default (repeats dropped)" || echo "repeats kept")
+    echo "| $label | $(r .readings.fresh_fraction "$d") | $(jq -r .point.steps_with_feature "$d") / $(jq -r .steps "$d")" \
+         "| $(jq -r .point.count "$d") | $(jq -r .line.count "$d") ($(jq -r .line.motion_count "$d"))" \
+         "| $(jq -r .landmarks.points "$m") / $(jq -r .landmarks.lines "$m") |"
+  done
+fi
