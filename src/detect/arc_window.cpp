@@ -41,46 +41,63 @@ void SlidingArcWindow::remove(std::size_t step, std::size_t sensor)
                     slot.arcs.end());
 }
 
-bool SlidingArcWindow::startsSlot(const Pose2& robot, const std::vector<WindowArc>& arcs) const
+bool SlidingArcWindow::startsSlot(const Pose2& robot,
+                                  const std::vector<std::optional<Point2>>& transducers) const
 {
   if (slots_.empty()) return true;
+  const Slot& newest = slots_.back();
   if (rule_ == WindowUpdateRule::RobotDisplacement)
-    return std::hypot(robot.x - slots_.back().anchor.x, robot.y - slots_.back().anchor.y) >
-           minDisplacement_;
-  // Equation 2, per transducer: has one of them moved d_t since its newest stored arc?
-  for (const WindowArc& arc : arcs)
+    return std::hypot(robot.x - newest.anchor.x, robot.y - newest.anchor.y) > minDisplacement_;
+  // Equation 2: has some transducer moved d_t since the newest slot began?
+  bool compared = false;
+  for (std::size_t i = 0; i < transducers.size() && i < newest.transducers.size(); ++i)
   {
-    const WindowArc* newest = nullptr;
-    for (auto slot = slots_.rbegin(); slot != slots_.rend() && !newest; ++slot)
-      for (const WindowArc& stored : slot->arcs)
-        if (stored.sensor == arc.sensor) newest = &stored;
-    if (!newest || std::hypot(arc.arc.centre.x - newest->arc.centre.x,
-                              arc.arc.centre.y - newest->arc.centre.y) > minDisplacement_)
+    if (!transducers[i] || !newest.transducers[i]) continue;
+    compared = true;
+    if (std::hypot(transducers[i]->x - newest.transducers[i]->x,
+                   transducers[i]->y - newest.transducers[i]->y) > minDisplacement_)
       return true;
   }
-  return false;
+  return !compared;
 }
 
 SlidingArcWindow::Update SlidingArcWindow::update(const Pose2& robot,
+                                                  const std::vector<Point2>& transducers,
+                                                  const std::vector<bool>& pinged,
                                                   const std::vector<WindowArc>& arcs)
 {
-  if (startsSlot(robot, arcs))
+  return update(robot, std::vector<std::optional<Point2>>(transducers.begin(), transducers.end()),
+                pinged, arcs);
+}
+
+SlidingArcWindow::Update SlidingArcWindow::update(const WindowArc& arc)
+{
+  std::vector<std::optional<Point2>> transducers(arc.sensor + 1);
+  transducers[arc.sensor] = arc.arc.centre;
+  std::vector<bool> pinged(arc.sensor + 1, false);
+  pinged[arc.sensor] = true;
+  return update(arc.robotPose, std::move(transducers), pinged, {arc});
+}
+
+SlidingArcWindow::Update SlidingArcWindow::update(const Pose2& robot,
+                                                  std::vector<std::optional<Point2>> transducers,
+                                                  const std::vector<bool>& pinged,
+                                                  const std::vector<WindowArc>& arcs)
+{
+  if (startsSlot(robot, transducers))
   {
-    slots_.push_back({arcs, {robot.x, robot.y}});
+    slots_.push_back({arcs, {robot.x, robot.y}, std::move(transducers)});
     if (slots_.size() > capacity_) slots_.pop_front();
     return Update::Appended;
   }
   if (rule_ == WindowUpdateRule::SensorDisplacement) return Update::Discarded;
   std::vector<WindowArc>& newest = slots_.back().arcs;
-  for (const WindowArc& arc : arcs)
-  {
-    auto same = std::find_if(newest.begin(), newest.end(),
-                             [&](const WindowArc& a) { return a.sensor == arc.sensor; });
-    if (same == newest.end())
-      newest.push_back(arc);
-    else
-      *same = arc;
-  }
+  newest.erase(std::remove_if(newest.begin(), newest.end(),
+                              [&](const WindowArc& a) {
+                                return a.sensor < pinged.size() && pinged[a.sensor];
+                              }),
+               newest.end());
+  newest.insert(newest.end(), arcs.begin(), arcs.end());
   return Update::ReplacedNewest;
 }
 

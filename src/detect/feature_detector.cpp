@@ -58,7 +58,7 @@ StepFeatures FeatureDetector::process(const Step& step)
     features.lines.push_back(line);
   // Wall readings the footprint test found stay out of TBF, like those of similar triplets.
   const bool footprint = points_.wallRejection().enabled && points_.wallRejection().motionFootprint;
-  features.points = points_.process(step.odometry, step.scan, readings.echoes,
+  features.points = points_.process(step.odometry, step.scan, readings,
                                     footprint ? motionLines_.wallReadings()
                                               : std::vector<SonarReading>{});
   return features;

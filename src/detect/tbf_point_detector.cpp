@@ -87,23 +87,26 @@ std::optional<PointFeature> TbfPointDetector::featureFromReading(const SonarArc&
 std::vector<PointFeature> TbfPointDetector::process(const Pose2& odometry, const SonarScan& scan,
                                                     std::size_t step)
 {
-  return process(odometry, scan, simultaneousReadings(odometry, scan, step));
+  StepReadings readings;
+  readings.echoes = simultaneousReadings(odometry, scan, step);
+  readings.fresh.assign(scan.ranges.size(), true);
+  return process(odometry, scan, readings);
 }
 
 std::vector<PointFeature> TbfPointDetector::process(const Pose2& odometry, const SonarScan& scan,
-                                                    const std::vector<SonarReading>& readings,
+                                                    const StepReadings& readings,
                                                     const std::vector<SonarReading>& walls)
 {
   std::vector<bool> onWall = wallReadings(scan);
   for (const SonarReading& wall : walls)
   {
     window_.remove(wall.step, wall.sensor);  // stored in an earlier step
-    for (const SonarReading& reading : readings)
+    for (const SonarReading& reading : readings.echoes)
       if (reading.step == wall.step && reading.sensor == wall.sensor)
         onWall.at(reading.sensor) = true;
   }
   std::vector<WindowArc> arcs;
-  for (const SonarReading& reading : readings)
+  for (const SonarReading& reading : readings.echoes)
   {
     if (onWall.at(reading.sensor)) continue;
     WindowArc entry;
@@ -129,7 +132,13 @@ std::vector<PointFeature> TbfPointDetector::process(const Pose2& odometry, const
     else if (feature->supportingIntersections > near->supportingIntersections)
       *near = *feature;
   }
-  window_.update(odometry, arcs);
+  std::vector<Point2> transducers;
+  for (const SonarSensor& sensor : scan.ring->sensors())
+  {
+    const Pose2 at = compose(odometry, sensor.onRobot);
+    transducers.push_back({at.x, at.y});
+  }
+  window_.update(odometry, transducers, readings.fresh, arcs);
 
   std::vector<PointFeature> inRobotFrame;
   for (const PointFeature& f : found)

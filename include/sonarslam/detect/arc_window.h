@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <deque>
+#include <optional>
 #include <vector>
 
 namespace sonarslam::detect
@@ -58,10 +59,17 @@ class SlidingArcWindow
   SlidingArcWindow(std::size_t capacity, WindowUpdateRule rule, double minDisplacement);
 
   /// Applies the update rule to the arcs of one step, taken with the robot at `robot`
-  /// (odometry pose of the step).
-  Update update(const Pose2& robot, const std::vector<WindowArc>& arcs);
-  /// One arc as a step of its own, at its robot pose.
-  Update update(const WindowArc& arc) { return update(arc.robotPose, {arc}); }
+  /// (odometry pose of the step); `transducers` (by ring index) are where the ring's
+  /// transducers were then, which the sensor rule compares (equation 2: did some transducer
+  /// move d_t since the newest slot began?).
+  /// `pinged` (by ring index) marks the transducers that pinged in this step, with or
+  /// without a usable arc: when the step joins the newest slot, their arcs there give way (a
+  /// newer reading of the same transducer replaces its older one, as the paper's scan
+  /// replaces the newest scan), and the arcs of transducers that did not ping stay.
+  Update update(const Pose2& robot, const std::vector<Point2>& transducers,
+                const std::vector<bool>& pinged, const std::vector<WindowArc>& arcs);
+  /// One arc as a step of its own, at its robot pose (only its transducer compared).
+  Update update(const WindowArc& arc);
 
   /// Removes the arc of ring sensor `sensor` published in step `step`, if stored (a reading
   /// found to be a wall's after it entered the window).
@@ -89,8 +97,12 @@ class SlidingArcWindow
     /// Robot position when the slot began: joining it keeps it, so slow driving still starts
     /// a slot every d'_t metres.
     Point2 anchor;
+    /// By ring index: where each transducer was when the slot began (none: not known).
+    std::vector<std::optional<Point2>> transducers;
   };
-  bool startsSlot(const Pose2& robot, const std::vector<WindowArc>& arcs) const;
+  bool startsSlot(const Pose2& robot, const std::vector<std::optional<Point2>>& transducers) const;
+  Update update(const Pose2& robot, std::vector<std::optional<Point2>> transducers,
+                const std::vector<bool>& pinged, const std::vector<WindowArc>& arcs);
 
   std::size_t capacity_;
   WindowUpdateRule rule_;

@@ -33,7 +33,7 @@ class TbfPointDetector
   /// `walls` (optional) lists readings known from elsewhere to come from a wall (the
   /// motion-line footprint test): they are not intersected, and leave the window if stored.
   std::vector<PointFeature> process(const Pose2& odometry, const SonarScan& scan,
-                                    const std::vector<SonarReading>& readings,
+                                    const StepReadings& readings,
                                     const std::vector<SonarReading>& walls = {});
 
   /// A ring that fired at once at `odometry`, every value fresh (simultaneousReadings).
