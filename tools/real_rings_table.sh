@@ -55,16 +55,18 @@ udacity="$repo/../shared/datasets/real/udacity-robond-8sonar"
 if [[ -f "$udacity/measurement.txt" ]]; then
   "$sonarslam" import-text --ranges "$udacity/measurement.txt" --poses "$udacity/poses.txt" \
     --format "$repo/config/udacity_robond_8sonar.ini" --out "$work/udacity.rawlog" >&2
-  printf '[input]\nrepeated_readings = keep\n' > "$work/udacity_keep.ini"
+  # The log's own file (units, geometry, and the run settings of a sparse 8-sonar ring).
+  { cat "$repo/config/udacity_robond_8sonar.ini"; printf '\n[input]\nrepeated_readings = keep\n'; } \
+    > "$work/udacity_keep.ini"
   echo
-  echo "| real Udacity log | fresh readings | steps with a point | points | lines (motion) | map points / lines |"
+  echo "| real Udacity log (config/udacity_robond_8sonar.ini) | fresh readings | steps with a point | points | lines (motion) | map points / lines |"
   echo "|---|---|---|---|---|---|"
-  for config in "$repo/config/default.ini" "$work/udacity_keep.ini"; do
+  for config in "$repo/config/udacity_robond_8sonar.ini" "$work/udacity_keep.ini"; do
     name=$(basename "$config" .ini)
     "$sonarslam" detect --rawlog "$work/udacity.rawlog" --config "$config" --out "$work/u-$name-detect" >&2
     "$sonarslam" slam --rawlog "$work/udacity.rawlog" --config "$config" --out "$work/u-$name" >&2
     d="$work/u-$name-detect/detection.json" m="$work/u-$name/metrics.json"
-    label=$([[ $name == default ]] && echo "default (repeats dropped)" || echo "repeats kept")
+    label=$([[ $name == udacity_keep ]] && echo "repeats kept" || echo "repeats dropped (default)")
     echo "| $label | $(r .readings.fresh_fraction "$d") | $(jq -r .point.steps_with_feature "$d") / $(jq -r .steps "$d")" \
          "| $(jq -r .point.count "$d") | $(jq -r .line.count "$d") ($(jq -r .line.motion_count "$d"))" \
          "| $(jq -r .landmarks.points "$m") / $(jq -r .landmarks.lines "$m") |"

@@ -189,3 +189,28 @@ TEST(DetectScenario, ParallelPairRejectionCleansThePioneerCorridor)
   EXPECT_LE(withPairs.onWallFraction, 0.6 * tripletsOnly.onWallFraction);
   EXPECT_GE(withPairs.recall, tripletsOnly.recall);
 }
+
+TEST(DetectScenario, ThePioneersFrontRingSeesTheCorridorWallsByMotion)
+{
+  // pioneer_office: 8 front sonars fired in sequence, values repeated between pings. The walls
+  // beside the robot are heard only by the +-90 degree sonars (the +-50 ones are 40 degrees
+  // away, beyond the 27.5 degree wall lobe), so triplets cannot see them and the line features
+  // there come from motion. Measured with config/pioneer_p3dx.ini: 148 lines (126 from
+  // motion), precision 0.84; points 0.91. Without motion lines: 22 lines at precision 0.32.
+  // The bounds leave room for noise but fail when the motion lines or the footprint rejection
+  // go (point precision 0.72 without it).
+  detect::DetectorOptions options = configNamed("pioneer_p3dx");
+  const auto& run = simulated("pioneer_office");
+  const auto features = detect::detectRun(run.steps, options);
+  std::size_t motion = 0;
+  for (const auto& f : features)
+    for (const auto& l : f.lines) motion += l.origin == detect::LineOrigin::Motion;
+  const auto withMotion = eval::scoreDetections(features, run.steps, run.scenario.world());
+  EXPECT_GE(motion, 100u);
+  EXPECT_GE(withMotion.line.precision, 0.8);
+  EXPECT_GE(withMotion.point.precision, 0.88);
+
+  options.motionLines.enabled = false;
+  const auto tripletsOnly = score("pioneer_office", options);
+  EXPECT_LT(tripletsOnly.line.correct * 3, withMotion.line.correct);
+}
