@@ -13,6 +13,9 @@
 #include <sonarslam/io/rawlog_reader.h>
 #include <sonarslam/io/scenario_comment.h>
 
+#include "allocation_limit.h"
+
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -141,11 +144,17 @@ std::string entryContext(const std::string& path, std::size_t entry)
 bool readObjects(mrpt::serialization::CArchive& archive, const std::string& path,
                  StepAssembler& assembler, Run& run, bool allowTruncated)
 {
+  // No object of a rawlog legitimately needs a single allocation of more than a few times the
+  // file's size (in memory a measurement takes about 4x its stored bytes); a corrupted length
+  // field asking for more is refused before MRPT constructs the elements.
+  const std::size_t limit =
+      std::max<std::size_t>(std::size_t(256) << 20, 8 * std::filesystem::file_size(path));
   for (std::size_t entry = 0;; ++entry)
   {
     mrpt::serialization::CSerializable::Ptr object;
     try
     {
+      const AllocationLimit bounded(limit);
       object = archive.ReadObject();
     }
     catch (const mrpt::serialization::CExceptionEOF&)

@@ -9,7 +9,9 @@
 #include <sonarslam/io/rawlog_reader.h>
 #include <sonarslam/io/rawlog_writer.h>
 
+#include <cstring>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <limits>
 #include <zlib.h>
@@ -146,4 +148,37 @@ TEST(RawlogBadInput, MissingSensorPosesAreAnError)
   writeObjects(path, {odometry(), obs});
   const auto message = messageOf([&] { readRun(path); });
   EXPECT_TRUE(contains(message, "no sensor poses")) << message;
+}
+
+TEST(RawlogBadInput, ACorruptedElementCountIsRefusedBeforeItExhaustsMemory)
+{
+  // The measurement count of one CObservationRange (uint32 after the class name, its version
+  // byte and three floats) set to 64 million: MRPT resizes its std::deque of measurements to
+  // that count before reading them, which took 4.5 GB and 35 s (measured before the limit).
+  // The reader's allocation limit (256 MB per entry for a small file) refuses it at once and
+  // names the entry.
+  const auto whole = test_support::temporaryPath("count.rawlog");
+  RawlogWriteOptions options;
+  options.compressionLevel = 0;
+  writeRun(whole, test_support::straightRun(5), options);
+  gzFile in = gzopen(whole.c_str(), "rb");
+  std::string bytes;
+  char buffer[4096];
+  for (int n; (n = gzread(in, buffer, sizeof buffer)) > 0;) bytes.append(buffer, n);
+  gzclose(in);
+  const std::string name = "CObservationRange";
+  const auto at = bytes.find(name);
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t count = at + name.size() + 1 + 3 * sizeof(float);
+  std::uint32_t stored = 0;
+  std::memcpy(&stored, bytes.data() + count, sizeof stored);
+  ASSERT_EQ(stored, test_support::straightRun(1).front().scan.ranges.size());  // the layout
+  const std::uint32_t huge = 64u << 20;
+  std::memcpy(bytes.data() + count, &huge, sizeof huge);
+  const auto corrupt = test_support::temporaryPath("huge_count.rawlog");
+  std::ofstream(corrupt, std::ios::binary) << bytes;
+
+  const std::string message = messageOf([&] { readRun(corrupt); });
+  EXPECT_TRUE(contains(message, "huge_count.rawlog: entry")) << message;
+  EXPECT_TRUE(contains(message, "bytes of memory")) << message;
 }
