@@ -27,6 +27,13 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
 # No -march=native: Debian's MRPT is built without AVX and Eigen's alignment must match it.
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# tools/test.sh --sanitize: the whole suite under AddressSanitizer and UBSan (build-sanitize/).
+option(SONARSLAM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(SONARSLAM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(MRPT 2.5 REQUIRED COMPONENTS
   containers math poses obs io serialization config system random bayes maps slam opengl)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

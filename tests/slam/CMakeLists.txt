@@ -17,3 +17,10 @@ endif()
 # Google Benchmark of one filter step against the map size (not a ctest test).
 add_executable(bench_filter_step bench_filter_step.cpp)
 target_link_libraries(bench_filter_step PRIVATE sonarslam::slam benchmark::benchmark)
+
+# The ten-hour soak run (issue 11; not a ctest test: it takes minutes).
+if(TARGET sonarslam_sim AND TARGET sonarslam_detect)
+  add_executable(soak_slam soak.cpp)
+  target_link_libraries(soak_slam PRIVATE sonarslam::slam sonarslam::sim sonarslam::detect)
+  target_compile_definitions(soak_slam PRIVATE SONARSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

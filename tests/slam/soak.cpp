@@ -1,0 +1,91 @@
+// Soak run (issue 11): a simulated ten-hour log of home_like (the 3 m x 2 m rectangle driven
+// 400 times, 360 000 steps at 10 Hz) through the detectors and the EKF-SLAM, as `sonarslam
+// slam` runs them. After every hour of log time it prints the resident memory, the open file
+// descriptors, the time per step over that hour, the map size and the records the run keeps
+// (trajectory, associations, innovations). Not a ctest test (it takes minutes):
+//
+//     build/bin/soak_slam [HOURS] > soak.csv      (default 10)
+//
+// The steps are simulated up front (they are the input, held constant during the run), so the
+// memory that grows during the run is the filter's and the records'.
+#include <sonarslam/detect/feature_detector.h>
+#include <sonarslam/sim/scenario.h>
+#include <sonarslam/sim/simulate.h>
+#include <sonarslam/slam/odometry_noise_options.h>
+#include <sonarslam/slam/slam_options.h>
+#include <sonarslam/slam/slam_run.h>
+
+#include <dirent.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+using namespace sonarslam;
+
+namespace
+{
+double residentMb()
+{
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return 0;
+}
+
+int openDescriptors()
+{
+  int count = 0;
+  if (DIR* dir = opendir("/proc/self/fd"))
+  {
+    while (const dirent* entry = readdir(dir)) count += entry->d_name[0] != '.';
+    closedir(dir);
+  }
+  return count - 1;  // the directory being read
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  const int hours = argc > 1 ? std::stoi(argv[1]) : 10;
+  const std::string source = SONARSLAM_SOURCE_DIR;
+  std::ifstream file(source + "/datasets/scenarios/home_like.ini");
+  std::stringstream text;
+  text << file.rdbuf();
+  std::string scenarioText = text.str();
+  // 907 steps a lap: enough laps for the hours asked.
+  const std::string laps = "laps = 5";
+  scenarioText.replace(scenarioText.find(laps), laps.size(),
+                       "laps = " + std::to_string(hours * 36000 / 900 + 1));
+  const auto scenario = sim::Scenario::fromText(scenarioText, "home_like (soak)");
+  std::vector<Step> steps = sim::simulate(scenario, scenario.defaultSeed());
+  steps.resize(std::min<std::size_t>(steps.size(), std::size_t(hours) * 36000));
+  std::cerr << "simulated " << steps.size() << " steps, resident " << residentMb() << " MB\n";
+
+  detect::FeatureDetector detector{detect::DetectorOptions{}};
+  slam::SlamRun run(slam::SlamOptions{}, slam::OdometryNoiseOptions{}.model);
+  std::printf("hour,steps,resident_mb,open_fds,ms_per_step,point_landmarks,line_landmarks,"
+              "trajectory_records,association_records,innovation_records\n");
+  const double startMb = residentMb();
+  std::printf("0,0,%.1f,%d,,0,0,0,0,0\n", startMb, openDescriptors());
+  auto hourStart = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < steps.size(); ++k)
+  {
+    run.process(detector.process(steps[k]));
+    if ((k + 1) % 36000 != 0) continue;
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - hourStart).count() / 36000;
+    hourStart = now;
+    std::size_t points = 0, lines = 0;
+    for (const auto& landmark : run.map())
+      (landmark.type == slam::LandmarkType::Point ? points : lines)++;
+    std::printf("%zu,%zu,%.1f,%d,%.4f,%zu,%zu,%zu,%zu,%zu\n", (k + 1) / 36000, k + 1,
+                residentMb(), openDescriptors(), ms, points, lines, run.trajectory().size(),
+                run.associations().size(), run.innovations().size());
+    std::fflush(stdout);
+  }
+  return 0;
+}
