@@ -54,3 +54,22 @@ TEST(CliHelp, EveryCommandHasHelp)
     EXPECT_EQ(runSonarslam(command + " --help").exitCode, 0) << command;
   }
 }
+
+TEST(CliInfo, ReportsTheValuesADriverRepeated)
+{
+  // pioneer_office fires its 8 sonars one every 40 ms (a 0.32 s cycle) and publishes at 10 Hz:
+  // a sonar has a new ping in at most 0.1 / 0.32 of the scans, so at least 69 % of the values
+  // repeat the previous scan's; no-echo pings that follow no-echo pings look the same (31 %
+  // of the values are no echo), so the measured 77.5 % must lie in [0.69, 0.85]. poles fires
+  // at once with noisy ranges: only its no-echo values repeat (a few percent).
+  const auto office = runSonarslam("info " + sourcePath("datasets/pioneer_office.rawlog"));
+  ASSERT_EQ(office.exitCode, 0) << office.output;
+  const auto at = office.output.find("repeated values: ");
+  ASSERT_NE(at, std::string::npos) << office.output;
+  const double percent = std::stod(office.output.substr(at + 17));
+  EXPECT_GE(percent, 69.0);
+  EXPECT_LE(percent, 85.0);
+  EXPECT_NE(office.output.find("repeated_readings = drop"), std::string::npos);
+  const auto poles = runSonarslam("info " + sourcePath("datasets/poles.rawlog"));
+  EXPECT_EQ(poles.output.find("repeated_readings = drop"), std::string::npos) << poles.output;
+}

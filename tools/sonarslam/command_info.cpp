@@ -18,12 +18,19 @@ struct RangeStatistics
 {
   std::size_t readings = 0, echoes = 0;
   double minimum = std::numeric_limits<double>::infinity(), maximum = 0, sum = 0;
+  std::size_t repeated = 0;  ///< Values equal to the same sensor's value in the previous scan.
 };
 
 RangeStatistics rangeStatistics(const std::vector<Step>& steps)
 {
   RangeStatistics stats;
+  const Step* previous = nullptr;
   for (const auto& step : steps)
+  {
+    if (previous && previous->scan.ranges.size() == step.scan.ranges.size())
+      for (std::size_t i = 0; i < step.scan.ranges.size(); ++i)
+        stats.repeated += step.scan.ranges[i] == previous->scan.ranges[i];
+    previous = &step;
     for (const auto& range : step.scan.ranges)
     {
       ++stats.readings;
@@ -33,6 +40,7 @@ RangeStatistics rangeStatistics(const std::vector<Step>& steps)
       stats.maximum = std::max(stats.maximum, *range);
       stats.sum += *range;
     }
+  }
   return stats;
 }
 
@@ -74,7 +82,8 @@ nlohmann::json describe(const io::Run& run)
                     {"no_echo_fraction", 1.0 - double(ranges.echoes) / ranges.readings},
                     {"min_m", ranges.echoes ? ranges.minimum : 0.0},
                     {"max_m", ranges.maximum},
-                    {"mean_m", ranges.echoes ? ranges.sum / ranges.echoes : 0.0}};
+                    {"mean_m", ranges.echoes ? ranges.sum / ranges.echoes : 0.0},
+                    {"repeated_fraction", double(ranges.repeated) / ranges.readings}};
   return info;
 }
 
@@ -103,7 +112,15 @@ void printText(const nlohmann::json& info, const SonarRing& ring)
   std::cout << "ranges:          " << r["readings"] << " readings, no echo "
             << 100.0 * r["no_echo_fraction"].get<double>() << " %, echoes "
             << r["min_m"].get<double>() << " .. " << r["max_m"].get<double>() << " m (mean "
-            << r["mean_m"].get<double>() << " m)\n"
+            << r["mean_m"].get<double>() << " m)\n";
+  const double repeated = r["repeated_fraction"].get<double>();
+  std::cout << "repeated values: " << 100.0 * repeated << " % equal the same sonar's value in "
+            << "the previous scan"
+            << (repeated > 0.3 ? " (a driver publishing each sonar's latest ping, as ARIA and "
+                                 "RosAria do: [input] repeated_readings = drop keeps only fresh "
+                                 "readings; see config/pioneer_p3dx.ini for the firing order)"
+                               : "")
+            << "\n"
             << "sonar ring:      " << ring.describe();
 }
 
