@@ -42,13 +42,14 @@ StepFeatures FeatureDetector::process(const Step& step)
   features.freshReadings = readings.fresh.size() - readings.repeated;
   features.repeatedReadings = readings.repeated;
   features.lines = lines_.detect(step.odometry, step.scan, readings);
-  // Motion lines where the triplet detector cannot see a wall, and never from readings that
-  // already made a triplet line.
+  // Motion lines from the sonars of no usable triplet (where the triplet detector cannot see
+  // a wall), and never from readings that already made a triplet line.
   const SonarRing& ring = *step.scan.ring;
   std::vector<bool> skip(ring.size(), false);
   if (!motionLines_.options().allSensors)
     for (const SonarRing::Triplet& triplet : ring.adjacentTriplets())
-      if (lines_.normalTolerance(ring, triplet)) skip[triplet.middle] = true;
+      if (lines_.normalTolerance(ring, triplet))
+        skip[triplet.clockwise] = skip[triplet.middle] = skip[triplet.counterClockwise] = true;
   if (motionLines_.options().skipTripletReadings)
     for (const LineFeature& line : features.lines)
       skip[line.clockwiseSensor] = skip[line.middleSensor] =

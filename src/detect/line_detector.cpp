@@ -80,13 +80,12 @@ LineDetector::LineDetector(const LineDetectorOptions& options) : options_(option
 std::optional<double> LineDetector::normalTolerance(const SonarRing& ring,
                                                     const SonarRing::Triplet& triplet) const
 {
-  if (options_.maxNormalDeviation) return options_.maxNormalDeviation;
   const double middle = ring.sensor(triplet.middle).onRobot.phi;
   const double gap =
       std::max(std::abs(angleDifference(ring.sensor(triplet.clockwise).onRobot.phi, middle)),
                std::abs(angleDifference(ring.sensor(triplet.counterClockwise).onRobot.phi, middle)));
-  if (gap >= options_.wallLobe) return std::nullopt;
-  return options_.wallLobe - gap;
+  if (gap >= options_.wallLobe) return std::nullopt;  // no wall all three beams hear
+  return options_.maxNormalDeviation.value_or(options_.wallLobe - gap);
 }
 
 std::optional<LineFeature> LineDetector::lineFromTriplet(const SonarRing& ring,

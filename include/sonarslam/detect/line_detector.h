@@ -44,9 +44,9 @@ struct LineDetectorOptions : public mrpt::config::CLoadableOptions
   /// beam's axis. Three beams all hear a specular wall only when its normal lies within the
   /// wall lobe of both side axes, that is within (wall lobe - heading gap) of the middle axis:
   /// 5 degrees on a 16-ring (22.5 degree gaps), 7.5 on the Pioneer's 20 degree front gaps, 12.5
-  /// on a 24-ring. auto (the default) computes that per triplet from the ring's headings, and a
+  /// on a 24-ring. auto (the default) computes that per triplet from the ring's headings. A
   /// triplet whose gap reaches the lobe (the Pioneer's 40 degree gaps at +-50 degrees) gives no
-  /// line. A tangent fit further off is range noise turning the side sonars' short baseline.
+  /// line, with either setting. A tangent fit further off is range noise turning the side sonars' short baseline.
   std::optional<double> maxNormalDeviation;
   /// range_std_m + range_std_fraction x range: a reading's standard deviation, propagated
   /// into the line's covariance. The Polaroid module's +-1 % of reading taken as a 2-sigma
@@ -89,8 +89,9 @@ class LineDetector
   std::optional<LineFeature> lineFromTriplet(const SonarRing& ring,
                                              const SimilarTriplet& triplet) const;
 
-  /// The normal tolerance for a triplet (max_normal_deviation_deg, or its auto value); none
-  /// when the triplet's heading gaps leave no direction all three beams hear.
+  /// The normal tolerance for a triplet (max_normal_deviation_deg, or its auto value); none,
+  /// whatever the setting, when the triplet's heading gaps reach the wall lobe (no direction
+  /// all three beams hear).
   std::optional<double> normalTolerance(const SonarRing& ring,
                                         const SonarRing::Triplet& triplet) const;
 

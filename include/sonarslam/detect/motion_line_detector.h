@@ -49,10 +49,12 @@ struct MotionLineOptions : public mrpt::config::CLoadableOptions
   /// skip_triplet_readings: readings that are part of a triplet line of the same step are not
   /// used again here (the triplet detector has that wall; one reading, one measurement).
   bool skipTripletReadings = true;
-  /// sensors = auto | all: auto uses only the sonars that are the middle of no triplet the line
-  /// detector can use (the Pioneer's +-90 and +-50 degree sonars; none of a 16-ring, where
-  /// three adjacent beams hear every wall and a second line from the same readings would
-  /// count them twice); all uses every sonar.
+  /// sensors = auto | all: auto uses only the sonars that belong to no triplet the line
+  /// detector can use (the Pioneer's +-90 degree sonars; none of a 16-ring, where three
+  /// adjacent beams hear every wall and a second line from the same readings would count them
+  /// twice); all uses every sonar. Measured on pioneer_office: the +-50 degree sonars (sides
+  /// of the front triplets) added 10 motion lines, mostly false (line precision 0.86 -> 0.89
+  /// without them, the EKF unchanged).
   bool allSensors = false;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
