@@ -97,9 +97,8 @@ void releaseCounted(void* p) noexcept { release(p); }
 
 }  // namespace sonarslam::io
 
-// AddressSanitizer replaces these functions itself (its own allocation_size limits apply):
-// the limit is then inactive.
-#if !defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer these replacements stay: they allocate with malloc, which ASan
+// intercepts and checks (only its new/delete-mismatch reports are lost).
 void* operator new(std::size_t size) { return sonarslam::io::allocate(size); }
 void* operator new[](std::size_t size) { return sonarslam::io::allocate(size); }
 void* operator new(std::size_t size, const std::nothrow_t&) noexcept
@@ -135,4 +134,3 @@ void operator delete(void* p, std::align_val_t) noexcept { sonarslam::io::releas
 void operator delete[](void* p, std::align_val_t) noexcept { sonarslam::io::releaseCounted(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { sonarslam::io::releaseCounted(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { sonarslam::io::releaseCounted(p); }
-#endif
