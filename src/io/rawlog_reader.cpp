@@ -16,6 +16,7 @@
 #include "allocation_limit.h"
 
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -36,6 +37,41 @@ std::string innermostMessage(const std::string& text)
   const auto first = line.find_first_not_of(' ');
   return first == std::string::npos ? line : line.substr(first);
 }
+
+/// The rawlog's bytes as MRPT's archive reads them, refusing a null object: an object header
+/// whose class name is "nullptr", for which MRPT's ReadObject returns an empty pointer that its
+/// own deserialisers (a CActionCollection's actions) and this reader (entries, a sensory
+/// frame's observations) would dereference (found by tests/fuzz/fuzz_rawlog). MRPT reads an
+/// object header as one byte, 0x80 | the name's length, then the name.
+class NullObjectGuard : public mrpt::io::CStream
+{
+ public:
+  explicit NullObjectGuard(mrpt::io::CStream& in) : in_(in) {}
+
+  size_t Read(void* buffer, size_t count) override
+  {
+    const size_t n = in_.Read(buffer, count);
+    const auto* bytes = static_cast<const unsigned char*>(buffer);
+    if (afterNullptrLength_ && count == 7 && n == 7 && std::memcmp(bytes, "nullptr", 7) == 0)
+      throw std::runtime_error("it holds a null object");
+    afterNullptrLength_ = count == 1 && n == 1 && bytes[0] == (0x80 | 7);
+    return n;
+  }
+  size_t Write(const void*, size_t) override
+  {
+    throw std::logic_error("NullObjectGuard: read-only stream");
+  }
+  uint64_t Seek(int64_t offset, CStream::TSeekOrigin origin) override
+  {
+    return in_.Seek(offset, origin);
+  }
+  uint64_t getTotalBytesCount() const override { return in_.getTotalBytesCount(); }
+  uint64_t getPosition() const override { return in_.getPosition(); }
+
+ private:
+  mrpt::io::CStream& in_;
+  bool afterNullptrLength_ = false;
+};
 
 /// Turns the object stream of a rawlog into steps, whatever its format.
 class StepAssembler
@@ -203,7 +239,8 @@ Run readRun(const std::string& path, const RawlogReadOptions& options)
   Run run;
   run.summary.path = path;
   StepAssembler assembler(options, run);
-  auto archive = mrpt::serialization::archiveFrom(file);
+  NullObjectGuard guarded(file);
+  auto archive = mrpt::serialization::archiveFrom(guarded);
   readObjects(archive, path, assembler, run, options.allowTruncated);
   if (run.steps.empty())
   {
