@@ -103,7 +103,7 @@ std::vector<Landmark> readLandmarkMap(const std::string& path)
   {
     document = json::parse(in);
   }
-  catch (const json::parse_error& e)
+  catch (const json::exception& e)  // parse_error, and out_of_range for a number too large for a double
   {
     throw std::runtime_error(path + ": not valid JSON: " + e.what());
   }
