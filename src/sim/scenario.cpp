@@ -74,9 +74,10 @@ std::shared_ptr<const SonarRing> readRing(const mrpt::config::CConfigFileBase& c
   {
     for (const auto& entry : parseGroups(in, "sensors", 4))
     {
-      if (entry[0] != std::floor(entry[0]) || entry[0] < 0)
+      // 65535: MRPT stores a range sensor's id in 16 bits (CObservationRange::sensorID).
+      if (entry[0] != std::floor(entry[0]) || entry[0] < 0 || entry[0] > 65535)
         throw ConfigError(in.where("sensors") + ": sensor id " + std::to_string(entry[0]) +
-                          " is not a non-negative whole number");
+                          " is not a whole number in 0..65535");
       sensors.push_back({static_cast<int>(entry[0]), {entry[1], entry[2], degToRad(entry[3])}});
     }
   }
@@ -189,7 +190,15 @@ Scenario Scenario::fromText(const std::string& text, const std::string& sourceNa
   scenario.sourceName_ = sourceName;
   try
   {
-    const mrpt::config::CConfigFileMemory config(text);
+    mrpt::config::CConfigFileMemory config;
+    try
+    {
+      config.setContent(text);
+    }
+    catch (const std::exception& e)  // MRPT's own syntax ($env{...}, @define) is checked here
+    {
+      throw ConfigError(std::string("not a valid INI text: ") + e.what());
+    }
     std::vector<std::string> sections;
     config.getAllSections(sections);
     checkSections(sections);
@@ -220,6 +229,11 @@ Scenario Scenario::fromText(const std::string& text, const std::string& sourceNa
       for (const auto& prefix : kObjectPrefixes)
         if (startsWith(section, prefix)) readObject(config, section, scenario.world_);
     checkPathIsFree(scenario.path_, scenario.world_);
+    // stepCount() must fit the bound of `steps` (a far waypoint would overflow it).
+    if (scenario.steps_ == 0 &&
+        !(WaypointPath(scenario.path_).duration() * scenario.rateHz_ <= 10000000.0))
+      throw ConfigError("[path] waypoints: the path takes more than 10000000 steps at "
+                        "[scenario] rate_hz; set [scenario] steps");
   }
   catch (const ConfigError& e)
   {
