@@ -59,6 +59,8 @@ class RowParser
   {
     const double value = real(index, column);
     if (value != std::floor(value)) fail(column, "'" + fields_.at(index) + "' is not whole");
+    if (std::fabs(value) > 9.0e15)  // beyond it a double is no exact integer; 2^63 would be UB
+      fail(column, "'" + fields_.at(index) + "' is out of range");
     return static_cast<long long>(value);
   }
 
