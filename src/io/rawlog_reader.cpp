@@ -8,6 +8,8 @@
 #include <mrpt/obs/CObservationRange.h>
 #include <mrpt/obs/CObservationRobotPose.h>
 #include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/poses/CPosePDF.h>
+#include <mrpt/rtti/CObject.h>
 #include <mrpt/serialization/CArchive.h>
 #include <sonarslam/core/observation_conversion.h>
 #include <sonarslam/io/rawlog_reader.h>
@@ -16,6 +18,7 @@
 #include "allocation_limit.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <sstream>
@@ -38,28 +41,77 @@ std::string innermostMessage(const std::string& text)
   return first == std::string::npos ? line : line.substr(first);
 }
 
-/// The rawlog's bytes as MRPT's archive reads them, refusing a null object: an object header
-/// whose class name is "nullptr", for which MRPT's ReadObject returns an empty pointer that its
-/// own deserialisers (a CActionCollection's actions) and this reader (entries, a sensory
-/// frame's observations) would dereference (found by tests/fuzz/fuzz_rawlog). MRPT reads an
-/// object header as one byte, 0x80 | the name's length, then the name.
-class NullObjectGuard : public mrpt::io::CStream
+/// The rawlog's bytes as MRPT's archive reads them, refusing the objects that MRPT's typed
+/// reads (ReadObject<T>) would turn into an empty pointer, which MRPT's own deserialisers then
+/// dereference (segfaults inside libmrpt-obs, found by tests/fuzz/fuzz_rawlog):
+/// - a null object (class name "nullptr") or one of an abstract class, anywhere;
+/// - an element of a CActionCollection that is no CAction;
+/// - the pose PDF of a CActionRobotMovement2D (version 7) estimated by other means than
+///   odometry that is no CPosePDF.
+/// MRPT reads an object header as one byte, 0x80 | the name's length, then the name, then a
+/// version byte, and ends each object with the byte 0x88. A refused header's name is handed to
+/// MRPT as question marks, a class it does not know, so that MRPT stops with its own error
+/// (throwing from inside its header read would leave its name buffer unterminated), and
+/// refusal() says why. Inside a CActionCollection the
+/// guard counts the nesting by headers and one-byte reads of 0x88: a one-byte field of value
+/// 0x88 in an action (none of MRPT's actions has one that a valid log sets so) can only make
+/// it check more headers as elements, never fewer.
+class ObjectHeaderGuard : public mrpt::io::CStream
 {
  public:
-  explicit NullObjectGuard(mrpt::io::CStream& in) : in_(in) {}
+  explicit ObjectHeaderGuard(mrpt::io::CStream& in) : in_(in) {}
+
+  /// The next header read is a top-level rawlog entry's.
+  void beginEntry()
+  {
+    refusal_.clear();
+    topLevel_ = true;
+    collectionDepth_ = 0;
+    pendingNameLength_ = 0;
+    movement_ = Movement::None;
+    requiredBase_ = nullptr;
+  }
 
   size_t Read(void* buffer, size_t count) override
   {
     const size_t n = in_.Read(buffer, count);
     const auto* bytes = static_cast<const unsigned char*>(buffer);
-    if (afterNullptrLength_ && count == 7 && n == 7 && std::memcmp(bytes, "nullptr", 7) == 0)
-      throw std::runtime_error("it holds a null object");
-    afterNullptrLength_ = count == 1 && n == 1 && bytes[0] == (0x80 | 7);
+    const size_t nameLength = pendingNameLength_;
+    pendingNameLength_ = 0;
+    if (nameLength > 0 && count == nameLength && n == count)
+    {
+      const std::string name(reinterpret_cast<const char*>(bytes), n);
+      const auto* type = name == "nullptr" ? nullptr : mrpt::rtti::findRegisteredClass(name);
+      const std::string refused = name == "nullptr" ? "it holds a null object"
+                                  : type            ? onHeader(name, *type)
+                                                    : std::string();
+      if (!refused.empty())
+      {
+        refusal_ = refused;
+        std::memset(buffer, '?', n);
+      }
+      if (type || !refused.empty()) return n;
+    }
+    if (count == 1 && n == 1)
+    {
+      if (movement_ == Movement::AwaitVersion)
+        movement_ = bytes[0] == 7 ? Movement::AwaitMethod : Movement::None;
+      else if (collectionDepth_ > 0 && bytes[0] == 0x88)
+        --collectionDepth_;
+      if (bytes[0] & 0x80) pendingNameLength_ = bytes[0] & 0x7f;
+    }
+    else if (movement_ == Movement::AwaitMethod)
+    {
+      std::int32_t method = 0;
+      if (count == 4 && n == 4) std::memcpy(&method, bytes, 4);
+      if (method != 0) requiredBase_ = CLASS_ID(mrpt::poses::CPosePDF);  // not emOdometry
+      movement_ = Movement::None;
+    }
     return n;
   }
   size_t Write(const void*, size_t) override
   {
-    throw std::logic_error("NullObjectGuard: read-only stream");
+    throw std::logic_error("ObjectHeaderGuard: read-only stream");
   }
   uint64_t Seek(int64_t offset, CStream::TSeekOrigin origin) override
   {
@@ -68,9 +120,48 @@ class NullObjectGuard : public mrpt::io::CStream
   uint64_t getTotalBytesCount() const override { return in_.getTotalBytesCount(); }
   uint64_t getPosition() const override { return in_.getPosition(); }
 
+  /// Why the guard refused the current entry's object, or empty.
+  const std::string& refusal() const { return refusal_; }
+
  private:
+  enum class Movement
+  {
+    None,
+    AwaitVersion,
+    AwaitMethod
+  };
+
+  /// Notes a header; returns why it is refused, or empty.
+  std::string onHeader(const std::string& name, const mrpt::rtti::TRuntimeClassId& type)
+  {
+    const auto mismatch = [&](const mrpt::rtti::TRuntimeClassId* base, const char* where) {
+      return type.derivedFrom(base) ? std::string()
+                                    : "it holds a " + name + " where " + where + " is expected";
+    };
+    if (!type.ptrCreateObject)  // MRPT creates no object of an abstract class: a null one
+      return "it holds an object of the abstract class " + name;
+    if (requiredBase_)
+      if (auto why = mismatch(requiredBase_, "a pose PDF (CPosePDF)"); !why.empty()) return why;
+    requiredBase_ = nullptr;
+    if (collectionDepth_ == 1)
+      if (auto why = mismatch(CLASS_ID(mrpt::obs::CAction), "an action"); !why.empty()) return why;
+    if (collectionDepth_ > 0) ++collectionDepth_;
+    if (topLevel_ && type.derivedFrom(CLASS_ID(mrpt::obs::CActionCollection)))
+      collectionDepth_ = 1;
+    topLevel_ = false;
+    movement_ = type.derivedFrom(CLASS_ID(mrpt::obs::CActionRobotMovement2D))
+                    ? Movement::AwaitVersion
+                    : Movement::None;
+    return {};
+  }
+
   mrpt::io::CStream& in_;
-  bool afterNullptrLength_ = false;
+  bool topLevel_ = false;
+  int collectionDepth_ = 0;  ///< 1: inside a top-level CActionCollection, at its elements.
+  size_t pendingNameLength_ = 0;
+  Movement movement_ = Movement::None;
+  const mrpt::rtti::TRuntimeClassId* requiredBase_ = nullptr;
+  std::string refusal_;
 };
 
 /// Turns the object stream of a rawlog into steps, whatever its format.
@@ -96,6 +187,8 @@ class StepAssembler
   {
     noteFormat("action-sensoryframe");
     // Truth and comments first: they describe the instant the ring fired.
+    for (const auto& obs : frame)  // MRPT leaves an element that is no observation empty
+      if (!obs) throw std::invalid_argument("its sensory frame holds an object that is no observation");
     for (const auto& obs : frame)
       if (!IS_CLASS(*obs, mrpt::obs::CObservationRange)) onObservation(*obs);
     for (const auto& obs : frame)
@@ -177,8 +270,9 @@ std::string entryContext(const std::string& path, std::size_t entry)
 }
 
 /// Reads objects until the end of the stream; returns false when the stream broke.
-bool readObjects(mrpt::serialization::CArchive& archive, const std::string& path,
-                 StepAssembler& assembler, Run& run, bool allowTruncated)
+bool readObjects(mrpt::serialization::CArchive& archive, ObjectHeaderGuard& guard,
+                 const std::string& path, StepAssembler& assembler, Run& run,
+                 bool allowTruncated)
 {
   // No object of a rawlog legitimately needs a single allocation of more than a few times the
   // file's size (in memory a measurement takes about 4x its stored bytes); a corrupted length
@@ -191,6 +285,7 @@ bool readObjects(mrpt::serialization::CArchive& archive, const std::string& path
     try
     {
       const AllocationLimit bounded(limit);
+      guard.beginEntry();
       object = archive.ReadObject();
     }
     catch (const mrpt::serialization::CExceptionEOF&)
@@ -201,7 +296,8 @@ bool readObjects(mrpt::serialization::CArchive& archive, const std::string& path
     catch (const std::exception& e)
     {
       const std::string reason =
-          entryContext(path, entry) + " is truncated or corrupt (" + innermostMessage(e.what()) + ")";
+          entryContext(path, entry) + " is truncated or corrupt (" +
+          (guard.refusal().empty() ? innermostMessage(e.what()) : guard.refusal()) + ")";
       if (!allowTruncated)
         throw RawlogError(reason + "; use --allow-truncated to keep the steps before it");
       run.summary.entries = entry;
@@ -239,9 +335,9 @@ Run readRun(const std::string& path, const RawlogReadOptions& options)
   Run run;
   run.summary.path = path;
   StepAssembler assembler(options, run);
-  NullObjectGuard guarded(file);
+  ObjectHeaderGuard guarded(file);
   auto archive = mrpt::serialization::archiveFrom(guarded);
-  readObjects(archive, path, assembler, run, options.allowTruncated);
+  readObjects(archive, guarded, path, assembler, run, options.allowTruncated);
   if (run.steps.empty())
   {
     std::string why = run.summary.entries == 0 ? "it is empty"
