@@ -27,6 +27,19 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
 # No -march=native: Debian's MRPT is built without AVX and Eigen's alignment must match it.
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# SONARSLAM_FUZZ (clang only): instrument everything for libFuzzer with AddressSanitizer and
+# UndefinedBehaviorSanitizer, and build tests/fuzz as libFuzzer executables (tools/fuzz.sh).
+# Without it tests/fuzz builds replay drivers that ctest runs (Fuzz.<target>).
+option(SONARSLAM_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
+if(SONARSLAM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SONARSLAM_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(MRPT 2.5 REQUIRED COMPONENTS
   containers math poses obs io serialization config system random bayes maps slam opengl)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -82,3 +95,4 @@ foreach(stage IN LISTS SONARSLAM_STAGES)
 endforeach()
 add_subdirectory(tests/cli)
 add_subdirectory(tests/integration)
+add_subdirectory(tests/fuzz)
