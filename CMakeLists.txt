@@ -34,6 +34,19 @@ if(SONARSLAM_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# SONARSLAM_FUZZ (clang only): instrument everything for libFuzzer with AddressSanitizer and
+# UndefinedBehaviorSanitizer, and build tests/fuzz as libFuzzer executables (tools/fuzz.sh).
+# Without it tests/fuzz builds replay drivers that ctest runs (Fuzz.<target>).
+option(SONARSLAM_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
+if(SONARSLAM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SONARSLAM_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(MRPT 2.5 REQUIRED COMPONENTS
   containers math poses obs io serialization config system random bayes maps slam opengl)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -89,3 +102,4 @@ foreach(stage IN LISTS SONARSLAM_STAGES)
 endforeach()
 add_subdirectory(tests/cli)
 add_subdirectory(tests/integration)
+add_subdirectory(tests/fuzz)
