@@ -47,20 +47,29 @@ int run(const std::string& arguments)
 class SlamCommand : public ::testing::Test
 {
  protected:
-  static void SetUpTestSuite()
+  // Prepared once, on the first test, and checked in every test: a failing preparation must
+  // fail the tests (gtest reports the tests of a failed SetUpTestSuite as skipped, which ctest
+  // counts as passing).
+  void SetUp() override
+  {
+    static const std::string problem = prepare();
+    ASSERT_EQ(problem, "") << problem;
+  }
+  static std::string prepare()
   {
     dir_ = fs::temp_directory_path() / ("sonarslam_slam_command_" + std::to_string(::getpid()));
     fs::create_directories(dir_);
     const std::string scenario =
         read(std::string(SONARSLAM_SOURCE_DIR) + "/datasets/scenarios/home_like.ini");
     std::ofstream(dir_ / "short.ini") << std::regex_replace(scenario, std::regex("\nsteps = 0"), "\nsteps = 400");
-    ASSERT_EQ(run("simulate --scenario " + (dir_ / "short.ini").string() + " --out " +
-                  (dir_ / "short.rawlog").string()),
-              0);
-    ASSERT_EQ(run("slam --rawlog " + (dir_ / "short.rawlog").string() + " --config " +
-                  SONARSLAM_SOURCE_DIR + "/config/default.ini --out " + (dir_ / "out").string() +
-                  " --baseline mrpt"),
-              0);
+    if (run("simulate --scenario " + (dir_ / "short.ini").string() + " --out " +
+            (dir_ / "short.rawlog").string()) != 0)
+      return "sonarslam simulate failed on the 400-step home_like";
+    if (run("slam --rawlog " + (dir_ / "short.rawlog").string() + " --config " +
+            SONARSLAM_SOURCE_DIR + "/config/default.ini --out " + (dir_ / "out").string() +
+            " --baseline mrpt") != 0)
+      return "sonarslam slam --baseline mrpt failed on the 400-step home_like";
+    return "";
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
   static fs::path out(const std::string& name) { return dir_ / "out" / name; }
