@@ -274,11 +274,14 @@ bool readObjects(mrpt::serialization::CArchive& archive, ObjectHeaderGuard& guar
                  const std::string& path, StepAssembler& assembler, Run& run,
                  bool allowTruncated)
 {
-  // No object of a rawlog legitimately needs a single allocation of more than a few times the
-  // file's size (in memory a measurement takes about 4x its stored bytes); a corrupted length
-  // field asking for more is refused before MRPT constructs the elements.
+  // No entry of a rawlog legitimately allocates more than a few times the file's size (in
+  // memory a measurement takes about 4x its stored bytes), nor more than 64 MB in a small file
+  // (a full-HD stereo image pair is 12 MB); a corrupted length field asking for more is
+  // refused while MRPT constructs the elements. The floor bounds the time too: MRPT samples
+  // the particles of a Thrun-model odometry action while reading it (a corrupted particle
+  // count took 5.7 s with a 256 MB floor).
   const std::size_t limit =
-      std::max<std::size_t>(std::size_t(256) << 20, 8 * std::filesystem::file_size(path));
+      std::max<std::size_t>(std::size_t(64) << 20, 8 * std::filesystem::file_size(path));
   for (std::size_t entry = 0;; ++entry)
   {
     mrpt::serialization::CSerializable::Ptr object;

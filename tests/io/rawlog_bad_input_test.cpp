@@ -155,7 +155,7 @@ TEST(RawlogBadInput, ACorruptedElementCountIsRefusedBeforeItExhaustsMemory)
   // The measurement count of one CObservationRange (uint32 after the class name, its version
   // byte and three floats) set to 64 million: MRPT resizes its std::deque of measurements to
   // that count before reading them, which took 4.5 GB and 35 s (measured before the limit).
-  // The reader's allocation limit (256 MB per entry for a small file) refuses it at once and
+  // The reader's allocation limit (64 MB per entry for a small file) refuses it at once and
   // names the entry.
   const auto whole = test_support::temporaryPath("count.rawlog");
   RawlogWriteOptions options;
