@@ -108,6 +108,17 @@ void printSummary(const std::string& out)
               number(metrics, {"landmarks", "lines"}, "%.0f").c_str(),
               number(metrics, {"innovation", "within_2sigma"}, "%.3f").c_str(),
               number(metrics, {"timing", "ms_per_step"}, "%.3f").c_str());
+  // A map left empty although features were found: say what usually causes it.
+  const auto* points = find(metrics, {"landmarks", "points"});
+  const auto* lines = find(metrics, {"landmarks", "lines"});
+  const auto* detected = find(metrics, {"associations", "lines_detected"});
+  const auto* detectedPoints = find(metrics, {"associations", "points_detected"});
+  if (points && lines && detected && detectedPoints && points->get<double>() == 0 &&
+      lines->get<double>() == 0 && detected->get<double>() + detectedPoints->get<double>() > 0)
+    std::printf("\nhint: features were found but no landmark was confirmed. On a sparse ring (8 "
+                "sonars, values repeated between pings) a wall is seen once per 0.6 m per sonar: "
+                "see config/pioneer_p3dx.ini ([slam] confirmations, tentative_max_age_steps, [tbf] "
+                "window_size) and `sonarslam info` for the log's repeated values.\n");
 }
 
 void run(const RunArguments& args)
