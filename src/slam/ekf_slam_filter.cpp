@@ -155,7 +155,9 @@ std::vector<Measurement> EkfSlamFilter::measurementsOf(const detect::StepFeature
       if (!std::isfinite(l.rho) || !std::isfinite(l.alpha) || l.rho < 0)
         throw std::invalid_argument(what + ": (rho, alpha) must be finite with rho >= 0");
       requireCovariance(l.covariance, what);
-      out.push_back({LandmarkType::Line, Vector2(l.rho, wrapToPi(l.alpha)), options_.lineCovarianceScale * l.covariance});
+      out.push_back({LandmarkType::Line, Vector2(l.rho, wrapToPi(l.alpha)),
+                     options_.lineCovarianceScale * l.covariance,
+                     std::max(1, int(l.readings / 3))});
       segments.push_back({toVector(l.endpointA), toVector(l.endpointB)});
     }
   return out;
@@ -342,7 +344,7 @@ void EkfSlamFilter::handleUnpaired(const AssociationProblem& problem, const Jcbb
         landmarks_[*wall].extent = grownExtent(landmarks_[*wall].extent, worldSegment, landmarkState(*wall));
         continue;
       }
-    const auto confirmed = tentative_.observe(m.type, world.y, worldSegment, step_);
+    const auto confirmed = tentative_.observe(m.type, world.y, worldSegment, step_, m.sightings);
     if (!confirmed) continue;
     PendingLandmark p;
     p.measurement = m;

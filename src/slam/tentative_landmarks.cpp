@@ -19,16 +19,17 @@ bool TentativeLandmarks::matches(const TentativeLandmark& candidate, LandmarkTyp
 std::optional<TentativeLandmark> TentativeLandmarks::observe(LandmarkType type,
                                                              const Eigen::Vector2d& params,
                                                              const Segment& extent,
-                                                             std::size_t step)
+                                                             std::size_t step, int sightings)
 {
+  sightings = std::max(1, sightings);
   auto found = std::find_if(candidates_.begin(), candidates_.end(), [&](const auto& c) {
     return matches(c, type, params, extent);
   });
   if (found == candidates_.end())
   {
-    TentativeLandmark fresh{type, params, 1, step,
+    TentativeLandmark fresh{type, params, sightings, step,
                             type == LandmarkType::Line ? projectedOntoLine(extent, params) : extent};
-    if (gates_.confirmations > 1)
+    if (sightings < gates_.confirmations)
     {
       candidates_.push_back(fresh);
       return std::nullopt;
@@ -36,10 +37,10 @@ std::optional<TentativeLandmark> TentativeLandmarks::observe(LandmarkType type,
     return fresh;
   }
   TentativeLandmark& c = *found;
-  ++c.observations;
+  c.observations += sightings;
   c.lastSeenStep = step;
-  // Running mean; the angle of a line is averaged through its wrapped difference.
-  const double weight = 1.0 / c.observations;
+  // Running mean weighted by sightings; a line's angle through its wrapped difference.
+  const double weight = double(sightings) / c.observations;
   if (type == LandmarkType::Point)
     c.params += weight * (params - c.params);
   else

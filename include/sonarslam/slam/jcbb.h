@@ -22,6 +22,10 @@ struct Measurement
   LandmarkType type = LandmarkType::Point;
   Vector2 z = Vector2::Zero();
   Matrix2 covariance = Matrix2::Identity();
+  /// How many sightings it stands for in the tentative list: a triplet line or a point is one;
+  /// a line fitted to n readings of one sonar in motion stands for n / 3 (a triplet line's
+  /// three readings are one sighting), its consistency already tested by its own chi-square.
+  int sightings = 1;
 };
 
 /// A map landmark's predicted measurement, linearised at the current state: h, and the

@@ -40,10 +40,12 @@ class TentativeLandmarks
  public:
   explicit TentativeLandmarks(const TentativeGates& gates) : gates_(gates) {}
 
-  /// Records a sighting (world-frame parameters, and the world segment for a line). Returns
-  /// the candidate when this sighting completes its confirmations; it then leaves the list.
+  /// Records a sighting (world-frame parameters, and the world segment for a line) that
+  /// stands for `sightings` (>= 1, see Measurement::sightings). Returns the candidate when
+  /// this sighting completes its confirmations; it then leaves the list.
   std::optional<TentativeLandmark> observe(LandmarkType type, const Eigen::Vector2d& params,
-                                           const Segment& extent, std::size_t step);
+                                           const Segment& extent, std::size_t step,
+                                           int sightings = 1);
 
   /// Drops candidates not seen for more than maxAgeSteps before `step`.
   void expire(std::size_t step);
