@@ -67,3 +67,22 @@ TEST(SlamTentativeLandmarks, CollinearButDistantWallPiecesStaySeparate)
   EXPECT_EQ(list.candidates().size(), 2u);
   EXPECT_TRUE(list.observe(LandmarkType::Line, kWall, {{0.2, 3.0}, {0.9, 3.0}}, 2).has_value());
 }
+
+TEST(SlamTentative, AMotionLineCountsAsTheSightingsOfItsReadings)
+{
+  // Three confirmations: a wall y = 1 seen as a 6-reading motion line (2 sightings) and then
+  // as a triplet line (1) is confirmed by the second sighting, a 9-reading motion line (3) at
+  // once; three triplet lines need three sightings, as before.
+  using namespace sonarslam::slam;
+  const Eigen::Vector2d wall(1.0, 1.5707963267948966);  // y = 1, normal +y
+  const Segment piece{Eigen::Vector2d(0, 1), Eigen::Vector2d(0.6, 1)};
+  TentativeLandmarks motion(TentativeGates{});
+  EXPECT_FALSE(motion.observe(LandmarkType::Line, wall, piece, 0, 2));
+  EXPECT_TRUE(motion.observe(LandmarkType::Line, wall, piece, 5, 1));
+  TentativeLandmarks long_(TentativeGates{});
+  EXPECT_TRUE(long_.observe(LandmarkType::Line, wall, piece, 0, 3));
+  TentativeLandmarks triplets(TentativeGates{});
+  EXPECT_FALSE(triplets.observe(LandmarkType::Line, wall, piece, 0));
+  EXPECT_FALSE(triplets.observe(LandmarkType::Line, wall, piece, 1));
+  EXPECT_TRUE(triplets.observe(LandmarkType::Line, wall, piece, 2));
+}
