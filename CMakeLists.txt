@@ -88,7 +88,7 @@ include(GoogleTest)
 enable_testing()
 
 # Stages in dependency order; each has src/<stage> and usually tests/<stage>.
-set(SONARSLAM_STAGES core io sim detect slam smooth eval report)
+set(SONARSLAM_STAGES core io sim detect eval results slam smooth report pipeline)
 foreach(stage IN LISTS SONARSLAM_STAGES)
   if(EXISTS "${PROJECT_SOURCE_DIR}/src/${stage}/CMakeLists.txt")
     add_subdirectory(src/${stage})
