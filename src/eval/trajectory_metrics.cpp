@@ -99,4 +99,10 @@ RelativePoseError relativePoseError(const std::vector<Pose2>& estimate, const st
   return out;
 }
 
+TrajectoryFigures trajectoryFigures(const std::vector<Pose2>& estimate, const std::vector<Pose2>& truth)
+{
+  return {finalPoseError(estimate, truth), absoluteTrajectoryRmse(estimate, truth),
+          relativePoseError(estimate, truth, 1.0)};
+}
+
 }  // namespace sonarslam::eval

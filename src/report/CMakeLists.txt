@@ -2,7 +2,6 @@
 # source file per figure (figures/), the HTML/Markdown document and the .3Dscene export.
 # OpenCV and MRPT's opengl module stay private: no public header includes them.
 set(report_sources
-  csv_table.cpp map_json.cpp innovations_csv.cpp pose_covariance_csv.cpp detected_features.cpp
   result_folder.cpp trajectory_error.cpp world_to_pixel.cpp true_world.cpp
   json_values.cpp metrics_sections.cpp document_sections.cpp estimate_comparison.cpp
   comparison_section.cpp
@@ -24,7 +23,7 @@ endif()
 
 sonarslam_add_stage(report
   SOURCES ${report_sources}
-  LINK sonarslam::core sonarslam::io nlohmann_json::nlohmann_json
+  LINK sonarslam::core sonarslam::io sonarslam::results nlohmann_json::nlohmann_json
   PRIVATE_LINK ${report_sim} ${OpenCV_LIBS} Eigen3::Eigen mrpt::opengl mrpt::math)
 target_include_directories(sonarslam_report PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 

@@ -35,8 +35,8 @@ void addTrajectoryTable(Section& section, const ResultFolder& folder, const Traj
     section.blocks.emplace_back(table);
 }
 
-void addMapTable(Section& section, const std::vector<MapLandmark>& ekf,
-                 const std::vector<MapLandmark>& smoothed)
+void addMapTable(Section& section, const std::vector<results::Landmark>& ekf,
+                 const std::vector<results::Landmark>& smoothed)
 {
   const MapDifference d = compareMaps(ekf, smoothed);
   Table table{

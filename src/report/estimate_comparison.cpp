@@ -11,7 +11,7 @@
 namespace sonarslam::report
 {
 std::optional<TrajectoryDifference> compareTrajectories(
-    const std::vector<io::StampedPose>& estimate, const std::vector<io::StampedPose>& reference)
+    const std::vector<results::StampedPose>& estimate, const std::vector<results::StampedPose>& reference)
 {
   const auto errors = trajectoryErrors(estimate, reference);
   if (errors.empty()) return std::nullopt;
@@ -40,9 +40,9 @@ LineDifference lineDifference(double rhoA, double alphaA, double rhoB, double al
   return std::abs(same.angle) <= std::abs(flipped.angle) ? same : flipped;
 }
 
-MapDifference compareMaps(const std::vector<MapLandmark>& a, const std::vector<MapLandmark>& b)
+MapDifference compareMaps(const std::vector<results::Landmark>& a, const std::vector<results::Landmark>& b)
 {
-  std::map<int, const MapLandmark*> byId;
+  std::map<int, const results::Landmark*> byId;
   for (const auto& landmark : b) byId[landmark.id] = &landmark;
   MapDifference d;
   double pointSquares = 0, offsetSquares = 0, angleSquares = 0;
@@ -54,7 +54,7 @@ MapDifference compareMaps(const std::vector<MapLandmark>& a, const std::vector<M
     const auto& p = landmark.params;
     const auto& q = partner->second->params;
     ++paired;
-    if (landmark.type == MapLandmark::Type::Point)
+    if (landmark.type == results::LandmarkType::Point)
     {
       ++d.pairedPoints;
       pointSquares += std::pow(p[0] - q[0], 2) + std::pow(p[1] - q[1], 2);

@@ -4,9 +4,11 @@
 #include "sections.h"
 
 #include <sonarslam/core/angle.h>
+#include <sonarslam/report/innovation_fraction.h>
 #include <sonarslam/report/trajectory_error.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 
 namespace sonarslam::report
@@ -40,7 +42,7 @@ std::string cellAt(const ResultFolder& folder, const std::string& path)
 
 /// |x|, |y| in mm and |theta| in degrees of the last estimated pose against the truth then.
 std::optional<std::array<double, 3>> finalErrorFromFiles(const Trajectory& trajectory,
-                                                         const std::vector<io::StampedPose>& truth)
+                                                         const std::vector<results::StampedPose>& truth)
 {
   if (trajectory.poses.empty()) return std::nullopt;
   const auto& last = trajectory.poses.back();
@@ -52,9 +54,24 @@ std::optional<std::array<double, 3>> finalErrorFromFiles(const Trajectory& traje
 }
 
 std::vector<std::string> row(std::initializer_list<std::string> cells) { return cells; }
+
 }  // namespace
 
-std::string nonFiniteNote(const InnovationLog& log)
+double fractionWithinBounds(const std::vector<results::Innovation>& rows, const std::string& type)
+{
+  std::size_t inside = 0, total = 0;
+  for (const auto& r : rows)
+  {
+    if (!type.empty() && results::toString(r.type) != type) continue;
+    for (int k = 0; k < 2; ++k)
+    {
+      ++total;
+      if (std::abs(r.innovation[k]) <= r.bound2Sigma[k]) ++inside;
+    }
+  }
+  return total ? double(inside) / total : std::numeric_limits<double>::quiet_NaN();
+}
+std::string nonFiniteNote(const results::InnovationLog& log)
 {
   std::string lines;
   for (std::size_t i = 0; i < log.nonFiniteLines.size() && i < 10; ++i)
@@ -172,11 +189,11 @@ Section mapAndSolverSection(const ResultFolder& folder)
   Section section{"Map, data association and solver", {}};
   Table table{
       "Map size, associations, smoother statistics and timing.", {"Figure", "Value", "Source"}, {}};
-  auto countRows = [&](const std::optional<std::vector<MapLandmark>>& map,
+  auto countRows = [&](const std::optional<std::vector<results::Landmark>>& map,
                        const std::string& file) {
     if (!map) return;
     std::size_t points = 0;
-    for (const auto& landmark : *map) points += landmark.type == MapLandmark::Type::Point;
+    for (const auto& landmark : *map) points += landmark.type == results::LandmarkType::Point;
     table.rows.push_back(row({"point landmarks", std::to_string(points), file}));
     table.rows.push_back(row({"line landmarks", std::to_string(map->size() - points), file}));
   };

@@ -42,9 +42,10 @@ Document buildDocument(const ResultFolder& folder, const ReportInputs& inputs,
   return document;
 }
 
-ReportSummary writeReport(const ReportInputs& inputs)
+ReportSummary writeReport(const ReportInputs& inputs) { return writeReport(inputs, readResultFolder(inputs.folder)); }
+
+ReportSummary writeReport(const ReportInputs& inputs, const ResultFolder& folder)
 {
-  const ResultFolder folder = readResultFolder(inputs.folder);
   const TrueWorld* world = inputs.world ? &*inputs.world : nullptr;
   const FigureContext context{folder, world, inputs.worldUnknownBecause};
   ReportSummary summary;

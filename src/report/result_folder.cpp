@@ -1,5 +1,7 @@
 #include <sonarslam/report/input_error.h>
 #include <sonarslam/report/result_folder.h>
+#include <sonarslam/results/map_json.h>
+#include <sonarslam/results/metrics.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -35,7 +37,7 @@ bool ResultFolder::isMissing(const std::string& file) const
 namespace
 {
 /// Reads `file` of the folder with `reader` when it exists; records it as missing otherwise.
-/// Errors of the underlying readers (io::readTum throws std::runtime_error) become
+/// Errors of the underlying readers (results::readTum throws std::runtime_error) become
 /// ReportInputError, which already names the file.
 template <typename Reader>
 auto readIfPresent(ResultFolder& folder, const std::string& file, Reader reader)
@@ -77,16 +79,13 @@ nlohmann::json readJson(const std::string& path)
   }
 }
 
-std::vector<io::StampedPose> readTrajectory(const std::string& path)
-{
-  auto poses = io::readTum(path);
-  for (std::size_t k = 1; k < poses.size(); ++k)
-    if (poses[k].time < poses[k - 1].time)
-      throw ReportInputError(path + ": poses " + std::to_string(k) + " and " +
-                             std::to_string(k + 1) + " are not in time order");
-  return poses;
-}
+nlohmann::json readMetrics(const std::string& path) { return results::readMetricsJson(path).document; }
 }  // namespace
+
+void noteIfMissing(ResultFolder& folder, const std::string& file, bool present)
+{
+  if (!present) folder.missing.push_back(file);
+}
 
 ResultFolder readResultFolder(const std::string& folderPath)
 {
@@ -94,16 +93,16 @@ ResultFolder readResultFolder(const std::string& folderPath)
   ResultFolder folder;
   folder.path = folderPath;
   for (const auto& source : trajectoryFiles())
-    if (auto poses = readIfPresent(folder, source.file, readTrajectory))
+    if (auto poses = readIfPresent(folder, source.file, results::readTum))
       folder.trajectories.push_back({source, std::move(*poses)});
-  folder.groundTruth = readIfPresent(folder, "ground_truth.tum", readTrajectory);
-  folder.ekfMap = readIfPresent(folder, "map.json", readMapJson);
-  folder.smoothedMap = readIfPresent(folder, "smoothed_map.json", readMapJson);
-  folder.innovations = readIfPresent(folder, "innovations.csv", readInnovations);
-  folder.ekfCovariance = readIfPresent(folder, "ekf_covariance.csv", readPoseCovariances);
-  folder.metrics = readIfPresent(folder, "metrics.json", readJson);
+  folder.groundTruth = readIfPresent(folder, "ground_truth.tum", results::readTum);
+  folder.ekfMap = readIfPresent(folder, "map.json", results::readMapJson);
+  folder.smoothedMap = readIfPresent(folder, "smoothed_map.json", results::readMapJson);
+  folder.innovations = readIfPresent(folder, "innovations.csv", results::readInnovationsCsv);
+  folder.ekfCovariance = readIfPresent(folder, "ekf_covariance.csv", results::readPoseCovarianceCsv);
+  folder.metrics = readIfPresent(folder, "metrics.json", readMetrics);
   folder.detection = readIfPresent(folder, "detection.json", readJson);
-  folder.features = readIfPresent(folder, "features.csv", CsvTable::read);
+  folder.features = readIfPresent(folder, "features.csv", results::readFeaturesCsv);
   return folder;
 }
 

@@ -5,12 +5,4 @@
 
 #include <sonarslam/report/true_world.h>
 
-#include <string>
-
-namespace sonarslam::report
-{
-/// The walls and point reflectors of the scenario `text` (named `sourceName` in messages).
-/// Throws when the text does not parse, or when this build has no simulator stage.
-TrueWorld trueWorldFromScenarioText(const std::string& text, const std::string& sourceName);
-
-}  // namespace sonarslam::report
+// trueWorldFromScenarioText is declared in include/sonarslam/report/true_world.h.

@@ -81,7 +81,7 @@ void addWorld(COpenGLScene& scene, const TrueWorld& world, std::vector<std::stri
   }
 }
 
-void addMap(COpenGLScene& scene, const std::vector<MapLandmark>& map, const std::string& prefix,
+void addMap(COpenGLScene& scene, const std::vector<results::Landmark>& map, const std::string& prefix,
             const TColor& colour, std::vector<std::string>& names)
 {
   auto points = named<CPointCloud>(CPointCloud::Create(), prefix + "_points", colour);
@@ -91,14 +91,14 @@ void addMap(COpenGLScene& scene, const std::vector<MapLandmark>& map, const std:
   lines->setLineWidth(2);
   for (const auto& landmark : map)
   {
-    if (landmark.type == MapLandmark::Type::Point)
+    if (landmark.type == results::LandmarkType::Point)
     {
       const double x = landmark.params[0], y = landmark.params[1];
       points->insertPoint(x, y, kMapZ);
       auto ellipse = CEllipsoid2D::Create();
       mrpt::math::CMatrixDouble22 covariance;
       for (int r = 0; r < 2; ++r)
-        for (int c = 0; c < 2; ++c) covariance(r, c) = landmark.covariance[r][c];
+        for (int c = 0; c < 2; ++c) covariance(r, c) = landmark.covariance(r, c);
       ellipse->setCovMatrix(covariance);
       ellipse->setQuantiles(2.0f);  // the 2-sigma ellipse, as on map.png
       ellipse->setLocation(x, y, kMapZ);
@@ -125,7 +125,7 @@ void addMap(COpenGLScene& scene, const std::vector<MapLandmark>& map, const std:
   }
 }
 
-void addTrajectory(COpenGLScene& scene, const std::vector<io::StampedPose>& poses,
+void addTrajectory(COpenGLScene& scene, const std::vector<results::StampedPose>& poses,
                    const std::string& key, std::vector<std::string>& names)
 {
   if (poses.size() < 2) return;

@@ -22,7 +22,7 @@ Section trajectoryAccuracySection(const ResultFolder& folder);
 /// The EKF's trajectory and map against the smoother's (works without ground truth).
 Section comparisonSection(const ResultFolder& folder);
 /// Says which updates of innovations.csv had non-finite values and were set aside.
-std::string nonFiniteNote(const InnovationLog& log);
+std::string nonFiniteNote(const results::InnovationLog& log);
 /// Innovations inside their 2-sigma bounds, NEES.
 Section consistencySection(const ResultFolder& folder);
 /// Landmark counts, associations, smoother statistics and timing.

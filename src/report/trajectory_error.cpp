@@ -5,13 +5,13 @@
 
 namespace sonarslam::report
 {
-std::optional<Pose2> truthAt(const std::vector<io::StampedPose>& truth, double time)
+std::optional<Pose2> truthAt(const std::vector<results::StampedPose>& truth, double time)
 {
   if (truth.empty() || time < truth.front().time || time > truth.back().time) return std::nullopt;
   // First sample at or after `time`.
   const auto after =
       std::lower_bound(truth.begin(), truth.end(), time,
-                       [](const io::StampedPose& sample, double t) { return sample.time < t; });
+                       [](const results::StampedPose& sample, double t) { return sample.time < t; });
   if (after->time == time || after == truth.begin()) return after->pose;
   const auto& a = *(after - 1);
   const auto& b = *after;
@@ -20,8 +20,8 @@ std::optional<Pose2> truthAt(const std::vector<io::StampedPose>& truth, double t
                wrapToPi(a.pose.phi + s * angleDifference(b.pose.phi, a.pose.phi)));
 }
 
-std::vector<PoseError> trajectoryErrors(const std::vector<io::StampedPose>& estimate,
-                                        const std::vector<io::StampedPose>& truth)
+std::vector<PoseError> trajectoryErrors(const std::vector<results::StampedPose>& estimate,
+                                        const std::vector<results::StampedPose>& truth)
 {
   std::vector<PoseError> errors;
   for (const auto& [time, pose] : estimate)

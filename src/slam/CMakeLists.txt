@@ -1,7 +1,7 @@
 # EKF-SLAM with point and line landmarks (paper section IV), JCBB data association, and the
 # stock MRPT EKF-SLAM peer.
 file(GLOB SONARSLAM_SLAM_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
-set(slam_links sonarslam::core mrpt::bayes mrpt::config Eigen3::Eigen)
+set(slam_links sonarslam::core sonarslam::results mrpt::bayes mrpt::config Eigen3::Eigen)
 if(TARGET sonarslam_detect)
   list(APPEND slam_links sonarslam::detect)
 endif()

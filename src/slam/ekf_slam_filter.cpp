@@ -92,17 +92,21 @@ Eigen::VectorXd EkfSlamFilter::stateVector() const { return m_xkk.asEigen(); }
 
 StateCovarianceRef EkfSlamFilter::stateCovariance() const { return m_pkk.asEigen(); }
 
-std::vector<LandmarkRecord> EkfSlamFilter::landmarks() const
+std::vector<results::Landmark> EkfSlamFilter::landmarks() const
 {
-  std::vector<LandmarkRecord> out;
+  std::vector<results::Landmark> out;
   for (std::size_t i = 0; i < landmarks_.size(); ++i)
   {
-    LandmarkRecord r;
+    results::Landmark r;
     r.id = int(i);
     r.type = landmarks_[i].type;
     r.params = landmarkState(i);
     r.covariance = m_pkk.asEigen().block<2, 2>(landmarkOffset(i), landmarkOffset(i));
-    if (r.type == LandmarkType::Line) r.extent = projectedOntoLine(landmarks_[i].extent, r.params);
+    if (r.type == results::LandmarkType::Line)
+    {
+      const Segment seen = projectedOntoLine(landmarks_[i].extent, r.params);
+      r.extent = std::array<Point2, 2>{Point2(seen.a.x(), seen.a.y()), Point2(seen.b.x(), seen.b.y())};
+    }
     r.observations = landmarks_[i].observations;
     out.push_back(r);
   }
@@ -111,7 +115,7 @@ std::vector<LandmarkRecord> EkfSlamFilter::landmarks() const
 
 PredictedMeasurement EkfSlamFilter::predictRaw(std::size_t index) const
 {
-  return landmarks_.at(index).type == LandmarkType::Point
+  return landmarks_.at(index).type == results::LandmarkType::Point
              ? predictPoint(robotState(), landmarkState(index))
              : predictLine(robotState(), landmarkState(index));
 }
@@ -144,7 +148,7 @@ std::vector<Measurement> EkfSlamFilter::measurementsOf(const detect::StepFeature
       if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y))
         throw std::invalid_argument(what + ": the position is not finite");
       requireCovariance(p.covariance, what);
-      out.push_back({LandmarkType::Point, toVector(p.position), options_.pointCovarianceScale * p.covariance});
+      out.push_back({results::LandmarkType::Point, toVector(p.position), options_.pointCovarianceScale * p.covariance});
       segments.emplace_back();
     }
   if (options_.useLines)
@@ -155,7 +159,7 @@ std::vector<Measurement> EkfSlamFilter::measurementsOf(const detect::StepFeature
       if (!std::isfinite(l.rho) || !std::isfinite(l.alpha) || l.rho < 0)
         throw std::invalid_argument(what + ": (rho, alpha) must be finite with rho >= 0");
       requireCovariance(l.covariance, what);
-      out.push_back({LandmarkType::Line, Vector2(l.rho, wrapToPi(l.alpha)),
+      out.push_back({results::LandmarkType::Line, Vector2(l.rho, wrapToPi(l.alpha)),
                      options_.lineCovarianceScale * l.covariance,
                      std::max(1, int(l.readings / 3))});
       segments.push_back({toVector(l.endpointA), toVector(l.endpointB)});
@@ -179,7 +183,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   std::vector<Segment> segments;
   std::vector<Measurement> measurements = measurementsOf(features, segments);
   for (const auto& m : measurements)
-    (m.type == LandmarkType::Point ? report.pointsOffered : report.linesOffered)++;
+    (m.type == results::LandmarkType::Point ? report.pointsOffered : report.linesOffered)++;
 
   std::vector<LandmarkPrediction> predictions;
   predictions.reserve(landmarks_.size());
@@ -218,10 +222,10 @@ void EkfSlamFilter::forbidDistantWallPieces(AssociationProblem& problem,
   // so that collinear walls of one room (and parallel ones) are not confused.
   for (std::size_t i = 0; i < problem.measurements().size(); ++i)
   {
-    if (problem.measurements()[i].type != LandmarkType::Line) continue;
+    if (problem.measurements()[i].type != results::LandmarkType::Line) continue;
     const Segment observed = toWorld(segments[i]);
     for (std::size_t j = 0; j < landmarks_.size(); ++j)
-      if (landmarks_[j].type == LandmarkType::Line &&
+      if (landmarks_[j].type == results::LandmarkType::Line &&
           gapAlongLine(landmarks_[j].extent, observed, landmarkState(j)) > options_.lineExtentGapM)
         problem.forbid(i, j);
   }
@@ -240,7 +244,7 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     if (result.pairing[i])
     {
       ranked.emplace_back(problem.innovationCovariance(i, *result.pairing[i]).determinant(), i);
-      (problem.measurements()[i].type == LandmarkType::Point ? report.pointsPaired
+      (problem.measurements()[i].type == results::LandmarkType::Point ? report.pointsPaired
                                                              : report.linesPaired)++;
     }
   std::sort(ranked.begin(), ranked.end());
@@ -249,7 +253,7 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
   {
     (void)uncertainty;
     const Measurement& m = problem.measurements()[i];
-    const bool isPoint = m.type == LandmarkType::Point;
+    const bool isPoint = m.type == results::LandmarkType::Point;
     if (isPoint && points >= std::size_t(options_.maxPointUpdatesPerStep)) continue;
     if (!isPoint && lines >= std::size_t(options_.maxLineUpdatesPerStep)) continue;
     const std::size_t j = *result.pairing[i];
@@ -332,7 +336,7 @@ void EkfSlamFilter::handleUnpaired(const AssociationProblem& problem, const Jcbb
       ambiguous = problem.allowed(i, j) && problem.individualDistance(i, j) < ambiguityGate;
     if (ambiguous) continue;
     const Measurement& m = problem.measurements()[i];
-    const bool isPoint = m.type == LandmarkType::Point;
+    const bool isPoint = m.type == results::LandmarkType::Point;
     const InitialisedLandmark world = isPoint ? pointFromMeasurement(robotState(), m.z)
                                               : lineFromMeasurement(robotState(), m.z);
     const Segment worldSegment = isPoint ? Segment{} : toWorld(segments[i]);
@@ -368,7 +372,7 @@ std::optional<std::size_t> EkfSlamFilter::retracedMapLine(const Vector2& line,
   const Eigen::Vector2d middle = 0.5 * (segment.a + segment.b);
   for (std::size_t j = 0; j < landmarks_.size(); ++j)
   {
-    if (landmarks_[j].type != LandmarkType::Line) continue;
+    if (landmarks_[j].type != results::LandmarkType::Line) continue;
     const Vector2 mapped = landmarkState(j);
     const double angle = std::abs(angleDifference(mapped.y(), line.y()));
     const bool parallel = std::min(angle, kPi - angle) < alphaGate;
@@ -388,7 +392,7 @@ void EkfSlamFilter::finishStep(StepReport& report)
     LandmarkInfo& info = landmarks_[u.landmark];
     ++info.observations;
     info.lastUpdateStep = step_;
-    if (info.type == LandmarkType::Point)
+    if (info.type == results::LandmarkType::Point)
     {
       info.recentUpdateTravel.push_back(travel_);
       while (!info.recentUpdateTravel.empty() &&
@@ -411,7 +415,7 @@ void EkfSlamFilter::growPairedLineExtents(const AssociationProblem& problem, con
   // own extent and be mapped again.
   for (std::size_t i = 0; i < result.pairing.size(); ++i)
   {
-    if (!result.pairing[i] || problem.measurements()[i].type != LandmarkType::Line) continue;
+    if (!result.pairing[i] || problem.measurements()[i].type != results::LandmarkType::Line) continue;
     const std::size_t j = problem.predictions()[*result.pairing[i]].landmark;
     landmarks_[j].extent = grownExtent(landmarks_[j].extent, toWorld(segments[i]), landmarkState(j));
   }
@@ -490,7 +494,7 @@ void EkfSlamFilter::OnGetObservationsAndDataAssociation(
   {
     // Whiten the measurement taken as h + wrapped innovation, so that the base class's plain
     // subtraction z' - h' never meets an angle jump.
-    const bool isLine = u.measurement.type == LandmarkType::Line;
+    const bool isLine = u.measurement.type == results::LandmarkType::Line;
     const Vector2 unwrapped =
         u.linearisedPrediction + innovation(isLine, u.measurement.z, u.linearisedPrediction);
     KFArray_OBS whitened;
@@ -518,7 +522,7 @@ void EkfSlamFilter::OnObservationModel(const std::vector<size_t>& indices,
     if (phase_ == Phase::Update && pending != updateOfLandmark_.end())
     {
       const PendingUpdate& u = updates_[pending->second];
-      if (u.measurement.type == LandmarkType::Line)
+      if (u.measurement.type == results::LandmarkType::Line)
         h.y() = u.linearisedPrediction.y() + angleDifference(h.y(), u.linearisedPrediction.y());
       h = u.whitening * h;
     }
@@ -555,7 +559,7 @@ void EkfSlamFilter::OnInverseObservationModel(const KFArray_OBS& z, KFArray_FEAT
   const PendingLandmark& n = newLandmarks_[nextNewLandmark_++];
   if ((z.asEigen() - n.measurement.z).norm() > 1e-12)
     throw std::logic_error("EKF: new landmark observations arrived out of order");
-  const InitialisedLandmark l = n.measurement.type == LandmarkType::Point
+  const InitialisedLandmark l = n.measurement.type == results::LandmarkType::Point
                                     ? pointFromMeasurement(robotState(), n.measurement.z)
                                     : lineFromMeasurement(robotState(), n.measurement.z);
   yn.asEigen() = l.y;
@@ -581,7 +585,7 @@ void EkfSlamFilter::OnNormalizeStateVector()
 {
   m_xkk[2] = wrapToPi(m_xkk[2]);
   for (std::size_t j = 0; j < landmarks_.size(); ++j)
-    if (landmarks_[j].type == LandmarkType::Line)
+    if (landmarks_[j].type == results::LandmarkType::Line)
       m_xkk[landmarkOffset(j) + 1] = wrapToPi(m_xkk[landmarkOffset(j) + 1]);
 }
 

@@ -38,7 +38,7 @@ bool AssociationProblem::allowed(std::size_t measurement, std::size_t prediction
 Vector2 AssociationProblem::innovation(std::size_t measurement, std::size_t prediction) const
 {
   const auto& m = measurements_.at(measurement);
-  return slam::innovation(m.type == LandmarkType::Line, m.z, predictions_.at(prediction).prediction.h);
+  return slam::innovation(m.type == results::LandmarkType::Line, m.z, predictions_.at(prediction).prediction.h);
 }
 
 // H_a P H_b^T for predictions a and b, exploiting that each H has only a robot block and one

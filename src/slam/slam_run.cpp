@@ -1,11 +1,33 @@
 #include <sonarslam/slam/ekf_slam_filter.h>
 #include <sonarslam/slam/slam_run.h>
 
+#include <stdexcept>
+
 namespace sonarslam::slam
 {
-SlamRun::SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise)
-    : filter_(std::make_unique<EkfSlamFilter>(options, odometryNoise))
+void RecordMemory::record(const results::PoseEstimate& pose, const StepReport& report)
 {
+  trajectory.push_back(pose);
+  associations.insert(associations.end(), report.associations.begin(), report.associations.end());
+  innovations.insert(innovations.end(), report.innovations.begin(), report.innovations.end());
+}
+
+SlamRun::SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise, RecordSink& sink)
+    : filter_(std::make_unique<EkfSlamFilter>(options, odometryNoise)), sink_(&sink)
+{
+}
+
+SlamRun::SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise)
+    : filter_(std::make_unique<EkfSlamFilter>(options, odometryNoise)),
+      ownMemory_(std::make_unique<RecordMemory>()),
+      sink_(ownMemory_.get())
+{
+}
+
+const RecordMemory& SlamRun::memory() const
+{
+  if (!ownMemory_) throw std::logic_error("SlamRun: the records went to the caller's sink");
+  return *ownMemory_;
 }
 
 SlamRun::~SlamRun() = default;
@@ -23,9 +45,8 @@ const StepReport& SlamRun::process(const detect::StepFeatures& features)
   previousOdometry_ = features.odometry;
   lastReport_ = filter_->processStep(features, increment);
 
-  trajectory_.push_back({features.step, features.time, filter_->robotPose(), filter_->robotCovariance()});
-  associations_.insert(associations_.end(), lastReport_.associations.begin(), lastReport_.associations.end());
-  innovations_.insert(innovations_.end(), lastReport_.innovations.begin(), lastReport_.innovations.end());
+  sink_->record({features.step, features.time, filter_->robotPose(), filter_->robotCovariance()},
+                lastReport_);
   ++counts_.steps;
   counts_.pointUpdates += lastReport_.pointUpdates;
   counts_.lineUpdates += lastReport_.lineUpdates;
@@ -38,7 +59,7 @@ const StepReport& SlamRun::process(const detect::StepFeatures& features)
   return lastReport_;
 }
 
-std::vector<LandmarkRecord> SlamRun::map() const { return filter_->landmarks(); }
+std::vector<results::Landmark> SlamRun::map() const { return filter_->landmarks(); }
 
 double SlamRun::turnScaleError() const { return filter_->turnScaleError(); }
 

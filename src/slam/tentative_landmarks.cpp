@@ -6,17 +6,17 @@
 
 namespace sonarslam::slam
 {
-bool TentativeLandmarks::matches(const TentativeLandmark& candidate, LandmarkType type,
+bool TentativeLandmarks::matches(const TentativeLandmark& candidate, results::LandmarkType type,
                                  const Eigen::Vector2d& params, const Segment& extent) const
 {
   if (candidate.type != type) return false;
-  if (type == LandmarkType::Point) return (candidate.params - params).norm() < gates_.pointGateM;
+  if (type == results::LandmarkType::Point) return (candidate.params - params).norm() < gates_.pointGateM;
   return std::abs(candidate.params.x() - params.x()) < gates_.lineRhoGateM &&
          std::abs(angleDifference(candidate.params.y(), params.y())) < gates_.lineAlphaGateRad &&
          gapAlongLine(candidate.extent, extent, candidate.params) <= gates_.lineExtentGapM;
 }
 
-std::optional<TentativeLandmark> TentativeLandmarks::observe(LandmarkType type,
+std::optional<TentativeLandmark> TentativeLandmarks::observe(results::LandmarkType type,
                                                              const Eigen::Vector2d& params,
                                                              const Segment& extent,
                                                              std::size_t step, int sightings)
@@ -28,7 +28,7 @@ std::optional<TentativeLandmark> TentativeLandmarks::observe(LandmarkType type,
   if (found == candidates_.end())
   {
     TentativeLandmark fresh{type, params, sightings, step,
-                            type == LandmarkType::Line ? projectedOntoLine(extent, params) : extent};
+                            type == results::LandmarkType::Line ? projectedOntoLine(extent, params) : extent};
     if (sightings < gates_.confirmations)
     {
       candidates_.push_back(fresh);
@@ -41,7 +41,7 @@ std::optional<TentativeLandmark> TentativeLandmarks::observe(LandmarkType type,
   c.lastSeenStep = step;
   // Running mean weighted by sightings; a line's angle through its wrapped difference.
   const double weight = double(sightings) / c.observations;
-  if (type == LandmarkType::Point)
+  if (type == results::LandmarkType::Point)
     c.params += weight * (params - c.params);
   else
   {

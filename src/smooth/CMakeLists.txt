@@ -4,8 +4,8 @@
 # header includes it.
 sonarslam_add_stage(smooth
   SOURCES
-    landmark.cpp whitening.cpp smoother_options.cpp
-    association_csv.cpp landmark_map_json.cpp metrics_merge.cpp smoother.cpp
+    line_geometry.cpp whitening.cpp smoother_options.cpp
+    smoother.cpp
     oracle_association.cpp run_input.cpp slam_folder.cpp
-  LINK sonarslam::core sonarslam::io sonarslam::sim sonarslam::slam Eigen3::Eigen mrpt::config nlohmann_json::nlohmann_json
+  LINK sonarslam::core sonarslam::io sonarslam::sim sonarslam::eval sonarslam::results sonarslam::slam Eigen3::Eigen mrpt::config nlohmann_json::nlohmann_json
   PRIVATE_LINK Ceres::ceres)

@@ -36,7 +36,7 @@ namespace
 /// A true feature: a point reflector or a wall, by index.
 struct FeatureKey
 {
-  LandmarkType type;
+  results::LandmarkType type;
   std::size_t index;
   bool operator<(const FeatureKey& o) const
   {
@@ -80,7 +80,7 @@ double footOutsideWall(const std::array<Point2, 2>& wall, const Point2& position
   return 0;
 }
 
-std::optional<FeatureKey> matchPoint(const Association& a, const Pose2& truePose,
+std::optional<FeatureKey> matchPoint(const results::Association& a, const Pose2& truePose,
                                      const TrueFeatures& world, const OracleOptions& options)
 {
   const Point2 seen = toWorld(truePose, a.measurement);
@@ -89,12 +89,12 @@ std::optional<FeatureKey> matchPoint(const Association& a, const Pose2& truePose
   for (std::size_t i = 0; i < world.pointReflectors.size(); ++i)
   {
     const double d = std::hypot(seen.x - world.pointReflectors[i].x, seen.y - world.pointReflectors[i].y);
-    if (d <= bestDistance) best = FeatureKey{LandmarkType::Point, i}, bestDistance = d;
+    if (d <= bestDistance) best = FeatureKey{results::LandmarkType::Point, i}, bestDistance = d;
   }
   return best;
 }
 
-std::optional<FeatureKey> matchLine(const Association& a, const Pose2& truePose,
+std::optional<FeatureKey> matchLine(const results::Association& a, const Pose2& truePose,
                                     const TrueFeatures& world, const OracleOptions& options)
 {
   std::optional<FeatureKey> best;
@@ -105,7 +105,7 @@ std::optional<FeatureKey> matchLine(const Association& a, const Pose2& truePose,
     const double offset = std::abs(wall[0] - a.measurement[0]);
     if (std::abs(angleDifference(wall[1], a.measurement[1])) > options.lineAlphaGate) continue;
     if (footOutsideWall(world.walls[i], {truePose.x, truePose.y}) > options.lineEndMargin) continue;
-    if (offset <= bestOffset) best = FeatureKey{LandmarkType::Line, i}, bestOffset = offset;
+    if (offset <= bestOffset) best = FeatureKey{results::LandmarkType::Line, i}, bestOffset = offset;
   }
   return best;
 }
@@ -140,7 +140,7 @@ EkfLandmarkAudit auditEkfLandmarks(const std::vector<std::pair<int, FeatureKey>>
 }
 }  // namespace
 
-OracleAssociations assignTrueAssociations(const std::vector<Association>& associations,
+OracleAssociations assignTrueAssociations(const std::vector<results::Association>& associations,
                                           const std::vector<Pose2>& truePoses,
                                           const std::vector<Pose2>& initialPoses,
                                           const TrueFeatures& world, const OracleOptions& options)
@@ -150,12 +150,12 @@ OracleAssociations assignTrueAssociations(const std::vector<Association>& associ
   std::vector<std::pair<int, FeatureKey>> ekfAndTrue;
   for (std::size_t row = 0; row < associations.size(); ++row)
   {
-    const Association& a = associations[row];
+    const results::Association& a = associations[row];
     if (a.step >= truePoses.size() || a.step >= initialPoses.size())
       throw std::invalid_argument("oracle: association " + std::to_string(row) + " refers to step " +
                                   std::to_string(a.step) + " which has no true or initial pose");
     const Pose2& truePose = truePoses[a.step];
-    const auto key = a.type == LandmarkType::Point ? matchPoint(a, truePose, world, options)
+    const auto key = a.type == results::LandmarkType::Point ? matchPoint(a, truePose, world, options)
                                                    : matchLine(a, truePose, world, options);
     if (!key)
     {
@@ -163,17 +163,17 @@ OracleAssociations assignTrueAssociations(const std::vector<Association>& associ
       continue;
     }
     ekfAndTrue.emplace_back(a.landmarkId, *key);
-    const int id = static_cast<int>(key->type == LandmarkType::Point
+    const int id = static_cast<int>(key->type == results::LandmarkType::Point
                                         ? key->index
                                         : world.pointReflectors.size() + key->index);
     auto [found, isNew] = landmarkOf.emplace(*key, oracle.landmarks.size());
     if (isNew)
     {
-      Landmark landmark;
+      results::Landmark landmark;
       landmark.id = id;
       landmark.type = a.type;
       const Pose2& start = initialPoses[a.step];
-      if (a.type == LandmarkType::Point)
+      if (a.type == results::LandmarkType::Point)
       {
         const Point2 p = toWorld(start, a.measurement);
         landmark.params = {p.x, p.y};
@@ -188,7 +188,7 @@ OracleAssociations assignTrueAssociations(const std::vector<Association>& associ
       oracle.trueFeatureIndex.push_back(key->index);
     }
     ++oracle.landmarks[found->second].observations;
-    Association relabelled = a;
+    results::Association relabelled = a;
     relabelled.landmarkId = id;
     oracle.associations.push_back(relabelled);
   }

@@ -6,9 +6,9 @@
 namespace sonarslam::smooth
 {
 SmootherInput makeSmootherInput(const std::vector<Step>& steps,
-                                const std::vector<io::StampedPose>& ekfTrajectory,
-                                const std::string& trajectoryName, std::vector<Landmark> map,
-                                std::vector<Association> associations,
+                                const std::vector<results::StampedPose>& ekfTrajectory,
+                                const std::string& trajectoryName, std::vector<results::Landmark> map,
+                                std::vector<results::Association> associations,
                                 const slam::OdometryNoiseModel& odometryNoise, double timeTolerance)
 {
   if (ekfTrajectory.size() != steps.size())
@@ -27,7 +27,7 @@ SmootherInput makeSmootherInput(const std::vector<Step>& steps,
   }
   for (std::size_t row = 0; row < associations.size(); ++row)
   {
-    const Association& a = associations[row];
+    const results::Association& a = associations[row];
     if (a.step >= steps.size())
       throw std::runtime_error("association " + std::to_string(row) + ": step " +
                                std::to_string(a.step) + " beyond the " +
@@ -44,13 +44,13 @@ SmootherInput makeSmootherInput(const std::vector<Step>& steps,
   return input;
 }
 
-std::vector<io::StampedPose> stampedTrajectory(const std::vector<Step>& steps,
+std::vector<results::StampedPose> stampedTrajectory(const std::vector<Step>& steps,
                                                const std::vector<Pose2>& poses)
 {
   if (poses.size() != steps.size())
     throw std::invalid_argument("stampedTrajectory: " + std::to_string(poses.size()) +
                                 " poses for " + std::to_string(steps.size()) + " steps");
-  std::vector<io::StampedPose> trajectory;
+  std::vector<results::StampedPose> trajectory;
   for (std::size_t i = 0; i < steps.size(); ++i) trajectory.push_back({steps[i].time, poses[i]});
   return trajectory;
 }

@@ -2,10 +2,12 @@
 #include <mrpt/config/CConfigFileMemory.h>
 #include <sonarslam/core/atomic_file.h>
 #include <sonarslam/core/option_reader.h>
-#include <sonarslam/io/tum_writer.h>
+#include <sonarslam/eval/trajectory_metrics.h>
+#include <sonarslam/results/map_json.h>
+#include <sonarslam/results/metrics.h>
+#include <sonarslam/results/slam_csv.h>
+#include <sonarslam/results/tum.h>
 #include <sonarslam/sim/scenario.h>
-#include <sonarslam/smooth/landmark_map_json.h>
-#include <sonarslam/smooth/metrics_merge.h>
 #include <sonarslam/smooth/run_input.h>
 #include <sonarslam/smooth/slam_folder.h>
 
@@ -41,16 +43,12 @@ SmootherResult solve(const SmootherInput& input, const SmootherOptions& options)
   }
 }
 
-SmootherInput readEkfOutput(const io::Run& run, const std::string& slamDir,
-                            const SmoothFolderOptions& options)
+SmootherInput smootherInput(const io::Run& run, const EkfOutput& ekf, const SmoothFolderOptions& options)
 {
-  const std::string ekfPath = inputFile(slamDir, "ekf.tum");
-  const std::string mapPath = inputFile(slamDir, "map.json");
-  const std::string associationsPath = inputFile(slamDir, "associations.csv");
   try
   {
-    return makeSmootherInput(run.steps, io::readTum(ekfPath), ekfPath, readLandmarkMap(mapPath),
-                             readAssociationsCsv(associationsPath), options.odometryNoise.model);
+    return makeSmootherInput(run.steps, ekf.trajectory, ekf.trajectoryName, ekf.map, ekf.associations,
+                             options.odometryNoise.model);
   }
   catch (const std::runtime_error& e)
   {
@@ -61,9 +59,9 @@ SmootherInput readEkfOutput(const io::Run& run, const std::string& slamDir,
 void writeResult(const io::Run& run, const std::string& slamDir, const SmootherResult& result,
                  const std::string& trajectoryName, const std::string& mapName)
 {
-  io::writeTum((fs::path(slamDir) / trajectoryName).string(),
+  results::writeTum((fs::path(slamDir) / trajectoryName).string(),
                stampedTrajectory(run.steps, result.poses));
-  writeLandmarkMap((fs::path(slamDir) / mapName).string(), result.landmarks);
+  results::writeMapJson((fs::path(slamDir) / mapName).string(), result.landmarks);
 }
 
 void writeEffectiveOptions(const std::string& slamDir, const SmoothFolderOptions& options)
@@ -189,27 +187,62 @@ SmoothFolderOptions loadSmoothFolderOptions(const std::string& configPath, const
   return options;
 }
 
-FolderSmoothing smoothSlamFolder(const io::Run& run, const std::string& rawlogName,
-                                 const std::string& slamDir, const SmoothFolderOptions& options,
-                                 OracleMode oracleMode)
+EkfOutput readEkfOutput(const std::string& slamDir)
 {
   if (!fs::is_directory(slamDir)) throw SlamFolderError("no folder '" + slamDir + "'");
+  const std::string ekfPath = inputFile(slamDir, "ekf.tum");
+  const std::string mapPath = inputFile(slamDir, "map.json");
+  const std::string associationsPath = inputFile(slamDir, "associations.csv");
+  try
+  {
+    return {results::readTum(ekfPath), results::readMapJson(mapPath),
+            results::readAssociationsCsv(associationsPath), ekfPath};
+  }
+  catch (const std::runtime_error& e)
+  {
+    throw SlamFolderError(e.what());
+  }
+}
+
+FolderSmoothing smoothEkfOutput(const io::Run& run, const std::string& rawlogName,
+                                const EkfOutput& ekf, const std::string& outDir,
+                                const SmoothFolderOptions& options, OracleMode oracleMode,
+                                results::Metrics& metrics)
+{
   FolderSmoothing folder;
   folder.truth = truePoses(run);
   checkOracleIsPossible(run, rawlogName, folder.truth, oracleMode);
-  const SmootherInput input = readEkfOutput(run, slamDir, options);
+  const SmootherInput input = smootherInput(run, ekf, options);
   folder.smoother = solve(input, options.smoother);
-  writeResult(run, slamDir, folder.smoother, "smoother.tum", "smoothed_map.json");
-  writeEffectiveOptions(slamDir, options);
-  nlohmann::json metrics = {{"smoother", solverMetrics(folder.smoother)}};
+  writeResult(run, outDir, folder.smoother, "smoother.tum", "smoothed_map.json");
+  writeEffectiveOptions(outDir, options);
+  nlohmann::json solver = {{"smoother", solverMetrics(folder.smoother)}};
 
   folder.oracle = runOracle(run, rawlogName, folder.truth, input, options, oracleMode);
   if (folder.oracle)
   {
-    writeResult(run, slamDir, folder.oracle->result, "smoother_oracle.tum", "smoothed_map_oracle.json");
-    metrics["smoother_oracle"] = oracleMetrics(*folder.oracle);
+    writeResult(run, outDir, folder.oracle->result, "smoother_oracle.tum", "smoothed_map_oracle.json");
+    solver["smoother_oracle"] = oracleMetrics(*folder.oracle);
   }
-  mergeIntoMetricsJson((fs::path(slamDir) / "metrics.json").string(), metrics);
+  metrics.merge(solver);
+  if (folder.truth)
+  {
+    metrics.setTrajectory("smoother", eval::trajectoryFigures(folder.smoother.poses, *folder.truth));
+    if (folder.oracle)
+      metrics.setTrajectory("smoother_oracle",
+                            eval::trajectoryFigures(folder.oracle->result.poses, *folder.truth));
+  }
+  return folder;
+}
+
+FolderSmoothing smoothSlamFolder(const io::Run& run, const std::string& rawlogName,
+                                 const std::string& slamDir, const SmoothFolderOptions& options,
+                                 OracleMode oracleMode)
+{
+  const EkfOutput ekf = readEkfOutput(slamDir);
+  results::Metrics additions;
+  FolderSmoothing folder = smoothEkfOutput(run, rawlogName, ekf, slamDir, options, oracleMode, additions);
+  results::mergeIntoMetricsJson((fs::path(slamDir) / "metrics.json").string(), additions.document);
   return folder;
 }
 

@@ -80,20 +80,31 @@ class SmoothingProblem
   std::size_t lineFactors() const { return lineFactors_; }
 
   Pose2 pose(std::size_t i) const { return {poses_[i][0], poses_[i][1], wrapToPi(poses_[i][2])}; }
-  double* poseBlock(std::size_t i) { return poses_[i].data(); }
-  double* landmarkBlock(std::size_t i) { return landmarks_[i].data(); }
+  double* poseBlock(std::size_t i) { return poses_[i]; }
+  double* landmarkBlock(std::size_t i) { return landmarks_[i]; }
   bool observed(std::size_t i) const { return observationCount_[i] > 0; }
   int observationCount(std::size_t i) const { return observationCount_[i]; }
 
  private:
   void addPoses()
   {
-    poses_.reserve(input_.initialPoses.size());
-    for (const auto& p : input_.initialPoses) poses_.push_back({p.x, p.y, wrapToPi(p.phi)});
+    // One buffer for every parameter block, poses first: Ceres orders the columns of its
+    // sparse solve by the blocks' addresses, so they must follow the blocks' indices (a
+    // result that depended on where the heap put two vectors would differ between runs in
+    // one process).
+    storage_.assign(3 * input_.initialPoses.size() + 2 * input_.landmarks.size(), 0.0);
+    double* next = storage_.data();
+    for (const auto& p : input_.initialPoses)
+    {
+      next[0] = p.x, next[1] = p.y, next[2] = wrapToPi(p.phi);
+      poses_.push_back(next);
+      next += 3;
+    }
+    for (std::size_t i = 0; i < input_.landmarks.size(); ++i, next += 2) landmarks_.push_back(next);
     ceres::Manifold* manifold = detail::newPoseManifold();  // shared; the problem owns it
-    for (auto& block : poses_) problem_->AddParameterBlock(block.data(), 3, manifold);
+    for (double* block : poses_) problem_->AddParameterBlock(block, 3, manifold);
     // Gauge: the first pose is where the run starts; everything else is relative to it.
-    problem_->SetParameterBlockConstant(poses_.front().data());
+    problem_->SetParameterBlockConstant(poses_.front());
   }
 
   void addOdometryFactors()
@@ -106,7 +117,7 @@ class SmoothingProblem
       problem_->AddResidualBlock(
           detail::OdometryResidual::create({increment.x, increment.y, increment.phi},
                                            squareRootInformation<3>(covariance)),
-          nullptr, poses_[i - 1].data(), poses_[i].data());
+          nullptr, poses_[i - 1], poses_[i]);
       ++odometryFactors_;
     }
   }
@@ -115,10 +126,11 @@ class SmoothingProblem
   {
     for (std::size_t i = 0; i < input_.landmarks.size(); ++i)
     {
-      const Landmark& landmark = input_.landmarks[i];
+      const results::Landmark& landmark = input_.landmarks[i];
       if (!indexOfId_.emplace(landmark.id, i).second)
         throw std::invalid_argument("smoother: duplicate landmark id " + std::to_string(landmark.id));
-      landmarks_.push_back({landmark.params[0], landmark.params[1]});
+      landmarks_[i][0] = landmark.params[0];
+      landmarks_[i][1] = landmark.params[1];
     }
     observationCount_.assign(landmarks_.size(), 0);
   }
@@ -129,7 +141,7 @@ class SmoothingProblem
     bool lineManifoldUsed = false;
     for (std::size_t row = 0; row < input_.associations.size(); ++row)
     {
-      const Association& a = input_.associations[row];
+      const results::Association& a = input_.associations[row];
       const std::string where = "smoother: association " + std::to_string(row) + " (step " +
                                 std::to_string(a.step) + ", landmark " +
                                 std::to_string(a.landmarkId) + "): ";
@@ -152,19 +164,19 @@ class SmoothingProblem
       {
         throw std::invalid_argument(where + e.what());
       }
-      double* landmark = landmarks_[index].data();
-      if (a.type == LandmarkType::Point)
+      double* landmark = landmarks_[index];
+      if (a.type == results::LandmarkType::Point)
       {
         problem_->AddResidualBlock(
             detail::PointObservationResidual::create(a.measurement, sqrtInformation), loss_.get(),
-            poses_[a.step].data(), landmark);
+            poses_[a.step], landmark);
         ++pointFactors_;
       }
       else
       {
         problem_->AddResidualBlock(
             detail::LineObservationResidual::create(a.measurement, sqrtInformation), loss_.get(),
-            poses_[a.step].data(), landmark);
+            poses_[a.step], landmark);
         if (observationCount_[index] == 0) problem_->SetManifold(landmark, lineManifold);
         lineManifoldUsed = true;
         ++lineFactors_;
@@ -177,8 +189,9 @@ class SmoothingProblem
   const SmootherInput& input_;
   std::unique_ptr<ceres::LossFunction> loss_;
   std::unique_ptr<ceres::Problem> problem_;
-  std::vector<std::array<double, 3>> poses_;
-  std::vector<std::array<double, 2>> landmarks_;
+  std::vector<double> storage_;   ///< Every block's parameters: poses (3 each), landmarks (2).
+  std::vector<double*> poses_;     ///< Into storage_.
+  std::vector<double*> landmarks_;
   std::map<int, std::size_t> indexOfId_;
   std::vector<int> observationCount_;
   std::size_t odometryFactors_ = 0, pointFactors_ = 0, lineFactors_ = 0;
@@ -199,11 +212,11 @@ ceres::Solver::Options solverOptions(const SmootherOptions& options)
 }
 
 /// The landmark as the solver left it: parameters normalised, extent moved onto the new line.
-Landmark smoothedLandmark(const Landmark& initial, const double* params, int observations)
+results::Landmark smoothedLandmark(const results::Landmark& initial, const double* params, int observations)
 {
-  Landmark landmark = initial;
+  results::Landmark landmark = initial;
   landmark.observations = observations;
-  if (initial.type == LandmarkType::Point)
+  if (initial.type == results::LandmarkType::Point)
   {
     landmark.params = {params[0], params[1]};
     return landmark;

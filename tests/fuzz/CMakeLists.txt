@@ -14,9 +14,9 @@ set(fuzz_link_rawlog sonarslam::io)
 set(fuzz_link_options sonarslam::detect sonarslam::slam sonarslam::smooth sonarslam::eval sonarslam::io)
 set(fuzz_link_scenario sonarslam::sim)
 set(fuzz_link_text_log sonarslam::io)
-set(fuzz_link_map_json sonarslam::smooth sonarslam::report)
-set(fuzz_link_associations_csv sonarslam::smooth)
-set(fuzz_link_features_csv sonarslam::report)
+set(fuzz_link_map_json sonarslam::results)
+set(fuzz_link_associations_csv sonarslam::results)
+set(fuzz_link_features_csv sonarslam::results)
 # 2000 mutations take 0.5-5 s a target with g++ Release on the 2-core machine.
 set(SONARSLAM_FUZZ_REPLAY_MUTATIONS 2000 CACHE STRING
     "Deterministic mutations each Fuzz.<target> ctest entry runs after its corpus")

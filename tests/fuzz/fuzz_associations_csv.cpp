@@ -1,11 +1,9 @@
-// Fuzz target: the smoother's associations.csv reader (smooth::readAssociationsCsv, documented
-// to throw std::runtime_error naming file, line and column). Any other exception, a crash or a
+// Fuzz target: the associations.csv reader (results::readAssociationsCsv, documented to throw
+// results::FormatError naming file, line and column). Any other exception, a crash or a
 // sanitizer report is a finding.
 #include "fuzz_support.h"
 
-#include <sonarslam/smooth/association.h>
-
-#include <stdexcept>
+#include <sonarslam/results/slam_csv.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
@@ -13,10 +11,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const fuzz::TempFile file("associations.csv", fuzz::textOf(data, size));
   try
   {
-    volatile std::size_t n = smooth::readAssociationsCsv(file.path()).size();
+    volatile std::size_t n = results::readAssociationsCsv(file.path()).size();
     (void)n;
   }
-  catch (const std::runtime_error& e)
+  catch (const results::FormatError& e)
   {
     sonarslam::fuzz::handled(e);
   }

@@ -1,12 +1,11 @@
-// Fuzz target: the report's features.csv reader: report::CsvTable::read and
-// report::worldFeatures, both documented to throw report::ReportInputError. Every cell is also
+// Fuzz target: the features.csv reader (results::readFeaturesCsv) and the CSV table under it
+// (results::CsvTable), both documented to throw results::FormatError. Every cell is also
 // read as a number through CsvTable's accessors. Any other exception, a crash or a sanitizer
 // report is a finding.
 #include "fuzz_support.h"
 
-#include <sonarslam/report/csv_table.h>
-#include <sonarslam/report/detected_features.h>
-#include <sonarslam/report/input_error.h>
+#include <sonarslam/results/csv_table.h>
+#include <sonarslam/results/features_csv.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {
@@ -14,14 +13,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const fuzz::TempFile file("features.csv", fuzz::textOf(data, size));
   try
   {
-    const report::CsvTable table = report::CsvTable::read(file.path());
+    const results::CsvTable table = results::CsvTable::read(file.path());
     try
     {
-      const report::DetectedFeatures features = report::worldFeatures(table);
+      const results::WorldFeatures features = results::readFeaturesCsv(file.path());
       volatile std::size_t n = features.points.size() + features.lines.size();
       (void)n;
     }
-    catch (const report::ReportInputError& e)
+    catch (const results::FormatError& e)
     {
       sonarslam::fuzz::handled(e);
     }
@@ -35,7 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           volatile double c = table.number(row, column);
           (void)a, (void)b, (void)c;
         }
-        catch (const report::ReportInputError& e)
+        catch (const results::FormatError& e)
         {
           sonarslam::fuzz::handled(e);
         }
@@ -47,13 +46,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         volatile std::size_t c = table.requiredColumn(name);
         (void)c;
       }
-      catch (const report::ReportInputError& e)
+      catch (const results::FormatError& e)
       {
         sonarslam::fuzz::handled(e);
       }
     }
   }
-  catch (const report::ReportInputError& e)
+  catch (const results::FormatError& e)
   {
     sonarslam::fuzz::handled(e);
   }

@@ -13,9 +13,9 @@ using namespace sonarslam::report;
 // RMS position: sqrt((2 x 0.25 + 1.44) / 3) = sqrt(0.64667); final |x| = 0, |y| = 1200 mm.
 TEST(ReportEstimateComparison, TrajectoryDifferenceHandComputed)
 {
-  const std::vector<io::StampedPose> reference{
+  const std::vector<results::StampedPose> reference{
       {0, Pose2(0, 0, 0)}, {1, Pose2(1, 0, 0)}, {2, Pose2(2, 0, 0)}};
-  const std::vector<io::StampedPose> estimate{{0, Pose2(0.4, 0.3, degToRad(2))},
+  const std::vector<results::StampedPose> estimate{{0, Pose2(0.4, 0.3, degToRad(2))},
                                               {1, Pose2(1.4, 0.3, degToRad(2))},
                                               {2, Pose2(2.0, 1.2, degToRad(2))},
                                               {5, Pose2(9, 9, 0)}};  // beyond the reference
@@ -52,20 +52,20 @@ TEST(ReportEstimateComparison, LineDifferenceUsesTheCloserParameterisation)
 TEST(ReportEstimateComparison, MapsPairByIdAndType)
 {
   auto point = [](int id, double x, double y) {
-    MapLandmark l;
+    results::Landmark l;
     l.id = id;
     l.params = {x, y};
     return l;
   };
   auto line = [](int id, double rho, double alpha) {
-    MapLandmark l;
+    results::Landmark l;
     l.id = id;
-    l.type = MapLandmark::Type::Line;
+    l.type = results::LandmarkType::Line;
     l.params = {rho, alpha};
     return l;
   };
-  const std::vector<MapLandmark> a{point(0, 1, 1), point(1, 2, 2), line(2, 3, 0.5), point(3, 0, 0)};
-  const std::vector<MapLandmark> b{point(0, 1.3, 1.4), point(1, 2, 2),
+  const std::vector<results::Landmark> a{point(0, 1, 1), point(1, 2, 2), line(2, 3, 0.5), point(3, 0, 0)};
+  const std::vector<results::Landmark> b{point(0, 1.3, 1.4), point(1, 2, 2),
                                    line(2, 2.98, 0.5 - degToRad(1)), line(3, 1, 0), point(4, 5, 5)};
   const MapDifference d = compareMaps(a, b);
   EXPECT_EQ(d.pairedPoints, 2u);

@@ -86,7 +86,7 @@ TEST(ReportCommand, MalformedInputIsAUsageErrorNamingTheFile)
   test_support::writeFile(dir, "map.json", "{\"landmarks\":[{\"id\":\"seven\"}]}");
   const auto result = runSonarslam("report --slam " + dir);
   EXPECT_EQ(result.exitCode, 2) << result.output;
-  EXPECT_TRUE(contains(result.output, "map.json: landmarks[0]: \"id\" must be an integer"))
+  EXPECT_TRUE(contains(result.output, "map.json: landmarks[0]: 'id' is not an integer"))
       << result.output;
   EXPECT_FALSE(fs::exists(dir + "/report.html"));
 }

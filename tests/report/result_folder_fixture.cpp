@@ -1,7 +1,7 @@
 #include <sstream>
 #include "result_folder_fixture.h"
 
-#include <sonarslam/io/tum_writer.h>
+#include <sonarslam/results/tum.h>
 
 #include <algorithm>
 #include <cmath>
@@ -33,10 +33,10 @@ namespace
 /// The loop (0,0) -> (4,0) -> (4,3) -> (0,3) -> (0,0), each side in 2 s, a pose every 0.5 s
 /// (17 poses over 8 s); `drift` rotates the path about the origin by drift * t radians and
 /// `offset` shifts it diagonally.
-std::vector<io::StampedPose> loop(double drift, double offset)
+std::vector<results::StampedPose> loop(double drift, double offset)
 {
   const Point2 corners[] = {{0, 0}, {4, 0}, {4, 3}, {0, 3}, {0, 0}};
-  std::vector<io::StampedPose> poses;
+  std::vector<results::StampedPose> poses;
   for (int k = 0; k <= 16; ++k)
   {
     const double t = 0.5 * k;
@@ -55,10 +55,10 @@ std::vector<io::StampedPose> loop(double drift, double offset)
 
 void writeCompleteResultFolder(const std::string& folder)
 {
-  io::writeTum(folder + "/ground_truth.tum", loop(0, 0));
-  io::writeTum(folder + "/odometry.tum", loop(0.02, 0));
-  io::writeTum(folder + "/ekf.tum", loop(0.001, 0.05));
-  io::writeTum(folder + "/smoother.tum", loop(0, 0.01));
+  results::writeTum(folder + "/ground_truth.tum", loop(0, 0));
+  results::writeTum(folder + "/odometry.tum", loop(0.02, 0));
+  results::writeTum(folder + "/ekf.tum", loop(0.001, 0.05));
+  results::writeTum(folder + "/smoother.tum", loop(0, 0.01));
   writeFile(folder, "map.json", R"({"landmarks":[
     {"id":0,"type":"point","params":[4.5,3.5],"covariance":[[0.01,0.002],[0.002,0.02]],"observations":5},
     {"id":1,"type":"point","params":[-0.5,3.5],"covariance":[[0.02,0],[0,0.01]],"observations":3},
@@ -107,7 +107,8 @@ void writeCompleteResultFolder(const std::string& folder)
     "line":{"steps_with_feature":12,"count":14,"precision":0.9375,"angle_rmse_deg":2.5,
             "offset_rmse_m":0.0325,"endpoint_error_m":0.15}})");
   writeFile(folder, "features.csv",
-            "step,time,type,robot_x,robot_y,world_x,world_y,world_x0,world_y0,world_x1,world_y1\n"
+            "step,time,type,robot_x,robot_y,world_x,world_y,world_end_a_x,world_end_a_y,world_end_b_x,"
+            "world_end_b_y\n"
             "1,0.5,point,4.0,3.5,4.5,3.5,,,,\n"
             "2,1.0,point,3.5,3.5,4.45,3.55,,,,\n"
             "3,1.5,line,1.0,-0.5,,,1.0,-0.5,3.0,-0.5\n"

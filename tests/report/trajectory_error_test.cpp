@@ -10,7 +10,7 @@ using namespace sonarslam::report;
 // heading is 180 deg: the short way round (20 deg through +-180), not the long way (through 0).
 TEST(ReportTrajectoryError, TruthIsInterpolatedAlongTheShorterArc)
 {
-  const std::vector<io::StampedPose> truth{{0.0, Pose2(0, 0, degToRad(170))},
+  const std::vector<results::StampedPose> truth{{0.0, Pose2(0, 0, degToRad(170))},
                                            {1.0, Pose2(1, 2, degToRad(-170))}};
   const auto mid = truthAt(truth, 0.5);
   ASSERT_TRUE(mid);
@@ -26,9 +26,9 @@ TEST(ReportTrajectoryError, TruthIsInterpolatedAlongTheShorterArc)
 // error (0.1, -0.1, -1 deg); the estimate at t = 2 lies beyond the truth and is skipped.
 TEST(ReportTrajectoryError, ErrorsAreEstimateMinusTruthWithWrappedHeading)
 {
-  const std::vector<io::StampedPose> truth{{0.0, Pose2(0, 0, degToRad(170))},
+  const std::vector<results::StampedPose> truth{{0.0, Pose2(0, 0, degToRad(170))},
                                            {1.0, Pose2(1, 2, degToRad(-170))}};
-  const std::vector<io::StampedPose> estimate{{0.5, Pose2(0.6, 0.9, degToRad(179))},
+  const std::vector<results::StampedPose> estimate{{0.5, Pose2(0.6, 0.9, degToRad(179))},
                                               {2.0, Pose2(5, 5, 0)}};
   const auto errors = trajectoryErrors(estimate, truth);
   ASSERT_EQ(errors.size(), 1u);

@@ -74,7 +74,7 @@ TEST(SlamEkfFilter, MapHasExactlyTheWorldsLandmarksAndNoDuplicates)
   std::size_t points = 0, lines = 0;
   for (const auto& l : map)
   {
-    if (l.type == LandmarkType::Point)
+    if (l.type == results::LandmarkType::Point)
     {
       ++points;
       double nearest = std::numeric_limits<double>::infinity();
@@ -114,7 +114,7 @@ TEST(SlamEkfFilter, AtMostOnePointAndOneLineUpdatePerStepByDefault)
   const LoopRun r = runLoops(SlamOptions{}, 1, 5);
   std::map<std::size_t, std::pair<int, int>> perStep;  // step -> (point updates, line updates)
   for (const auto& a : r.run->associations())
-    if (!a.initialised) (a.type == LandmarkType::Point ? perStep[a.step].first : perStep[a.step].second)++;
+    if (!a.initialised) (a.type == results::LandmarkType::Point ? perStep[a.step].first : perStep[a.step].second)++;
   ASSERT_FALSE(perStep.empty());
   for (const auto& [step, counts] : perStep)
   {
@@ -160,7 +160,7 @@ TEST(SlamEkfFilter, AblationSwitchesKeepOneFeatureTypeOut)
   SlamOptions noLines;
   noLines.useLines = false;
   const LoopRun r = runLoops(noLines, 1, 5);
-  for (const auto& l : r.run->map()) EXPECT_EQ(l.type, LandmarkType::Point);
+  for (const auto& l : r.run->map()) EXPECT_EQ(l.type, results::LandmarkType::Point);
   EXPECT_EQ(r.run->counts().linesOffered, 0u);
 }
 
@@ -219,7 +219,7 @@ TEST(SlamEkfFilter, PointUpdateIntervalSpacesTheUpdatesOfEachPoint)
   std::size_t updates = 0;
   for (const auto& a : r.run->associations())
   {
-    if (a.type != LandmarkType::Point || a.initialised) continue;
+    if (a.type != results::LandmarkType::Point || a.initialised) continue;
     ++updates;
     if (lastUpdate.count(a.landmarkId)) EXPECT_GE(a.step - lastUpdate[a.landmarkId], 5u) << "landmark " << a.landmarkId;
     lastUpdate[a.landmarkId] = a.step;
@@ -244,11 +244,11 @@ detect::StepFeatures poleSeenFrom(std::size_t step, double x, const Eigen::Matri
 }
 
 /// The covariances the filter used for the point updates (not initialisations), in order.
-std::vector<Eigen::Matrix2d> pointUpdateCovariances(const std::vector<AssociationRecord>& records)
+std::vector<Eigen::Matrix2d> pointUpdateCovariances(const std::vector<results::Association>& records)
 {
   std::vector<Eigen::Matrix2d> out;
   for (const auto& a : records)
-    if (a.type == LandmarkType::Point && !a.initialised) out.push_back(a.covariance);
+    if (a.type == results::LandmarkType::Point && !a.initialised) out.push_back(a.covariance);
   return out;
 }
 }  // namespace
@@ -267,7 +267,7 @@ TEST(SlamEkfFilter, PointUpdatesWithinTheCorrelationTravelCountAsOneSighting)
     options.useLines = false;
     EkfSlamFilter filter(options, OdometryNoiseModel{});
     filter.start(Pose2(0, 0, 0));
-    std::vector<AssociationRecord> records;
+    std::vector<results::Association> records;
     auto keep = [&](const StepReport& report) {
       records.insert(records.end(), report.associations.begin(), report.associations.end());
     };
@@ -366,7 +366,7 @@ TEST(SlamEkfFilter, AWallSeenAfterTheEstimateDriftedStartsNoSecondLine)
       filter.processStep(f, increment);
     }
     std::size_t lines = 0;
-    for (const auto& l : filter.landmarks()) lines += l.type == LandmarkType::Line;
+    for (const auto& l : filter.landmarks()) lines += l.type == results::LandmarkType::Line;
     EXPECT_EQ(lines, retraceGate > 0 ? 1u : 2u) << "retrace gate " << retraceGate;
   }
 }

@@ -29,14 +29,14 @@ struct PointScene
     {
       const Eigen::Index o = 3 + 2 * Eigen::Index(j);
       P(o, o) = P(o + 1, o + 1) = 1e-4;
-      predictions.push_back({j, LandmarkType::Point, std::size_t(o), predictPoint(Vector3::Zero(), landmarks[j])});
+      predictions.push_back({j, results::LandmarkType::Point, std::size_t(o), predictPoint(Vector3::Zero(), landmarks[j])});
     }
   }
 };
 
 Measurement pointAt(double x, double y)
 {
-  return {LandmarkType::Point, Vector2(x, y), Matrix2::Identity() * 1e-4};
+  return {results::LandmarkType::Point, Vector2(x, y), Matrix2::Identity() * 1e-4};
 }
 
 // Nearest neighbour: each measurement independently takes the individually compatible
@@ -118,8 +118,8 @@ TEST(SlamJcbb, LineAnglesAreComparedWrapped)
   StateCovariance P = StateCovariance::Identity(5, 5) * 1e-4;
   const Vector2 worldLine(1.0, degToRad(-179.5));
   std::vector<LandmarkPrediction> predictions{
-      {0, LandmarkType::Line, 3, predictLine(Vector3::Zero(), worldLine)}};
-  const Measurement m{LandmarkType::Line, Vector2(1.0, degToRad(179.5)),
+      {0, results::LandmarkType::Line, 3, predictLine(Vector3::Zero(), worldLine)}};
+  const Measurement m{results::LandmarkType::Line, Vector2(1.0, degToRad(179.5)),
                       Eigen::Vector2d(1e-4, std::pow(degToRad(1.0), 2)).asDiagonal()};
   AssociationProblem problem({m}, predictions, P);
   EXPECT_NEAR(problem.innovation(0, 0).y(), degToRad(-1.0), 1e-9);
@@ -130,7 +130,7 @@ TEST(SlamJcbb, PointsNeverPairWithLines)
 {
   StateCovariance P = StateCovariance::Identity(5, 5) * 1e-2;
   std::vector<LandmarkPrediction> predictions{
-      {0, LandmarkType::Line, 3, predictLine(Vector3::Zero(), Vector2(1.0, 0.0))}};
+      {0, results::LandmarkType::Line, 3, predictLine(Vector3::Zero(), Vector2(1.0, 0.0))}};
   // A point measurement whose numbers equal the line's (rho, alpha) = (1, 0).
   AssociationProblem problem({pointAt(1.0, 0.0)}, predictions, P);
   EXPECT_FALSE(problem.allowed(0, 0));

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+using namespace sonarslam;
 using namespace sonarslam::slam;
 
 namespace
@@ -41,11 +42,11 @@ TEST(SlamTentativeLandmarks, ConfirmsAfterTheConfiguredSightingsOnly)
   gates.confirmations = 3;
   TentativeLandmarks list(gates);
   const Segment none;
-  EXPECT_FALSE(list.observe(LandmarkType::Point, {1.0, 1.0}, none, 0));
-  EXPECT_FALSE(list.observe(LandmarkType::Point, {1.05, 1.0}, none, 1));
+  EXPECT_FALSE(list.observe(results::LandmarkType::Point, {1.0, 1.0}, none, 0));
+  EXPECT_FALSE(list.observe(results::LandmarkType::Point, {1.05, 1.0}, none, 1));
   // Another point 1 m away is a different candidate, not a confirmation.
-  EXPECT_FALSE(list.observe(LandmarkType::Point, {2.0, 1.0}, none, 1));
-  const auto confirmed = list.observe(LandmarkType::Point, {0.97, 1.0}, none, 2);
+  EXPECT_FALSE(list.observe(results::LandmarkType::Point, {2.0, 1.0}, none, 1));
+  const auto confirmed = list.observe(results::LandmarkType::Point, {0.97, 1.0}, none, 2);
   ASSERT_TRUE(confirmed.has_value());
   EXPECT_EQ(confirmed->observations, 3);
   EXPECT_NEAR(confirmed->params.x(), (1.0 + 1.05 + 0.97) / 3, 1e-12);  // running mean
@@ -60,12 +61,12 @@ TEST(SlamTentativeLandmarks, CollinearButDistantWallPiecesStaySeparate)
   gates.confirmations = 2;
   gates.lineExtentGapM = 0.5;
   TentativeLandmarks list(gates);
-  EXPECT_FALSE(list.observe(LandmarkType::Line, kWall, {{-1.0, 3.0}, {0.0, 3.0}}, 0));
+  EXPECT_FALSE(list.observe(results::LandmarkType::Line, kWall, {{-1.0, 3.0}, {0.0, 3.0}}, 0));
   // Same (rho, alpha) but 4 m further along the wall: another piece of wall (another room's
   // side of a doorway), so it must not confirm the first.
-  EXPECT_FALSE(list.observe(LandmarkType::Line, kWall, {{4.0, 3.0}, {5.0, 3.0}}, 1));
+  EXPECT_FALSE(list.observe(results::LandmarkType::Line, kWall, {{4.0, 3.0}, {5.0, 3.0}}, 1));
   EXPECT_EQ(list.candidates().size(), 2u);
-  EXPECT_TRUE(list.observe(LandmarkType::Line, kWall, {{0.2, 3.0}, {0.9, 3.0}}, 2).has_value());
+  EXPECT_TRUE(list.observe(results::LandmarkType::Line, kWall, {{0.2, 3.0}, {0.9, 3.0}}, 2).has_value());
 }
 
 TEST(SlamTentative, AMotionLineCountsAsTheSightingsOfItsReadings)
@@ -77,12 +78,12 @@ TEST(SlamTentative, AMotionLineCountsAsTheSightingsOfItsReadings)
   const Eigen::Vector2d wall(1.0, 1.5707963267948966);  // y = 1, normal +y
   const Segment piece{Eigen::Vector2d(0, 1), Eigen::Vector2d(0.6, 1)};
   TentativeLandmarks motion(TentativeGates{});
-  EXPECT_FALSE(motion.observe(LandmarkType::Line, wall, piece, 0, 2));
-  EXPECT_TRUE(motion.observe(LandmarkType::Line, wall, piece, 5, 1));
+  EXPECT_FALSE(motion.observe(results::LandmarkType::Line, wall, piece, 0, 2));
+  EXPECT_TRUE(motion.observe(results::LandmarkType::Line, wall, piece, 5, 1));
   TentativeLandmarks long_(TentativeGates{});
-  EXPECT_TRUE(long_.observe(LandmarkType::Line, wall, piece, 0, 3));
+  EXPECT_TRUE(long_.observe(results::LandmarkType::Line, wall, piece, 0, 3));
   TentativeLandmarks triplets(TentativeGates{});
-  EXPECT_FALSE(triplets.observe(LandmarkType::Line, wall, piece, 0));
-  EXPECT_FALSE(triplets.observe(LandmarkType::Line, wall, piece, 1));
-  EXPECT_TRUE(triplets.observe(LandmarkType::Line, wall, piece, 2));
+  EXPECT_FALSE(triplets.observe(results::LandmarkType::Line, wall, piece, 0));
+  EXPECT_FALSE(triplets.observe(results::LandmarkType::Line, wall, piece, 1));
+  EXPECT_TRUE(triplets.observe(results::LandmarkType::Line, wall, piece, 2));
 }

@@ -60,7 +60,7 @@ TEST(SlamScenarioRun, TwoLapsOfHomeLikeEndCloseToTheTruth)
   // a few of each at least, and no explosion of duplicates (the room has 4 walls, 6 furniture
   // pieces and 5 poles, about 40 reflectors).
   std::size_t points = 0, lines = 0;
-  for (const auto& l : run.map()) (l.type == slam::LandmarkType::Point ? points : lines)++;
+  for (const auto& l : run.map()) (l.type == results::LandmarkType::Point ? points : lines)++;
   EXPECT_GE(points, 3u);
   EXPECT_GE(lines, 3u);
   EXPECT_LT(points + lines, 60u);

@@ -81,7 +81,7 @@ int main(int argc, char** argv)
     hourStart = now;
     std::size_t points = 0, lines = 0;
     for (const auto& landmark : run.map())
-      (landmark.type == slam::LandmarkType::Point ? points : lines)++;
+      (landmark.type == results::LandmarkType::Point ? points : lines)++;
     std::printf("%zu,%zu,%.1f,%d,%.4f,%zu,%zu,%zu,%zu,%zu\n", (k + 1) / 36000, k + 1,
                 residentMb(), openDescriptors(), ms, points, lines, run.trajectory().size(),
                 run.associations().size(), run.innovations().size());

@@ -3,7 +3,8 @@
 // a square loop driven in it, and exact (noise-free) measurements of what each pose sees.
 
 #include <sonarslam/core/angle.h>
-#include <sonarslam/smooth/association.h>
+#include <sonarslam/results/records.h>
+#include <sonarslam/results/slam_csv.h>
 #include <sonarslam/smooth/oracle_association.h>
 
 #include <cmath>
@@ -62,30 +63,30 @@ inline Eigen::Vector2d wallInRobotFrame(const Pose2& pose, const std::array<Poin
 
 /// Exact observations of every reflector within 3 m and of every wall, from every pose; the
 /// landmark id is the true one (reflector index, then 100 + wall index).
-inline std::vector<Association> exactObservations(const std::vector<Pose2>& poses,
+inline std::vector<results::Association> exactObservations(const std::vector<Pose2>& poses,
                                                   const TrueFeatures& world)
 {
-  std::vector<Association> rows;
+  std::vector<results::Association> rows;
   for (std::size_t step = 0; step < poses.size(); ++step)
   {
     for (std::size_t i = 0; i < world.pointReflectors.size(); ++i)
     {
       const Eigen::Vector2d z = pointInRobotFrame(poses[step], world.pointReflectors[i]);
       if (z.norm() > 3.0) continue;
-      Association a;
+      results::Association a;
       a.step = step;
       a.landmarkId = static_cast<int>(i);
-      a.type = LandmarkType::Point;
+      a.type = results::LandmarkType::Point;
       a.measurement = z;
       a.covariance << 0.0004, 0.0001, 0.0001, 0.0009;
       rows.push_back(a);
     }
     for (std::size_t w = 0; w < world.walls.size(); ++w)
     {
-      Association a;
+      results::Association a;
       a.step = step;
       a.landmarkId = 100 + static_cast<int>(w);
-      a.type = LandmarkType::Line;
+      a.type = results::LandmarkType::Line;
       a.measurement = wallInRobotFrame(poses[step], world.walls[w]);
       a.covariance << 0.0004, 0.00002, 0.00002, 0.0003;
       rows.push_back(a);

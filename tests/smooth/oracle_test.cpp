@@ -31,19 +31,19 @@ struct NoiseFreeRun
     ekfProblem.initialPoses[0] = truth[0];
     ekfProblem.associations = exactObservations(truth, world);
     for (auto& a : ekfProblem.associations)
-      if (a.type == LandmarkType::Point && a.landmarkId == 1 && a.step >= 10)
+      if (a.type == results::LandmarkType::Point && a.landmarkId == 1 && a.step >= 10)
         a.landmarkId = 0, ++mergedRows;
     std::map<int, bool> seen;
     for (const auto& a : ekfProblem.associations)
     {
-      if (seen[a.landmarkId] || (a.type == LandmarkType::Point && a.landmarkId == 1 && a.step >= 10))
+      if (seen[a.landmarkId] || (a.type == results::LandmarkType::Point && a.landmarkId == 1 && a.step >= 10))
         continue;
       seen[a.landmarkId] = true;
-      Landmark l;
+      results::Landmark l;
       l.id = a.landmarkId;
       l.type = a.type;
       const Pose2& p = ekfProblem.initialPoses[a.step];
-      if (a.type == LandmarkType::Point)
+      if (a.type == results::LandmarkType::Point)
         l.params = {p.x + std::cos(p.phi) * a.measurement[0] - std::sin(p.phi) * a.measurement[1],
                     p.y + std::sin(p.phi) * a.measurement[0] + std::cos(p.phi) * a.measurement[1]};
       else
@@ -77,7 +77,7 @@ TEST(SmoothOracle, MatchesEveryExactObservationToItsTrueFeature)
   const auto truthRows = exactObservations(run.truth, run.world);
   for (std::size_t i = 0; i < truthRows.size(); ++i)
   {
-    const int expected = truthRows[i].type == LandmarkType::Point
+    const int expected = truthRows[i].type == results::LandmarkType::Point
                              ? truthRows[i].landmarkId
                              : static_cast<int>(run.world.pointReflectors.size()) + truthRows[i].landmarkId - 100;
     EXPECT_EQ(oracle.associations[i].landmarkId, expected) << "row " << i;
@@ -104,7 +104,7 @@ TEST(SmoothOracle, RecoversTheTruthOnANoiseFreeLogWhereTheEkfAssociationsDoNot)
   EXPECT_LT(result.summary.finalCost, 1e-12);
   EXPECT_LT(maxPositionError(result.poses, run.truth), 1e-6);
   for (std::size_t i = 0; i < result.landmarks.size(); ++i)
-    if (result.landmarks[i].type == LandmarkType::Point)
+    if (result.landmarks[i].type == results::LandmarkType::Point)
     {
       const Point2& p = run.world.pointReflectors[oracle.trueFeatureIndex[i]];
       EXPECT_NEAR(result.landmarks[i].params[0], p.x, 1e-6);
@@ -117,9 +117,9 @@ TEST(SmoothOracle, RecoversTheTruthOnANoiseFreeLogWhereTheEkfAssociationsDoNot)
 TEST(SmoothOracle, CountsLandmarksTheEkfMappedTwice)
 {
   const NoiseFreeRun run;
-  std::vector<Association> rows = run.ekfProblem.associations;
+  std::vector<results::Association> rows = run.ekfProblem.associations;
   for (auto& a : rows)
-    if (a.type == LandmarkType::Point && a.landmarkId == 2 && a.step >= 12) a.landmarkId = 50;
+    if (a.type == results::LandmarkType::Point && a.landmarkId == 2 && a.step >= 12) a.landmarkId = 50;
   const OracleAssociations oracle =
       assignTrueAssociations(rows, run.truth, run.ekfProblem.initialPoses, run.world, {});
   EXPECT_EQ(oracle.duplicatedLandmarks, 1u);
@@ -129,9 +129,9 @@ TEST(SmoothOracle, CountsLandmarksTheEkfMappedTwice)
 TEST(SmoothOracle, FalseDetectionsAreLeftOut)
 {
   const NoiseFreeRun run;
-  std::vector<Association> rows = run.ekfProblem.associations;
-  Association ghost = rows.front();
-  ghost.type = LandmarkType::Point;
+  std::vector<results::Association> rows = run.ekfProblem.associations;
+  results::Association ghost = rows.front();
+  ghost.type = results::LandmarkType::Point;
   ghost.measurement = {0.4, -0.6};  // (0.4, -0.6) from (0, 0): nowhere near a reflector
   rows.push_back(ghost);
   const OracleAssociations oracle =

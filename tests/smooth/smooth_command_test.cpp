@@ -5,9 +5,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <sonarslam/io/rawlog_writer.h>
-#include <sonarslam/io/tum_writer.h>
-#include <sonarslam/smooth/association.h>
-#include <sonarslam/smooth/landmark_map_json.h>
+#include <sonarslam/results/tum.h>
+#include <sonarslam/results/records.h>
+#include <sonarslam/results/slam_csv.h>
+#include <sonarslam/results/map_json.h>
 
 #include <array>
 #include <cstdio>
@@ -107,7 +108,7 @@ struct SlamFolder
     fs::create_directories(dir);
     rawlog = dir / "run.rawlog";
     std::vector<Step> steps;
-    std::vector<io::StampedPose> ekf;
+    std::vector<results::StampedPose> ekf;
     for (std::size_t i = 0; i < truth.size(); ++i)
     {
       Step step;
@@ -124,28 +125,28 @@ struct SlamFolder
     io::RawlogWriteOptions options;
     if (withScenario) options.scenarioText = kScenario;
     io::writeRun(rawlog.string(), steps, options);
-    io::writeTum((dir / "ekf.tum").string(), ekf);
+    results::writeTum((dir / "ekf.tum").string(), ekf);
 
-    std::vector<Association> rows = exactObservations(truth, handMadeRoom());
-    std::vector<Landmark> map;
+    std::vector<results::Association> rows = exactObservations(truth, handMadeRoom());
+    std::vector<results::Landmark> map;
     std::set<int> seen;
     for (auto& a : rows)
     {
       a.time = steps[a.step].time;
-      if (a.type == LandmarkType::Point && a.landmarkId == 1 && a.step >= 10) a.landmarkId = 0;
+      if (a.type == results::LandmarkType::Point && a.landmarkId == 1 && a.step >= 10) a.landmarkId = 0;
       if (!seen.insert(a.landmarkId).second) continue;
-      Landmark l;
+      results::Landmark l;
       l.id = a.landmarkId;
       l.type = a.type;
-      l.params = a.type == LandmarkType::Point
+      l.params = a.type == results::LandmarkType::Point
                      ? Eigen::Vector2d(handMadeRoom().pointReflectors[a.landmarkId].x + 0.05,
                                        handMadeRoom().pointReflectors[a.landmarkId].y)
                      : wallInRobotFrame({0, 0, 0}, handMadeRoom().walls[a.landmarkId - 100]);
       l.covariance = Eigen::Matrix2d::Identity() * 0.01;
       map.push_back(l);
     }
-    writeAssociationsCsv((dir / "associations.csv").string(), rows);
-    writeLandmarkMap((dir / "map.json").string(), map);
+    results::writeAssociationsCsv((dir / "associations.csv").string(), rows);
+    results::writeMapJson((dir / "map.json").string(), map);
     std::ofstream(dir / "metrics.json") << R"({"ate_rmse_m":{"ekf":0.2},"steps":21})";
   }
 
@@ -159,17 +160,17 @@ TEST(SmoothCommand, WritesTrajectoryMapAndMetricsAndRunsTheOracleOnASimulatedLog
   const CommandResult run = runSonarslam(folder.arguments() + " --oracle");
   ASSERT_EQ(run.exitCode, 0) << run.output;
 
-  const auto smoothed = io::readTum((folder.dir / "smoother.tum").string());
+  const auto smoothed = results::readTum((folder.dir / "smoother.tum").string());
   ASSERT_EQ(smoothed.size(), folder.truth.size());
   EXPECT_DOUBLE_EQ(smoothed[0].pose.x, 0.0) << "gauge: first pose is the EKF's";
   ASSERT_TRUE(fs::exists(folder.dir / "smoothed_map.json"));
   // Same landmarks as map.json: three points (1 exists before its rows are merged into 0) and
   // four walls.
-  EXPECT_EQ(readLandmarkMap((folder.dir / "smoothed_map.json").string()).size(), 7u);
+  EXPECT_EQ(results::readMapJson((folder.dir / "smoothed_map.json").string()).size(), 7u);
   EXPECT_TRUE(fs::exists(folder.dir / "smoother_config.ini"));
 
   // The oracle undoes the merge: exact data, true associations -> the truth (see oracle_test).
-  const auto oracle = io::readTum((folder.dir / "smoother_oracle.tum").string());
+  const auto oracle = results::readTum((folder.dir / "smoother_oracle.tum").string());
   ASSERT_EQ(oracle.size(), folder.truth.size());
   for (std::size_t i = 0; i < oracle.size(); ++i)
   {

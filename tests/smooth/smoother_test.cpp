@@ -19,21 +19,21 @@ SmootherOptions plainLeastSquares()
   return options;
 }
 
-Landmark pointLandmark(int id, double x, double y)
+results::Landmark pointLandmark(int id, double x, double y)
 {
-  Landmark l;
+  results::Landmark l;
   l.id = id;
-  l.type = LandmarkType::Point;
+  l.type = results::LandmarkType::Point;
   l.params = {x, y};
   return l;
 }
 
-Association pointObservation(std::size_t step, int id, double x, double y, double sigma)
+results::Association pointObservation(std::size_t step, int id, double x, double y, double sigma)
 {
-  Association a;
+  results::Association a;
   a.step = step;
   a.landmarkId = id;
-  a.type = LandmarkType::Point;
+  a.type = results::LandmarkType::Point;
   a.measurement = {x, y};
   a.covariance = Eigen::Matrix2d::Identity() * sigma * sigma;
   return a;
@@ -113,9 +113,9 @@ TEST(SmoothSmoother, SquareLoopWithConsistentDataConvergesToTheTruth)
                                             world.pointReflectors[i].y - 0.15));
   for (std::size_t w = 0; w < world.walls.size(); ++w)
   {
-    Landmark line;
+    results::Landmark line;
     line.id = 100 + static_cast<int>(w);
-    line.type = LandmarkType::Line;
+    line.type = results::LandmarkType::Line;
     line.params = wallInRobotFrame({0, 0, 0}, world.walls[w]) + Eigen::Vector2d(0.1, 0.05);
     input.landmarks.push_back(line);
   }
@@ -141,7 +141,7 @@ TEST(SmoothSmoother, SquareLoopWithConsistentDataConvergesToTheTruth)
   for (std::size_t w = 0; w < world.walls.size(); ++w)
   {
     const Eigen::Vector2d expected = wallInRobotFrame({0, 0, 0}, world.walls[w]);
-    const Landmark& line = result.landmarks[world.pointReflectors.size() + w];
+    const results::Landmark& line = result.landmarks[world.pointReflectors.size() + w];
     EXPECT_NEAR(line.params[0], expected[0], 1e-6);
     EXPECT_NEAR(angleDifference(line.params[1], expected[1]), 0.0, 1e-6);
     EXPECT_GE(line.params[0], 0.0) << "lines come back normalised";
@@ -181,7 +181,7 @@ TEST(SmoothSmoother, InconsistentInputIsAClearError)
   EXPECT_THROW(smoothRun(unknownLandmark, options), std::invalid_argument);
 
   SmootherInput wrongType = twoPoseProblem();
-  wrongType.associations[1].type = LandmarkType::Line;
+  wrongType.associations[1].type = results::LandmarkType::Line;
   EXPECT_THROW(smoothRun(wrongType, options), std::invalid_argument);
 
   SmootherInput stepBeyondRun = twoPoseProblem();

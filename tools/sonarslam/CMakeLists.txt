@@ -1,6 +1,6 @@
 # The sonarslam program. One file per subcommand (command_<name>.cpp), each registering itself
 # (see command.h); what several commands share is in the small support library.
-add_library(sonarslam_cli_support STATIC config_json.cpp config_sections.cpp)
+add_library(sonarslam_cli_support STATIC config_sections.cpp)
 target_include_directories(sonarslam_cli_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(sonarslam_cli_support
   PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json

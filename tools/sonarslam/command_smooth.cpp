@@ -2,7 +2,8 @@
 //
 // The offline optimum next to the EKF's online estimate: a Ceres batch smoother over every
 // pose and landmark of the run, with the EKF's associations, started from the EKF's estimate
-// (smooth::smoothSlamFolder does the work; see include/sonarslam/smooth/slam_folder.h).
+// (pipeline::smoothStage over smooth::smoothEkfOutput does the work; see
+// include/sonarslam/smooth/slam_folder.h).
 //
 // Reads   DIR/ekf.tum, DIR/map.json, DIR/associations.csv (the slam command's output) and the
 //         rawlog's odometry, times and truth; options from --config FILE, else DIR/config.ini
@@ -17,16 +18,12 @@
 //         *_factors, final_pose_covariance}, smoother_oracle.{the same, association_errors,
 //         duplicated_landmarks, unmatched_observations, landmarks} and, with truth,
 //         final_pose_error.{smoother,smoother_oracle}.{x_mm,y_mm,theta_deg},
-//         ate_rmse_m.{...} (after SE(2) alignment) and rpe_per_m.{...} (translational RPE
-//         RMSE over 1 m segments).
+//         ate_rmse_m.{...} (after SE(2) alignment), rpe_per_m.{...} and rpe_rot_deg_per_m.{...}
+//         (translational and rotational RPE RMSE over 1 m segments; results::Metrics).
 
 #include "command.h"
 
-#include <nlohmann/json.hpp>
-#include <sonarslam/eval/trajectory_metrics.h>
-#include <sonarslam/io/rawlog_reader.h>
-#include <sonarslam/smooth/metrics_merge.h>
-#include <sonarslam/smooth/slam_folder.h>
+#include <sonarslam/pipeline/stages.h>
 
 #include <filesystem>
 #include <iostream>
@@ -44,20 +41,6 @@ struct SmoothArguments
   std::string rawlog, slamDir, config;
   bool oracle = false, noOracle = false, allowTruncated = false;
 };
-
-/// The trajectory metrics of `name` against the truth, as metrics.json entries.
-nlohmann::json trajectoryMetrics(const std::string& name, const std::vector<Pose2>& estimate,
-                                 const std::vector<Pose2>& truth)
-{
-  const eval::FinalPoseError final = eval::finalPoseError(estimate, truth);
-  const eval::RelativePoseError rpe = eval::relativePoseError(estimate, truth, 1.0);
-  nlohmann::json metrics = {
-      {"final_pose_error",
-       {{name, {{"x_mm", final.xMm}, {"y_mm", final.yMm}, {"theta_deg", final.thetaDeg}}}}},
-      {"ate_rmse_m", {{name, eval::absoluteTrajectoryRmse(estimate, truth)}}}};
-  if (rpe.pairs > 0) metrics["rpe_per_m"] = {{name, rpe.translationRmse}};
-  return metrics;
-}
 
 void printSummary(const std::string& name, const SmootherResult& result)
 {
@@ -86,32 +69,36 @@ void runSmooth(const SmoothArguments& args)
                           : args.noOracle ? OracleMode::Off
                                           : OracleMode::WhenPossible;
   FolderSmoothing folder;
+  results::Metrics additions;
   try
   {
-    const SmoothFolderOptions options = loadSmoothFolderOptions(args.config, args.slamDir);
-    io::RawlogReadOptions reading;
-    reading.allowTruncated = args.allowTruncated;
-    const io::Run run = io::readRun(args.rawlog, reading);
-    folder = smoothSlamFolder(run, args.rawlog, args.slamDir, options, mode);
+    const SmoothFolderOptions options = pipeline::loadSmoothOptions(args.config, args.slamDir);
+    const io::Run run = pipeline::readRawlog("smooth", args.rawlog, args.allowTruncated);
+    EkfOutput ekf;
+    try
+    {
+      ekf = readEkfOutput(args.slamDir);
+    }
+    catch (const SlamFolderError& e)
+    {
+      throw pipeline::InputError(std::string("smooth: ") + e.what());
+    }
+    folder = pipeline::smoothStage(run, args.rawlog, ekf, args.slamDir, options, mode, additions);
+    results::mergeIntoMetricsJson((fs::path(args.slamDir) / "metrics.json").string(), additions.document);
   }
-  catch (const io::RawlogError& e)
+  catch (const pipeline::InputError& e)
   {
-    throw UsageError(std::string("smooth: ") + e.what());
+    throw UsageError(e.what());
   }
-  catch (const SlamFolderError& e)
+  catch (const results::FormatError& e)  // an existing metrics.json that is not a JSON object
   {
     throw UsageError(std::string("smooth: ") + e.what());
   }
   printSummary("smoother", folder.smoother);
   if (folder.oracle) printOracle(*folder.oracle);
   if (!folder.truth) return;
-
-  nlohmann::json metrics = trajectoryMetrics("smoother", folder.smoother.poses, *folder.truth);
-  if (folder.oracle)
-    metrics.merge_patch(trajectoryMetrics("smoother_oracle", folder.oracle->result.poses, *folder.truth));
-  mergeIntoMetricsJson((fs::path(args.slamDir) / "metrics.json").string(), metrics);
-  std::cout << "ATE smoother " << metrics["ate_rmse_m"]["smoother"].get<double>() << " m";
-  if (folder.oracle) std::cout << ", oracle " << metrics["ate_rmse_m"]["smoother_oracle"].get<double>() << " m";
+  std::cout << "ATE smoother " << *additions.number({"ate_rmse_m", "smoother"}) << " m";
+  if (folder.oracle) std::cout << ", oracle " << *additions.number({"ate_rmse_m", "smoother_oracle"}) << " m";
   std::cout << "\n";
 }
 }  // namespace

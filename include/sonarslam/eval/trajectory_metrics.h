@@ -47,4 +47,15 @@ struct RelativePoseError
 RelativePoseError relativePoseError(const std::vector<Pose2>& estimate, const std::vector<Pose2>& truth,
                                     double segmentLength = 1.0);
 
+/// Every figure of one estimated trajectory against the truth, as metrics.json reports it.
+struct TrajectoryFigures
+{
+  FinalPoseError finalError;
+  double ateRmse = 0;           ///< absoluteTrajectoryRmse (m).
+  RelativePoseError rpe;        ///< Over 1 m segments.
+};
+
+/// finalPoseError, absoluteTrajectoryRmse and relativePoseError (1 m) of `estimate`.
+TrajectoryFigures trajectoryFigures(const std::vector<Pose2>& estimate, const std::vector<Pose2>& truth);
+
 }  // namespace sonarslam::eval

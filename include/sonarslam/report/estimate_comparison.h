@@ -2,8 +2,8 @@
 /// The online estimate against the offline optimum: how far the EKF's trajectory and map lie
 /// from the smoother's, which needs no ground truth (so it works on real logs too).
 
-#include <sonarslam/io/tum_writer.h>
-#include <sonarslam/report/map_json.h>
+#include <sonarslam/results/tum.h>
+#include <sonarslam/results/landmark.h>
 
 #include <optional>
 #include <string>
@@ -24,7 +24,7 @@ struct TrajectoryDifference
 
 /// Nothing when no pose of `estimate` falls within the reference's time span.
 std::optional<TrajectoryDifference> compareTrajectories(
-    const std::vector<io::StampedPose>& estimate, const std::vector<io::StampedPose>& reference);
+    const std::vector<results::StampedPose>& estimate, const std::vector<results::StampedPose>& reference);
 
 /// The difference of two lines (rho, alpha) as an offset (metres) and an angle (radians,
 /// wrapped). A line has two parameterisations, (rho, alpha) and (-rho, alpha + pi); the one of
@@ -44,7 +44,7 @@ struct MapDifference
   double rmsLineOffsetM = 0;     ///< RMS offset difference between paired lines.
   double rmsLineAngleDeg = 0;    ///< RMS angle difference between paired lines.
 };
-MapDifference compareMaps(const std::vector<MapLandmark>& a, const std::vector<MapLandmark>& b);
+MapDifference compareMaps(const std::vector<results::Landmark>& a, const std::vector<results::Landmark>& b);
 
 /// What the ATE of the online estimate against the offline optimum says about a run, in a
 /// sentence for the report: below the optimum (the factors misdescribe the run), within 10 % of

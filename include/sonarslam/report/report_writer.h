@@ -38,6 +38,10 @@ struct ReportSummary
 /// malformed input file; a missing input file only leaves out what needs it.
 ReportSummary writeReport(const ReportInputs& inputs);
 
+/// The same from a folder's contents already in memory (`folder.path` names where the report
+/// goes; the pipeline hands its results over this way instead of reading them back).
+ReportSummary writeReport(const ReportInputs& inputs, const ResultFolder& folder);
+
 /// The report's text (tables, figure captions, notes) for a folder and its figures.
 Document buildDocument(const ResultFolder& folder, const ReportInputs& inputs,
                        const std::vector<FigureOutcome>& figures,

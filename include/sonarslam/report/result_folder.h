@@ -1,11 +1,10 @@
 #pragma once
 /// Everything the report reads from a result folder, and what it found missing.
 
-#include <sonarslam/io/tum_writer.h>
-#include <sonarslam/report/csv_table.h>
-#include <sonarslam/report/innovations_csv.h>
-#include <sonarslam/report/map_json.h>
-#include <sonarslam/report/pose_covariance_csv.h>
+#include <sonarslam/results/features_csv.h>
+#include <sonarslam/results/landmark.h>
+#include <sonarslam/results/slam_csv.h>
+#include <sonarslam/results/tum.h>
 
 #include <nlohmann/json.hpp>
 
@@ -31,7 +30,7 @@ const std::vector<TrajectoryFile>& trajectoryFiles();
 struct Trajectory
 {
   TrajectoryFile source;
-  std::vector<io::StampedPose> poses;
+  std::vector<results::StampedPose> poses;
 };
 
 /// The contents of a result folder written by `sonarslam detect`, `slam` and `smooth`. Every
@@ -41,18 +40,22 @@ struct ResultFolder
 {
   std::string path;
   std::vector<Trajectory> trajectories;  ///< Estimates present, in trajectoryFiles() order.
-  std::optional<std::vector<io::StampedPose>> groundTruth;
-  std::optional<std::vector<MapLandmark>> ekfMap, smoothedMap;
-  std::optional<InnovationLog> innovations;
-  std::optional<std::vector<PoseCovarianceRow>> ekfCovariance;
+  std::optional<std::vector<results::StampedPose>> groundTruth;
+  std::optional<std::vector<results::Landmark>> ekfMap, smoothedMap;
+  std::optional<results::InnovationLog> innovations;
+  std::optional<std::vector<results::PoseCovariance>> ekfCovariance;
   std::optional<nlohmann::json> metrics, detection;
-  std::optional<CsvTable> features;
+  std::optional<results::WorldFeatures> features;  ///< features.csv's world-frame features.
   std::vector<std::string> missing;  ///< File names not found, in the order looked for.
 
   /// The estimate with this key ("ekf", ...), if present.
   const Trajectory* trajectory(const std::string& key) const;
   bool isMissing(const std::string& file) const;
 };
+
+/// Records `file` of the folder as missing when `present` is false (for folders assembled in
+/// memory, in the order readResultFolder looks for them).
+void noteIfMissing(ResultFolder& folder, const std::string& file, bool present);
 
 /// Reads every known file of `folder`. Throws ReportInputError when the folder does not exist,
 /// or naming the file and the problem when a present file is malformed (a half-read figure is

@@ -1,7 +1,7 @@
 #pragma once
 /// Errors of an estimated trajectory against the true one, over time.
 
-#include <sonarslam/io/tum_writer.h>
+#include <sonarslam/results/tum.h>
 
 #include <optional>
 #include <vector>
@@ -18,10 +18,10 @@ struct PoseError
 /// The true pose at `time`, linearly interpolated between the two truth samples around it (the
 /// heading along the shorter arc); nothing outside the truth's time span. `truth` must be in
 /// time order.
-std::optional<Pose2> truthAt(const std::vector<io::StampedPose>& truth, double time);
+std::optional<Pose2> truthAt(const std::vector<results::StampedPose>& truth, double time);
 
 /// The error of every estimated pose that falls within the truth's time span.
-std::vector<PoseError> trajectoryErrors(const std::vector<io::StampedPose>& estimate,
-                                        const std::vector<io::StampedPose>& truth);
+std::vector<PoseError> trajectoryErrors(const std::vector<results::StampedPose>& estimate,
+                                        const std::vector<results::StampedPose>& truth);
 
 }  // namespace sonarslam::report

@@ -28,4 +28,8 @@ struct TrueWorld
 /// simulator stage to parse it with; the message says which.
 std::optional<TrueWorld> trueWorldFromRawlog(const std::string& rawlogPath);
 
+/// The walls and point reflectors of the scenario `text` (named `sourceName` in messages).
+/// Throws when the text does not parse, or when this build has no simulator stage.
+TrueWorld trueWorldFromScenarioText(const std::string& text, const std::string& sourceName);
+
 }  // namespace sonarslam::report

@@ -71,7 +71,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   double turnScaleErrorSigma() const;
   Eigen::Matrix3d robotCovariance() const;
   std::size_t landmarkCount() const { return landmarks_.size(); }
-  std::vector<LandmarkRecord> landmarks() const;
+  std::vector<results::Landmark> landmarks() const;
   const TentativeLandmarks& tentativeLandmarks() const { return tentative_; }
 
   /// The full state and covariance (read-only views of the base class's storage).
@@ -108,7 +108,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   /// Book-keeping the state vector does not hold.
   struct LandmarkInfo
   {
-    LandmarkType type = LandmarkType::Point;
+    results::LandmarkType type = results::LandmarkType::Point;
     Segment extent;  ///< Lines only, world frame.
     int observations = 0;
     std::optional<std::size_t> lastUpdateStep;
@@ -177,7 +177,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   std::vector<std::pair<std::size_t, std::size_t>> updatePairs_;  ///< (measurement, prediction)
   std::vector<PendingLandmark> newLandmarks_;
   mutable std::size_t nextNewLandmark_ = 0;
-  std::vector<AssociationRecord> newLandmarkRecords_;
+  std::vector<results::Association> newLandmarkRecords_;
 };
 
 }  // namespace sonarslam::slam

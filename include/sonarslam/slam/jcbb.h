@@ -1,7 +1,7 @@
 #pragma once
 /// Joint compatibility branch and bound data association (Neira and Tardos, 2001).
 
-#include <sonarslam/slam/landmark_type.h>
+#include <sonarslam/results/landmark.h>
 #include <sonarslam/slam/observation_models.h>
 
 #include <Eigen/Core>
@@ -19,7 +19,7 @@ using StateCovarianceRef = Eigen::Ref<const StateCovariance>;
 /// One measurement of a step: its type, robot-frame value and covariance.
 struct Measurement
 {
-  LandmarkType type = LandmarkType::Point;
+  results::LandmarkType type = results::LandmarkType::Point;
   Vector2 z = Vector2::Zero();
   Matrix2 covariance = Matrix2::Identity();
   /// How many sightings it stands for in the tentative list: a triplet line or a point is one;
@@ -33,7 +33,7 @@ struct Measurement
 struct LandmarkPrediction
 {
   std::size_t landmark = 0;  ///< Caller's landmark index (returned in pairings).
-  LandmarkType type = LandmarkType::Point;
+  results::LandmarkType type = results::LandmarkType::Point;
   std::size_t stateOffset = 0;  ///< Index of the landmark's first parameter in the state.
   PredictedMeasurement prediction;
 };

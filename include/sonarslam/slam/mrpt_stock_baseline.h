@@ -47,7 +47,7 @@ class MrptStockBaseline
   /// One step; the first one fixes the map frame at its odometry pose.
   void process(const detect::StepFeatures& features);
 
-  const std::vector<PoseRecord>& trajectory() const { return trajectory_; }
+  const std::vector<results::PoseEstimate>& trajectory() const { return trajectory_; }
   std::size_t landmarkCount() const;
 
  private:
@@ -57,7 +57,7 @@ class MrptStockBaseline
   OdometryNoiseModel odometryNoise_;
   std::optional<Pose2> previousOdometry_;
   Pose2 start_;
-  std::vector<PoseRecord> trajectory_;
+  std::vector<results::PoseEstimate> trajectory_;
 };
 
 }  // namespace sonarslam::slam

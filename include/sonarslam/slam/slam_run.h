@@ -24,13 +24,37 @@ struct SlamCounts
   std::size_t pointsPaired = 0, linesPaired = 0;
 };
 
-/// Feeds StepFeatures to an EkfSlamFilter in order and records the trajectory (pose and
-/// covariance per step), the associations and the innovations. The map frame is the first
-/// step's odometry pose; every later step predicts with the odometry increment from the step
-/// before. This header keeps MRPT out of its users' includes.
+/// Receives a run's records as the filter produces them, step by step: a file writer streams
+/// them out (`sonarslam slam`), RecordMemory keeps them (the pipeline's smoother needs them).
+class RecordSink
+{
+ public:
+  virtual ~RecordSink() = default;
+  /// The robot pose after a step, then that step's associations and innovations.
+  virtual void record(const results::PoseEstimate& pose, const StepReport& report) = 0;
+};
+
+/// Keeps every record in memory.
+class RecordMemory : public RecordSink
+{
+ public:
+  void record(const results::PoseEstimate& pose, const StepReport& report) override;
+
+  std::vector<results::PoseEstimate> trajectory;
+  std::vector<results::Association> associations;
+  std::vector<results::Innovation> innovations;
+};
+
+/// Feeds StepFeatures to an EkfSlamFilter in order and hands the trajectory (pose and
+/// covariance per step), the associations and the innovations to a RecordSink as they come.
+/// The map frame is the first step's odometry pose; every later step predicts with the
+/// odometry increment from the step before. This header keeps MRPT out of its users' includes.
 class SlamRun
 {
  public:
+  /// Records go to `sink`, which must outlive the run; the run itself keeps none of them.
+  SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise, RecordSink& sink);
+  /// Records are kept in memory: trajectory(), associations(), innovations().
   SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise);
   ~SlamRun();
   SlamRun(const SlamRun&) = delete;
@@ -39,10 +63,11 @@ class SlamRun
   /// Processes one step; throws what EkfSlamFilter::processStep throws.
   const StepReport& process(const detect::StepFeatures& features);
 
-  const std::vector<PoseRecord>& trajectory() const { return trajectory_; }
-  const std::vector<AssociationRecord>& associations() const { return associations_; }
-  const std::vector<InnovationRecord>& innovations() const { return innovations_; }
-  std::vector<LandmarkRecord> map() const;
+  /// The records kept by a run constructed without a sink; std::logic_error otherwise.
+  const std::vector<results::PoseEstimate>& trajectory() const { return memory().trajectory; }
+  const std::vector<results::Association>& associations() const { return memory().associations; }
+  const std::vector<results::Innovation>& innovations() const { return memory().innovations; }
+  std::vector<results::Landmark> map() const;
   const SlamCounts& counts() const { return counts_; }
   const EkfSlamFilter& filter() const { return *filter_; }
   /// The odometry turn-scale error the filter estimates, and its standard deviation.
@@ -53,9 +78,10 @@ class SlamRun
   std::unique_ptr<EkfSlamFilter> filter_;
   std::optional<Pose2> previousOdometry_;
   StepReport lastReport_;
-  std::vector<PoseRecord> trajectory_;
-  std::vector<AssociationRecord> associations_;
-  std::vector<InnovationRecord> innovations_;
+  const RecordMemory& memory() const;
+
+  std::unique_ptr<RecordMemory> ownMemory_;  ///< Without a sink of the caller's.
+  RecordSink* sink_;
   SlamCounts counts_;
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 /// Candidate landmarks waiting for enough consistent observations to enter the map.
 
-#include <sonarslam/slam/landmark_type.h>
+#include <sonarslam/results/landmark.h>
 #include <sonarslam/slam/line_extent.h>
 
 #include <Eigen/Core>
@@ -15,7 +15,7 @@ namespace sonarslam::slam
 /// estimates they were made from), how often it was seen and, for a line, the seen segment.
 struct TentativeLandmark
 {
-  LandmarkType type = LandmarkType::Point;
+  results::LandmarkType type = results::LandmarkType::Point;
   Eigen::Vector2d params = Eigen::Vector2d::Zero();
   int observations = 0;
   std::size_t lastSeenStep = 0;
@@ -43,7 +43,7 @@ class TentativeLandmarks
   /// Records a sighting (world-frame parameters, and the world segment for a line) that
   /// stands for `sightings` (>= 1, see Measurement::sightings). Returns the candidate when
   /// this sighting completes its confirmations; it then leaves the list.
-  std::optional<TentativeLandmark> observe(LandmarkType type, const Eigen::Vector2d& params,
+  std::optional<TentativeLandmark> observe(results::LandmarkType type, const Eigen::Vector2d& params,
                                            const Segment& extent, std::size_t step,
                                            int sightings = 1);
 
@@ -53,7 +53,7 @@ class TentativeLandmarks
   const std::vector<TentativeLandmark>& candidates() const { return candidates_; }
 
  private:
-  bool matches(const TentativeLandmark& candidate, LandmarkType type,
+  bool matches(const TentativeLandmark& candidate, results::LandmarkType type,
                const Eigen::Vector2d& params, const Segment& extent) const;
 
   TentativeGates gates_;

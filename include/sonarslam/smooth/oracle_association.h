@@ -2,8 +2,10 @@
 /// The oracle: the same smoothing problem with the true data associations of a simulated run.
 
 #include <sonarslam/core/pose.h>
-#include <sonarslam/smooth/association.h>
-#include <sonarslam/smooth/landmark.h>
+#include <sonarslam/results/records.h>
+#include <sonarslam/results/slam_csv.h>
+#include <sonarslam/results/landmark.h>
+#include <sonarslam/smooth/line_geometry.h>
 
 #include <mrpt/config/CLoadableOptions.h>
 
@@ -43,12 +45,12 @@ struct OracleOptions : public mrpt::config::CLoadableOptions
 /// The observations relabelled with true landmarks, and the landmarks' initial values.
 struct OracleAssociations
 {
-  std::vector<Association> associations;  ///< Only the rows matched to a true feature.
+  std::vector<results::Association> associations;  ///< Only the rows matched to a true feature.
   /// One landmark per true feature seen; initialised from its first observation placed with
   /// the initial (EKF) pose of that step, so the oracle starts where the EKF problem starts.
   /// A line's extent is its true wall (the oracle knows it; the smoother projects it onto the
   /// estimated line).
-  std::vector<Landmark> landmarks;
+  std::vector<results::Landmark> landmarks;
   /// For each landmark (same order): index into TrueFeatures::pointReflectors or ::walls.
   std::vector<std::size_t> trueFeatureIndex;
   std::size_t unmatched = 0;  ///< Rows that matched no true feature (false detections).
@@ -64,7 +66,7 @@ struct OracleAssociations
 /// of its step). Point landmark ids are the reflector's index; line ids are
 /// pointReflectors.size() + the wall's index. Throws std::invalid_argument when a row's step
 /// has no true or initial pose.
-OracleAssociations assignTrueAssociations(const std::vector<Association>& associations,
+OracleAssociations assignTrueAssociations(const std::vector<results::Association>& associations,
                                           const std::vector<Pose2>& truePoses,
                                           const std::vector<Pose2>& initialPoses,
                                           const TrueFeatures& world,

@@ -2,7 +2,7 @@
 /// Assembling the smoother's input from a run and the EKF's output files.
 
 #include <sonarslam/core/sonar_scan.h>
-#include <sonarslam/io/tum_writer.h>
+#include <sonarslam/results/tum.h>
 #include <sonarslam/smooth/smoother.h>
 
 #include <string>
@@ -16,14 +16,14 @@ namespace sonarslam::smooth
 /// not have one pose per step, a time differs from its step's by more than `timeTolerance`
 /// seconds, or an association's time is not its step's.
 SmootherInput makeSmootherInput(const std::vector<Step>& steps,
-                                const std::vector<io::StampedPose>& ekfTrajectory,
-                                const std::string& trajectoryName, std::vector<Landmark> map,
-                                std::vector<Association> associations,
+                                const std::vector<results::StampedPose>& ekfTrajectory,
+                                const std::string& trajectoryName, std::vector<results::Landmark> map,
+                                std::vector<results::Association> associations,
                                 const slam::OdometryNoiseModel& odometryNoise,
                                 double timeTolerance = 1e-3);
 
 /// The smoothed poses stamped with the times of the steps.
-std::vector<io::StampedPose> stampedTrajectory(const std::vector<Step>& steps,
+std::vector<results::StampedPose> stampedTrajectory(const std::vector<Step>& steps,
                                                const std::vector<Pose2>& poses);
 
 }  // namespace sonarslam::smooth

@@ -4,6 +4,8 @@
 /// call so that other programs (`sonarslam run`) do the same.
 
 #include <sonarslam/io/rawlog_reader.h>
+#include <sonarslam/results/metrics.h>
+#include <sonarslam/results/records.h>
 #include <sonarslam/slam/odometry_noise_options.h>
 #include <sonarslam/smooth/oracle_association.h>
 #include <sonarslam/smooth/smoother.h>
@@ -60,14 +62,34 @@ struct FolderSmoothing
   std::optional<std::vector<Pose2>> truth;  ///< Every step's true pose, when the log has them.
 };
 
-/// Reads `slamDir`/{ekf.tum, map.json, associations.csv}, smooths with the EKF's associations
-/// from the EKF's estimate, and writes `slamDir`/{smoother.tum, smoothed_map.json,
-/// smoother_config.ini}; with the oracle also smoother_oracle.tum and smoothed_map_oracle.json.
-/// Merges the solver entries `smoother` and `smoother_oracle` (costs, iterations, seconds,
-/// factor counts, final pose covariance; the oracle's association audit) into
-/// `slamDir`/metrics.json. Metrics against the truth are the caller's: the eval stage is
-/// downstream of this one. `run` is the rawlog the slam run read; `rawlogName` names it in
-/// errors. Throws SlamFolderError for bad input.
+/// What the smoother starts from: the EKF's trajectory (one pose per step, as ekf.tum holds
+/// it), its map and its associations.
+struct EkfOutput
+{
+  std::vector<results::StampedPose> trajectory;
+  std::vector<results::Landmark> map;
+  std::vector<results::Association> associations;
+  std::string trajectoryName = "ekf.tum";  ///< Names the trajectory in errors.
+};
+
+/// Reads `slamDir`/{ekf.tum, map.json, associations.csv}; throws SlamFolderError naming a
+/// missing or malformed file.
+EkfOutput readEkfOutput(const std::string& slamDir);
+
+/// Smooths with the EKF's associations from the EKF's estimate, and writes `outDir`/
+/// {smoother.tum, smoothed_map.json, smoother_config.ini}; with the oracle also
+/// smoother_oracle.tum and smoothed_map_oracle.json. Adds to `metrics` the solver entries
+/// `smoother` and `smoother_oracle` (costs, iterations, seconds, factor counts, final pose
+/// covariance; the oracle's association audit) and, when the log has truth, the trajectory
+/// figures of both (results::Metrics::setTrajectory). `run` is the rawlog the slam run read;
+/// `rawlogName` names it in errors. Throws SlamFolderError for bad input.
+FolderSmoothing smoothEkfOutput(const io::Run& run, const std::string& rawlogName,
+                                const EkfOutput& ekf, const std::string& outDir,
+                                const SmoothFolderOptions& options, OracleMode oracleMode,
+                                results::Metrics& metrics);
+
+/// readEkfOutput(slamDir), smoothEkfOutput into the same folder, and its metrics merged into
+/// `slamDir`/metrics.json: what `sonarslam smooth` does.
 FolderSmoothing smoothSlamFolder(const io::Run& run, const std::string& rawlogName,
                                  const std::string& slamDir, const SmoothFolderOptions& options,
                                  OracleMode oracleMode = OracleMode::WhenPossible);

@@ -2,8 +2,10 @@
 /// The offline optimum: a batch least-squares smoother over every pose and landmark of a run.
 
 #include <sonarslam/core/pose.h>
-#include <sonarslam/smooth/association.h>
-#include <sonarslam/smooth/landmark.h>
+#include <sonarslam/results/records.h>
+#include <sonarslam/results/slam_csv.h>
+#include <sonarslam/results/landmark.h>
+#include <sonarslam/smooth/line_geometry.h>
 #include <sonarslam/smooth/smoother_options.h>
 #include <sonarslam/slam/odometry_noise.h>
 
@@ -20,8 +22,8 @@ struct SmootherInput
 {
   std::vector<Pose2> odometry;      ///< Odometry pose of each step (increments become factors).
   std::vector<Pose2> initialPoses;  ///< Initial estimate of each step's pose (the EKF's).
-  std::vector<Landmark> landmarks;  ///< Initial landmark estimates (the EKF's map).
-  std::vector<Association> associations;  ///< Association::step indexes the two vectors above.
+  std::vector<results::Landmark> landmarks;  ///< Initial landmark estimates (the EKF's map).
+  std::vector<results::Association> associations;  ///< Association::step indexes the two vectors above.
   /// The EKF's odometry noise model (the slam stage's `[odometry_noise]`), so that both
   /// estimators weigh the odometry alike.
   slam::OdometryNoiseModel odometryNoise;
@@ -43,7 +45,7 @@ struct SolveSummary
 struct SmootherResult
 {
   std::vector<Pose2> poses;         ///< One per step.
-  std::vector<Landmark> landmarks;  ///< Same order and ids as the input; params normalised,
+  std::vector<results::Landmark> landmarks;  ///< Same order and ids as the input; params normalised,
                                     ///< covariance recovered, line extents projected anew.
   SolveSummary summary;
   /// Covariance of the final pose (x, y, theta) relative to the first one (the fixed gauge).

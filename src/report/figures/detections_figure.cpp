@@ -7,7 +7,6 @@
 #include "plot/primitives.h"
 #include "plot/style.h"
 
-#include <sonarslam/report/detected_features.h>
 
 namespace sonarslam::report
 {
@@ -19,15 +18,7 @@ FigureOutcome drawDetectionsFigure(const FigureContext& context)
     outcome.omittedBecause = "features.csv is not in the result folder";
     return outcome;
   }
-  const DetectedFeatures features = worldFeatures(*context.folder.features);
-  if (!features.hasWorldColumns)
-  {
-    outcome.omittedBecause =
-        "features.csv has no world-frame columns (world_x, world_y or "
-        "world_x0, world_y0, world_x1, world_y1 or world_end_a_x, "
-        "world_end_a_y, world_end_b_x, world_end_b_y)";
-    return outcome;
-  }
+  const results::WorldFeatures& features = *context.folder.features;
   Bounds bounds;
   if (context.world) includeWorld(bounds, *context.world);
   for (const auto& p : features.points) bounds.include(p.x, p.y);

@@ -37,7 +37,7 @@ std::string scientific(double value)
 }
 
 /// The innovation of one component and its two bounds (+2 sigma, -2 sigma) as series.
-std::vector<Series> componentSeries(const std::vector<InnovationRow>& rows, const Component& c,
+std::vector<Series> componentSeries(const std::vector<results::Innovation>& rows, const Component& c,
                                     double startTime, double& inside)
 {
   Series nu{{}, {}, plot::kEkf, true, false}, upper{{}, {}, plot::kBound, true, true},
@@ -45,7 +45,7 @@ std::vector<Series> componentSeries(const std::vector<InnovationRow>& rows, cons
   std::size_t within = 0;
   for (const auto& row : rows)
   {
-    if (row.type != c.type) continue;
+    if (results::toString(row.type) != c.type) continue;
     nu.time.push_back(row.time - startTime);
     nu.value.push_back(row.innovation[c.index]);
     upper.time.push_back(row.time - startTime);
@@ -73,7 +73,7 @@ FigureOutcome drawInnovationsFigure(const FigureContext& context)
   for (const std::string type : {"point", "line"})
   {
     const bool present =
-        std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return r.type == type; });
+        std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return results::toString(r.type) == type; });
     if (!present) continue;
     const bool line = type == "line";
     components.push_back({type, 0, type + " nu0" + (line ? " (rho)" : "")});

@@ -29,13 +29,13 @@ double componentOf(const PoseError& e, int component)
 }
 
 /// +-2 sqrt(variance) of the EKF's pose covariance for one component (heading in degrees).
-std::pair<Series, Series> ekfBounds(const std::vector<PoseCovarianceRow>& rows, int component,
+std::pair<Series, Series> ekfBounds(const std::vector<results::PoseCovariance>& rows, int component,
                                     double startTime)
 {
   Series upper{{}, {}, plot::kBound, false, true}, lower{{}, {}, plot::kBound, false, true};
   for (const auto& row : rows)
   {
-    const double variance = component == X ? row.pxx : component == Y ? row.pyy : row.ptt;
+    const double variance = row.covariance(component, component);  // X, Y, Heading = 0, 1, 2
     const double bound = 2.0 * std::sqrt(variance) * (component == Heading ? radToDeg(1.0) : 1.0);
     upper.time.push_back(row.time - startTime);
     upper.value.push_back(bound);

@@ -17,16 +17,16 @@ void includeWorld(Bounds& bounds, const TrueWorld& world)
   for (const auto& p : world.reflectors) bounds.include(p.x, p.y);
 }
 
-void includeLandmarks(Bounds& bounds, const std::vector<MapLandmark>& landmarks)
+void includeLandmarks(Bounds& bounds, const std::vector<results::Landmark>& landmarks)
 {
   for (const auto& landmark : landmarks)
-    if (landmark.type == MapLandmark::Type::Point)
+    if (landmark.type == results::LandmarkType::Point)
       bounds.include(landmark.params[0], landmark.params[1]);
     else if (landmark.extent)
       for (const auto& end : *landmark.extent) bounds.include(end.x, end.y);
 }
 
-void includePoses(Bounds& bounds, const std::vector<io::StampedPose>& poses)
+void includePoses(Bounds& bounds, const std::vector<results::StampedPose>& poses)
 {
   for (const auto& sample : poses) bounds.include(sample.pose.x, sample.pose.y);
 }
@@ -72,15 +72,17 @@ void finishMapFigure(cv::Mat& image, const WorldToPixel& transform,
 }
 
 void drawLandmarks(cv::Mat& image, const WorldToPixel& transform,
-                   const std::vector<MapLandmark>& landmarks, const cv::Scalar& colour)
+                   const std::vector<results::Landmark>& landmarks, const cv::Scalar& colour)
 {
   for (const auto& landmark : landmarks)
   {
-    if (landmark.type == MapLandmark::Type::Point)
+    if (landmark.type == results::LandmarkType::Point)
     {
       const Point2 p(landmark.params[0], landmark.params[1]);
       plot::drawDot(image, transform, p, 3, colour);
-      plot::drawCovarianceEllipse(image, transform, p, landmark.covariance, 2.0, colour);
+      const Eigen::Matrix2d& c = landmark.covariance;
+      plot::drawCovarianceEllipse(image, transform, p, {{{c(0, 0), c(0, 1)}, {c(1, 0), c(1, 1)}}}, 2.0,
+                                  colour);
     }
     else if (landmark.extent)
       plot::drawSegment(image, transform, (*landmark.extent)[0], (*landmark.extent)[1], colour, 2);
@@ -88,7 +90,7 @@ void drawLandmarks(cv::Mat& image, const WorldToPixel& transform,
 }
 
 void drawTrajectory(cv::Mat& image, const WorldToPixel& transform,
-                    const std::vector<io::StampedPose>& poses, const cv::Scalar& colour,
+                    const std::vector<results::StampedPose>& poses, const cv::Scalar& colour,
                     int thickness)
 {
   std::vector<Point2> points;
@@ -97,12 +99,12 @@ void drawTrajectory(cv::Mat& image, const WorldToPixel& transform,
   if (!points.empty()) plot::drawDot(image, transform, points.back(), 5, colour);
 }
 
-std::string describeLandmarks(const std::vector<MapLandmark>& landmarks)
+std::string describeLandmarks(const std::vector<results::Landmark>& landmarks)
 {
   std::size_t points = 0, lines = 0, placeable = 0;
   for (const auto& landmark : landmarks)
   {
-    if (landmark.type == MapLandmark::Type::Point)
+    if (landmark.type == results::LandmarkType::Point)
       ++points;
     else
     {

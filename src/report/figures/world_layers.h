@@ -2,7 +2,7 @@
 /// Layers shared by the map-like figures (equal aspect, metres): the true world, landmark maps
 /// and trajectories, and the bounds that contain them.
 
-#include <sonarslam/report/map_json.h>
+#include <sonarslam/results/landmark.h>
 #include <sonarslam/report/result_folder.h>
 #include <sonarslam/report/true_world.h>
 #include <sonarslam/report/world_to_pixel.h>
@@ -18,8 +18,8 @@
 namespace sonarslam::report
 {
 void includeWorld(Bounds& bounds, const TrueWorld& world);
-void includeLandmarks(Bounds& bounds, const std::vector<MapLandmark>& landmarks);
-void includePoses(Bounds& bounds, const std::vector<io::StampedPose>& poses);
+void includeLandmarks(Bounds& bounds, const std::vector<results::Landmark>& landmarks);
+void includePoses(Bounds& bounds, const std::vector<results::StampedPose>& poses);
 
 /// The transform for a map figure of the report's size: `bounds` padded by 5 % (at least 1 m
 /// across) in the single plot area.
@@ -42,14 +42,14 @@ void finishMapFigure(cv::Mat& image, const WorldToPixel& transform,
 /// Points as dots with their 2-sigma ellipses, lines along their extents (lines without an
 /// extent cannot be placed and are skipped).
 void drawLandmarks(cv::Mat& image, const WorldToPixel& transform,
-                   const std::vector<MapLandmark>& landmarks, const cv::Scalar& colour);
+                   const std::vector<results::Landmark>& landmarks, const cv::Scalar& colour);
 /// The positions of a trajectory as a poly-line, with a dot at its end.
 void drawTrajectory(cv::Mat& image, const WorldToPixel& transform,
-                    const std::vector<io::StampedPose>& poses, const cv::Scalar& colour,
+                    const std::vector<results::StampedPose>& poses, const cv::Scalar& colour,
                     int thickness);
 
 /// "12 points, 5 lines" of a map.
-std::string describeLandmarks(const std::vector<MapLandmark>& landmarks);
+std::string describeLandmarks(const std::vector<results::Landmark>& landmarks);
 
 /// "True world: <n> walls and <m> point reflectors in gold" or "True world not shown (<reason>)".
 std::string describeWorld(const TrueWorld* world, const std::string& unknownBecause);

@@ -8,10 +8,10 @@ namespace mrpt::config
 class CConfigFileBase;
 }
 
-namespace sonarslam::cli
+namespace sonarslam::pipeline
 {
 /// {section: {key: value}} of every section in `config`; numbers and booleans typed, so that
 /// tools reading detection.json or metrics.json compare values, not strings.
 nlohmann::json configAsJson(const mrpt::config::CConfigFileBase& config);
 
-}  // namespace sonarslam::cli
+}  // namespace sonarslam::pipeline

@@ -1,20 +1,10 @@
 #include <sonarslam/core/angle.h>
-#include <sonarslam/smooth/landmark.h>
+#include <sonarslam/smooth/line_geometry.h>
 
 #include <cmath>
-#include <stdexcept>
 
 namespace sonarslam::smooth
 {
-std::string toString(LandmarkType type) { return type == LandmarkType::Point ? "point" : "line"; }
-
-LandmarkType parseLandmarkType(const std::string& word)
-{
-  if (word == "point") return LandmarkType::Point;
-  if (word == "line") return LandmarkType::Line;
-  throw std::invalid_argument("landmark type '" + word + "' is neither 'point' nor 'line'");
-}
-
 Eigen::Vector2d normalisedLine(double rho, double alpha)
 {
   if (rho < 0) return {-rho, wrapToPi(alpha + kPi)};

@@ -1,9 +1,9 @@
-#include "config_json.h"
+#include <sonarslam/pipeline/config_json.h>
 
 #include <mrpt/config/CConfigFileBase.h>
 #include <sonarslam/core/number_text.h>
 
-namespace sonarslam::cli
+namespace sonarslam::pipeline
 {
 nlohmann::json configAsJson(const mrpt::config::CConfigFileBase& config)
 {
@@ -28,4 +28,4 @@ nlohmann::json configAsJson(const mrpt::config::CConfigFileBase& config)
   return json;
 }
 
-}  // namespace sonarslam::cli
+}  // namespace sonarslam::pipeline

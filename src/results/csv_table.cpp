@@ -1,12 +1,12 @@
-#include <sonarslam/report/csv_table.h>
-#include <sonarslam/report/input_error.h>
+#include <sonarslam/results/csv_table.h>
+#include <sonarslam/results/records.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <set>
 
-namespace sonarslam::report
+namespace sonarslam::results
 {
 namespace
 {
@@ -48,7 +48,7 @@ std::string trimmed(const std::string& text)
 CsvTable CsvTable::read(const std::string& path)
 {
   std::ifstream in(path);
-  if (!in) throw ReportInputError(path + ": cannot open");
+  if (!in) throw FormatError(path + ": cannot open");
   CsvTable table;
   table.path_ = path;
   std::string line;
@@ -58,26 +58,26 @@ CsvTable CsvTable::read(const std::string& path)
   {
     if (trimmed(line).empty()) continue;
     if (!splitFields(line, fields))
-      throw ReportInputError(path + ":" + std::to_string(lineNumber) + ": unterminated quote");
+      throw FormatError(path + ":" + std::to_string(lineNumber) + ": unterminated quote");
     for (auto& field : fields) field = trimmed(field);
     if (!haveHeader)
     {
       const std::set<std::string> distinct(fields.begin(), fields.end());
       if (distinct.size() != fields.size())
-        throw ReportInputError(path + ":" + std::to_string(lineNumber) +
+        throw FormatError(path + ":" + std::to_string(lineNumber) +
                                ": the header names a column twice");
       table.header_ = fields;
       haveHeader = true;
       continue;
     }
     if (fields.size() != table.header_.size())
-      throw ReportInputError(path + ":" + std::to_string(lineNumber) + ": " +
+      throw FormatError(path + ":" + std::to_string(lineNumber) + ": " +
                              std::to_string(fields.size()) + " fields, the header has " +
                              std::to_string(table.header_.size()));
     table.rows_.push_back(fields);
     table.lines_.push_back(lineNumber);
   }
-  if (!haveHeader) throw ReportInputError(path + ": empty file (no header line)");
+  if (!haveHeader) throw FormatError(path + ": empty file (no header line)");
   return table;
 }
 
@@ -91,7 +91,7 @@ std::optional<std::size_t> CsvTable::column(const std::string& name) const
 std::size_t CsvTable::requiredColumn(const std::string& name) const
 {
   if (const auto index = column(name)) return *index;
-  throw ReportInputError(path_ + ": no column '" + name + "' in the header");
+  throw FormatError(path_ + ": no column '" + name + "' in the header");
 }
 
 bool CsvTable::hasColumns(const std::vector<std::string>& names) const
@@ -119,7 +119,7 @@ double CsvTable::anyNumber(std::size_t row, std::size_t column) const
   char* end = nullptr;
   const double value = std::strtod(cell.c_str(), &end);
   if (cell.empty() || end != cell.c_str() + cell.size())
-    throw ReportInputError(path_ + ":" + std::to_string(lines_[row]) + ": column '" +
+    throw FormatError(path_ + ":" + std::to_string(lines_[row]) + ": column '" +
                            header_[column] + "': '" + cell + "' is not a number");
   return value;
 }
@@ -128,10 +128,10 @@ double CsvTable::number(std::size_t row, std::size_t column) const
 {
   const double value = anyNumber(row, column);
   if (!std::isfinite(value))
-    throw ReportInputError(path_ + ":" + std::to_string(lines_[row]) + ": column '" +
+    throw FormatError(path_ + ":" + std::to_string(lines_[row]) + ": column '" +
                            header_[column] + "': '" + text(row, column) +
                            "' is not a finite number");
   return value;
 }
 
-}  // namespace sonarslam::report
+}  // namespace sonarslam::results

@@ -1,5 +1,5 @@
 #include <sonarslam/core/atomic_file.h>
-#include <sonarslam/smooth/landmark_map_json.h>
+#include <sonarslam/results/map_json.h>
 
 #include <nlohmann/json.hpp>
 
@@ -8,7 +8,7 @@
 #include <set>
 #include <stdexcept>
 
-namespace sonarslam::smooth
+namespace sonarslam::results
 {
 namespace
 {
@@ -25,7 +25,7 @@ class EntryReader
 
   [[noreturn]] void fail(const std::string& problem) const
   {
-    throw std::runtime_error(path_ + ": landmarks[" + std::to_string(index_) + "]: " + problem);
+    throw FormatError(path_ + ": landmarks[" + std::to_string(index_) + "]: " + problem);
   }
 
   const json& field(const std::string& key) const
@@ -94,10 +94,10 @@ class EntryReader
 };
 }  // namespace
 
-std::vector<Landmark> readLandmarkMap(const std::string& path)
+std::vector<Landmark> readMapJson(const std::string& path)
 {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the map file");
+  if (!in) throw FormatError(path + ": cannot open the map file");
   json document;
   try
   {
@@ -105,10 +105,10 @@ std::vector<Landmark> readLandmarkMap(const std::string& path)
   }
   catch (const json::exception& e)  // parse_error, and out_of_range for a number too large for a double
   {
-    throw std::runtime_error(path + ": not valid JSON: " + e.what());
+    throw FormatError(path + ": not valid JSON: " + e.what());
   }
   if (!document.is_object() || !document.contains("landmarks") || !document["landmarks"].is_array())
-    throw std::runtime_error(path + ": expected an object with a 'landmarks' array");
+    throw FormatError(path + ": expected an object with a 'landmarks' array");
   std::vector<Landmark> landmarks;
   std::set<int> ids;
   const json& entries = document["landmarks"];
@@ -122,7 +122,7 @@ std::vector<Landmark> readLandmarkMap(const std::string& path)
   return landmarks;
 }
 
-void writeLandmarkMap(const std::string& path, const std::vector<Landmark>& landmarks)
+void writeMapJson(const std::string& path, const std::vector<Landmark>& landmarks)
 {
   json entries = json::array();
   for (const auto& landmark : landmarks)
@@ -143,4 +143,4 @@ void writeLandmarkMap(const std::string& path, const std::vector<Landmark>& land
   writeTextFileAtomically(path, json{{"landmarks", entries}}.dump(1) + "\n");
 }
 
-}  // namespace sonarslam::smooth
+}  // namespace sonarslam::results

@@ -1,0 +1,47 @@
+#pragma once
+/// The whole pipeline on one rawlog, in one call: what `sonarslam run` does, as a library.
+
+#include <sonarslam/results/metrics.h>
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+namespace sonarslam::pipeline
+{
+/// Bad input (a rawlog, a configuration, a result file): the message names the stage, the
+/// file, the entry and the problem ("slam: poles.rawlog: entry 84 is truncated or corrupt").
+struct InputError : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+/// One run of the pipeline.
+struct RunRequest
+{
+  std::string rawlogPath;
+  std::string configPath;        ///< empty: built-in defaults (config/default.ini)
+  std::string outDir;            ///< every output file of `sonarslam run` goes here
+  bool mrptBaseline = false;     ///< also run MRPT's stock EKF peer
+  bool allowTruncated = false;
+  bool quiet = false;            ///< no progress bar, no summary on stdout (batch workers)
+};
+
+/// What a run did.
+struct RunSummary
+{
+  std::size_t steps = 0;
+  double seconds = 0;        ///< Wall time of the whole run.
+  results::Metrics metrics;  ///< The contents of outDir/metrics.json.
+};
+
+/// Runs detect, slam, smooth and report on one rawlog, reading it once and passing results in
+/// memory; safe to call concurrently from several threads on different requests. Throws
+/// pipeline::InputError (a std::runtime_error; message names file/entry/problem) for bad input.
+RunSummary run(const RunRequest& request);
+
+/// The table `sonarslam run` prints after a run: final pose errors, ATE and RPE per estimate,
+/// map size, innovation consistency and time per step (and a hint when nothing was mapped).
+std::string summaryText(const results::Metrics& metrics);
+
+}  // namespace sonarslam::pipeline

@@ -1,0 +1,70 @@
+#pragma once
+/// What an EKF-SLAM run produces besides its map, one record per row of its output files:
+/// the robot pose with its covariance per step, the associations and the innovations of every
+/// update. The same types flow from the filter to the smoother, the report and the files.
+
+#include <sonarslam/core/pose.h>
+#include <sonarslam/results/landmark.h>
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <stdexcept>
+
+namespace sonarslam::results
+{
+/// A result file that exists but cannot be used: the message names the file, the entry (line,
+/// column or landmark) and the problem.
+struct FormatError : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+/// A pose at a time (seconds): a line of a TUM trajectory.
+struct StampedPose
+{
+  double time = 0;
+  Pose2 pose;
+};
+
+/// The filter's robot pose after one step, with its covariance over (x, y, theta).
+struct PoseEstimate
+{
+  std::size_t step = 0;
+  double time = 0;
+  Pose2 pose;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+
+/// The robot pose covariance of one step (an ekf_covariance.csv row).
+struct PoseCovariance
+{
+  std::size_t step = 0;
+  double time = 0;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+
+/// One observation that updated or initialised a landmark (an associations.csv row): the
+/// robot-frame measurement (points (x, y); lines (rho, alpha) with rho >= 0) and its covariance.
+struct Association
+{
+  std::size_t step = 0;  ///< Index of the step (and of its pose in the trajectory).
+  double time = 0;
+  int landmarkId = 0;
+  LandmarkType type = LandmarkType::Point;
+  Eigen::Vector2d measurement = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();
+  bool initialised = false;  ///< The observation that created the landmark in the EKF.
+};
+
+/// The innovation of one update with its 2-sigma bounds 2 sqrt(S_kk) (an innovations.csv row).
+struct Innovation
+{
+  std::size_t step = 0;
+  double time = 0;
+  int landmarkId = 0;
+  LandmarkType type = LandmarkType::Point;
+  Eigen::Vector2d innovation = Eigen::Vector2d::Zero();
+  Eigen::Vector2d bound2Sigma = Eigen::Vector2d::Zero();
+};
+
+}  // namespace sonarslam::results

@@ -1,0 +1,363 @@
+// The slam stage: the EKF-SLAM (and MRPT's stock peer) over a run's features. Its per-step
+// records stream to their files as the filter produces them (SlamFiles below).
+
+#include <sonarslam/core/atomic_file.h>
+#include <sonarslam/core/option_reader.h>
+#include <sonarslam/eval/consistency.h>
+#include <sonarslam/eval/trajectory_metrics.h>
+#include <sonarslam/eval/wall_coverage.h>
+#include <sonarslam/pipeline/config_json.h>
+#include <sonarslam/pipeline/stages.h>
+#include <sonarslam/results/map_json.h>
+#include <sonarslam/results/row_file.h>
+#include <sonarslam/results/slam_csv.h>
+#include <sonarslam/results/tum.h>
+#include <sonarslam/sim/scenario.h>
+
+#include <mrpt/config/CConfigFile.h>
+#include <mrpt/config/CConfigFileMemory.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+namespace sonarslam::pipeline
+{
+namespace
+{
+std::vector<results::StampedPose> stamped(const std::vector<Step>& steps, const std::vector<Pose2>& poses)
+{
+  std::vector<results::StampedPose> out;
+  for (std::size_t k = 0; k < steps.size(); ++k) out.push_back({steps[k].time, poses[k]});
+  return out;
+}
+
+/// Every step's true pose, when every step has one (nothing otherwise).
+std::vector<Pose2> truthOf(const std::vector<Step>& steps)
+{
+  std::vector<Pose2> truth;
+  for (const Step& s : steps)
+    if (s.truth) truth.push_back(*s.truth);
+  if (truth.size() != steps.size()) truth.clear();
+  return truth;
+}
+
+/// The filter's records as they come: rows to ekf.tum (flushed line by line, for a follower),
+/// ekf_covariance.csv, associations.csv, innovations.csv and, with truth, nees.csv, each a
+/// temporary file renamed at commit(). Keeps only what the run's figures need: the EKF poses
+/// (for ATE and RPE), the NEES per step and the innovation counts.
+class SlamFiles : public slam::RecordSink
+{
+ public:
+  SlamFiles(const std::string& dir, const std::vector<Pose2>& truth, slam::RecordMemory* keep)
+      : ekfTum_(dir + "ekf.tum", true),
+        covariance_(dir + "ekf_covariance.csv"),
+        associations_(dir + "associations.csv"),
+        innovations_(dir + "innovations.csv"),
+        truth_(truth),
+        keep_(keep)
+  {
+    covariance_.line(results::poseCovarianceHeader());
+    associations_.line(results::associationsHeader());
+    innovations_.line(results::innovationsHeader());
+    if (!truth_.empty())
+    {
+      nees_.emplace(dir + "nees.csv");
+      nees_->line("step,time,nees\n");
+    }
+  }
+
+  void record(const results::PoseEstimate& pose, const slam::StepReport& report) override
+  {
+    ekfTum_.line(results::tumLine({pose.time, pose.pose}));
+    covariance_.line(results::poseCovarianceRow({pose.step, pose.time, pose.covariance}));
+    for (const auto& a : report.associations) associations_.line(results::associationRow(a));
+    for (const auto& i : report.innovations)
+    {
+      innovations_.line(results::innovationRow(i));
+      for (int k = 0; k < 2; ++k) innovationsInside_ += std::abs(i.innovation[k]) <= i.bound2Sigma[k];
+    }
+    associationRows_ += report.associations.size();
+    innovationRows_ += report.innovations.size();
+    if (nees_)
+    {
+      const std::size_t k = ekf_.size();
+      neesValues_.push_back(eval::poseNees(pose.pose, pose.covariance, truth_.at(k)));
+      std::ostringstream row;
+      row.precision(17);
+      row << stepIndex(k) << ',' << pose.time << ',' << neesValues_.back() << '\n';
+      nees_->line(row.str());
+    }
+    ekf_.push_back(pose.pose);
+    if (keep_) keep_->record(pose, report);
+  }
+
+  /// The step index nees.csv names (the rawlog's step numbering); set before the run.
+  void setStepIndices(std::vector<std::size_t> indices) { stepIndices_ = std::move(indices); }
+
+  void commit()
+  {
+    for (results::RowFile* file : {&ekfTum_, &covariance_, &associations_, &innovations_})
+      file->commit();
+    if (nees_) nees_->commit();
+  }
+
+  const std::vector<Pose2>& ekf() const { return ekf_; }
+  const std::vector<double>& nees() const { return neesValues_; }
+  std::size_t associationRows() const { return associationRows_; }
+  std::size_t innovationRows() const { return innovationRows_; }
+  /// As eval::fractionWithinBounds: the fraction of innovation components inside their bound.
+  double innovationsWithin() const
+  {
+    return innovationRows_ ? double(innovationsInside_) / double(2 * innovationRows_) : 0.0;
+  }
+
+ private:
+  std::size_t stepIndex(std::size_t k) const { return stepIndices_.at(k); }
+
+  results::RowFile ekfTum_, covariance_, associations_, innovations_;
+  std::optional<results::RowFile> nees_;
+  const std::vector<Pose2>& truth_;
+  slam::RecordMemory* keep_;
+  std::vector<std::size_t> stepIndices_;
+  std::vector<Pose2> ekf_;
+  std::vector<double> neesValues_;
+  std::size_t associationRows_ = 0, innovationRows_ = 0, innovationsInside_ = 0;
+};
+
+/// Issue 8's goal, measured: which wall stretches of at least 3 m the robot drove along are
+/// line landmarks (eval/wall_coverage.h has the definitions). The map's lines are moved into the
+/// true world frame by anchoring the first odometry pose (where the filter starts) onto the
+/// first true pose: the identity on simulated logs, whose odometry starts at the true start.
+nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& truth, const Pose2& odometryStart,
+                         const std::vector<results::Landmark>& map)
+{
+  std::vector<eval::TrueFace> faces;
+  for (const auto& wall : world.walls()) faces.push_back({wall.from, wall.to});
+  const Pose2 toWorld = compose(truth.front(), between(odometryStart, Pose2(0, 0, 0)));
+  const double c = std::cos(toWorld.phi), s = std::sin(toWorld.phi);
+  const auto point = [&](const Point2& p) {
+    return Point2(toWorld.x + c * p.x - s * p.y, toWorld.y + s * p.x + c * p.y);
+  };
+  std::vector<eval::MapLine> lines;
+  for (const auto& l : map)
+  {
+    if (l.type != results::LandmarkType::Line) continue;
+    eval::MapLine line;
+    line.alpha = l.params.y() + toWorld.phi;
+    line.rho = l.params.x() + toWorld.x * std::cos(line.alpha) + toWorld.y * std::sin(line.alpha);
+    // No extent: a zero-length segment at the origin, which overlaps nothing.
+    const auto extent = l.extent.value_or(std::array<Point2, 2>{Point2(0, 0), Point2(0, 0)});
+    line.extentFrom = point(extent[0]);
+    line.extentTo = point(extent[1]);
+    line.id = l.id;
+    lines.push_back(line);
+  }
+  const eval::WallCoverage coverage = eval::wallCoverage(faces, truth, lines);
+  const auto cm = [](double v) { return std::round(v * 100) / 100; };
+  nlohmann::json unmapped = nlohmann::json::array();
+  for (const auto& st : coverage.stretches)
+    if (!st.mapped) unmapped.push_back({cm(st.from.x), cm(st.from.y), cm(st.to.x), cm(st.to.y)});
+  return {{"stretches", coverage.stretches.size()},
+          {"mapped", coverage.mapped},
+          {"mapped_fraction", coverage.mappedFraction},
+          {"length_m", cm(coverage.length)},
+          {"mapped_length_m", cm(coverage.mappedLength)},
+          {"unmapped", unmapped}};
+}
+
+void saveOptions(const SlamStageOptions& options, mrpt::config::CConfigFileBase& target, bool withBaseline)
+{
+  options.detectors.saveTo(target);
+  options.slam.saveToConfigFile(target, "slam");
+  options.odometryNoise.saveToConfigFile(target, "odometry_noise");
+  if (withBaseline) options.mrptBaseline.saveToConfigFile(target, "slam_mrpt_baseline");
+}
+
+struct RunTimes
+{
+  double detectMs = 0, slamMs = 0, baselineMs = 0;
+};
+}  // namespace
+
+SlamStageOptions loadSlamOptions(const std::string& path)
+{
+  SlamStageOptions options;
+  if (path.empty()) return options;
+  if (!std::filesystem::is_regular_file(path))
+    throw InputError("slam: config file " + path + " does not exist");
+  try
+  {
+    mrpt::config::CConfigFile file(path);
+    options.detectors = detect::DetectorOptions::fromConfig(file);
+    options.slam.loadFromConfigFile(file, "slam");
+    options.odometryNoise.loadFromConfigFile(file, "odometry_noise");
+    options.mrptBaseline.loadFromConfigFile(file, "slam_mrpt_baseline");
+  }
+  catch (const ConfigError& e)
+  {
+    throw InputError(std::string("slam: ") + e.what());
+  }
+  return options;
+}
+
+SlamOutcome slamStage(const io::Run& input, const std::string& rawlogPath, const std::string& configPath,
+                      const SlamStageOptions& options, const Detection* detection, bool withBaseline,
+                      const std::string& outDir, bool keepRecords)
+{
+  const std::vector<Step>& steps = input.steps;
+  std::filesystem::create_directories(outDir);
+  const std::string dir = outDir + "/";
+  std::vector<Pose2> odometry;
+  for (const Step& s : steps) odometry.push_back(s.odometry);
+  const std::vector<Pose2> truth = truthOf(steps);
+  const bool hasTruth = !truth.empty();
+
+  SlamOutcome outcome;
+  SlamFiles files(dir, truth, keepRecords ? &outcome.records : nullptr);
+  std::vector<std::size_t> indices;
+  for (const Step& s : steps) indices.push_back(s.index);
+  files.setStepIndices(std::move(indices));
+  slam::SlamRun slamRun(options.slam, options.odometryNoise.model, files);
+  std::optional<slam::MrptStockBaseline> baseline;
+  if (withBaseline) baseline.emplace(options.mrptBaseline, options.odometryNoise.model);
+  std::optional<detect::FeatureDetector> detector;
+  if (!detection) detector.emplace(options.detectors);
+  RunTimes times;
+  if (detection) times.detectMs = detection->milliseconds;
+  using Clock = std::chrono::steady_clock;
+  try
+  {
+    for (std::size_t k = 0; k < steps.size(); ++k)
+    {
+      const auto t0 = Clock::now();
+      std::optional<detect::StepFeatures> detected;
+      if (detector) detected = detector->process(steps[k]);
+      const detect::StepFeatures& features = detected ? *detected : detection->features.at(k);
+      const auto t1 = Clock::now();
+      slamRun.process(features);
+      const auto t2 = Clock::now();
+      if (baseline) baseline->process(features);
+      const auto t3 = Clock::now();
+      times.detectMs += std::chrono::duration<double, std::milli>(t1 - t0).count();
+      times.slamMs += std::chrono::duration<double, std::milli>(t2 - t1).count();
+      times.baselineMs += std::chrono::duration<double, std::milli>(t3 - t2).count();
+    }
+  }
+  catch (const ReadingStreamError& e)
+  {
+    throw InputError("slam: " + rawlogPath + ": " + e.what());
+  }
+  catch (const ConfigError& e)
+  {
+    throw InputError("slam: " + rawlogPath + ": " + e.what());
+  }
+
+  const std::vector<Pose2>& ekf = files.ekf();
+  files.commit();
+  results::writeTum(dir + "odometry.tum", stamped(steps, odometry));
+  if (hasTruth) results::writeTum(dir + "ground_truth.tum", stamped(steps, truth));
+  std::vector<Pose2> stock;
+  if (baseline)
+  {
+    for (const auto& p : baseline->trajectory()) stock.push_back(p.pose);
+    results::writeTum(dir + "mrpt_stock.tum", stamped(steps, stock));
+  }
+  outcome.map = slamRun.map();
+  results::writeMapJson(dir + "map.json", outcome.map);
+  mrpt::config::CConfigFileMemory effective;
+  saveOptions(options, effective, withBaseline);
+  writeTextFileAtomically(dir + "config.ini", effective.getContent());
+
+  const auto& counts = slamRun.counts();
+  nlohmann::json& metrics = outcome.metrics.document;
+  metrics["steps"] = steps.size();
+  metrics["rawlog"] = rawlogPath;
+  if (hasTruth)
+  {
+    outcome.metrics.setTrajectory("odometry", eval::trajectoryFigures(odometry, truth));
+    outcome.metrics.setTrajectory("ekf", eval::trajectoryFigures(ekf, truth));
+    const eval::NeesSummary n = eval::summariseNees(files.nees());
+    metrics["nees"] = {{"mean", n.mean},
+                       {"lower_bound_95", n.lowerBound},
+                       {"upper_bound_95", n.upperBound},
+                       {"samples", n.samples},
+                       {"fraction_inside_step_bounds", n.fractionInsideStepBounds},
+                       {"step_lower_bound_95", n.stepLowerBound},
+                       {"step_upper_bound_95", n.stepUpperBound},
+                       {"dof", 3},
+                       {"note", "bounds of the mean treat the run's steps as independent samples"}};
+    if (baseline) outcome.metrics.setTrajectory("mrpt_stock", eval::trajectoryFigures(stock, truth));
+    if (input.summary.scenarioText)
+    {
+      try
+      {
+        const sim::Scenario scenario = sim::Scenario::fromText(*input.summary.scenarioText, rawlogPath);
+        metrics["walls"] = wallsJson(scenario.world(), truth, odometry.front(), outcome.map);
+      }
+      catch (const sim::ScenarioError& e)
+      {
+        throw InputError(std::string("slam: the rawlog's embedded scenario: ") + e.what());
+      }
+    }
+  }
+  metrics["innovation"] = {{"within_2sigma", files.innovationsWithin()},
+                           {"updates", files.innovationRows()}};
+  std::size_t points = 0, lines = 0;
+  for (const auto& l : outcome.map) (l.type == results::LandmarkType::Point ? points : lines)++;
+  metrics["landmarks"] = {{"points", points}, {"lines", lines}};
+  if (baseline) metrics["landmarks"]["mrpt_stock_points"] = baseline->landmarkCount();
+  // The odometry's turn-scale error the filter learned (a reported turn d is taken as
+  // d (1 + s)): a wrong value here explains heading drift during turns.
+  metrics["turn_scale_error"] = {{"estimate", slamRun.turnScaleError()},
+                                 {"sigma", slamRun.turnScaleErrorSigma()}};
+  metrics["associations"] = {{"point_updates", counts.pointUpdates},
+                             {"line_updates", counts.lineUpdates},
+                             {"points_initialised", counts.pointsInitialised},
+                             {"lines_initialised", counts.linesInitialised},
+                             {"points_detected", counts.pointsOffered},
+                             {"lines_detected", counts.linesOffered},
+                             {"points_paired", counts.pointsPaired},
+                             {"lines_paired", counts.linesPaired},
+                             {"rows", files.associationRows()}};
+  const double n = double(std::max<std::size_t>(1, steps.size()));
+  metrics["timing"] = {{"ms_per_step", times.slamMs / n}, {"detect_ms_per_step", times.detectMs / n}};
+  if (baseline) metrics["timing"]["mrpt_stock_ms_per_step"] = times.baselineMs / n;
+  metrics["config"] = configAsJson(effective);
+  metrics["config"]["file"] = configPath;
+  results::writeMetricsJson(dir + "metrics.json", outcome.metrics);
+  outcome.pointUpdates = counts.pointUpdates;
+  outcome.lineUpdates = counts.lineUpdates;
+  return outcome;
+}
+
+smooth::SmoothFolderOptions loadSmoothOptions(const std::string& configPath, const std::string& slamDir)
+{
+  try
+  {
+    return smooth::loadSmoothFolderOptions(configPath, slamDir);
+  }
+  catch (const smooth::SlamFolderError& e)
+  {
+    throw InputError(std::string("smooth: ") + e.what());
+  }
+}
+
+smooth::FolderSmoothing smoothStage(const io::Run& run, const std::string& rawlogPath,
+                                    const smooth::EkfOutput& ekf, const std::string& outDir,
+                                    const smooth::SmoothFolderOptions& options,
+                                    smooth::OracleMode oracleMode, results::Metrics& metrics)
+{
+  try
+  {
+    return smooth::smoothEkfOutput(run, rawlogPath, ekf, outDir, options, oracleMode, metrics);
+  }
+  catch (const smooth::SlamFolderError& e)
+  {
+    throw InputError(std::string("smooth: ") + e.what());
+  }
+}
+
+}  // namespace sonarslam::pipeline

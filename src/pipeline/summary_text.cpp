@@ -1,0 +1,73 @@
+// The summary `sonarslam run` prints after a run.
+
+#include <sonarslam/pipeline/pipeline.h>
+
+#include <cstdarg>
+#include <cstdio>
+
+namespace sonarslam::pipeline
+{
+namespace
+{
+std::string number(const results::Metrics& metrics, std::initializer_list<const char*> path,
+                   const char* format)
+{
+  const auto value = metrics.number(path);
+  if (!value) return "-";
+  char text[64];
+  std::snprintf(text, sizeof text, format, *value);
+  return text;
+}
+
+std::string line(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string line(const char* format, ...)
+{
+  char text[512];
+  va_list arguments;
+  va_start(arguments, format);
+  std::vsnprintf(text, sizeof text, format, arguments);
+  va_end(arguments);
+  return text;
+}
+}  // namespace
+
+std::string summaryText(const results::Metrics& metrics)
+{
+  std::string text;
+  bool header = false;
+  for (const char* estimate : {"odometry", "ekf", "smoother", "smoother_oracle", "mrpt_stock"})
+  {
+    if (!metrics.number({"final_pose_error", estimate, "x_mm"}) && !metrics.number({"ate_rmse_m", estimate}))
+      continue;
+    if (!header)
+      text += line("\n%-16s %10s %10s %10s %10s %10s\n", "estimate", "x [mm]", "y [mm]", "th [deg]",
+                   "ATE [m]", "RPE [/m]");
+    header = true;
+    text += line("%-16s %10s %10s %10s %10s %10s\n", estimate,
+                 number(metrics, {"final_pose_error", estimate, "x_mm"}, "%.1f").c_str(),
+                 number(metrics, {"final_pose_error", estimate, "y_mm"}, "%.1f").c_str(),
+                 number(metrics, {"final_pose_error", estimate, "theta_deg"}, "%.2f").c_str(),
+                 number(metrics, {"ate_rmse_m", estimate}, "%.4f").c_str(),
+                 number(metrics, {"rpe_per_m", estimate}, "%.4f").c_str());
+  }
+  if (!header) text += "\nno ground truth in the log: no error figures\n";
+  text += line("\nlandmarks: %s points, %s lines; innovations inside 2 sigma: %s; %s ms per step\n",
+               number(metrics, {"landmarks", "points"}, "%.0f").c_str(),
+               number(metrics, {"landmarks", "lines"}, "%.0f").c_str(),
+               number(metrics, {"innovation", "within_2sigma"}, "%.3f").c_str(),
+               number(metrics, {"timing", "ms_per_step"}, "%.3f").c_str());
+  // A map left empty although features were found: say what usually causes it.
+  const auto points = metrics.number({"landmarks", "points"});
+  const auto lines = metrics.number({"landmarks", "lines"});
+  const auto detected = metrics.number({"associations", "lines_detected"});
+  const auto detectedPoints = metrics.number({"associations", "points_detected"});
+  if (points && lines && detected && detectedPoints && *points == 0 && *lines == 0 &&
+      *detected + *detectedPoints > 0)
+    text += "\nhint: features were found but no landmark was confirmed. On a sparse ring (8 "
+            "sonars, values repeated between pings) a wall is seen once per 0.6 m per sonar: "
+            "see config/pioneer_p3dx.ini ([slam] confirmations, tentative_max_age_steps, [tbf] "
+            "window_size) and `sonarslam info` for the log's repeated values.\n";
+  return text;
+}
+
+}  // namespace sonarslam::pipeline

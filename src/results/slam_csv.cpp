@@ -1,0 +1,238 @@
+#include <sonarslam/core/atomic_file.h>
+#include <sonarslam/results/csv_table.h>
+#include <sonarslam/results/slam_csv.h>
+
+#include <Eigen/Cholesky>
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace sonarslam::results
+{
+namespace
+{
+/// Every row file's numbers: 17 significant digits, enough to read back the same double.
+std::ostringstream rowStream()
+{
+  std::ostringstream out;
+  out << std::setprecision(17);
+  return out;
+}
+
+template <typename Row, typename Format>
+void writeRows(const std::string& path, const std::string& header, const std::vector<Row>& rows,
+               Format format)
+{
+  std::string text = header;
+  for (const auto& row : rows) text += format(row);
+  writeTextFileAtomically(path, text);
+}
+
+/// One row of a table, with its errors naming file, line and column.
+class RowReader
+{
+ public:
+  RowReader(const CsvTable& table, std::size_t row) : table_(table), row_(row) {}
+
+  [[noreturn]] void fail(const std::string& column, const std::string& problem) const
+  {
+    throw FormatError(table_.path() + ":" + std::to_string(table_.lineOf(row_)) + ": column '" +
+                      column + "': " + problem);
+  }
+
+  double number(const std::string& column) const
+  {
+    return table_.number(row_, table_.requiredColumn(column));
+  }
+
+  double anyNumber(const std::string& column) const
+  {
+    return table_.anyNumber(row_, table_.requiredColumn(column));
+  }
+
+  /// A whole number in [minimum, 9e15] (beyond it a double is no exact integer).
+  long long whole(const std::string& column, double minimum) const
+  {
+    const double value = number(column);
+    const std::string& text = table_.text(row_, table_.requiredColumn(column));
+    if (value != std::floor(value)) fail(column, "'" + text + "' is not whole");
+    if (value < minimum || std::fabs(value) > 9.0e15) fail(column, "'" + text + "' is out of range");
+    return static_cast<long long>(value);
+  }
+
+  LandmarkType type() const
+  {
+    try
+    {
+      return parseLandmarkType(table_.text(row_, table_.requiredColumn("type")));
+    }
+    catch (const std::invalid_argument& e)
+    {
+      fail("type", e.what());
+    }
+  }
+
+ private:
+  const CsvTable& table_;
+  std::size_t row_;
+};
+
+bool isSymmetricPositiveDefinite(const Eigen::Matrix2d& matrix)
+{
+  return matrix.allFinite() && matrix(0, 1) == matrix(1, 0) &&
+         Eigen::LLT<Eigen::Matrix2d>(matrix).info() == Eigen::Success;
+}
+
+const char* const kAssociationsHeader = "step,time,landmark_id,type,z0,z1,r00,r01,r11,initialised";
+}  // namespace
+
+std::string associationsHeader() { return std::string(kAssociationsHeader) + "\n"; }
+
+std::string associationRow(const Association& r)
+{
+  auto out = rowStream();
+  out << r.step << ',' << r.time << ',' << r.landmarkId << ',' << toString(r.type) << ','
+      << r.measurement.x() << ',' << r.measurement.y() << ',' << r.covariance(0, 0) << ','
+      << r.covariance(0, 1) << ',' << r.covariance(1, 1) << ',' << (r.initialised ? 1 : 0) << '\n';
+  return out.str();
+}
+
+Association asWrittenToCsv(const Association& row)
+{
+  Association read = row;
+  read.covariance(1, 0) = row.covariance(0, 1);
+  return read;
+}
+
+void writeAssociationsCsv(const std::string& path, const std::vector<Association>& rows)
+{
+  writeRows(path, associationsHeader(), rows, associationRow);
+}
+
+std::vector<Association> readAssociationsCsv(const std::string& path)
+{
+  const CsvTable table = CsvTable::read(path);
+  std::string header;
+  for (const auto& column : table.header()) header += (header.empty() ? "" : ",") + column;
+  if (header != kAssociationsHeader)
+    throw FormatError(path + ":1: expected the header '" + std::string(kAssociationsHeader) + "'");
+  std::vector<Association> rows;
+  for (std::size_t r = 0; r < table.rowCount(); ++r)
+  {
+    const RowReader row(table, r);
+    Association a;
+    a.step = static_cast<std::size_t>(row.whole("step", 0));
+    a.time = row.number("time");
+    a.landmarkId = static_cast<int>(row.whole("landmark_id", -2147483648.0));
+    a.type = row.type();
+    a.measurement = {row.number("z0"), row.number("z1")};
+    if (a.type == LandmarkType::Line && a.measurement[0] < 0) row.fail("z0", "a line's rho must be >= 0");
+    const double r01 = row.number("r01");
+    a.covariance << row.number("r00"), r01, r01, row.number("r11");
+    if (!isSymmetricPositiveDefinite(a.covariance))
+      row.fail("r00,r01,r11", "covariance is not positive definite");
+    const long long initialised = row.whole("initialised", 0);
+    if (initialised > 1) row.fail("initialised", "must be 0 or 1");
+    a.initialised = initialised == 1;
+    rows.push_back(a);
+  }
+  return rows;
+}
+
+std::string innovationsHeader() { return "step,time,landmark_id,type,nu0,nu1,bound0,bound1\n"; }
+
+std::string innovationRow(const Innovation& r)
+{
+  auto out = rowStream();
+  out << r.step << ',' << r.time << ',' << r.landmarkId << ',' << toString(r.type) << ','
+      << r.innovation.x() << ',' << r.innovation.y() << ',' << r.bound2Sigma.x() << ','
+      << r.bound2Sigma.y() << '\n';
+  return out.str();
+}
+
+void writeInnovationsCsv(const std::string& path, const std::vector<Innovation>& rows)
+{
+  writeRows(path, innovationsHeader(), rows, innovationRow);
+}
+
+InnovationLog readInnovationsCsv(const std::string& path)
+{
+  const CsvTable table = CsvTable::read(path);
+  InnovationLog log;
+  for (std::size_t r = 0; r < table.rowCount(); ++r)
+  {
+    const RowReader row(table, r);
+    Innovation i;
+    i.step = static_cast<std::size_t>(row.whole("step", 0));
+    i.time = row.number("time");
+    i.landmarkId = static_cast<int>(row.whole("landmark_id", -2147483648.0));
+    i.type = row.type();
+    i.innovation = {row.anyNumber("nu0"), row.anyNumber("nu1")};
+    i.bound2Sigma = {row.anyNumber("bound0"), row.anyNumber("bound1")};
+    if (i.bound2Sigma[0] < 0) row.fail("bound0", "negative bound");
+    if (i.bound2Sigma[1] < 0) row.fail("bound1", "negative bound");
+    if (i.innovation.allFinite() && i.bound2Sigma.allFinite())
+      log.rows.push_back(i);
+    else
+      log.nonFiniteLines.push_back(table.lineOf(r));
+  }
+  return log;
+}
+
+InnovationLog innovationLog(const std::vector<Innovation>& rows)
+{
+  InnovationLog log;
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    if (rows[r].innovation.allFinite() && rows[r].bound2Sigma.allFinite())
+      log.rows.push_back(rows[r]);
+    else
+      log.nonFiniteLines.push_back(r + 2);  // after the header line, counted from 1
+  return log;
+}
+
+std::string poseCovarianceHeader() { return "step,time,pxx,pxy,pxt,pyy,pyt,ptt\n"; }
+
+std::string poseCovarianceRow(const PoseCovariance& p)
+{
+  auto out = rowStream();
+  const auto& c = p.covariance;
+  out << p.step << ',' << p.time << ',' << c(0, 0) << ',' << c(0, 1) << ',' << c(0, 2) << ','
+      << c(1, 1) << ',' << c(1, 2) << ',' << c(2, 2) << '\n';
+  return out.str();
+}
+
+PoseCovariance asWrittenToCsv(const PoseCovariance& row)
+{
+  PoseCovariance read = row;
+  read.covariance.triangularView<Eigen::StrictlyLower>() = row.covariance.transpose();
+  return read;
+}
+
+void writePoseCovarianceCsv(const std::string& path, const std::vector<PoseCovariance>& rows)
+{
+  writeRows(path, poseCovarianceHeader(), rows, poseCovarianceRow);
+}
+
+std::vector<PoseCovariance> readPoseCovarianceCsv(const std::string& path)
+{
+  const CsvTable table = CsvTable::read(path);
+  std::vector<PoseCovariance> rows;
+  for (std::size_t r = 0; r < table.rowCount(); ++r)
+  {
+    const RowReader row(table, r);
+    PoseCovariance p;
+    p.step = static_cast<std::size_t>(row.whole("step", 0));
+    p.time = row.number("time");
+    const double xx = row.number("pxx"), xy = row.number("pxy"), xt = row.number("pxt"),
+                 yy = row.number("pyy"), yt = row.number("pyt"), tt = row.number("ptt");
+    if (xx < 0 || yy < 0 || tt < 0)
+      throw FormatError(path + ":" + std::to_string(table.lineOf(r)) +
+                        ": negative variance on the diagonal");
+    p.covariance << xx, xy, xt, xy, yy, yt, xt, yt, tt;
+    rows.push_back(p);
+  }
+  return rows;
+}
+
+}  // namespace sonarslam::results

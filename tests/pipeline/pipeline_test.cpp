@@ -1,0 +1,182 @@
+// pipeline::run (what `sonarslam run` calls) writes the same files as `sonarslam detect`,
+// `slam`, `smooth` and `report` run one after the other on the same rawlog, and concurrent
+// runs write what a run alone writes.
+//
+// Equal means byte-equal, with these exceptions, each normalised before comparing:
+// - metrics.json: the wall-clock entries timing.* and smoother{,_oracle}.{seconds,
+//   covariance_seconds} are removed (they are measured, not computed);
+// - report.md / report.html: the same wall-clock figures where the report lists them (rows
+//   naming timing.* or *seconds), blanked;
+// - every text file: the result folder's own path (report.md names it, smoother_config.ini
+//   says it read its options from FOLDER/config.ini) is replaced by a placeholder.
+#include <sonarslam/pipeline/pipeline.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace fs = std::filesystem;
+using namespace sonarslam;
+
+namespace
+{
+const std::string kSource = SONARSLAM_SOURCE_DIR;
+const std::string kBinary = std::string(SONARSLAM_BINARY_DIR) + "/bin/sonarslam";
+const std::string kRawlog = kSource + "/datasets/poles.rawlog";
+const std::string kConfig = kSource + "/config/default.ini";
+
+/// A fresh folder for one test, with `leaf` inside it (the report's title names the leaf, so
+/// every run compared writes into a folder of the same name).
+std::string freshOut(const std::string& name, const std::string& leaf = "out")
+{
+  const fs::path dir = fs::temp_directory_path() / ("sonarslam_pipeline_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return (dir / leaf).string();
+}
+
+std::string contents(const fs::path& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void run(const std::string& arguments)
+{
+  const std::string line = kBinary + " " + arguments + " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(line.c_str()), 0) << line;
+}
+
+/// The file's text with its wall-clock figures and its folder's name taken out (see the top
+/// of this file).
+std::string normalised(const fs::path& path)
+{
+  const std::string file = path.filename().string();
+  std::string text = contents(path);
+  const std::string folder = path.parent_path().string();
+  for (auto at = text.find(folder); at != std::string::npos; at = text.find(folder, at))
+    text.replace(at, folder.size(), "OUT");
+  if (file == "metrics.json")
+  {
+    nlohmann::json metrics = nlohmann::json::parse(text);
+    metrics.erase("timing");
+    for (const char* solver : {"smoother", "smoother_oracle"})
+      if (metrics.contains(solver))
+        for (const char* key : {"seconds", "covariance_seconds"}) metrics[solver].erase(key);
+    return metrics.dump(2);
+  }
+  if (file == "report.md" || file == "report.html")
+  {
+    std::istringstream lines(text);
+    std::string out;
+    const std::regex clock("timing\\.|seconds");
+    for (std::string line; std::getline(lines, line);)
+      out += (std::regex_search(line, clock) ? std::string("(wall-clock row)") : line) + "\n";
+    return out;
+  }
+  return text;
+}
+
+/// Every file of two folders: the same names, and the same normalised contents.
+void expectSameFiles(const std::string& a, const std::string& b)
+{
+  std::set<std::string> names, others;
+  for (const auto& entry : fs::directory_iterator(a)) names.insert(entry.path().filename().string());
+  for (const auto& entry : fs::directory_iterator(b)) others.insert(entry.path().filename().string());
+  EXPECT_EQ(names, others);
+  for (const auto& name : names)
+  {
+    if (!others.count(name)) continue;
+    EXPECT_TRUE(normalised(fs::path(a) / name) == normalised(fs::path(b) / name))
+        << name << " differs between " << a << " and " << b;
+  }
+}
+}  // namespace
+
+TEST(Pipeline, RunWritesWhatTheFourSubcommandsWriteOneAfterTheOther)
+{
+  const std::string together = freshOut("together");
+  pipeline::RunRequest request;
+  request.rawlogPath = kRawlog;
+  request.configPath = kConfig;
+  request.outDir = together;
+  request.quiet = true;
+  const pipeline::RunSummary summary = pipeline::run(request);
+  // poles.rawlog is simulated: every estimate has its figures, the smoother's as well.
+  EXPECT_GT(summary.steps, 0u);
+  EXPECT_TRUE(summary.metrics.trajectory("smoother"));
+  EXPECT_TRUE(summary.metrics.number({"rpe_rot_deg_per_m", "smoother"}));
+
+  const std::string apart = freshOut("apart");
+  const std::string common = " --config " + kConfig;
+  run("detect --rawlog " + kRawlog + " --out " + apart + common);
+  run("slam --rawlog " + kRawlog + " --out " + apart + common);
+  run("smooth --rawlog " + kRawlog + " --slam " + apart + common);
+  run("report --slam " + apart + " --rawlog " + kRawlog);
+  // The files of every stage are there (a folder of nothing would compare equal too).
+  for (const char* file : {"features.csv", "ekf.tum", "associations.csv", "smoother_oracle.tum",
+                           "metrics.json", "report.md", "map.png", "scene.3Dscene"})
+    EXPECT_TRUE(fs::exists(fs::path(together) / file)) << file;
+  expectSameFiles(together, apart);
+}
+
+TEST(Pipeline, TwoConcurrentRunsWriteWhatOneRunAloneWrites)
+{
+  pipeline::RunRequest request;
+  request.rawlogPath = kRawlog;
+  request.quiet = true;  // built-in defaults
+  request.outDir = freshOut("alone");
+  pipeline::run(request);
+  std::vector<std::string> outs = {freshOut("concurrent_1"), freshOut("concurrent_2")};
+  std::vector<std::thread> threads;
+  std::vector<std::string> errors(outs.size());
+  for (std::size_t i = 0; i < outs.size(); ++i)
+    threads.emplace_back([&, i] {
+      pipeline::RunRequest mine = request;
+      mine.outDir = outs[i];
+      try
+      {
+        pipeline::run(mine);
+      }
+      catch (const std::exception& e)
+      {
+        errors[i] = e.what();
+      }
+    });
+  for (auto& thread : threads) thread.join();
+  for (std::size_t i = 0; i < outs.size(); ++i)
+  {
+    EXPECT_EQ(errors[i], "");
+    expectSameFiles(request.outDir, outs[i]);
+  }
+}
+
+TEST(Pipeline, BadRawlogIsAnInputErrorNamingTheFileAndWritesNothing)
+{
+  const std::string dir = freshOut("bad");
+  const std::string rawlog = fs::path(dir).parent_path().string() + "/empty.rawlog";
+  std::ofstream(rawlog) << "not a rawlog";
+  pipeline::RunRequest request;
+  request.rawlogPath = rawlog;
+  request.outDir = dir;
+  request.quiet = true;
+  try
+  {
+    pipeline::run(request);
+    FAIL() << "no error";
+  }
+  catch (const pipeline::InputError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find(rawlog), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir));
+}

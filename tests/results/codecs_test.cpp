@@ -1,0 +1,203 @@
+// Each result file's codec reads back what it wrote, and its files' bytes are what the README
+// documents (the formats stay those of the earlier writers).
+#include "temporary_path.h"
+
+#include <sonarslam/results/csv_table.h>
+#include <sonarslam/results/features_csv.h>
+#include <sonarslam/results/map_json.h>
+#include <sonarslam/results/metrics.h>
+#include <sonarslam/results/row_file.h>
+#include <sonarslam/results/slam_csv.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace sonarslam;
+using namespace sonarslam::results;
+
+namespace
+{
+std::string contents(const std::string& path)
+{
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+template <typename Call>
+std::string errorOf(Call call)
+{
+  try
+  {
+    call();
+  }
+  catch (const FormatError& e)
+  {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+TEST(ResultsCodecs, MapJsonRoundTripKeepsEveryField)
+{
+  Landmark point;
+  point.id = 4;
+  point.params = {1.5, -2};
+  point.covariance << 0.01, 0.002, 0.002, 0.03;
+  point.observations = 7;
+  Landmark line;
+  line.id = 9;
+  line.type = LandmarkType::Line;
+  line.params = {2, 0.25};
+  line.covariance << 0.04, 0, 0, 0.001;
+  line.extent = std::array<Point2, 2>{Point2(0, 1), Point2(3, 1)};
+  line.observations = 12;
+  const auto path = test_support::temporaryPath("map.json");
+  writeMapJson(path, {point, line});
+  const auto back = readMapJson(path);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].id, 4);
+  EXPECT_EQ(back[0].type, LandmarkType::Point);
+  EXPECT_FALSE(back[0].extent);
+  EXPECT_EQ(back[0].covariance, point.covariance);
+  EXPECT_EQ(back[1].type, LandmarkType::Line);
+  ASSERT_TRUE(back[1].extent);
+  EXPECT_EQ((*back[1].extent)[1].x, 3);
+  EXPECT_EQ(back[1].observations, 12);
+  // A second landmark with id 4 is an error naming the entry.
+  point.type = LandmarkType::Point;
+  writeMapJson(path, {point, point});
+  EXPECT_NE(errorOf([&] { readMapJson(path); }).find("landmarks[1]: duplicate id 4"), std::string::npos);
+}
+
+TEST(ResultsCodecs, AssociationsRowIsTheDocumentedLine)
+{
+  Association a;
+  a.step = 3;
+  a.time = 0.25;
+  a.landmarkId = 2;
+  a.type = LandmarkType::Line;
+  a.measurement = {1.5, -0.5};
+  a.covariance << 0.01, 0.001, 0.001, 0.02;
+  a.initialised = true;
+  // 17 significant digits, as short as reads back: 0.25 and 1.5 are exact binary fractions.
+  EXPECT_EQ(associationRow(a), "3,0.25,2,line,1.5,-0.5,0.01,0.001,0.02,1\n");
+  const auto path = test_support::temporaryPath("associations.csv");
+  writeAssociationsCsv(path, {a});
+  EXPECT_EQ(contents(path), associationsHeader() + associationRow(a));
+  const auto back = readAssociationsCsv(path);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].measurement, a.measurement);
+  EXPECT_EQ(back[0].covariance, a.covariance);
+  EXPECT_TRUE(back[0].initialised);
+  // A line with a negative rho is not a normalised measurement.
+  std::ofstream(path) << associationsHeader() << "3,0.25,2,line,-1.5,-0.5,0.01,0.001,0.02,1\n";
+  EXPECT_NE(errorOf([&] { readAssociationsCsv(path); }).find(":2: column 'z0'"), std::string::npos);
+}
+
+TEST(ResultsCodecs, InnovationsSetNonFiniteRowsAsideWithTheirLines)
+{
+  const auto path = test_support::temporaryPath("innovations.csv");
+  std::ofstream(path) << innovationsHeader() << "0,0,1,point,0.1,-0.1,0.2,0.2\n"
+                      << "1,0.1,1,point,nan,0.1,0.2,0.2\n";
+  const InnovationLog log = readInnovationsCsv(path);
+  ASSERT_EQ(log.rows.size(), 1u);
+  EXPECT_EQ(log.rows[0].innovation.y(), -0.1);
+  ASSERT_EQ(log.nonFiniteLines.size(), 1u);
+  EXPECT_EQ(log.nonFiniteLines[0], 3u);  // header is line 1
+}
+
+TEST(ResultsCodecs, PoseCovarianceRoundTripIsSymmetric)
+{
+  PoseCovariance p;
+  p.step = 1;
+  p.time = 0.1;
+  p.covariance << 1, 2, 3, 2, 4, 5, 3, 5, 6;
+  const auto path = test_support::temporaryPath("ekf_covariance.csv");
+  writePoseCovarianceCsv(path, {p});
+  EXPECT_EQ(contents(path), "step,time,pxx,pxy,pxt,pyy,pyt,ptt\n1,0.10000000000000001,1,2,3,4,5,6\n");
+  EXPECT_EQ(readPoseCovarianceCsv(path)[0].covariance, p.covariance);
+}
+
+TEST(ResultsCodecs, FeaturesCsvReadsBackTheWorldPositions)
+{
+  detect::StepFeatures f;
+  f.odometry = Pose2(1, 0, M_PI / 2);  // robot at (1, 0) facing +y: robot (1, 0) is world (1, 1)
+  detect::PointFeature p;
+  p.position = Point2(1, 0);
+  f.points.push_back(p);
+  detect::LineFeature l;
+  l.rho = 2;
+  l.endpointA = Point2(2, -1);
+  l.endpointB = Point2(2, 1);
+  f.lines.push_back(l);
+  const auto path = test_support::temporaryPath("features.csv");
+  writeFeaturesCsv(path, {f}, {Step{}});
+  const WorldFeatures back = readFeaturesCsv(path);
+  ASSERT_EQ(back.points.size(), 1u);
+  EXPECT_NEAR(back.points[0].x, 1, 1e-9);
+  EXPECT_NEAR(back.points[0].y, 1, 1e-9);
+  ASSERT_EQ(back.lines.size(), 1u);
+  EXPECT_NEAR(back.lines[0][0].x, 2, 1e-9);  // robot (2, -1) -> world (1 + 1, 0 + 2)
+  EXPECT_NEAR(back.lines[0][0].y, 2, 1e-9);
+  const WorldFeatures direct = worldFeatures({f});
+  EXPECT_NEAR(direct.lines[0][1].x, 0, 1e-9);  // robot (2, 1) -> world (1 - 1, 2)
+}
+
+TEST(ResultsCodecs, MetricsMergeKeepsOtherEstimatorsAndRejectsNulls)
+{
+  const auto path = test_support::temporaryPath("metrics.json");
+  std::filesystem::remove(path);
+  Metrics metrics;
+  eval::TrajectoryFigures ekf;
+  ekf.finalError = {1.5, -2, 0.25};
+  ekf.ateRmse = 0.125;
+  metrics.setTrajectory("ekf", ekf);  // no RPE pairs: no rpe entries
+  EXPECT_FALSE(metrics.number({"rpe_per_m", "ekf"}));
+  writeMetricsJson(path, metrics);
+  mergeIntoMetricsJson(path, {{"ate_rmse_m", {{"smoother", 0.0625}}}});
+  const Metrics back = readMetricsJson(path);
+  EXPECT_EQ(back.number({"ate_rmse_m", "ekf"}), 0.125);
+  EXPECT_EQ(back.number({"ate_rmse_m", "smoother"}), 0.0625);
+  EXPECT_EQ(back.trajectory("ekf")->finalError.yMm, -2);
+  EXPECT_THROW(mergeIntoMetricsJson(path, {{"ate_rmse_m", nullptr}}), std::invalid_argument);
+}
+
+TEST(ResultsCodecs, RowFileIsAbsentUntilCommitted)
+{
+  const auto path = test_support::temporaryPath("rows.csv");
+  std::filesystem::remove(path);
+  {
+    RowFile abandoned(path);
+    abandoned.line("a\n");
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+  RowFile file(path, true);
+  file.line("a\n");
+  EXPECT_EQ(contents(file.temporaryPath()), "a\n");  // flushed line by line
+  EXPECT_FALSE(std::filesystem::exists(path));
+  file.commit();
+  EXPECT_EQ(contents(path), "a\n");
+}
+
+TEST(ResultsCodecs, MalformedFilesNameFileLineAndField)
+{
+  const auto map = test_support::temporaryPath("a.json");
+  std::ofstream(map) << R"({"landmarks":[{"id":0,"type":"point","params":[1,2]}]})";
+  EXPECT_NE(errorOf([&] { readMapJson(map); }).find("covariance"), std::string::npos);
+  std::ofstream(map) << R"({"landmarks":[{"id":0,)";
+  EXPECT_NE(errorOf([&] { readMapJson(map); }).find("not valid JSON"), std::string::npos);
+  const auto covariance = test_support::temporaryPath("c.csv");
+  std::ofstream(covariance) << "step,time,pxx,pxy,pxt,pyy,pyt\n1,0.5,1,0,0,1,0\n";
+  EXPECT_NE(errorOf([&] { readPoseCovarianceCsv(covariance); }).find("'ptt'"), std::string::npos);
+  const auto ragged = test_support::temporaryPath("d.csv");
+  std::ofstream(ragged) << "a,b\n1,2\n3\n";
+  EXPECT_NE(errorOf([&] { CsvTable::read(ragged); }).find("d.csv:3"), std::string::npos);
+  // features.csv has one spelling of its columns, the one writeFeaturesCsv writes.
+  const auto features = test_support::temporaryPath("features.csv");
+  std::ofstream(features) << "step,time,type,world_x,world_y,world_x0,world_y0,world_x1,world_y1\n";
+  EXPECT_NE(errorOf([&] { readFeaturesCsv(features); }).find("world_end_a_x"), std::string::npos);
+}

@@ -1,0 +1,19 @@
+#pragma once
+/// A fresh path per test in the system's temporary folder.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+namespace sonarslam::test_support
+{
+inline std::string temporaryPath(const std::string& name)
+{
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("sonarslam_results_" + std::string(test->test_suite_name()) + "_" + test->name());
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+}  // namespace sonarslam::test_support
