@@ -1,5 +1,5 @@
 // The slam stage: the EKF-SLAM (and MRPT's stock peer) over a run's features. Its per-step
-// records stream to their files as the filter produces them (SlamFiles below).
+// records stream to their files as the filter produces them (slam::RecordFiles).
 
 #include <sonarslam/core/atomic_file.h>
 #include <sonarslam/core/option_reader.h>
@@ -9,7 +9,7 @@
 #include <sonarslam/pipeline/config_json.h>
 #include <sonarslam/pipeline/stages.h>
 #include <sonarslam/results/map_json.h>
-#include <sonarslam/results/row_file.h>
+#include <sonarslam/slam/record_files.h>
 #include <sonarslam/results/slam_csv.h>
 #include <sonarslam/results/tum.h>
 #include <sonarslam/sim/scenario.h>
@@ -43,89 +43,6 @@ std::vector<Pose2> truthOf(const std::vector<Step>& steps)
   if (truth.size() != steps.size()) truth.clear();
   return truth;
 }
-
-/// The filter's records as they come: rows to ekf.tum (flushed line by line, for a follower),
-/// ekf_covariance.csv, associations.csv, innovations.csv and, with truth, nees.csv, each a
-/// temporary file renamed at commit(). Keeps only what the run's figures need: the EKF poses
-/// (for ATE and RPE), the NEES per step and the innovation counts.
-class SlamFiles : public slam::RecordSink
-{
- public:
-  SlamFiles(const std::string& dir, const std::vector<Pose2>& truth, slam::RecordMemory* keep)
-      : ekfTum_(dir + "ekf.tum", true),
-        covariance_(dir + "ekf_covariance.csv"),
-        associations_(dir + "associations.csv"),
-        innovations_(dir + "innovations.csv"),
-        truth_(truth),
-        keep_(keep)
-  {
-    covariance_.line(results::poseCovarianceHeader());
-    associations_.line(results::associationsHeader());
-    innovations_.line(results::innovationsHeader());
-    if (!truth_.empty())
-    {
-      nees_.emplace(dir + "nees.csv");
-      nees_->line("step,time,nees\n");
-    }
-  }
-
-  void record(const results::PoseEstimate& pose, const slam::StepReport& report) override
-  {
-    ekfTum_.line(results::tumLine({pose.time, pose.pose}));
-    covariance_.line(results::poseCovarianceRow({pose.step, pose.time, pose.covariance}));
-    for (const auto& a : report.associations) associations_.line(results::associationRow(a));
-    for (const auto& i : report.innovations)
-    {
-      innovations_.line(results::innovationRow(i));
-      for (int k = 0; k < 2; ++k) innovationsInside_ += std::abs(i.innovation[k]) <= i.bound2Sigma[k];
-    }
-    associationRows_ += report.associations.size();
-    innovationRows_ += report.innovations.size();
-    if (nees_)
-    {
-      const std::size_t k = ekf_.size();
-      neesValues_.push_back(eval::poseNees(pose.pose, pose.covariance, truth_.at(k)));
-      std::ostringstream row;
-      row.precision(17);
-      row << stepIndex(k) << ',' << pose.time << ',' << neesValues_.back() << '\n';
-      nees_->line(row.str());
-    }
-    ekf_.push_back(pose.pose);
-    if (keep_) keep_->record(pose, report);
-  }
-
-  /// The step index nees.csv names (the rawlog's step numbering); set before the run.
-  void setStepIndices(std::vector<std::size_t> indices) { stepIndices_ = std::move(indices); }
-
-  void commit()
-  {
-    for (results::RowFile* file : {&ekfTum_, &covariance_, &associations_, &innovations_})
-      file->commit();
-    if (nees_) nees_->commit();
-  }
-
-  const std::vector<Pose2>& ekf() const { return ekf_; }
-  const std::vector<double>& nees() const { return neesValues_; }
-  std::size_t associationRows() const { return associationRows_; }
-  std::size_t innovationRows() const { return innovationRows_; }
-  /// As eval::fractionWithinBounds: the fraction of innovation components inside their bound.
-  double innovationsWithin() const
-  {
-    return innovationRows_ ? double(innovationsInside_) / double(2 * innovationRows_) : 0.0;
-  }
-
- private:
-  std::size_t stepIndex(std::size_t k) const { return stepIndices_.at(k); }
-
-  results::RowFile ekfTum_, covariance_, associations_, innovations_;
-  std::optional<results::RowFile> nees_;
-  const std::vector<Pose2>& truth_;
-  slam::RecordMemory* keep_;
-  std::vector<std::size_t> stepIndices_;
-  std::vector<Pose2> ekf_;
-  std::vector<double> neesValues_;
-  std::size_t associationRows_ = 0, innovationRows_ = 0, innovationsInside_ = 0;
-};
 
 /// Issue 8's goal, measured: which wall stretches of at least 3 m the robot drove along are
 /// line landmarks (eval/wall_coverage.h has the definitions). The map's lines are moved into the
@@ -216,7 +133,7 @@ SlamOutcome slamStage(const io::Run& input, const std::string& rawlogPath, const
   const bool hasTruth = !truth.empty();
 
   SlamOutcome outcome;
-  SlamFiles files(dir, truth, keepRecords ? &outcome.records : nullptr);
+  slam::RecordFiles files(dir, truth, keepRecords ? &outcome.records : nullptr);
   std::vector<std::size_t> indices;
   for (const Step& s : steps) indices.push_back(s.index);
   files.setStepIndices(std::move(indices));

@@ -5,7 +5,7 @@ set(report_sources
   result_folder.cpp trajectory_error.cpp world_to_pixel.cpp true_world.cpp
   json_values.cpp metrics_sections.cpp document_sections.cpp estimate_comparison.cpp
   comparison_section.cpp
-  numeric_cell.cpp html_renderer.cpp markdown_renderer.cpp scene_export.cpp report_writer.cpp
+  numeric_cell.cpp quantity.cpp html_renderer.cpp markdown_renderer.cpp scene_export.cpp report_writer.cpp
   plot/style.cpp plot/axes.cpp plot/legend.cpp plot/primitives.cpp
   figures/figure_context.cpp figures/world_layers.cpp figures/panels.cpp
   figures/map_figure.cpp figures/trajectories_figure.cpp figures/innovations_figure.cpp

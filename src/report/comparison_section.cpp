@@ -1,6 +1,7 @@
 // The section comparing the online estimate (EKF) with the offline optimum (the smoother).
 
 #include "json_values.h"
+#include "quantity.h"
 #include "sections.h"
 
 #include <sonarslam/report/estimate_comparison.h>
@@ -16,7 +17,7 @@ void addTrajectoryTable(Section& section, const ResultFolder& folder, const Traj
   Table table{
       "Trajectories against the smoother's (smoother.tum, interpolated at each pose's "
       "time; no alignment, all start in the frame of the first pose).",
-      {"Estimate", "Poses", "RMS position [m]", "Largest position [m]", "RMS heading [deg]",
+      {"Estimate", "Poses", "RMS position", "Largest position", "RMS heading [deg]",
        "Final |x| [mm]", "Final |y| [mm]", "Final |theta| [deg]"},
       {}};
   for (const auto& trajectory : folder.trajectories)
@@ -25,9 +26,12 @@ void addTrajectoryTable(Section& section, const ResultFolder& folder, const Traj
     const auto d = compareTrajectories(trajectory.poses, reference.poses);
     if (!d) continue;
     table.rows.push_back(row({trajectory.source.label, std::to_string(d->poses),
-                              formatNumber(d->rmsPositionM), formatNumber(d->largestPositionM),
-                              formatNumber(d->rmsHeadingDeg), formatNumber(d->finalXMm),
-                              formatNumber(d->finalYMm), formatNumber(d->finalHeadingDeg)}));
+                              formatQuantity(d->rmsPositionM, Unit::Metres),
+                              formatQuantity(d->largestPositionM, Unit::Metres),
+                              formatQuantity(d->rmsHeadingDeg, Unit::Degrees),
+                              formatQuantity(d->finalXMm, Unit::Millimetres),
+                              formatQuantity(d->finalYMm, Unit::Millimetres),
+                              formatQuantity(d->finalHeadingDeg, Unit::Degrees)}));
   }
   if (table.rows.empty())
     section.blocks.emplace_back(Note{"No other trajectory overlaps smoother.tum in time."});
@@ -46,14 +50,14 @@ void addMapTable(Section& section, const std::vector<results::Landmark>& ekf,
       {"Figure", "Value"},
       {}};
   // An RMS over no pairs is no number.
-  const auto rms = [](std::size_t pairs, double value) {
-    return pairs ? formatNumber(value) : std::string("-");
+  const auto rms = [](std::size_t pairs, double value, Unit unit) {
+    return pairs ? formatQuantity(value, unit) : std::string("-");
   };
   table.rows = {row({"paired point landmarks", std::to_string(d.pairedPoints)}),
-                row({"RMS point distance [m]", rms(d.pairedPoints, d.rmsPointDistanceM)}),
+                row({"RMS point distance", rms(d.pairedPoints, d.rmsPointDistanceM, Unit::Metres)}),
                 row({"paired line landmarks", std::to_string(d.pairedLines)}),
-                row({"RMS line offset difference [m]", rms(d.pairedLines, d.rmsLineOffsetM)}),
-                row({"RMS line angle difference [deg]", rms(d.pairedLines, d.rmsLineAngleDeg)}),
+                row({"RMS line offset difference", rms(d.pairedLines, d.rmsLineOffsetM, Unit::Metres)}),
+                row({"RMS line angle difference [deg]", rms(d.pairedLines, d.rmsLineAngleDeg, Unit::Degrees)}),
                 row({"landmarks without a partner", std::to_string(d.unpaired)})};
   section.blocks.emplace_back(table);
 }

@@ -81,7 +81,7 @@ Section detectionSection(const ResultFolder& folder)
       {"Figure", "Point features", "Line features"},
       {}};
   auto cell = [](const nlohmann::json* group, const std::string& key) {
-    return group && group->is_object() && group->contains(key) ? formatValue((*group)[key])
+    return group && group->is_object() && group->contains(key) ? formatValue((*group)[key], key)
                                                                : std::string("-");
   };
   for (const auto& key : keys)

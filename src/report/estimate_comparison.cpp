@@ -1,4 +1,5 @@
 #include "json_values.h"
+#include "quantity.h"
 
 #include <sonarslam/core/angle.h>
 #include <sonarslam/report/estimate_comparison.h>
@@ -77,6 +78,11 @@ MapDifference compareMaps(const std::vector<results::Landmark>& a, const std::ve
   return d;
 }
 
+namespace
+{
+std::string metres(double value) { return formatQuantity(value, Unit::Metres); }
+}  // namespace
+
 std::string comparisonVerdict(double ekfAte, double smootherAte, std::optional<double> oracleAte)
 {
   // The ratio of the online to the offline ATE says how much the filter's one pass, its
@@ -85,31 +91,31 @@ std::string comparisonVerdict(double ekfAte, double smootherAte, std::optional<d
   const double ratio = ekfAte / smootherAte;
   std::string text;
   if (ratio < 1.0)
-    text = "The EKF's ATE (" + formatNumber(ekfAte) + " m) is below the smoother's (" +
-           formatNumber(smootherAte) +
-           " m): the optimum of the same factors is further from the truth than the filter, so "
+    text = "The EKF's ATE (" + metres(ekfAte) + ") is below the smoother's (" +
+           metres(smootherAte) +
+           "): the optimum of the same factors is further from the truth than the filter, so "
            "the factors themselves (biased measurements, odometry weights, the robust loss) "
            "do not describe this run well.";
   else if (ratio <= 1.1)
-    text = "The EKF comes within 10 % of the offline optimum (ATE " + formatNumber(ekfAte) +
-           " m against " + formatNumber(smootherAte) +
-           " m): on this run the filter loses little by using each measurement once and "
+    text = "The EKF comes within 10 % of the offline optimum (ATE " + metres(ekfAte) +
+           " against " + metres(smootherAte) +
+           "): on this run the filter loses little by using each measurement once and "
            "linearising at its current estimate; the run has few or weak re-observations for "
            "the smoother to spread over the past.";
   else
-    text = "The EKF's ATE is " + formatNumber(ratio) + " times the offline optimum's (" +
-           formatNumber(ekfAte) + " m against " + formatNumber(smootherAte) +
-           " m): the filter corrects its pose in jumps at re-observations, the smoother "
+    text = "The EKF's ATE is " + formatQuantity(ratio, Unit::Ratio) + " times the offline optimum's (" +
+           metres(ekfAte) + " against " + metres(smootherAte) +
+           "): the filter corrects its pose in jumps at re-observations, the smoother "
            "spreads each correction over the whole past.";
   if (oracleAte)
   {
     if (*oracleAte < 0.9 * smootherAte)
-      text += " With the true associations the smoother reaches " + formatNumber(*oracleAte) +
-              " m: the EKF's association choices (wrong pairings, landmarks mapped twice) cost " +
-              formatNumber(smootherAte - *oracleAte) + " m of ATE.";
+      text += " With the true associations the smoother reaches " + metres(*oracleAte) +
+              ": the EKF's association choices (wrong pairings, landmarks mapped twice) cost " +
+              metres(smootherAte - *oracleAte) + " of ATE.";
     else
-      text += " With the true associations the smoother reaches " + formatNumber(*oracleAte) +
-              " m, no better: the EKF's data association costs nothing here, the remaining "
+      text += " With the true associations the smoother reaches " + metres(*oracleAte) +
+              ", no better: the EKF's data association costs nothing here, the remaining "
               "error is in the measurements and the estimation.";
   }
   return text;

@@ -1,4 +1,5 @@
 #include "json_values.h"
+#include "quantity.h"
 
 #include <cmath>
 #include <cstdio>
@@ -22,31 +23,20 @@ const nlohmann::json* lookup(const std::optional<nlohmann::json>& document, cons
   return node;
 }
 
-std::string formatNumber(double value)
+std::string formatValue(const nlohmann::json& value, const std::string& path)
 {
-  if (!std::isfinite(value)) return "-";
-  char text[32];
-  if (value == std::floor(value) && std::abs(value) < 1e9)
-    std::snprintf(text, sizeof text, "%.0f", value);
-  else
-    std::snprintf(text, sizeof text, "%.5g", value);
-  return text;
-}
-
-std::string formatValue(const nlohmann::json& value)
-{
-  if (value.is_number()) return formatNumber(value.get<double>());
+  if (value.is_number()) return formatQuantity(value.get<double>(), unitOfKey(path));
   if (value.is_boolean()) return value.get<bool>() ? "yes" : "no";
   if (value.is_string()) return value.get<std::string>();
   if (value.is_null()) return "-";
   std::string text;
   if (value.is_array())
   {
-    for (const auto& element : value) text += (text.empty() ? "" : ", ") + formatValue(element);
+    for (const auto& element : value) text += (text.empty() ? "" : ", ") + formatValue(element, path);
     return "[" + text + "]";
   }
   for (const auto& [key, element] : value.items())
-    text += (text.empty() ? "" : ", ") + key + "=" + formatValue(element);
+    text += (text.empty() ? "" : ", ") + key + "=" + formatValue(element, path + "." + key);
   return text;
 }
 
@@ -56,7 +46,7 @@ std::vector<std::pair<std::string, std::string>> flatten(const nlohmann::json& v
   std::vector<std::pair<std::string, std::string>> leaves;
   if (!value.is_object())
   {
-    leaves.emplace_back(prefix, formatValue(value));
+    leaves.emplace_back(prefix, formatValue(value, prefix));
     return leaves;
   }
   for (const auto& [key, element] : value.items())

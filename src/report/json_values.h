@@ -14,13 +14,13 @@ namespace sonarslam::report
 const nlohmann::json* lookup(const std::optional<nlohmann::json>& document,
                              const std::string& path);
 
-/// A number with up to five significant digits ("218.7", "0.0123", "12"); "-" for NaN.
-std::string formatNumber(double value);
-/// Any JSON value as a table cell: numbers via formatNumber, booleans as yes/no, strings as
-/// they are, short arrays as "[a, b]", objects as "key=value" pairs.
-std::string formatValue(const nlohmann::json& value);
+/// Any JSON value as a table cell: numbers rounded to what the key at `path` means
+/// (formatQuantity with unitOfKey, quantity.h), booleans as yes/no, strings as they are,
+/// arrays as "[a, b]", objects as "key=value" pairs.
+std::string formatValue(const nlohmann::json& value, const std::string& path = "");
 
 /// Every leaf of `value` as (dotted path, formatted value), in key order; arrays are leaves.
+/// Each number is rounded by its path's unit.
 std::vector<std::pair<std::string, std::string>> flatten(const nlohmann::json& value,
                                                          const std::string& prefix = "");
 

@@ -1,6 +1,7 @@
 // The report's sections drawn from metrics.json (and the files that can stand in for it).
 
 #include "json_values.h"
+#include "quantity.h"
 #include "sections.h"
 
 #include <sonarslam/core/angle.h>
@@ -37,7 +38,7 @@ std::vector<std::string> estimatorKeys(const ResultFolder& folder,
 std::string cellAt(const ResultFolder& folder, const std::string& path)
 {
   const auto* node = lookup(folder.metrics, path);
-  return node ? formatValue(*node) : "-";
+  return node ? formatValue(*node, path) : "-";
 }
 
 /// |x|, |y| in mm and |theta| in degrees of the last estimated pose against the truth then.
@@ -115,8 +116,9 @@ Section finalPoseErrorSection(const ResultFolder& folder)
       if (!shown.count(trajectory.source.key))
         if (const auto e = finalErrorFromFiles(trajectory, *folder.groundTruth))
           table.rows.push_back(
-              row({trajectory.source.label, formatNumber((*e)[0]), formatNumber((*e)[1]),
-                   formatNumber((*e)[2]), trajectory.source.file + " vs ground_truth.tum"}));
+              row({trajectory.source.label, formatQuantity((*e)[0], Unit::Millimetres),
+                   formatQuantity((*e)[1], Unit::Millimetres), formatQuantity((*e)[2], Unit::Degrees),
+                   trajectory.source.file + " vs ground_truth.tum"}));
   const bool ownRows = !table.rows.empty();
   // Published figures (BSR-I robot, 5 loops of a home-like room, about 50 m), for reference.
   table.rows.push_back(row({"Paper: odometry", "218.7", "283.4", "9.6", "paper, Table I"}));
@@ -143,7 +145,7 @@ Section trajectoryAccuracySection(const ResultFolder& folder)
   Table table{
       "Absolute trajectory error (RMSE of position after alignment) and relative pose "
       "error per metre driven, as computed by the eval stage (metrics.json).",
-      {"Estimate", "ATE RMSE [m]", "RPE per m"},
+      {"Estimate", "ATE RMSE", "RPE (drift per metre)"},
       {}};
   for (const auto& key : keys)
     table.rows.push_back(row({estimatorLabel(key), cellAt(folder, "ate_rmse_m." + key),
@@ -167,7 +169,7 @@ Section consistencySection(const ResultFolder& folder)
       if (std::isnan(fraction)) continue;
       table.rows.push_back(row({"innovation components inside 2 sigma" +
                                     (type.empty() ? std::string(", all") : ", " + type + "s"),
-                                formatNumber(100 * fraction) + " %", "innovations.csv"}));
+                                formatQuantity(fraction, Unit::Percent), "innovations.csv"}));
     }
   for (const std::string group : {"innovation", "nees"})
     if (const auto* node = lookup(folder.metrics, group))

@@ -8,8 +8,13 @@ bool isNumericCell(const std::string& cell)
 {
   if (cell == "-") return true;
   std::string number = cell;
-  if (number.size() > 2 && number.compare(number.size() - 2, 2, " %") == 0)
-    number.resize(number.size() - 2);
+  // The units formatQuantity (quantity.h) writes after a number.
+  for (const std::string unit : {" %", " mm/m", " mm", " m"})
+    if (number.size() > unit.size() && number.compare(number.size() - unit.size(), unit.size(), unit) == 0)
+    {
+      number.resize(number.size() - unit.size());
+      break;
+    }
   if (number.empty()) return false;
   char* end = nullptr;
   std::strtod(number.c_str(), &end);

@@ -78,6 +78,22 @@ class RowReader
   std::size_t row_;
 };
 
+/// step, time, landmark_id, type: the columns an association and an innovation row begin with.
+template <typename Record>
+void writeUpdateKey(std::ostream& out, const Record& r)
+{
+  out << r.step << ',' << r.time << ',' << r.landmarkId << ',' << toString(r.type) << ',';
+}
+
+template <typename Record>
+void readUpdateKey(const RowReader& row, Record& r)
+{
+  r.step = static_cast<std::size_t>(row.whole("step", 0));
+  r.time = row.number("time");
+  r.landmarkId = static_cast<int>(row.whole("landmark_id", -2147483648.0));
+  r.type = row.type();
+}
+
 bool isSymmetricPositiveDefinite(const Eigen::Matrix2d& matrix)
 {
   return matrix.allFinite() && matrix(0, 1) == matrix(1, 0) &&
@@ -92,8 +108,8 @@ std::string associationsHeader() { return std::string(kAssociationsHeader) + "\n
 std::string associationRow(const Association& r)
 {
   auto out = rowStream();
-  out << r.step << ',' << r.time << ',' << r.landmarkId << ',' << toString(r.type) << ','
-      << r.measurement.x() << ',' << r.measurement.y() << ',' << r.covariance(0, 0) << ','
+  writeUpdateKey(out, r);
+  out << r.measurement.x() << ',' << r.measurement.y() << ',' << r.covariance(0, 0) << ','
       << r.covariance(0, 1) << ',' << r.covariance(1, 1) << ',' << (r.initialised ? 1 : 0) << '\n';
   return out.str();
 }
@@ -122,10 +138,7 @@ std::vector<Association> readAssociationsCsv(const std::string& path)
   {
     const RowReader row(table, r);
     Association a;
-    a.step = static_cast<std::size_t>(row.whole("step", 0));
-    a.time = row.number("time");
-    a.landmarkId = static_cast<int>(row.whole("landmark_id", -2147483648.0));
-    a.type = row.type();
+    readUpdateKey(row, a);
     a.measurement = {row.number("z0"), row.number("z1")};
     if (a.type == LandmarkType::Line && a.measurement[0] < 0) row.fail("z0", "a line's rho must be >= 0");
     const double r01 = row.number("r01");
@@ -145,8 +158,8 @@ std::string innovationsHeader() { return "step,time,landmark_id,type,nu0,nu1,bou
 std::string innovationRow(const Innovation& r)
 {
   auto out = rowStream();
-  out << r.step << ',' << r.time << ',' << r.landmarkId << ',' << toString(r.type) << ','
-      << r.innovation.x() << ',' << r.innovation.y() << ',' << r.bound2Sigma.x() << ','
+  writeUpdateKey(out, r);
+  out << r.innovation.x() << ',' << r.innovation.y() << ',' << r.bound2Sigma.x() << ','
       << r.bound2Sigma.y() << '\n';
   return out.str();
 }
@@ -164,10 +177,7 @@ InnovationLog readInnovationsCsv(const std::string& path)
   {
     const RowReader row(table, r);
     Innovation i;
-    i.step = static_cast<std::size_t>(row.whole("step", 0));
-    i.time = row.number("time");
-    i.landmarkId = static_cast<int>(row.whole("landmark_id", -2147483648.0));
-    i.type = row.type();
+    readUpdateKey(row, i);
     i.innovation = {row.anyNumber("nu0"), row.anyNumber("nu1")};
     i.bound2Sigma = {row.anyNumber("bound0"), row.anyNumber("bound1")};
     if (i.bound2Sigma[0] < 0) row.fail("bound0", "negative bound");

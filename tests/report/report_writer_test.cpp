@@ -78,14 +78,22 @@ TEST(ReportWriter, HtmlAndMarkdownShowTheMetricsTheyWereGiven)
   for (const char* file : {"report.html", "report.md"})
   {
     const std::string text = readText(dir + "/" + file);
-    // Table I of this run (metrics.json) and of the paper.
-    for (const char* value : {"123.45", "67.89", "1.2345", "250.5", "310.25", "9.125", "218.7",
-                              "283.4", "9.6", "29.6", "21.5"})
-      EXPECT_TRUE(contains(text, value)) << file << " lacks " << value;
-    // ATE and RPE, consistency (metrics and the innovations counted by the report: 11/12 =
-    // 91.667 %), smoother, detection figures.
-    for (const char* value : {"0.4321", "0.0456", "0.0099", "2.875", "91.667 %", "87.5 %",
-                              "final_cost", "3.25", "0.8125", "angle_rmse_deg", "jcbb_confidence"})
+    // Table I of this run (metrics.json: x 123.45 mm, y 67.89 mm, theta 1.2345 deg; odometry
+    // 250.5, 310.25, 9.125) at 0.1 mm and 0.01 deg (printf rounds the exact binary ties 310.25
+    // and 9.125 to even), and the paper's.
+    const bool markdown = file == std::string("report.md");
+    for (const std::string value : {"123.5", "67.9", "1.23", "250.5", "310.2", "9.12", "218.7",
+                                    "283.4", "9.6", "29.6", "21.5"})
+    {
+      // A whole table cell, so that "123.45" does not pass for "123.5".
+      const std::string cell = markdown ? "| " + value + " |" : "\">" + value + "</td>";
+      EXPECT_TRUE(contains(text, cell)) << file << " lacks " << cell;
+    }
+    // ATE 0.4321 m and 0.0456 m as millimetres, RPE 0.0099 m/m as 9.9 mm/m, consistency
+    // (metrics and the innovations counted by the report: 11/12 = 91.7 %, 7/8 = 87.5 %),
+    // smoother, detection figures (point precision 0.8125 = 81.2 %, a tie rounded to even).
+    for (const char* value : {"432.1 mm", "45.6 mm", "9.9 mm/m", "2.875", "91.7 %", "87.5 %",
+                              "final_cost", "3.25", "81.2 %", "angle_rmse_deg", "jcbb_confidence"})
       EXPECT_TRUE(contains(text, value)) << file << " lacks " << value;
     for (const char* figure : kFigures) EXPECT_TRUE(contains(text, figure)) << file;
     // The EKF against the smoother, and the maps pairing all 4 landmarks.
@@ -211,9 +219,10 @@ TEST(ReportWriter, FinalPoseErrorIsComputedFromTheFilesWhenMetricsLackIt)
     if (row[0] == "EKF-SLAM")
     {
       foundEkf = true;
-      EXPECT_EQ(row[1], "50");
-      EXPECT_EQ(row[2], "50");
-      EXPECT_EQ(row[3], "0.45837");
+      // 50 mm and 0.45837 deg, at the report's 0.1 mm and 0.01 deg.
+      EXPECT_EQ(row[1], "50.0");
+      EXPECT_EQ(row[2], "50.0");
+      EXPECT_EQ(row[3], "0.46");
       EXPECT_EQ(row[4], "ekf.tum vs ground_truth.tum");
     }
   EXPECT_TRUE(foundEkf);

@@ -1,8 +1,9 @@
 // Soak run (issue 11): a simulated ten-hour log of home_like (the 3 m x 2 m rectangle driven
 // 400 times, 360 000 steps at 10 Hz) through the detectors and the EKF-SLAM, as `sonarslam
-// slam` runs them. After every hour of log time it prints the resident memory, the open file
-// descriptors, the time per step over that hour, the map size and the records the run keeps
-// (trajectory, associations, innovations). Not a ctest test (it takes minutes):
+// slam` runs them: the records stream to their files (slam::RecordFiles, in a temporary
+// folder) as they are produced. After every hour of log time it prints the resident memory,
+// the open file descriptors, the time per step over that hour, the map size and the records
+// written (trajectory, associations, innovations). Not a ctest test (it takes minutes):
 //
 //     build/bin/soak_slam [HOURS] > soak.csv      (default 10)
 //
@@ -13,12 +14,15 @@
 #include <sonarslam/sim/simulate.h>
 #include <sonarslam/slam/odometry_noise_options.h>
 #include <sonarslam/slam/slam_options.h>
+#include <sonarslam/slam/record_files.h>
 #include <sonarslam/slam/slam_run.h>
 
 #include <dirent.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -66,7 +70,11 @@ int main(int argc, char** argv)
   std::cerr << "simulated " << steps.size() << " steps, resident " << residentMb() << " MB\n";
 
   detect::FeatureDetector detector{detect::DetectorOptions{}};
-  slam::SlamRun run(slam::SlamOptions{}, slam::OdometryNoiseOptions{}.model);
+  const auto folder = std::filesystem::temp_directory_path() / ("sonarslam_soak_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  const std::vector<Pose2> noTruth;  // as `sonarslam slam` on a log without truth: no nees.csv
+  slam::RecordFiles files(folder.string() + "/", noTruth, nullptr);
+  slam::SlamRun run(slam::SlamOptions{}, slam::OdometryNoiseOptions{}.model, files);
   std::printf("hour,steps,resident_mb,open_fds,ms_per_step,point_landmarks,line_landmarks,"
               "trajectory_records,association_records,innovation_records\n");
   const double startMb = residentMb();
@@ -83,9 +91,13 @@ int main(int argc, char** argv)
     for (const auto& landmark : run.map())
       (landmark.type == results::LandmarkType::Point ? points : lines)++;
     std::printf("%zu,%zu,%.1f,%d,%.4f,%zu,%zu,%zu,%zu,%zu\n", (k + 1) / 36000, k + 1,
-                residentMb(), openDescriptors(), ms, points, lines, run.trajectory().size(),
-                run.associations().size(), run.innovations().size());
+                residentMb(), openDescriptors(), ms, points, lines, files.ekf().size(),
+                files.associationRows(), files.innovationRows());
     std::fflush(stdout);
   }
+  files.commit();
+  std::filesystem::remove_all(folder);
+  files.commit();
+  std::filesystem::remove_all(folder);
   return 0;
 }

@@ -1,6 +1,7 @@
 // innovations.png: the EKF's innovations against their 2-sigma bounds, as the paper's Fig. 8b.
 
 #include "figures/figures.h"
+#include "quantity.h"
 #include "figures/panels.h"
 #include "plot/axes.h"
 #include "plot/legend.h"
@@ -22,19 +23,7 @@ struct Component
   std::string name;
 };
 
-std::string percent(double fraction)
-{
-  char text[16];
-  std::snprintf(text, sizeof text, "%.1f %%", 100.0 * fraction);
-  return text;
-}
-
-std::string scientific(double value)
-{
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3g", value);
-  return text;
-}
+std::string percent(double fraction) { return formatQuantity(fraction, Unit::Percent); }
 
 /// The innovation of one component and its two bounds (+2 sigma, -2 sigma) as series.
 std::vector<Series> componentSeries(const std::vector<results::Innovation>& rows, const Component& c,
@@ -105,7 +94,7 @@ FigureOutcome drawInnovationsFigure(const FigureContext& context)
     if (clipped.values)
       caption += " (" + std::to_string(clipped.values) +
                  " bound values beyond the plotted range are drawn on its edge; the largest is " +
-                 scientific(clipped.largestMagnitude) + ")";
+                 formatQuantity(clipped.largestMagnitude, Unit::Plain) + ")";
     caption += i + 1 < count ? "," : ".";
   }
   caption += " A consistent filter keeps about 95 % inside.";

@@ -1,0 +1,51 @@
+#pragma once
+/// A run's records streamed to their files as the filter produces them (`sonarslam slam`).
+
+#include <sonarslam/results/row_file.h>
+#include <sonarslam/slam/slam_run.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sonarslam::slam
+{
+/// The filter's records as they come: rows to ekf.tum (flushed line by line, for a follower),
+/// ekf_covariance.csv, associations.csv, innovations.csv and, with truth, nees.csv, each a
+/// temporary file renamed at commit() (destroyed without commit(), it leaves no file). Keeps
+/// only what the run's figures need: the EKF poses (for ATE and RPE), the NEES per step and
+/// the innovation counts; with `keep`, also hands every record on to it.
+class RecordFiles : public RecordSink
+{
+ public:
+  /// `dir` ends with '/'; `truth` is every step's true pose (empty: no truth, no nees.csv)
+  /// and must outlive this object.
+  RecordFiles(const std::string& dir, const std::vector<Pose2>& truth, RecordMemory* keep);
+
+  void record(const results::PoseEstimate& pose, const StepReport& report) override;
+
+  /// The step index nees.csv names for the k-th record (the rawlog's step numbering).
+  void setStepIndices(std::vector<std::size_t> indices) { stepIndices_ = std::move(indices); }
+
+  /// Renames every file onto its target.
+  void commit();
+
+  const std::vector<Pose2>& ekf() const { return ekf_; }
+  const std::vector<double>& nees() const { return neesValues_; }
+  std::size_t associationRows() const { return associationRows_; }
+  std::size_t innovationRows() const { return innovationRows_; }
+  /// As eval::fractionWithinBounds: the fraction of innovation components inside their bound.
+  double innovationsWithin() const;
+
+ private:
+  results::RowFile ekfTum_, covariance_, associations_, innovations_;
+  std::optional<results::RowFile> nees_;
+  const std::vector<Pose2>& truth_;
+  RecordMemory* keep_;
+  std::vector<std::size_t> stepIndices_;
+  std::vector<Pose2> ekf_;
+  std::vector<double> neesValues_;
+  std::size_t associationRows_ = 0, innovationRows_ = 0, innovationsInside_ = 0;
+};
+
+}  // namespace sonarslam::slam

@@ -1,0 +1,66 @@
+#include <sonarslam/eval/consistency.h>
+#include <sonarslam/results/slam_csv.h>
+#include <sonarslam/results/tum.h>
+#include <sonarslam/slam/record_files.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace sonarslam::slam
+{
+RecordFiles::RecordFiles(const std::string& dir, const std::vector<Pose2>& truth, RecordMemory* keep)
+    : ekfTum_(dir + "ekf.tum", true),
+      covariance_(dir + "ekf_covariance.csv"),
+      associations_(dir + "associations.csv"),
+      innovations_(dir + "innovations.csv"),
+      truth_(truth),
+      keep_(keep)
+{
+  covariance_.line(results::poseCovarianceHeader());
+  associations_.line(results::associationsHeader());
+  innovations_.line(results::innovationsHeader());
+  if (!truth_.empty())
+  {
+    nees_.emplace(dir + "nees.csv");
+    nees_->line("step,time,nees\n");
+  }
+}
+
+void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& report)
+{
+  ekfTum_.line(results::tumLine({pose.time, pose.pose}));
+  covariance_.line(results::poseCovarianceRow({pose.step, pose.time, pose.covariance}));
+  for (const auto& a : report.associations) associations_.line(results::associationRow(a));
+  for (const auto& i : report.innovations)
+  {
+    innovations_.line(results::innovationRow(i));
+    for (int k = 0; k < 2; ++k) innovationsInside_ += std::abs(i.innovation[k]) <= i.bound2Sigma[k];
+  }
+  associationRows_ += report.associations.size();
+  innovationRows_ += report.innovations.size();
+  if (nees_)
+  {
+    const std::size_t k = ekf_.size();
+    neesValues_.push_back(eval::poseNees(pose.pose, pose.covariance, truth_.at(k)));
+    std::ostringstream row;
+    row.precision(17);
+    row << (k < stepIndices_.size() ? stepIndices_[k] : k) << ',' << pose.time << ','
+        << neesValues_.back() << '\n';
+    nees_->line(row.str());
+  }
+  ekf_.push_back(pose.pose);
+  if (keep_) keep_->record(pose, report);
+}
+
+void RecordFiles::commit()
+{
+  for (results::RowFile* file : {&ekfTum_, &covariance_, &associations_, &innovations_}) file->commit();
+  if (nees_) nees_->commit();
+}
+
+double RecordFiles::innovationsWithin() const
+{
+  return innovationRows_ ? double(innovationsInside_) / double(2 * innovationRows_) : 0.0;
+}
+
+}  // namespace sonarslam::slam
