@@ -72,3 +72,38 @@ if [[ -f "$udacity/measurement.txt" ]]; then
          "| $(jq -r .landmarks.points "$m") / $(jq -r .landmarks.lines "$m") |"
   done
 fi
+
+# One seed says little on pioneer_office: the EKF's association decides much of the result, and
+# seed 11 (the committed log) happened to suit the configuration before the tuning below. The
+# medians over twenty seeds of the same scenario: seeds 1-10 were used to choose the settings of
+# config/pioneer_p3dx.ini, seeds 11-20 were not (the figures to trust).
+median() { jq -s "map($1) | sort | if length % 2 == 1 then .[length / 2 | floor] else (.[length / 2 - 1] + .[length / 2]) / 2 end"; }
+seeds_row() {  # seeds_row LABEL CONFIG RAWLOG_PREFIX FIRST LAST
+  local label=$1 config=$2 prefix=$3 folders=()
+  for seed in $(seq "$4" "$5"); do
+    "$sonarslam" run "$work/$prefix$seed.rawlog" --config "$config" --baseline \
+      --out "$work/seeds-$prefix-$(basename "$config" .ini)-$seed" > /dev/null 2>&1 ||
+      { echo "real_rings_table.sh: $label seed $seed failed" >&2; exit 1; }
+    folders+=("$work/seeds-$prefix-$(basename "$config" .ini)-$seed/metrics.json")
+  done
+  m() { cat "${folders[@]}" | median "$1" | jq -r ". * 1000 | round / 1000"; }
+  local worst
+  worst=$(cat "${folders[@]}" | jq -s 'map(.ate_rmse_m.ekf / .ate_rmse_m.odometry) | max * 100 | round / 100')
+  echo "| $label | $4-$5 | $(m .ate_rmse_m.odometry) | $(m .ate_rmse_m.ekf) | $(m .ate_rmse_m.mrpt_stock)" \
+       "| $(m .ate_rmse_m.smoother) | $(m .ate_rmse_m.smoother_oracle)" \
+       "| $(m '.ate_rmse_m.ekf / .ate_rmse_m.odometry') | $worst | $(m .walls.mapped) of 20 |"
+}
+for seed in $(seq 1 20); do
+  "$sonarslam" simulate --scenario "$repo/datasets/scenarios/pioneer_office.ini" --seed "$seed" \
+    --out "$work/office$seed.rawlog" >&2
+  [[ $seed -le 10 ]] && continue
+  "$sonarslam" simulate --scenario "$work/pioneer_office_no_repeats.ini" --seed "$seed" \
+    --out "$work/norepeats$seed.rawlog" >&2
+done
+echo
+echo "| pioneer_office, medians over seeds | seeds | odometry ATE [m] | EKF ATE [m] | stock ATE [m] | smoother ATE [m] | oracle ATE [m] | EKF / odometry | worst EKF / odometry | walls mapped |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
+seeds_row "pioneer_p3dx (tuning seeds)" "$p3dx" office 1 10
+seeds_row "pioneer_p3dx" "$p3dx" office 11 20
+seeds_row "pioneer_p3dx, repeats kept" "$work/keep.ini" office 11 20
+seeds_row "no repeats, pioneer_p3dx simultaneous" "$work/simultaneous.ini" norepeats 11 20
