@@ -6,6 +6,6 @@ sonarslam_add_stage(smooth
   SOURCES
     landmark.cpp whitening.cpp smoother_options.cpp
     association_csv.cpp landmark_map_json.cpp metrics_merge.cpp smoother.cpp
-    oracle_association.cpp run_input.cpp slam_folder.cpp
+    oracle_association.cpp run_input.cpp slam_folder.cpp odometry_calibration.cpp
   LINK sonarslam::core sonarslam::io sonarslam::sim sonarslam::slam Eigen3::Eigen mrpt::config nlohmann_json::nlohmann_json
   PRIVATE_LINK Ceres::ceres)

@@ -1,0 +1,140 @@
+// The odometry noise calibration: recovering a known noise model and turn scale error from
+// odometry generated with them, the maximum-likelihood property of the fit, and bad input.
+
+#include <sonarslam/core/angle.h>
+#include <sonarslam/smooth/odometry_calibration.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace sonarslam::smooth
+{
+namespace
+{
+/// A reference path of straight runs and turns in place (as the simulated robots drive), and
+/// odometry whose increments err by the model's sigmas and read every turn `turnScale` too
+/// large: the reference turns by dtheta (1 + turnScaleError) where the odometry says dtheta.
+struct NoisyOdometry
+{
+  std::vector<Pose2> reference, odometry;
+};
+
+NoisyOdometry simulate(const slam::OdometryNoiseModel& model, double turnScaleError,
+                       std::size_t steps, unsigned seed)
+{
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  NoisyOdometry out;
+  Pose2 reference(0, 0, 0), odometry(0, 0, 0);
+  out.reference.push_back(reference);
+  out.odometry.push_back(odometry);
+  for (std::size_t k = 0; k < steps; ++k)
+  {
+    // 40 steps of 4 cm, then 30 steps turning 3 degrees in place, then a short stop.
+    const std::size_t phase = k % 80;
+    double distance = 0, turn = 0;
+    if (phase < 40)
+      distance = 0.04;
+    else if (phase < 70)
+      turn = 3.0 * M_PI / 180;
+    const double sigmaXy = model.sigmaXy(distance), sigmaTheta = model.sigmaTheta(distance, turn);
+    const bool standing = distance == 0 && turn == 0;
+    const Pose2 read(distance, 0, turn);
+    const Pose2 actual(distance + (standing ? 0 : sigmaXy * normal(rng)),
+                       standing ? 0 : sigmaXy * normal(rng),
+                       turn * (1 + turnScaleError) + (standing ? 0 : sigmaTheta * normal(rng)));
+    odometry = compose(odometry, read);
+    reference = compose(reference, actual);
+    out.odometry.push_back(odometry);
+    out.reference.push_back(reference);
+  }
+  return out;
+}
+
+slam::OdometryNoiseModel truthModel()
+{
+  slam::OdometryNoiseModel model;
+  model.sigmaXyPerM = 0.008;
+  model.sigmaThetaPerRad = 0.02;
+  model.sigmaThetaPerM = 0.03;
+  model.sigmaXyMin = 2e-4;
+  model.sigmaThetaMin = 3e-4;
+  return model;
+}
+
+TEST(OdometryCalibration, RecoversTheModelAndTurnScaleTheOdometryWasMadeWith)
+{
+  // 40 000 increments: each sigma is estimated from ~15 000 or more samples, so its relative
+  // standard error is below 1 %; 5 % bounds are over five standard errors.
+  const auto model = truthModel();
+  const auto data = simulate(model, -0.012, 40000, 7);
+  const auto fit = calibrateOdometryNoise(data.odometry, data.reference, slam::OdometryNoiseModel{});
+  EXPECT_NEAR(fit.model.sigmaXyPerM, model.sigmaXyPerM, 0.05 * model.sigmaXyPerM);
+  EXPECT_NEAR(fit.model.sigmaThetaPerRad, model.sigmaThetaPerRad, 0.05 * model.sigmaThetaPerRad);
+  EXPECT_NEAR(fit.model.sigmaThetaPerM, model.sigmaThetaPerM, 0.05 * model.sigmaThetaPerM);
+  // The turn-in-place steps' position errors are all floor: sigma_xy_min is estimable.
+  EXPECT_NEAR(fit.model.sigmaXyMin, model.sigmaXyMin, 0.05 * model.sigmaXyMin);
+  // Turn scale: 15 000 turn steps of 0.052 rad with sigma 1e-3 rad: standard error ~2e-4.
+  EXPECT_NEAR(fit.turnScaleError, -0.012, 1e-3);
+  EXPECT_TRUE(fit.turnsEstimated);
+  // 1/8 of the steps stand still and are left out.
+  EXPECT_EQ(fit.increments, 35000u);
+  EXPECT_NEAR(fit.distanceM, 20000 * 0.04, 1e-6);
+}
+
+TEST(OdometryCalibration, TheFittedModelExplainsTheErrorsWithThreeDegreesOfFreedom)
+{
+  // At the maximum of the likelihood over a sigma's scale, the mean normalised squared error
+  // of the components it scales is exactly their count: 3 per increment in all (two position
+  // components, one heading). The prior, four times too small, gives about 16 times that.
+  const auto model = truthModel();
+  const auto data = simulate(model, 0.0, 8000, 3);
+  slam::OdometryNoiseModel prior = model;
+  prior.sigmaXyPerM /= 4;
+  prior.sigmaThetaPerRad /= 4;
+  prior.sigmaThetaPerM /= 4;
+  prior.sigmaXyMin /= 4;
+  prior.sigmaThetaMin /= 4;
+  const auto fit = calibrateOdometryNoise(data.odometry, data.reference, prior);
+  EXPECT_NEAR(fit.normalisedErrorFitted, 3.0, 0.03);
+  EXPECT_NEAR(fit.normalisedErrorPrior, 48.0, 48.0 * 0.1);
+}
+
+TEST(OdometryCalibration, ALogWithoutTurnsKeepsThePriorsTurnTerms)
+{
+  // A straight run says nothing about sigma_theta_per_rad or the turn scale.
+  const auto model = truthModel();
+  const auto data = simulate(model, 0.0, 40, 5);  // the first 40 steps: straight only
+  slam::OdometryNoiseModel prior;
+  const auto fit = calibrateOdometryNoise(data.odometry, data.reference, prior);
+  EXPECT_FALSE(fit.turnsEstimated);
+  EXPECT_DOUBLE_EQ(fit.model.sigmaThetaPerRad, prior.sigmaThetaPerRad);
+  EXPECT_DOUBLE_EQ(fit.turnScaleError, 0.0);
+}
+
+TEST(OdometryCalibration, MismatchedOrDegenerateInputIsRefusedWithTheReason)
+{
+  const auto data = simulate(truthModel(), 0.0, 400, 1);
+  auto shorter = data.reference;
+  shorter.pop_back();
+  try
+  {
+    calibrateOdometryNoise(data.odometry, shorter, {});
+    FAIL() << "different lengths accepted";
+  }
+  catch (const CalibrationError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("same steps"), std::string::npos) << e.what();
+  }
+  // The odometry as its own reference: nothing to fit (the likelihood has no maximum).
+  EXPECT_THROW(calibrateOdometryNoise(data.odometry, data.odometry, {}), CalibrationError);
+  // Less than a metre of travel.
+  const std::vector<Pose2> few(data.odometry.begin(), data.odometry.begin() + 22);
+  const std::vector<Pose2> fewReference(data.reference.begin(), data.reference.begin() + 22);
+  EXPECT_THROW(calibrateOdometryNoise(few, fewReference, {}), CalibrationError);
+}
+
+}  // namespace
+}  // namespace sonarslam::smooth
