@@ -13,7 +13,8 @@ TbfPointDetector::TbfPointDetector(const TbfOptions& tbf,
                                    const WallRejectionOptions& wallRejection)
     : tbf_(tbf),
       wallRejection_(wallRejection),
-      window_(static_cast<std::size_t>(tbf.windowSize), tbf.windowUpdate, tbf.minDisplacement)
+      window_(static_cast<std::size_t>(tbf.windowSize), tbf.windowUpdate, tbf.minDisplacement),
+      crossingTest_(tbf.stableIntersections ? std::optional<double>(tbf.thetaT) : std::nullopt)
 {
 }
 
@@ -47,16 +48,22 @@ std::vector<bool> TbfPointDetector::wallReadings(const SonarScan& scan) const
   return onWall;
 }
 
-std::optional<PointFeature> TbfPointDetector::featureFromReading(const SonarArc& current,
-                                                                 std::size_t sensorIndex) const
+std::optional<PointFeature> TbfPointDetector::featureFromReading(const WindowArc& reading)
 {
-  std::vector<Point2> points;
-  std::vector<const SonarArc*> partners;
+  const SonarArc& current = reading.arc;
+  std::vector<Point2>& points = points_;
+  std::vector<const SonarArc*>& partners = partners_;
+  points.clear();
+  partners.clear();
+  // The crossings intersectArcs() gives that are sharper than theta_t (with improvement 1),
+  // found without trigonometry for most pairs (ArcCrossingTest).
   window_.forEachArc([&](const WindowArc& past) {
-    for (const ArcIntersection& crossing : intersectArcs(current, past.arc))
+    Point2 crossings[2];
+    const int n =
+        crossingTest_.crossings(current, reading.bounds, past.arc, past.bounds, crossings);
+    for (int k = 0; k < n; ++k)
     {
-      if (tbf_.stableIntersections && !(crossing.angle > tbf_.thetaT)) continue;
-      points.push_back(crossing.point);
+      points.push_back(crossings[k]);
       partners.push_back(&past.arc);
     }
   });
@@ -80,7 +87,7 @@ std::optional<PointFeature> TbfPointDetector::featureFromReading(const SonarArc&
   feature.position = estimate.position;  // odometry frame for now
   feature.covariance = estimate.covariance;
   feature.supportingIntersections = cluster.size();
-  feature.sensorIndex = sensorIndex;
+  feature.sensorIndex = reading.sensor;
   return feature;
 }
 
@@ -115,12 +122,13 @@ std::vector<PointFeature> TbfPointDetector::process(const Pose2& odometry, const
     entry.robotPose = reading.robot;
     entry.arc = makeArc(reading.robot, *scan.ring, reading.sensor, reading.range);
     entry.arc.halfAperture = 0.5 * tbf_.arcAperture.value_or(scan.ring->aperture());
+    entry.bounds = ArcBounds::of(entry.arc);
     arcs.push_back(entry);
   }
   std::vector<PointFeature> found;  // odometry frame
   for (const WindowArc& current : arcs)
   {
-    auto feature = featureFromReading(current.arc, current.sensor);
+    auto feature = featureFromReading(current);
     if (!feature) continue;
     // Several beams may find one reflector: keep the best supported of nearby features.
     auto near = std::find_if(found.begin(), found.end(), [&](const PointFeature& other) {

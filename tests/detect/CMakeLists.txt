@@ -18,7 +18,7 @@ endif()
 # Scenario-level figures (committed rawlogs) and the kf-slam check need io, sim and scoring.
 if(TARGET sonarslam_sim AND TARGET sonarslam_eval AND TARGET sonarslam_io)
   sonarslam_add_test(detect_scenario_tests
-    SOURCES scenario_figures_test.cpp kf_slam_interop_test.cpp
+    SOURCES scenario_figures_test.cpp kf_slam_interop_test.cpp tbf_crossing_equivalence_test.cpp
     LINK sonarslam::detect sonarslam::sim sonarslam::eval sonarslam::io mrpt::config)
 endif()
 
@@ -28,4 +28,13 @@ if(TARGET sonarslam_sim AND TARGET sonarslam_eval AND TARGET sonarslam_io)
     SOURCES detect_command_test.cpp
     LINK sonarslam::detect sonarslam::sim sonarslam::eval sonarslam::io nlohmann_json::nlohmann_json)
   add_dependencies(detect_command_tests sonarslam)
+endif()
+
+# The whole pipeline per step on home_like: decode only, + detect, + EKF (Google Benchmark, not
+# a ctest; issue 9's goal decode + detect + EKF <= 3x decode-only).
+if(TARGET sonarslam_io AND TARGET sonarslam_slam)
+  add_executable(bench_pipeline bench_pipeline.cpp)
+  target_link_libraries(bench_pipeline PRIVATE sonarslam::detect sonarslam::io sonarslam::slam
+                        mrpt::config benchmark::benchmark)
+  target_compile_definitions(bench_pipeline PRIVATE SONARSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -4,6 +4,7 @@
 #include <sonarslam/core/pose.h>
 #include <sonarslam/core/sonar_arc.h>
 
+#include <optional>
 #include <vector>
 
 namespace sonarslam::detect
@@ -30,5 +31,52 @@ struct ArcIntersection
 /// The crossings of two arcs: the circle intersections that lie inside both arcs' angular
 /// extents (bearing from each centre within its half aperture of its axis).
 std::vector<ArcIntersection> intersectArcs(const SonarArc& a, const SonarArc& b);
+
+/// What the fast crossing test (ArcCrossingTest) needs of an arc, worked out once per arc
+/// rather than once per pair: the beam axis as a unit vector, the cosine of the half aperture
+/// and an axis-aligned box that holds the whole arc, widened by a margin (1 um + 1e-9 of the
+/// coordinates) far above the rounding error of any computed crossing point.
+struct ArcBounds
+{
+  /// False when not worked out (default-constructed) or when the arc is degenerate (half
+  /// aperture outside [0, pi], a negative or non-finite radius or centre): the test then
+  /// decides every crossing of the arc the exact way.
+  bool valid = false;
+  double axisX = 0, axisY = 0;  ///< cos and sin of the beam axis.
+  double cosHalfAperture = 0;
+  double minX = 0, minY = 0, maxX = 0, maxY = 0;  ///< The widened box around the arc.
+
+  static ArcBounds of(const SonarArc& arc);
+};
+
+/// The crossings TBF keeps from a pair of arcs, without trigonometry for most pairs, with
+/// results identical bit for bit to intersectArcs() followed by the stable-intersection filter
+/// (angle > minAngle):
+/// - pairs whose boxes (ArcBounds) do not overlap, or whose circles are clearly disjoint or
+///   nested (centre distance against r1 + r2 and |r1 - r2|, squared), are rejected at once;
+/// - the others get their circle crossings from the very code intersectCircles() runs, so the
+///   points are the same numbers;
+/// - a point is inside an arc's extent when its radius vector's projection on the axis unit
+///   vector exceeds cos(half aperture) times its length, and the intersection angle passes
+///   when the cosine between the radii is below cos(minAngle); only when either comparison
+///   is within 1e-9 (relative) of its boundary, where rounding could decide it, is it
+///   redone the exact way (atan2 and the angle wrap; acos).
+class ArcCrossingTest
+{
+ public:
+  /// `minAngle` (radians): keep only crossings with theta_int > minAngle, as TBF's improvement
+  /// 1 does; none keeps every crossing inside both extents.
+  explicit ArcCrossingTest(std::optional<double> minAngle = std::nullopt);
+
+  /// Writes to `out` the crossing points of `a` and `b` that intersectArcs(a, b) returns and
+  /// the angle filter keeps, in intersectArcs' order; returns how many (0, 1 or 2).
+  int crossings(const SonarArc& a, const ArcBounds& boundsA, const SonarArc& b,
+                const ArcBounds& boundsB, Point2 (&out)[2]) const;
+
+ private:
+  std::optional<double> minAngle_;
+  bool fastAngle_ = false;  ///< minAngle in [0, pi/2], where its cosine decides.
+  double cosMinAngle_ = 0;
+};
 
 }  // namespace sonarslam::detect

@@ -3,6 +3,7 @@
 
 #include <sonarslam/core/pose.h>
 #include <sonarslam/core/sonar_arc.h>
+#include <sonarslam/detect/arc_intersection.h>
 
 #include <cstddef>
 #include <deque>
@@ -32,6 +33,10 @@ struct WindowArc
   std::size_t sensor = 0;  ///< Ring index of its transducer.
   Pose2 robotPose;         ///< Odometry pose of the robot when the reading was taken.
   SonarArc arc;            ///< Centred on the transducer at that time.
+  /// ArcBounds::of(arc), worked out once when the arc is made (TbfPointDetector does), so that
+  /// intersecting it with every new reading needs no trigonometry; left default, the crossing
+  /// test decides this arc's crossings the exact way.
+  ArcBounds bounds;
 };
 
 /// A window of past arcs in `capacity` slots, with one of the two update rules.

@@ -4,6 +4,7 @@
 
 #include <sonarslam/core/sonar_readings.h>
 #include <sonarslam/core/sonar_scan.h>
+#include <sonarslam/detect/arc_intersection.h>
 #include <sonarslam/detect/arc_window.h>
 #include <sonarslam/detect/features.h>
 #include <sonarslam/detect/tbf_options.h>
@@ -49,12 +50,15 @@ class TbfPointDetector
 
  private:
   std::vector<bool> wallReadings(const SonarScan& scan) const;
-  std::optional<PointFeature> featureFromReading(const SonarArc& current,
-                                                 std::size_t sensorIndex) const;
+  std::optional<PointFeature> featureFromReading(const WindowArc& current);
 
   TbfOptions tbf_;
   WallRejectionOptions wallRejection_;
   SlidingArcWindow window_;
+  ArcCrossingTest crossingTest_;  ///< With theta_t when improvement 1 is on.
+  // featureFromReading's crossings and their window arcs, kept to spare allocations.
+  std::vector<Point2> points_;
+  std::vector<const SonarArc*> partners_;
 };
 
 /// Expresses a world-frame (odometry-frame) position and covariance in the robot frame of
