@@ -4,7 +4,6 @@
 
 #include <mrpt/config/CConfigFileBase.h>
 
-#include <boost/math/distributions/chi_squared.hpp>
 #include <algorithm>
 #include <cmath>
 
@@ -31,13 +30,13 @@ LineFitMethod fitNamed(const std::string& name)
 }
 
 /// Whether the fit's readings are compatible with the perpendicular-echo model.
-bool residualsAcceptable(const FittedLine& fitted, const LineDetectorOptions& options)
+bool residualsAcceptable(const FittedLine& fitted, const LineDetectorOptions& options,
+                         const ChiSquareQuantiles& quantiles)
 {
   if (options.fit == LineFitMethod::Centerline || options.residualChi2Probability >= 1.0 ||
       fitted.residualDof < 1)
     return true;
-  const boost::math::chi_squared_distribution<double> chiSquare(fitted.residualDof);
-  return fitted.residualChiSquare <= boost::math::quantile(chiSquare, options.residualChi2Probability);
+  return fitted.residualChiSquare <= quantiles(fitted.residualDof);
 }
 }  // namespace
 
@@ -75,7 +74,10 @@ void LineDetectorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config
   config.write(section, "residual_chi2_probability", residualChi2Probability);
 }
 
-LineDetector::LineDetector(const LineDetectorOptions& options) : options_(options) {}
+LineDetector::LineDetector(const LineDetectorOptions& options)
+    : options_(options), residualQuantiles_(options.residualChi2Probability)
+{
+}
 
 std::optional<double> LineDetector::normalTolerance(const SonarRing& ring,
                                                     const SonarRing::Triplet& triplet) const
@@ -126,7 +128,7 @@ std::optional<LineFeature> LineDetector::fitTriplet(const SonarRing& ring,
       break;
     case LineFitMethod::Hybrid: fitted = fitLineHybrid(axisPoints, centres, radii, sigmas); break;
   }
-  if (!fitted || !residualsAcceptable(*fitted, options_)) return std::nullopt;
+  if (!fitted || !residualsAcceptable(*fitted, options_, residualQuantiles_)) return std::nullopt;
   if (std::abs(angleDifference(fitted->alpha, middle.phi)) > *tolerance) return std::nullopt;
   const Point2 middleCentre{middle.x, middle.y};
   const double halfAperture = 0.5 * options_.beamAperture.value_or(ring.aperture());

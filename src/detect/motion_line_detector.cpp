@@ -4,7 +4,6 @@
 
 #include <mrpt/config/CConfigFileBase.h>
 
-#include <boost/math/distributions/chi_squared.hpp>
 #include <cmath>
 
 namespace sonarslam::detect
@@ -47,7 +46,7 @@ void MotionLineOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config,
 }
 
 MotionLineDetector::MotionLineDetector(const MotionLineOptions& options, double wallLobe)
-    : options_(options), wallLobe_(wallLobe)
+    : options_(options), residualQuantiles_(options.residualChi2Probability), wallLobe_(wallLobe)
 {
 }
 
@@ -82,9 +81,7 @@ std::optional<LineFeature> MotionLineDetector::fitRun(const Pose2& odometry,
   if (!fitted || !(std::sqrt(fitted->covariance(1, 1)) <= options_.maxAlphaStd)) return std::nullopt;
   if (options_.residualChi2Probability < 1.0 && fitted->residualDof >= 1)
   {
-    const boost::math::chi_squared_distribution<double> chiSquare(fitted->residualDof);
-    if (fitted->residualChiSquare > boost::math::quantile(chiSquare, options_.residualChi2Probability))
-      return std::nullopt;
+    if (fitted->residualChiSquare > residualQuantiles_(fitted->residualDof)) return std::nullopt;
   }
   // Every reading must have heard the wall inside its lobe, from the wall's near side.
   const double c = std::cos(fitted->alpha), s = std::sin(fitted->alpha);

@@ -37,4 +37,8 @@ if(TARGET sonarslam_io AND TARGET sonarslam_slam)
   target_link_libraries(bench_pipeline PRIVATE sonarslam::detect sonarslam::io sonarslam::slam
                         mrpt::config benchmark::benchmark)
   target_compile_definitions(bench_pipeline PRIVATE SONARSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The process-level reference: a program that only decodes a rawlog (time it with
+  # /usr/bin/time against `sonarslam slam`; goal <= 2x).
+  add_executable(decode_only decode_only.cpp)
+  target_link_libraries(decode_only PRIVATE sonarslam::io)
 endif()

@@ -1,6 +1,7 @@
 // The line fits and the line detector on a hand-built three-sonar wall with exact ranges.
 #include <gtest/gtest.h>
 #include <sonarslam/core/angle.h>
+#include <sonarslam/detect/chi_square_quantiles.h>
 #include <sonarslam/detect/line_detector.h>
 #include <sonarslam/detect/line_fit.h>
 
@@ -229,4 +230,17 @@ TEST(DetectLineDetector, RejectsTripletsThatNoWallExplains)
   options.residualChi2Probability = 0.99;
   scan.ranges[*ring->indexOfId(15)] = scan.ranges[*ring->indexOfId(1)] = 1.80 + 0.2 * (1 - std::cos(kSide));
   EXPECT_EQ(LineDetector(options).detect(scan).size(), 1u);
+}
+
+TEST(DetectChiSquareQuantiles, TabulatedValuesAreTheDistributionsQuantiles)
+{
+  // Two degrees of freedom: the chi-square is exponential with mean 2, its p-quantile
+  // -2 ln(1 - p); one degree: the square of the normal's (1 + p) / 2 quantile, 2.5758^2.
+  const ChiSquareQuantiles q(0.99, 4);
+  EXPECT_NEAR(q(2), -2.0 * std::log(0.01), 1e-9);
+  EXPECT_NEAR(q(1), 6.634896601021214, 1e-9);
+  // Beyond the table the same function answers: 10 dof at 0.99 is 23.209 (tables).
+  EXPECT_NEAR(q(10), 23.20925116, 1e-6);
+  EXPECT_DOUBLE_EQ(ChiSquareQuantiles(0.99, 16)(10), q(10));
+  EXPECT_DOUBLE_EQ(q.probability(), 0.99);
 }

@@ -4,6 +4,7 @@
 #include <sonarslam/core/angle.h>
 #include <sonarslam/core/sonar_readings.h>
 #include <sonarslam/core/sonar_scan.h>
+#include <sonarslam/detect/chi_square_quantiles.h>
 #include <sonarslam/detect/features.h>
 #include <sonarslam/detect/triplet_classifier.h>
 
@@ -102,6 +103,7 @@ class LineDetector
                                         const Pose2 transducers[3]) const;
 
   LineDetectorOptions options_;
+  ChiSquareQuantiles residualQuantiles_;  ///< At options_.residualChi2Probability.
 };
 
 }  // namespace sonarslam::detect

@@ -15,6 +15,7 @@
 #include <sonarslam/core/angle.h>
 #include <sonarslam/core/pose.h>
 #include <sonarslam/core/sonar_readings.h>
+#include <sonarslam/detect/chi_square_quantiles.h>
 #include <sonarslam/detect/features.h>
 
 #include <mrpt/config/CLoadableOptions.h>
@@ -102,6 +103,7 @@ class MotionLineDetector
                                     const std::vector<SonarReading>& run) const;
 
   MotionLineOptions options_;
+  ChiSquareQuantiles residualQuantiles_;  ///< At options_.residualChi2Probability.
   double wallLobe_;
   std::vector<std::vector<SonarReading>> runs_;  ///< By ring index.
   std::vector<bool> runOnWall_;                  ///< By ring index: the run passed the footprint.
