@@ -56,6 +56,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
 
 # sonarslam_add_stage(<stage> SOURCES ... LINK ...)
 # Builds the library target sonarslam_<stage> (alias sonarslam::<stage>) whose public
@@ -88,7 +89,7 @@ include(GoogleTest)
 enable_testing()
 
 # Stages in dependency order; each has src/<stage> and usually tests/<stage>.
-set(SONARSLAM_STAGES core io sim detect slam smooth eval report)
+set(SONARSLAM_STAGES core io sim detect slam smooth eval report batch)
 foreach(stage IN LISTS SONARSLAM_STAGES)
   if(EXISTS "${PROJECT_SOURCE_DIR}/src/${stage}/CMakeLists.txt")
     add_subdirectory(src/${stage})

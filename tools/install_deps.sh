@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libceres-dev libopencv-dev libboost-dev zlib1g-dev
   libcli11-dev nlohmann-json3-dev jq   # jq: the table scripts read metrics with it
   libgtest-dev libgmock-dev libbenchmark-dev
+  parallel                         # GNU parallel: batch shards locally and across hosts (tests, README)
 )
 
 missing=()
