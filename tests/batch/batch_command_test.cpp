@@ -215,6 +215,7 @@ TEST(BatchCommand, ThreeShardsThroughGnuParallelMergeToTheSingleBatch)
   ASSERT_EQ(merge.exitCode, 0) << merge.output;
   EXPECT_EQ(withoutTiming(readFile(out + "/merged/batch.csv")),
             withoutTiming(readFile(out + "/single/batch.csv")));
+  EXPECT_FALSE(fs::is_empty(out + "/merged/configs"));  // the INIs batch.json names
   // A shard of another job list (one log only) is refused, naming both records.
   const auto other =
       runSonarslam("batch " + logs + "/t1.rawlog --out " + out + "/other --shard 1/3");
@@ -225,6 +226,32 @@ TEST(BatchCommand, ThreeShardsThroughGnuParallelMergeToTheSingleBatch)
   EXPECT_NE(mixed.output.find("different job lists"), std::string::npos) << mixed.output;
   EXPECT_NE(mixed.output.find("other/shard-1-of-3.json"), std::string::npos) << mixed.output;
   EXPECT_NE(mixed.output.find("shard0/shard-0-of-3.json"), std::string::npos) << mixed.output;
+}
+
+TEST(BatchCommand, SlurmArrayTasksShareOneFolderAndMerge)
+{
+  // What Slurm does for `sbatch --array=0-2 tools/slurm_batch.sh OUT LOGS`: three tasks with
+  // their array variables (run here one after the other), then the merge of that one folder.
+  const auto logs = tinyLogs(6);
+  const auto out = freshFolder("batch_slurm");
+  for (int task = 0; task < 3; ++task)
+  {
+    const auto result = runShell(
+        "SLURM_ARRAY_TASK_ID=" + std::to_string(task) +
+        " SLURM_ARRAY_TASK_COUNT=3 SLURM_ARRAY_TASK_MIN=0 SLURM_ARRAY_TASK_MAX=2 SONARSLAM=" +
+        SONARSLAM_BINARY_DIR + "/bin/sonarslam " + sourcePath("tools/slurm_batch.sh") + " " +
+        out + "/batch" + logsOf(logs, 3));
+    ASSERT_EQ(result.exitCode, 0) << result.output;
+  }
+  const auto merge = runSonarslam("batch-merge " + out + "/batch --out " + out + "/batch");
+  ASSERT_EQ(merge.exitCode, 0) << merge.output;
+  const auto csv = readFile(out + "/batch/batch.csv");
+  EXPECT_EQ(countOf(csv, ",ok,,60,"), 3u) << csv;  // one job per shard, each once
+  const auto gap = runShell("SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=2 SLURM_ARRAY_TASK_MIN=1 "
+                            "SLURM_ARRAY_TASK_MAX=2 " + sourcePath("tools/slurm_batch.sh") + " " +
+                            out + "/gap" + logsOf(logs, 1));
+  EXPECT_EQ(gap.exitCode, 2) << gap.output;
+  EXPECT_NE(gap.output.find("without gaps"), std::string::npos) << gap.output;
 }
 
 TEST(BatchCommand, SweepRunsEveryConfigurationOnEveryLogAndRanksThem)

@@ -5,12 +5,27 @@
 
 #include <sonarslam/batch/aggregate.h>
 
+#include <sonarslam/core/atomic_file.h>
+
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace sonarslam::cli
 {
 namespace
 {
+namespace fs = std::filesystem;
+
+std::string readText(const fs::path& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 struct MergeArguments
 {
   std::vector<std::string> folders;
@@ -20,6 +35,7 @@ struct MergeArguments
 void run(const MergeArguments& args)
 {
   batch::Aggregate merged;
+  std::error_code error;
   try
   {
     if (!args.rankBy.empty() && !batch::isMetricColumn(args.rankBy))
@@ -31,6 +47,17 @@ void run(const MergeArguments& args)
     throw UsageError(std::string("batch-merge: ") + e.what());
   }
   if (!args.rankBy.empty()) merged.rankBy = args.rankBy;
+  // The configurations' INI files beside the aggregate (batch.json names them configs/<id>.ini).
+  const fs::path configs = fs::path(args.out) / "configs";
+  for (const auto& folder : args.folders)
+    if (fs::is_directory(fs::path(folder) / "configs") &&
+        !fs::equivalent(fs::path(folder) / "configs", configs.parent_path() / "configs", error))
+      for (const auto& file : fs::directory_iterator(fs::path(folder) / "configs"))
+      {
+        fs::create_directories(configs);
+        const auto target = configs / file.path().filename();
+        if (!fs::exists(target)) writeTextFileAtomically(target.string(), readText(file.path()));
+      }
   batch::writeAggregate(merged, args.out);
   std::size_t failed = 0;
   for (const auto& row : merged.rows) failed += row.status == "failed";
