@@ -311,14 +311,12 @@ TEST(BatchCommand, BadInputIsRefusedBeforeAnyJobStarts)
 {
   const auto logs = tinyLogs(6);
   const auto out = freshFolder("batch_bad");
-  fs::create_directories(out + "/empty");
   std::ofstream(out + "/list.txt") << logs << "/t1.rawlog\n# a comment\nnothing_here.rawlog\n";
+  // (The library tests check every other case: an empty folder, an unknown key, ...)
   const std::string target = " --out " + out + "/batch";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"batch /nonexistent/x.rawlog" + target, "/nonexistent/x.rawlog does not exist"},
-      {"batch " + out + "/empty" + target, "holds no *.rawlog"},
       {"batch @" + out + "/list.txt" + target, "list.txt:3: 'nothing_here.rawlog' does not exist"},
-      {"batch " + logs + " --sweep tbf.no_such_key=1" + target, "unknown key"},
       {"batch " + logs + " --sweep tbf.theta_t_deg=10,95" + target, "tbf.theta_t_deg=95"},
       {"batch " + logs + " --shard 3/3" + target, "--shard 3/3"},
       {"batch " + logs + " --rank-by ate" + target, "--rank-by ate"},

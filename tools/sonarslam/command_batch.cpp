@@ -147,7 +147,11 @@ void run(const BatchArguments& args)
     configurations = batch::makeConfigurations(args.config, axes);
     std::vector<std::string> configPaths;
     const fs::path configs = fs::path(args.out) / "configs";
-    fs::create_directories(configs);
+    std::error_code error;
+    fs::create_directories(configs, error);
+    if (error)
+      throw batch::BatchInputError("--out " + args.out + ": cannot create the batch folder (" +
+                                   error.message() + ")");
     for (const auto& c : configurations)
     {
       const auto path = configs / (c.id + ".ini");
@@ -179,6 +183,12 @@ void run(const BatchArguments& args)
   options.force = args.force;
   options.mrptBaseline = args.baseline;
   options.onProgress = showProgress;
+  if (::isatty(STDERR_FILENO) && !mine.empty())
+  {
+    batch::BatchProgress start;
+    start.total = mine.size();
+    showProgress(start);
+  }
   std::vector<batch::JobOutcome> outcomes;
   {
     const QuietStdout quiet;
