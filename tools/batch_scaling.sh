@@ -2,14 +2,17 @@
 # Measures `sonarslam batch` on simulated logs: wall time with --jobs 1 and --jobs 2 (the
 # speed-up), and peak memory (/usr/bin/time -v, maximum resident set size) against --jobs and
 # against the number of logs.
-#   tools/batch_scaling.sh [BUILD_DIR] [LOGS] [SCENARIO]
-# defaults: build, 20 logs, datasets/scenarios/poles.ini (565 steps each; seeds 1..LOGS).
+#   tools/batch_scaling.sh [BUILD_DIR] [LOGS] [SCENARIO] [REPEATS]
+# defaults: build, 20 logs, datasets/scenarios/poles.ini (565 steps each; seeds 1..LOGS), 1.
+# With REPEATS > 1 the three batches run that many times, interleaved, and the shortest wall
+# time of each is kept (the least disturbed by other work on the machine).
 # Every batch runs with --force (no job is skipped) into a scratch folder under /tmp.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${1:-build}"
 logs="${2:-20}"
 scenario="${3:-datasets/scenarios/poles.ini}"
+repeats="${4:-1}"
 sonarslam="$build/bin/sonarslam"
 work="$(mktemp -d /tmp/sonarslam_batch_scaling.XXXXXX)"
 trap 'rm -rf "$work"' EXIT
@@ -32,9 +35,15 @@ measure() {
 }
 
 echo "scenario $scenario, $logs logs, $(nproc) cores; load before: $(cut -d' ' -f1-3 /proc/loadavg)"
+w1=1e9 w2=1e9 wh=1e9
+for r in $(seq 1 "$repeats"); do
+  read -r _ w m1 < <(measure jobs1 "$work/logs" 1); w1=$(awk -v a="$w1" -v b="$w" 'BEGIN { print (b < a) ? b : a }')
+  read -r _ w m2 < <(measure jobs2 "$work/logs" 2); w2=$(awk -v a="$w2" -v b="$w" 'BEGIN { print (b < a) ? b : a }')
+  read -r _ w mh < <(measure half2 "$work/half" 2); wh=$(awk -v a="$wh" -v b="$w" 'BEGIN { print (b < a) ? b : a }')
+done
 printf '%-18s %8s %8s\n' run wall_s peak_MB
-read -r _ w1 m1 < <(measure jobs1 "$work/logs" 1); printf '%-18s %8s %8s\n' "$logs logs, --jobs 1" "$w1" "$m1"
-read -r _ w2 m2 < <(measure jobs2 "$work/logs" 2); printf '%-18s %8s %8s\n' "$logs logs, --jobs 2" "$w2" "$m2"
-read -r _ wh mh < <(measure half2 "$work/half" 2); printf '%-18s %8s %8s\n' "$((logs / 2)) logs, --jobs 2" "$wh" "$mh"
+printf '%-18s %8s %8s\n' "$logs logs, --jobs 1" "$w1" "$m1"
+printf '%-18s %8s %8s\n' "$logs logs, --jobs 2" "$w2" "$m2"
+printf '%-18s %8s %8s\n' "$((logs / 2)) logs, --jobs 2" "$wh" "$mh"
 echo "speed-up --jobs 2 / --jobs 1: $(awk -v a="$w1" -v b="$w2" 'BEGIN { printf "%.2f", a / b }')x;" \
      "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
