@@ -30,11 +30,11 @@ std::string trimmed(const std::string& text)
   return text.substr(first, text.find_last_not_of(" \t") - first + 1);
 }
 
-/// Every options struct the pipeline (detect, slam, smooth) reads, loaded from one INI.
+/// Every options struct the pipeline (detect, slam, smooth) reads, each with its INI section:
+/// the sections of detect::DetectorOptions::fromConfig, then those slam and smooth read.
 struct AllOptions
 {
-  detect::DetectorOptions detectors;  // ring_timing, input, tbf, wall_rejection, line_detector,
-                                      // motion_lines
+  detect::DetectorOptions detectors;
   eval::DetectionScoringOptions scoring;
   slam::SlamOptions slam;
   slam::OdometryNoiseOptions odometryNoise;
@@ -42,26 +42,20 @@ struct AllOptions
   smooth::SmootherOptions smoother;
   smooth::OracleOptions oracle;
 
-  void load(const mrpt::config::CConfigFileBase& ini)
+  std::vector<std::pair<std::string, mrpt::config::CLoadableOptions*>> sections()
   {
-    detectors = detect::DetectorOptions::fromConfig(ini);
-    scoring.loadFromConfigFile(ini, "detection_scoring");
-    slam.loadFromConfigFile(ini, "slam");
-    odometryNoise.loadFromConfigFile(ini, "odometry_noise");
-    mrptBaseline.loadFromConfigFile(ini, "slam_mrpt_baseline");
-    smoother.loadFromConfigFile(ini, "smoother");
-    oracle.loadFromConfigFile(ini, "smoother_oracle");
-  }
-
-  void save(mrpt::config::CConfigFileBase& ini) const
-  {
-    detectors.saveTo(ini);
-    scoring.saveToConfigFile(ini, "detection_scoring");
-    slam.saveToConfigFile(ini, "slam");
-    odometryNoise.saveToConfigFile(ini, "odometry_noise");
-    mrptBaseline.saveToConfigFile(ini, "slam_mrpt_baseline");
-    smoother.saveToConfigFile(ini, "smoother");
-    oracle.saveToConfigFile(ini, "smoother_oracle");
+    return {{"ring_timing", &detectors.ringTiming},
+            {"input", &detectors.input},
+            {"tbf", &detectors.tbf},
+            {"wall_rejection", &detectors.wallRejection},
+            {"line_detector", &detectors.line},
+            {"motion_lines", &detectors.motionLines},
+            {"detection_scoring", &scoring},
+            {"slam", &slam},
+            {"odometry_noise", &odometryNoise},
+            {"slam_mrpt_baseline", &mrptBaseline},
+            {"smoother", &smoother},
+            {"smoother_oracle", &oracle}};
   }
 };
 
@@ -120,11 +114,13 @@ SweepAxis parseSweep(const std::string& text)
 
 const std::vector<std::string>& validatedSections()
 {
-  static const std::vector<std::string> sections = {
-      "ring_timing", "input",          "tbf",        "wall_rejection",
-      "line_detector", "motion_lines", "detection_scoring", "slam",
-      "odometry_noise", "slam_mrpt_baseline", "smoother", "smoother_oracle"};
-  return sections;
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> list;
+    AllOptions options;
+    for (const auto& [section, loader] : options.sections()) list.push_back(section);
+    return list;
+  }();
+  return names;
 }
 
 std::string effectiveIniOf(const std::string& iniText)
@@ -138,10 +134,14 @@ std::string effectiveIniOf(const std::string& iniText)
         std::find(known.begin(), known.end(), section) == known.end())
       throw BatchInputError("unknown section [" + section + "] (the pipeline reads: " +
                             sectionList() + ")");
+  // Each loader checks its ranges and rejects keys it does not know (sonarslam::OptionReader).
   AllOptions options;
-  options.load(ini);
   mrpt::config::CConfigFileMemory effective;
-  options.save(effective);
+  for (const auto& [section, loader] : options.sections())
+  {
+    loader->loadFromConfigFile(ini, section);
+    loader->saveToConfigFile(effective, section);
+  }
   return effective.getContent();
 }
 

@@ -39,20 +39,6 @@ Aggregate threeConfigurations()
   a.totalJobs = a.rows.size();
   return a;
 }
-
-template <typename F>
-std::string errorOf(F&& f)
-{
-  try
-  {
-    f();
-  }
-  catch (const BatchInputError& e)
-  {
-    return e.what();
-  }
-  return "";
-}
 }  // namespace
 
 TEST(BatchAggregate, MetricsAreRoundedToWhatTheyMean)

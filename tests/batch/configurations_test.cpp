@@ -1,5 +1,7 @@
 // Configurations and sweeps: the grid, stable ids, and validation by the stages' loaders.
 
+#include "test_folder.h"
+
 #include <sonarslam/batch/configurations.h>
 #include <sonarslam/batch/inputs.h>
 #include <sonarslam/batch/job_list.h>
@@ -9,23 +11,7 @@
 #include <set>
 
 using namespace sonarslam::batch;
-
-namespace
-{
-template <typename F>
-std::string errorOf(F&& f)
-{
-  try
-  {
-    f();
-  }
-  catch (const BatchInputError& e)
-  {
-    return e.what();
-  }
-  return "";
-}
-}  // namespace
+using namespace sonarslam::batch::testing;
 
 TEST(BatchConfigurations, SweepsMakeTheGridWithStableDistinctIds)
 {

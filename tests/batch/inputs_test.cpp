@@ -16,21 +16,6 @@ std::vector<std::string> namesOf(const std::vector<LogInput>& logs)
   for (const auto& log : logs) names.push_back(log.name);
   return names;
 }
-
-/// The message of the BatchInputError `f` throws (empty when it throws none).
-template <typename F>
-std::string errorOf(F&& f)
-{
-  try
-  {
-    f();
-  }
-  catch (const BatchInputError& e)
-  {
-    return e.what();
-  }
-  return "";
-}
 }  // namespace
 
 TEST(BatchInputs, FolderIsSearchedRecursivelyForRawlogsOnly)

@@ -1,5 +1,8 @@
 #pragma once
-/// A fresh folder per test and small file helpers for the batch library tests.
+/// A fresh folder per test, small file helpers and the error of a call, for the batch library
+/// tests.
+
+#include <sonarslam/batch/inputs.h>
 
 #include <gtest/gtest.h>
 
@@ -27,6 +30,21 @@ inline void writeFile(const std::filesystem::path& path, const std::string& cont
 {
   std::filesystem::create_directories(path.parent_path());
   std::ofstream(path, std::ios::binary) << contents;
+}
+
+/// The message of the BatchInputError `f` throws (empty when it throws none).
+template <typename F>
+std::string errorOf(F&& f)
+{
+  try
+  {
+    f();
+  }
+  catch (const BatchInputError& e)
+  {
+    return e.what();
+  }
+  return "";
 }
 
 inline std::string readFile(const std::filesystem::path& path)
