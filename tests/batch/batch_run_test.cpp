@@ -125,6 +125,7 @@ TEST(BatchRun, AFailingJobIsRecordedAndTheOthersRun)
   EXPECT_EQ(failedSeen, 1u);
   // The failure is on disk, and a failed job is not complete: the next run retries it.
   EXPECT_NE(readFile(dir / "out/log1/cfg" / kFailureRecord).find("diverged"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "out/log1/cfg" / kCompletionRecord));
   runner.failing.clear();
   const auto retry = runJobs(jobs, options, std::ref(runner));
   EXPECT_EQ(retry[1].status, JobStatus::Ok);
