@@ -39,6 +39,7 @@ void RowFile::line(const std::string& text)
 
 void RowFile::commit()
 {
+  if (committed_) return;  // a second commit has nothing left to do
   out_.close();
   if (!out_) throw std::runtime_error("failed writing '" + path_ + "'");
   fs::rename(temporary_, path_);

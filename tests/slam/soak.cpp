@@ -97,7 +97,5 @@ int main(int argc, char** argv)
   }
   files.commit();
   std::filesystem::remove_all(folder);
-  files.commit();
-  std::filesystem::remove_all(folder);
   return 0;
 }
