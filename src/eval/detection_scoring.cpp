@@ -101,6 +101,26 @@ const Step& stepOf(const std::map<std::size_t, const Step*>& byIndex, std::size_
   return *it->second;
 }
 
+/// Where a point reflector returns an echo nearest to `p`: a corner's or an edge's vertex, and
+/// for a pole (a column, a table leg) the point of its surface facing `p`, since a sonar hears
+/// a pole from the surface facing it, not from its centre. A 0.15 m column scored by its
+/// centre counted TBF's surface points (0.165-0.18 m from the centre) as false
+/// (pioneer_office's column_south).
+Point2 nearestReflectingPoint(const sim::PointReflector& reflector, const Point2& p)
+{
+  if (reflector.radius <= 0) return reflector.position;
+  const double d = distance(p, reflector.position);
+  if (d < 1e-12) return reflector.position;
+  const double s = reflector.radius / d;
+  return {reflector.position.x + s * (p.x - reflector.position.x),
+          reflector.position.y + s * (p.y - reflector.position.y)};
+}
+
+double distanceToReflector(const sim::PointReflector& reflector, const Point2& p)
+{
+  return distance(p, nearestReflectingPoint(reflector, p));
+}
+
 /// Index into World::poles() of a pole reflector (npos for corners and edges).
 std::size_t poleIndexOf(const sim::World& world, const sim::PointReflector& reflector)
 {
@@ -157,7 +177,7 @@ void scorePoints(const std::vector<detect::StepFeatures>& features,
       std::size_t nearestIndex = 0;
       for (std::size_t r = 0; r < reflectors.size(); ++r)
       {
-        const double d = distance(world_, reflectors[r].position);
+        const double d = distanceToReflector(reflectors[r], world_);
         if (d < nearest) nearest = d, nearestIndex = r;
       }
       if (nearest <= options.pointGate)
@@ -165,7 +185,7 @@ void scorePoints(const std::vector<detect::StepFeatures>& features,
         ++score.correct;
         squaredErrors += nearest * nearest;
         detected[nearestIndex] = true;
-        const Point2& truthPoint = reflectors[nearestIndex].position;
+        const Point2 truthPoint = nearestReflectingPoint(reflectors[nearestIndex], world_);
         const double d2 = normalisedErrorSquared(
             Eigen::Vector2d(world_.x - truthPoint.x, world_.y - truthPoint.y),
             toWorldCovariance(truth, point.covariance));

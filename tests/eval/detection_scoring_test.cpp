@@ -60,10 +60,12 @@ TEST(DetectionScoring, PointsPrecisionRmseOnWallAndRecall)
   std::vector<detect::StepFeatures> features(2);
   features[0].step = 0;
   features[1].step = 1;
-  // World positions with the true pose (1, 1, 0): (2.05, 2) is 0.05 m from the pole: correct;
+  // World positions with the true pose (1, 1, 0): (2.18, 2) is 0.18 m from the pole's centre
+  // but 0.13 m from its surface (radius 0.05), where a sonar hears it: correct (a centre-based
+  // gate of 0.15 m would call it false);
   // (2, 0.1) is 0.1 m from the wall y = 0 and 2 m from any corner: on a wall; (1.5, 1.5) is
   // neither.
-  features[0].points = {point(1.05, 1.0), point(1.0, -0.9), point(0.5, 0.5)};
+  features[0].points = {point(1.18, 1.0), point(1.0, -0.9), point(0.5, 0.5)};
   features[0].points[0].covariance = Eigen::Vector2d(0.01 * 0.01, 0.02 * 0.02).asDiagonal();
   const DetectionScore score = scoreDetections(features, steps, room());
   EXPECT_EQ(score.point.steps, 2u);
@@ -71,15 +73,16 @@ TEST(DetectionScoring, PointsPrecisionRmseOnWallAndRecall)
   EXPECT_EQ(score.point.count, 3u);
   EXPECT_EQ(score.point.correct, 1u);
   EXPECT_NEAR(score.point.precision, 1.0 / 3.0, 1e-12);
-  EXPECT_NEAR(score.point.rmse, 0.05, 1e-12);
+  EXPECT_NEAR(score.point.rmse, 0.13, 1e-12);
   EXPECT_NEAR(score.point.onWallFraction, 1.0 / 3.0, 1e-12);
   // Within 3 m of (1, 1): the corner (0, 0) at 1.41 m and the pole at 1.41 m (the other
   // corners are 3.16 m and more away). The pole was detected, the corner not: recall 1/2.
   EXPECT_EQ(score.point.reflectorsSeen, 2u);
   EXPECT_EQ(score.point.reflectorsDetected, 1u);
   EXPECT_NEAR(score.point.recall, 0.5, 1e-12);
-  // NEES of the one correct detection: error (0.05, 0) against sigma_x = 0.01: 25.
-  EXPECT_NEAR(score.point.neesMean, 25.0, 1e-9);
+  // NEES of the one correct detection: error (0.13, 0) from the surface point (2.05, 2)
+  // against sigma_x = 0.01: 169.
+  EXPECT_NEAR(score.point.neesMean, 169.0, 1e-9);
 }
 
 TEST(DetectionScoring, LinesAngleOffsetAndEndpointErrors)

@@ -5,7 +5,8 @@
 /// drift does not count against the detector), then:
 ///
 ///  - point: correct when within `point_gate` (0.15 m) of a true point reflector (concave
-///    corner vertex, convex edge point, or pole centre). precision = correct / detections;
+///    corner vertex, convex edge point, or the surface of a pole facing the detection: a sonar
+///    hears a column from its surface). precision = correct / detections;
 ///    rmse_m = RMS distance of the correct detections to their nearest reflector.
 ///  - recall: of the true point reflectors that were "seen" (in some step the true robot
 ///    position came within `recall_range` of it, and within the ring's maximum range, with a
