@@ -138,10 +138,7 @@ int ArcCrossingTest::crossings(const SonarArc& a, const ArcBounds& boundsA, cons
                                const ArcBounds& boundsB, Point2 (&out)[2]) const
 {
   // Every crossing lies on both arcs, hence in both boxes.
-  if (boundsA.valid && boundsB.valid &&
-      (boundsA.maxX < boundsB.minX || boundsB.maxX < boundsA.minX ||
-       boundsA.maxY < boundsB.minY || boundsB.maxY < boundsA.minY))
-    return 0;
+  if (!boundsA.mayMeet(boundsB)) return 0;
   // Circles clearly apart or one clearly inside the other (squared distances, with a relative
   // margin that dwarfs the rounding of hypot() in circleCrossings).
   const double dx = b.centre.x - a.centre.x, dy = b.centre.y - a.centre.y;

@@ -58,6 +58,7 @@ std::optional<PointFeature> TbfPointDetector::featureFromReading(const WindowArc
   // The crossings intersectArcs() gives that are sharper than theta_t (with improvement 1),
   // found without trigonometry for most pairs (ArcCrossingTest).
   window_.forEachArc([&](const WindowArc& past) {
+    if (!reading.bounds.mayMeet(past.bounds)) return;  // most pairs: boxes apart
     Point2 crossings[2];
     const int n =
         crossingTest_.crossings(current, reading.bounds, past.arc, past.bounds, crossings);

@@ -47,6 +47,14 @@ struct ArcBounds
   double minX = 0, minY = 0, maxX = 0, maxY = 0;  ///< The widened box around the arc.
 
   static ArcBounds of(const SonarArc& arc);
+
+  /// False when both are worked out and their boxes are apart: the arcs cannot cross. Inline,
+  /// so that a caller's loop rejects most pairs without a call.
+  bool mayMeet(const ArcBounds& other) const
+  {
+    return !valid || !other.valid ||
+           !(maxX < other.minX || other.maxX < minX || maxY < other.minY || other.maxY < minY);
+  }
 };
 
 /// The crossings TBF keeps from a pair of arcs, without trigonometry for most pairs, with
