@@ -10,7 +10,10 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE)
+# Tests, benchmarks and the build type are the top-level project's business: a project that
+# adds sonarslam with add_subdirectory/FetchContent keeps its own.
+option(SONARSLAM_BUILD_TESTS "Build the tests and benchmarks" ${PROJECT_IS_TOP_LEVEL})
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
@@ -54,18 +57,28 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Ceres REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
+if(SONARSLAM_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+endif()
+
+include(GNUInstallDirs)
 
 # sonarslam_add_stage(<stage> SOURCES ... LINK ...)
-# Builds the library target sonarslam_<stage> (alias sonarslam::<stage>) whose public
-# headers live in include/sonarslam/<stage>/.
+# Builds the library target sonarslam_<stage> (alias sonarslam::<stage>, exported under that
+# name) whose public headers live in include/sonarslam/<stage>/.
 function(sonarslam_add_stage stage)
   cmake_parse_arguments(ARG "" "" "SOURCES;LINK;PRIVATE_LINK" ${ARGN})
   add_library(sonarslam_${stage} STATIC ${ARG_SOURCES})
   add_library(sonarslam::${stage} ALIAS sonarslam_${stage})
-  target_include_directories(sonarslam_${stage} PUBLIC "${PROJECT_SOURCE_DIR}/include")
+  set_target_properties(sonarslam_${stage} PROPERTIES EXPORT_NAME ${stage}
+                                                      POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(sonarslam_${stage} PUBLIC
+    "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
+    "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
   target_link_libraries(sonarslam_${stage} PUBLIC ${ARG_LINK} PRIVATE ${ARG_PRIVATE_LINK})
+  install(TARGETS sonarslam_${stage} EXPORT sonarslamTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
 # Where tests find the committed data and the real logs kept outside the repository.
@@ -88,18 +101,23 @@ include(GoogleTest)
 enable_testing()
 
 # Stages in dependency order; each has src/<stage> and usually tests/<stage>.
-set(SONARSLAM_STAGES core io sim detect eval results slam smooth report pipeline)
+set(SONARSLAM_STAGES core io sim detect eval results slam smooth report pipeline facade)
 foreach(stage IN LISTS SONARSLAM_STAGES)
   if(EXISTS "${PROJECT_SOURCE_DIR}/src/${stage}/CMakeLists.txt")
     add_subdirectory(src/${stage})
   endif()
 endforeach()
 add_subdirectory(tools/sonarslam)
-foreach(stage IN LISTS SONARSLAM_STAGES)
-  if(EXISTS "${PROJECT_SOURCE_DIR}/tests/${stage}/CMakeLists.txt")
-    add_subdirectory(tests/${stage})
-  endif()
-endforeach()
-add_subdirectory(tests/cli)
-add_subdirectory(tests/integration)
-add_subdirectory(tests/fuzz)
+if(SONARSLAM_BUILD_TESTS)
+  foreach(stage IN LISTS SONARSLAM_STAGES)
+    if(EXISTS "${PROJECT_SOURCE_DIR}/tests/${stage}/CMakeLists.txt")
+      add_subdirectory(tests/${stage})
+    endif()
+  endforeach()
+  add_subdirectory(tests/cli)
+  add_subdirectory(tests/integration)
+  add_subdirectory(tests/fuzz)
+  add_subdirectory(tests/package)
+endif()
+
+include(cmake/install.cmake)

@@ -64,6 +64,59 @@ void EkfSlamFilter::start(const Pose2& pose)
   tentative_ = TentativeLandmarks(tentativeGatesOf(options_));
   stepsProcessed_ = 0;
   travel_ = 0;
+  frozen_ = false;
+  frozenMap_.clear();
+}
+
+void EkfSlamFilter::addMap(const std::vector<LandmarkRecord>& map, bool frozen)
+{
+  for (std::size_t k = 0; k < map.size(); ++k)
+  {
+    const std::string what = "map landmark " + std::to_string(k);
+    if (!map[k].params.allFinite()) throw std::invalid_argument(what + ": the parameters are not finite");
+    requireCovariance(map[k].covariance, what);
+  }
+  const std::size_t first = landmarks_.size();
+  const std::size_t n = landmarkOffset(first + map.size());
+  const Eigen::VectorXd x = m_xkk.asEigen();
+  const Eigen::MatrixXd P = m_pkk.asEigen();
+  m_xkk.resize(n);
+  m_xkk.asEigen().head(x.size()) = x;
+  m_pkk.setSize(n, n);
+  m_pkk.setZero();
+  m_pkk.asEigen().topLeftCorner(P.rows(), P.cols()) = P;
+  for (std::size_t k = 0; k < map.size(); ++k)
+  {
+    const std::size_t offset = landmarkOffset(first + k);
+    const LandmarkRecord& l = map[k];
+    m_xkk[offset] = l.params.x();
+    m_xkk[offset + 1] = l.type == LandmarkType::Line ? wrapToPi(l.params.y()) : l.params.y();
+    m_pkk.asEigen().block<2, 2>(offset, offset) = 0.5 * (l.covariance + l.covariance.transpose());
+    LandmarkInfo info;
+    info.type = l.type;
+    if (l.extent) info.extent = *l.extent;
+    info.observations = l.observations;
+    landmarks_.push_back(info);
+  }
+  frozen_ = frozen;
+  frozenMap_ = frozen ? landmarks() : std::vector<LandmarkRecord>{};
+}
+
+void EkfSlamFilter::restoreFrozenMap()
+{
+  const auto n = Eigen::Index(m_xkk.size());
+  const auto v = Eigen::Index(kVehicleSize);
+  auto P = m_pkk.asEigen();
+  P.block(0, v, v, n - v).setZero();
+  P.block(v, 0, n - v, v).setZero();
+  P.block(v, v, n - v, n - v).setZero();
+  for (std::size_t j = 0; j < frozenMap_.size(); ++j)
+  {
+    const auto offset = Eigen::Index(landmarkOffset(j));
+    m_xkk[offset] = frozenMap_[j].params.x();
+    m_xkk[offset + 1] = frozenMap_[j].params.y();
+    P.block<2, 2>(offset, offset) = frozenMap_[j].covariance;
+  }
 }
 
 Eigen::Vector3d EkfSlamFilter::robotState() const { return {m_xkk[0], m_xkk[1], m_xkk[2]}; }
@@ -197,15 +250,16 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   newLandmarkRecords_.clear();
   nextNewLandmark_ = 0;
   chooseUpdates(problem, result, report);
-  handleUnpaired(problem, result, segments, report);
+  if (!frozen_) handleUnpaired(problem, result, segments, report);  // a frozen map gains nothing
 
   if (!updates_.empty() || !newLandmarks_.empty())
   {
     phase_ = Phase::Update;
     runOneKalmanIteration();
+    if (frozen_) restoreFrozenMap();
   }
   finishStep(report);
-  growPairedLineExtents(problem, result, segments);
+  if (!frozen_) growPairedLineExtents(problem, result, segments);
   ++stepsProcessed_;
   checkHealth(stepsProcessed_ % std::size_t(options_.fullHealthCheckEverySteps) == 0);
   return report;

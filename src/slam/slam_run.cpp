@@ -10,11 +10,24 @@ SlamRun::SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryN
 
 SlamRun::~SlamRun() = default;
 
+void SlamRun::startFromMap(std::vector<LandmarkRecord> map, bool frozen)
+{
+  if (previousOdometry_) throw std::logic_error("SlamRun::startFromMap after the first step");
+  // Checked now, on a scratch filter, so that a bad map is refused before it replaces one.
+  EkfSlamFilter check(SlamOptions{}, OdometryNoiseModel{});
+  check.addMap(map, frozen);
+  startMap_ = std::move(map);
+  startMapFrozen_ = frozen;
+}
+
 const StepReport& SlamRun::process(const detect::StepFeatures& features)
 {
   Eigen::Vector3d increment = Eigen::Vector3d::Zero();
   if (!previousOdometry_)
+  {
     filter_->start(features.odometry);
+    if (!startMap_.empty() || startMapFrozen_) filter_->addMap(startMap_, startMapFrozen_);
+  }
   else
   {
     const Pose2 d = between(*previousOdometry_, features.odometry);

@@ -59,6 +59,17 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   /// initial uncertainty.
   void start(const Pose2& pose);
 
+  /// Adds a saved map (map frame, e.g. from map.json) to the state after start(): each
+  /// landmark with its own covariance, uncorrelated with the robot and with the others. With
+  /// `frozen` the map is held fixed (localisation): no landmark is added, moved or grown, and
+  /// after every update the landmarks' means and covariances are restored, their correlations
+  /// with the robot cleared; the robot's update still sees each landmark's uncertainty in the
+  /// innovation covariance (as extra measurement noise). Throws std::invalid_argument for a
+  /// non-finite landmark or a covariance that is not symmetric positive definite.
+  void addMap(const std::vector<LandmarkRecord>& map, bool frozen);
+  /// Whether the map is frozen (addMap with `frozen`).
+  bool mapFrozen() const { return frozen_; }
+
   /// Predicts with the robot-frame odometry increment (dx, dy, dtheta), associates the step's
   /// features by JCBB, updates with at most the configured number of points and lines and
   /// initialises confirmed tentative landmarks. Throws std::invalid_argument naming the step
@@ -159,11 +170,15 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   void growPairedLineExtents(const AssociationProblem& problem, const JcbbResult& result,
                              const std::vector<Segment>& segments);
   void checkHealth(bool full) const;
+  /// Puts the frozen map's means and covariances back (see addMap).
+  void restoreFrozenMap();
 
   SlamOptions options_;
   OdometryNoiseModel odometryNoise_;
   TentativeLandmarks tentative_;
   std::vector<LandmarkInfo> landmarks_;
+  bool frozen_ = false;
+  std::vector<LandmarkRecord> frozenMap_;  ///< The map as loaded, when frozen.
 
   // State of the step being processed.
   Phase phase_ = Phase::Predict;

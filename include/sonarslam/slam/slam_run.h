@@ -36,6 +36,11 @@ class SlamRun
   SlamRun(const SlamRun&) = delete;
   SlamRun& operator=(const SlamRun&) = delete;
 
+  /// Starts the filter, at the first step, on a saved map (EkfSlamFilter::addMap) instead of
+  /// an empty one. Only before the first step; throws std::logic_error after it and
+  /// std::invalid_argument for an unusable landmark (before changing anything).
+  void startFromMap(std::vector<LandmarkRecord> map, bool frozen);
+
   /// Processes one step; throws what EkfSlamFilter::processStep throws.
   const StepReport& process(const detect::StepFeatures& features);
 
@@ -52,6 +57,8 @@ class SlamRun
  private:
   std::unique_ptr<EkfSlamFilter> filter_;
   std::optional<Pose2> previousOdometry_;
+  std::vector<LandmarkRecord> startMap_;
+  bool startMapFrozen_ = false;
   StepReport lastReport_;
   std::vector<PoseRecord> trajectory_;
   std::vector<AssociationRecord> associations_;

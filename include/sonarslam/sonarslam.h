@@ -1,0 +1,135 @@
+#pragma once
+/// sonarslam for a robot program: the one header it includes.
+///
+///     #include <sonarslam/sonarslam.h>
+///
+///     sonarslam::SonarSlam slam("config/default.ini");
+///     for (each observation the robot receives, in time order)
+///     {
+///       slam.processObservation(observation);  // CObservationOdometry, CObservationRange
+///       const mrpt::poses::CPosePDFGaussian pose = slam.currentPose();  // map frame
+///     }
+///     slam.saveMap("map.json");
+///
+/// SonarSlam runs what `sonarslam slam` runs, observation by observation: each sonar ring
+/// observation (CObservationRange) becomes one step with the latest odometry pose, goes through
+/// the detectors ([ring_timing], [input], [tbf], [wall_rejection], [line_detector],
+/// [motion_lines]) and updates the EKF-SLAM ([slam], [odometry_noise]). On the same log it gives
+/// the same trajectory as `sonarslam slam`, number for number. The map frame is the odometry
+/// frame's pose at the first step (the filter starts there).
+///
+/// Errors are sonarslam::Error (std::runtime_error) subclasses whose message names the problem.
+/// A rejected observation leaves the estimate as it was: the next observations are processed
+/// as if it had never come.
+
+#include <sonarslam/results/landmark.h>
+
+#include <mrpt/obs/CObservation.h>
+#include <mrpt/poses/CPosePDFGaussian.h>
+
+#include <cstddef>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace mrpt::config
+{
+class CConfigFileBase;
+}
+namespace mrpt::obs
+{
+class CActionCollection;
+class CSensoryFrame;
+}  // namespace mrpt::obs
+namespace mrpt::opengl
+{
+class CSetOfObjects;
+}
+
+namespace sonarslam
+{
+/// A map landmark in the map frame: id, type, parameters, covariance, extent (lines).
+using Landmark = results::Landmark;
+
+/// Every problem SonarSlam reports.
+struct Error : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
+/// A configuration that cannot be used: an unknown key, a value out of range, a missing file.
+struct ConfigurationError : Error
+{
+  using Error::Error;
+};
+
+/// An observation that was rejected (out of time order, a sonar ring before any odometry, an
+/// unusable ring geometry or range). The estimate is unchanged.
+struct ObservationError : Error
+{
+  using Error::Error;
+};
+
+/// A map file that cannot be loaded or written.
+struct MapFileError : Error
+{
+  using Error::Error;
+};
+
+/// Sonar feature-based EKF-SLAM (TBF points and ring lines) fed with MRPT observations.
+class SonarSlam
+{
+ public:
+  /// The sections of config/default.ini; absent sections and keys keep their defaults, an
+  /// unknown key in a section SonarSlam reads is a ConfigurationError.
+  explicit SonarSlam(const mrpt::config::CConfigFileBase& config);
+  /// Same, from an INI file; throws ConfigurationError naming the file when it does not exist.
+  explicit SonarSlam(const std::string& iniPath);
+  ~SonarSlam();
+  SonarSlam(SonarSlam&&) noexcept;
+  SonarSlam& operator=(SonarSlam&&) noexcept;
+  SonarSlam(const SonarSlam&) = delete;
+  SonarSlam& operator=(const SonarSlam&) = delete;
+
+  /// Observations in time order, as a robot receives them or a rawlog holds them:
+  /// CObservationOdometry sets the odometry pose, each CObservationRange (the sonar ring) is a
+  /// step; other classes are ignored. Throws ObservationError for a null pointer, a timestamp
+  /// earlier than the previous observation of its class, a ring observation before any
+  /// odometry, or a ring observation MRPT's fields make unusable (missing sensor poses, NaN
+  /// ranges); the estimate is then unchanged.
+  void processObservation(const mrpt::obs::CObservation::Ptr& observation);
+
+  /// The action/sensory-frame rawlog layout: the CActionRobotMovement2D increments of `action`
+  /// move the odometry pose (from the origin at the first), then the frame's observations are
+  /// processed, the sonar rings last (as `sonarslam slam` reads such a log).
+  void processActionObservation(const mrpt::obs::CActionCollection& action,
+                                const mrpt::obs::CSensoryFrame& observations);
+
+  /// The robot's pose and its covariance (x, y, yaw) in the map frame after the last step; the
+  /// origin with zero covariance before the first.
+  mrpt::poses::CPosePDFGaussian currentPose() const;
+  /// The number of steps (sonar ring observations) processed.
+  std::size_t steps() const;
+  /// The map: points (x, y) and lines (rho, alpha) with covariances, line extents.
+  std::vector<Landmark> landmarks() const;
+  /// The map and the robot as MRPT opengl objects, for a robot's GUI: a 95 % ellipse per point
+  /// landmark, a segment per line landmark's extent, the robot's position ellipse and axes.
+  /// Replaces the contents of `out`.
+  void getAs3DObject(mrpt::opengl::CSetOfObjects& out) const;
+  /// Writes the map as map.json (the file `sonarslam slam` writes), atomically; throws
+  /// MapFileError naming the file when it cannot be written.
+  void saveMap(const std::string& path) const;
+  /// Starts from the map in a map.json: the next step's odometry pose is the robot's start in
+  /// that map's frame. With `localizeOnly` the map is frozen (no landmark moves or is added,
+  /// only the robot is estimated); otherwise mapping goes on from it. Must come before the
+  /// first step. Throws MapFileError naming the file and the problem for a file that is no
+  /// map.json; the estimate is then unchanged.
+  void loadMap(const std::string& path, bool localizeOnly);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sonarslam

@@ -1,0 +1,266 @@
+// SonarSlam: the detectors and the EKF-SLAM of `sonarslam slam`, fed observation by observation.
+//
+// The step a ring observation makes is built exactly as io::readRun builds it (latest odometry,
+// the ring geometry cached while it does not change, the scan converted by
+// core/observation_conversion.h), then goes through detect::FeatureDetector and slam::SlamRun
+// as in `sonarslam slam`: the same numbers on the same log.
+
+#include <sonarslam/sonarslam.h>
+
+#include <sonarslam/core/observation_conversion.h>
+#include <sonarslam/core/option_reader.h>
+#include <sonarslam/detect/feature_detector.h>
+#include <sonarslam/slam/odometry_noise_options.h>
+#include <sonarslam/slam/slam_options.h>
+#include <sonarslam/slam/slam_run.h>
+
+#include "map_file.h"
+
+#include <mrpt/config/CConfigFile.h>
+#include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CActionRobotMovement2D.h>
+#include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/obs/CObservationRange.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/opengl/CEllipsoid2D.h>
+#include <mrpt/opengl/CSetOfLines.h>
+#include <mrpt/opengl/CSetOfObjects.h>
+#include <mrpt/opengl/stock_objects.h>
+
+#include <filesystem>
+#include <optional>
+#include <sstream>
+
+namespace sonarslam
+{
+namespace
+{
+/// The options of every section SonarSlam reads, strictly (unknown keys are errors).
+struct Options
+{
+  detect::DetectorOptions detectors;
+  slam::SlamOptions slam;
+  slam::OdometryNoiseOptions odometryNoise;
+
+  static Options from(const mrpt::config::CConfigFileBase& config)
+  {
+    Options o;
+    try
+    {
+      o.detectors = detect::DetectorOptions::fromConfig(config);
+      o.slam.loadFromConfigFile(config, "slam");
+      o.odometryNoise.loadFromConfigFile(config, "odometry_noise");
+    }
+    catch (const ConfigError& e)
+    {
+      throw ConfigurationError(std::string("sonarslam: ") + e.what());
+    }
+    return o;
+  }
+};
+
+const mrpt::config::CConfigFile& existingFile(const std::string& path,
+                                              std::optional<mrpt::config::CConfigFile>& file)
+{
+  if (!std::filesystem::is_regular_file(path))
+    throw ConfigurationError("sonarslam: config file " + path + " does not exist");
+  file.emplace(path);
+  return *file;
+}
+
+std::string timeText(double t)
+{
+  std::ostringstream s;
+  s.precision(15);
+  s << t << " s";
+  return s.str();
+}
+}  // namespace
+
+struct SonarSlam::Impl
+{
+  explicit Impl(const Options& o)
+      : options(o), detector(o.detectors), run(o.slam, o.odometryNoise.model)
+  {
+  }
+
+  /// A sonar ring observation: one step. Everything that can reject it is checked before any
+  /// state changes.
+  void onRange(const mrpt::obs::CObservationRange& range)
+  {
+    const double time = mrpt::Clock::toDouble(range.timestamp);
+    if (!odometry)
+      throw ObservationError("sonarslam: the sonar observation '" + range.sensorLabel + "' at " +
+                             timeText(time) + " comes before any odometry (CObservationOdometry "
+                             "or CActionRobotMovement2D): its pose is unknown");
+    if (lastRangeTime && time < *lastRangeTime)
+      throw ObservationError("sonarslam: the sonar observation's timestamp " + timeText(time) +
+                             " is earlier than the previous one's (" + timeText(*lastRangeTime) +
+                             ", step " + std::to_string(run.counts().steps - 1) +
+                             "): observations must come in time order");
+    Step step;
+    std::shared_ptr<const SonarRing> nextRing;
+    try
+    {
+      nextRing = ringFromObservation(range);
+      if (ring && ring->sameGeometryAs(*nextRing)) nextRing = ring;
+      step.scan = scanFromObservation(range, nextRing);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw ObservationError("sonarslam: the sonar observation at " + timeText(time) +
+                             " is unusable: " + e.what());
+    }
+    step.index = run.counts().steps;
+    step.time = time;
+    step.odometry = *odometry;
+    const detect::StepFeatures features = detector.process(step);
+    run.process(features);
+    ring = nextRing;
+    lastRangeTime = time;
+  }
+
+  void onObservation(const mrpt::obs::CObservation& observation)
+  {
+    if (const auto* odo = dynamic_cast<const mrpt::obs::CObservationOdometry*>(&observation))
+    {
+      const double time = mrpt::Clock::toDouble(odo->timestamp);
+      if (lastOdometryTime && time < *lastOdometryTime)
+        throw ObservationError("sonarslam: the odometry observation's timestamp " + timeText(time) +
+                               " is earlier than the previous one's (" +
+                               timeText(*lastOdometryTime) + "): observations must come in time order");
+      odometry = odo->odometry.asTPose();
+      lastOdometryTime = time;
+    }
+    else if (const auto* range = dynamic_cast<const mrpt::obs::CObservationRange*>(&observation))
+      onRange(*range);
+  }
+
+  Options options;
+  detect::FeatureDetector detector;
+  slam::SlamRun run;
+  std::optional<Pose2> odometry;
+  std::optional<double> lastOdometryTime, lastRangeTime;
+  std::shared_ptr<const SonarRing> ring;
+  std::vector<slam::LandmarkRecord> loadedMap;  ///< By loadMap, until the first step.
+};
+
+SonarSlam::SonarSlam(const mrpt::config::CConfigFileBase& config)
+    : impl_(std::make_unique<Impl>(Options::from(config)))
+{
+}
+
+SonarSlam::SonarSlam(const std::string& iniPath)
+{
+  std::optional<mrpt::config::CConfigFile> file;
+  impl_ = std::make_unique<Impl>(Options::from(existingFile(iniPath, file)));
+}
+
+SonarSlam::~SonarSlam() = default;
+SonarSlam::SonarSlam(SonarSlam&&) noexcept = default;
+SonarSlam& SonarSlam::operator=(SonarSlam&&) noexcept = default;
+
+void SonarSlam::processObservation(const mrpt::obs::CObservation::Ptr& observation)
+{
+  if (!observation) throw ObservationError("sonarslam: processObservation got a null observation");
+  impl_->onObservation(*observation);
+}
+
+void SonarSlam::processActionObservation(const mrpt::obs::CActionCollection& action,
+                                         const mrpt::obs::CSensoryFrame& observations)
+{
+  for (const auto& obs : observations)
+    if (!obs) throw ObservationError("sonarslam: the sensory frame holds an empty observation");
+  // The odometry pose accumulates the movements' mean increments, from the origin.
+  for (const auto& a : action)
+    if (const auto* motion = dynamic_cast<const mrpt::obs::CActionRobotMovement2D*>(a.get()))
+      impl_->odometry = compose(impl_->odometry.value_or(Pose2(0, 0, 0)),
+                                motion->poseChange->getMeanVal().asTPose());
+  if (!impl_->odometry) impl_->odometry = Pose2(0, 0, 0);
+  // Other observations first (a CObservationOdometry in the frame describes the ring's
+  // instant), the rings last.
+  for (const auto& obs : observations)
+    if (!IS_CLASS(*obs, mrpt::obs::CObservationRange)) impl_->onObservation(*obs);
+  for (const auto& obs : observations)
+    if (IS_CLASS(*obs, mrpt::obs::CObservationRange)) impl_->onObservation(*obs);
+}
+
+mrpt::poses::CPosePDFGaussian SonarSlam::currentPose() const
+{
+  mrpt::poses::CPosePDFGaussian pdf;
+  const auto& trajectory = impl_->run.trajectory();
+  if (trajectory.empty()) return pdf;
+  const slam::PoseRecord& last = trajectory.back();
+  pdf.mean = mrpt::poses::CPose2D(last.pose.x, last.pose.y, last.pose.phi);
+  pdf.cov = mrpt::math::CMatrixDouble33(last.covariance);
+  return pdf;
+}
+
+std::size_t SonarSlam::steps() const { return impl_->run.counts().steps; }
+
+std::vector<Landmark> SonarSlam::landmarks() const
+{
+  // Before the first step the filter has not started: the map is the one loaded, if any.
+  return facade::toLandmarks(steps() == 0 ? impl_->loadedMap : impl_->run.map());
+}
+
+void SonarSlam::getAs3DObject(mrpt::opengl::CSetOfObjects& out) const
+{
+  using namespace mrpt::opengl;
+  out.clear();
+  auto lines = CSetOfLines::Create();
+  lines->setName("line landmarks");
+  lines->setColor_u8(mrpt::img::TColor(20, 90, 200));
+  lines->setLineWidth(2);
+  for (const Landmark& l : landmarks())
+  {
+    if (l.type == results::LandmarkType::Line)
+    {
+      if (l.extent)
+        lines->appendLine((*l.extent)[0].x, (*l.extent)[0].y, 0, (*l.extent)[1].x,
+                          (*l.extent)[1].y, 0);
+      continue;
+    }
+    auto ellipse = CEllipsoid2D::Create();
+    ellipse->setName("point landmark " + std::to_string(l.id));
+    ellipse->setColor_u8(mrpt::img::TColor(200, 0, 200));
+    ellipse->setQuantiles(2.447);  // 95 % of a 2-dof Gaussian
+    ellipse->setCovMatrix(mrpt::math::CMatrixDouble22(l.covariance));
+    ellipse->setLocation(l.params.x(), l.params.y(), 0);
+    out.insert(ellipse);
+  }
+  out.insert(lines);
+  const mrpt::poses::CPosePDFGaussian robot = currentPose();
+  auto axes = stock_objects::CornerXYSimple(0.3f, 2.0f);
+  axes->setName("robot");
+  axes->setPose(mrpt::poses::CPose3D(robot.mean));
+  out.insert(axes);
+  auto position = CEllipsoid2D::Create();
+  position->setName("robot position");
+  position->setColor_u8(mrpt::img::TColor(20, 160, 40));
+  position->setQuantiles(2.447);
+  position->setCovMatrix(mrpt::math::CMatrixDouble22(robot.cov.blockCopy<2, 2>(0, 0)));
+  position->setLocation(robot.mean.x(), robot.mean.y(), 0);
+  out.insert(position);
+}
+
+void SonarSlam::saveMap(const std::string& path) const { facade::writeMap(path, impl_->run.map()); }
+
+void SonarSlam::loadMap(const std::string& path, bool localizeOnly)
+{
+  if (steps() > 0)
+    throw MapFileError("sonarslam: loadMap(" + path + ") after " + std::to_string(steps()) +
+                       " steps: a map is loaded before the first step");
+  std::vector<slam::LandmarkRecord> map = facade::readMap(path);
+  try
+  {
+    impl_->run.startFromMap(map, localizeOnly);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw MapFileError("sonarslam: loadMap: " + path + ": " + e.what());
+  }
+  impl_->loadedMap = std::move(map);
+}
+
+}  // namespace sonarslam

@@ -1,0 +1,324 @@
+// The facade as a robot uses it: observations one at a time, the pose after each ring.
+//
+// Expected values: the trajectory `sonarslam slam` writes for the same log (the facade runs the
+// same detectors and filter on the same steps, so the numbers must be identical), and for bad
+// input the library's exception naming the problem with the estimate left as it was.
+
+#include <gtest/gtest.h>
+#include <mrpt/config/CConfigFileMemory.h>
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CObservationOdometry.h>
+#include <mrpt/obs/CObservationRange.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/opengl/CEllipsoid2D.h>
+#include <mrpt/opengl/CSetOfLines.h>
+#include <mrpt/opengl/CSetOfObjects.h>
+#include <mrpt/serialization/CArchive.h>
+#include <sonarslam/io/tum_writer.h>
+#include <sonarslam/sonarslam.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace
+{
+using namespace sonarslam;
+
+const std::string kPoles = std::string(SONARSLAM_SOURCE_DIR) + "/datasets/poles.rawlog";
+
+std::string tempDir(const std::string& name)
+{
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("sonarslam_facade_" + std::to_string(::getpid())) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+std::string readText(const std::string& path)
+{
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// Every entry of a rawlog, in file order.
+std::vector<mrpt::serialization::CSerializable::Ptr> entries(const std::string& path)
+{
+  mrpt::io::CFileGZInputStream file(path);
+  auto archive = mrpt::serialization::archiveFrom(file);
+  std::vector<mrpt::serialization::CSerializable::Ptr> out;
+  try
+  {
+    for (;;) out.push_back(archive.ReadObject());
+  }
+  catch (const mrpt::serialization::CExceptionEOF&)
+  {
+  }
+  return out;
+}
+
+/// The poses after each step, stamped with the ring's time, as a robot loop collects them.
+/// Rejected observations are counted, not fatal.
+struct Collected
+{
+  std::vector<io::StampedPose> poses;
+  std::size_t rejected = 0;
+};
+
+Collected feed(SonarSlam& slam, const std::vector<mrpt::serialization::CSerializable::Ptr>& log)
+{
+  Collected c;
+  mrpt::obs::CActionCollection::Ptr action;
+  for (const auto& entry : log)
+  {
+    const std::size_t before = slam.steps();
+    double time = 0;
+    try
+    {
+      if (auto a = std::dynamic_pointer_cast<mrpt::obs::CActionCollection>(entry))
+        action = a;
+      else if (auto frame = std::dynamic_pointer_cast<mrpt::obs::CSensoryFrame>(entry))
+      {
+        slam.processActionObservation(action ? *action : mrpt::obs::CActionCollection(), *frame);
+        if (auto ring = frame->getObservationByClass<mrpt::obs::CObservationRange>())
+          time = mrpt::Clock::toDouble(ring->timestamp);
+      }
+      else if (auto obs = std::dynamic_pointer_cast<mrpt::obs::CObservation>(entry))
+      {
+        slam.processObservation(obs);
+        time = mrpt::Clock::toDouble(obs->timestamp);
+      }
+    }
+    catch (const ObservationError&)
+    {
+      ++c.rejected;
+    }
+    if (slam.steps() > before)
+    {
+      const auto pose = slam.currentPose();
+      c.poses.push_back({time, Pose2(pose.mean.x(), pose.mean.y(), pose.mean.phi())});
+    }
+  }
+  return c;
+}
+
+SonarSlam defaults() { return SonarSlam(mrpt::config::CConfigFileMemory()); }
+
+/// `sonarslam slam` on poles, run once for the tests that compare with it.
+const std::string& slamCommandFolder()
+{
+  static const std::string folder = [] {
+    const std::string out = tempDir("slam_command");
+    const std::string command = std::string(SONARSLAM_BINARY_DIR) + "/bin/sonarslam slam --rawlog " +
+                                kPoles + " --out " + out + " > " + out + "/log.txt 2>&1";
+    EXPECT_EQ(std::system(command.c_str()), 0) << readText(out + "/log.txt");
+    return out;
+  }();
+  return folder;
+}
+}  // namespace
+
+TEST(Facade, GivesTheTrajectoryOfTheSlamCommand)
+{
+  SonarSlam slam = defaults();
+  const Collected c = feed(slam, entries(kPoles));
+  EXPECT_EQ(c.rejected, 0u);
+  EXPECT_EQ(slam.steps(), c.poses.size());
+  // The same steps, detectors and filter: ekf.tum byte for byte.
+  const std::string dir = tempDir("trajectory");
+  io::writeTum(dir + "/facade.tum", c.poses);
+  const std::string expected = readText(slamCommandFolder() + "/ekf.tum");
+  ASSERT_FALSE(expected.empty());
+  EXPECT_EQ(readText(dir + "/facade.tum"), expected);
+  // And the same map: map.json byte for byte.
+  slam.saveMap(dir + "/map.json");
+  EXPECT_EQ(readText(dir + "/map.json"), readText(slamCommandFolder() + "/map.json"));
+}
+
+TEST(Facade, TheGuiObjectHoldsEveryLandmarkAndTheRobot)
+{
+  SonarSlam slam = defaults();
+  feed(slam, entries(kPoles));
+  std::size_t points = 0, lines = 0;
+  for (const Landmark& l : slam.landmarks()) (l.type == results::LandmarkType::Point ? points : lines)++;
+  ASSERT_GT(points, 0u);  // poles maps its poles
+  mrpt::opengl::CSetOfObjects scene;
+  slam.getAs3DObject(scene);
+  std::size_t ellipses = 0, segments = 0;
+  for (const auto& object : scene)
+  {
+    if (std::dynamic_pointer_cast<mrpt::opengl::CEllipsoid2D>(object)) ++ellipses;
+    if (const auto l = std::dynamic_pointer_cast<mrpt::opengl::CSetOfLines>(object)) segments += l->size();
+  }
+  EXPECT_EQ(ellipses, points + 1);  // one per point landmark and the robot's
+  EXPECT_EQ(segments, lines);       // one per line landmark's extent
+}
+
+TEST(Facade, CurrentPoseBeforeTheFirstStepIsTheOrigin)
+{
+  const SonarSlam slam = defaults();
+  EXPECT_EQ(slam.steps(), 0u);
+  EXPECT_EQ(slam.currentPose().mean, mrpt::poses::CPose2D(0, 0, 0));
+  EXPECT_TRUE(slam.landmarks().empty());
+}
+
+TEST(Facade, RejectsARingBeforeAnyOdometryAndStaysUsable)
+{
+  const auto log = entries(kPoles);
+  // The first sonar observation of the log, handed over before any odometry.
+  mrpt::obs::CObservation::Ptr firstRing;
+  for (const auto& e : log)
+    if ((firstRing = std::dynamic_pointer_cast<mrpt::obs::CObservationRange>(e))) break;
+  ASSERT_TRUE(firstRing);
+  SonarSlam slam = defaults();
+  try
+  {
+    slam.processObservation(firstRing);
+    FAIL() << "a ring before any odometry was accepted";
+  }
+  catch (const ObservationError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("before any odometry"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(slam.steps(), 0u);
+  // Then the whole log: exactly the trajectory of a facade that never saw the rejected ring.
+  const Collected after = feed(slam, log);
+  SonarSlam clean = defaults();
+  const Collected expected = feed(clean, log);
+  ASSERT_EQ(after.poses.size(), expected.poses.size());
+  for (std::size_t k = 0; k < after.poses.size(); ++k)
+    ASSERT_EQ(after.poses[k].pose, expected.poses[k].pose) << "step " << k;
+}
+
+TEST(Facade, RejectsObservationsOutOfTimeOrderAndStaysUsable)
+{
+  auto log = entries(kPoles);
+  SonarSlam clean = defaults();
+  const Collected expected = feed(clean, log);
+  // A copy of an early ring (and of an early odometry reading) inserted in the middle: both are
+  // older than what came before them.
+  std::shared_ptr<mrpt::obs::CObservationRange> earlyRing;
+  std::shared_ptr<mrpt::obs::CObservationOdometry> earlyOdometry;
+  for (const auto& e : log)
+  {
+    if (!earlyRing) earlyRing = std::dynamic_pointer_cast<mrpt::obs::CObservationRange>(e);
+    if (!earlyOdometry) earlyOdometry = std::dynamic_pointer_cast<mrpt::obs::CObservationOdometry>(e);
+  }
+  ASSERT_TRUE(earlyRing && earlyOdometry);  // poles is a log of loose observations
+  log.insert(log.begin() + long(log.size() / 2), {earlyOdometry, earlyRing});
+  SonarSlam slam = defaults();
+  const Collected got = feed(slam, log);
+  EXPECT_EQ(got.rejected, 2u);
+  ASSERT_EQ(got.poses.size(), expected.poses.size());
+  for (std::size_t k = 0; k < got.poses.size(); ++k)
+    ASSERT_EQ(got.poses[k].pose, expected.poses[k].pose) << "step " << k;
+
+  SonarSlam again = defaults();
+  feed(again, {log.begin(), log.begin() + long(log.size() / 2)});
+  try
+  {
+    again.processObservation(earlyRing);
+    FAIL() << "a ring older than the previous one was accepted";
+  }
+  catch (const ObservationError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("time order"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Facade, RejectsANullObservation)
+{
+  SonarSlam slam = defaults();
+  EXPECT_THROW(slam.processObservation(nullptr), ObservationError);
+}
+
+TEST(Facade, AnUnknownIniKeyIsAConfigurationErrorNamingIt)
+{
+  mrpt::config::CConfigFileMemory config("[slam]\nconfirmationz = 3\n");
+  try
+  {
+    SonarSlam slam(config);
+    FAIL() << "an unknown key was accepted";
+  }
+  catch (const ConfigurationError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("confirmationz"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(SonarSlam(std::string("/nonexistent/sonarslam.ini")), ConfigurationError);
+  // The shipped configuration is accepted, and gives the defaults' trajectory.
+  SonarSlam fromFile(std::string(SONARSLAM_SOURCE_DIR) + "/config/default.ini");
+  SonarSlam builtIn = defaults();
+  const auto log = entries(kPoles);
+  const auto a = feed(fromFile, log), b = feed(builtIn, log);
+  ASSERT_EQ(a.poses.size(), b.poses.size());
+  EXPECT_EQ(a.poses.back().pose, b.poses.back().pose);
+}
+
+TEST(Facade, AFileThatIsNoMapIsAMapFileErrorNamingIt)
+{
+  const std::string dir = tempDir("bad_maps");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"not_json.json", "this is not JSON"},
+      {"no_landmarks.json", "{\"walls\": []}"},
+      {"missing_field.json", "{\"landmarks\": [{\"id\": 0, \"type\": \"point\"}]}"},
+      {"bad_type.json",
+       "{\"landmarks\": [{\"id\": 0, \"type\": \"tree\", \"params\": [1, 2], "
+       "\"covariance\": [[1, 0], [0, 1]]}]}"},
+      {"singular.json",
+       "{\"landmarks\": [{\"id\": 0, \"type\": \"point\", \"params\": [1, 2], "
+       "\"covariance\": [[0, 0], [0, 0]]}]}"}};
+  for (const auto& [name, text] : cases)
+  {
+    const std::string path = dir + "/" + name;
+    std::ofstream(path) << text;
+    SonarSlam slam = defaults();
+    try
+    {
+      slam.loadMap(path, true);
+      ADD_FAILURE() << name << " was loaded";
+    }
+    catch (const MapFileError& e)
+    {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+    // Still usable, with the empty map: the trajectory of a fresh facade.
+    feed(slam, entries(kPoles));
+    EXPECT_GT(slam.landmarks().size(), 0u) << name;
+  }
+  SonarSlam slam = defaults();
+  EXPECT_THROW(slam.loadMap(dir + "/absent.json", false), MapFileError);
+}
+
+TEST(Facade, ASavedMapLoadsBackAndStaysFrozenWhenLocalising)
+{
+  const auto log = entries(kPoles);
+  SonarSlam mapping = defaults();
+  feed(mapping, log);
+  const std::string path = tempDir("map") + "/map.json";
+  mapping.saveMap(path);
+  const std::vector<Landmark> saved = mapping.landmarks();
+
+  SonarSlam localising = defaults();
+  localising.loadMap(path, true);
+  const auto compare = [&](const std::vector<Landmark>& got, const char* when) {
+    ASSERT_EQ(got.size(), saved.size()) << when;
+    for (std::size_t k = 0; k < got.size(); ++k)
+    {
+      EXPECT_EQ(got[k].params, saved[k].params) << when << ", landmark " << k;
+      EXPECT_EQ(got[k].covariance, saved[k].covariance) << when << ", landmark " << k;
+    }
+  };
+  compare(localising.landmarks(), "loaded");  // map.json holds every digit
+  const Collected run = feed(localising, log);
+  EXPECT_EQ(run.rejected, 0u);
+  EXPECT_EQ(localising.steps(), mapping.steps());
+  compare(localising.landmarks(), "after localising");  // frozen: nothing moved or was added
+  // A map is loaded before the first step only.
+  EXPECT_THROW(localising.loadMap(path, true), MapFileError);
+}

@@ -1,0 +1,13 @@
+# The installed package as a robot's project sees it (names prefixed Package):
+#  - PackageInstall.RobotLoopExample: `cmake --install` into an empty prefix, examples/robot_loop
+#    configured and built against it with find_package(sonarslam) only, run on poles, its poses
+#    compared with `sonarslam slam`'s ekf.tum; the installed tree holds no test or internal header.
+#  - PackageDeb.FileListAndDepends: `cpack -G DEB`, the package's file list and Depends field.
+add_test(NAME PackageInstall.RobotLoopExample
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/install_and_build_example.sh"
+          "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}" "${CMAKE_COMMAND}")
+add_test(NAME PackageDeb.FileListAndDepends
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/deb_package.sh"
+          "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}")
+set_tests_properties(PackageInstall.RobotLoopExample PackageDeb.FileListAndDepends
+  PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
