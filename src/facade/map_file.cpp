@@ -1,11 +1,7 @@
 #include "map_file.h"
 
 #include <sonarslam/slam/output_files.h>
-#include <sonarslam/smooth/landmark_map_json.h>
 #include <sonarslam/sonarslam.h>
-
-#include <Eigen/LU>
-#include <cmath>
 
 namespace sonarslam::facade
 {
@@ -44,39 +40,14 @@ void writeMap(const std::string& path, const std::vector<slam::LandmarkRecord>& 
 
 std::vector<slam::LandmarkRecord> readMap(const std::string& path)
 {
-  std::vector<smooth::Landmark> file;
   try
   {
-    file = smooth::readLandmarkMap(path);
+    return slam::readMapJson(path);
   }
   catch (const std::exception& e)
   {
     throw MapFileError(std::string("sonarslam: loadMap: ") + e.what());
   }
-  std::vector<slam::LandmarkRecord> map;
-  for (std::size_t k = 0; k < file.size(); ++k)
-  {
-    const smooth::Landmark& l = file[k];
-    const Eigen::Matrix2d& c = l.covariance;
-    if (std::abs(c(0, 1) - c(1, 0)) > 1e-9 * (std::abs(c(0, 0)) + std::abs(c(1, 1))) ||
-        c(0, 0) <= 0 || c.determinant() <= 0)
-      throw MapFileError("sonarslam: loadMap: " + path + ": landmarks[" + std::to_string(k) +
-                         "]: the covariance is not symmetric positive definite");
-    if (l.type == smooth::LandmarkType::Line && !l.extent)
-      throw MapFileError("sonarslam: loadMap: " + path + ": landmarks[" + std::to_string(k) +
-                         "]: a line without 'extent'");
-    slam::LandmarkRecord r;
-    r.id = l.id;
-    r.type = l.type == smooth::LandmarkType::Point ? slam::LandmarkType::Point : slam::LandmarkType::Line;
-    r.params = l.params;
-    r.covariance = l.covariance;
-    if (l.extent)
-      r.extent = slam::Segment{Eigen::Vector2d((*l.extent)[0].x, (*l.extent)[0].y),
-                               Eigen::Vector2d((*l.extent)[1].x, (*l.extent)[1].y)};
-    r.observations = l.observations;
-    map.push_back(r);
-  }
-  return map;
 }
 
 }  // namespace sonarslam::facade

@@ -16,8 +16,8 @@ std::vector<results::Landmark> toLandmarks(const std::vector<slam::LandmarkRecor
 void writeMap(const std::string& path, const std::vector<slam::LandmarkRecord>& map);
 
 /// Reads a map.json as the filter's landmarks; throws MapFileError naming the file, the entry
-/// and the problem (not JSON, no "landmarks" list, a missing or mistyped field, a covariance
-/// that is not symmetric positive definite, a duplicate id).
+/// and the problem (not JSON, no "landmarks" list, a missing or mistyped field, a duplicate
+/// id); SlamRun::startFromMap refuses a covariance that is not positive definite.
 std::vector<slam::LandmarkRecord> readMap(const std::string& path);
 
 }  // namespace sonarslam::facade

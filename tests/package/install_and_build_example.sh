@@ -22,6 +22,10 @@ command -v ninja > /dev/null && generator=(-G Ninja)
   || { cat "$work/configure.log"; exit 1; }
 "$cmake" --build "$work/example" > "$work/build.log" || { cat "$work/build.log"; exit 1; }
 
+# The facade does not link sonarslam::io, whose allocation functions replace the global ones.
+if nm -C "$work/example/robot_loop" | grep -q "sonarslam::io::AllocationLimit"; then
+  echo "robot_loop got io's replacement of operator new (sonarslam::sonarslam links io)"; exit 1
+fi
 "$work/example/robot_loop" "$source/datasets/poles.rawlog" > "$work/robot_loop.tum"
 "$build/bin/sonarslam" slam --rawlog "$source/datasets/poles.rawlog" --out "$work/slam" > /dev/null
 steps=$(wc -l < "$work/robot_loop.tum")

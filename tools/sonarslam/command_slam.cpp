@@ -41,7 +41,23 @@ struct SlamArguments
 {
   std::string rawlog, config, out, baseline;
   bool allowTruncated = false;
+  std::string map;        ///< --map: start on this map.json instead of an empty map.
+  bool localize = false;  ///< --localize: keep that map frozen, estimate the robot only.
 };
+
+/// The map.json of --map as the filter's landmarks (in the map's frame, which must be the
+/// rawlog's odometry frame at its first step: the robot starts at its first odometry pose).
+std::vector<slam::LandmarkRecord> readStartMap(const std::string& path)
+{
+  try
+  {
+    return slam::readMapJson(path);
+  }
+  catch (const std::runtime_error& e)
+  {
+    throw UsageError(std::string("slam: --map: ") + e.what());
+  }
+}
 
 /// Every section the command uses, read strictly from --config (defaults without it).
 struct EffectiveOptions
@@ -168,6 +184,17 @@ void run(const SlamArguments& args)
 
   detect::FeatureDetector detector(options.detectors);
   slam::SlamRun slamRun(options.slam, options.odometryNoise.model);
+  if (!args.map.empty())
+  {
+    try
+    {
+      slamRun.startFromMap(readStartMap(args.map), args.localize);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw UsageError("slam: --map " + args.map + ": " + e.what());
+    }
+  }
   std::optional<slam::MrptStockBaseline> baseline;
   if (withBaseline) baseline.emplace(options.mrptBaseline, options.odometryNoise.model);
   RunTimes times;
@@ -221,6 +248,7 @@ void run(const SlamArguments& args)
   nlohmann::json metrics;
   metrics["steps"] = steps.size();
   metrics["rawlog"] = args.rawlog;
+  if (!args.map.empty()) metrics["start_map"] = {{"file", args.map}, {"localize", args.localize}};
   if (hasTruth)
   {
     addTrajectoryFigures(metrics, "odometry", odometry, truth);
@@ -322,6 +350,15 @@ const CommandRegistration registration{"slam", [](CLI::App& program) {
                       "Also run a peer on the same point features: 'mrpt' = MRPT's stock "
                       "CRangeBearingKFSLAM2D with JCBB")
       ->check(CLI::IsMember({"mrpt"}));
+  auto* map = command->add_option("--map", args->map,
+                                  "Start on this map.json (e.g. a former run's) instead of an "
+                                  "empty map; the robot starts at the log's first odometry pose "
+                                  "in the map's frame")
+                  ->check(CLI::ExistingFile);
+  command->add_flag("--localize", args->localize,
+                    "With --map: localisation only, the map is frozen (no landmark is moved or "
+                    "added) and only the robot is estimated")
+      ->needs(map);
   command->callback([=] { run(*args); });
 }};
 }  // namespace

@@ -15,6 +15,10 @@
 namespace sonarslam::slam
 {
 void writeMapJson(const std::string& path, const std::vector<LandmarkRecord>& landmarks);
+/// Reads a map.json written by writeMapJson (or the smoother). Throws std::runtime_error naming
+/// the file and the landmark entry: a missing file, malformed JSON, no "landmarks" list, a
+/// missing or mistyped field, an unknown type, a non-finite number, a duplicate id.
+std::vector<LandmarkRecord> readMapJson(const std::string& path);
 void writeAssociationsCsv(const std::string& path, const std::vector<AssociationRecord>& rows);
 void writeInnovationsCsv(const std::string& path, const std::vector<InnovationRecord>& rows);
 void writePoseCovarianceCsv(const std::string& path, const std::vector<PoseRecord>& trajectory);
