@@ -35,7 +35,7 @@ foreach(module containers math poses obs io serialization config system random b
   string(APPEND sonarslam_deb_depends "libmrpt-${module}-dev (>= 1:2.5), ")
 endforeach()
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "${sonarslam_deb_depends}libeigen3-dev (>= 3.3), libceres-dev, libopencv-dev, nlohmann-json3-dev")
+    "${sonarslam_deb_depends}libeigen3-dev (>= 3.3), libceres-dev, libopencv-dev, nlohmann-json3-dev, zlib1g-dev")
 # The program's shared-library dependencies (libmrpt-*, libopencv-*, libceres*) from dpkg-shlibdeps.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 include(CPack)

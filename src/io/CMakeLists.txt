@@ -1,4 +1,4 @@
 sonarslam_add_stage(io
   SOURCES allocation_limit.cpp rawlog_reader.cpp rawlog_writer.cpp scenario_comment.cpp tum_writer.cpp text_log_import.cpp
   LINK sonarslam::core
-  PRIVATE_LINK mrpt::obs mrpt::io mrpt::serialization mrpt::config)
+  PRIVATE_LINK mrpt::obs mrpt::io mrpt::serialization mrpt::config ZLIB::ZLIB)

@@ -12,16 +12,22 @@
 #include <mrpt/rtti/CObject.h>
 #include <mrpt/serialization/CArchive.h>
 #include <sonarslam/core/observation_conversion.h>
+#include <sonarslam/io/rawlog_follower.h>
 #include <sonarslam/io/rawlog_reader.h>
 #include <sonarslam/io/scenario_comment.h>
 
 #include "allocation_limit.h"
 
+#include <zlib.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
+#include <thread>
 
 namespace sonarslam::io
 {
@@ -269,6 +275,65 @@ std::string entryContext(const std::string& path, std::size_t entry)
   return path + ": entry " + std::to_string(entry);
 }
 
+/// Hands one rawlog entry to the assembler; throws RawlogError naming the entry.
+void dispatch(const mrpt::serialization::CSerializable::Ptr& object, StepAssembler& assembler,
+              const std::string& path, std::size_t entry)
+{
+  try
+  {
+    if (const auto actions = std::dynamic_pointer_cast<mrpt::obs::CActionCollection>(object))
+      assembler.onAction(*actions);
+    else if (const auto frame = std::dynamic_pointer_cast<mrpt::obs::CSensoryFrame>(object))
+      assembler.onSensoryFrame(*frame);
+    else if (const auto obs = std::dynamic_pointer_cast<CObservation>(object))
+      assembler.onLooseObservation(*obs);
+    else
+      throw RawlogError(entryContext(path, entry) + " holds a " +
+                        object->GetRuntimeClass()->className +
+                        ", which is no action, sensory frame or observation");
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw RawlogError(entryContext(path, entry) + ": " + e.what());
+  }
+}
+
+/// The bytes received so far as a stream; remembers whether a read wanted more than there was
+/// (the entry is not complete yet).
+class BufferStream : public mrpt::io::CStream
+{
+ public:
+  BufferStream(const std::string& data, std::size_t start) : data_(data), position_(start) {}
+  size_t Read(void* buffer, size_t count) override
+  {
+    const std::size_t n = std::min(count, data_.size() - position_);
+    std::memcpy(buffer, data_.data() + position_, n);
+    position_ += n;
+    if (n < count) hitEnd_ = true;
+    return n;
+  }
+  size_t Write(const void*, size_t) override
+  {
+    throw std::logic_error("BufferStream: read-only stream");
+  }
+  uint64_t Seek(int64_t offset, CStream::TSeekOrigin origin) override
+  {
+    const int64_t base = origin == sFromBeginning ? 0
+                         : origin == sFromCurrent ? int64_t(position_)
+                                                  : int64_t(data_.size());
+    position_ = std::size_t(std::clamp<int64_t>(base + offset, 0, int64_t(data_.size())));
+    return position_;
+  }
+  uint64_t getTotalBytesCount() const override { return data_.size(); }
+  uint64_t getPosition() const override { return position_; }
+  bool hitEnd() const { return hitEnd_; }
+
+ private:
+  const std::string& data_;
+  std::size_t position_;
+  bool hitEnd_ = false;
+};
+
 /// Reads objects until the end of the stream; returns false when the stream broke.
 bool readObjects(mrpt::serialization::CArchive& archive, ObjectHeaderGuard& guard,
                  const std::string& path, StepAssembler& assembler, Run& run,
@@ -308,26 +373,177 @@ bool readObjects(mrpt::serialization::CArchive& archive, ObjectHeaderGuard& guar
       run.summary.truncationReason = reason;
       return false;
     }
-    try
-    {
-      if (const auto actions = std::dynamic_pointer_cast<mrpt::obs::CActionCollection>(object))
-        assembler.onAction(*actions);
-      else if (const auto frame = std::dynamic_pointer_cast<mrpt::obs::CSensoryFrame>(object))
-        assembler.onSensoryFrame(*frame);
-      else if (const auto obs = std::dynamic_pointer_cast<CObservation>(object))
-        assembler.onLooseObservation(*obs);
-      else
-        throw RawlogError(entryContext(path, entry) + " holds a " +
-                          object->GetRuntimeClass()->className +
-                          ", which is no action, sensory frame or observation");
-    }
-    catch (const std::invalid_argument& e)
-    {
-      throw RawlogError(entryContext(path, entry) + ": " + e.what());
-    }
+    dispatch(object, assembler, path, entry);
   }
 }
 }  // namespace
+
+struct RawlogFollower::Impl
+{
+  Impl(const std::string& p, const RawlogReadOptions& r, const FollowOptions& f)
+      : path(p), read(r), follow(f), assembler(read, run)
+  {
+    run.summary.path = path;
+  }
+  ~Impl()
+  {
+    if (gzip) inflateEnd(&zs);
+  }
+
+  /// Appends the file's new bytes (decompressed) to data; returns whether there were any.
+  bool readMore()
+  {
+    char chunk[1 << 16];
+    bool any = false;
+    for (;;)
+    {
+      file.clear();  // past the end before: look again
+      file.read(chunk, sizeof chunk);
+      const std::streamsize n = file.gcount();
+      if (n <= 0) break;
+      any = true;
+      rawBytes += std::size_t(n);
+      append(chunk, std::size_t(n));
+    }
+    return any;
+  }
+
+  void append(const char* bytes, std::size_t n)
+  {
+    if (!formatKnown)
+    {
+      pendingHeader.append(bytes, n);
+      if (pendingHeader.size() < 2) return;
+      formatKnown = true;
+      gzip = static_cast<unsigned char>(pendingHeader[0]) == 0x1f &&
+             static_cast<unsigned char>(pendingHeader[1]) == 0x8b;
+      if (gzip && inflateInit2(&zs, 15 + 32) != Z_OK)
+        throw RawlogError(path + ": cannot start the gzip decompression");
+      const std::string header = std::move(pendingHeader);
+      append(header.data(), header.size());
+      return;
+    }
+    if (!gzip)
+    {
+      data.append(bytes, n);
+      return;
+    }
+    zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes));
+    zs.avail_in = uInt(n);
+    char out[1 << 16];
+    while (zs.avail_in > 0)
+    {
+      zs.next_out = reinterpret_cast<Bytef*>(out);
+      zs.avail_out = sizeof out;
+      const int status = inflate(&zs, Z_NO_FLUSH);
+      data.append(out, sizeof out - zs.avail_out);
+      if (status == Z_STREAM_END)
+        inflateReset(&zs);  // another gzip member may follow
+      else if (status != Z_OK && status != Z_BUF_ERROR)
+        throw RawlogError(path + ": the gzip stream is corrupt after " + std::to_string(rawBytes) +
+                          " bytes (" + (zs.msg ? zs.msg : "inflate failed") + ")");
+      else if (status == Z_BUF_ERROR)
+        break;
+    }
+  }
+
+  /// Parses the next complete entry; returns false when the bytes so far end inside it.
+  bool parseOne()
+  {
+    if (position >= data.size()) return false;
+    BufferStream stream(data, position);
+    ObjectHeaderGuard guard(stream);
+    auto archive = mrpt::serialization::archiveFrom(guard);
+    mrpt::serialization::CSerializable::Ptr object;
+    try
+    {
+      const AllocationLimit bounded(std::max<std::size_t>(std::size_t(64) << 20, 8 * rawBytes));
+      guard.beginEntry();
+      object = archive.ReadObject();
+    }
+    catch (const std::exception& e)
+    {
+      if (stream.hitEnd()) return false;  // not all of it is written yet
+      throw RawlogError(entryContext(path, run.summary.entries) + " is corrupt (" +
+                        (guard.refusal().empty() ? innermostMessage(e.what()) : guard.refusal()) +
+                        ")");
+    }
+    if (stream.hitEnd()) return false;
+    position = std::size_t(stream.getPosition());
+    dispatch(object, assembler, path, run.summary.entries);
+    ++run.summary.entries;
+    if (position > (std::size_t(1) << 20))  // keep the buffer small: drop what was parsed
+    {
+      data.erase(0, position);
+      position = 0;
+    }
+    return true;
+  }
+
+  std::string path;
+  RawlogReadOptions read;
+  FollowOptions follow;
+  Run run;
+  StepAssembler assembler;
+  std::ifstream file;
+  std::size_t rawBytes = 0;
+  std::string pendingHeader, data;
+  std::size_t position = 0, delivered = 0;
+  bool formatKnown = false, gzip = false, stopping = false;
+  z_stream zs{};
+};
+
+RawlogFollower::RawlogFollower(const std::string& path, const RawlogReadOptions& read,
+                               const FollowOptions& follow)
+    : impl_(std::make_unique<Impl>(path, read, follow))
+{
+  if (!std::filesystem::is_regular_file(path)) throw RawlogError(path + ": no such rawlog file");
+  impl_->file.open(path, std::ios::binary);
+  if (!impl_->file) throw RawlogError(path + ": cannot be opened for reading");
+}
+
+RawlogFollower::~RawlogFollower() = default;
+
+std::optional<Step> RawlogFollower::next()
+{
+  Impl& d = *impl_;
+  using Clock = std::chrono::steady_clock;
+  auto lastData = Clock::now();
+  for (;;)
+  {
+    if (d.delivered < d.run.steps.size()) return std::move(d.run.steps[d.delivered++]);
+    if (d.parseOne()) continue;
+    if (d.readMore())
+    {
+      lastData = Clock::now();
+      continue;
+    }
+    // At the end of what is written. A stop still takes in what is complete by now.
+    if (d.stopping || (d.follow.stop && d.follow.stop->load()) ||
+        (d.follow.idleSeconds > 0 &&
+         std::chrono::duration<double>(Clock::now() - lastData).count() >= d.follow.idleSeconds))
+    {
+      if (!d.stopping)
+      {
+        d.stopping = true;
+        continue;  // one last look at the file
+      }
+      if (d.position < d.data.size())  // the writer stopped inside an entry
+      {
+        d.run.summary.truncated = true;
+        d.run.summary.truncationReason = entryContext(d.path, d.run.summary.entries) +
+                                         " was incomplete when following stopped";
+      }
+      if (d.run.steps.empty())
+        throw RawlogError(d.path + ": no steps were read before the end of following (" +
+                          std::to_string(d.run.summary.entries) + " entries)");
+      return std::nullopt;
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(d.follow.pollSeconds));
+  }
+}
+
+const RawlogSummary& RawlogFollower::summary() const { return impl_->run.summary; }
 
 Run readRun(const std::string& path, const RawlogReadOptions& options)
 {

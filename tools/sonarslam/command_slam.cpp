@@ -14,6 +14,7 @@
 #include <sonarslam/eval/consistency.h>
 #include <sonarslam/eval/trajectory_metrics.h>
 #include <sonarslam/eval/wall_coverage.h>
+#include <sonarslam/io/rawlog_follower.h>
 #include <sonarslam/io/rawlog_reader.h>
 #include <sonarslam/io/tum_writer.h>
 #include <sonarslam/sim/scenario.h>
@@ -26,7 +27,11 @@
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileMemory.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
+#include <fstream>
+#include <iomanip>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -41,6 +46,8 @@ struct SlamArguments
 {
   std::string rawlog, config, out, baseline;
   bool allowTruncated = false;
+  bool follow = false;    ///< --follow: the rawlog is still being written.
+  double followIdleS = 0;  ///< --follow-idle-s: stop after this long without data (0: SIGINT only).
   std::string map;        ///< --map: start on this map.json instead of an empty map.
   bool localize = false;  ///< --localize: keep that map frozen, estimate the robot only.
 };
@@ -160,6 +167,48 @@ nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& trut
           {"unmapped", unmapped}};
 }
 
+/// Set by SIGINT while following: stop reading, then write every output.
+std::atomic<bool> followStop{false};
+
+/// --follow: the steps of the growing rawlog as they arrive, each handed to `process` at once,
+/// and its pose appended to <out>/ekf_live.tum (flushed per step); returns the run as readRun
+/// would have read the finished file.
+template <typename Process, typename Pose>
+io::Run followRun(const SlamArguments& args, Process process, Pose pose)
+{
+  followStop = false;
+  const auto previous = std::signal(SIGINT, [](int) { followStop = true; });
+  io::Run run;
+  try
+  {
+    io::RawlogReadOptions read;
+    read.allowTruncated = args.allowTruncated;
+    io::FollowOptions follow;
+    follow.idleSeconds = args.followIdleS;
+    follow.stop = &followStop;
+    io::RawlogFollower follower(args.rawlog, read, follow);
+    std::filesystem::create_directories(args.out);
+    std::ofstream live(args.out + "/ekf_live.tum");
+    live << std::setprecision(9) << std::fixed;
+    while (auto step = follower.next())
+    {
+      run.steps.push_back(std::move(*step));
+      process(run.steps.back());
+      const Pose2 p = pose();
+      live << run.steps.back().time << ' ' << p.x << ' ' << p.y << " 0 0 0 " << std::sin(0.5 * p.phi)
+           << ' ' << std::cos(0.5 * p.phi) << std::endl;
+    }
+    run.summary = follower.summary();
+  }
+  catch (const io::RawlogError& e)
+  {
+    std::signal(SIGINT, previous);
+    throw UsageError(std::string("slam: ") + e.what());
+  }
+  std::signal(SIGINT, previous);
+  return run;
+}
+
 struct RunTimes
 {
   double detectMs = 0, slamMs = 0, baselineMs = 0;
@@ -169,18 +218,6 @@ void run(const SlamArguments& args)
 {
   const EffectiveOptions options = loadOptions(args.config);
   const bool withBaseline = args.baseline == "mrpt";
-  io::Run input;
-  try
-  {
-    io::RawlogReadOptions read;
-    read.allowTruncated = args.allowTruncated;
-    input = io::readRun(args.rawlog, read);
-  }
-  catch (const io::RawlogError& e)
-  {
-    throw UsageError(std::string("slam: ") + e.what());
-  }
-  const std::vector<Step>& steps = input.steps;
 
   detect::FeatureDetector detector(options.detectors);
   slam::SlamRun slamRun(options.slam, options.odometryNoise.model);
@@ -199,21 +236,40 @@ void run(const SlamArguments& args)
   if (withBaseline) baseline.emplace(options.mrptBaseline, options.odometryNoise.model);
   RunTimes times;
   using Clock = std::chrono::steady_clock;
-  detectingOn("slam", args.rawlog, [&] {
-    for (const Step& step : steps)
+  const auto processStep = [&](const Step& step) {
+    const auto t0 = Clock::now();
+    const detect::StepFeatures features = detector.process(step);
+    const auto t1 = Clock::now();
+    slamRun.process(features);
+    const auto t2 = Clock::now();
+    if (baseline) baseline->process(features);
+    const auto t3 = Clock::now();
+    times.detectMs += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    times.slamMs += std::chrono::duration<double, std::milli>(t2 - t1).count();
+    times.baselineMs += std::chrono::duration<double, std::milli>(t3 - t2).count();
+  };
+  io::Run input;
+  if (args.follow)  // each step as it arrives
+    detectingOn("slam", args.rawlog, [&] {
+      input = followRun(args, processStep, [&] { return slamRun.trajectory().back().pose; });
+    });
+  else
+  {
+    try
     {
-      const auto t0 = Clock::now();
-      const detect::StepFeatures features = detector.process(step);
-      const auto t1 = Clock::now();
-      slamRun.process(features);
-      const auto t2 = Clock::now();
-      if (baseline) baseline->process(features);
-      const auto t3 = Clock::now();
-      times.detectMs += std::chrono::duration<double, std::milli>(t1 - t0).count();
-      times.slamMs += std::chrono::duration<double, std::milli>(t2 - t1).count();
-      times.baselineMs += std::chrono::duration<double, std::milli>(t3 - t2).count();
+      io::RawlogReadOptions read;
+      read.allowTruncated = args.allowTruncated;
+      input = io::readRun(args.rawlog, read);
     }
-  });
+    catch (const io::RawlogError& e)
+    {
+      throw UsageError(std::string("slam: ") + e.what());
+    }
+    detectingOn("slam", args.rawlog, [&] {
+      for (const Step& step : input.steps) processStep(step);
+    });
+  }
+  const std::vector<Step>& steps = input.steps;
   std::filesystem::create_directories(args.out);
   const std::string dir = args.out + "/";
 
@@ -346,6 +402,16 @@ const CommandRegistration registration{"slam", [](CLI::App& program) {
   command->add_option("--out", args->out, "Output folder")->required();
   command->add_flag("--allow-truncated", args->allowTruncated,
                     "Keep the steps before a truncated or corrupt rawlog entry instead of failing");
+  auto* follow = command->add_flag(
+      "--follow", args->follow,
+      "The rawlog is still being written (rawlog-grabber): process entries as they arrive, "
+      "wait at its end, append each pose to <out>/ekf_live.tum; stop on SIGINT (or "
+      "--follow-idle-s), then write every output");
+  command->add_option("--follow-idle-s", args->followIdleS,
+                      "With --follow: stop after this many seconds without new data (default 0: "
+                      "only SIGINT stops)")
+      ->check(CLI::Range(0.0, 1e9))
+      ->needs(follow);
   command->add_option("--baseline", args->baseline,
                       "Also run a peer on the same point features: 'mrpt' = MRPT's stock "
                       "CRangeBearingKFSLAM2D with JCBB")
