@@ -20,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <sstream>
 
@@ -120,35 +121,65 @@ SlamStageOptions loadSlamOptions(const std::string& path)
   return options;
 }
 
-SlamOutcome slamStage(const io::Run& input, const std::string& rawlogPath, const std::string& configPath,
+SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, const std::string& configPath,
                       const SlamStageOptions& options, const Detection* detection, bool withBaseline,
-                      const std::string& outDir, bool keepRecords)
+                      const std::string& outDir, bool keepRecords, const SlamStart& start)
 {
+  // Followed: the steps as they arrive, gathered here; otherwise the finished run's.
+  io::Run followed;
+  const io::Run& input = start.follow ? followed : finished;
   const std::vector<Step>& steps = input.steps;
   std::filesystem::create_directories(outDir);
   const std::string dir = outDir + "/";
-  std::vector<Pose2> odometry;
-  for (const Step& s : steps) odometry.push_back(s.odometry);
-  const std::vector<Pose2> truth = truthOf(steps);
-  const bool hasTruth = !truth.empty();
+  std::vector<Pose2> truth = truthOf(steps);  // followed: grows with the steps
 
   SlamOutcome outcome;
   slam::RecordFiles files(dir, truth, keepRecords ? &outcome.records : nullptr);
-  std::vector<std::size_t> indices;
-  for (const Step& s : steps) indices.push_back(s.index);
-  files.setStepIndices(std::move(indices));
+  if (!start.follow)
+  {
+    std::vector<std::size_t> indices;
+    for (const Step& s : steps) indices.push_back(s.index);
+    files.setStepIndices(std::move(indices));
+  }
   slam::SlamRun slamRun(options.slam, options.odometryNoise.model, files);
+  if (start.map)
+  {
+    try
+    {
+      slamRun.startFromMap(*start.map, start.localize);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw InputError("slam: --map " + start.mapFile + ": " + e.what());
+    }
+  }
   std::optional<slam::MrptStockBaseline> baseline;
   if (withBaseline) baseline.emplace(options.mrptBaseline, options.odometryNoise.model);
   std::optional<detect::FeatureDetector> detector;
   if (!detection) detector.emplace(options.detectors);
+  std::optional<std::ofstream> live;
+  if (start.follow) live.emplace(dir + "ekf_live.tum");
   RunTimes times;
   if (detection) times.detectMs = detection->milliseconds;
   using Clock = std::chrono::steady_clock;
   try
   {
-    for (std::size_t k = 0; k < steps.size(); ++k)
+    for (std::size_t k = 0;; ++k)
     {
+      if (start.follow)
+      {
+        std::optional<Step> step = start.follow->next();
+        if (!step) break;
+        if (k > 0 && step->truth.has_value() != !truth.empty())
+          throw InputError("slam: " + rawlogPath + ": step " + std::to_string(step->index) +
+                           (step->truth ? " has a true pose, the first step had none"
+                                        : " has no true pose, the first step had one"));
+        if (step->truth) truth.push_back(*step->truth);
+        files.addStepIndex(step->index);
+        followed.steps.push_back(std::move(*step));
+      }
+      else if (k == steps.size())
+        break;
       const auto t0 = Clock::now();
       std::optional<detect::StepFeatures> detected;
       if (detector) detected = detector->process(steps[k]);
@@ -161,7 +192,13 @@ SlamOutcome slamStage(const io::Run& input, const std::string& rawlogPath, const
       times.detectMs += std::chrono::duration<double, std::milli>(t1 - t0).count();
       times.slamMs += std::chrono::duration<double, std::milli>(t2 - t1).count();
       times.baselineMs += std::chrono::duration<double, std::milli>(t3 - t2).count();
+      if (live) *live << results::tumLine({steps[k].time, files.ekf().back()}) << std::flush;
     }
+    if (start.follow) followed.summary = start.follow->summary();
+  }
+  catch (const io::RawlogError& e)
+  {
+    throw InputError(std::string("slam: ") + e.what());
   }
   catch (const ReadingStreamError& e)
   {
@@ -171,6 +208,9 @@ SlamOutcome slamStage(const io::Run& input, const std::string& rawlogPath, const
   {
     throw InputError("slam: " + rawlogPath + ": " + e.what());
   }
+  std::vector<Pose2> odometry;
+  for (const Step& s : steps) odometry.push_back(s.odometry);
+  const bool hasTruth = !truth.empty();
 
   const std::vector<Pose2>& ekf = files.ekf();
   files.commit();
@@ -192,6 +232,7 @@ SlamOutcome slamStage(const io::Run& input, const std::string& rawlogPath, const
   nlohmann::json& metrics = outcome.metrics.document;
   metrics["steps"] = steps.size();
   metrics["rawlog"] = rawlogPath;
+  if (start.map) metrics["start_map"] = {{"file", start.mapFile}, {"localize", start.localize}};
   if (hasTruth)
   {
     outcome.metrics.setTrajectory("odometry", eval::trajectoryFigures(odometry, truth));

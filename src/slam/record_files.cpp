@@ -13,21 +13,23 @@ RecordFiles::RecordFiles(const std::string& dir, const std::vector<Pose2>& truth
       covariance_(dir + "ekf_covariance.csv"),
       associations_(dir + "associations.csv"),
       innovations_(dir + "innovations.csv"),
+      dir_(dir),
       truth_(truth),
       keep_(keep)
 {
   covariance_.line(results::poseCovarianceHeader());
   associations_.line(results::associationsHeader());
   innovations_.line(results::innovationsHeader());
-  if (!truth_.empty())
-  {
-    nees_.emplace(dir + "nees.csv");
-    nees_->line("step,time,nees\n");
-  }
 }
 
 void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& report)
 {
+  if (!started_ && !truth_.empty())  // decided at the first record: truth may arrive with it
+  {
+    nees_.emplace(dir_ + "nees.csv");
+    nees_->line("step,time,nees\n");
+  }
+  started_ = true;
   ekfTum_.line(results::tumLine({pose.time, pose.pose}));
   covariance_.line(results::poseCovarianceRow({pose.step, pose.time, pose.covariance}));
   for (const auto& a : report.associations) associations_.line(results::associationRow(a));

@@ -73,6 +73,36 @@ struct SlamOutcome
   std::size_t pointUpdates = 0, lineUpdates = 0;
 };
 
+/// Steps that arrive one at a time: a rawlog still being written (`sonarslam slam --follow`,
+/// io::RawlogFollower).
+class StepSource
+{
+ public:
+  virtual ~StepSource() = default;
+  /// The next step, waiting for it if need be; no value once the source has ended. Throws
+  /// io::RawlogError for a corrupt entry.
+  virtual std::optional<Step> next() = 0;
+  /// What the log held (embedded scenario, ...), once next() has returned no value.
+  virtual const io::RawlogSummary& summary() const = 0;
+};
+
+/// How the slam stage starts and where its steps come from, beyond an empty map and a finished
+/// run.
+struct SlamStart
+{
+  /// Start on this map (e.g. an earlier run's map.json, results::readMapJson) instead of an
+  /// empty one, in the frame of the rawlog's odometry: the robot starts at its first odometry
+  /// pose in the map's frame (SlamRun::startFromMap).
+  std::optional<std::vector<results::Landmark>> map;
+  std::string mapFile;    ///< Where `map` came from, for metrics.json's start_map and errors.
+  bool localize = false;  ///< Keep `map` frozen: localisation only.
+  /// When set, the steps come from here as they arrive, and `run` (which must be empty) is not
+  /// read; each step's EKF pose is also appended to outDir/ekf_live.tum, flushed per step (the
+  /// one file written while running: it stays behind when the run fails later). A step with a
+  /// true pose when the first had none, or the other way round, is an InputError.
+  StepSource* follow = nullptr;
+};
+
 /// Runs the EKF-SLAM (and with `mrptBaseline` MRPT's stock peer) over the steps and writes
 /// outDir/{odometry.tum, ekf.tum, ground_truth.tum (with truth), mrpt_stock.tum (peer),
 /// map.json, associations.csv, innovations.csv, ekf_covariance.csv, nees.csv (with truth),
@@ -80,10 +110,10 @@ struct SlamOutcome
 /// to their files as the filter produces them (ekf.tum flushed line by line; every file
 /// complete or absent), so a long log keeps none of them in memory unless `keepRecords`.
 /// `detection` is the detectors' output of an earlier stage; without it the detectors run here,
-/// step by step. `configPath` is recorded in metrics.json.
+/// step by step. `configPath` is recorded in metrics.json. `start`: a start map, followed input.
 SlamOutcome slamStage(const io::Run& run, const std::string& rawlogPath, const std::string& configPath,
                       const SlamStageOptions& options, const Detection* detection, bool mrptBaseline,
-                      const std::string& outDir, bool keepRecords);
+                      const std::string& outDir, bool keepRecords, const SlamStart& start = SlamStart{});
 
 // ---- smooth -------------------------------------------------------------------------------
 

@@ -18,14 +18,17 @@ namespace sonarslam::slam
 class RecordFiles : public RecordSink
 {
  public:
-  /// `dir` ends with '/'; `truth` is every step's true pose (empty: no truth, no nees.csv)
-  /// and must outlive this object.
+  /// `dir` ends with '/'; `truth` is every step's true pose (empty at the first record: no
+  /// truth, no nees.csv) and must outlive this object. It may grow as steps arrive (a followed
+  /// rawlog), as long as it holds the k-th step's pose when the k-th record comes.
   RecordFiles(const std::string& dir, const std::vector<Pose2>& truth, RecordMemory* keep);
 
   void record(const results::PoseEstimate& pose, const StepReport& report) override;
 
   /// The step index nees.csv names for the k-th record (the rawlog's step numbering).
   void setStepIndices(std::vector<std::size_t> indices) { stepIndices_ = std::move(indices); }
+  /// The same for the next step only (steps that arrive one at a time).
+  void addStepIndex(std::size_t index) { stepIndices_.push_back(index); }
 
   /// Renames every file onto its target.
   void commit();
@@ -39,7 +42,9 @@ class RecordFiles : public RecordSink
 
  private:
   results::RowFile ekfTum_, covariance_, associations_, innovations_;
+  std::string dir_;
   std::optional<results::RowFile> nees_;
+  bool started_ = false;  ///< The first record came (and nees.csv was opened if there is truth).
   const std::vector<Pose2>& truth_;
   RecordMemory* keep_;
   std::vector<std::size_t> stepIndices_;
