@@ -5,6 +5,7 @@
 
 #include <sonarslam/batch/aggregate.h>
 #include <sonarslam/core/atomic_file.h>
+#include <sonarslam/results/metrics.h>
 
 #include <nlohmann/json.hpp>
 
@@ -61,19 +62,6 @@ int decimalsOf(const std::string& column)
   for (const auto& c : metricColumns())
     if (c.name == column) return c.decimals;
   return 6;
-}
-
-std::optional<double> numberAt(const nlohmann::json& json, std::initializer_list<const char*> path)
-{
-  const nlohmann::json* node = &json;
-  for (const char* key : path)
-  {
-    if (!node->is_object() || !node->contains(key)) return std::nullopt;
-    node = &(*node)[key];
-  }
-  if (!node->is_number()) return std::nullopt;
-  const double value = node->get<double>();
-  return std::isfinite(value) ? std::optional<double>(value) : std::nullopt;
 }
 
 std::string fixed(double value, int decimals)
@@ -152,25 +140,19 @@ std::vector<MetricSummary> summarise(const std::vector<JobRow>& rows)
 
 std::map<std::string, std::optional<double>> readJobMetrics(const std::string& jobFolder)
 {
-  // TODO(results): read through the results module's metrics.json codec once it is merged.
-  const std::string path = (fs::path(jobFolder) / "metrics.json").string();
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": missing");
-  const auto metrics = nlohmann::json::parse(in, nullptr, false);
-  if (metrics.is_discarded() || !metrics.is_object())
-    throw std::runtime_error(path + ": not a JSON object");
+  const results::Metrics metrics =
+      results::readMetricsJson((fs::path(jobFolder) / "metrics.json").string());
   std::map<std::string, std::optional<double>> values;
   for (const char* e : {"odometry", "ekf", "smoother"})
   {
     const std::string estimate = e;
-    values["ate_rmse_m." + estimate] = numberAt(metrics, {"ate_rmse_m", e});
-    values["final_x_mm." + estimate] = numberAt(metrics, {"final_pose_error", e, "x_mm"});
-    values["final_y_mm." + estimate] = numberAt(metrics, {"final_pose_error", e, "y_mm"});
-    values["final_theta_deg." + estimate] =
-        numberAt(metrics, {"final_pose_error", e, "theta_deg"});
+    values["ate_rmse_m." + estimate] = metrics.number({"ate_rmse_m", e});
+    values["final_x_mm." + estimate] = metrics.number({"final_pose_error", e, "x_mm"});
+    values["final_y_mm." + estimate] = metrics.number({"final_pose_error", e, "y_mm"});
+    values["final_theta_deg." + estimate] = metrics.number({"final_pose_error", e, "theta_deg"});
   }
-  values["landmarks.points"] = numberAt(metrics, {"landmarks", "points"});
-  values["landmarks.lines"] = numberAt(metrics, {"landmarks", "lines"});
+  values["landmarks.points"] = metrics.number({"landmarks", "points"});
+  values["landmarks.lines"] = metrics.number({"landmarks", "lines"});
   const auto ekf = values["ate_rmse_m.ekf"], smoother = values["ate_rmse_m.smoother"];
   values["ekf_optimum_ratio"] =
       ekf && smoother && *smoother > 0 ? std::optional<double>(*ekf / *smoother) : std::nullopt;

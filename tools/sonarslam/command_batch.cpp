@@ -8,11 +8,9 @@
 #include <sonarslam/core/atomic_file.h>
 
 #include <mrpt/system/progress.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdio>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -30,67 +28,6 @@ struct BatchArguments
   std::string out, config, rankBy = "ate_rmse_m.ekf", shard;
   std::size_t jobs = std::max(1u, std::thread::hardware_concurrency());
   bool force = false, baseline = false;
-};
-
-/// Runs one registered subcommand with `arguments` (as typed after `sonarslam`) on a program of
-/// its own, so that threads never share one.
-void runSubcommand(const std::vector<std::string>& arguments)
-{
-  CLI::App program;
-  for (const auto& [name, install] : commandRegistry()) install(program);
-  std::vector<std::string> reversed(arguments.rbegin(), arguments.rend());  // CLI11's order
-  program.parse(reversed);
-}
-
-/// The job runner until the library pipeline exists: the four stages of `sonarslam run`, each
-/// parsed as its subcommand, in this thread.
-batch::JobReport runStages(const batch::JobRequest& request)
-{
-  const std::vector<std::string> config = {"--config", request.configPath};
-  auto with = [](std::vector<std::string> a, const std::vector<std::string>& b) {
-    a.insert(a.end(), b.begin(), b.end());
-    return a;
-  };
-  runSubcommand(with({"detect", "--rawlog", request.rawlogPath, "--out", request.outDir}, config));
-  auto slam = with({"slam", "--rawlog", request.rawlogPath, "--out", request.outDir}, config);
-  if (request.mrptBaseline) slam = with(slam, {"--baseline", "mrpt"});
-  runSubcommand(slam);
-  runSubcommand(with({"smooth", "--rawlog", request.rawlogPath, "--slam", request.outDir}, config));
-  runSubcommand({"report", "--slam", request.outDir, "--rawlog", request.rawlogPath});
-  std::ifstream in(request.outDir + "/metrics.json");
-  const auto metrics = nlohmann::json::parse(in, nullptr, false);
-  batch::JobReport report;
-  if (metrics.is_object()) report.steps = metrics.value("steps", std::size_t(0));
-  return report;
-}
-
-/// Sends what the stages print on stdout to /dev/null while it lives (jobs run in parallel: their
-/// lines would interleave); the batch's own lines go to stderr.
-class QuietStdout
-{
- public:
-  QuietStdout()
-  {
-    std::fflush(stdout);
-    saved_ = ::dup(STDOUT_FILENO);
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (saved_ >= 0 && null >= 0) ::dup2(null, STDOUT_FILENO);
-    if (null >= 0) ::close(null);
-  }
-  ~QuietStdout()
-  {
-    std::fflush(stdout);
-    if (saved_ >= 0)
-    {
-      ::dup2(saved_, STDOUT_FILENO);
-      ::close(saved_);
-    }
-  }
-  QuietStdout(const QuietStdout&) = delete;
-  QuietStdout& operator=(const QuietStdout&) = delete;
-
- private:
-  int saved_ = -1;
 };
 
 std::string duration(double seconds)
@@ -189,11 +126,7 @@ void run(const BatchArguments& args)
     start.total = mine.size();
     showProgress(start);
   }
-  std::vector<batch::JobOutcome> outcomes;
-  {
-    const QuietStdout quiet;
-    outcomes = batch::runJobs(mine, options, runStages);
-  }
+  const auto outcomes = batch::runJobs(mine, options, batch::pipelineRunner());
   aggregate.rows = batch::rowsOf(outcomes, args.out);
 
   std::size_t failed = 0, skipped = 0;
