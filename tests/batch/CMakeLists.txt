@@ -1,4 +1,4 @@
-# Tests of the batch stage (Batch*): the library alone with a stand-in job runner, and the
+# Tests of the batch stage (Batch*): the library alone with stand-in job runners, and the
 # `sonarslam batch` / `batch-merge` commands run as a user runs them on tiny simulated logs.
 sonarslam_add_test(batch_tests
   SOURCES inputs_test.cpp configurations_test.cpp batch_run_test.cpp aggregate_test.cpp
