@@ -1,4 +1,4 @@
-// The worker pool with stand-in runners (no pipeline): completion records, skipping, resuming after a job
+// The worker pool with stand-in runners: completion records, skipping, resuming after a job
 // left half-way, failures that do not stop the others, and threads.
 
 #include "test_folder.h"
