@@ -20,7 +20,8 @@ class RowFile
 
   /// Appends `text` (one or more whole lines).
   void line(const std::string& text);
-  /// Closes the temporary file and renames it onto the target; throws naming the file.
+  /// Closes the temporary file and renames it onto the target; throws naming the file. Once
+  /// committed, later calls do nothing.
   void commit();
   const std::string& path() const { return path_; }
   /// Where the rows go until commit().
