@@ -6,14 +6,11 @@
 #include <sonarslam/batch/aggregate.h>
 #include <sonarslam/batch/batch_run.h>
 #include <sonarslam/core/atomic_file.h>
-#include <sonarslam/pipeline/pipeline.h>
 
 #include <mrpt/system/progress.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdio>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -31,50 +28,6 @@ struct BatchArguments
   std::string out, config, rankBy = "ate_rmse_m.ekf", shard;
   std::size_t jobs = std::max(1u, std::thread::hardware_concurrency());
   bool force = false, baseline = false;
-};
-
-/// The job runner: the library pipeline (what `sonarslam run` calls), quiet; safe from several
-/// worker threads at once.
-batch::JobReport runStages(const batch::JobRequest& request)
-{
-  pipeline::RunRequest run;
-  run.rawlogPath = request.rawlogPath;
-  run.configPath = request.configPath;
-  run.outDir = request.outDir;
-  run.mrptBaseline = request.mrptBaseline;
-  run.quiet = true;
-  batch::JobReport report;
-  report.steps = pipeline::run(run).steps;
-  return report;
-}
-
-/// Sends what the stages print on stdout to /dev/null while it lives (jobs run in parallel: their
-/// lines would interleave); the batch's own lines go to stderr.
-class QuietStdout
-{
- public:
-  QuietStdout()
-  {
-    std::fflush(stdout);
-    saved_ = ::dup(STDOUT_FILENO);
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (saved_ >= 0 && null >= 0) ::dup2(null, STDOUT_FILENO);
-    if (null >= 0) ::close(null);
-  }
-  ~QuietStdout()
-  {
-    std::fflush(stdout);
-    if (saved_ >= 0)
-    {
-      ::dup2(saved_, STDOUT_FILENO);
-      ::close(saved_);
-    }
-  }
-  QuietStdout(const QuietStdout&) = delete;
-  QuietStdout& operator=(const QuietStdout&) = delete;
-
- private:
-  int saved_ = -1;
 };
 
 std::string duration(double seconds)
@@ -173,11 +126,7 @@ void run(const BatchArguments& args)
     start.total = mine.size();
     showProgress(start);
   }
-  std::vector<batch::JobOutcome> outcomes;
-  {
-    const QuietStdout quiet;
-    outcomes = batch::runJobs(mine, options, runStages);
-  }
+  const auto outcomes = batch::runJobs(mine, options, batch::pipelineRunner());
   aggregate.rows = batch::rowsOf(outcomes, args.out);
 
   std::size_t failed = 0, skipped = 0;

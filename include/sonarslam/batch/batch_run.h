@@ -32,6 +32,10 @@ struct JobReport
 /// several threads at once with different requests.
 using JobRunner = std::function<JobReport(const JobRequest&)>;
 
+/// The runner `sonarslam batch` uses: pipeline::run (detect, slam, smooth, report on one
+/// rawlog, results passed in memory) with quiet output; bad input throws pipeline::InputError.
+JobRunner pipelineRunner();
+
 /// How a job of this run ended.
 enum class JobStatus
 {
