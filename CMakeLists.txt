@@ -31,6 +31,11 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 option(SONARSLAM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(SONARSLAM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Eigen decides whether malloc is already aligned from __SANITIZE_ADDRESS__: under ASan it
+  # switches to its own offset-storing aligned malloc, while Debian's MRPT (built without ASan)
+  # frees Eigen blocks with plain free(): a bad-free in CKalmanFilterCapable. Keep glibc's
+  # (16-byte aligned) choice, the one MRPT was built with.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
