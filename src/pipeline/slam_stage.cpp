@@ -261,7 +261,10 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
       }
     }
   }
-  metrics["innovation"] = {{"within_2sigma", files.innovationsWithin()},
+  // No update, no fraction: null (the summary prints "-"), not 0 (none inside).
+  metrics["innovation"] = {{"within_2sigma", files.innovationRows() > 0
+                                                 ? nlohmann::json(files.innovationsWithin())
+                                                 : nlohmann::json(nullptr)},
                            {"updates", files.innovationRows()}};
   std::size_t points = 0, lines = 0;
   for (const auto& l : outcome.map) (l.type == results::LandmarkType::Point ? points : lines)++;
