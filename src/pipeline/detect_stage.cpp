@@ -1,6 +1,8 @@
 // The detect stage: the TBF point detector and the line detector over a run's steps, scored
 // against the simulator's ground truth when there is one (features.csv, detection.json).
 
+#include "config_file.h"
+
 #include <sonarslam/core/atomic_file.h>
 #include <sonarslam/core/option_reader.h>
 #include <sonarslam/pipeline/config_json.h>
@@ -114,19 +116,10 @@ io::Run readRawlog(const std::string& command, const std::string& path, bool all
 DetectOptions loadDetectOptions(const std::string& path)
 {
   DetectOptions options;
-  if (path.empty()) return options;
-  if (!std::filesystem::is_regular_file(path))
-    throw InputError("detect: config file " + path + " does not exist");
-  try
-  {
-    mrpt::config::CConfigFile file(path);
+  loadConfigFile("detect", path, [&](const mrpt::config::CConfigFileBase& file) {
     options.detectors = detect::DetectorOptions::fromConfig(file);
     options.scoring.loadFromConfigFile(file, "detection_scoring");
-  }
-  catch (const ConfigError& e)
-  {
-    throw InputError(std::string("detect: ") + e.what());
-  }
+  });
   return options;
 }
 

@@ -1,6 +1,8 @@
 // The slam stage: the EKF-SLAM (and MRPT's stock peer) over a run's features. Its per-step
 // records stream to their files as the filter produces them (slam::RecordFiles).
 
+#include "config_file.h"
+
 #include <sonarslam/core/atomic_file.h>
 #include <sonarslam/core/option_reader.h>
 #include <sonarslam/eval/consistency.h>
@@ -103,21 +105,12 @@ struct RunTimes
 SlamStageOptions loadSlamOptions(const std::string& path)
 {
   SlamStageOptions options;
-  if (path.empty()) return options;
-  if (!std::filesystem::is_regular_file(path))
-    throw InputError("slam: config file " + path + " does not exist");
-  try
-  {
-    mrpt::config::CConfigFile file(path);
+  loadConfigFile("slam", path, [&](const mrpt::config::CConfigFileBase& file) {
     options.detectors = detect::DetectorOptions::fromConfig(file);
     options.slam.loadFromConfigFile(file, "slam");
     options.odometryNoise.loadFromConfigFile(file, "odometry_noise");
     options.mrptBaseline.loadFromConfigFile(file, "slam_mrpt_baseline");
-  }
-  catch (const ConfigError& e)
-  {
-    throw InputError(std::string("slam: ") + e.what());
-  }
+  });
   return options;
 }
 
