@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages sonarslam needs, only those that are missing.
 # Idempotent: when everything is present it only checks, and takes about a second.
+#   tools/install_deps.sh [PACKAGE...]   also the packages named (tools/fuzz.sh: clang)
 set -euo pipefail
 
 packages=(
@@ -10,6 +11,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev jq   # jq: the table scripts read metrics with it
   libgtest-dev libgmock-dev libbenchmark-dev
   parallel                         # GNU parallel: batch shards locally and across hosts (tests, README)
+  "$@"
 )
 
 missing=()
