@@ -21,6 +21,9 @@ target_link_libraries(bench_filter_step PRIVATE sonarslam::slam benchmark::bench
 # The ten-hour soak run (issue 11; not a ctest test: it takes minutes).
 if(TARGET sonarslam_sim AND TARGET sonarslam_detect)
   add_executable(soak_slam soak.cpp)
-  target_link_libraries(soak_slam PRIVATE sonarslam::slam sonarslam::sim sonarslam::detect)
+  target_link_libraries(soak_slam PRIVATE sonarslam::slam sonarslam::sim sonarslam::detect
+                                          sonarslam::report ${OpenCV_LIBS})
+  # The plot is drawn with the report stage's private plotting layer (src/report/plot).
+  target_include_directories(soak_slam PRIVATE "${PROJECT_SOURCE_DIR}/src/report")
   target_compile_definitions(soak_slam PRIVATE SONARSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
