@@ -91,7 +91,7 @@ seeds_row() {  # seeds_row LABEL CONFIG RAWLOG_PREFIX FIRST LAST
   worst=$(cat "${folders[@]}" | jq -s 'map(.ate_rmse_m.ekf / .ate_rmse_m.odometry) | max * 100 | round / 100')
   echo "| $label | $4-$5 | $(m .ate_rmse_m.odometry) | $(m .ate_rmse_m.ekf) | $(m .ate_rmse_m.mrpt_stock)" \
        "| $(m .ate_rmse_m.smoother) | $(m .ate_rmse_m.smoother_oracle)" \
-       "| $(m '.ate_rmse_m.ekf / .ate_rmse_m.odometry') | $worst | $(m .walls.mapped) of 20 |"
+       "| $(m '.ate_rmse_m.ekf / .ate_rmse_m.odometry') | $worst | $(m .walls.mapped) / $(m .walls.aligned.mapped) of 20 |"
 }
 for seed in $(seq 1 20); do
   "$sonarslam" simulate --scenario "$repo/datasets/scenarios/pioneer_office.ini" --seed "$seed" \
@@ -101,7 +101,7 @@ for seed in $(seq 1 20); do
     --out "$work/norepeats$seed.rawlog" >&2
 done
 echo
-echo "| pioneer_office, medians over seeds | seeds | odometry ATE [m] | EKF ATE [m] | stock ATE [m] | smoother ATE [m] | oracle ATE [m] | EKF / odometry | worst EKF / odometry | walls mapped |"
+echo "| pioneer_office, medians over seeds | seeds | odometry ATE [m] | EKF ATE [m] | stock ATE [m] | smoother ATE [m] | oracle ATE [m] | EKF / odometry | worst EKF / odometry | walls mapped (anchored / aligned) |"
 echo "|---|---|---|---|---|---|---|---|---|---|"
 seeds_row "pioneer_p3dx (tuning seeds)" "$p3dx" office 1 10
 seeds_row "pioneer_p3dx" "$p3dx" office 11 20

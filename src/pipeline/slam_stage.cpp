@@ -48,15 +48,11 @@ std::vector<Pose2> truthOf(const std::vector<Step>& steps)
 }
 
 /// Issue 8's goal, measured: which wall stretches of at least 3 m the robot drove along are
-/// line landmarks (eval/wall_coverage.h has the definitions). The map's lines are moved into the
-/// true world frame by anchoring the first odometry pose (where the filter starts) onto the
-/// first true pose: the identity on simulated logs, whose odometry starts at the true start.
-nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& truth, const Pose2& odometryStart,
-                         const std::vector<results::Landmark>& map)
+/// line landmarks (eval/wall_coverage.h has the definitions), with the map's lines moved into the
+/// true world frame by `toWorld`.
+eval::WallCoverage wallCoverage(const std::vector<eval::TrueFace>& faces, const std::vector<Pose2>& truth,
+                                const Pose2& toWorld, const std::vector<results::Landmark>& map)
 {
-  std::vector<eval::TrueFace> faces;
-  for (const auto& wall : world.walls()) faces.push_back({wall.from, wall.to});
-  const Pose2 toWorld = compose(truth.front(), between(odometryStart, Pose2(0, 0, 0)));
   const double c = std::cos(toWorld.phi), s = std::sin(toWorld.phi);
   const auto point = [&](const Point2& p) {
     return Point2(toWorld.x + c * p.x - s * p.y, toWorld.y + s * p.x + c * p.y);
@@ -75,17 +71,42 @@ nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& trut
     line.id = l.id;
     lines.push_back(line);
   }
-  const eval::WallCoverage coverage = eval::wallCoverage(faces, truth, lines);
+  return eval::wallCoverage(faces, truth, lines);
+}
+
+/// The wall coverage in two frames. `mapped` anchors the first odometry pose (where the filter
+/// starts) onto the first true pose (the identity on simulated logs, whose odometry starts at
+/// the true start): what a robot navigating in the map frame has, drift included, so a wall
+/// mapped 0.3 m off after a 2-degree heading error does not count. `aligned` moves the map by the
+/// ATE's alignment of the EKF trajectory onto the truth (eval::alignPositions, evo's `--align`):
+/// the map's global placement, which no sonar observation fixes, is taken out as it is for the
+/// ATE, and what is left asks whether each wall became a line landmark at all.
+nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& truth, const Pose2& odometryStart,
+                         const std::vector<Pose2>& ekf, const std::vector<results::Landmark>& map)
+{
+  std::vector<eval::TrueFace> faces;
+  for (const auto& wall : world.walls()) faces.push_back({wall.from, wall.to});
   const auto cm = [](double v) { return std::round(v * 100) / 100; };
-  nlohmann::json unmapped = nlohmann::json::array();
-  for (const auto& st : coverage.stretches)
-    if (!st.mapped) unmapped.push_back({cm(st.from.x), cm(st.from.y), cm(st.to.x), cm(st.to.y)});
-  return {{"stretches", coverage.stretches.size()},
-          {"mapped", coverage.mapped},
-          {"mapped_fraction", coverage.mappedFraction},
-          {"length_m", cm(coverage.length)},
-          {"mapped_length_m", cm(coverage.mappedLength)},
-          {"unmapped", unmapped}};
+  const auto unmapped = [&](const eval::WallCoverage& coverage) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& st : coverage.stretches)
+      if (!st.mapped) out.push_back({cm(st.from.x), cm(st.from.y), cm(st.to.x), cm(st.to.y)});
+    return out;
+  };
+  const eval::WallCoverage anchored =
+      wallCoverage(faces, truth, compose(truth.front(), between(odometryStart, Pose2(0, 0, 0))), map);
+  const eval::WallCoverage aligned = wallCoverage(faces, truth, eval::alignPositions(ekf, truth), map);
+  return {{"stretches", anchored.stretches.size()},
+          {"mapped", anchored.mapped},
+          {"mapped_fraction", anchored.mappedFraction},
+          {"length_m", cm(anchored.length)},
+          {"mapped_length_m", cm(anchored.mappedLength)},
+          {"unmapped", unmapped(anchored)},
+          {"aligned",
+           {{"mapped", aligned.mapped},
+            {"mapped_fraction", aligned.mappedFraction},
+            {"mapped_length_m", cm(aligned.mappedLength)},
+            {"unmapped", unmapped(aligned)}}}};
 }
 
 void saveOptions(const SlamStageOptions& options, mrpt::config::CConfigFileBase& target, bool withBaseline)
@@ -246,7 +267,7 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
       try
       {
         const sim::Scenario scenario = sim::Scenario::fromText(*input.summary.scenarioText, rawlogPath);
-        metrics["walls"] = wallsJson(scenario.world(), truth, odometry.front(), outcome.map);
+        metrics["walls"] = wallsJson(scenario.world(), truth, odometry.front(), ekf, outcome.map);
       }
       catch (const sim::ScenarioError& e)
       {

@@ -109,6 +109,22 @@ TEST_F(SlamCommand, MetricsHaveTheIssuesKeys)
   EXPECT_EQ(m["steps"].get<int>(), 400);
 }
 
+TEST_F(SlamCommand, WallCoverageIsGivenAnchoredAndAligned)
+{
+  // The log embeds its scenario, so the wall stretches the robot drove along are scored twice:
+  // with the map anchored at the start pose and after the ATE's alignment. Each count plus its
+  // list of unmapped stretches is the number of stretches; and on this short log the EKF is
+  // within millimetres of the truth (the alignment is nearly the identity), so both frames must
+  // agree on every stretch.
+  const auto walls = nlohmann::json::parse(read(out("metrics.json")))["walls"];
+  ASSERT_TRUE(walls.is_object());
+  const auto stretches = walls["stretches"].get<std::size_t>();
+  ASSERT_GT(stretches, 0u);
+  EXPECT_EQ(walls["mapped"].get<std::size_t>() + walls["unmapped"].size(), stretches);
+  EXPECT_EQ(walls["aligned"]["mapped"].get<std::size_t>() + walls["aligned"]["unmapped"].size(), stretches);
+  EXPECT_EQ(walls["aligned"]["unmapped"], walls["unmapped"]);
+}
+
 TEST_F(SlamCommand, MapAndAssociationsAgree)
 {
   const auto map = nlohmann::json::parse(read(out("map.json")))["landmarks"];
