@@ -70,6 +70,9 @@ if(SONARSLAM_BUILD_TESTS)
 endif()
 
 include(GNUInstallDirs)
+# Run-time modules (MRPT's stock EKF-SLAM peer, src/slam): installed here, and in the build tree
+# at the same place relative to bin/.
+set(SONARSLAM_MODULE_DIR "${CMAKE_INSTALL_LIBDIR}/sonarslam")
 
 # sonarslam_add_stage(<stage> SOURCES ... LINK ...)
 # Builds the library target sonarslam_<stage> (alias sonarslam::<stage>, exported under that

@@ -121,6 +121,7 @@ RunSummary run(const RunRequest& request)
   // Every option first: a configuration error stops the run before any output.
   const DetectOptions detectOptions = loadDetectOptions(request.configPath);
   const SlamStageOptions slamOptions = loadSlamOptions(request.configPath);
+  if (request.mrptBaseline) requireMrptPeer("run");
   progress.stage(0, "detect");
   const io::Run input = readRawlog("run", request.rawlogPath, request.allowTruncated);
   std::filesystem::create_directories(request.outDir);

@@ -114,10 +114,35 @@ SlamStageOptions loadSlamOptions(const std::string& path)
   return options;
 }
 
+void requireMrptPeer(const std::string& command)
+{
+  try
+  {
+    slam::loadMrptStockPeer();
+  }
+  catch (const slam::MrptPeerUnavailable& e)
+  {
+    throw InputError(command + ": " + e.what());
+  }
+}
+
 SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, const std::string& configPath,
                       const SlamStageOptions& options, const Detection* detection, bool withBaseline,
                       const std::string& outDir, bool keepRecords, const SlamStart& start)
 {
+  // The peer first: without its module, fail before any output.
+  std::optional<slam::MrptStockBaseline> baseline;
+  if (withBaseline)
+  {
+    try
+    {
+      baseline.emplace(options.mrptBaseline, options.odometryNoise.model);
+    }
+    catch (const slam::MrptPeerUnavailable& e)
+    {
+      throw InputError(std::string("slam: ") + e.what());
+    }
+  }
   // Followed: the steps as they arrive, gathered here; otherwise the finished run's.
   io::Run followed;
   const io::Run& input = start.follow ? followed : finished;
@@ -146,8 +171,6 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
       throw InputError("slam: --map " + start.mapFile + ": " + e.what());
     }
   }
-  std::optional<slam::MrptStockBaseline> baseline;
-  if (withBaseline) baseline.emplace(options.mrptBaseline, options.odometryNoise.model);
   std::optional<detect::FeatureDetector> detector;
   if (!detection) detector.emplace(options.detectors);
   std::optional<std::ofstream> live;

@@ -1,15 +1,26 @@
+// The [slam_mrpt_baseline] options, and the host side of MRPT's stock EKF-SLAM peer: finding
+// and loading its module (src/slam/mrpt_stock_filter.h says why it is one), the odometry
+// increments it is fed and the trajectory in the map frame. No MRPT-slam header here.
+
+#include "mrpt_stock_filter.h"
+
 #include <mrpt/config/CConfigFileBase.h>
-#include <mrpt/obs/CActionCollection.h>
-#include <mrpt/obs/CActionRobotMovement2D.h>
-#include <mrpt/obs/CObservationBearingRange.h>
-#include <mrpt/obs/CSensoryFrame.h>
-#include <mrpt/poses/CPosePDFGaussian.h>
-#include <mrpt/slam/CRangeBearingKFSLAM2D.h>
 #include <sonarslam/core/angle.h>
 #include <sonarslam/core/option_reader.h>
 #include <sonarslam/slam/mrpt_stock_baseline.h>
 
-#include <cmath>
+#include <Eigen/Geometry>
+
+#include <dlfcn.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+// Set by src/slam/CMakeLists.txt: the module's file name, where it is installed relative to
+// the program's bin/ folder, and the configured install folder.
+#ifndef SONARSLAM_MRPT_PEER_FILE
+#error "SONARSLAM_MRPT_PEER_FILE, SONARSLAM_MRPT_PEER_FROM_BINDIR and SONARSLAM_MRPT_PEER_INSTALLED_DIR must be defined"
+#endif
 
 namespace sonarslam::slam
 {
@@ -35,75 +46,103 @@ void MrptBaselineOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target
   target.write(section, "max_range_m", maxRangeM);
 }
 
-struct MrptStockBaseline::Filter
+namespace
 {
-  mrpt::slam::CRangeBearingKFSLAM2D kf;
+namespace fs = std::filesystem;
+
+/// The loaded module: where it came from and its factory. Never unloaded: MRPT's libraries
+/// register classes and keep static state for the rest of the process.
+struct Module
+{
+  std::string path;
+  mrpt_peer::CreateFunction create = nullptr;
 };
+
+/// The files loadMrptStockPeer tries, in its order (see its declaration).
+std::vector<std::string> candidateFiles()
+{
+  if (const char* file = std::getenv("SONARSLAM_MRPT_PEER"); file != nullptr && *file != '\0')
+    return {file};
+  std::vector<std::string> files;
+  std::error_code error;
+  const fs::path program = fs::read_symlink("/proc/self/exe", error);
+  if (!error)
+    files.push_back((program.parent_path() / SONARSLAM_MRPT_PEER_FROM_BINDIR / SONARSLAM_MRPT_PEER_FILE)
+                        .lexically_normal()
+                        .string());
+  const std::string installed = (fs::path(SONARSLAM_MRPT_PEER_INSTALLED_DIR) / SONARSLAM_MRPT_PEER_FILE).string();
+  if (files.empty() || files.front() != installed) files.push_back(installed);
+  return files;
+}
+
+Module loadModule()
+{
+  std::string failures;
+  for (const std::string& file : candidateFiles())
+  {
+    void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr)
+    {
+      // dlerror() names the file: "<file>: cannot open shared object file: ..."
+      failures += std::string(failures.empty() ? "" : "; ") + ::dlerror();
+      continue;
+    }
+    void* create = ::dlsym(handle, mrpt_peer::kCreateSymbol);
+    if (create == nullptr)
+      throw MrptPeerUnavailable("MRPT's stock EKF-SLAM module " + file + " is not sonarslam's: " + ::dlerror());
+    return {file, reinterpret_cast<mrpt_peer::CreateFunction>(create)};
+  }
+  throw MrptPeerUnavailable("MRPT's stock EKF-SLAM peer needs its module " + std::string(SONARSLAM_MRPT_PEER_FILE) +
+                            ", which could not be loaded (" + failures +
+                            "); install it, or set SONARSLAM_MRPT_PEER to its path");
+}
+
+const Module& module()
+{
+  // Thread-safe, once; an initialisation that throws is tried again on the next call.
+  static const Module loaded = loadModule();
+  return loaded;
+}
+}  // namespace
+
+std::string loadMrptStockPeer() { return module().path; }
 
 MrptStockBaseline::MrptStockBaseline(const MrptBaselineOptions& options,
                                      const OdometryNoiseModel& odometryNoise)
-    : filter_(std::make_unique<Filter>()), options_(options), odometryNoise_(odometryNoise)
+    : options_(options), odometryNoise_(odometryNoise)
 {
-  auto& o = filter_->kf.options;
-  o.std_sensor_range = float(options.stdSensorRangeM);
-  o.std_sensor_yaw = float(degToRad(options.stdSensorYawDeg));
-  o.data_assoc_method = options.associationMethod == "jcbb" ? mrpt::slam::assocJCBB : mrpt::slam::assocNN;
-  o.data_assoc_metric = mrpt::slam::metricMaha;
-  o.data_assoc_IC_metric = mrpt::slam::metricMaha;
-  o.data_assoc_IC_chi2_thres = options.icChi2Probability;
-  filter_->kf.setMinLoggingLevel(mrpt::system::LVL_ERROR);
+  const Module& m = module();
+  mrpt_peer::Settings settings;
+  settings.stdSensorRangeM = options.stdSensorRangeM;
+  settings.stdSensorYawDeg = options.stdSensorYawDeg;
+  settings.icChi2Probability = options.icChi2Probability;
+  settings.jcbb = options.associationMethod == "jcbb";
+  settings.maxRangeM = options.maxRangeM;
+  filter_.reset(m.create(mrpt_peer::kInterfaceVersion, &settings));
+  if (!filter_)
+    throw MrptPeerUnavailable("MRPT's stock EKF-SLAM module " + m.path +
+                              " was built for another version of sonarslam (interface version " +
+                              std::to_string(mrpt_peer::kInterfaceVersion) + " refused)");
 }
 
 MrptStockBaseline::~MrptStockBaseline() = default;
 
-std::size_t MrptStockBaseline::landmarkCount() const
-{
-  return filter_->kf.getNumberOfLandmarksInTheMap();
-}
+std::size_t MrptStockBaseline::landmarkCount() const { return filter_->landmarkCount(); }
 
 void MrptStockBaseline::process(const detect::StepFeatures& features)
 {
-  const Pose2 increment = previousOdometry_ ? between(*previousOdometry_, features.odometry) : Pose2(0, 0, 0);
+  mrpt_peer::StepInput step;
+  step.time = features.time;
+  step.increment = previousOdometry_ ? between(*previousOdometry_, features.odometry) : Pose2(0, 0, 0);
   previousOdometry_ = features.odometry;
+  step.incrementCovariance =
+      odometryNoise_.incrementCovariance(step.increment.x, step.increment.y, step.increment.phi);
+  step.points.reserve(features.points.size());
+  for (const auto& p : features.points) step.points.push_back(p.position);
 
-  mrpt::obs::CActionRobotMovement2D movement;
-  const Eigen::Matrix3d U = odometryNoise_.incrementCovariance(increment.x, increment.y, increment.phi);
-  mrpt::math::CMatrixDouble33 cov;
-  cov.asEigen() = U;
-  movement.poseChange = mrpt::poses::CPosePDFGaussian::Create(
-      mrpt::poses::CPose2D(increment.x, increment.y, increment.phi), cov);
-  movement.rawOdometryIncrementReading = mrpt::poses::CPose2D(increment.x, increment.y, increment.phi);
-  movement.estimationMethod = mrpt::obs::CActionRobotMovement2D::emOdometry;
-  movement.timestamp = mrpt::Clock::fromDouble(features.time);
-  auto actions = mrpt::obs::CActionCollection::Create();
-  actions->insert(movement);
-
-  auto observation = mrpt::obs::CObservationBearingRange::Create();
-  observation->timestamp = mrpt::Clock::fromDouble(features.time);
-  observation->sensorLabel = "TBF_POINTS";
-  observation->minSensorDistance = 0;
-  observation->maxSensorDistance = float(options_.maxRangeM);
-  observation->fieldOfView_yaw = float(2 * kPi);
-  observation->fieldOfView_pitch = 0;
-  observation->validCovariances = false;
-  observation->sensor_std_range = float(options_.stdSensorRangeM);
-  observation->sensor_std_yaw = float(degToRad(options_.stdSensorYawDeg));
-  observation->sensor_std_pitch = 0;
-  for (const auto& p : features.points)
-  {
-    mrpt::obs::CObservationBearingRange::TMeasurement m;
-    m.range = float(std::hypot(p.position.x, p.position.y));
-    m.yaw = float(std::atan2(p.position.y, p.position.x));
-    m.pitch = 0;
-    m.landmarkID = -1;
-    if (m.range < options_.maxRangeM) observation->sensedData.push_back(m);
-  }
-  auto frame = mrpt::obs::CSensoryFrame::Create();
-  frame->insert(observation);
-
-  const bool hadMap = filter_->kf.getNumberOfLandmarksInTheMap() > 0;
-  filter_->kf.processActionObservation(actions, frame);
-  if (filter_->kf.getNumberOfLandmarksInTheMap() == 0)
+  const bool hadMap = filter_->landmarkCount() > 0;
+  filter_->process(step);
+  if (filter_->landmarkCount() == 0)
   {
     // The stock filter skips its prediction while its map is empty (it stays at the origin),
     // so until it has a landmark the robot is where odometry says.
@@ -113,14 +152,13 @@ void MrptStockBaseline::process(const detect::StepFeatures& features)
   // Its origin is the pose of the step that created its first landmarks.
   if (!hadMap) start_ = features.odometry;
 
-  mrpt::poses::CPosePDFGaussian estimate;
-  filter_->kf.getCurrentRobotPose(estimate);
-  const Pose2 local(estimate.mean.x(), estimate.mean.y(), estimate.mean.phi());
+  Pose2 local;
+  Eigen::Matrix3d covariance;
+  filter_->robotPose(local, covariance);
   // Rotate the covariance into the world frame along with the pose.
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   R.block<2, 2>(0, 0) = Eigen::Rotation2Dd(start_.phi).toRotationMatrix();
-  trajectory_.push_back({features.step, features.time, compose(start_, local),
-                         R * estimate.cov.asEigen() * R.transpose()});
+  trajectory_.push_back({features.step, features.time, compose(start_, local), R * covariance * R.transpose()});
 }
 
 }  // namespace sonarslam::slam

@@ -3,6 +3,8 @@
 #    configured and built against it with find_package(sonarslam) only, run on poles, its poses
 #    compared with `sonarslam slam`'s ekf.tum; the installed tree holds no test or internal header.
 #  - PackageDeb.FileListAndDepends: `cpack -G DEB`, the package's file list and Depends field.
+#  - PackageLinks.NoMrptSlamNeeded: neither the program nor a facade program (facade_tests)
+#    links libmrpt-slam; only the stock peer's run-time module does.
 add_test(NAME PackageInstall.RobotLoopExample
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/install_and_build_example.sh"
           "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}" "${CMAKE_COMMAND}")
@@ -11,3 +13,6 @@ add_test(NAME PackageDeb.FileListAndDepends
           "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}")
 set_tests_properties(PackageInstall.RobotLoopExample PackageDeb.FileListAndDepends
   PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+add_test(NAME PackageLinks.NoMrptSlamNeeded
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/no_mrpt_slam_needed.sh" $<TARGET_FILE:sonarslam_mrpt_peer>
+          $<TARGET_FILE:sonarslam> $<TARGET_FILE:facade_tests>)

@@ -6,6 +6,7 @@
 #include <sonarslam/batch/aggregate.h>
 #include <sonarslam/batch/batch_run.h>
 #include <sonarslam/core/atomic_file.h>
+#include <sonarslam/pipeline/stages.h>
 
 #include <mrpt/system/progress.h>
 
@@ -64,6 +65,17 @@ void showProgress(const batch::BatchProgress& p)
 void run(const BatchArguments& args)
 {
   // Everything the batch needs is checked before the first job starts.
+  if (args.baseline)
+  {
+    try
+    {
+      pipeline::requireMrptPeer("batch");
+    }
+    catch (const pipeline::InputError& e)
+    {
+      throw UsageError(e.what());
+    }
+  }
   std::vector<batch::Job> jobs;
   std::vector<batch::Configuration> configurations;
   std::optional<batch::Shard> shard;

@@ -63,6 +63,11 @@ struct SlamStageOptions
 };
 SlamStageOptions loadSlamOptions(const std::string& configPath);
 
+/// Loads the module of MRPT's stock EKF-SLAM peer (slam::loadMrptStockPeer), so that a run
+/// asked for the peer fails before any output when it is missing: InputError("<command>: ...",
+/// naming the files tried and dlopen()'s reasons).
+void requireMrptPeer(const std::string& command);
+
 /// What the EKF-SLAM produced.
 struct SlamOutcome
 {
@@ -103,7 +108,8 @@ struct SlamStart
   StepSource* follow = nullptr;
 };
 
-/// Runs the EKF-SLAM (and with `mrptBaseline` MRPT's stock peer) over the steps and writes
+/// Runs the EKF-SLAM (and with `mrptBaseline` MRPT's stock peer, whose module is loaded first:
+/// requireMrptPeer) over the steps and writes
 /// outDir/{odometry.tum, ekf.tum, ground_truth.tum (with truth), mrpt_stock.tum (peer),
 /// map.json, associations.csv, innovations.csv, ekf_covariance.csv, nees.csv (with truth),
 /// config.ini, metrics.json}. The trajectory, association, innovation and covariance rows go
