@@ -26,7 +26,10 @@ target_include_directories(sonarslam_mrpt_peer PRIVATE "${PROJECT_SOURCE_DIR}/in
                                                        "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(sonarslam_mrpt_peer PRIVATE mrpt::slam mrpt::obs mrpt::poses Eigen3::Eigen)
 # Self-contained (no symbol left for the program to provide) and exporting only its factory.
-target_link_options(sonarslam_mrpt_peer PRIVATE "LINKER:--no-undefined")
+# Not under the sanitizers: clang links their run-time into the program, not into modules.
+if(NOT SONARSLAM_SANITIZE AND NOT SONARSLAM_FUZZ)
+  target_link_options(sonarslam_mrpt_peer PRIVATE "LINKER:--no-undefined")
+endif()
 set_target_properties(sonarslam_mrpt_peer PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY "${sonarslam_peer_build_dir}")
