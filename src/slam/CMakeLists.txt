@@ -8,4 +8,5 @@ endif()
 sonarslam_add_stage(slam
   SOURCES ${SONARSLAM_SLAM_SOURCES}
   LINK ${slam_links}
-  PRIVATE_LINK mrpt::slam mrpt::obs mrpt::poses nlohmann_json::nlohmann_json)
+  PRIVATE_LINK mrpt::slam mrpt::obs mrpt::poses nlohmann_json::nlohmann_json
+    Ceres::ceres)  # ceres/jet.h only: the Jacobians of the measurement models

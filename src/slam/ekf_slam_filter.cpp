@@ -64,6 +64,7 @@ void EkfSlamFilter::start(const Pose2& pose)
   tentative_ = TentativeLandmarks(tentativeGatesOf(options_));
   stepsProcessed_ = 0;
   travel_ = 0;
+  predictedRobot_ = robotState();
   frozen_ = false;
   frozenMap_.clear();
 }
@@ -98,6 +99,7 @@ void EkfSlamFilter::addMap(const std::vector<results::Landmark>& map, bool froze
       info.extent = Segment{Eigen::Vector2d((*l.extent)[0].x, (*l.extent)[0].y),
                             Eigen::Vector2d((*l.extent)[1].x, (*l.extent)[1].y)};
     info.observations = l.observations;
+    info.firstEstimate = landmarkState(first + k);
     landmarks_.push_back(info);
   }
   frozen_ = frozen;
@@ -170,9 +172,17 @@ std::vector<results::Landmark> EkfSlamFilter::landmarks() const
 
 PredictedMeasurement EkfSlamFilter::predictRaw(std::size_t index) const
 {
-  return landmarks_.at(index).type == results::LandmarkType::Point
-             ? predictPoint(robotState(), landmarkState(index))
-             : predictLine(robotState(), landmarkState(index));
+  const LandmarkInfo& info = landmarks_.at(index);
+  const bool isPoint = info.type == results::LandmarkType::Point;
+  const Eigen::Vector3d robot = robotState();
+  const Vector2 landmark = landmarkState(index);
+  if (options_.jacobians == JacobianPoint::Current)
+    return isPoint ? predictPoint(robot, landmark) : predictLine(robot, landmark);
+  // First-estimates Jacobians: the landmark at its first estimate; the robot at its current
+  // estimate, which is its first (the prediction x_{k|k-1}) whenever the filter linearises: the
+  // association and the base class's Jacobians both come before this step's update.
+  return isPoint ? predictPointLinearisedAt(robot, landmark, robot, info.firstEstimate)
+                 : predictLineLinearisedAt(robot, landmark, robot, info.firstEstimate);
 }
 
 PredictedMeasurement EkfSlamFilter::predictLandmark(std::size_t index) const
@@ -234,6 +244,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   travel_ += std::hypot(increment.x(), increment.y());
   runOneKalmanIteration();
   checkHealth(false);
+  predictedRobot_ = robotState();
 
   std::vector<Segment> segments;
   std::vector<Measurement> measurements = measurementsOf(features, segments);
@@ -507,8 +518,17 @@ void EkfSlamFilter::OnTransitionJacobian(KFMatrix_VxV& F) const
   const double c = std::cos(m_xkk[2]), s = std::sin(m_xkk[2]);
   const Eigen::Vector3d& u = increment_;
   F.setIdentity();
+  // d(position)/d(theta) = J (p_{k+1|k} - p_{k|k}) with J the 90-degree rotation: the world
+  // increment R(theta) u turned by 90 degrees.
   F(0, 2) = -s * u[0] - c * u[1];
   F(1, 2) = c * u[0] - s * u[1];
+  if (options_.jacobians == JacobianPoint::FirstEstimates)
+  {
+    // First estimates: J (p_{k+1|k} - p_{k|k-1}), both predictions (Huang et al. 2008, eq. 29),
+    // i.e. the above plus the correction the last update made to the position.
+    F(0, 2) -= m_xkk[1] - predictedRobot_.y();
+    F(1, 2) += m_xkk[0] - predictedRobot_.x();
+  }
   F(2, kTurnScaleError) = u[2];
 }
 
@@ -621,6 +641,20 @@ void EkfSlamFilter::OnInverseObservationModel(const KFArray_OBS& z, KFArray_FEAT
   yn.asEigen() = l.y;
   dyn_dxv.setZero();
   dyn_dxv.asEigen().block<2, 3>(0, 0) = l.dgByRobot;
+  if (options_.jacobians == JacobianPoint::FirstEstimates)
+  {
+    // The new landmark's dependence on the robot at the robot position's first estimate (this
+    // step's prediction; the update has moved it since): the Jacobian of the same inverse model
+    // from there, at the measurement that gives the same landmark. Then a rotation or
+    // translation of the whole map, robot and landmark alike, is no more observable after the
+    // landmark joins than before (dg/dx N_robot = N_landmark, Huang et al. 2008).
+    Eigen::Vector3d firstRobot = robotState();
+    firstRobot.head<2>() = predictedRobot_.head<2>();
+    const bool isPoint = n.measurement.type == results::LandmarkType::Point;
+    const Vector2 z = isPoint ? predictPoint(firstRobot, l.y).h : predictLine(firstRobot, l.y).h;
+    dyn_dxv.asEigen().block<2, 3>(0, 0) = isPoint ? pointFromMeasurement(firstRobot, z).dgByRobot
+                                                  : lineFromMeasurement(firstRobot, z).dgByRobot;
+  }
   dyn_dhn.asEigen() = l.dgByMeasurement;
   // This observation's own covariance, not the identity the whitened updates use.
   dyn_dhn_R_dyn_dhnT.asEigen() = l.dgByMeasurement * n.measurement.covariance * l.dgByMeasurement.transpose();
@@ -633,6 +667,11 @@ void EkfSlamFilter::OnNewLandmarkAddedToMap(size_t observationIndex, size_t land
   if (landmarkIndex != landmarks_.size())
     throw std::logic_error("EKF: the base class numbered a new landmark unexpectedly");
   landmarks_.push_back({n.measurement.type, n.extent, n.observations});
+  // The base class appends the landmark after this call, at the value OnInverseObservationModel
+  // gave it (the same robot state, after this step's update).
+  landmarks_.back().firstEstimate = n.measurement.type == results::LandmarkType::Point
+                                        ? pointFromMeasurement(robotState(), n.measurement.z).y
+                                        : lineFromMeasurement(robotState(), n.measurement.z).y;
   newLandmarkRecords_.push_back({step_, time_, int(landmarkIndex), n.measurement.type,
                                  n.measurement.z, n.measurement.covariance, true});
 }

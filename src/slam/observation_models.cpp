@@ -1,84 +1,107 @@
-#include <sonarslam/core/angle.h>
+// The EKF's view of the shared measurement models: values in double, Jacobians by forward-mode
+// automatic differentiation (ceres::Jet) of the same templates the smoother's factors use.
+#include <sonarslam/core/measurement_models.h>
 #include <sonarslam/slam/observation_models.h>
 
-#include <cmath>
+#include <ceres/jet.h>
 
 namespace sonarslam::slam
 {
+namespace
+{
+/// Five derivative slots: the robot (x, y, theta) then the second argument (landmark or
+/// measurement).
+using Jet = ceres::Jet<double, 5>;
+
+/// The 2x5 Jacobian of model(robot, other) at (robot, other).
+template <typename Model>
+Eigen::Matrix<double, 2, 5> jacobian(const Model& model, const Vector3& robot, const Vector2& other)
+{
+  models::Vector3T<Jet> r;
+  models::Vector2T<Jet> o;
+  for (int k = 0; k < 3; ++k) r[k] = Jet(robot[k], k);
+  for (int k = 0; k < 2; ++k) o[k] = Jet(other[k], 3 + k);
+  const models::Vector2T<Jet> h = model(r, o);
+  Eigen::Matrix<double, 2, 5> J;
+  J.row(0) = h[0].v.transpose();
+  J.row(1) = h[1].v.transpose();
+  return J;
+}
+
+PredictedMeasurement predicted(const Vector2& h, const Eigen::Matrix<double, 2, 5>& J)
+{
+  PredictedMeasurement p;
+  p.h = h;
+  p.dhByRobot = J.leftCols<3>();
+  p.dhByLandmark = J.rightCols<2>();
+  return p;
+}
+
+InitialisedLandmark initialised(const Vector2& y, const Eigen::Matrix<double, 2, 5>& J)
+{
+  InitialisedLandmark l;
+  l.y = y;
+  l.dgByRobot = J.leftCols<3>();
+  l.dgByMeasurement = J.rightCols<2>();
+  return l;
+}
+
+const auto kPointModel = [](const auto& robot, const auto& point) {
+  return models::observePoint(robot, point);
+};
+// The line in the robot frame with its own sign of rho; observeLine flips it to rho >= 0,
+// which negates the rho row of the Jacobian (the flip adds pi to the angle: its row is kept).
+const auto kRawLineModel = [](const auto& robot, const auto& line) {
+  return models::lineInRobotFrame(robot, line);
+};
+}  // namespace
+
 PredictedMeasurement predictPoint(const Vector3& robot, const Vector2& landmark)
 {
-  const double c = std::cos(robot.z()), s = std::sin(robot.z());
-  const double dx = landmark.x() - robot.x(), dy = landmark.y() - robot.y();
-  PredictedMeasurement p;
-  p.h << c * dx + s * dy, -s * dx + c * dy;
-  // d/d(x, y) is -R^T; d/dtheta rotates the measurement by -90 degrees: (h.y, -h.x).
-  p.dhByRobot << -c, -s, p.h.y(),  //
-      s, -c, -p.h.x();
-  p.dhByLandmark << c, s,  //
-      -s, c;
-  return p;
+  return predictPointLinearisedAt(robot, landmark, robot, landmark);
 }
 
 PredictedMeasurement predictLine(const Vector3& robot, const Vector2& landmark)
 {
-  const double rho = landmark.x(), alpha = landmark.y();
-  const double c = std::cos(alpha), s = std::sin(alpha);
-  PredictedMeasurement p;
-  p.h << rho - robot.x() * c - robot.y() * s, wrapToPi(alpha - robot.z());
-  p.dhByRobot << -c, -s, 0.0,  //
-      0.0, 0.0, -1.0;
-  p.dhByLandmark << 1.0, robot.x() * s - robot.y() * c,  //
-      0.0, 1.0;
-  if (p.h.x() < 0.0)
-  {
-    // The robot sees the line from the side its normal points away from: the detectors report
-    // it with the opposite normal, so flip to their convention (rho >= 0).
-    p.h << -p.h.x(), wrapToPi(p.h.y() + kPi);
-    p.dhByRobot.row(0) *= -1.0;
-    p.dhByLandmark.row(0) *= -1.0;
-  }
-  return p;
+  return predictLineLinearisedAt(robot, landmark, robot, landmark);
+}
+
+PredictedMeasurement predictPointLinearisedAt(const Vector3& robot, const Vector2& landmark,
+                                              const Vector3& linearisationRobot,
+                                              const Vector2& linearisationLandmark)
+{
+  return predicted(models::observePoint<double>(robot, landmark),
+                   jacobian(kPointModel, linearisationRobot, linearisationLandmark));
+}
+
+PredictedMeasurement predictLineLinearisedAt(const Vector3& robot, const Vector2& landmark,
+                                             const Vector3& linearisationRobot,
+                                             const Vector2& linearisationLandmark)
+{
+  const Vector2 raw = models::lineInRobotFrame<double>(robot, landmark);
+  Eigen::Matrix<double, 2, 5> J = jacobian(kRawLineModel, linearisationRobot, linearisationLandmark);
+  if (raw.x() < 0.0) J.row(0) *= -1.0;  // the writing observeLine chooses for this side
+  return predicted(models::withNonNegativeRho(raw), J);
 }
 
 InitialisedLandmark pointFromMeasurement(const Vector3& robot, const Vector2& measurement)
 {
-  const double c = std::cos(robot.z()), s = std::sin(robot.z());
-  InitialisedLandmark l;
-  const Vector2 rotated(c * measurement.x() - s * measurement.y(),
-                        s * measurement.x() + c * measurement.y());
-  l.y = robot.head<2>() + rotated;
-  l.dgByRobot << 1.0, 0.0, -rotated.y(),  //
-      0.0, 1.0, rotated.x();
-  l.dgByMeasurement << c, -s,  //
-      s, c;
-  return l;
+  return initialised(models::pointFromMeasurement<double>(robot, measurement),
+                     jacobian([](const auto& r, const auto& z) { return models::pointFromMeasurement(r, z); },
+                              robot, measurement));
 }
 
 InitialisedLandmark lineFromMeasurement(const Vector3& robot, const Vector2& measurement)
 {
-  const double alpha = measurement.y() + robot.z();
-  const double c = std::cos(alpha), s = std::sin(alpha);
-  // d(x cos(alpha) + y sin(alpha)) / d(alpha): alpha moves with both theta and the measured alpha.
-  const double dOffsetByAlpha = -robot.x() * s + robot.y() * c;
-  InitialisedLandmark l;
-  l.y << measurement.x() + robot.x() * c + robot.y() * s, wrapToPi(alpha);
-  l.dgByRobot << c, s, dOffsetByAlpha,  //
-      0.0, 0.0, 1.0;
-  l.dgByMeasurement << 1.0, dOffsetByAlpha,  //
-      0.0, 1.0;
-  if (l.y.x() < 0.0)
-  {
-    l.y << -l.y.x(), wrapToPi(l.y.y() + kPi);
-    l.dgByRobot.row(0) *= -1.0;
-    l.dgByMeasurement.row(0) *= -1.0;
-  }
-  return l;
+  return initialised(models::lineFromMeasurement<double>(robot, measurement),
+                     jacobian([](const auto& r, const auto& z) { return models::lineFromMeasurement(r, z); },
+                              robot, measurement));
 }
 
 Vector2 innovation(bool isLine, const Vector2& z, const Vector2& h)
 {
   Vector2 nu = z - h;
-  if (isLine) nu.y() = wrapToPi(nu.y());
+  if (isLine) nu.y() = models::wrapAngle(nu.y());
   return nu;
 }
 

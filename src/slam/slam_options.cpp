@@ -4,6 +4,11 @@
 
 namespace sonarslam::slam
 {
+const char* toString(JacobianPoint point)
+{
+  return point == JacobianPoint::FirstEstimates ? "first_estimates" : "current";
+}
+
 void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
                                      const std::string& section)
 {
@@ -39,6 +44,10 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   fullHealthCheckEverySteps =
       in.integer("full_health_check_every_steps", fullHealthCheckEverySteps, 1, 1000000);
   updateMethod = in.choice("update_method", updateMethod, {"sequential", "joint"});
+  jacobians = in.choice("jacobians", toString(jacobians), {"current", "first_estimates"}) ==
+                      "first_estimates"
+                  ? JacobianPoint::FirstEstimates
+                  : JacobianPoint::Current;
   in.rejectUnknownKeys();
   if (newLandmarkChi2Probability < individualChi2Probability)
     throw ConfigError(in.where("new_landmark_chi2_probability") +
@@ -74,6 +83,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "symmetry_tolerance", symmetryTolerance);
   target.write(section, "full_health_check_every_steps", fullHealthCheckEverySteps);
   target.write(section, "update_method", updateMethod);
+  target.write(section, "jacobians", std::string(toString(jacobians)));
 }
 
 }  // namespace sonarslam::slam

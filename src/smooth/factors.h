@@ -6,6 +6,8 @@
 
 #include "angle_manifold.h"
 
+#include <sonarslam/core/measurement_models.h>
+
 #include <ceres/autodiff_cost_function.h>
 
 #include <Eigen/Core>
@@ -62,27 +64,27 @@ class OdometryResidual
   Eigen::Matrix3d sqrtInformation_;
 };
 
-/// A point landmark (x, y) measured in the robot frame. Parameter blocks: pose (3), point (2).
-class PointObservationResidual
+/// A landmark measured in the robot frame: the residual is models::measurementError of the
+/// shared measurement model (core/measurement_models.h, the EKF's model too) and the
+/// measurement. `Model` is models::observePoint or models::observeLine as a functor; blocks:
+/// pose (3), landmark (2).
+template <typename Model, bool kIsLine>
+class LandmarkObservationResidual
 {
  public:
-  PointObservationResidual(const Eigen::Vector2d& measurement,
-                           const Eigen::Matrix2d& sqrtInformation)
+  LandmarkObservationResidual(const Eigen::Vector2d& measurement,
+                              const Eigen::Matrix2d& sqrtInformation)
       : measurement_(measurement), sqrtInformation_(sqrtInformation)
   {
   }
 
   template <typename T>
-  bool operator()(const T* pose, const T* point, T* residual) const
+  bool operator()(const T* pose, const T* landmark, T* residual) const
   {
-    using std::cos;
-    using std::sin;
-    const T dx = point[0] - pose[0];
-    const T dy = point[1] - pose[1];
-    const T c = cos(pose[2]);
-    const T s = sin(pose[2]);
-    const Eigen::Matrix<T, 2, 1> error(c * dx + s * dy - T(measurement_[0]),
-                                       -s * dx + c * dy - T(measurement_[1]));
+    const models::Vector3T<T> robot(pose[0], pose[1], pose[2]);
+    const models::Vector2T<T> parameters(landmark[0], landmark[1]);
+    const models::Vector2T<T> error =
+        models::measurementError<T>(kIsLine, Model()(robot, parameters), measurement_.cast<T>());
     Eigen::Map<Eigen::Matrix<T, 2, 1>> whitened(residual);
     whitened = sqrtInformation_.cast<T>() * error;
     return true;
@@ -91,8 +93,8 @@ class PointObservationResidual
   static ceres::CostFunction* create(const Eigen::Vector2d& measurement,
                                      const Eigen::Matrix2d& sqrtInformation)
   {
-    return new ceres::AutoDiffCostFunction<PointObservationResidual, 2, 3, 2>(
-        new PointObservationResidual(measurement, sqrtInformation));
+    return new ceres::AutoDiffCostFunction<LandmarkObservationResidual, 2, 3, 2>(
+        new LandmarkObservationResidual(measurement, sqrtInformation));
   }
 
  private:
@@ -100,51 +102,33 @@ class PointObservationResidual
   Eigen::Matrix2d sqrtInformation_;
 };
 
-/// A world line (rho, alpha) measured in the robot frame as (rho, alpha) with rho >= 0.
-/// Parameter blocks: pose (3), line (2).
-///
-/// In the robot frame the world line is (rho - x cos(alpha) - y sin(alpha), alpha - theta).
-/// That pair and its negation (-rho', alpha' + pi) are the same line; the residual compares the
-/// measurement with whichever of the two has the nearer angle, so a world line stored with a
-/// negative rho, or seen from its far side, still gives a small residual.
-class LineObservationResidual
+/// models::observePoint as a functor.
+struct ObservePoint
 {
- public:
-  LineObservationResidual(const Eigen::Vector2d& measurement,
-                          const Eigen::Matrix2d& sqrtInformation)
-      : measurement_(measurement), sqrtInformation_(sqrtInformation)
-  {
-  }
-
   template <typename T>
-  bool operator()(const T* pose, const T* line, T* residual) const
+  models::Vector2T<T> operator()(const models::Vector3T<T>& robot, const models::Vector2T<T>& point) const
   {
-    using std::cos;
-    using std::sin;
-    T rho = line[0] - pose[0] * cos(line[1]) - pose[1] * sin(line[1]);
-    T alphaError = wrapAngle(line[1] - pose[2] - T(measurement_[1]));
-    const double kHalfPi = 1.5707963267948966;
-    if (alphaError > T(kHalfPi) || alphaError < T(-kHalfPi))
-    {
-      rho = -rho;
-      alphaError = wrapAngle(alphaError + T(2.0 * kHalfPi));
-    }
-    const Eigen::Matrix<T, 2, 1> error(rho - T(measurement_[0]), alphaError);
-    Eigen::Map<Eigen::Matrix<T, 2, 1>> whitened(residual);
-    whitened = sqrtInformation_.cast<T>() * error;
-    return true;
+    return models::observePoint(robot, point);
   }
-
-  static ceres::CostFunction* create(const Eigen::Vector2d& measurement,
-                                     const Eigen::Matrix2d& sqrtInformation)
-  {
-    return new ceres::AutoDiffCostFunction<LineObservationResidual, 2, 3, 2>(
-        new LineObservationResidual(measurement, sqrtInformation));
-  }
-
- private:
-  Eigen::Vector2d measurement_;
-  Eigen::Matrix2d sqrtInformation_;
 };
+
+/// models::observeLine as a functor.
+struct ObserveLine
+{
+  template <typename T>
+  models::Vector2T<T> operator()(const models::Vector3T<T>& robot, const models::Vector2T<T>& line) const
+  {
+    return models::observeLine(robot, line);
+  }
+};
+
+/// A point landmark (x, y) measured in the robot frame as (x, y).
+using PointObservationResidual = LandmarkObservationResidual<ObservePoint, false>;
+
+/// A world line (rho, alpha) measured in the robot frame as (rho, alpha) with rho >= 0. The
+/// world line may be stored with either sign of rho: the model writes the prediction with
+/// rho >= 0 from the side of the line the robot is on, as the EKF does, so a line seen from its
+/// far side, or stored as (-rho, alpha + pi), still gives a small residual.
+using LineObservationResidual = LandmarkObservationResidual<ObserveLine, true>;
 
 }  // namespace sonarslam::smooth::detail

@@ -58,12 +58,14 @@ detect::StepFeatures twoPoints(const std::vector<Eigen::Vector2d>& points, std::
   return f;
 }
 
-void ekfStep(benchmark::State& state, const std::string& method)
+void ekfStep(benchmark::State& state, const std::string& method,
+             JacobianPoint jacobians = JacobianPoint::Current)
 {
   const auto points = spiral(int(state.range(0)));
   SlamOptions options;
   options.confirmations = 1;  // the map is built in one step
   options.updateMethod = method;
+  options.jacobians = jacobians;
   options.maxPointUpdatesPerStep = 2;
   options.fullHealthCheckEverySteps = 1000000;  // time the filter, not the O(n^3) audit
   EkfSlamFilter filter(options, OdometryNoiseModel{});
@@ -81,6 +83,10 @@ void ekfStep(benchmark::State& state, const std::string& method)
 
 void BM_EkfStepSequential(benchmark::State& state) { ekfStep(state, "sequential"); }
 void BM_EkfStepJoint(benchmark::State& state) { ekfStep(state, "joint"); }
+void BM_EkfStepSequentialFirstEstimates(benchmark::State& state)
+{
+  ekfStep(state, "sequential", JacobianPoint::FirstEstimates);
+}
 
 void BM_MrptStockStep(benchmark::State& state)
 {
@@ -97,6 +103,7 @@ void BM_MrptStockStep(benchmark::State& state)
 }  // namespace
 
 BENCHMARK(BM_EkfStepSequential)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EkfStepSequentialFirstEstimates)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EkfStepJoint)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MrptStockStep)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -370,3 +370,39 @@ TEST(SlamEkfFilter, AWallSeenAfterTheEstimateDriftedStartsNoSecondLine)
     EXPECT_EQ(lines, retraceGate > 0 ? 1u : 2u) << "retrace gate " << retraceGate;
   }
 }
+
+// The map frame is fixed by the start pose only: no sighting of landmarks from the robot can
+// tell where the whole scene (robot and map) is in the world or which way it faces. So with an
+// uncertain start the robot's heading sigma can never fall below the start's heading sigma, nor
+// its x and y sigmas below the start's (information along the unobservable directions N, a
+// rotation and two translations of everything, stays at the start's: var(theta) >=
+// 1 / (N^T P^-1 N) = sigma_theta0^2). The standard EKF linearises at estimates that change
+// between steps, its linearised system loses those directions and the sigmas fall below the
+// start's (spurious information, the known EKF-SLAM inconsistency); first-estimates Jacobians
+// keep them (Huang, Mourikis and Roumeliotis 2008).
+TEST(SlamEkfFilter, FirstEstimatesJacobiansGainNoInformationAboutTheUnobservableStart)
+{
+  const std::vector<SyntheticStep> steps = driveLoops(roomWorld(), 2, SyntheticNoise{}, 5);
+  const auto smallestSigmas = [&](JacobianPoint jacobians) {
+    SlamOptions options;
+    options.jacobians = jacobians;
+    options.initialSigmaXyM = 0.2;
+    options.initialSigmaThetaDeg = 5.0;
+    SlamRun run(options, syntheticOdometryModel());
+    Eigen::Vector3d smallest = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    for (const auto& s : steps)
+    {
+      run.process(s.features);
+      smallest = smallest.cwiseMin(run.filter().robotCovariance().diagonal().cwiseSqrt());
+    }
+    EXPECT_GT(run.filter().landmarkCount(), 5u);
+    return smallest;
+  };
+  const Eigen::Vector3d fej = smallestSigmas(JacobianPoint::FirstEstimates);
+  const Eigen::Vector3d standard = smallestSigmas(JacobianPoint::Current);
+  EXPECT_GE(fej.x(), 0.2 * (1 - 1e-6));
+  EXPECT_GE(fej.y(), 0.2 * (1 - 1e-6));
+  EXPECT_GE(fej.z(), degToRad(5.0) * (1 - 1e-6));
+  // The standard EKF does gain that spurious information.
+  EXPECT_LT(standard.z(), degToRad(5.0) * 0.99) << standard.transpose();
+}

@@ -1,11 +1,15 @@
-// The analytic Jacobians of every observation model against central differences.
+// The Jacobians the EKF takes of the shared measurement models (automatic differentiation of
+// core/measurement_models.h) against central differences, on hand-picked and on random states
+// with both sides of a line, both writings of it and angles across the +-pi wrap.
 
 #include <sonarslam/core/angle.h>
+#include <sonarslam/core/measurement_models.h>
 #include <sonarslam/slam/observation_models.h>
 
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <random>
 
 using namespace sonarslam;
 using namespace sonarslam::slam;
@@ -102,4 +106,142 @@ TEST(SlamObservationModels, LineInnovationWrapsTheAngle)
   EXPECT_NEAR(nu.y(), degToRad(-2), 1e-12);
   const Vector2 pointNu = innovation(false, Vector2(3.0, 3.0), Vector2(-3.0, -3.0));
   EXPECT_DOUBLE_EQ(pointNu.y(), 6.0);  // points are never wrapped
+}
+
+namespace
+{
+/// Random states: robots anywhere in a 10 m square with any heading, landmarks likewise; line
+/// landmarks with either sign of rho and any alpha, so the robot is on either side and the
+/// predicted angle crosses +-pi.
+struct RandomStates
+{
+  std::mt19937 rng{12};
+  std::uniform_real_distribution<double> position{-5.0, 5.0};
+  std::uniform_real_distribution<double> angle{-kPi, kPi};
+  Vector3 robot() { return {position(rng), position(rng), angle(rng)}; }
+  Vector2 point() { return {position(rng), position(rng)}; }
+  Vector2 line() { return {position(rng), angle(rng)}; }
+};
+
+/// Whether a line's robot-frame rho is far enough from 0 for central differences not to
+/// straddle the flip (the angle's wrap is handled by wrapped differences).
+bool awayFromTheFlip(const Vector3& robot, const Vector2& line)
+{
+  const Vector2 raw = models::lineInRobotFrame<double>(robot, line);
+  return std::abs(raw.x()) > 1e-3;
+}
+}  // namespace
+
+TEST(SlamObservationModels, JacobiansMatchNumericAtRandomStates)
+{
+  RandomStates random;
+  int flipped = 0, nearWrap = 0;
+  for (int trial = 0; trial < 500; ++trial)
+  {
+    const Vector3 robot = random.robot();
+    const Vector2 point = random.point(), line = random.line();
+    const PredictedMeasurement p = predictPoint(robot, point);
+    EXPECT_LT((p.h - models::observePoint<double>(robot, point)).norm(), 1e-15);
+    EXPECT_LT((p.dhByRobot - numericJacobian<3>([&](const Vector3& r) { return predictPoint(r, point).h; },
+                                                robot, false))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-6);
+    EXPECT_LT((p.dhByLandmark - numericJacobian<2>([&](const Vector2& l) { return predictPoint(robot, l).h; },
+                                                   point, false))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-6);
+    if (!awayFromTheFlip(robot, line)) continue;
+    const PredictedMeasurement q = predictLine(robot, line);
+    EXPECT_GE(q.h.x(), 0.0);
+    EXPECT_GT(q.h.y(), -kPi);
+    EXPECT_LE(q.h.y(), kPi);
+    flipped += models::lineInRobotFrame<double>(robot, line).x() < 0;
+    nearWrap += std::abs(q.h.y()) > kPi - 0.3;
+    EXPECT_LT((q.dhByRobot - numericJacobian<3>([&](const Vector3& r) { return predictLine(r, line).h; },
+                                                robot, true))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-6)
+        << "robot " << robot.transpose() << " line " << line.transpose();
+    EXPECT_LT((q.dhByLandmark - numericJacobian<2>([&](const Vector2& l) { return predictLine(robot, l).h; },
+                                                   line, true))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-6)
+        << "robot " << robot.transpose() << " line " << line.transpose();
+    // The other writing of the same line predicts the same measurement with the same robot
+    // Jacobian (the landmark Jacobian is in the other writing's parameters).
+    const Vector2 other(-line.x(), wrapToPi(line.y() + kPi));
+    const PredictedMeasurement r = predictLine(robot, other);
+    EXPECT_NEAR(r.h.x(), q.h.x(), 1e-12);
+    EXPECT_NEAR(angleDifference(r.h.y(), q.h.y()), 0.0, 1e-12);
+    EXPECT_LT((r.dhByRobot - q.dhByRobot).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  // Both branches of the flip and the wrap were exercised (about half of the lines are seen
+  // from the far side; predicted angles within 0.3 rad of +-pi are about a tenth).
+  EXPECT_GT(flipped, 150);
+  EXPECT_GT(nearWrap, 20);
+}
+
+TEST(SlamObservationModels, InverseModelsInvertAndMatchNumericAtRandomStates)
+{
+  RandomStates random;
+  for (int trial = 0; trial < 300; ++trial)
+  {
+    const Vector3 robot = random.robot();
+    const Vector2 pointZ = random.point();
+    const Vector2 lineZ(std::abs(random.position(random.rng)) + 0.01, random.angle(random.rng));
+    const InitialisedLandmark point = pointFromMeasurement(robot, pointZ);
+    EXPECT_LT((predictPoint(robot, point.y).h - pointZ).norm(), 1e-12);
+    EXPECT_LT((point.dgByRobot - numericJacobian<3>([&](const Vector3& r) { return pointFromMeasurement(r, pointZ).y; },
+                                                    robot, false))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-6);
+    const InitialisedLandmark line = lineFromMeasurement(robot, lineZ);
+    EXPECT_GE(line.y.x(), 0.0);
+    const Vector2 back = predictLine(robot, line.y).h;
+    EXPECT_NEAR(back.x(), lineZ.x(), 1e-9);
+    EXPECT_NEAR(angleDifference(back.y(), lineZ.y()), 0.0, 1e-9);
+    if (line.y.x() < 1e-3) continue;  // central differences would straddle the world flip
+    EXPECT_LT((line.dgByRobot - numericJacobian<3>([&](const Vector3& r) { return lineFromMeasurement(r, lineZ).y; },
+                                                   robot, true))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-6);
+    EXPECT_LT((line.dgByMeasurement - numericJacobian<2>([&](const Vector2& z) { return lineFromMeasurement(robot, z).y; },
+                                                         lineZ, true))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-6);
+  }
+}
+
+// First-estimates Jacobians: the prediction is the current one, the Jacobians those of the
+// linearisation point; for a line the rho row has the sign of the side the robot is on now.
+TEST(SlamObservationModels, LinearisedAtAnotherPointKeepsTheCurrentPrediction)
+{
+  const Vector3 robot(0.2, -0.1, 0.3), firstRobot(0.25, -0.05, 0.32);
+  const Vector2 point(2.0, 1.0), firstPoint(2.1, 0.9);
+  const PredictedMeasurement p = predictPointLinearisedAt(robot, point, firstRobot, firstPoint);
+  const PredictedMeasurement atFirst = predictPoint(firstRobot, firstPoint);
+  EXPECT_EQ(p.h, predictPoint(robot, point).h);
+  EXPECT_EQ(p.dhByRobot, atFirst.dhByRobot);
+  EXPECT_EQ(p.dhByLandmark, atFirst.dhByLandmark);
+
+  // The wall x = 1 (rho 1, alpha 0), first estimated at (1.02, 0.01). From x = 0.2 its
+  // robot-frame rho is 0.8 (no flip): d rho / dx = -cos(alpha) at the first estimate. From
+  // x = 1.5 it is -0.5, flipped to 0.5: the rho row changes sign, d rho / dx = +cos(0.01).
+  const Vector2 wall(1.0, 0.0), firstWall(1.02, 0.01);
+  const PredictedMeasurement l = predictLineLinearisedAt(robot, wall, robot, firstWall);
+  EXPECT_EQ(l.h, predictLine(robot, wall).h);
+  EXPECT_NEAR(l.dhByRobot(0, 0), -std::cos(0.01), 1e-12);
+  EXPECT_NEAR(l.dhByRobot(0, 1), -std::sin(0.01), 1e-12);
+  const Vector3 beyond(1.5, 0.0, 0.0);
+  const PredictedMeasurement b = predictLineLinearisedAt(beyond, wall, beyond, firstWall);
+  EXPECT_NEAR(b.h.x(), 0.5, 1e-12);
+  EXPECT_NEAR(b.dhByRobot(0, 0), std::cos(0.01), 1e-12);
+  EXPECT_NEAR(l.dhByRobot(1, 2), -1.0, 1e-12);
 }

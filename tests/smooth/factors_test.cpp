@@ -5,11 +5,13 @@
 
 #include <gtest/gtest.h>
 #include <sonarslam/core/angle.h>
+#include <sonarslam/slam/observation_models.h>
 #include <sonarslam/smooth/whitening.h>
 
 #include <ceres/numeric_diff_cost_function.h>
 
 #include <memory>
+#include <random>
 
 using namespace sonarslam;
 using namespace sonarslam::smooth;
@@ -148,4 +150,44 @@ TEST(SmoothFactors, AngleManifoldWrapsPlusAndTakesTheShortWayInMinus)
   double back[3];
   ASSERT_TRUE(manifold->Minus(sum, x, back));
   EXPECT_NEAR(back[2], degToRad(20), 1e-12);  // not -340 deg
+}
+
+// The smoother's factors and the EKF evaluate one model (core/measurement_models.h): at random
+// states, robots on both sides of the lines and predicted angles across +-pi, a factor's
+// residual with unit information is the EKF's negated innovation, and its automatic Jacobians
+// are the EKF's dh/dx and dh/dy.
+TEST(SmoothFactors, ResidualsAndJacobiansAreTheEkfsAtRandomStates)
+{
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> position(-5.0, 5.0), angle(-kPi, kPi), noise(-0.05, 0.05);
+  int farSide = 0;
+  for (int trial = 0; trial < 300; ++trial)
+  {
+    const double pose[] = {position(rng), position(rng), angle(rng)};
+    const Eigen::Vector3d robot(pose[0], pose[1], pose[2]);
+    for (const bool isLine : {false, true})
+    {
+      const double landmark[] = {position(rng), isLine ? angle(rng) : position(rng)};
+      const Eigen::Vector2d parameters(landmark[0], landmark[1]);
+      const slam::PredictedMeasurement ekf =
+          isLine ? slam::predictLine(robot, parameters) : slam::predictPoint(robot, parameters);
+      if (isLine && ekf.h.x() < 1e-3) continue;  // on the line: no side to be on
+      farSide += isLine && models::lineInRobotFrame<double>(robot, parameters).x() < 0;
+      Eigen::Vector2d z = ekf.h + Eigen::Vector2d(noise(rng), noise(rng));
+      if (isLine) z = Eigen::Vector2d(z.x(), wrapToPi(z.y()));
+      const std::unique_ptr<ceres::CostFunction> f(
+          isLine ? LineObservationResidual::create(z, Eigen::Matrix2d::Identity())
+                 : PointObservationResidual::create(z, Eigen::Matrix2d::Identity()));
+      const double* blocks[] = {pose, landmark};
+      Eigen::Vector2d residual;
+      Eigen::Matrix<double, 2, 3, Eigen::RowMajor> byPose;
+      Eigen::Matrix<double, 2, 2, Eigen::RowMajor> byLandmark;
+      double* jacobians[] = {byPose.data(), byLandmark.data()};
+      ASSERT_TRUE(f->Evaluate(blocks, residual.data(), jacobians));
+      EXPECT_LT((residual + slam::innovation(isLine, z, ekf.h)).norm(), 1e-12);
+      EXPECT_LT((byPose - ekf.dhByRobot).cwiseAbs().maxCoeff(), 1e-12);
+      EXPECT_LT((byLandmark - ekf.dhByLandmark).cwiseAbs().maxCoeff(), 1e-12);
+    }
+  }
+  EXPECT_GT(farSide, 50);  // the flip to rho >= 0 was compared too
 }

@@ -125,6 +125,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
     std::optional<std::size_t> lastUpdateStep;
     /// Points: the robot's travel at each update within the last point_correlation_travel_m.
     std::deque<double> recentUpdateTravel;
+    /// The parameters the landmark entered the map with: its linearisation point with
+    /// jacobians = first_estimates.
+    Vector2 firstEstimate = Vector2::Zero();
   };
   /// An observation chosen to update landmark `landmark`, with its whitening.
   struct PendingUpdate
@@ -187,6 +190,10 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   double time_ = 0;
   std::size_t stepsProcessed_ = 0;
   double travel_ = 0;  ///< Distance driven since start(), by odometry (m).
+  /// The robot pose's first estimate at the last step: its prediction x_{k|k-1} (the start
+  /// pose before the first step). The first-estimates motion Jacobian is taken between it and
+  /// the next prediction.
+  Eigen::Vector3d predictedRobot_ = Eigen::Vector3d::Zero();
   std::vector<PendingUpdate> updates_;
   std::map<std::size_t, std::size_t> updateOfLandmark_;  ///< landmark index -> updates_ index
   std::vector<std::pair<std::size_t, std::size_t>> updatePairs_;  ///< (measurement, prediction)

@@ -1,6 +1,8 @@
 #pragma once
-/// What the robot should measure of a landmark, and the landmark a measurement implies: the
-/// point and line observation models with their analytic Jacobians.
+/// What the robot should measure of a landmark, and the landmark a measurement implies, with
+/// the Jacobians the EKF needs. The models themselves are core/measurement_models.h (shared
+/// with the smoother's factors); this file evaluates them in double and differentiates them
+/// with ceres::Jet, so the EKF's Jacobians are those of the same code.
 ///
 /// Robot pose x = (x, y, theta) in the world frame. Measurements are in the robot frame:
 /// a point as its (x, y) coordinates, a line as (rho, alpha) with rho >= 0 (the detectors'
@@ -31,19 +33,32 @@ struct InitialisedLandmark
   Matrix2 dgByMeasurement = Matrix2::Zero();
 };
 
-/// The world point `landmark` seen from `robot`: R(theta)^T (p - t).
+/// The world point `landmark` seen from `robot` (models::observePoint): R(theta)^T (p - t).
 PredictedMeasurement predictPoint(const Vector3& robot, const Vector2& landmark);
 
-/// The world line `landmark` seen from `robot`: (rho - x cos(alpha) - y sin(alpha), alpha - theta),
-/// flipped to rho >= 0 (rho -> -rho, alpha -> alpha + pi) when the robot is on the far side.
-/// The predicted alpha is wrapped into (-pi, pi].
+/// The world line `landmark` seen from `robot` (models::observeLine):
+/// (rho - x cos(alpha) - y sin(alpha), alpha - theta), flipped to rho >= 0
+/// (rho -> -rho, alpha -> alpha + pi) when the robot is on the far side. The predicted alpha is
+/// wrapped into (-pi, pi].
 PredictedMeasurement predictLine(const Vector3& robot, const Vector2& landmark);
 
-/// The world point at robot-frame position `measurement`: t + R(theta) z.
+/// h at (robot, landmark) with the Jacobians evaluated at another linearisation point
+/// (first-estimates Jacobians: the point of linearisation is the first estimate of the
+/// landmark and of the robot pose). For lines the sign of the Jacobian's rho row follows h's
+/// side of the line, so it is the derivative of the writing h is in.
+PredictedMeasurement predictPointLinearisedAt(const Vector3& robot, const Vector2& landmark,
+                                              const Vector3& linearisationRobot,
+                                              const Vector2& linearisationLandmark);
+PredictedMeasurement predictLineLinearisedAt(const Vector3& robot, const Vector2& landmark,
+                                             const Vector3& linearisationRobot,
+                                             const Vector2& linearisationLandmark);
+
+/// The world point at robot-frame position `measurement` (models::pointFromMeasurement):
+/// t + R(theta) z.
 InitialisedLandmark pointFromMeasurement(const Vector3& robot, const Vector2& measurement);
 
-/// The world line of the robot-frame line `measurement`, normalised to rho >= 0 and alpha in
-/// (-pi, pi].
+/// The world line of the robot-frame line `measurement` (models::lineFromMeasurement),
+/// normalised to rho >= 0 and alpha in (-pi, pi].
 InitialisedLandmark lineFromMeasurement(const Vector3& robot, const Vector2& measurement);
 
 /// z - h with the angle of a line measurement wrapped into (-pi, pi].

@@ -8,6 +8,22 @@
 
 namespace sonarslam::slam
 {
+/// Where the EKF linearises its models (`[slam] jacobians`).
+enum class JacobianPoint
+{
+  /// The current estimate (the standard EKF).
+  Current,
+  /// First-estimates Jacobians (Huang, Mourikis and Roumeliotis 2008): each landmark's
+  /// Jacobians at its first estimate (its value when it entered the map), the motion model's
+  /// at the robot poses' first estimates (their predictions), so that the linearised system
+  /// keeps the unobservable directions of the true one (global position and heading) and the
+  /// filter gains no information about them.
+  FirstEstimates
+};
+
+/// The INI word of `point`: "current" or "first_estimates".
+const char* toString(JacobianPoint point);
+
 /// Every threshold of the EKF-SLAM front end. Defaults equal the `[slam]` block of
 /// config/default.ini.
 struct SlamOptions : public mrpt::config::CLoadableOptions
@@ -95,6 +111,11 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// observation) or "joint" (MRPT's kfEKFNaive full-gain update, O(n^3)). Both give the same
   /// result because each observation is decorrelated before the update (see EkfSlamFilter).
   std::string updateMethod = "sequential";
+
+  /// jacobians: where the observation and motion models are linearised, "current" (the
+  /// standard EKF) or "first_estimates" (FEJ-EKF, see JacobianPoint). Measured in README
+  /// "Consistency: first-estimates Jacobians".
+  JacobianPoint jacobians = JacobianPoint::Current;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
                           const std::string& section) override;

@@ -1,0 +1,124 @@
+#pragma once
+/// The measurement model of each landmark type, written once and shared by the EKF (slam
+/// stage: its Jacobians are these functions differentiated with ceres::Jet, see
+/// slam/observation_models.h) and the Ceres smoother (smooth stage: its factors' residuals).
+///
+/// Every function is a template over the scalar T: double, or ceres::Jet for automatic
+/// differentiation. The header includes neither Ceres nor MRPT; a non-double T only needs the
+/// arithmetic, sin, cos and comparisons ceres::Jet has, and its value as the member `a` (see
+/// valueOf).
+///
+/// Conventions. Robot pose (x, y, theta) in the world frame. A point landmark is world (x, y)
+/// and is measured as its (x, y) coordinates in the robot frame. A line landmark is world
+/// (rho, alpha): the points p with p . (cos alpha, sin alpha) = rho; it is measured in the robot
+/// frame as (rho, alpha) with rho >= 0 and alpha in (-pi, pi] (the detectors' convention: the
+/// normal points from the sensor to the wall). A world line may be stored with either sign of
+/// rho; (rho, alpha) and (-rho, alpha + pi) are the same line and predict the same measurement.
+
+#include <sonarslam/core/angle.h>
+
+#include <Eigen/Core>
+
+namespace sonarslam::models
+{
+template <typename T>
+using Vector2T = Eigen::Matrix<T, 2, 1>;
+template <typename T>
+using Vector3T = Eigen::Matrix<T, 3, 1>;
+
+/// The value of a scalar: itself for double, the member `a` of a ceres::Jet.
+inline double valueOf(double v) { return v; }
+template <typename T>
+double valueOf(const T& jet)
+{
+  return jet.a;
+}
+
+/// An angle wrapped into (-pi, pi]; for a Jet only the value moves (by a multiple of 2 pi),
+/// its derivatives are those of the unwrapped angle. For double it is exactly wrapToPi.
+inline double wrapAngle(double angle) { return wrapToPi(angle); }
+template <typename T>
+T wrapAngle(const T& angle)
+{
+  const double v = valueOf(angle);
+  return angle + (wrapToPi(v) - v);
+}
+
+/// The world point `point` in the frame of `robot`: R(theta)^T (p - t).
+template <typename T>
+Vector2T<T> observePoint(const Vector3T<T>& robot, const Vector2T<T>& point)
+{
+  using std::cos;
+  using std::sin;
+  const T c = cos(robot[2]), s = sin(robot[2]);
+  const T dx = point[0] - robot[0], dy = point[1] - robot[1];
+  return Vector2T<T>(c * dx + s * dy, -s * dx + c * dy);
+}
+
+/// The world point at robot-frame position `measurement`: t + R(theta) z (observePoint's
+/// inverse).
+template <typename T>
+Vector2T<T> pointFromMeasurement(const Vector3T<T>& robot, const Vector2T<T>& measurement)
+{
+  using std::cos;
+  using std::sin;
+  const T c = cos(robot[2]), s = sin(robot[2]);
+  return Vector2T<T>(robot[0] + (c * measurement[0] - s * measurement[1]),
+                     robot[1] + (s * measurement[0] + c * measurement[1]));
+}
+
+/// The line (rho, alpha), alpha in (-pi, pi], written with rho >= 0: when rho < 0,
+/// (-rho, alpha + pi) wrapped, the same line; otherwise unchanged.
+template <typename T>
+Vector2T<T> withNonNegativeRho(const Vector2T<T>& line)
+{
+  if (line[0] < T(0.0)) return Vector2T<T>(-line[0], wrapAngle(line[1] + T(kPi)));
+  return line;
+}
+
+/// The world line `line` in the frame of `robot`, with the sign of rho it has there:
+/// (rho - x cos(alpha) - y sin(alpha), alpha - theta), the angle wrapped. Negative rho means
+/// the robot is on the side the world normal points to.
+template <typename T>
+Vector2T<T> lineInRobotFrame(const Vector3T<T>& robot, const Vector2T<T>& line)
+{
+  using std::cos;
+  using std::sin;
+  const T c = cos(line[1]), s = sin(line[1]);
+  return Vector2T<T>(line[0] - robot[0] * c - robot[1] * s, wrapAngle(line[1] - robot[2]));
+}
+
+/// What the sonar measures of the world line `line` from `robot`: lineInRobotFrame in the
+/// detectors' convention (rho >= 0). Which of the two writings is used depends only on the
+/// side of the line the robot is on, never on the measurement.
+template <typename T>
+Vector2T<T> observeLine(const Vector3T<T>& robot, const Vector2T<T>& line)
+{
+  return withNonNegativeRho(lineInRobotFrame(robot, line));
+}
+
+/// The world line of the robot-frame line `measurement` (observeLine's inverse), with
+/// rho >= 0 and alpha in (-pi, pi].
+template <typename T>
+Vector2T<T> lineFromMeasurement(const Vector3T<T>& robot, const Vector2T<T>& measurement)
+{
+  using std::cos;
+  using std::sin;
+  const T alpha = measurement[1] + robot[2];
+  const T c = cos(alpha), s = sin(alpha);
+  return withNonNegativeRho(
+      Vector2T<T>(measurement[0] + robot[0] * c + robot[1] * s, wrapAngle(alpha)));
+}
+
+/// prediction - measurement, the second component wrapped when it is a line's angle (the
+/// residual of a smoother factor, the negated innovation of the EKF).
+template <typename T>
+Vector2T<T> measurementError(bool isLine, const Vector2T<T>& prediction,
+                             const Vector2T<T>& measurement)
+{
+  Vector2T<T> e = prediction - measurement;
+  if (isLine) e[1] = wrapAngle(e[1]);
+  return e;
+}
+
+}  // namespace sonarslam::models
