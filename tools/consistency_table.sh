@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The README's consistency table: the EKF with jacobians = current (standard EKF) against
 # jacobians = first_estimates (FEJ-EKF), per seed, on home_like (config/default.ini) and
-# pioneer_office (config/pioneer_p3dx.ini): robot-pose NEES mean (3 dof), EKF ATE, and the
+# pioneer_office (config/pioneer_p3dx.ini): robot-pose NEES mean (3 dof), EKF ATE and RPE, and the
 # Monte-Carlo NEES (each step's NEES averaged over the seeds, against the 95 % interval of a
 # mean of that many chi-square(3) values).
 #
@@ -41,28 +41,37 @@ for scenario in home_like pioneer_office; do
 done
 
 r() { jq -r "$1 * $2 | round / $2" "$3"; }
+# median_worst KEY SCALE FILES...: "median / largest" of KEY over the files, rounded to 1/SCALE.
+median_worst() {
+  local key=$1 scale=$2; shift 2
+  jq -rs "[.[] | $key] | sort | ((.[(length-1)/2|floor] + .[length/2|floor]) / 2 * $scale | round / $scale | tostring)
+          + \" / \" + (max * $scale | round / $scale | tostring)" "$@"
+}
 for scenario in home_like pioneer_office; do
   echo
   echo "**$scenario, seeds $first-$last**: robot-pose NEES mean (3 dof; one run's 95 % band" \
-       "$(r .nees.lower_bound_95 100 "$work/$scenario-$first-current/metrics.json")-$(r .nees.upper_bound_95 100 "$work/$scenario-$first-current/metrics.json")) and EKF ATE"
+       "$(r .nees.lower_bound_95 100 "$work/$scenario-$first-current/metrics.json")-$(r .nees.upper_bound_95 100 "$work/$scenario-$first-current/metrics.json")), EKF ATE and RPE"
   echo
-  echo "| seed | NEES, current | NEES, first estimates | ATE [m], current | ATE [m], first estimates | odometry ATE [m] |"
-  echo "|---|---|---|---|---|---|"
+  echo "| seed | NEES, current | NEES, FEJ | ATE [m], current | ATE [m], FEJ | RPE [m/m], current | RPE [m/m], FEJ | odometry ATE [m] | odometry RPE [m/m] |"
+  echo "|---|---|---|---|---|---|---|---|---|"
   for seed in $(seq "$first" "$last"); do
     c="$work/$scenario-$seed-current/metrics.json"; f="$work/$scenario-$seed-first_estimates/metrics.json"
     echo "| $seed | $(r .nees.mean 100 "$c") | $(r .nees.mean 100 "$f") | $(r .ate_rmse_m.ekf 1000 "$c")" \
-         "| $(r .ate_rmse_m.ekf 1000 "$f") | $(r .ate_rmse_m.odometry 1000 "$c") |"
+         "| $(r .ate_rmse_m.ekf 1000 "$f") | $(r .rpe_per_m.ekf 1000 "$c") | $(r .rpe_per_m.ekf 1000 "$f")" \
+         "| $(r .ate_rmse_m.odometry 1000 "$c") | $(r .rpe_per_m.odometry 1000 "$c") |"
   done
   row="| median / worst |"
   for where in current first_estimates; do
-    row+=" $(jq -s '[.[].nees.mean] | sort | ((.[(length-1)/2|floor] + .[length/2|floor]) / 2 * 100 | round / 100 | tostring) + " / " + (max * 100 | round / 100 | tostring)' -r \
-            "$work/$scenario"-*-"$where"/metrics.json) |"
+    row+=" $(median_worst .nees.mean 100 "$work/$scenario"-*-"$where"/metrics.json) |"
   done
-  for where in current first_estimates; do
-    row+=" $(jq -s '[.[].ate_rmse_m.ekf] | sort | ((.[(length-1)/2|floor] + .[length/2|floor]) / 2 * 1000 | round / 1000 | tostring) + " / " + (max * 1000 | round / 1000 | tostring)' -r \
-            "$work/$scenario"-*-"$where"/metrics.json) |"
+  for key in ate_rmse_m.ekf rpe_per_m.ekf; do
+    for where in current first_estimates; do
+      row+=" $(median_worst ".$key" 1000 "$work/$scenario"-*-"$where"/metrics.json) |"
+    done
   done
-  echo "$row |"
+  row+=" $(median_worst .ate_rmse_m.odometry 1000 "$work/$scenario"-*-current/metrics.json) |"
+  row+=" $(median_worst .rpe_per_m.odometry 1000 "$work/$scenario"-*-current/metrics.json) |"
+  echo "$row"
   seeds=$((last - first + 1))
   for where in current first_estimates; do
     paste -d, "$work/$scenario"-*-"$where"/nees.csv > "$work/nees_all.csv"
