@@ -1,5 +1,6 @@
 #include <mrpt/config/CConfigFileBase.h>
 #include <sonarslam/core/angle.h>
+#include <sonarslam/core/measurement_models.h>
 #include <sonarslam/core/option_reader.h>
 #include <sonarslam/smooth/oracle_association.h>
 
@@ -45,17 +46,20 @@ struct FeatureKey
   bool operator==(const FeatureKey& o) const { return type == o.type && index == o.index; }
 };
 
+// The measurement models are the shared ones (core/measurement_models.h), as the EKF's and the
+// factors' are.
+Eigen::Vector3d poseVector(const Pose2& pose) { return {pose.x, pose.y, pose.phi}; }
+
 Point2 toWorld(const Pose2& pose, const Eigen::Vector2d& local)
 {
-  const double c = std::cos(pose.phi), s = std::sin(pose.phi);
-  return {pose.x + c * local[0] - s * local[1], pose.y + s * local[0] + c * local[1]};
+  const Eigen::Vector2d p = models::pointFromMeasurement<double>(poseVector(pose), local);
+  return {p.x(), p.y()};
 }
 
 /// The world line (rho, alpha) of a robot-frame line measurement seen from `pose`.
 Eigen::Vector2d lineToWorld(const Pose2& pose, const Eigen::Vector2d& local)
 {
-  const double alpha = local[1] + pose.phi;
-  return normalisedLine(local[0] + pose.x * std::cos(alpha) + pose.y * std::sin(alpha), alpha);
+  return models::lineFromMeasurement<double>(poseVector(pose), local);
 }
 
 /// The wall's line in the frame of `pose`, with rho >= 0.
@@ -64,8 +68,7 @@ Eigen::Vector2d wallInRobotFrame(const std::array<Point2, 2>& wall, const Pose2&
   const double dx = wall[1].x - wall[0].x, dy = wall[1].y - wall[0].y;
   const double normal = std::atan2(dx, -dy);  // perpendicular to the wall's direction
   const double rhoWorld = wall[0].x * std::cos(normal) + wall[0].y * std::sin(normal);
-  const double alphaLocal = normal - pose.phi;
-  return normalisedLine(rhoWorld - pose.x * std::cos(normal) - pose.y * std::sin(normal), alphaLocal);
+  return models::observeLine<double>(poseVector(pose), Eigen::Vector2d(rhoWorld, normal));
 }
 
 /// Distance beyond the ends of the wall of the foot of the perpendicular from `position`.
