@@ -524,7 +524,7 @@ void EkfSlamFilter::OnTransitionJacobian(KFMatrix_VxV& F) const
   F(1, 2) = c * u[0] - s * u[1];
   if (options_.jacobians == JacobianPoint::FirstEstimates)
   {
-    // First estimates: J (p_{k+1|k} - p_{k|k-1}), both predictions (Huang et al. 2008, eq. 29),
+    // First estimates: J (p_{k+1|k} - p_{k|k-1}), both predictions (Huang et al. 2008),
     // i.e. the above plus the correction the last update made to the position.
     F(0, 2) -= m_xkk[1] - predictedRobot_.y();
     F(1, 2) += m_xkk[0] - predictedRobot_.x();
