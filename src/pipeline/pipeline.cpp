@@ -138,6 +138,7 @@ RunSummary run(const RunRequest& request)
   for (const auto& p : slam.records.trajectory) ekf.trajectory.push_back(results::asWrittenToTum({p.time, p.pose}));
   ekf.map = slam.map;
   for (const auto& a : slam.records.associations) ekf.associations.push_back(results::asWrittenToCsv(a));
+  results::applyMerges(ekf.associations, slam.records.merges);
   RunSummary summary;
   summary.metrics = slam.metrics;
   const smooth::FolderSmoothing smoothing =

@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 
 #include <cmath>
+#include <map>
 #include <iomanip>
 #include <sstream>
 
@@ -243,6 +244,57 @@ std::vector<PoseCovariance> readPoseCovarianceCsv(const std::string& path)
     rows.push_back(p);
   }
   return rows;
+}
+
+const char* const kMergesHeader = "step,time,absorbed_id,into_id";
+
+std::string mergesHeader() { return std::string(kMergesHeader) + "\n"; }
+
+std::string mergeRow(const LandmarkMerge& r)
+{
+  auto out = rowStream();
+  out << r.step << ',' << r.time << ',' << r.absorbedId << ',' << r.intoId << '\n';
+  return out.str();
+}
+
+std::vector<LandmarkMerge> readMergesCsv(const std::string& path)
+{
+  const CsvTable table = CsvTable::read(path);
+  std::string header;
+  for (const auto& column : table.header()) header += (header.empty() ? "" : ",") + column;
+  if (header != kMergesHeader)
+    throw FormatError(path + ":1: expected the header '" + std::string(kMergesHeader) + "'");
+  std::vector<LandmarkMerge> rows;
+  for (std::size_t r = 0; r < table.rowCount(); ++r)
+  {
+    const RowReader row(table, r);
+    LandmarkMerge m;
+    m.step = static_cast<std::size_t>(row.whole("step", 0));
+    m.time = row.number("time");
+    m.absorbedId = static_cast<int>(row.whole("absorbed_id", 0));
+    m.intoId = static_cast<int>(row.whole("into_id", 0));
+    if (m.absorbedId == m.intoId) row.fail("into_id", "a landmark cannot be merged into itself");
+    if (!rows.empty() && m.step < rows.back().step) row.fail("step", "merges must be in step order");
+    rows.push_back(m);
+  }
+  return rows;
+}
+
+void applyMerges(std::vector<Association>& associations, const std::vector<LandmarkMerge>& merges)
+{
+  std::map<int, int> into;
+  for (const auto& m : merges) into[m.absorbedId] = m.intoId;
+  const auto survivor = [&](int id) {
+    // A chain is at most as long as the list of merges (a cycle would be a corrupt file).
+    for (std::size_t hops = 0; hops <= merges.size(); ++hops)
+    {
+      const auto found = into.find(id);
+      if (found == into.end()) return id;
+      id = found->second;
+    }
+    throw FormatError("merges: the merges form a cycle through landmark " + std::to_string(id));
+  };
+  for (auto& a : associations) a.landmarkId = survivor(a.landmarkId);
 }
 
 }  // namespace sonarslam::results

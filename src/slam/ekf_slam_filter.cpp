@@ -61,8 +61,10 @@ void EkfSlamFilter::start(const Pose2& pose)
   m_pkk(2, 2) = sth * sth;
   m_pkk(kTurnScaleError, kTurnScaleError) = options_.initialSigmaTurnScale * options_.initialSigmaTurnScale;
   landmarks_.clear();
+  nextId_ = 0;
   tentative_ = TentativeLandmarks(tentativeGatesOf(options_));
   stepsProcessed_ = 0;
+  localMatches_ = 0;
   travel_ = 0;
   frozen_ = false;
   frozenMap_.clear();
@@ -98,6 +100,8 @@ void EkfSlamFilter::addMap(const std::vector<results::Landmark>& map, bool froze
       info.extent = Segment{Eigen::Vector2d((*l.extent)[0].x, (*l.extent)[0].y),
                             Eigen::Vector2d((*l.extent)[1].x, (*l.extent)[1].y)};
     info.observations = l.observations;
+    info.id = nextId_++;
+    info.seenSteps = {0};  // one map's landmarks are distinct: never merged with each other
     landmarks_.push_back(info);
   }
   frozen_ = frozen;
@@ -153,7 +157,7 @@ std::vector<results::Landmark> EkfSlamFilter::landmarks() const
   for (std::size_t i = 0; i < landmarks_.size(); ++i)
   {
     results::Landmark r;
-    r.id = int(i);
+    r.id = landmarks_[i].id;
     r.type = landmarks_[i].type;
     r.params = landmarkState(i);
     r.covariance = m_pkk.asEigen().block<2, 2>(landmarkOffset(i), landmarkOffset(i));
@@ -244,10 +248,66 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   predictions.reserve(landmarks_.size());
   for (std::size_t j = 0; j < landmarks_.size(); ++j)
     predictions.push_back({j, landmarks_[j].type, landmarkOffset(j), predictRaw(j)});
-  AssociationProblem problem(measurements, std::move(predictions), m_pkk.asEigen());
-  forbidDistantWallPieces(problem, segments);
-  const JcbbResult result = jointCompatibilityBranchAndBound(
-      problem, {options_.individualChi2Probability, options_.jointChi2Probability});
+  const JcbbGates gates{options_.individualChi2Probability, options_.jointChi2Probability, 0};
+  const std::size_t stepMeasurements = measurements.size();
+  std::optional<AssociationProblem> stepProblem(std::in_place, measurements, std::move(predictions),
+                                                m_pkk.asEigen());
+  forbidDistantWallPieces(*stepProblem, segments);
+  JcbbResult stepResult = jointCompatibilityBranchAndBound(*stepProblem, gates);
+
+  // The local-map match: the step's measurements and the recent tentative candidates against
+  // the local group of mapped landmarks, gated with the robot's covariance widened by the
+  // unmodelled drift (see SlamOptions::localMatch).
+  std::optional<AssociationProblem> localProblem;
+  JcbbResult localResult;
+  std::vector<std::size_t> localCandidates;  ///< tentative index of measurement stepMeasurements + k
+  bool localAccepted = false;
+  if (!frozen_ && options_.localMatch && localMatchWanted(*stepProblem, stepResult))
+  {
+    std::vector<Measurement> local(measurements.begin(),
+                                   measurements.begin() +
+                                       long(std::min(stepMeasurements, std::size_t(options_.localMatchMaxMeasurements))));
+    std::vector<Segment> localSegments(segments.begin(), segments.begin() + long(local.size()));
+    const auto& candidates = tentative_.candidates();
+    const Eigen::Vector3d r = robotState();
+    const Eigen::Rotation2Dd toRobot(-r.z());
+    for (std::size_t k = candidates.size(); k-- > 0 && local.size() < std::size_t(options_.localMatchMaxMeasurements);)
+    {
+      const TentativeLandmark& c = candidates[k];
+      if (c.lastSeenStep == step_) continue;  // this step's own sighting is already a measurement
+      const bool isPoint = c.type == results::LandmarkType::Point;
+      const Vector2 z = isPoint ? predictPoint(r, c.params).h : predictLine(r, c.params).h;
+      local.push_back({c.type, z, c.measurementCovariance, 1});
+      localSegments.push_back(isPoint ? Segment{}
+                                      : Segment{toRobot * (c.extent.a - r.head<2>()),
+                                                toRobot * (c.extent.b - r.head<2>())});
+      localCandidates.push_back(k);
+    }
+    std::vector<LandmarkPrediction> group;
+    for (std::size_t j : localGroup()) group.push_back({j, landmarks_[j].type, landmarkOffset(j), predictRaw(j)});
+    StateCovariance widened = m_pkk.asEigen();
+    const double sxy = options_.localMatchSigmaXyM, sth = degToRad(options_.localMatchSigmaThetaDeg);
+    widened(0, 0) += sxy * sxy;
+    widened(1, 1) += sxy * sxy;
+    widened(2, 2) += sth * sth;
+    AssociationProblem gating(local, group, widened);
+    forbidDistantWallPieces(gating, localSegments);
+    JcbbGates localGates = gates;
+    localGates.maxNodes = std::size_t(options_.localMatchMaxNodes);
+    localResult = jointCompatibilityBranchAndBound(gating, localGates);
+    // Accepted only when it recognises more than the step's own association did.
+    if (localResult.pairings >= std::size_t(options_.localMatchMinPairings) &&
+        localResult.pairings > stepResult.pairings)
+    {
+      localAccepted = true;
+      localProblem.emplace(local, group, m_pkk.asEigen());
+      forbidDistantWallPieces(*localProblem, localSegments);
+      segments = localSegments;
+      ++localMatches_;
+    }
+  }
+  const AssociationProblem& problem = localAccepted ? *localProblem : *stepProblem;
+  const JcbbResult& result = localAccepted ? localResult : stepResult;
 
   updates_.clear();
   updateOfLandmark_.clear();
@@ -255,8 +315,24 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   newLandmarks_.clear();
   newLandmarkRecords_.clear();
   nextNewLandmark_ = 0;
-  chooseUpdates(problem, result, report);
-  if (!frozen_) handleUnpaired(problem, result, segments, report);  // a frozen map gains nothing
+  chooseUpdates(problem, result, report, localAccepted);
+  markSeen(problem, result);
+  if (localAccepted)
+  {
+    // The candidates recognised as mapped landmarks leave the tentative list (in descending
+    // index order, so that the indices of the others stay valid).
+    std::vector<std::size_t> recognised;
+    const std::size_t firstCandidate = problem.measurements().size() - localCandidates.size();
+    for (std::size_t k = 0; k < localCandidates.size(); ++k)
+      if (result.pairing[firstCandidate + k]) recognised.push_back(localCandidates[k]);
+    std::sort(recognised.rbegin(), recognised.rend());
+    for (std::size_t k : recognised) tentative_.remove(k);
+  }
+  // A frozen map gains nothing; only the step's own measurements may start landmarks.
+  const std::size_t ownMeasurements =
+      localAccepted ? std::min(stepMeasurements, std::size_t(options_.localMatchMaxMeasurements))
+                    : stepMeasurements;
+  if (!frozen_) handleUnpaired(problem, result, segments, report, ownMeasurements);
 
   if (!updates_.empty() || !newLandmarks_.empty())
   {
@@ -267,6 +343,9 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   finishStep(report);
   if (!frozen_) growPairedLineExtents(problem, result, segments);
   ++stepsProcessed_;
+  if (!frozen_ && options_.mergeDuplicates &&
+      stepsProcessed_ % std::size_t(options_.mergeCheckEverySteps) == 0)
+    report.merges = mergeDuplicates();
   checkHealth(stepsProcessed_ % std::size_t(options_.fullHealthCheckEverySteps) == 0);
   return report;
 }
@@ -280,15 +359,18 @@ void EkfSlamFilter::forbidDistantWallPieces(AssociationProblem& problem,
   {
     if (problem.measurements()[i].type != results::LandmarkType::Line) continue;
     const Segment observed = toWorld(segments[i]);
-    for (std::size_t j = 0; j < landmarks_.size(); ++j)
+    for (std::size_t k = 0; k < problem.predictions().size(); ++k)
+    {
+      const std::size_t j = problem.predictions()[k].landmark;
       if (landmarks_[j].type == results::LandmarkType::Line &&
           gapAlongLine(landmarks_[j].extent, observed, landmarkState(j)) > options_.lineExtentGapM)
-        problem.forbid(i, j);
+        problem.forbid(i, k);
+    }
   }
 }
 
 void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbResult& result,
-                                  StepReport& report)
+                                  StepReport& report, bool everyPairing)
 {
   // The paper updates with at most one point and one line per step. Take the most informative
   // paired measurements per type: the smallest innovation covariance (determinant). Ranking
@@ -310,8 +392,8 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     (void)uncertainty;
     const Measurement& m = problem.measurements()[i];
     const bool isPoint = m.type == results::LandmarkType::Point;
-    if (isPoint && points >= std::size_t(options_.maxPointUpdatesPerStep)) continue;
-    if (!isPoint && lines >= std::size_t(options_.maxLineUpdatesPerStep)) continue;
+    if (!everyPairing && isPoint && points >= std::size_t(options_.maxPointUpdatesPerStep)) continue;
+    if (!everyPairing && !isPoint && lines >= std::size_t(options_.maxLineUpdatesPerStep)) continue;
     const std::size_t j = *result.pairing[i];
     const auto& last = landmarks_[problem.predictions()[j].landmark].lastUpdateStep;
     if (isPoint && last && step_ < *last + std::size_t(options_.pointUpdateIntervalSteps)) continue;
@@ -378,11 +460,12 @@ void EkfSlamFilter::computeWhitening(const AssociationProblem& problem)
 }
 
 void EkfSlamFilter::handleUnpaired(const AssociationProblem& problem, const JcbbResult& result,
-                                   const std::vector<Segment>& segments, StepReport& report)
+                                   const std::vector<Segment>& segments, StepReport& report,
+                                   std::size_t ownMeasurements)
 {
   tentative_.expire(step_);
   const double ambiguityGate = chiSquareQuantile(options_.newLandmarkChi2Probability, 2);
-  for (std::size_t i = 0; i < result.pairing.size(); ++i)
+  for (std::size_t i = 0; i < ownMeasurements; ++i)
   {
     if (result.pairing[i]) continue;
     // A measurement that nearly fits a map landmark is more likely a poor sighting of it than a
@@ -404,7 +487,8 @@ void EkfSlamFilter::handleUnpaired(const AssociationProblem& problem, const Jcbb
         landmarks_[*wall].extent = grownExtent(landmarks_[*wall].extent, worldSegment, landmarkState(*wall));
         continue;
       }
-    const auto confirmed = tentative_.observe(m.type, world.y, worldSegment, step_, m.sightings);
+    const auto confirmed =
+        tentative_.observe(m.type, world.y, worldSegment, step_, m.sightings, m.covariance);
     if (!confirmed) continue;
     PendingLandmark p;
     p.measurement = m;
@@ -455,10 +539,9 @@ void EkfSlamFilter::finishStep(StepReport& report)
              travel_ - info.recentUpdateTravel.front() >= options_.pointCorrelationTravelM)
         info.recentUpdateTravel.pop_front();
     }
-    report.innovations.push_back(
-        {step_, time_, int(u.landmark), info.type, u.innovation, u.bound2Sigma});
+    report.innovations.push_back({step_, time_, info.id, info.type, u.innovation, u.bound2Sigma});
     report.associations.push_back(
-        {step_, time_, int(u.landmark), info.type, u.measurement.z, u.measurement.covariance, false});
+        {step_, time_, info.id, info.type, u.measurement.z, u.measurement.covariance, false});
   }
   for (const auto& r : newLandmarkRecords_) report.associations.push_back(r);
 }
@@ -475,6 +558,151 @@ void EkfSlamFilter::growPairedLineExtents(const AssociationProblem& problem, con
     const std::size_t j = problem.predictions()[*result.pairing[i]].landmark;
     landmarks_[j].extent = grownExtent(landmarks_[j].extent, toWorld(segments[i]), landmarkState(j));
   }
+}
+
+std::vector<std::size_t> EkfSlamFilter::localGroup() const
+{
+  const Eigen::Vector2d robot = robotState().head<2>();
+  std::vector<std::size_t> group;
+  for (std::size_t j = 0; j < landmarks_.size(); ++j)
+  {
+    double distance = 0;
+    if (landmarks_[j].type == results::LandmarkType::Point)
+      distance = (landmarkState(j) - robot).norm();
+    else
+    {
+      // To the seen extent of the wall (as a segment), not to its infinite line.
+      const Segment& e = landmarks_[j].extent;
+      const Eigen::Vector2d d = e.b - e.a;
+      const double t = d.squaredNorm() > 0 ? std::clamp((robot - e.a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+      distance = (e.a + t * d - robot).norm();
+    }
+    if (distance <= options_.localMatchRadiusM) group.push_back(j);
+  }
+  return group;
+}
+
+bool EkfSlamFilter::localMatchWanted(const AssociationProblem& problem, const JcbbResult& result) const
+{
+  // Something must be left to recognise: an unpaired measurement of this step.
+  const bool unpaired = std::any_of(result.pairing.begin(), result.pairing.end(),
+                                    [](const auto& p) { return !p.has_value(); });
+  if (!unpaired || problem.predictions().empty()) return false;
+  const Eigen::Matrix3d P = robotCovariance();
+  if (std::sqrt(P(0, 0) + P(1, 1)) > options_.localMatchTriggerSigmaM) return true;
+  // A return: a landmark of the local group that was last seen long (in travel) ago.
+  for (std::size_t j : localGroup())
+    if (travel_ - landmarks_[j].lastSeenTravel >= options_.localMatchRevisitTravelM) return true;
+  return false;
+}
+
+void EkfSlamFilter::markSeen(const AssociationProblem& problem, const JcbbResult& result)
+{
+  for (const auto& p : result.pairing)
+    if (p)
+    {
+      LandmarkInfo& info = landmarks_[problem.predictions()[*p].landmark];
+      if (info.seenSteps.empty() || info.seenSteps.back() != step_) info.seenSteps.push_back(step_);
+      info.lastSeenTravel = travel_;
+    }
+}
+
+std::optional<double> EkfSlamFilter::mergeDistance(std::size_t a, std::size_t b) const
+{
+  const LandmarkInfo &la = landmarks_[a], &lb = landmarks_[b];
+  if (la.type != lb.type) return std::nullopt;
+  const bool isLine = la.type == results::LandmarkType::Line;
+  const Vector2 ya = landmarkState(a), yb = landmarkState(b);
+  // Cheap rejections first: a wall facing the other way, or points or walls far apart.
+  if (isLine && (std::abs(angleDifference(ya.y(), yb.y())) > kPi / 2 ||
+                 gapAlongLine(la.extent, lb.extent, ya) > options_.lineExtentGapM))
+    return std::nullopt;
+  Vector2 d = ya - yb;
+  if (isLine) d.y() = angleDifference(ya.y(), yb.y());
+  const auto ia = Eigen::Index(landmarkOffset(a)), ib = Eigen::Index(landmarkOffset(b));
+  const auto P = m_pkk.asEigen();
+  const Matrix2 S = P.block<2, 2>(ia, ia) + P.block<2, 2>(ib, ib) - P.block<2, 2>(ia, ib) -
+                    P.block<2, 2>(ib, ia);
+  const Eigen::LDLT<Matrix2> factor(S);
+  if (factor.info() != Eigen::Success || !factor.isPositive()) return std::nullopt;
+  const double d2 = d.dot(factor.solve(d));
+  if (!(d2 < chiSquareQuantile(options_.mergeChi2Probability, 2))) return std::nullopt;
+  // Never seen in one step: two sightings at once are two things.
+  std::vector<std::size_t> common;
+  std::set_intersection(la.seenSteps.begin(), la.seenSteps.end(), lb.seenSteps.begin(),
+                        lb.seenSteps.end(), std::back_inserter(common));
+  if (!common.empty()) return std::nullopt;
+  return d2;
+}
+
+std::vector<results::LandmarkMerge> EkfSlamFilter::mergeDuplicates()
+{
+  std::vector<results::LandmarkMerge> merges;
+  for (;;)
+  {
+    // The most compatible pair first; each merge changes the state, so test again after it.
+    std::optional<std::pair<std::size_t, std::size_t>> best;
+    double bestDistance = 0;
+    for (std::size_t a = 0; a < landmarks_.size(); ++a)
+      for (std::size_t b = a + 1; b < landmarks_.size(); ++b)
+        if (const auto d2 = mergeDistance(a, b); d2 && (!best || *d2 < bestDistance))
+          best = {a, b}, bestDistance = *d2;
+    if (!best) break;
+    // The older landmark (lower index, created first) survives.
+    merges.push_back({step_, time_, landmarks_[best->second].id, landmarks_[best->first].id});
+    mergeInto(best->first, best->second);
+  }
+  return merges;
+}
+
+void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
+{
+  // The constraint y_into - y_absorbed = 0 as an observation without noise: H = [.. I .. -I ..],
+  // K = P H^T S^-1, x -= K d, P -= K H P. Afterwards the two are one and the same random
+  // variable, so removing the absorbed one's rows and columns loses nothing.
+  const bool isLine = landmarks_[into].type == results::LandmarkType::Line;
+  const auto ia = Eigen::Index(landmarkOffset(into)), ib = Eigen::Index(landmarkOffset(absorbed));
+  Eigen::MatrixXd P = m_pkk.asEigen();
+  Eigen::VectorXd x = m_xkk.asEigen();
+  Vector2 d = x.segment<2>(ia) - x.segment<2>(ib);
+  if (isLine) d.y() = angleDifference(x[ia + 1], x[ib + 1]);
+  const Eigen::MatrixXd PHt = P.middleCols<2>(ia) - P.middleCols<2>(ib);  // P H^T, n x 2
+  const Matrix2 S = PHt.middleRows<2>(ia) - PHt.middleRows<2>(ib);
+  const Eigen::MatrixXd K = PHt * S.inverse();
+  x -= K * d;
+  P -= K * PHt.transpose();
+  P = 0.5 * (P + P.transpose()).eval();
+  // Remove the absorbed landmark's two rows and columns.
+  const Eigen::Index n = P.rows(), tail = n - ib - 2;
+  Eigen::MatrixXd kept(n - 2, n - 2);
+  kept.topLeftCorner(ib, ib) = P.topLeftCorner(ib, ib);
+  kept.topRightCorner(ib, tail) = P.topRightCorner(ib, tail);
+  kept.bottomLeftCorner(tail, ib) = P.bottomLeftCorner(tail, ib);
+  kept.bottomRightCorner(tail, tail) = P.bottomRightCorner(tail, tail);
+  Eigen::VectorXd keptX(n - 2);
+  keptX.head(ib) = x.head(ib);
+  keptX.tail(tail) = x.tail(tail);
+  m_xkk.resize(std::size_t(n - 2));
+  m_xkk.asEigen() = keptX;
+  m_pkk.setSize(std::size_t(n - 2), std::size_t(n - 2));
+  m_pkk.asEigen() = kept;
+  OnNormalizeStateVector();
+
+  // The book-keeping: one landmark with both histories.
+  LandmarkInfo& survivor = landmarks_[into];
+  const LandmarkInfo& gone = landmarks_[absorbed];
+  survivor.observations += gone.observations;
+  if (isLine) survivor.extent = grownExtent(survivor.extent, gone.extent, landmarkState(into));
+  std::vector<std::size_t> steps;
+  std::merge(survivor.seenSteps.begin(), survivor.seenSteps.end(), gone.seenSteps.begin(),
+             gone.seenSteps.end(), std::back_inserter(steps));
+  survivor.seenSteps = std::move(steps);
+  survivor.lastSeenTravel = std::max(survivor.lastSeenTravel, gone.lastSeenTravel);
+  if (gone.lastUpdateStep && (!survivor.lastUpdateStep || *gone.lastUpdateStep > *survivor.lastUpdateStep))
+    survivor.lastUpdateStep = gone.lastUpdateStep;
+  for (double t : gone.recentUpdateTravel) survivor.recentUpdateTravel.push_back(t);
+  std::sort(survivor.recentUpdateTravel.begin(), survivor.recentUpdateTravel.end());
+  landmarks_.erase(landmarks_.begin() + long(absorbed));
 }
 
 void EkfSlamFilter::checkHealth(bool full) const
@@ -632,9 +860,16 @@ void EkfSlamFilter::OnNewLandmarkAddedToMap(size_t observationIndex, size_t land
   const PendingLandmark& n = newLandmarks_.at(observationIndex - updates_.size());
   if (landmarkIndex != landmarks_.size())
     throw std::logic_error("EKF: the base class numbered a new landmark unexpectedly");
-  landmarks_.push_back({n.measurement.type, n.extent, n.observations});
-  newLandmarkRecords_.push_back({step_, time_, int(landmarkIndex), n.measurement.type,
-                                 n.measurement.z, n.measurement.covariance, true});
+  LandmarkInfo info;
+  info.type = n.measurement.type;
+  info.extent = n.extent;
+  info.observations = n.observations;
+  info.id = nextId_++;
+  info.seenSteps = {step_};
+  info.lastSeenTravel = travel_;
+  landmarks_.push_back(info);
+  newLandmarkRecords_.push_back({step_, time_, info.id, n.measurement.type, n.measurement.z,
+                                 n.measurement.covariance, true});
 }
 
 void EkfSlamFilter::OnNormalizeStateVector()

@@ -112,6 +112,7 @@ class BranchAndBound
  public:
   BranchAndBound(const AssociationProblem& problem, const JcbbGates& gates)
       : problem_(problem),
+        maxNodes_(gates.maxNodes),
         used_(problem.predictions().size(), false),
         current_(problem.measurements().size())
   {
@@ -137,6 +138,7 @@ class BranchAndBound
   void search(std::size_t measurement)
   {
     ++best_.nodesVisited;
+    if (maxNodes_ > 0 && best_.nodesVisited > maxNodes_) return;
     const std::size_t m = problem_.measurements().size();
     if (measurement == m)
     {
@@ -175,6 +177,7 @@ class BranchAndBound
   }
 
   const AssociationProblem& problem_;
+  std::size_t maxNodes_;
   std::vector<std::vector<std::size_t>> compatible_;  ///< Individually compatible predictions.
   std::vector<double> jointGate_;  ///< Joint chi-square gate by number of pairings.
   std::vector<bool> used_;

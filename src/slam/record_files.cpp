@@ -13,6 +13,7 @@ RecordFiles::RecordFiles(const std::string& dir, const std::vector<Pose2>& truth
       covariance_(dir + "ekf_covariance.csv"),
       associations_(dir + "associations.csv"),
       innovations_(dir + "innovations.csv"),
+      merges_(dir + "merges.csv"),
       dir_(dir),
       truth_(truth),
       keep_(keep)
@@ -20,6 +21,7 @@ RecordFiles::RecordFiles(const std::string& dir, const std::vector<Pose2>& truth
   covariance_.line(results::poseCovarianceHeader());
   associations_.line(results::associationsHeader());
   innovations_.line(results::innovationsHeader());
+  merges_.line(results::mergesHeader());
 }
 
 void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& report)
@@ -38,6 +40,7 @@ void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& re
     innovations_.line(results::innovationRow(i));
     for (int k = 0; k < 2; ++k) innovationsInside_ += std::abs(i.innovation[k]) <= i.bound2Sigma[k];
   }
+  for (const auto& m : report.merges) merges_.line(results::mergeRow(m));
   associationRows_ += report.associations.size();
   innovationRows_ += report.innovations.size();
   if (nees_)
@@ -56,7 +59,7 @@ void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& re
 
 void RecordFiles::commit()
 {
-  for (results::RowFile* file : {&ekfTum_, &covariance_, &associations_, &innovations_}) file->commit();
+  for (results::RowFile* file : {&ekfTum_, &covariance_, &associations_, &innovations_, &merges_}) file->commit();
   if (nees_) nees_->commit();
 }
 

@@ -32,6 +32,19 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
       in.real("tentative_line_alpha_gate_deg", tentativeLineAlphaGateDeg, 0.0, 90.0);
   retraceLineRhoGateM = in.real("retrace_line_rho_gate_m", retraceLineRhoGateM, 0.0, 10.0);
   retraceLineAlphaGateDeg = in.real("retrace_line_alpha_gate_deg", retraceLineAlphaGateDeg, 0.0, 90.0);
+  localMatch = in.flag("local_match", localMatch);
+  localMatchRadiusM = in.real("local_match_radius_m", localMatchRadiusM, 0.0, 1000.0);
+  localMatchTriggerSigmaM = in.real("local_match_trigger_sigma_m", localMatchTriggerSigmaM, 0.0, 1000.0);
+  localMatchRevisitTravelM = in.real("local_match_revisit_travel_m", localMatchRevisitTravelM, 0.0, 1e6);
+  localMatchSigmaXyM = in.real("local_match_sigma_xy_m", localMatchSigmaXyM, 0.0, 100.0);
+  localMatchSigmaThetaDeg = in.real("local_match_sigma_theta_deg", localMatchSigmaThetaDeg, 0.0, 90.0);
+  localMatchMinPairings = in.integer("local_match_min_pairings", localMatchMinPairings, 1, 100);
+  localMatchMaxMeasurements =
+      in.integer("local_match_max_measurements", localMatchMaxMeasurements, 1, 100);
+  localMatchMaxNodes = in.integer("local_match_max_nodes", localMatchMaxNodes, 1, 100000000);
+  mergeDuplicates = in.flag("merge_duplicates", mergeDuplicates);
+  mergeChi2Probability = in.real("merge_chi2_probability", mergeChi2Probability, 0.5, 0.999999);
+  mergeCheckEverySteps = in.integer("merge_check_every_steps", mergeCheckEverySteps, 1, 1000000);
   initialSigmaXyM = in.real("initial_sigma_xy_m", initialSigmaXyM, 1e-9, 100.0);
   initialSigmaThetaDeg = in.real("initial_sigma_theta_deg", initialSigmaThetaDeg, 1e-9, 180.0);
   initialSigmaTurnScale = in.real("initial_sigma_turn_scale", initialSigmaTurnScale, 1e-9, 1.0);
@@ -68,6 +81,18 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "tentative_line_alpha_gate_deg", tentativeLineAlphaGateDeg);
   target.write(section, "retrace_line_rho_gate_m", retraceLineRhoGateM);
   target.write(section, "retrace_line_alpha_gate_deg", retraceLineAlphaGateDeg);
+  target.write(section, "local_match", localMatch);
+  target.write(section, "local_match_radius_m", localMatchRadiusM);
+  target.write(section, "local_match_trigger_sigma_m", localMatchTriggerSigmaM);
+  target.write(section, "local_match_revisit_travel_m", localMatchRevisitTravelM);
+  target.write(section, "local_match_sigma_xy_m", localMatchSigmaXyM);
+  target.write(section, "local_match_sigma_theta_deg", localMatchSigmaThetaDeg);
+  target.write(section, "local_match_min_pairings", localMatchMinPairings);
+  target.write(section, "local_match_max_measurements", localMatchMaxMeasurements);
+  target.write(section, "local_match_max_nodes", localMatchMaxNodes);
+  target.write(section, "merge_duplicates", mergeDuplicates);
+  target.write(section, "merge_chi2_probability", mergeChi2Probability);
+  target.write(section, "merge_check_every_steps", mergeCheckEverySteps);
   target.write(section, "initial_sigma_xy_m", initialSigmaXyM);
   target.write(section, "initial_sigma_theta_deg", initialSigmaThetaDeg);
   target.write(section, "initial_sigma_turn_scale", initialSigmaTurnScale);

@@ -19,7 +19,8 @@ bool TentativeLandmarks::matches(const TentativeLandmark& candidate, results::La
 std::optional<TentativeLandmark> TentativeLandmarks::observe(results::LandmarkType type,
                                                              const Eigen::Vector2d& params,
                                                              const Segment& extent,
-                                                             std::size_t step, int sightings)
+                                                             std::size_t step, int sightings,
+                                                             const Eigen::Matrix2d& covariance)
 {
   sightings = std::max(1, sightings);
   auto found = std::find_if(candidates_.begin(), candidates_.end(), [&](const auto& c) {
@@ -28,7 +29,8 @@ std::optional<TentativeLandmark> TentativeLandmarks::observe(results::LandmarkTy
   if (found == candidates_.end())
   {
     TentativeLandmark fresh{type, params, sightings, step,
-                            type == results::LandmarkType::Line ? projectedOntoLine(extent, params) : extent};
+                            type == results::LandmarkType::Line ? projectedOntoLine(extent, params) : extent,
+                            covariance};
     if (sightings < gates_.confirmations)
     {
       candidates_.push_back(fresh);
@@ -39,6 +41,7 @@ std::optional<TentativeLandmark> TentativeLandmarks::observe(results::LandmarkTy
   TentativeLandmark& c = *found;
   c.observations += sightings;
   c.lastSeenStep = step;
+  c.measurementCovariance = covariance;
   // Running mean weighted by sightings; a line's angle through its wrapped difference.
   const double weight = double(sightings) / c.observations;
   if (type == results::LandmarkType::Point)
@@ -53,6 +56,11 @@ std::optional<TentativeLandmark> TentativeLandmarks::observe(results::LandmarkTy
   TentativeLandmark confirmed = c;
   candidates_.erase(found);
   return confirmed;
+}
+
+void TentativeLandmarks::remove(std::size_t index)
+{
+  candidates_.erase(candidates_.begin() + long(index));
 }
 
 void TentativeLandmarks::expire(std::size_t step)

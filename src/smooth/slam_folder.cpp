@@ -195,8 +195,12 @@ EkfOutput readEkfOutput(const std::string& slamDir)
   const std::string associationsPath = inputFile(slamDir, "associations.csv");
   try
   {
-    return {results::readTum(ekfPath), results::readMapJson(mapPath),
-            results::readAssociationsCsv(associationsPath), ekfPath};
+    EkfOutput out{results::readTum(ekfPath), results::readMapJson(mapPath),
+                  results::readAssociationsCsv(associationsPath), ekfPath};
+    // Landmarks the EKF found to be duplicates and merged (absent in folders of older runs).
+    const fs::path merges = fs::path(slamDir) / "merges.csv";
+    if (fs::exists(merges)) results::applyMerges(out.associations, results::readMergesCsv(merges.string()));
+    return out;
   }
   catch (const std::runtime_error& e)
   {

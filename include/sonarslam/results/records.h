@@ -56,6 +56,16 @@ struct Association
   bool initialised = false;  ///< The observation that created the landmark in the EKF.
 };
 
+/// Two EKF landmarks found to be one (a merges.csv row): from step `step` on, landmark
+/// `absorbedId` is `intoId`; its earlier associations are observations of `intoId`.
+struct LandmarkMerge
+{
+  std::size_t step = 0;
+  double time = 0;
+  int absorbedId = 0;
+  int intoId = 0;
+};
+
 /// The innovation of one update with its 2-sigma bounds 2 sqrt(S_kk) (an innovations.csv row).
 struct Innovation
 {

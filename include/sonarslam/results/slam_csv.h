@@ -4,6 +4,7 @@
 ///  associations.csv:   step,time,landmark_id,type,z0,z1,r00,r01,r11,initialised
 ///  innovations.csv:    step,time,landmark_id,type,nu0,nu1,bound0,bound1   (2-sigma bounds)
 ///  ekf_covariance.csv: step,time,pxx,pxy,pxt,pyy,pyt,ptt                 (robot pose)
+///  merges.csv:         step,time,absorbed_id,into_id              (duplicate landmarks merged)
 ///
 /// Numbers with 17 significant digits. The *Header() and *Row() functions give the text of a
 /// file's lines, so that a run can stream its rows to a RowFile as they come; write*() writes
@@ -42,6 +43,15 @@ struct InnovationLog
 InnovationLog readInnovationsCsv(const std::string& path);
 /// What readInnovationsCsv gives for the file writeInnovationsCsv writes of `rows`.
 InnovationLog innovationLog(const std::vector<Innovation>& rows);
+
+std::string mergesHeader();
+std::string mergeRow(const LandmarkMerge& row);
+/// Rejects a wrong header, a malformed number, a landmark merged into itself or a merge that
+/// is not in step order.
+std::vector<LandmarkMerge> readMergesCsv(const std::string& path);
+/// Relabels the associations of every absorbed landmark with the landmark it ended in
+/// (following chains: a merged into b, later b into c, gives c).
+void applyMerges(std::vector<Association>& associations, const std::vector<LandmarkMerge>& merges);
 
 std::string poseCovarianceHeader();
 std::string poseCovarianceRow(const PoseCovariance& row);

@@ -82,6 +82,8 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   double turnScaleErrorSigma() const;
   Eigen::Matrix3d robotCovariance() const;
   std::size_t landmarkCount() const { return landmarks_.size(); }
+  /// How many steps' associations came from an accepted local-map match since start().
+  std::size_t localMatches() const { return localMatches_; }
   std::vector<results::Landmark> landmarks() const;
   const TentativeLandmarks& tentativeLandmarks() const { return tentative_; }
 
@@ -91,6 +93,10 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
 
   /// The predicted measurement of landmark `index` at the current state (exposed for tests).
   PredictedMeasurement predictLandmark(std::size_t index) const;
+
+  /// Runs the duplicate merge now (as processStep does every merge_check_every_steps steps),
+  /// exposed for tests; returns the merges made.
+  std::vector<results::LandmarkMerge> mergeDuplicatesNow() { return mergeDuplicates(); }
 
  protected:
   // CKalmanFilterCapable's interface.
@@ -122,6 +128,13 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
     results::LandmarkType type = results::LandmarkType::Point;
     Segment extent;  ///< Lines only, world frame.
     int observations = 0;
+    /// The id in records and map.json: the order of creation, kept when an older landmark
+    /// leaves the state in a merge (so ids are indices until the first merge).
+    int id = 0;
+    /// Steps in which it was paired or initialised (ascending): two landmarks seen in one
+    /// step are two things, never a duplicate.
+    std::vector<std::size_t> seenSteps;
+    double lastSeenTravel = 0;  ///< travel_ when it was last paired or initialised.
     std::optional<std::size_t> lastUpdateStep;
     /// Points: the robot's travel at each update within the last point_correlation_travel_m.
     std::deque<double> recentUpdateTravel;
@@ -159,17 +172,35 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
                                           std::vector<Segment>& robotFrameSegments) const;
   Segment toWorld(const Segment& robotFrame) const;
   void forbidDistantWallPieces(AssociationProblem& problem, const std::vector<Segment>& segments) const;
-  void chooseUpdates(const AssociationProblem& problem, const JcbbResult& result, StepReport& report);
+  /// Chooses the updates among the pairings: at most the configured number of points and lines
+  /// or, with `everyPairing` (an accepted local-map match), all of them.
+  void chooseUpdates(const AssociationProblem& problem, const JcbbResult& result, StepReport& report,
+                     bool everyPairing);
   double correlationFactor(const LandmarkInfo& landmark) const;
   void computeWhitening(const AssociationProblem& problem);
+  /// Unpaired measurements among the first `ownMeasurements` (the step's own, not the local
+  /// map's candidates) go to the tentative list or, confirmed, into the map.
   void handleUnpaired(const AssociationProblem& problem, const JcbbResult& result,
-                      const std::vector<Segment>& segments, StepReport& report);
+                      const std::vector<Segment>& segments, StepReport& report,
+                      std::size_t ownMeasurements);
   /// The map line an unpaired wall piece retraces (see retrace_line_rho_gate_m), if any.
   std::optional<std::size_t> retracedMapLine(const Vector2& worldLine, const Segment& worldSegment) const;
   void finishStep(StepReport& report);
   void growPairedLineExtents(const AssociationProblem& problem, const JcbbResult& result,
                              const std::vector<Segment>& segments);
   void checkHealth(bool full) const;
+  /// Whether the local-map match should run this step (see SlamOptions::localMatch).
+  bool localMatchWanted(const AssociationProblem& problem, const JcbbResult& result) const;
+  /// The landmarks (indices) within local_match_radius_m of the robot.
+  std::vector<std::size_t> localGroup() const;
+  /// Marks the landmarks paired in this step as seen.
+  void markSeen(const AssociationProblem& problem, const JcbbResult& result);
+  /// Merges duplicate landmarks (see SlamOptions::mergeDuplicates); returns the merges.
+  std::vector<results::LandmarkMerge> mergeDuplicates();
+  /// Whether landmarks a and b pass the merge test, and their squared distance if so.
+  std::optional<double> mergeDistance(std::size_t a, std::size_t b) const;
+  /// Applies "landmark `absorbed` equals landmark `into`" and removes `absorbed` from the state.
+  void mergeInto(std::size_t into, std::size_t absorbed);
   /// Puts the frozen map's means and covariances back (see addMap).
   void restoreFrozenMap();
 
@@ -177,6 +208,8 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   OdometryNoiseModel odometryNoise_;
   TentativeLandmarks tentative_;
   std::vector<LandmarkInfo> landmarks_;
+  int nextId_ = 0;  ///< The id of the next landmark created.
+  std::size_t localMatches_ = 0;  ///< Accepted local-map matches since start().
   bool frozen_ = false;
   std::vector<results::Landmark> frozenMap_;  ///< The map as loaded, when frozen.
 

@@ -84,6 +84,8 @@ struct JcbbGates
 {
   double individualProbability = 0.95;
   double jointProbability = 0.95;
+  /// The search stops after visiting this many nodes (0: no limit), keeping the best found.
+  std::size_t maxNodes = 0;
 };
 
 /// The best hypothesis: for each measurement the prediction index it pairs with (or none).

@@ -11,7 +11,7 @@
 namespace sonarslam::slam
 {
 /// The filter's records as they come: rows to ekf.tum (flushed line by line, for a follower),
-/// ekf_covariance.csv, associations.csv, innovations.csv and, with truth, nees.csv, each a
+/// ekf_covariance.csv, associations.csv, innovations.csv, merges.csv and, with truth, nees.csv, each a
 /// temporary file renamed at commit() (destroyed without commit(), it leaves no file). Keeps
 /// only what the run's figures need: the EKF poses (for ATE and RPE), the NEES per step and
 /// the innovation counts; with `keep`, also hands every record on to it.
@@ -41,7 +41,7 @@ class RecordFiles : public RecordSink
   double innovationsWithin() const;
 
  private:
-  results::RowFile ekfTum_, covariance_, associations_, innovations_;
+  results::RowFile ekfTum_, covariance_, associations_, innovations_, merges_;
   std::string dir_;
   std::optional<results::RowFile> nees_;
   bool started_ = false;  ///< The first record came (and nees.csv was opened if there is truth).

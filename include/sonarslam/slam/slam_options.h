@@ -76,6 +76,42 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   double retraceLineRhoGateM = 0.25;
   double retraceLineAlphaGateDeg = 10.0;
 
+  /// local_match: before unpaired measurements may start landmarks, match the step's
+  /// measurements together with the tentative candidates of the last steps (the local map,
+  /// each at the robot's current estimate) jointly against the group of mapped landmarks
+  /// within local_match_radius_m (JCBB with the full covariance), when the robot's position
+  /// uncertainty exceeds local_match_trigger_sigma_m or a mapped landmark of that group was
+  /// last seen local_match_revisit_travel_m of travel ago or more (a return to mapped parts).
+  /// The gates add local_match_sigma_xy_m and local_match_sigma_theta_deg to the robot's
+  /// covariance: the drift a filter that has run long without correction has and its
+  /// covariance does not show (an overconfident filter fails exactly where a return must be
+  /// recognised). The match is accepted when it pairs at least local_match_min_pairings and
+  /// more than the step's own association; its pairings then update the filter (with the
+  /// filter's own covariance, every pairing, not only one point and one line), and the
+  /// candidates it paired leave the tentative list instead of becoming duplicates.
+  bool localMatch = true;
+  double localMatchRadiusM = 5.0;
+  double localMatchTriggerSigmaM = 0.3;
+  double localMatchRevisitTravelM = 10.0;
+  double localMatchSigmaXyM = 0.5;
+  double localMatchSigmaThetaDeg = 5.0;
+  int localMatchMinPairings = 3;
+  /// local_match_max_measurements: at most this many (the step's first, then the most recent
+  /// candidates) enter the match; local_match_max_nodes bounds the JCBB search.
+  int localMatchMaxMeasurements = 10;
+  int localMatchMaxNodes = 20000;
+
+  /// merge_duplicates: every merge_check_every_steps steps, two landmarks of one type that
+  /// were never paired in the same step and whose difference is compatible with zero at the
+  /// merge_chi2_probability gate (2 dof, with the full covariance: both landmarks' blocks and
+  /// their cross-covariance) are one landmark mapped twice: the filter applies the constraint
+  /// "the two are equal" as a noise-free observation and removes the younger from the state;
+  /// merges.csv records it, and its earlier associations count as the survivor's. Lines must
+  /// also overlap along the line or leave a gap of at most line_extent_gap_m.
+  bool mergeDuplicates = true;
+  double mergeChi2Probability = 0.99;
+  int mergeCheckEverySteps = 10;
+
   /// initial_sigma_xy_m / initial_sigma_theta_deg: the start pose's uncertainty (the map frame is
   /// the start pose, so this is small but positive to keep the covariance definite).
   double initialSigmaXyM = 0.001;

@@ -19,6 +19,8 @@ struct StepReport
 {
   std::vector<results::Association> associations;
   std::vector<results::Innovation> innovations;
+  /// Duplicate landmarks merged after this step's update (see merge_duplicates).
+  std::vector<results::LandmarkMerge> merges;
   std::size_t pointsOffered = 0, linesOffered = 0;       ///< Features given to the filter.
   std::size_t pointsPaired = 0, linesPaired = 0;         ///< Jointly compatible with the map.
   std::size_t pointUpdates = 0, lineUpdates = 0;         ///< Used to update.

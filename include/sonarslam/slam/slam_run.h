@@ -43,6 +43,7 @@ class RecordMemory : public RecordSink
   std::vector<results::PoseEstimate> trajectory;
   std::vector<results::Association> associations;
   std::vector<results::Innovation> innovations;
+  std::vector<results::LandmarkMerge> merges;
 };
 
 /// Feeds StepFeatures to an EkfSlamFilter in order and hands the trajectory (pose and

@@ -20,6 +20,9 @@ struct TentativeLandmark
   int observations = 0;
   std::size_t lastSeenStep = 0;
   Segment extent;  ///< Lines only.
+  /// The robot-frame measurement covariance of its latest sighting (the local-map match
+  /// offers a candidate to the association with it).
+  Eigen::Matrix2d measurementCovariance = Eigen::Matrix2d::Identity();
 };
 
 /// Gates for recognising a new observation as another sighting of a candidate.
@@ -42,10 +45,15 @@ class TentativeLandmarks
 
   /// Records a sighting (world-frame parameters, and the world segment for a line) that
   /// stands for `sightings` (>= 1, see Measurement::sightings). Returns the candidate when
-  /// this sighting completes its confirmations; it then leaves the list.
+  /// this sighting completes its confirmations; it then leaves the list. `covariance` is the
+  /// sighting's robot-frame measurement covariance.
   std::optional<TentativeLandmark> observe(results::LandmarkType type, const Eigen::Vector2d& params,
                                            const Segment& extent, std::size_t step,
-                                           int sightings = 1);
+                                           int sightings = 1,
+                                           const Eigen::Matrix2d& covariance = Eigen::Matrix2d::Identity());
+
+  /// Removes the candidate at `index` of candidates() (it was recognised as a mapped landmark).
+  void remove(std::size_t index);
 
   /// Drops candidates not seen for more than maxAgeSteps before `step`.
   void expire(std::size_t step);
