@@ -101,7 +101,7 @@ void EkfSlamFilter::addMap(const std::vector<results::Landmark>& map, bool froze
                             Eigen::Vector2d((*l.extent)[1].x, (*l.extent)[1].y)};
     info.observations = l.observations;
     info.id = nextId_++;
-    info.seenSteps = {0};  // one map's landmarks are distinct: never merged with each other
+    // No sighting in this run yet: a saved map's duplicates merge as the run's own would.
     landmarks_.push_back(info);
   }
   frozen_ = frozen;
@@ -295,8 +295,25 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
     JcbbGates localGates = gates;
     localGates.maxNodes = std::size_t(options_.localMatchMaxNodes);
     localResult = jointCompatibilityBranchAndBound(gating, localGates);
-    // Accepted only when it recognises more than the step's own association did.
-    if (localResult.pairings >= std::size_t(options_.localMatchMinPairings) &&
+    // Accepted only when it recognises more than the step's own association did and, with
+    // fewer than local_match_unambiguous_pairings pairings (too few for the joint test to
+    // tell a lattice of similar landmarks apart), when each paired measurement has a single
+    // individually compatible landmark in the group.
+    bool unambiguous = localResult.pairings >= std::size_t(options_.localMatchUnambiguousPairings);
+    if (!unambiguous)
+    {
+      unambiguous = true;
+      const double gate = chiSquareQuantile(options_.individualChi2Probability, 2);
+      for (std::size_t i = 0; i < localResult.pairing.size() && unambiguous; ++i)
+      {
+        if (!localResult.pairing[i]) continue;
+        std::size_t compatible = 0;
+        for (std::size_t j = 0; j < group.size(); ++j)
+          compatible += gating.allowed(i, j) && gating.individualDistance(i, j) < gate;
+        unambiguous = compatible == 1;
+      }
+    }
+    if (unambiguous && localResult.pairings >= std::size_t(options_.localMatchMinPairings) &&
         localResult.pairings > stepResult.pairings)
     {
       localAccepted = true;

@@ -39,6 +39,8 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   localMatchSigmaXyM = in.real("local_match_sigma_xy_m", localMatchSigmaXyM, 0.0, 100.0);
   localMatchSigmaThetaDeg = in.real("local_match_sigma_theta_deg", localMatchSigmaThetaDeg, 0.0, 90.0);
   localMatchMinPairings = in.integer("local_match_min_pairings", localMatchMinPairings, 1, 100);
+  localMatchUnambiguousPairings =
+      in.integer("local_match_unambiguous_pairings", localMatchUnambiguousPairings, 1, 100);
   localMatchMaxMeasurements =
       in.integer("local_match_max_measurements", localMatchMaxMeasurements, 1, 100);
   localMatchMaxNodes = in.integer("local_match_max_nodes", localMatchMaxNodes, 1, 100000000);
@@ -88,6 +90,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "local_match_sigma_xy_m", localMatchSigmaXyM);
   target.write(section, "local_match_sigma_theta_deg", localMatchSigmaThetaDeg);
   target.write(section, "local_match_min_pairings", localMatchMinPairings);
+  target.write(section, "local_match_unambiguous_pairings", localMatchUnambiguousPairings);
   target.write(section, "local_match_max_measurements", localMatchMaxMeasurements);
   target.write(section, "local_match_max_nodes", localMatchMaxNodes);
   target.write(section, "merge_duplicates", mergeDuplicates);

@@ -370,3 +370,129 @@ TEST(SlamEkfFilter, AWallSeenAfterTheEstimateDriftedStartsNoSecondLine)
     EXPECT_EQ(lines, retraceGate > 0 ? 1u : 2u) << "retrace gate " << retraceGate;
   }
 }
+
+namespace
+{
+/// A point feature of the world point `p` seen (noise-free) from the true pose `robot`.
+detect::PointFeature pointSeen(const Eigen::Vector2d& p, const Pose2& robot, double sigma)
+{
+  const Eigen::Vector2d local =
+      Eigen::Rotation2Dd(-robot.phi) * (p - Eigen::Vector2d(robot.x, robot.y));
+  detect::PointFeature f;
+  f.position = {local.x(), local.y()};
+  f.covariance = sigma * sigma * Eigen::Matrix2d::Identity();
+  return f;
+}
+
+results::Landmark pointLandmark(double x, double y, double sigma)
+{
+  results::Landmark l;
+  l.type = results::LandmarkType::Point;
+  l.params = {x, y};
+  l.covariance = sigma * sigma * Eigen::Matrix2d::Identity();
+  return l;
+}
+}  // namespace
+
+TEST(SlamEkfFilter, DuplicateMergeFusesACompatiblePairAndKeepsDistinctOnes)
+{
+  // Four point landmarks of a saved map, independent of each other and of the robot:
+  //  A (2, 0), sigma 0.04, and B (2.06, 0.03), sigma 0.08: their difference (0.06, 0.03)
+  //    has covariance (0.04^2 + 0.08^2) I, squared distance 0.0045 / 0.008 = 0.56, far
+  //    inside the 0.99 gate (9.21): one landmark mapped twice. Fusing two independent
+  //    Gaussians gives the information-weighted mean, weights 1/0.04^2 : 1/0.08^2 = 4 : 1,
+  //    so (2 + 0.2 x 0.06, 0.2 x 0.03) = (2.012, 0.006), and variance
+  //    (1/0.04^2 + 1/0.08^2)^-1 = 0.00128 per axis.
+  //  C (5, 0) and D (5.5, 0), sigma 0.05: squared distance 0.25 / 0.005 = 50, two things.
+  //  E (0, 2) and F (0.08, 2), sigma 0.1: squared distance 0.32, compatible, but one step sees
+  //    both: two things, never merged.
+  SlamOptions options;
+  options.useLines = false;
+  options.localMatch = false;
+  options.mergeDuplicates = false;  // merged below, by hand, once
+  EkfSlamFilter filter(options, OdometryNoiseModel{});
+  filter.start(Pose2(0, 0, 0));
+  filter.addMap({pointLandmark(2, 0, 0.04), pointLandmark(2.06, 0.03, 0.08), pointLandmark(5, 0, 0.05),
+                 pointLandmark(5.5, 0, 0.05), pointLandmark(0, 2, 0.1), pointLandmark(0.08, 2, 0.1)},
+                false);
+  detect::StepFeatures f;
+  f.step = 0;
+  f.points = {pointSeen({0, 2}, Pose2(0, 0, 0), 0.01), pointSeen({0.08, 2}, Pose2(0, 0, 0), 0.01)};
+  const StepReport report = filter.processStep(f, Eigen::Vector3d::Zero());
+  ASSERT_EQ(report.pointsPaired, 2u);  // E and F both paired in step 0
+
+  const auto merges = filter.mergeDuplicatesNow();
+  ASSERT_EQ(merges.size(), 1u);
+  EXPECT_EQ(merges[0].absorbedId, 1);  // B, the younger, into A
+  EXPECT_EQ(merges[0].intoId, 0);
+  const auto map = filter.landmarks();
+  ASSERT_EQ(map.size(), 5u);
+  EXPECT_EQ(map[0].id, 0);
+  EXPECT_EQ(map[1].id, 2);  // ids stay those of creation
+  EXPECT_NEAR(map[0].params.x(), 2.012, 1e-9);
+  EXPECT_NEAR(map[0].params.y(), 0.006, 1e-9);
+  EXPECT_NEAR(map[0].covariance(0, 0), 0.00128, 1e-9);
+  EXPECT_NEAR(map[0].covariance(1, 1), 0.00128, 1e-9);
+  EXPECT_NEAR(map[0].covariance(0, 1), 0.0, 1e-12);
+  // C and D untouched.
+  EXPECT_NEAR(map[1].params.x(), 5.0, 1e-12);
+  EXPECT_NEAR(map[2].params.x(), 5.5, 1e-12);
+  EXPECT_TRUE(filter.mergeDuplicatesNow().empty());  // nothing left to merge
+}
+
+TEST(SlamEkfFilter, LocalMapMatchRecognisesADriftedReturn)
+{
+  // The robot drives 6 m along a row of three poles (1, 1), (2, -1), (3, 1), seeing those
+  // within 2.5 m, turns round and drives back to x = 1. The odometry reports the turn 10
+  // degrees too large, far beyond its model (sigma 0.01 rad per rad, 1.8 degrees for the
+  // half turn): on the way back the estimate's heading is 10 degrees off and the poles
+  // appear up to about 0.6 m from where they were mapped, outside the association gate.
+  // Without the local-map match the sightings of the return are new landmarks, and the pose
+  // is never corrected; with it (the gate's robot covariance widened by 0.3 m and 5 degrees,
+  // a return because the poles were last seen more than 1 m of travel ago) the return is
+  // recognised: three landmarks, and the heading pulled back towards the truth.
+  const std::vector<Eigen::Vector2d> poles = {{1, 1}, {2, -1}, {3, 1}};
+  struct Outcome
+  {
+    std::size_t landmarks = 0;
+    double headingErrorDeg = 0;
+    std::size_t localMatches = 0;
+  };
+  const auto drive = [&](bool localMatch) {
+    SlamOptions options;
+    options.useLines = false;
+    options.localMatch = localMatch;
+    options.localMatchRevisitTravelM = 1.0;
+    options.mergeDuplicates = false;
+    OdometryNoiseModel odometry;
+    odometry.sigmaXyPerM = 0.01;
+    odometry.sigmaThetaPerM = 0.002;
+    odometry.sigmaThetaPerRad = 0.01;
+    EkfSlamFilter filter(options, odometry);
+    filter.start(Pose2(0, 0, 0));
+    Pose2 truth(0, 0, 0);
+    std::size_t step = 0;
+    const auto see = [&](const Eigen::Vector3d& reported) {
+      detect::StepFeatures f;
+      f.step = step;
+      f.time = 0.1 * double(step++);
+      for (const auto& p : poles)
+        if ((p - Eigen::Vector2d(truth.x, truth.y)).norm() < 2.5) f.points.push_back(pointSeen(p, truth, 0.02));
+      filter.processStep(f, reported);
+    };
+    see(Eigen::Vector3d::Zero());
+    for (int k = 0; k < 60; ++k) truth.x += 0.1, see({0.1, 0, 0});
+    const double turn = kPi / 6;  // six steps of 30 degrees, each reported 10/6 degrees larger
+    for (int k = 0; k < 6; ++k) truth.phi += turn, see({0, 0, turn + degToRad(10.0 / 6)});
+    for (int k = 0; k < 50; ++k) truth.x -= 0.1, see({0.1, 0, 0});
+    return Outcome{filter.landmarkCount(),
+                   std::abs(radToDeg(angleDifference(filter.robotPose().phi, truth.phi))),
+                   filter.localMatches()};
+  };
+  const Outcome without = drive(false), with = drive(true);
+  EXPECT_GT(without.landmarks, 3u);
+  EXPECT_GT(without.headingErrorDeg, 8.0);
+  EXPECT_EQ(with.landmarks, 3u);
+  EXPECT_GE(with.localMatches, 1u);
+  EXPECT_LT(with.headingErrorDeg, 3.0);
+}

@@ -91,11 +91,14 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// candidates it paired leave the tentative list instead of becoming duplicates.
   bool localMatch = true;
   double localMatchRadiusM = 5.0;
-  double localMatchTriggerSigmaM = 0.3;
+  double localMatchTriggerSigmaM = 1.0;
   double localMatchRevisitTravelM = 10.0;
-  double localMatchSigmaXyM = 0.5;
+  double localMatchSigmaXyM = 0.3;
   double localMatchSigmaThetaDeg = 5.0;
-  int localMatchMinPairings = 3;
+  int localMatchMinPairings = 1;
+  /// local_match_unambiguous_pairings: a match with fewer pairings is accepted only when each
+  /// paired measurement is individually compatible (widened gate) with one landmark only.
+  int localMatchUnambiguousPairings = 3;
   /// local_match_max_measurements: at most this many (the step's first, then the most recent
   /// candidates) enter the match; local_match_max_nodes bounds the JCBB search.
   int localMatchMaxMeasurements = 10;
