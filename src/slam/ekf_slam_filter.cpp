@@ -640,10 +640,13 @@ std::optional<double> EkfSlamFilter::mergeDistance(std::size_t a, std::size_t b)
   const auto P = m_pkk.asEigen();
   const Matrix2 S = P.block<2, 2>(ia, ia) + P.block<2, 2>(ib, ib) - P.block<2, 2>(ia, ib) -
                     P.block<2, 2>(ib, ia);
+  const double gate = chiSquareQuantile(options_.mergeChi2Probability, 2);
+  // d^T S^-1 d >= |d|^2 / trace(S): most pairs fail this bound without a factorisation.
+  if (d.squaredNorm() >= gate * S.trace()) return std::nullopt;
   const Eigen::LDLT<Matrix2> factor(S);
   if (factor.info() != Eigen::Success || !factor.isPositive()) return std::nullopt;
   const double d2 = d.dot(factor.solve(d));
-  if (!(d2 < chiSquareQuantile(options_.mergeChi2Probability, 2))) return std::nullopt;
+  if (!(d2 < gate)) return std::nullopt;
   // Never seen in one step: two sightings at once are two things.
   std::vector<std::size_t> common;
   std::set_intersection(la.seenSteps.begin(), la.seenSteps.end(), lb.seenSteps.begin(),

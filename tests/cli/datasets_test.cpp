@@ -49,7 +49,7 @@ TEST_P(DatasetsRegenerate, CommittedRawlogIsWhatItsScenarioAndSeedProduce)
 
 INSTANTIATE_TEST_SUITE_P(EveryScenario, DatasetsRegenerate,
                          ::testing::Values("poles", "home_like", "pioneer_corridor",
-                                           "pioneer_office"));
+                                           "pioneer_office", "hall"));
 
 TEST(CliSimulate, ActionSensoryFrameFormatAndSeedOverride)
 {
