@@ -201,3 +201,25 @@ TEST(ResultsCodecs, MalformedFilesNameFileLineAndField)
   std::ofstream(features) << "step,time,type,world_x,world_y,world_x0,world_y0,world_x1,world_y1\n";
   EXPECT_NE(errorOf([&] { readFeaturesCsv(features); }).find("world_end_a_x"), std::string::npos);
 }
+
+TEST(ResultsCodecs, MergesRelabelAssociationsThroughChainsAndRejectBadRows)
+{
+  // Landmark 5 merged into 3 at step 10, then 3 into 1 at step 20: every association of 5 or 3
+  // is one of landmark 1 in the end; landmark 2 was never merged.
+  const auto path = test_support::temporaryPath("merges.csv");
+  std::ofstream(path) << mergesHeader() << mergeRow({10, 1.0, 5, 3}) << mergeRow({20, 2.0, 3, 1});
+  const std::vector<LandmarkMerge> merges = readMergesCsv(path);
+  ASSERT_EQ(merges.size(), 2u);
+  EXPECT_EQ(merges[1].absorbedId, 3);
+  std::vector<Association> rows(4);
+  rows[0].landmarkId = 5, rows[1].landmarkId = 3, rows[2].landmarkId = 2, rows[3].landmarkId = 1;
+  applyMerges(rows, merges);
+  EXPECT_EQ(rows[0].landmarkId, 1);
+  EXPECT_EQ(rows[1].landmarkId, 1);
+  EXPECT_EQ(rows[2].landmarkId, 2);
+  EXPECT_EQ(rows[3].landmarkId, 1);
+  std::ofstream(path) << mergesHeader() << "4,0.4,7,7\n";
+  EXPECT_NE(errorOf([&] { readMergesCsv(path); }).find("merges.csv:2: column 'into_id'"), std::string::npos);
+  std::ofstream(path) << mergesHeader() << "4,0.4,7,6\n3,0.3,6,5\n";
+  EXPECT_NE(errorOf([&] { readMergesCsv(path); }).find("step order"), std::string::npos);
+}

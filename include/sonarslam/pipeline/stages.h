@@ -105,7 +105,7 @@ struct SlamStart
 
 /// Runs the EKF-SLAM (and with `mrptBaseline` MRPT's stock peer) over the steps and writes
 /// outDir/{odometry.tum, ekf.tum, ground_truth.tum (with truth), mrpt_stock.tum (peer),
-/// map.json, associations.csv, innovations.csv, ekf_covariance.csv, nees.csv (with truth),
+/// map.json, associations.csv, innovations.csv, merges.csv, ekf_covariance.csv, nees.csv (with truth),
 /// config.ini, metrics.json}. The trajectory, association, innovation and covariance rows go
 /// to their files as the filter produces them (ekf.tum flushed line by line; every file
 /// complete or absent), so a long log keeps none of them in memory unless `keepRecords`.
