@@ -11,10 +11,9 @@ source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
 first="${2:-11}"
 last="${3:-20}"
 p3dx="$repo/config/pioneer_p3dx.ini"
-{ cat "$p3dx"; } | sed 's/^line_extent_gap_m = 1.0$/line_extent_gap_m = 1.0\nlocal_match = false\nmerge_duplicates = false/' \
-  > "$work/off.ini"
+sed 's/^merge_duplicates = true$/merge_duplicates = false\nlocal_match = false/' "$p3dx" > "$work/off.ini"
 grep -q '^local_match = false$' "$work/off.ini" ||
-  { echo "hall_table.sh: config/pioneer_p3dx.ini lost its [slam] line_extent_gap_m line" >&2; exit 2; }
+  { echo "hall_table.sh: config/pioneer_p3dx.ini lost its [slam] merge_duplicates = true line" >&2; exit 2; }
 
 for seed in $(seq "$first" "$last"); do
   "$sonarslam" simulate --scenario "$repo/datasets/scenarios/hall.ini" --seed "$seed" \

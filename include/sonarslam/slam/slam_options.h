@@ -111,7 +111,7 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// "the two are equal" as a noise-free observation and removes the younger from the state;
   /// merges.csv records it, and its earlier associations count as the survivor's. Lines must
   /// also overlap along the line or leave a gap of at most line_extent_gap_m.
-  bool mergeDuplicates = true;
+  bool mergeDuplicates = false;
   double mergeChi2Probability = 0.99;
   int mergeCheckEverySteps = 10;
 
