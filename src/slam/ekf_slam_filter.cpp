@@ -38,7 +38,10 @@ void requireCovariance(const Eigen::Matrix2d& c, const std::string& what)
 }  // namespace
 
 EkfSlamFilter::EkfSlamFilter(const SlamOptions& options, const OdometryNoiseModel& odometryNoise)
-    : options_(options), odometryNoise_(odometryNoise), tentative_(tentativeGatesOf(options))
+    : options_(options),
+      odometryNoise_(odometryNoise),
+      tentative_(tentativeGatesOf(options)),
+      guard_(options.symmetryTolerance, options.fullHealthCheckEverySteps, kVehicleSize)
 {
   KF_options.method = options.updateMethod == "joint" ? mrpt::bayes::kfEKFNaive
                                                       : mrpt::bayes::kfEKFAlaDavison;
@@ -63,6 +66,7 @@ void EkfSlamFilter::start(const Pose2& pose)
   landmarks_.clear();
   tentative_ = TentativeLandmarks(tentativeGatesOf(options_));
   stepsProcessed_ = 0;
+  guard_.reset();
   travel_ = 0;
   frozen_ = false;
   frozenMap_.clear();
@@ -267,7 +271,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   finishStep(report);
   if (!frozen_) growPairedLineExtents(problem, result, segments);
   ++stepsProcessed_;
-  checkHealth(stepsProcessed_ % std::size_t(options_.fullHealthCheckEverySteps) == 0);
+  checkHealth(true);
   return report;
 }
 
@@ -477,10 +481,12 @@ void EkfSlamFilter::growPairedLineExtents(const AssociationProblem& problem, con
   }
 }
 
-void EkfSlamFilter::checkHealth(bool full) const
+void EkfSlamFilter::checkHealth(bool stepDone)
 {
-  checkFilterHealth(m_xkk.asEigen(), m_pkk.asEigen(), step_, time_, options_.symmetryTolerance,
-                    full ? HealthCheck::Full : HealthCheck::Quick, kVehicleSize);
+  if (stepDone)
+    guard_.afterStep(m_xkk.asEigen(), m_pkk.asEigen(), step_, time_, stepsProcessed_);
+  else
+    guard_.quick(m_xkk.asEigen(), m_pkk.asEigen(), step_, time_);
 }
 
 // ---------------------------------------------------------------------------------------------

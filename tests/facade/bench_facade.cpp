@@ -13,8 +13,11 @@
 //    state (O(n^2) per update) and JCBB gates every observation against all of them while
 //    the associations stay those of the house.
 //  - BM_FacadeHomeLike500RareFullCheck: the same with [slam] full_health_check_every_steps =
-//    1000000: the O(n^3) covariance check (every 25 steps by default) is what the p99 and the
-//    maximum at 500 landmarks are made of.
+//    1000000, i.e. without the divergence guard's full covariance check (a copy every 25
+//    steps by default, its O(n^3) audit spread over the 24 steps after): the difference to
+//    BM_FacadeHomeLike500 is what that check costs per step.
+// The first run at 500 landmarks in a process pays the first touch of the fresh memory of the
+// 1003x1003 covariance (step 1) and of the full check's copy (step 25): its maximum is those.
 // Run: build/bin/bench_facade
 
 #include <sonarslam/sonarslam.h>

@@ -182,16 +182,21 @@ TEST(SlamEkfFilter, DivergenceGuardNamesTheStepOfACorruptedOdometry)
 
 TEST(SlamEkfFilter, DivergenceGuardRejectsAnIndefiniteCovariance)
 {
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(5);
-  StateCovariance P = StateCovariance::Identity(5, 5);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(7);
+  StateCovariance P = StateCovariance::Identity(7, 7);
   EXPECT_NO_THROW(checkFilterHealth(x, P, 3, 0.3, 1e-6, HealthCheck::Full));
-  // Every diagonal entry and 2x2 block is fine, but the robot's y and the landmark's x are
-  // "correlated" beyond 1: the matrix has a negative eigenvalue only the full check sees.
-  P(1, 3) = P(3, 1) = 1.5;
+  // Every diagonal entry, 2x2 block and robot-landmark block is fine, but the two landmarks'
+  // x are "correlated" beyond 1: a negative eigenvalue (1 - 1.5) only the full check sees.
+  P(3, 5) = P(5, 3) = 1.5;
   EXPECT_NO_THROW(checkFilterHealth(x, P, 3, 0.3, 1e-6, HealthCheck::Quick));
   EXPECT_THROW(checkFilterHealth(x, P, 3, 0.3, 1e-6, HealthCheck::Full), DivergenceError);
-  P(1, 3) = 0.0;  // now asymmetric
+  P(3, 5) = 0.0;  // now asymmetric
   EXPECT_THROW(checkFilterHealth(x, P, 3, 0.3, 1e-6, HealthCheck::Full), DivergenceError);
+  // The robot's y and the first landmark's x correlated beyond 1: the quick check's
+  // robot-landmark block sees it (tests/slam/divergence_guard_test.cpp has more cases).
+  P = StateCovariance::Identity(7, 7);
+  P(1, 3) = P(3, 1) = 1.5;
+  EXPECT_THROW(checkFilterHealth(x, P, 3, 0.3, 1e-6, HealthCheck::Quick), DivergenceError);
 }
 
 TEST(SlamEkfFilter, MalformedFeaturesAreRejectedWithTheStep)

@@ -5,6 +5,7 @@
 /// use SlamRun (slam_run.h), which keeps MRPT out of its includes.
 
 #include <sonarslam/detect/features.h>
+#include <sonarslam/slam/divergence_guard.h>
 #include <sonarslam/slam/jcbb.h>
 #include <sonarslam/slam/odometry_noise.h>
 #include <sonarslam/slam/slam_options.h>
@@ -169,7 +170,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   void finishStep(StepReport& report);
   void growPairedLineExtents(const AssociationProblem& problem, const JcbbResult& result,
                              const std::vector<Segment>& segments);
-  void checkHealth(bool full) const;
+  /// The divergence guard: the quick check after the prediction, after the step the quick
+  /// check and this step's share of the full one (DivergenceGuard).
+  void checkHealth(bool stepDone);
   /// Puts the frozen map's means and covariances back (see addMap).
   void restoreFrozenMap();
 
@@ -186,6 +189,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   std::size_t step_ = 0;
   double time_ = 0;
   std::size_t stepsProcessed_ = 0;
+  DivergenceGuard guard_;
   double travel_ = 0;  ///< Distance driven since start(), by odometry (m).
   std::vector<PendingUpdate> updates_;
   std::map<std::size_t, std::size_t> updateOfLandmark_;  ///< landmark index -> updates_ index

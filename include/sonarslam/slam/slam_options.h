@@ -88,7 +88,8 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// guard stops the run.
   double symmetryTolerance = 1e-6;
   /// full_health_check_every_steps: the O(n) divergence checks run every step; the O(n^3)
-  /// symmetry and definiteness check of the whole covariance runs this often (and at the end).
+  /// symmetry and definiteness check of the whole covariance audits a copy taken this often,
+  /// its work spread evenly over the steps until the next copy (DivergenceGuard).
   int fullHealthCheckEverySteps = 25;
 
   /// update_method: "sequential" (MRPT's scalar-at-a-time kfEKFAlaDavison, O(n^2) per
