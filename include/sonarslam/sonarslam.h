@@ -58,7 +58,8 @@ struct Error : std::runtime_error
   using std::runtime_error::runtime_error;
 };
 
-/// A configuration that cannot be used: an unknown key, a value out of range, a missing file.
+/// A configuration that cannot be used: an unknown section or key, a value out of range, a
+/// missing file.
 struct ConfigurationError : Error
 {
   using Error::Error;
@@ -77,12 +78,24 @@ struct MapFileError : Error
   using Error::Error;
 };
 
+/// The filter failed on an accepted observation (it diverged: a state that is not finite, a
+/// covariance that is not positive definite; or an internal error). The SonarSlam cannot go
+/// on: every later processObservation / processActionObservation throws FilterError naming
+/// the failure; the queries return the state as it was left.
+struct FilterError : Error
+{
+  using Error::Error;
+};
+
 /// Sonar feature-based EKF-SLAM (TBF points and ring lines) fed with MRPT observations.
 class SonarSlam
 {
  public:
-  /// The sections of config/default.ini; absent sections and keys keep their defaults, an
-  /// unknown key in a section SonarSlam reads is a ConfigurationError.
+  /// The sections of config/default.ini; absent sections and keys keep their defaults. A
+  /// section that is not one of sonarslam's, and an unknown key in a section SonarSlam reads
+  /// ([ring_timing], [input], [tbf], [wall_rejection], [line_detector], [motion_lines], [slam],
+  /// [odometry_noise]), is a ConfigurationError naming it; the other sections of
+  /// config/default.ini are accepted and not read.
   explicit SonarSlam(const mrpt::config::CConfigFileBase& config);
   /// Same, from an INI file; throws ConfigurationError naming the file when it does not exist.
   explicit SonarSlam(const std::string& iniPath);
@@ -96,8 +109,11 @@ class SonarSlam
   /// CObservationOdometry sets the odometry pose, each CObservationRange (the sonar ring) is a
   /// step; other classes are ignored. Throws ObservationError for a null pointer, a timestamp
   /// earlier than the previous observation of its class, a ring observation before any
-  /// odometry, or a ring observation MRPT's fields make unusable (missing sensor poses, NaN
-  /// ranges); the estimate is then unchanged.
+  /// odometry, an odometry pose that is not finite, a ring observation MRPT's fields make
+  /// unusable (missing sensor poses, NaN ranges), a ring that does not fit the [ring_timing]
+  /// schedule, or a ring with a reading in an odometry gap longer than [input]
+  /// max_odometry_gap_s; the estimate is then unchanged. Throws FilterError when the filter
+  /// fails (see FilterError).
   void processObservation(const mrpt::obs::CObservation::Ptr& observation);
 
   /// The action/sensory-frame rawlog layout: the CActionRobotMovement2D increments of `action`

@@ -105,54 +105,76 @@ StepReadings ReadingTimeline::next(const Step& step)
         << " s: timestamps go backwards";
     throw ReadingStreamError(msg.str());
   }
-  const SonarRing& ring = *step.scan.ring;
-  if (!ring_ || !ring_->sameGeometryAs(ring))
+  // What follows can still throw (a schedule that does not fit the ring, a reading in an
+  // odometry gap): the timeline is then put back as it was, so that the caller may go on
+  // with the next step as if this one had never come.
+  const std::shared_ptr<const SonarRing> savedRing = ring_;
+  const std::optional<FiringSchedule> savedSchedule = schedule_;  // small: one firing per sensor
+  const std::vector<std::optional<double>> savedPrevious = previous_;
+  const std::vector<std::optional<SonarReading>> savedLatest = latest_;
+  const std::size_t savedHistory = history_.size();
+  try
   {
-    if (ring_ && ring_->size() != ring.size()) previous_.clear();
-    schedule_.emplace(timing_, ring, history_.empty() ? step.time : history_.front().time);
-  }
-  ring_ = step.scan.ring;
-  if (previous_.size() != ring.size())
-  {
-    previous_.assign(ring.size(), std::nullopt);
-    latest_.assign(ring.size(), std::nullopt);
-  }
-
-  history_.push_back({step.time, step.odometry, step.index});
-  const double keep = schedule_->cycle() + input_.maxOdometryGap + 1.0;
-  while (history_.size() > 2 && history_[1].time < step.time - keep) history_.pop_front();
-
-  const bool first = history_.size() == 1;
-  StepReadings readings;
-  readings.fresh.assign(ring.size(), false);
-  for (std::size_t i = 0; i < ring.size(); ++i)
-  {
-    const std::optional<double>& value = step.scan.ranges[i];
-    const bool repeat = !first && input_.repeatedReadings == RepeatedReadings::Drop &&
-                        value == previous_[i];
-    previous_[i] = value;
-    if (repeat)
+    const SonarRing& ring = *step.scan.ring;
+    if (!ring_ || !ring_->sameGeometryAs(ring))
     {
-      ++readings.repeated;
-      continue;
+      if (ring_ && ring_->size() != ring.size()) previous_.clear();
+      schedule_.emplace(timing_, ring, history_.empty() ? step.time : history_.front().time);
     }
-    readings.fresh[i] = true;
-    latest_[i].reset();
-    if (!value) continue;
-    SonarReading reading;
-    reading.sensor = i;
-    reading.range = *value;
-    reading.time = schedule_->latestFiring(i, step.time);
-    reading.robot = reading.time == step.time ? step.odometry : odometryAt(reading.time, step);
-    reading.transducer = compose(reading.robot, ring.sensor(i).onRobot);
-    reading.step = step.index;
-    readings.echoes.push_back(reading);
-    latest_[i] = reading;
+    ring_ = step.scan.ring;
+    if (previous_.size() != ring.size())
+    {
+      previous_.assign(ring.size(), std::nullopt);
+      latest_.assign(ring.size(), std::nullopt);
+    }
+
+    history_.push_back({step.time, step.odometry, step.index});
+
+    const bool first = history_.size() == 1;
+    StepReadings readings;
+    readings.fresh.assign(ring.size(), false);
+    for (std::size_t i = 0; i < ring.size(); ++i)
+    {
+      const std::optional<double>& value = step.scan.ranges[i];
+      const bool repeat = !first && input_.repeatedReadings == RepeatedReadings::Drop &&
+                          value == previous_[i];
+      previous_[i] = value;
+      if (repeat)
+      {
+        ++readings.repeated;
+        continue;
+      }
+      readings.fresh[i] = true;
+      latest_[i].reset();
+      if (!value) continue;
+      SonarReading reading;
+      reading.sensor = i;
+      reading.range = *value;
+      reading.time = schedule_->latestFiring(i, step.time);
+      reading.robot = reading.time == step.time ? step.odometry : odometryAt(reading.time, step);
+      reading.transducer = compose(reading.robot, ring.sensor(i).onRobot);
+      reading.step = step.index;
+      readings.echoes.push_back(reading);
+      latest_[i] = reading;
+    }
+    readings.latest = latest_;
+    // Old odometry samples go only now (none of them was needed: a firing lies within one
+    // cycle of the step, after the sample kept first).
+    const double keep = schedule_->cycle() + input_.maxOdometryGap + 1.0;
+    while (history_.size() > 2 && history_[1].time < step.time - keep) history_.pop_front();
+    fresh_ += ring.size() - readings.repeated;
+    repeated_ += readings.repeated;
+    return readings;
   }
-  readings.latest = latest_;
-  fresh_ += ring.size() - readings.repeated;
-  repeated_ += readings.repeated;
-  return readings;
+  catch (...)
+  {
+    ring_ = savedRing;
+    schedule_ = savedSchedule;
+    previous_ = savedPrevious;
+    latest_ = savedLatest;
+    while (history_.size() > savedHistory) history_.pop_back();
+    throw;
+  }
 }
 
 }  // namespace sonarslam

@@ -9,6 +9,7 @@
 
 #include <sonarslam/core/observation_conversion.h>
 #include <sonarslam/core/option_reader.h>
+#include <sonarslam/core/sonar_readings.h>
 #include <sonarslam/detect/feature_detector.h>
 #include <sonarslam/slam/odometry_noise_options.h>
 #include <sonarslam/slam/slam_options.h>
@@ -27,6 +28,8 @@
 #include <mrpt/opengl/CSetOfObjects.h>
 #include <mrpt/opengl/stock_objects.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <sstream>
@@ -35,15 +38,49 @@ namespace sonarslam
 {
 namespace
 {
-/// The options of every section SonarSlam reads, strictly (unknown keys are errors).
+/// The sections SonarSlam reads (their keys checked strictly by the option loaders).
+const std::vector<std::string> kReadSections = {"ring_timing", "input", "tbf", "wall_rejection",
+                                                "line_detector", "motion_lines", "slam",
+                                                "odometry_noise"};
+/// The other sections of config/default.ini and of the `sonarslam` commands' configurations
+/// (scoring, the MRPT baseline, the smoother, text import): accepted, not read, so that one
+/// INI file serves the program and the robot. Their keys are checked by the commands that
+/// read them, not here.
+const std::vector<std::string> kOtherSections = {"detection_scoring", "slam_mrpt_baseline",
+                                                 "smoother", "smoother_oracle", "text_log"};
+
+/// A section neither list holds is a ConfigurationError naming it (`source`: the file, or
+/// "the configuration").
+void rejectUnknownSections(const mrpt::config::CConfigFileBase& config, const std::string& source)
+{
+  std::vector<std::string> sections;
+  config.getAllSections(sections);
+  const auto listed = [](const std::vector<std::string>& list, const std::string& name) {
+    return std::find(list.begin(), list.end(), name) != list.end();
+  };
+  for (const std::string& section : sections)
+  {
+    if (section.empty() || listed(kReadSections, section) || listed(kOtherSections, section))
+      continue;
+    std::string known;
+    for (const auto* list : {&kReadSections, &kOtherSections})
+      for (const auto& name : *list) known += (known.empty() ? "" : ", ") + name;
+    throw ConfigurationError("sonarslam: " + source + ": unknown section [" + section +
+                             "] (sections of sonarslam's configuration: " + known + ")");
+  }
+}
+
+/// The options of every section SonarSlam reads, strictly (unknown keys and sections are
+/// errors).
 struct Options
 {
   detect::DetectorOptions detectors;
   slam::SlamOptions slam;
   slam::OdometryNoiseOptions odometryNoise;
 
-  static Options from(const mrpt::config::CConfigFileBase& config)
+  static Options from(const mrpt::config::CConfigFileBase& config, const std::string& source)
   {
+    rejectUnknownSections(config, source);
     Options o;
     try
     {
@@ -75,6 +112,8 @@ std::string timeText(double t)
   s << t << " s";
   return s.str();
 }
+
+bool finite(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.phi); }
 }  // namespace
 
 struct SonarSlam::Impl
@@ -84,11 +123,23 @@ struct SonarSlam::Impl
   {
   }
 
+  /// After a failure of the filter every call throws FilterError naming it.
+  void requireWorking() const
+  {
+    if (failure)
+      throw FilterError("sonarslam: the filter failed earlier and cannot go on (" + *failure +
+                        "); start a new SonarSlam");
+  }
+
   /// A sonar ring observation: one step. Everything that can reject it is checked before any
-  /// state changes.
+  /// state changes; what the detectors reject leaves them as they were (ReadingTimeline::next
+  /// undoes itself); a failure of the filter leaves the facade failed.
   void onRange(const mrpt::obs::CObservationRange& range)
   {
     const double time = mrpt::Clock::toDouble(range.timestamp);
+    if (!std::isfinite(time))
+      throw ObservationError("sonarslam: the sonar observation '" + range.sensorLabel +
+                             "' has no valid timestamp");
     if (!odometry)
       throw ObservationError("sonarslam: the sonar observation '" + range.sensorLabel + "' at " +
                              timeText(time) + " comes before any odometry (CObservationOdometry "
@@ -114,8 +165,35 @@ struct SonarSlam::Impl
     step.index = run.counts().steps;
     step.time = time;
     step.odometry = *odometry;
-    const detect::StepFeatures features = detector.process(step);
-    run.process(features);
+    detect::StepFeatures features;
+    try
+    {
+      features = detector.process(step);
+    }
+    catch (const ReadingStreamError& e)  // a reading in an odometry gap: the detector undid it
+    {
+      throw ObservationError("sonarslam: the sonar observation at " + timeText(time) +
+                             " is rejected: " + e.what());
+    }
+    catch (const ConfigError& e)  // a ring the [ring_timing] schedule does not fit
+    {
+      throw ObservationError("sonarslam: the sonar observation at " + timeText(time) +
+                             " does not fit the configuration: " + e.what());
+    }
+    catch (const std::exception& e)
+    {
+      failure = "the detectors at step " + std::to_string(step.index) + ": " + e.what();
+      throw FilterError("sonarslam: " + *failure);
+    }
+    try
+    {
+      run.process(features);
+    }
+    catch (const std::exception& e)  // slam::DivergenceError, or a feature the filter refused
+    {
+      failure = std::string("the EKF at step ") + std::to_string(step.index) + ": " + e.what();
+      throw FilterError("sonarslam: " + *failure);
+    }
     ring = nextRing;
     lastRangeTime = time;
   }
@@ -125,11 +203,16 @@ struct SonarSlam::Impl
     if (const auto* odo = dynamic_cast<const mrpt::obs::CObservationOdometry*>(&observation))
     {
       const double time = mrpt::Clock::toDouble(odo->timestamp);
+      const Pose2 pose = odo->odometry.asTPose();
+      if (!finite(pose) || !std::isfinite(time))
+        throw ObservationError("sonarslam: the odometry observation at " + timeText(time) +
+                               " has a pose or timestamp that is not finite (" +
+                               odo->odometry.asString() + ")");
       if (lastOdometryTime && time < *lastOdometryTime)
         throw ObservationError("sonarslam: the odometry observation's timestamp " + timeText(time) +
                                " is earlier than the previous one's (" +
                                timeText(*lastOdometryTime) + "): observations must come in time order");
-      odometry = odo->odometry.asTPose();
+      odometry = pose;
       lastOdometryTime = time;
     }
     else if (const auto* range = dynamic_cast<const mrpt::obs::CObservationRange*>(&observation))
@@ -143,17 +226,18 @@ struct SonarSlam::Impl
   std::optional<double> lastOdometryTime, lastRangeTime;
   std::shared_ptr<const SonarRing> ring;
   std::vector<results::Landmark> loadedMap;  ///< By loadMap, until the first step.
+  std::optional<std::string> failure;        ///< What failed in the filter, if it did.
 };
 
 SonarSlam::SonarSlam(const mrpt::config::CConfigFileBase& config)
-    : impl_(std::make_unique<Impl>(Options::from(config)))
+    : impl_(std::make_unique<Impl>(Options::from(config, "the configuration")))
 {
 }
 
 SonarSlam::SonarSlam(const std::string& iniPath)
 {
   std::optional<mrpt::config::CConfigFile> file;
-  impl_ = std::make_unique<Impl>(Options::from(existingFile(iniPath, file)));
+  impl_ = std::make_unique<Impl>(Options::from(existingFile(iniPath, file), iniPath));
 }
 
 SonarSlam::~SonarSlam() = default;
@@ -162,6 +246,7 @@ SonarSlam& SonarSlam::operator=(SonarSlam&&) noexcept = default;
 
 void SonarSlam::processObservation(const mrpt::obs::CObservation::Ptr& observation)
 {
+  impl_->requireWorking();
   if (!observation) throw ObservationError("sonarslam: processObservation got a null observation");
   impl_->onObservation(*observation);
 }
@@ -169,14 +254,24 @@ void SonarSlam::processObservation(const mrpt::obs::CObservation::Ptr& observati
 void SonarSlam::processActionObservation(const mrpt::obs::CActionCollection& action,
                                          const mrpt::obs::CSensoryFrame& observations)
 {
+  impl_->requireWorking();
   for (const auto& obs : observations)
     if (!obs) throw ObservationError("sonarslam: the sensory frame holds an empty observation");
-  // The odometry pose accumulates the movements' mean increments, from the origin.
+  // The odometry pose accumulates the movements' mean increments, from the origin; a
+  // movement that is not finite rejects the whole entry before anything changes.
+  Pose2 odometry = impl_->odometry.value_or(Pose2(0, 0, 0));
   for (const auto& a : action)
     if (const auto* motion = dynamic_cast<const mrpt::obs::CActionRobotMovement2D*>(a.get()))
-      impl_->odometry = compose(impl_->odometry.value_or(Pose2(0, 0, 0)),
-                                motion->poseChange->getMeanVal().asTPose());
-  if (!impl_->odometry) impl_->odometry = Pose2(0, 0, 0);
+    {
+      if (!motion->poseChange)
+        throw ObservationError("sonarslam: a CActionRobotMovement2D without its pose change");
+      const Pose2 increment = motion->poseChange->getMeanVal().asTPose();
+      if (!finite(increment))
+        throw ObservationError("sonarslam: a CActionRobotMovement2D's pose change is not finite (" +
+                               motion->poseChange->getMeanVal().asString() + ")");
+      odometry = compose(odometry, increment);
+    }
+  impl_->odometry = odometry;
   // Other observations first (a CObservationOdometry in the frame describes the ring's
   // instant), the rings last.
   for (const auto& obs : observations)

@@ -92,6 +92,56 @@ class EntryReader
   std::size_t index_;
   const json& entry_;
 };
+
+/// Why a document without "version" is not a map written by sonarslam before versions
+/// existed (exactly {"landmarks": [...]}, every entry with exactly id, type, params,
+/// covariance, observations and, for some lines, extent); empty when it is one.
+std::string notAnUnversionedMap(const json& document)
+{
+  if (document.size() != 1 || !document.contains("landmarks"))
+    return "it has keys other than 'landmarks'";
+  const json& entries = document["landmarks"];
+  if (!entries.is_array()) return "'landmarks' is not an array";
+  for (std::size_t i = 0; i < entries.size(); ++i)
+  {
+    const json& entry = entries[i];
+    const std::string where = "landmarks[" + std::to_string(i) + "]";
+    if (!entry.is_object()) return where + " is not an object";
+    for (const char* key : {"id", "type", "params", "covariance", "observations"})
+      if (!entry.contains(key)) return where + " has no '" + key + "'";
+    const bool line = entry["type"] == "line";
+    for (const auto& item : entry.items())
+      if (item.key() != "id" && item.key() != "type" && item.key() != "params" &&
+          item.key() != "covariance" && item.key() != "observations" &&
+          !(line && item.key() == "extent"))
+        return where + " has a field '" + item.key() + "' sonarslam never wrote";
+  }
+  return "";
+}
+
+/// Checks the format and version fields; a document without them is accepted only when it is
+/// a map an earlier sonarslam wrote (same layout and map frame as version 1).
+void checkVersion(const std::string& path, const json& document)
+{
+  if (!document.contains("version"))
+  {
+    const std::string why = notAnUnversionedMap(document);
+    if (why.empty()) return;
+    throw FormatError(path + ": no 'version' field: not a sonarslam map.json (one starts {\"format\": \"" +
+                      std::string(kMapFormat) + "\", \"version\": " + std::to_string(kMapVersion) +
+                      "}), nor a map written before versions existed (" + why + ")");
+  }
+  const json& version = document["version"];
+  if (!version.is_number_integer())
+    throw FormatError(path + ": 'version' is " + version.dump() + ", not an integer");
+  if (version.get<long long>() != kMapVersion)
+    throw FormatError(path + ": map version " + version.dump() + " is not supported (this sonarslam reads version " +
+                      std::to_string(kMapVersion) + ")");
+  if (!document.contains("format") || document["format"] != kMapFormat)
+    throw FormatError(path + ": 'format' is " +
+                      (document.contains("format") ? document["format"].dump() : std::string("missing")) +
+                      ", not \"" + kMapFormat + "\"");
+}
 }  // namespace
 
 std::vector<Landmark> readMapJson(const std::string& path)
@@ -107,7 +157,9 @@ std::vector<Landmark> readMapJson(const std::string& path)
   {
     throw FormatError(path + ": not valid JSON: " + e.what());
   }
-  if (!document.is_object() || !document.contains("landmarks") || !document["landmarks"].is_array())
+  if (!document.is_object()) throw FormatError(path + ": expected a JSON object (a map.json)");
+  checkVersion(path, document);
+  if (!document.contains("landmarks") || !document["landmarks"].is_array())
     throw FormatError(path + ": expected an object with a 'landmarks' array");
   std::vector<Landmark> landmarks;
   std::set<int> ids;
@@ -140,7 +192,12 @@ void writeMapJson(const std::string& path, const std::vector<Landmark>& landmark
     entry["observations"] = landmark.observations;
     entries.push_back(std::move(entry));
   }
-  writeTextFileAtomically(path, json{{"landmarks", entries}}.dump(1) + "\n");
+  // Format and version first, for a reader looking at the file's head.
+  nlohmann::ordered_json document;
+  document["format"] = kMapFormat;
+  document["version"] = kMapVersion;
+  document["landmarks"] = std::move(entries);
+  writeTextFileAtomically(path, document.dump(1) + "\n");
 }
 
 }  // namespace sonarslam::results

@@ -18,8 +18,10 @@
 #include <sonarslam/results/tum.h>
 #include <sonarslam/sonarslam.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
@@ -260,19 +262,168 @@ TEST(Facade, AnUnknownIniKeyIsAConfigurationErrorNamingIt)
   EXPECT_EQ(a.poses.back().pose, b.poses.back().pose);
 }
 
+TEST(Facade, AnUnknownIniSectionIsAConfigurationErrorNamingIt)
+{
+  // A misspelt section would silently keep its keys' defaults: rejected, naming it.
+  try
+  {
+    SonarSlam slam(mrpt::config::CConfigFileMemory("[slamm]\nconfirmations = 3\n"));
+    FAIL() << "an unknown section was accepted";
+  }
+  catch (const ConfigurationError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("unknown section [slamm]"), std::string::npos) << e.what();
+  }
+  // From a file: the message names the file too.
+  const std::string ini = tempDir("ini") + "/robot.ini";
+  std::ofstream(ini) << "[slam]\nconfirmations = 3\n[tbff]\nfoo = 1\n";
+  try
+  {
+    SonarSlam slam(ini);
+    FAIL() << "an unknown section was accepted";
+  }
+  catch (const ConfigurationError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find(ini + ": unknown section [tbff]"), std::string::npos)
+        << e.what();
+  }
+  // The sections of config/default.ini the facade does not read are accepted.
+  EXPECT_NO_THROW(SonarSlam(mrpt::config::CConfigFileMemory("[smoother]\n[detection_scoring]\n")));
+}
+
+TEST(Facade, RejectsANonFiniteOdometryPoseAndStaysUsable)
+{
+  const auto log = entries(kPoles);
+  SonarSlam clean = defaults();
+  const Collected expected = feed(clean, log);
+  // A NaN odometry reading in the middle (a copy of the one before, so its time is in
+  // order): rejected; the run is that of the log without it.
+  const std::size_t middle = log.size() / 2;
+  auto odometry = std::make_shared<mrpt::obs::CObservationOdometry>();
+  for (std::size_t k = 0; k < middle; ++k)
+    if (const auto o = std::dynamic_pointer_cast<mrpt::obs::CObservationOdometry>(log[k])) *odometry = *o;
+  odometry->odometry.x(std::numeric_limits<double>::quiet_NaN());
+  SonarSlam slam = defaults();
+  feed(slam, {log.begin(), log.begin() + long(middle)});
+  try
+  {
+    slam.processObservation(odometry);
+    FAIL() << "a NaN odometry pose was accepted";
+  }
+  catch (const ObservationError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
+  auto withNaN = log;
+  withNaN.insert(withNaN.begin() + long(middle), odometry);
+  slam = defaults();
+  const Collected got = feed(slam, withNaN);
+  EXPECT_EQ(got.rejected, 1u);
+  ASSERT_EQ(got.poses.size(), expected.poses.size());
+  for (std::size_t k = 0; k < got.poses.size(); ++k)
+    ASSERT_EQ(got.poses[k].pose, expected.poses[k].pose) << "step " << k;
+}
+
+TEST(Facade, RejectsARingInAnOdometryGapAndStaysUsable)
+{
+  // With the sonars firing one after another ([ring_timing] firing = sequential, 0.04 s
+  // apart), a ring 100 s after the one before, with no odometry in between, has readings
+  // fired inside a gap longer than [input] max_odometry_gap_s = 1 s: they cannot be placed.
+  // Rejected by the detectors, which are left as they were: the rest of the log gives the
+  // clean trajectory.
+  const auto log = entries(kPoles);
+  const auto sequential = [] {
+    return SonarSlam(mrpt::config::CConfigFileMemory("[ring_timing]\nfiring = sequential\n"));
+  };
+  SonarSlam clean = sequential();
+  const Collected expected = feed(clean, log);
+  // The late ring is a copy of the ring after the middle one (fresh values; a copy of the
+  // last ring fed would be all repeats, dropped by [input] repeated_readings).
+  std::size_t middle = log.size() / 2;
+  while (!std::dynamic_pointer_cast<mrpt::obs::CObservationRange>(log[middle])) ++middle;
+  std::size_t after = middle + 1;
+  while (!std::dynamic_pointer_cast<mrpt::obs::CObservationRange>(log[after])) ++after;
+  auto late = std::make_shared<mrpt::obs::CObservationRange>(
+      *std::dynamic_pointer_cast<mrpt::obs::CObservationRange>(log[after]));
+  late->timestamp =
+      std::dynamic_pointer_cast<mrpt::obs::CObservationRange>(log[middle])->timestamp +
+      std::chrono::seconds(100);
+  SonarSlam slam = sequential();
+  feed(slam, {log.begin(), log.begin() + long(middle) + 1});
+  const std::size_t steps = slam.steps();
+  try
+  {
+    slam.processObservation(late);
+    FAIL() << "a ring in an odometry gap was accepted";
+  }
+  catch (const ObservationError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("odometry gap"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(slam.steps(), steps);
+  const Collected rest = feed(slam, {log.begin() + long(middle) + 1, log.end()});
+  ASSERT_EQ(steps + rest.poses.size(), expected.poses.size());
+  for (std::size_t k = 0; k < rest.poses.size(); ++k)
+    ASSERT_EQ(rest.poses[k].pose, expected.poses[steps + k].pose) << "step " << steps + k;
+}
+
+TEST(Facade, AFilterThatDivergesIsAFilterErrorAndStaysFailed)
+{
+  // An odometry jump of 1e200 m is finite, so accepted; the filter's predicted covariance
+  // (odometry noise grows with the distance) overflows and the divergence guard stops it.
+  const auto log = entries(kPoles);
+  SonarSlam slam = defaults();
+  feed(slam, {log.begin(), log.begin() + long(log.size() / 4)});
+  std::shared_ptr<mrpt::obs::CObservationOdometry> lastOdometry;
+  std::shared_ptr<mrpt::obs::CObservationRange> nextRing;
+  for (std::size_t k = log.size() / 4; k < log.size() && !nextRing; ++k)
+    nextRing = std::dynamic_pointer_cast<mrpt::obs::CObservationRange>(log[k]);
+  for (std::size_t k = 0; k < log.size() / 4; ++k)
+    if (const auto o = std::dynamic_pointer_cast<mrpt::obs::CObservationOdometry>(log[k])) lastOdometry = o;
+  ASSERT_TRUE(nextRing && lastOdometry);
+  auto jump = std::make_shared<mrpt::obs::CObservationOdometry>(*lastOdometry);
+  jump->odometry.x(1e200);
+  slam.processObservation(jump);
+  const std::size_t steps = slam.steps();
+  try
+  {
+    slam.processObservation(nextRing);
+    FAIL() << "a diverged filter went on";
+  }
+  catch (const FilterError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("EKF diverged at step " + std::to_string(steps)),
+              std::string::npos)
+        << e.what();
+  }
+  // Failed for good: the next observation is refused, naming the failure.
+  try
+  {
+    slam.processObservation(nextRing);
+    FAIL() << "a failed facade took an observation";
+  }
+  catch (const FilterError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("failed earlier"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Facade, AFileThatIsNoMapIsAMapFileErrorNamingIt)
 {
   const std::string dir = tempDir("bad_maps");
+  const std::string kVersion = "{\"format\": \"sonarslam-map\", \"version\": 1, ";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"not_json.json", "this is not JSON"},
       {"no_landmarks.json", "{\"walls\": []}"},
-      {"missing_field.json", "{\"landmarks\": [{\"id\": 0, \"type\": \"point\"}]}"},
+      {"missing_field.json", kVersion + "\"landmarks\": [{\"id\": 0, \"type\": \"point\"}]}"},
       {"bad_type.json",
-       "{\"landmarks\": [{\"id\": 0, \"type\": \"tree\", \"params\": [1, 2], "
-       "\"covariance\": [[1, 0], [0, 1]]}]}"},
+       kVersion + "\"landmarks\": [{\"id\": 0, \"type\": \"tree\", \"params\": [1, 2], "
+                  "\"covariance\": [[1, 0], [0, 1]]}]}"},
       {"singular.json",
-       "{\"landmarks\": [{\"id\": 0, \"type\": \"point\", \"params\": [1, 2], "
-       "\"covariance\": [[0, 0], [0, 0]]}]}"}};
+       kVersion + "\"landmarks\": [{\"id\": 0, \"type\": \"point\", \"params\": [1, 2], "
+                  "\"covariance\": [[0, 0], [0, 0]]}]}"},
+      {"version_2.json", "{\"format\": \"sonarslam-map\", \"version\": 2, \"landmarks\": []}"},
+      {"no_version.json", "{\"frame\": \"utm\", \"landmarks\": []}"}};
   for (const auto& [name, text] : cases)
   {
     const std::string path = dir + "/" + name;
@@ -286,6 +437,10 @@ TEST(Facade, AFileThatIsNoMapIsAMapFileErrorNamingIt)
     catch (const MapFileError& e)
     {
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      if (name == "version_2.json")
+        EXPECT_NE(std::string(e.what()).find("map version 2"), std::string::npos) << e.what();
+      if (name == "no_version.json")
+        EXPECT_NE(std::string(e.what()).find("no 'version'"), std::string::npos) << e.what();
     }
     // Still usable, with the empty map: the trajectory of a fresh facade.
     feed(slam, entries(kPoles));

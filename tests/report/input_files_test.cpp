@@ -79,7 +79,7 @@ TEST(ReportInputs, MissingFolderIsAnError)
 TEST(ReportInputs, MalformedMapNamesFileAndLandmark)
 {
   const auto dir = freshReportFolder("inputs_bad_map");
-  writeFile(dir, "map.json", R"({"landmarks":[
+  writeFile(dir, "map.json", R"({"format":"sonarslam-map","version":1,"landmarks":[
     {"id":0,"type":"point","params":[1,2],"covariance":[[1,0],[0,1]]},
     {"id":1,"type":"plane","params":[1,2],"covariance":[[1,0],[0,1]]}]})");
   const auto message = errorOf([&] { readResultFolder(dir); });

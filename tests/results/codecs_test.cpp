@@ -73,6 +73,62 @@ TEST(ResultsCodecs, MapJsonRoundTripKeepsEveryField)
   EXPECT_NE(errorOf([&] { readMapJson(path); }).find("landmarks[1]: duplicate id 4"), std::string::npos);
 }
 
+TEST(ResultsCodecs, MapJsonStartsWithItsFormatAndVersion)
+{
+  const auto path = test_support::temporaryPath("versioned_map.json");
+  writeMapJson(path, {});
+  EXPECT_EQ(contents(path), "{\n \"format\": \"sonarslam-map\",\n \"version\": 1,\n \"landmarks\": []\n}\n");
+}
+
+TEST(ResultsCodecs, MapJsonOfAnotherVersionOrWithoutOneIsRejectedNamingIt)
+{
+  const auto path = test_support::temporaryPath("other_map.json");
+  const std::string entry =
+      R"({"id":0,"type":"point","params":[1,2],"covariance":[[1,0],[0,1]],"observations":3})";
+  // Version 2 (a future map frame): the file and the version found.
+  std::ofstream(path) << R"({"format":"sonarslam-map","version":2,"landmarks":[)" + entry + "]}";
+  std::string message = errorOf([&] { readMapJson(path); });
+  EXPECT_NE(message.find(path), std::string::npos) << message;
+  EXPECT_NE(message.find("map version 2 is not supported"), std::string::npos) << message;
+  std::ofstream(path) << R"({"format":"sonarslam-map","version":"1","landmarks":[]})";
+  EXPECT_NE(errorOf([&] { readMapJson(path); }).find("'version' is \"1\", not an integer"),
+            std::string::npos);
+  std::ofstream(path) << R"({"format":"other-map","version":1,"landmarks":[]})";
+  EXPECT_NE(errorOf([&] { readMapJson(path); }).find("'format' is \"other-map\""), std::string::npos);
+  // No version and not what an earlier sonarslam wrote (an extra key; an entry without the
+  // 'observations' every earlier writer wrote): rejected, saying why.
+  std::ofstream(path) << R"({"frame":"gps","landmarks":[)" + entry + "]}";
+  message = errorOf([&] { readMapJson(path); });
+  EXPECT_NE(message.find(path + ": no 'version' field"), std::string::npos) << message;
+  EXPECT_NE(message.find("keys other than 'landmarks'"), std::string::npos) << message;
+  std::ofstream(path) << R"({"landmarks":[{"id":0,"type":"point","params":[1,2],"covariance":[[1,0],[0,1]]}]})";
+  EXPECT_NE(errorOf([&] { readMapJson(path); }).find("landmarks[0] has no 'observations'"),
+            std::string::npos);
+}
+
+TEST(ResultsCodecs, MapJsonWrittenBeforeVersionsIsStillRead)
+{
+  // The layout of every map.json sonarslam wrote before the version field (the bytes of
+  // writeMapJson then: keys sorted, one-space indent): same frame as version 1, so it reads
+  // as it did.
+  const auto path = test_support::temporaryPath("unversioned_map.json");
+  std::ofstream(path) << R"({
+ "landmarks": [
+  {"covariance": [[0.01, 0.002], [0.002, 0.03]], "id": 4, "observations": 7,
+   "params": [1.5, -2.0], "type": "point"},
+  {"covariance": [[0.04, 0.0], [0.0, 0.001]], "extent": [[0.0, 1.0], [3.0, 1.0]], "id": 9,
+   "observations": 12, "params": [2.0, 0.25], "type": "line"}
+ ]
+}
+)";
+  const auto map = readMapJson(path);
+  ASSERT_EQ(map.size(), 2u);
+  EXPECT_EQ(map[0].params, Eigen::Vector2d(1.5, -2.0));
+  EXPECT_EQ(map[1].observations, 12);
+  ASSERT_TRUE(map[1].extent);
+  EXPECT_EQ((*map[1].extent)[1].x, 3.0);
+}
+
 TEST(ResultsCodecs, AssociationsRowIsTheDocumentedLine)
 {
   Association a;
@@ -186,8 +242,9 @@ TEST(ResultsCodecs, RowFileIsAbsentUntilCommitted)
 TEST(ResultsCodecs, MalformedFilesNameFileLineAndField)
 {
   const auto map = test_support::temporaryPath("a.json");
-  std::ofstream(map) << R"({"landmarks":[{"id":0,"type":"point","params":[1,2]}]})";
-  EXPECT_NE(errorOf([&] { readMapJson(map); }).find("covariance"), std::string::npos);
+  std::ofstream(map) << R"({"format":"sonarslam-map","version":1,"landmarks":[{"id":0,"type":"point","params":[1,2]}]})";
+  EXPECT_NE(errorOf([&] { readMapJson(map); }).find("landmarks[0]: missing field 'covariance'"),
+            std::string::npos);
   std::ofstream(map) << R"({"landmarks":[{"id":0,)";
   EXPECT_NE(errorOf([&] { readMapJson(map); }).find("not valid JSON"), std::string::npos);
   const auto covariance = test_support::temporaryPath("c.csv");

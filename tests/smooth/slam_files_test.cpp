@@ -110,13 +110,13 @@ TEST(SmoothSlamFiles, LandmarkMapRoundTrips)
 TEST(SmoothSlamFiles, MalformedMapNamesFileAndEntry)
 {
   const fs::path path = scratch("bad_map.json");
-  writeText(path, R"({"landmarks":[{"id":1,"type":"point","params":[0,0],"covariance":[[1,0],[0,1]]},
+  writeText(path, R"({"format":"sonarslam-map","version":1,"landmarks":[{"id":1,"type":"point","params":[0,0],"covariance":[[1,0],[0,1]]},
                                     {"id":2,"type":"curve","params":[0,0],"covariance":[[1,0],[0,1]]}]})");
   const std::string message = errorOf([&] { results::readMapJson(path); });
   EXPECT_NE(message.find("bad_map.json"), std::string::npos) << message;
   EXPECT_NE(message.find("landmarks[1]"), std::string::npos) << message;
 
-  writeText(path, R"({"landmarks":[{"id":1,"type":"point","params":[0],"covariance":[[1,0],[0,1]]}]})");
+  writeText(path, R"({"format":"sonarslam-map","version":1,"landmarks":[{"id":1,"type":"point","params":[0],"covariance":[[1,0],[0,1]]}]})");
   EXPECT_NE(errorOf([&] { results::readMapJson(path); }).find("params"), std::string::npos);
   EXPECT_NE(errorOf([&] { results::readMapJson(scratch("no_such_map.json")); }).find("cannot open"),
             std::string::npos);
