@@ -83,7 +83,8 @@ TEST(ReportCommand, MalformedInputIsAUsageErrorNamingTheFile)
 {
   const auto dir = test_support::freshReportFolder("command_malformed");
   test_support::writeCompleteResultFolder(dir);
-  test_support::writeFile(dir, "map.json", "{\"landmarks\":[{\"id\":\"seven\"}]}");
+  test_support::writeFile(dir, "map.json",
+                          "{\"format\":\"sonarslam-map\",\"version\":1,\"landmarks\":[{\"id\":\"seven\"}]}");
   const auto result = runSonarslam("report --slam " + dir);
   EXPECT_EQ(result.exitCode, 2) << result.output;
   EXPECT_TRUE(contains(result.output, "map.json: landmarks[0]: 'id' is not an integer"))
