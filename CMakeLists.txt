@@ -86,6 +86,9 @@ function(sonarslam_add_stage stage)
   target_include_directories(sonarslam_${stage} PUBLIC
     "$<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>"
     "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+  # Stage-internal headers live beside their sources (src/<stage>/x.h, included as
+  # "<stage>/x.h") and are not installed.
+  target_include_directories(sonarslam_${stage} PRIVATE "${PROJECT_SOURCE_DIR}/src")
   target_link_libraries(sonarslam_${stage} PUBLIC ${ARG_LINK} PRIVATE ${ARG_PRIVATE_LINK})
   install(TARGETS sonarslam_${stage} EXPORT sonarslamTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -119,6 +122,8 @@ foreach(stage IN LISTS SONARSLAM_STAGES)
 endforeach()
 add_subdirectory(tools/sonarslam)
 if(SONARSLAM_BUILD_TESTS)
+  # The tests are white-box: they see the stages' internal headers too.
+  include_directories("${PROJECT_SOURCE_DIR}/src")
   foreach(stage IN LISTS SONARSLAM_STAGES)
     if(EXISTS "${PROJECT_SOURCE_DIR}/tests/${stage}/CMakeLists.txt")
       add_subdirectory(tests/${stage})

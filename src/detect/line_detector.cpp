@@ -1,6 +1,6 @@
 #include <sonarslam/core/option_reader.h>
 #include <sonarslam/detect/line_detector.h>
-#include <sonarslam/detect/line_fit.h>
+#include "detect/line_fit.h"
 
 #include <mrpt/config/CConfigFileBase.h>
 

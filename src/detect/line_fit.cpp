@@ -1,5 +1,5 @@
 #include <sonarslam/core/angle.h>
-#include <sonarslam/detect/line_fit.h>
+#include "detect/line_fit.h"
 
 #include <Eigen/Dense>
 #include <cmath>

@@ -1,5 +1,5 @@
 #include <sonarslam/core/option_reader.h>
-#include <sonarslam/detect/line_fit.h>
+#include "detect/line_fit.h"
 #include <sonarslam/detect/motion_line_detector.h>
 
 #include <mrpt/config/CConfigFileBase.h>

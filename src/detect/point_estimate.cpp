@@ -1,4 +1,4 @@
-#include <sonarslam/detect/point_estimate.h>
+#include "detect/point_estimate.h"
 
 #include <Eigen/Dense>
 #include <cmath>

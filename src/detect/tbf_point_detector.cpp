@@ -1,5 +1,5 @@
 #include <sonarslam/detect/arc_intersection.h>
-#include <sonarslam/detect/point_estimate.h>
+#include "detect/point_estimate.h"
 #include <sonarslam/detect/tbf_point_detector.h>
 #include <sonarslam/detect/triplet_classifier.h>
 

@@ -14,7 +14,7 @@
 #include <sonarslam/core/observation_conversion.h>
 #include <sonarslam/io/rawlog_follower.h>
 #include <sonarslam/io/rawlog_reader.h>
-#include <sonarslam/io/scenario_comment.h>
+#include "io/scenario_comment.h"
 
 #include "allocation_limit.h"
 

@@ -12,7 +12,7 @@
 #include <sonarslam/core/atomic_file.h>
 #include <sonarslam/core/observation_conversion.h>
 #include <sonarslam/io/rawlog_writer.h>
-#include <sonarslam/io/scenario_comment.h>
+#include "io/scenario_comment.h"
 
 #include <stdexcept>
 

@@ -1,5 +1,5 @@
 #include <mrpt/obs/CObservationComment.h>
-#include <sonarslam/io/scenario_comment.h>
+#include "io/scenario_comment.h"
 
 namespace sonarslam::io
 {

@@ -1,4 +1,4 @@
-#include <sonarslam/pipeline/config_json.h>
+#include "pipeline/config_json.h"
 
 #include <mrpt/config/CConfigFileBase.h>
 #include <sonarslam/core/number_text.h>

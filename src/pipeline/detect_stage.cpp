@@ -5,7 +5,7 @@
 
 #include <sonarslam/core/atomic_file.h>
 #include <sonarslam/core/option_reader.h>
-#include <sonarslam/pipeline/config_json.h>
+#include "pipeline/config_json.h"
 #include <sonarslam/pipeline/stages.h>
 #include <sonarslam/results/features_csv.h>
 #include <sonarslam/sim/scenario.h>

@@ -8,7 +8,7 @@
 #include <sonarslam/eval/consistency.h>
 #include <sonarslam/eval/trajectory_metrics.h>
 #include <sonarslam/eval/wall_coverage.h>
-#include <sonarslam/pipeline/config_json.h>
+#include "pipeline/config_json.h"
 #include <sonarslam/pipeline/stages.h>
 #include <sonarslam/results/map_json.h>
 #include <sonarslam/slam/record_files.h>

@@ -4,7 +4,7 @@
 #include "quantity.h"
 #include "sections.h"
 
-#include <sonarslam/report/estimate_comparison.h>
+#include "report/estimate_comparison.h"
 
 namespace sonarslam::report
 {

@@ -2,8 +2,8 @@
 #include "quantity.h"
 
 #include <sonarslam/core/angle.h>
-#include <sonarslam/report/estimate_comparison.h>
-#include <sonarslam/report/trajectory_error.h>
+#include "report/estimate_comparison.h"
+#include "report/trajectory_error.h"
 
 #include <algorithm>
 #include <cmath>

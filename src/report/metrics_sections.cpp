@@ -5,8 +5,8 @@
 #include "sections.h"
 
 #include <sonarslam/core/angle.h>
-#include <sonarslam/report/innovation_fraction.h>
-#include <sonarslam/report/trajectory_error.h>
+#include "report/innovation_fraction.h"
+#include "report/trajectory_error.h"
 
 #include <cmath>
 #include <limits>

@@ -5,7 +5,7 @@
 #include <sonarslam/report/report_document.h>
 #include <sonarslam/report/report_writer.h>
 #include <sonarslam/report/result_folder.h>
-#include <sonarslam/report/scene_export.h>
+#include "report/scene_export.h"
 
 #include <filesystem>
 

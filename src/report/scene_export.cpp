@@ -1,7 +1,7 @@
 #include <sonarslam/core/atomic_file.h>
 #include <sonarslam/report/result_folder.h>
-#include <sonarslam/report/scene_export.h>
-#include <sonarslam/report/world_to_pixel.h>
+#include "report/scene_export.h"
+#include "report/world_to_pixel.h"
 
 #include <mrpt/opengl/CEllipsoid2D.h>
 #include <mrpt/opengl/CGridPlaneXY.h>

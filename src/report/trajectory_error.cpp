@@ -1,5 +1,5 @@
 #include <sonarslam/core/angle.h>
-#include <sonarslam/report/trajectory_error.h>
+#include "report/trajectory_error.h"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include <sonarslam/report/world_to_pixel.h>
+#include "report/world_to_pixel.h"
 
 #include <algorithm>
 #include <cmath>

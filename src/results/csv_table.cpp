@@ -1,4 +1,4 @@
-#include <sonarslam/results/csv_table.h>
+#include "results/csv_table.h"
 #include <sonarslam/results/records.h>
 
 #include <cmath>

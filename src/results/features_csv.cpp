@@ -1,6 +1,6 @@
 #include <sonarslam/core/angle.h>
 #include <sonarslam/core/atomic_file.h>
-#include <sonarslam/results/csv_table.h>
+#include "results/csv_table.h"
 #include <sonarslam/results/features_csv.h>
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 #include <sonarslam/core/atomic_file.h>
-#include <sonarslam/results/csv_table.h>
+#include "results/csv_table.h"
 #include <sonarslam/results/slam_csv.h>
 
 #include <Eigen/Cholesky>

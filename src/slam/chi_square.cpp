@@ -1,4 +1,4 @@
-#include <sonarslam/slam/chi_square.h>
+#include "slam/chi_square.h"
 
 #include <boost/math/distributions/chi_squared.hpp>
 #include <stdexcept>

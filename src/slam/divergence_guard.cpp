@@ -1,4 +1,4 @@
-#include <sonarslam/slam/divergence_guard.h>
+#include "slam/divergence_guard.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Dense>

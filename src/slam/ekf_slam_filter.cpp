@@ -1,7 +1,7 @@
 #include <sonarslam/core/angle.h>
-#include <sonarslam/slam/chi_square.h>
-#include <sonarslam/slam/divergence_guard.h>
-#include <sonarslam/slam/ekf_slam_filter.h>
+#include "slam/chi_square.h"
+#include "slam/divergence_guard.h"
+#include "slam/ekf_slam_filter.h"
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>

@@ -1,5 +1,5 @@
-#include <sonarslam/slam/chi_square.h>
-#include <sonarslam/slam/jcbb.h>
+#include "slam/chi_square.h"
+#include "slam/jcbb.h"
 
 #include <Eigen/Cholesky>
 #include <limits>

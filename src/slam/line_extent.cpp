@@ -1,4 +1,4 @@
-#include <sonarslam/slam/line_extent.h>
+#include "slam/line_extent.h"
 
 #include <algorithm>
 #include <cmath>

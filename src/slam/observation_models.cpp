@@ -1,5 +1,5 @@
 #include <sonarslam/core/angle.h>
-#include <sonarslam/slam/observation_models.h>
+#include "slam/observation_models.h"
 
 #include <cmath>
 

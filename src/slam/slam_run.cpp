@@ -1,4 +1,4 @@
-#include <sonarslam/slam/ekf_slam_filter.h>
+#include "slam/ekf_slam_filter.h"
 #include <sonarslam/slam/slam_run.h>
 
 #include <stdexcept>

@@ -1,5 +1,5 @@
 #include <sonarslam/core/angle.h>
-#include <sonarslam/slam/tentative_landmarks.h>
+#include "slam/tentative_landmarks.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include <sonarslam/smooth/run_input.h>
+#include "smooth/run_input.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -8,7 +8,7 @@
 #include <sonarslam/results/slam_csv.h>
 #include <sonarslam/results/tum.h>
 #include <sonarslam/sim/scenario.h>
-#include <sonarslam/smooth/run_input.h>
+#include "smooth/run_input.h"
 #include <sonarslam/smooth/slam_folder.h>
 
 #include <nlohmann/json.hpp>

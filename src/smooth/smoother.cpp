@@ -3,7 +3,7 @@
 
 #include <sonarslam/core/angle.h>
 #include <sonarslam/smooth/smoother.h>
-#include <sonarslam/smooth/whitening.h>
+#include "smooth/whitening.h"
 
 #include <ceres/ceres.h>
 

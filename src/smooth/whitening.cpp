@@ -1,4 +1,4 @@
-#include <sonarslam/smooth/whitening.h>
+#include "smooth/whitening.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>

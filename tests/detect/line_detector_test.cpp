@@ -3,7 +3,7 @@
 #include <sonarslam/core/angle.h>
 #include <sonarslam/detect/chi_square_quantiles.h>
 #include <sonarslam/detect/line_detector.h>
-#include <sonarslam/detect/line_fit.h>
+#include "detect/line_fit.h"
 
 #include <Eigen/Dense>
 #include <cmath>

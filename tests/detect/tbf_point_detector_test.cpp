@@ -2,7 +2,7 @@
 // the paper's three improvements doing what it is for (and nothing when switched off).
 #include <gtest/gtest.h>
 #include <sonarslam/core/angle.h>
-#include <sonarslam/detect/point_estimate.h>
+#include "detect/point_estimate.h"
 #include <sonarslam/detect/tbf_point_detector.h>
 
 #include <Eigen/Dense>

@@ -4,7 +4,7 @@
 // report is a finding.
 #include "fuzz_support.h"
 
-#include <sonarslam/results/csv_table.h>
+#include "results/csv_table.h"
 #include <sonarslam/results/features_csv.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)

@@ -5,6 +5,7 @@
 #  - PackageDeb.FileListAndDepends: `cpack -G DEB`, the package's file list and Depends field.
 #  - PackageLinks.NoMrptSlamNeeded: neither the program nor a facade program (facade_tests)
 #    links libmrpt-slam; only the stock peer's run-time module does.
+#  - PackageHeaders.PublicExactlyWhenUsedOutsideTheirStage: tools/internal_headers.py --check.
 add_test(NAME PackageInstall.RobotLoopExample
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/install_and_build_example.sh"
           "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}" "${CMAKE_COMMAND}")
@@ -16,3 +17,12 @@ set_tests_properties(PackageInstall.RobotLoopExample PackageDeb.FileListAndDepen
 add_test(NAME PackageLinks.NoMrptSlamNeeded
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/no_mrpt_slam_needed.sh" $<TARGET_FILE:sonarslam_mrpt_peer>
           $<TARGET_FILE:sonarslam> $<TARGET_FILE:facade_tests>)
+# Issue 10's header rule (tools/internal_headers.py): a stage header is in include/ (installed)
+# exactly when it is used outside its stage or by a public header; the others are in src/.
+find_package(Python3 COMPONENTS Interpreter)
+find_package(Git)
+if(Python3_Interpreter_FOUND AND GIT_FOUND AND EXISTS "${PROJECT_SOURCE_DIR}/.git")
+  add_test(NAME PackageHeaders.PublicExactlyWhenUsedOutsideTheirStage
+    COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/tools/internal_headers.py" --check
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,5 +1,5 @@
 #include <gtest/gtest.h>
-#include <sonarslam/report/estimate_comparison.h>
+#include "report/estimate_comparison.h"
 
 using sonarslam::report::comparisonVerdict;
 

@@ -1,5 +1,5 @@
 #include <sonarslam/core/angle.h>
-#include <sonarslam/report/estimate_comparison.h>
+#include "report/estimate_comparison.h"
 
 #include <gtest/gtest.h>
 

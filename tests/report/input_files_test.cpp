@@ -2,7 +2,7 @@
 
 #include "result_folder_fixture.h"
 
-#include <sonarslam/report/innovation_fraction.h>
+#include "report/innovation_fraction.h"
 #include <sonarslam/report/input_error.h>
 #include <sonarslam/report/result_folder.h>
 #include <sonarslam/results/landmark.h>

@@ -1,7 +1,7 @@
 #include "result_folder_fixture.h"
 
 #include <sonarslam/report/result_folder.h>
-#include <sonarslam/report/scene_export.h>
+#include "report/scene_export.h"
 
 #include <gtest/gtest.h>
 #include <mrpt/opengl/COpenGLScene.h>

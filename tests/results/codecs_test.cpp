@@ -2,7 +2,7 @@
 // documents (the formats stay those of the earlier writers).
 #include "temporary_path.h"
 
-#include <sonarslam/results/csv_table.h>
+#include "results/csv_table.h"
 #include <sonarslam/results/features_csv.h>
 #include <sonarslam/results/map_json.h>
 #include <sonarslam/results/metrics.h>

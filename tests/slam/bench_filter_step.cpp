@@ -7,7 +7,7 @@
 // every step does the same work. Run: build-slam/bin/bench_filter_step
 
 #include <sonarslam/core/angle.h>
-#include <sonarslam/slam/ekf_slam_filter.h>
+#include "slam/ekf_slam_filter.h"
 #include <sonarslam/slam/mrpt_stock_baseline.h>
 #include <sonarslam/slam/slam_options.h>
 

@@ -4,7 +4,7 @@
 // Expected values: covariances built with known eigenvalues (Q diag(l) Q^T with a random
 // orthogonal Q), so definiteness is known exactly; hand-placed entries for the rest.
 
-#include <sonarslam/slam/divergence_guard.h>
+#include "slam/divergence_guard.h"
 
 #include <gtest/gtest.h>
 

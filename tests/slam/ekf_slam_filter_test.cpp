@@ -3,8 +3,8 @@
 #include "synthetic_world.h"
 
 #include <sonarslam/core/angle.h>
-#include <sonarslam/slam/divergence_guard.h>
-#include <sonarslam/slam/ekf_slam_filter.h>
+#include "slam/divergence_guard.h"
+#include "slam/ekf_slam_filter.h"
 #include <sonarslam/slam/slam_options.h>
 #include <sonarslam/slam/slam_run.h>
 

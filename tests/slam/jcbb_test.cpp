@@ -1,8 +1,8 @@
 // Joint compatibility branch and bound on hand-built cases (Neira and Tardos 2001).
 
 #include <sonarslam/core/angle.h>
-#include <sonarslam/slam/chi_square.h>
-#include <sonarslam/slam/jcbb.h>
+#include "slam/chi_square.h"
+#include "slam/jcbb.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Segment extents of line landmarks: the overlap test that keeps collinear walls apart.
 
-#include <sonarslam/slam/line_extent.h>
-#include <sonarslam/slam/tentative_landmarks.h>
+#include "slam/line_extent.h"
+#include "slam/tentative_landmarks.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The analytic Jacobians of every observation model against central differences.
 
 #include <sonarslam/core/angle.h>
-#include <sonarslam/slam/observation_models.h>
+#include "slam/observation_models.h"
 
 #include <gtest/gtest.h>
 

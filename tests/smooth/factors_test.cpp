@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <sonarslam/core/angle.h>
-#include <sonarslam/smooth/whitening.h>
+#include "smooth/whitening.h"
 
 #include <ceres/numeric_diff_cost_function.h>
 

@@ -1,5 +1,5 @@
 #include <gtest/gtest.h>
-#include <sonarslam/smooth/whitening.h>
+#include "smooth/whitening.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>

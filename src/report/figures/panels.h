@@ -1,7 +1,7 @@
 #pragma once
 /// Time-series panels stacked on one figure: each with its own stretched transform.
 
-#include <sonarslam/report/world_to_pixel.h>
+#include "report/world_to_pixel.h"
 
 #include <opencv2/core.hpp>
 

@@ -8,7 +8,7 @@
 #include "plot/style.h"
 
 #include <sonarslam/core/angle.h>
-#include <sonarslam/report/trajectory_error.h>
+#include "report/trajectory_error.h"
 
 #include <cmath>
 

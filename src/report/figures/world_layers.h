@@ -5,7 +5,7 @@
 #include <sonarslam/results/landmark.h>
 #include <sonarslam/report/result_folder.h>
 #include <sonarslam/report/true_world.h>
-#include <sonarslam/report/world_to_pixel.h>
+#include "report/world_to_pixel.h"
 
 #include "figures/figures.h"
 #include "plot/legend.h"

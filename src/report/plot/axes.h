@@ -1,7 +1,7 @@
 #pragma once
 /// Axes with round-numbered ticks, grid lines and labels around a plot area.
 
-#include <sonarslam/report/world_to_pixel.h>
+#include "report/world_to_pixel.h"
 
 #include <opencv2/core.hpp>
 

@@ -3,7 +3,7 @@
 /// and writing the finished image.
 
 #include <sonarslam/core/pose.h>
-#include <sonarslam/report/world_to_pixel.h>
+#include "report/world_to_pixel.h"
 
 #include <opencv2/core.hpp>
 

@@ -1,7 +1,7 @@
 #pragma once
 /// Colours, fonts and the page layout every figure shares, so that the figures read as a set.
 
-#include <sonarslam/report/world_to_pixel.h>
+#include "report/world_to_pixel.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>

@@ -2,7 +2,7 @@
 /// Candidate landmarks waiting for enough consistent observations to enter the map.
 
 #include <sonarslam/results/landmark.h>
-#include <sonarslam/slam/line_extent.h>
+#include "slam/line_extent.h"
 
 #include <Eigen/Core>
 #include <cstddef>

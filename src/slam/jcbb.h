@@ -2,7 +2,7 @@
 /// Joint compatibility branch and bound data association (Neira and Tardos, 2001).
 
 #include <sonarslam/results/landmark.h>
-#include <sonarslam/slam/observation_models.h>
+#include "slam/observation_models.h"
 
 #include <Eigen/Core>
 #include <cstddef>

@@ -8,7 +8,7 @@
 /// landmarks), so a run does not do it in one step: CovarianceAudit takes a copy of the
 /// covariance and factorises it tile by tile, a share of the work per step (DivergenceGuard).
 
-#include <sonarslam/slam/jcbb.h>
+#include "slam/jcbb.h"
 #include <sonarslam/slam/slam_records.h>
 
 #include <Eigen/Core>

@@ -5,12 +5,12 @@
 /// use SlamRun (slam_run.h), which keeps MRPT out of its includes.
 
 #include <sonarslam/detect/features.h>
-#include <sonarslam/slam/divergence_guard.h>
-#include <sonarslam/slam/jcbb.h>
+#include "slam/divergence_guard.h"
+#include "slam/jcbb.h"
 #include <sonarslam/slam/odometry_noise.h>
 #include <sonarslam/slam/slam_options.h>
 #include <sonarslam/slam/slam_records.h>
-#include <sonarslam/slam/tentative_landmarks.h>
+#include "slam/tentative_landmarks.h"
 
 #include <mrpt/bayes/CKalmanFilterCapable.h>
 
