@@ -86,7 +86,9 @@ def main():
     if mode == '--apply':
         for h in to_move:
             subprocess.check_call(['git', 'mv', 'include/sonarslam/' + h, 'src/' + h])
-        moved = set(to_move)
+        # Includes of every header now in src/ (those moved and those a merge brought back
+        # in the <sonarslam/...> form).
+        moved = set(to_move) | (internal_headers - public)
         pattern = re.compile(r'#(\s*)include\s*<sonarslam/([a-z_]+/[A-Za-z0-9_]+\.h)>')
         for f in tracked():
             if not f.endswith(CODE) or not os.path.exists(f):

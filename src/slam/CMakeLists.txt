@@ -9,6 +9,11 @@ sonarslam_add_stage(slam
   SOURCES ${SONARSLAM_SLAM_SOURCES}
   LINK ${slam_links}
   PRIVATE_LINK mrpt::obs mrpt::poses nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+# The measurement models' Jacobians use ceres/jet.h, a header: Ceres's include directories
+# only, not its library, so that programs linking the slam stage (a robot's, through the
+# facade) do not link libceres and what it pulls in.
+target_include_directories(sonarslam_slam SYSTEM PRIVATE
+  $<TARGET_PROPERTY:Ceres::ceres,INTERFACE_INCLUDE_DIRECTORIES>)
 
 # MRPT's stock EKF-SLAM peer (--baseline mrpt) is a module loaded at run time
 # (src/slam/mrpt_stock_filter.h): libmrpt-slam is NEEDED by it alone, not by every program.
