@@ -1,7 +1,7 @@
 #include <sonarslam/core/angle.h>
-#include <sonarslam/slam/chi_square.h>
-#include <sonarslam/slam/divergence_guard.h>
-#include <sonarslam/slam/ekf_slam_filter.h>
+#include "slam/chi_square.h"
+#include "slam/divergence_guard.h"
+#include "slam/ekf_slam_filter.h"
 
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
@@ -38,7 +38,10 @@ void requireCovariance(const Eigen::Matrix2d& c, const std::string& what)
 }  // namespace
 
 EkfSlamFilter::EkfSlamFilter(const SlamOptions& options, const OdometryNoiseModel& odometryNoise)
-    : options_(options), odometryNoise_(odometryNoise), tentative_(tentativeGatesOf(options))
+    : options_(options),
+      odometryNoise_(odometryNoise),
+      tentative_(tentativeGatesOf(options)),
+      guard_(options.symmetryTolerance, options.fullHealthCheckEverySteps, kVehicleSize)
 {
   KF_options.method = options.updateMethod == "joint" ? mrpt::bayes::kfEKFNaive
                                                       : mrpt::bayes::kfEKFAlaDavison;
@@ -65,6 +68,7 @@ void EkfSlamFilter::start(const Pose2& pose)
   tentative_ = TentativeLandmarks(tentativeGatesOf(options_));
   stepsProcessed_ = 0;
   localMatches_ = 0;
+  guard_.reset();
   travel_ = 0;
   predictedRobot_ = robotState();
   frozen_ = false;
@@ -374,7 +378,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   if (!frozen_ && options_.mergeDuplicates &&
       stepsProcessed_ % std::size_t(options_.mergeCheckEverySteps) == 0)
     report.merges = mergeDuplicates();
-  checkHealth(stepsProcessed_ % std::size_t(options_.fullHealthCheckEverySteps) == 0);
+  checkHealth(true);
   return report;
 }
 
@@ -736,10 +740,12 @@ void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
   landmarks_.erase(landmarks_.begin() + long(absorbed));
 }
 
-void EkfSlamFilter::checkHealth(bool full) const
+void EkfSlamFilter::checkHealth(bool stepDone)
 {
-  checkFilterHealth(m_xkk.asEigen(), m_pkk.asEigen(), step_, time_, options_.symmetryTolerance,
-                    full ? HealthCheck::Full : HealthCheck::Quick, kVehicleSize);
+  if (stepDone)
+    guard_.afterStep(m_xkk.asEigen(), m_pkk.asEigen(), step_, time_, stepsProcessed_);
+  else
+    guard_.quick(m_xkk.asEigen(), m_pkk.asEigen(), step_, time_);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,7 +1,7 @@
 // The EKF's view of the shared measurement models: values in double, Jacobians by forward-mode
 // automatic differentiation (ceres::Jet) of the same templates the smoother's factors use.
 #include <sonarslam/core/measurement_models.h>
-#include <sonarslam/slam/observation_models.h>
+#include "slam/observation_models.h"
 
 #include <ceres/jet.h>
 

@@ -4,7 +4,7 @@
 
 #include <sonarslam/core/angle.h>
 #include <sonarslam/core/measurement_models.h>
-#include <sonarslam/slam/observation_models.h>
+#include "slam/observation_models.h"
 
 #include <gtest/gtest.h>
 

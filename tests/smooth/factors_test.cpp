@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 #include <sonarslam/core/angle.h>
-#include <sonarslam/slam/observation_models.h>
-#include <sonarslam/smooth/whitening.h>
+#include "slam/observation_models.h"
+#include "smooth/whitening.h"
 
 #include <ceres/numeric_diff_cost_function.h>
 

@@ -5,11 +5,12 @@
 /// use SlamRun (slam_run.h), which keeps MRPT out of its includes.
 
 #include <sonarslam/detect/features.h>
-#include <sonarslam/slam/jcbb.h>
+#include "slam/divergence_guard.h"
+#include "slam/jcbb.h"
 #include <sonarslam/slam/odometry_noise.h>
 #include <sonarslam/slam/slam_options.h>
 #include <sonarslam/slam/slam_records.h>
-#include <sonarslam/slam/tentative_landmarks.h>
+#include "slam/tentative_landmarks.h"
 
 #include <mrpt/bayes/CKalmanFilterCapable.h>
 
@@ -191,7 +192,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   void finishStep(StepReport& report);
   void growPairedLineExtents(const AssociationProblem& problem, const JcbbResult& result,
                              const std::vector<Segment>& segments);
-  void checkHealth(bool full) const;
+  /// The divergence guard: the quick check after the prediction, after the step the quick
+  /// check and this step's share of the full one (DivergenceGuard).
+  void checkHealth(bool stepDone);
   /// Whether the local-map match should run this step (see SlamOptions::localMatch).
   bool localMatchWanted(const AssociationProblem& problem, const JcbbResult& result) const;
   /// The landmarks (indices) within local_match_radius_m of the robot.
@@ -222,6 +225,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   std::size_t step_ = 0;
   double time_ = 0;
   std::size_t stepsProcessed_ = 0;
+  DivergenceGuard guard_;
   double travel_ = 0;  ///< Distance driven since start(), by odometry (m).
   /// The robot pose's first estimate at the last step: its prediction x_{k|k-1} (the start
   /// pose before the first step). The first-estimates motion Jacobian is taken between it and
