@@ -19,6 +19,10 @@ import subprocess
 import sys
 
 CODE = ('.h', '.hpp', '.cpp', '.cc')
+# Public by design, whoever includes them today: the API a robot program may use beside the
+# facade. The detectors as MRPT observation processors on CObservationRange are what the
+# project exists for (README, "Point and line features as MRPT observation processors").
+API = {'detect/observation_processors.h'}
 # <sonarslam/<stage>/x.h> (public) and "<stage>/x.h" (internal, through src/).
 PUBLIC_INCLUDE = re.compile(r'^\s*#\s*include\s*<sonarslam/([a-z_]+/[A-Za-z0-9_]+\.h)>', re.M)
 INTERNAL_INCLUDE = re.compile(r'^\s*#\s*include\s*"([a-z_]+/[A-Za-z0-9_]+\.h)"', re.M)
@@ -57,8 +61,8 @@ def main():
                 body = text.read()
             includes[f] = {h for h in PUBLIC_INCLUDE.findall(body) + INTERNAL_INCLUDE.findall(body)
                            if h in headers}
-    # Seeds: included from outside the header's stage or by the facade's header.
-    public = set()
+    # Seeds: the API by design, and what is included from outside its stage or by the facade.
+    public = set(API) & headers
     for f, used in includes.items():
         for h in used:
             if user_stage(f) != h.split('/')[0] or f == 'include/sonarslam/sonarslam.h':

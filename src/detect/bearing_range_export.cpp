@@ -1,6 +1,6 @@
 #include <sonarslam/core/atomic_file.h>
 #include <sonarslam/detect/bearing_range_export.h>
-#include "detect/observation_processors.h"
+#include <sonarslam/detect/observation_processors.h>
 
 #include <mrpt/io/CFileGZOutputStream.h>
 #include <mrpt/obs/CActionCollection.h>

@@ -1,5 +1,5 @@
 #include <sonarslam/core/observation_conversion.h>
-#include "detect/observation_processors.h"
+#include <sonarslam/detect/observation_processors.h>
 
 #include <mrpt/obs/CObservationBearingRange.h>
 #include <mrpt/obs/CObservationRange.h>

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <sonarslam/core/angle.h>
 #include <sonarslam/core/observation_conversion.h>
-#include "detect/observation_processors.h"
+#include <sonarslam/detect/observation_processors.h>
 
 #include <mrpt/obs/CObservationBearingRange.h>
 #include <mrpt/obs/CObservationRange.h>

@@ -11,7 +11,7 @@
 #include <mrpt/obs/CObservationRange.h>
 #include <mrpt/serialization/CArchive.h>
 #include <sonarslam/detect/feature_detector.h>
-#include "detect/observation_processors.h"
+#include <sonarslam/detect/observation_processors.h>
 #include <sonarslam/io/rawlog_reader.h>
 #include <sonarslam/slam/odometry_noise_options.h>
 #include <sonarslam/slam/slam_options.h>
