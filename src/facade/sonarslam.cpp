@@ -114,12 +114,22 @@ std::string timeText(double t)
 }
 
 bool finite(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.phi); }
+
+/// What a robot needs of the records: the latest pose. A robot runs for hours, so the facade
+/// keeps no trajectory, association or innovation rows (slam::RecordMemory would grow by about
+/// 4 MB an hour at 10 Hz), only the last step's pose and covariance.
+class LatestPose : public slam::RecordSink
+{
+ public:
+  void record(const results::PoseEstimate& pose, const slam::StepReport&) override { last = pose; }
+  std::optional<results::PoseEstimate> last;
+};
 }  // namespace
 
 struct SonarSlam::Impl
 {
   explicit Impl(const Options& o)
-      : options(o), detector(o.detectors), run(o.slam, o.odometryNoise.model)
+      : options(o), detector(o.detectors), run(o.slam, o.odometryNoise.model, latest)
   {
   }
 
@@ -221,6 +231,7 @@ struct SonarSlam::Impl
 
   Options options;
   detect::FeatureDetector detector;
+  LatestPose latest;  ///< Before `run`, which records into it.
   slam::SlamRun run;
   std::optional<Pose2> odometry;
   std::optional<double> lastOdometryTime, lastRangeTime;
@@ -283,9 +294,8 @@ void SonarSlam::processActionObservation(const mrpt::obs::CActionCollection& act
 mrpt::poses::CPosePDFGaussian SonarSlam::currentPose() const
 {
   mrpt::poses::CPosePDFGaussian pdf;
-  const auto& trajectory = impl_->run.trajectory();
-  if (trajectory.empty()) return pdf;
-  const results::PoseEstimate& last = trajectory.back();
+  if (!impl_->latest.last) return pdf;
+  const results::PoseEstimate& last = *impl_->latest.last;
   pdf.mean = mrpt::poses::CPose2D(last.pose.x, last.pose.y, last.pose.phi);
   pdf.cov = mrpt::math::CMatrixDouble33(last.covariance);
   return pdf;

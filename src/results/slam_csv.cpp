@@ -30,6 +30,17 @@ void writeRows(const std::string& path, const std::string& header, const std::ve
   writeTextFileAtomically(path, text);
 }
 
+/// The table of `path`, whose header must be `expected` exactly (the files whose columns are a
+/// fixed contract: associations.csv, merges.csv).
+CsvTable readWithHeader(const std::string& path, const std::string& expected)
+{
+  CsvTable table = CsvTable::read(path);
+  std::string header;
+  for (const auto& column : table.header()) header += (header.empty() ? "" : ",") + column;
+  if (header != expected) throw FormatError(path + ":1: expected the header '" + expected + "'");
+  return table;
+}
+
 /// One row of a table, with its errors naming file, line and column.
 class RowReader
 {
@@ -129,11 +140,7 @@ void writeAssociationsCsv(const std::string& path, const std::vector<Association
 
 std::vector<Association> readAssociationsCsv(const std::string& path)
 {
-  const CsvTable table = CsvTable::read(path);
-  std::string header;
-  for (const auto& column : table.header()) header += (header.empty() ? "" : ",") + column;
-  if (header != kAssociationsHeader)
-    throw FormatError(path + ":1: expected the header '" + std::string(kAssociationsHeader) + "'");
+  const CsvTable table = readWithHeader(path, kAssociationsHeader);
   std::vector<Association> rows;
   for (std::size_t r = 0; r < table.rowCount(); ++r)
   {
@@ -259,11 +266,7 @@ std::string mergeRow(const LandmarkMerge& r)
 
 std::vector<LandmarkMerge> readMergesCsv(const std::string& path)
 {
-  const CsvTable table = CsvTable::read(path);
-  std::string header;
-  for (const auto& column : table.header()) header += (header.empty() ? "" : ",") + column;
-  if (header != kMergesHeader)
-    throw FormatError(path + ":1: expected the header '" + std::string(kMergesHeader) + "'");
+  const CsvTable table = readWithHeader(path, kMergesHeader);
   std::vector<LandmarkMerge> rows;
   for (std::size_t r = 0; r < table.rowCount(); ++r)
   {
