@@ -11,3 +11,8 @@ add_executable(bench_facade bench_facade.cpp)
 target_link_libraries(bench_facade PRIVATE sonarslam::sonarslam benchmark::benchmark mrpt::io
                       mrpt::serialization nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_facade PRIVATE SONARSLAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The GUI-object test reads MRPT's CEllipsoid2D objects (src/facade/CMakeLists.txt says why).
+if(SONARSLAM_SANITIZE)
+  set_source_files_properties(facade_test.cpp PROPERTIES COMPILE_OPTIONS "-fno-sanitize=alignment")
+endif()

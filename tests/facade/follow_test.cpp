@@ -105,10 +105,16 @@ TEST(SlamFollow, SigintStopsFollowingAndEveryOutputIsWritten)
   const std::string live = dir + "/live.rawlog";
   std::ofstream(live).close();
   std::thread writer(appendSlowly, live, 8000, std::chrono::milliseconds(20));
-  // No idle limit: only the SIGINT (after 4 s, when the writer is long done) ends the run.
-  const int status = runShell("timeout --preserve-status -s INT 4 " + kSonarslam +
-                              " slam --follow --rawlog " + live + " --out " + dir +
-                              "/followed > " + dir + "/followed.txt 2>&1");
+  // No idle limit: only the SIGINT ends the run. It is sent once the follower has written a
+  // live pose for every step of the batch run (so the writer is done and every entry was
+  // read), not after a fixed time: a slow start (the sanitizer build at low priority took
+  // more than 4 s) must not turn the test into a race with the signal handler's installation.
+  const std::string followed = dir + "/followed";
+  const int status = runShell(
+      "n=$(grep -vc '^#' " + dir + "/batch/ekf.tum); " + kSonarslam + " slam --follow --rawlog " +
+      live + " --out " + followed + " > " + dir + "/followed.txt 2>&1 & pid=$!; " +
+      "for i in $(seq 6000); do [ -f " + followed + "/ekf_live.tum ] && [ $(grep -vc '^#' " +
+      followed + "/ekf_live.tum) -ge $n ] && break; sleep 0.1; done; kill -INT $pid; wait $pid");
   writer.join();
   ASSERT_EQ(status, 0) << readText(dir + "/followed.txt");
   expectSameOutputs(dir + "/batch", dir + "/followed");
