@@ -6,9 +6,15 @@
 #  - PackageLinks.NoMrptSlamNeeded: neither the program nor a facade program (facade_tests)
 #    links libmrpt-slam; only the stock peer's run-time module does.
 #  - PackageHeaders.PublicExactlyWhenUsedOutsideTheirStage: tools/internal_headers.py --check.
+# The sanitizer build installs instrumented static libraries: the example is built as their
+# users must be, with the same sanitizers and Eigen allocation choice (CMakeLists.txt).
+set(example_flags "")
+if(SONARSLAM_SANITIZE)
+  set(example_flags "-fsanitize=address,undefined -DEIGEN_MALLOC_ALREADY_ALIGNED=1")
+endif()
 add_test(NAME PackageInstall.RobotLoopExample
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/install_and_build_example.sh"
-          "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}" "${CMAKE_COMMAND}")
+          "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}" "${CMAKE_COMMAND}" "${example_flags}")
 add_test(NAME PackageDeb.FileListAndDepends
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/deb_package.sh"
           "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}")

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# install_and_build_example.sh <source dir> <build dir> <cmake>
+# install_and_build_example.sh <source dir> <build dir> <cmake> [<compiler flags>]
 # Installs the build into a fresh prefix, builds examples/robot_loop against it (only
 # find_package(sonarslam) and the prefix), runs it on poles and compares its poses with
 # `sonarslam slam`'s ekf.tum, text for text (both write 9 decimals). Then the installed program
@@ -7,8 +7,10 @@
 # same ekf.tum and mrpt_stock.tum as the build tree's; a copy of the program away from the
 # module fails with an error naming the file it looked for, and finds it through
 # SONARSLAM_MRPT_PEER.
+# The compiler flags (default none) are those the installed libraries need of their users: the
+# sanitizer build's (tools/test.sh --sanitize), whose static libraries call ASan's run-time.
 set -euo pipefail
-source="$1" build="$2" cmake="$3"
+source="$1" build="$2" cmake="$3" flags="${4:-}"
 . "$(dirname "$0")/installed_headers_check.sh"
 work=$(mktemp -d "${TMPDIR:-/tmp}/sonarslam_package_XXXXXX")
 trap 'rm -rf "$work"' EXIT
@@ -24,7 +26,8 @@ test -f "$module" || { echo "the stock peer's module is not installed at $module
 generator=()
 command -v ninja > /dev/null && generator=(-G Ninja)
 "$cmake" -S "$source/examples/robot_loop" -B "$work/example" "${generator[@]}" \
-  -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release > "$work/configure.log" \
+  -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" > "$work/configure.log" \
   || { cat "$work/configure.log"; exit 1; }
 "$cmake" --build "$work/example" > "$work/build.log" || { cat "$work/build.log"; exit 1; }
 
