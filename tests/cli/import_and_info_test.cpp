@@ -23,6 +23,12 @@ TEST(CliImportText, ConvertsTheRealUdacityLogAndInfoDescribesIt)
   // 413 rows of 8 ranges (the log's README).
   EXPECT_NE(imported.output.find("wrote 413 steps of 8 sonars"), std::string::npos)
       << imported.output;
+  // The format file also holds the log's run settings ([tbf], [slam]), which the rawlog does not
+  // carry: the import says to pass it as --config (the defaults find 2 lines and no point here).
+  EXPECT_NE(imported.output.find("also holds run settings ([slam], [tbf]): give it to detect, "
+                                 "slam and run as --config"),
+            std::string::npos)
+      << imported.output;
   const auto info = runSonarslam("info --json " + out);
   ASSERT_EQ(info.exitCode, 0) << info.output;
   EXPECT_NE(info.output.find("\"steps\": 413"), std::string::npos) << info.output;

@@ -37,6 +37,18 @@ void run(const ImportArguments& args)
   io::writeRun(args.out, steps);
   std::cout << "wrote " << steps.size() << " steps of " << steps.front().scan.ring->size()
             << " sonars to " << args.out << "\n";
+  // A format file may also hold the run settings its robot needs (the Udacity log's [tbf] and
+  // [slam]): the rawlog does not carry them, and the built-in defaults (a 16-sonar ring) find
+  // far less on a sparse ring, so say how to use them.
+  if (args.format.empty()) return;
+  std::string runSections;
+  std::vector<std::string> sections;
+  mrpt::config::CConfigFile(args.format).getAllSections(sections);
+  for (const auto& section : sections)
+    if (section != "text_log") runSections += (runSections.empty() ? "[" : ", [") + section + "]";
+  if (!runSections.empty())
+    std::cout << args.format << " also holds run settings (" << runSections
+              << "): give it to detect, slam and run as --config " << args.format << "\n";
 }
 
 const CommandRegistration registration{"import-text", [](CLI::App& program) {
