@@ -52,26 +52,48 @@ double quickCheck(const Eigen::Ref<const Eigen::VectorXd>& state, StateCovarianc
   // The joint block of the vehicle and each landmark, shifted as the full check's matrix: a
   // principal block of a positive definite matrix is positive definite, so this only reports
   // what the full check would (earlier, and for the landmark concerned).
-  using Joint = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 8>;
-  const bool joint = vehicleSize + 2 <= 8;
-  Joint block(vehicleSize + 2, vehicleSize + 2);
-  if (joint) block.topLeftCorner(vehicleSize, vehicleSize) = P.topLeftCorner(vehicleSize, vehicleSize);
+  //
+  // [A B; B^T C] (A = vehicle, C = landmark, both shifted by eps I) is positive definite iff A
+  // is and the Schur complement C - B^T A^-1 B is: A is factored once per step (A = L L^T) and
+  // each landmark costs one triangular solve W = L^-1 B and a 2x2 test of C - W^T W, not a
+  // factorisation of its own 5x5 block (which was a sixth of a filter step's time).
+  // Fixed-capacity types: no allocation, and Eigen's small-matrix code paths.
+  constexpr int kMaxVehicle = 8;
+  if (vehicleSize > kMaxVehicle)
+    diverged(step, time, "the vehicle state has more than 8 entries");
+  using Vehicle = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxVehicle, kMaxVehicle>;
+  using Cross = Eigen::Matrix<double, Eigen::Dynamic, 2, 0, kMaxVehicle, 2>;
+  const double shift = kShift * largestDiagonal;
+  Vehicle vehicle = 0.5 * (P.topLeftCorner(vehicleSize, vehicleSize) +
+                           P.topLeftCorner(vehicleSize, vehicleSize).transpose());
+  vehicle.diagonal().array() += shift;
+  const Eigen::LLT<Vehicle> vehicleFactor(vehicle);
+  if (vehicleFactor.info() != Eigen::Success)
+    diverged(step, time, "the vehicle covariance is not positive definite");
+  const Vehicle L = vehicleFactor.matrixL();
+  Cross cross(vehicleSize, 2);
   for (Eigen::Index i = vehicleSize; i + 1 < n; i += 2)
   {
-    const std::string landmark = std::to_string((i - vehicleSize) / 2);
-    if (!definite(P.block<2, 2>(i, i)))
-      diverged(step, time, "the covariance of landmark " + landmark + " is not positive definite");
-    if (!joint) continue;
-    block.bottomLeftCorner(2, vehicleSize) = P.block(i, 0, 2, vehicleSize);
-    block.topRightCorner(vehicleSize, 2) = P.block(0, i, vehicleSize, 2);
-    block.bottomRightCorner<2, 2>() = P.block<2, 2>(i, i);
-    if (!block.allFinite())
-      diverged(step, time, "the robot-landmark " + landmark + " covariance has non-finite entries");
-    Joint shifted = 0.5 * (block + block.transpose());
-    shifted.diagonal().array() += kShift * largestDiagonal;
-    if (Eigen::LLT<Joint>(shifted).info() != Eigen::Success)
-      diverged(step, time, "the joint covariance of the robot and landmark " + landmark +
+    const Eigen::Matrix2d own = P.block<2, 2>(i, i);
+    if (!definite(own))
+      diverged(step, time, "the covariance of landmark " + std::to_string((i - vehicleSize) / 2) +
                                " is not positive definite");
+    cross = 0.5 * (P.block(0, i, vehicleSize, 2) + P.block(i, 0, 2, vehicleSize).transpose());
+    if (!cross.allFinite())
+      diverged(step, time, "the robot-landmark " + std::to_string((i - vehicleSize) / 2) +
+                               " covariance has non-finite entries");
+    // Forward substitution, W = L^-1 B.
+    for (Eigen::Index r = 0; r < vehicleSize; ++r)
+    {
+      for (Eigen::Index k = 0; k < r; ++k) cross.row(r) -= L(r, k) * cross.row(k);
+      cross.row(r) /= L(r, r);
+    }
+    const Eigen::Matrix2d schur = 0.5 * (own + own.transpose()) +
+                                  shift * Eigen::Matrix2d::Identity() -
+                                  cross.transpose() * cross;
+    if (!definite(schur))
+      diverged(step, time, "the joint covariance of the robot and landmark " +
+                               std::to_string((i - vehicleSize) / 2) + " is not positive definite");
   }
   return largestDiagonal;
 }
