@@ -721,7 +721,6 @@ void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
   m_xkk.asEigen() = keptX;
   m_pkk.setSize(std::size_t(n - 2), std::size_t(n - 2));
   m_pkk.asEigen() = kept;
-  OnNormalizeStateVector();
 
   // The book-keeping: one landmark with both histories.
   LandmarkInfo& survivor = landmarks_[into];
@@ -738,6 +737,11 @@ void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
   for (double t : gone.recentUpdateTravel) survivor.recentUpdateTravel.push_back(t);
   std::sort(survivor.recentUpdateTravel.begin(), survivor.recentUpdateTravel.end());
   landmarks_.erase(landmarks_.begin() + long(absorbed));
+  // Only now: the normalisation wraps the angle of each line by landmarks_, which must list
+  // the landmarks of the shrunk state (before the erase it wrapped, from the absorbed one on,
+  // the next landmark's second entry by the type of the one before it, and past the end of
+  // the state: at 16 entries that is the state vector's size field).
+  OnNormalizeStateVector();
 }
 
 void EkfSlamFilter::checkHealth(bool stepDone)
@@ -939,6 +943,10 @@ void EkfSlamFilter::OnNewLandmarkAddedToMap(size_t observationIndex, size_t land
 
 void EkfSlamFilter::OnNormalizeStateVector()
 {
+  if (std::size_t(m_xkk.size()) != landmarkOffset(landmarks_.size()))
+    throw std::logic_error("EKF: the state vector has " + std::to_string(m_xkk.size()) +
+                           " entries, the landmark list " + std::to_string(landmarks_.size()) +
+                           " landmarks");
   m_xkk[2] = wrapToPi(m_xkk[2]);
   for (std::size_t j = 0; j < landmarks_.size(); ++j)
     if (landmarks_[j].type == results::LandmarkType::Line)

@@ -481,6 +481,89 @@ TEST(SlamEkfFilter, DuplicateMergeFusesACompatiblePairAndKeepsDistinctOnes)
   EXPECT_TRUE(filter.mergeDuplicatesNow().empty());  // nothing left to merge
 }
 
+namespace
+{
+/// The wall x cos(alpha) + y sin(alpha) = rho seen over 2 m around its foot point.
+results::Landmark lineLandmark(double rho, double alpha, double sigma)
+{
+  results::Landmark l;
+  l.type = results::LandmarkType::Line;
+  l.params = {rho, alpha};
+  l.covariance = sigma * sigma * Eigen::Matrix2d::Identity();
+  const Eigen::Vector2d foot = rho * Eigen::Vector2d(std::cos(alpha), std::sin(alpha));
+  const Eigen::Vector2d along(-std::sin(alpha), std::cos(alpha));
+  l.extent = std::array<Point2, 2>{Point2((foot - along).x(), (foot - along).y()),
+                                   Point2((foot + along).x(), (foot + along).y())};
+  return l;
+}
+}  // namespace
+
+TEST(SlamEkfFilter, DuplicateMergeLeavesTheLandmarksAfterTheAbsorbedOneAsTheyWere)
+{
+  // A and B are the compatible pair of the test above (B, the second, is absorbed); then a
+  // wall L and a point C at (1, 5), all independent of each other and of the robot. The merge
+  // moves only what is correlated with A - B, i.e. A: L and C keep their values exactly, and
+  // C's y = 5 is a coordinate, not an angle to wrap into (-pi, pi]. (The merge used to
+  // normalise the shrunk state by the landmark list from before the removal: the slot of
+  // landmark 2 (now C) was wrapped as landmark 2 of the old list, the wall, giving C a y of
+  // 5 - 2 pi = -1.28.)
+  SlamOptions options;
+  options.localMatch = false;
+  options.mergeDuplicates = false;  // merged below, by hand
+  EkfSlamFilter filter(options, OdometryNoiseModel{});
+  filter.start(Pose2(0, 0, 0));
+  filter.addMap({pointLandmark(2, 0, 0.04), pointLandmark(2.06, 0.03, 0.08), lineLandmark(3, 0.5, 0.05),
+                 pointLandmark(1, 5, 0.05)},
+                false);
+  ASSERT_EQ(filter.mergeDuplicatesNow().size(), 1u);
+  const auto map = filter.landmarks();
+  ASSERT_EQ(map.size(), 3u);
+  EXPECT_EQ(filter.stateVector().size(), 4 + 2 * 3);  // the vehicle's 4 and 2 per landmark
+  EXPECT_EQ(map[1].type, results::LandmarkType::Line);
+  EXPECT_NEAR(map[1].params.x(), 3.0, 1e-12);
+  EXPECT_NEAR(map[1].params.y(), 0.5, 1e-12);
+  EXPECT_EQ(map[2].type, results::LandmarkType::Point);
+  EXPECT_NEAR(map[2].params.x(), 1.0, 1e-12);
+  EXPECT_NEAR(map[2].params.y(), 5.0, 1e-12);
+}
+
+TEST(SlamEkfFilter, DuplicateMergeDownToSixteenStateEntriesKeepsTheStateAndCovarianceInStep)
+{
+  // The pioneer_corridor failure (window_size 26: "the covariance does not match the state
+  // size" at step 629): a merge shrinking the state from 18 entries (the vehicle's 4 and 7
+  // landmarks) to 16, the last landmark a wall. The old normalisation, run before the
+  // landmark list dropped the absorbed one, wrapped the wall's "angle" at entry 17, past the
+  // end of the 16 entries; MRPT's CVectorDynamic stores up to 16 entries in place, followed by
+  // its size, which the wrap set to 0. Landmarks: the compatible pair A, B of the tests above,
+  // four points far apart (squared distances >= 50 at sigma 0.05: never merged) and a wall.
+  SlamOptions options;
+  options.localMatch = false;
+  options.mergeDuplicates = true;
+  options.mergeCheckEverySteps = 1;  // the merge runs at the end of the step below
+  EkfSlamFilter filter(options, OdometryNoiseModel{});
+  filter.start(Pose2(0, 0, 0));
+  filter.addMap({pointLandmark(2, 0, 0.04), pointLandmark(2.06, 0.03, 0.08), pointLandmark(5, 0, 0.05),
+                 pointLandmark(5.5, 0, 0.05), pointLandmark(0, -3, 0.05), pointLandmark(-3, 0, 0.05),
+                 lineLandmark(4, 1.0, 0.05)},
+                false);
+  ASSERT_EQ(filter.stateVector().size(), 18);
+  detect::StepFeatures nothingSeen;
+  StepReport report;
+  ASSERT_NO_THROW(report = filter.processStep(nothingSeen, Eigen::Vector3d::Zero()));
+  ASSERT_EQ(report.merges.size(), 1u);
+  EXPECT_EQ(report.merges[0].absorbedId, 1);
+  ASSERT_EQ(filter.stateVector().size(), 16);
+  EXPECT_EQ(filter.stateCovariance().rows(), 16);
+  const auto map = filter.landmarks();
+  ASSERT_EQ(map.size(), 6u);
+  EXPECT_EQ(map[5].type, results::LandmarkType::Line);
+  EXPECT_NEAR(map[5].params.x(), 4.0, 1e-12);
+  EXPECT_NEAR(map[5].params.y(), 1.0, 1e-12);
+  // The next step runs on the consistent state (the divergence guard checks it again).
+  nothingSeen.step = 1;
+  EXPECT_NO_THROW(filter.processStep(nothingSeen, Eigen::Vector3d::Zero()));
+}
+
 TEST(SlamEkfFilter, LocalMapMatchRecognisesADriftedReturn)
 {
   // The robot drives 6 m along a row of three poles (1, 1), (2, -1), (3, 1), seeing those
