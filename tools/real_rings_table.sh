@@ -61,12 +61,18 @@ if [[ -f "$udacity/measurement.txt" ]]; then
   echo
   echo "| real Udacity log (config/udacity_robond_8sonar.ini) | fresh readings | steps with a point | points | lines (motion) | map points / lines |"
   echo "|---|---|---|---|---|---|"
-  for config in "$repo/config/udacity_robond_8sonar.ini" "$work/udacity_keep.ini"; do
+  # The last row: no --config at all, as a new user runs it (the auto settings).
+  for config in "$repo/config/udacity_robond_8sonar.ini" "$work/udacity_keep.ini" none; do
     name=$(basename "$config" .ini)
-    "$sonarslam" detect --rawlog "$work/udacity.rawlog" --config "$config" --out "$work/u-$name-detect" >&2
-    "$sonarslam" slam --rawlog "$work/udacity.rawlog" --config "$config" --out "$work/u-$name" >&2
+    args=(); [[ $config == none ]] || args=(--config "$config")
+    "$sonarslam" detect --rawlog "$work/udacity.rawlog" "${args[@]}" --out "$work/u-$name-detect" >&2
+    "$sonarslam" slam --rawlog "$work/udacity.rawlog" "${args[@]}" --out "$work/u-$name" >&2
     d="$work/u-$name-detect/detection.json" m="$work/u-$name/metrics.json"
-    label=$([[ $name == udacity_keep ]] && echo "repeats kept" || echo "repeats dropped (default)")
+    case $name in
+      udacity_keep) label="repeats kept" ;;
+      none) label="no --config (auto: window $(jq -r .resolved.tbf.window_size "$m") slots, $(jq -r .resolved.slam.confirmations "$m") confirmations, theta_t 20)" ;;
+      *) label="repeats dropped (default)" ;;
+    esac
     echo "| $label | $(r .readings.fresh_fraction "$d") | $(jq -r .point.steps_with_feature "$d") / $(jq -r .steps "$d")" \
          "| $(jq -r .point.count "$d") | $(jq -r .line.count "$d") ($(jq -r .line.motion_count "$d"))" \
          "| $(jq -r .landmarks.points "$m") / $(jq -r .landmarks.lines "$m") |"

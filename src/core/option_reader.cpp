@@ -104,6 +104,19 @@ int OptionReader::integer(const std::string& key, int defaultValue, int min, int
   return static_cast<int>(value);
 }
 
+std::optional<int> OptionReader::integerOrAuto(const std::string& key,
+                                              std::optional<int> defaultValue, int min, int max)
+{
+  known_.insert(key);
+  if (present(key) ? lowercase(raw(key)) == "auto" : !defaultValue) return std::nullopt;
+  return integer(key, defaultValue.value_or(min), min, max);
+}
+
+std::string integerOrAutoText(std::optional<int> value)
+{
+  return value ? std::to_string(*value) : std::string("auto");
+}
+
 bool OptionReader::flag(const std::string& key, bool defaultValue)
 {
   known_.insert(key);

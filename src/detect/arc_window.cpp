@@ -17,6 +17,13 @@ SlidingArcWindow::SlidingArcWindow(std::size_t capacity, WindowUpdateRule rule,
 
 void SlidingArcWindow::clear() { slots_.clear(); }
 
+void SlidingArcWindow::setCapacity(std::size_t capacity)
+{
+  if (capacity == 0) throw std::invalid_argument("sliding arc window needs a capacity >= 1");
+  capacity_ = capacity;
+  while (slots_.size() > capacity_) slots_.pop_front();
+}
+
 std::vector<WindowArc> SlidingArcWindow::arcsOf(std::size_t sensor) const
 {
   std::vector<WindowArc> arcs;

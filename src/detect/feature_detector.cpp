@@ -26,6 +26,18 @@ void DetectorOptions::saveTo(mrpt::config::CConfigFileBase& config) const
   motionLines.saveToConfigFile(config, "motion_lines");
 }
 
+double freshEchoShare(const StepReadings& readings)
+{
+  std::size_t echoing = 0, fresh = 0;
+  for (std::size_t i = 0; i < readings.latest.size(); ++i)
+  {
+    if (!readings.latest[i]) continue;
+    ++echoing;
+    fresh += i < readings.fresh.size() && readings.fresh[i];
+  }
+  return echoing > 0 ? double(fresh) / double(echoing) : 1.0;
+}
+
 FeatureDetector::FeatureDetector(const DetectorOptions& options)
     : timeline_(options.ringTiming, options.input), points_(options.tbf, options.wallRejection), lines_(options.line),
       motionLines_(options.motionLines, options.line.wallLobe)
@@ -41,6 +53,7 @@ StepFeatures FeatureDetector::process(const Step& step)
   const StepReadings readings = timeline_.next(step);
   features.freshReadings = readings.fresh.size() - readings.repeated;
   features.repeatedReadings = readings.repeated;
+  features.freshEchoShare = freshEchoShare(readings);
   features.lines = lines_.detect(step.odometry, step.scan, readings);
   // Motion lines from the sonars of no usable triplet (where the triplet detector cannot see
   // a wall), and never from readings that already made a triplet line.
@@ -62,6 +75,7 @@ StepFeatures FeatureDetector::process(const Step& step)
   features.points = points_.process(step.odometry, step.scan, readings,
                                     footprint ? motionLines_.wallReadings()
                                               : std::vector<SonarReading>{});
+  features.windowSlots = points_.window().capacity();
   return features;
 }
 

@@ -3,6 +3,9 @@
 
 #include <mrpt/config/CConfigFileBase.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace sonarslam::detect
 {
 namespace
@@ -23,7 +26,8 @@ void TbfOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
 {
   OptionReader in(config, section);
   arcAperture = in.degreesOrAuto("arc_aperture_deg", arcAperture, 1.0, 90.0);
-  windowSize = in.integer("window_size", windowSize, 1, 1000);
+  windowSize = in.integerOrAuto("window_size", windowSize, 1, 1000);
+  windowReadings = in.integer("window_readings", windowReadings, 1, 1000);
   windowUpdate = in.choice("window_update", windowRuleName(windowUpdate), {"robot", "sensor"}) ==
                          "robot"
                      ? WindowUpdateRule::RobotDisplacement
@@ -47,7 +51,8 @@ void TbfOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config,
                                   const std::string& section) const
 {
   config.write(section, "arc_aperture_deg", degreesOrAutoText(arcAperture));
-  config.write(section, "window_size", windowSize);
+  config.write(section, "window_size", integerOrAutoText(windowSize));
+  config.write(section, "window_readings", windowReadings);
   config.write(section, "window_update", std::string(windowRuleName(windowUpdate)));
   config.write(section, "min_displacement_m", minDisplacement);
   config.write(section, "stable_intersections", stableIntersections);
@@ -58,6 +63,15 @@ void TbfOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config,
   config.write(section, "range_std_m", rangeStd);
   config.write(section, "position_std_floor_m", positionStdFloor);
   config.write(section, "reflector_radius_std_m", reflectorRadiusStd);
+}
+
+int windowSlotsFor(int readings, double freshShare)
+{
+  if (!(freshShare > 0.0 && freshShare <= 1.0)) freshShare = 1.0;
+  // The nearest whole number: a ring whose echoes are all but one in a thousand fresh (a
+  // driver reporting no echo as the maximum range repeats that value) keeps `readings`.
+  const double slots = std::round(double(readings) / freshShare);
+  return int(std::clamp(slots, 1.0, 1000.0));
 }
 
 void WallRejectionOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& config,

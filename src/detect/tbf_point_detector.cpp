@@ -13,12 +13,58 @@ TbfPointDetector::TbfPointDetector(const TbfOptions& tbf,
                                    const WallRejectionOptions& wallRejection)
     : tbf_(tbf),
       wallRejection_(wallRejection),
-      window_(static_cast<std::size_t>(tbf.windowSize), tbf.windowUpdate, tbf.minDisplacement),
+      window_(static_cast<std::size_t>(tbf.windowSize.value_or(windowSlotsFor(tbf.windowReadings, 1.0))),
+              tbf.windowUpdate, tbf.minDisplacement),
       crossingTest_(tbf.stableIntersections ? std::optional<double>(tbf.thetaT) : std::nullopt)
 {
 }
 
-void TbfPointDetector::reset() { window_.clear(); }
+void TbfPointDetector::reset()
+{
+  window_.clear();
+  slotFresh_.clear();
+  slotEchoing_.clear();
+  freshPairs_ = echoingPairs_ = 0;
+  if (!tbf_.windowSize) window_.setCapacity(std::size_t(windowSlotsFor(tbf_.windowReadings, 1.0)));
+}
+
+double TbfPointDetector::freshSlotShare() const
+{
+  std::size_t fresh = freshPairs_, echoing = echoingPairs_;
+  for (std::size_t i = 0; i < slotEchoing_.size(); ++i)
+  {
+    fresh += slotFresh_[i];
+    echoing += slotEchoing_[i];
+  }
+  return echoing > 0 ? double(fresh) / double(echoing) : 1.0;
+}
+
+void TbfPointDetector::tallyFreshEchoes(const StepReadings& readings, bool appended)
+{
+  const std::size_t n = readings.latest.size();
+  if (appended || slotEchoing_.size() != n)
+  {
+    // The newest slot is closed: its pairs join the counts.
+    for (std::size_t i = 0; i < slotEchoing_.size(); ++i)
+    {
+      freshPairs_ += slotFresh_[i];
+      echoingPairs_ += slotEchoing_[i];
+    }
+    slotFresh_.assign(n, false);
+    slotEchoing_.assign(n, false);
+  }
+  // A transducer echoes in the slot when its published value is an echo (fresh or repeated;
+  // a sensor that hears nothing says nothing about how often it pings), and echoes anew
+  // when one of those values is a new ping.
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    if (!readings.latest[i]) continue;
+    slotEchoing_[i] = true;
+    if (i < readings.fresh.size() && readings.fresh[i]) slotFresh_[i] = true;
+  }
+  if (!tbf_.windowSize)
+    window_.setCapacity(std::size_t(windowSlotsFor(tbf_.windowReadings, freshSlotShare())));
+}
 
 PointFeature toRobotFrame(const Pose2& robotPose, const Point2& worldPosition,
                           const Eigen::Matrix2d& worldCovariance)
@@ -98,6 +144,8 @@ std::vector<PointFeature> TbfPointDetector::process(const Pose2& odometry, const
   StepReadings readings;
   readings.echoes = simultaneousReadings(odometry, scan, step);
   readings.fresh.assign(scan.ranges.size(), true);
+  readings.latest.assign(scan.ranges.size(), std::nullopt);
+  for (const SonarReading& echo : readings.echoes) readings.latest[echo.sensor] = echo;
   return process(odometry, scan, readings);
 }
 
@@ -147,7 +195,8 @@ std::vector<PointFeature> TbfPointDetector::process(const Pose2& odometry, const
     const Pose2 at = compose(odometry, sensor.onRobot);
     transducers.push_back({at.x, at.y});
   }
-  window_.update(odometry, transducers, readings.fresh, arcs);
+  const auto update = window_.update(odometry, transducers, readings.fresh, arcs);
+  tallyFreshEchoes(readings, update == SlidingArcWindow::Update::Appended);
 
   std::vector<PointFeature> inRobotFrame;
   for (const PointFeature& f : found)

@@ -5,6 +5,7 @@
 
 #include <sonarslam/core/atomic_file.h>
 #include <sonarslam/core/option_reader.h>
+#include "pipeline/auto_settings.h"
 #include "pipeline/config_json.h"
 #include <sonarslam/pipeline/stages.h>
 #include <sonarslam/results/features_csv.h>
@@ -95,6 +96,9 @@ nlohmann::json detectionJson(const std::vector<detect::StepFeatures>& features,
     json["line"]["nees_mean"] = figure(l.neesMean);
   }
   json["config"] = optionsJson(options);
+  AutoSettingsTally tally;
+  for (const auto& f : features) tally.add(f);
+  json["resolved"] = resolvedDetectorJson(tally, options.detectors.tbf);
   return json;
 }
 }  // namespace

@@ -8,6 +8,7 @@
 #include <sonarslam/eval/consistency.h>
 #include <sonarslam/eval/trajectory_metrics.h>
 #include <sonarslam/eval/wall_coverage.h>
+#include "pipeline/auto_settings.h"
 #include "pipeline/config_json.h"
 #include <sonarslam/pipeline/stages.h>
 #include <sonarslam/results/map_json.h>
@@ -197,6 +198,7 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
   std::optional<std::ofstream> live;
   if (start.follow) live.emplace(dir + "ekf_live.tum");
   RunTimes times;
+  AutoSettingsTally autoTally;  // what the auto settings became
   if (detection) times.detectMs = detection->milliseconds;
   using Clock = std::chrono::steady_clock;
   try
@@ -223,6 +225,7 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
       const detect::StepFeatures& features = detected ? *detected : detection->features.at(k);
       const auto t1 = Clock::now();
       slamRun.process(features);
+      autoTally.add(features);
       const auto t2 = Clock::now();
       if (baseline) baseline->process(features);
       const auto t3 = Clock::now();
@@ -263,7 +266,9 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
   results::writeMapJson(dir + "map.json", outcome.map);
   mrpt::config::CConfigFileMemory effective;
   saveOptions(options, effective, withBaseline);
-  writeTextFileAtomically(dir + "config.ini", effective.getContent());
+  const nlohmann::json resolved = resolvedSlamJson(autoTally, options.detectors.tbf, options.slam);
+  writeTextFileAtomically(dir + "config.ini",
+                          effective.getContent() + resolvedText(resolved, "; resolved on this run: "));
 
   const auto& counts = slamRun.counts();
   nlohmann::json& metrics = outcome.metrics.document;
@@ -325,6 +330,7 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
   if (baseline) metrics["timing"]["mrpt_stock_ms_per_step"] = times.baselineMs / n;
   metrics["config"] = configAsJson(effective);
   metrics["config"]["file"] = configPath;
+  metrics["resolved"] = resolved;
   results::writeMetricsJson(dir + "metrics.json", outcome.metrics);
   outcome.pointUpdates = counts.pointUpdates;
   outcome.lineUpdates = counts.lineUpdates;

@@ -1,5 +1,6 @@
 // The summary `sonarslam run` prints after a run.
 
+#include "pipeline/auto_settings.h"
 #include <sonarslam/pipeline/pipeline.h>
 
 #include <cstdarg>
@@ -56,6 +57,8 @@ std::string summaryText(const results::Metrics& metrics)
                number(metrics, {"landmarks", "lines"}, "%.0f").c_str(),
                number(metrics, {"innovation", "within_2sigma"}, "%.3f").c_str(),
                number(metrics, {"timing", "ms_per_step"}, "%.3f").c_str());
+  // What the auto settings became on this log (the values config.ini and metrics.json list).
+  if (metrics.document.contains("resolved")) text += resolvedText(metrics.document.at("resolved"), "auto: ");
   // A map left empty although features were found: say what usually causes it.
   const auto points = metrics.number({"landmarks", "points"});
   const auto lines = metrics.number({"landmarks", "lines"});
@@ -65,8 +68,9 @@ std::string summaryText(const results::Metrics& metrics)
       *detected + *detectedPoints > 0)
     text += "\nhint: features were found but no landmark was confirmed. On a sparse ring (8 "
             "sonars, values repeated between pings) a wall is seen once per 0.6 m per sonar: "
-            "see config/pioneer_p3dx.ini ([slam] confirmations, tentative_max_age_steps, [tbf] "
-            "window_size) and `sonarslam info` for the log's repeated values.\n";
+            "leave [slam] confirmations, tentative_max_age_steps and [tbf] window_size at auto "
+            "(see config/pioneer_p3dx.ini) and see `sonarslam info` for the log's repeated "
+            "values.\n";
   return text;
 }
 

@@ -17,8 +17,10 @@ namespace
 TentativeGates tentativeGatesOf(const SlamOptions& o)
 {
   TentativeGates g;
-  g.confirmations = o.confirmations;
-  g.maxAgeSteps = o.tentativeMaxAgeSteps;
+  g.confirmationsAuto = !o.confirmations;
+  g.confirmations = o.confirmations.value_or(autoConfirmations(1.0));
+  g.ageInLooks = !o.tentativeMaxAgeSteps;
+  g.maxAgeSteps = o.tentativeMaxAgeSteps.value_or(kAutoTentativeMaxAgeLooks);
   g.pointGateM = o.tentativePointGateM;
   g.lineRhoGateM = o.tentativeLineRhoGateM;
   g.lineAlphaGateRad = degToRad(o.tentativeLineAlphaGateDeg);
@@ -245,6 +247,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
 {
   step_ = features.step;
   time_ = features.time;
+  tentative_.advance(features.freshEchoShare);  // the auto confirmations and age
   StepReport report;
 
   phase_ = Phase::Predict;

@@ -2,11 +2,20 @@
 #include <sonarslam/core/option_reader.h>
 #include <sonarslam/slam/slam_options.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace sonarslam::slam
 {
 const char* toString(JacobianPoint point)
 {
   return point == JacobianPoint::FirstEstimates ? "first_estimates" : "current";
+}
+
+int autoConfirmations(double meanFreshEchoShare)
+{
+  const double q = std::clamp(meanFreshEchoShare, 0.0, 1.0);
+  return std::max(2, int(std::lround(3.0 * q)));
 }
 
 void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
@@ -29,8 +38,8 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   newLandmarkChi2Probability =
       in.real("new_landmark_chi2_probability", newLandmarkChi2Probability, 0.5, 0.999999);
   lineExtentGapM = in.real("line_extent_gap_m", lineExtentGapM, 0.0, 100.0);
-  confirmations = in.integer("confirmations", confirmations, 1, 1000);
-  tentativeMaxAgeSteps = in.integer("tentative_max_age_steps", tentativeMaxAgeSteps, 1, 100000);
+  confirmations = in.integerOrAuto("confirmations", confirmations, 1, 1000);
+  tentativeMaxAgeSteps = in.integerOrAuto("tentative_max_age_steps", tentativeMaxAgeSteps, 1, 100000);
   tentativePointGateM = in.real("tentative_point_gate_m", tentativePointGateM, 0.0, 10.0);
   tentativeLineRhoGateM = in.real("tentative_line_rho_gate_m", tentativeLineRhoGateM, 0.0, 10.0);
   tentativeLineAlphaGateDeg =
@@ -85,8 +94,8 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "joint_chi2_probability", jointChi2Probability);
   target.write(section, "new_landmark_chi2_probability", newLandmarkChi2Probability);
   target.write(section, "line_extent_gap_m", lineExtentGapM);
-  target.write(section, "confirmations", confirmations);
-  target.write(section, "tentative_max_age_steps", tentativeMaxAgeSteps);
+  target.write(section, "confirmations", integerOrAutoText(confirmations));
+  target.write(section, "tentative_max_age_steps", integerOrAutoText(tentativeMaxAgeSteps));
   target.write(section, "tentative_point_gate_m", tentativePointGateM);
   target.write(section, "tentative_line_rho_gate_m", tentativeLineRhoGateM);
   target.write(section, "tentative_line_alpha_gate_deg", tentativeLineAlphaGateDeg);

@@ -1,5 +1,6 @@
 #include <sonarslam/core/angle.h>
 #include "slam/tentative_landmarks.h"
+#include <sonarslam/slam/slam_options.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,7 +29,7 @@ std::optional<TentativeLandmark> TentativeLandmarks::observe(results::LandmarkTy
   });
   if (found == candidates_.end())
   {
-    TentativeLandmark fresh{type, params, sightings, step,
+    TentativeLandmark fresh{type, params, sightings, step, looks_,
                             type == results::LandmarkType::Line ? projectedOntoLine(extent, params) : extent,
                             covariance};
     if (sightings < gates_.confirmations)
@@ -41,6 +42,7 @@ std::optional<TentativeLandmark> TentativeLandmarks::observe(results::LandmarkTy
   TentativeLandmark& c = *found;
   c.observations += sightings;
   c.lastSeenStep = step;
+  c.lastSeenLook = looks_;
   c.measurementCovariance = covariance;
   // Running mean weighted by sightings; a line's angle through its wrapped difference.
   const double weight = double(sightings) / c.observations;
@@ -67,9 +69,18 @@ void TentativeLandmarks::expire(std::size_t step)
 {
   candidates_.erase(std::remove_if(candidates_.begin(), candidates_.end(),
                                    [&](const auto& c) {
+                                     if (gates_.ageInLooks)  // 1e-9: sums of shares of 1 are exact
+                                       return looks_ - c.lastSeenLook > gates_.maxAgeSteps + 1e-9;
                                      return step > c.lastSeenStep + std::size_t(gates_.maxAgeSteps);
                                    }),
                     candidates_.end());
+}
+
+void TentativeLandmarks::advance(double freshEchoShare)
+{
+  looks_ += std::clamp(freshEchoShare, 0.0, 1.0);
+  ++steps_;
+  if (gates_.confirmationsAuto) gates_.confirmations = autoConfirmations(meanFreshEchoShare());
 }
 
 }  // namespace sonarslam::slam

@@ -19,6 +19,7 @@ struct TentativeLandmark
   Eigen::Vector2d params = Eigen::Vector2d::Zero();
   int observations = 0;
   std::size_t lastSeenStep = 0;
+  double lastSeenLook = 0;  ///< TentativeLandmarks::looks() when last seen.
   Segment extent;  ///< Lines only.
   /// The robot-frame measurement covariance of its latest sighting (the local-map match
   /// offers a candidate to the association with it).
@@ -29,7 +30,14 @@ struct TentativeLandmark
 struct TentativeGates
 {
   int confirmations = 3;
+  /// confirmations = auto: TentativeLandmarks::advance() sets `confirmations` each step to
+  /// autoConfirmations() of the run's mean fresh-echo share so far.
+  bool confirmationsAuto = false;
   int maxAgeSteps = 30;
+  /// tentative_max_age_steps = auto: the age is counted in full-ring looks (each step adds its
+  /// fresh-echo share, TentativeLandmarks::advance) instead of steps, and `maxAgeSteps` is in
+  /// looks.
+  bool ageInLooks = false;
   double pointGateM = 0.15;
   double lineRhoGateM = 0.10;
   double lineAlphaGateRad = 0.0873;
@@ -55,8 +63,18 @@ class TentativeLandmarks
   /// Removes the candidate at `index` of candidates() (it was recognised as a mapped landmark).
   void remove(std::size_t index);
 
-  /// Drops candidates not seen for more than maxAgeSteps before `step`.
+  /// Drops candidates not seen for more than maxAgeSteps before `step` (with ageInLooks: for
+  /// more than maxAgeSteps full-ring looks before now).
   void expire(std::size_t step);
+
+  /// Starts a step whose published ring held a share `freshEchoShare` (0..1) of fresh echoes:
+  /// advances the look clock by it and, with confirmationsAuto, sets the confirmations.
+  void advance(double freshEchoShare);
+
+  double looks() const { return looks_; }  ///< Full-ring looks so far (sum of the shares).
+  /// The mean fresh-echo share of the steps so far (1 before the first).
+  double meanFreshEchoShare() const { return steps_ ? looks_ / double(steps_) : 1.0; }
+  const TentativeGates& gates() const { return gates_; }
 
   const std::vector<TentativeLandmark>& candidates() const { return candidates_; }
 
@@ -66,6 +84,8 @@ class TentativeLandmarks
 
   TentativeGates gates_;
   std::vector<TentativeLandmark> candidates_;
+  double looks_ = 0;
+  std::size_t steps_ = 0;
 };
 
 }  // namespace sonarslam::slam

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
+#include <fstream>
 
 using namespace sonarslam::test_support;
 
@@ -24,7 +27,8 @@ TEST(CliImportText, ConvertsTheRealUdacityLogAndInfoDescribesIt)
   EXPECT_NE(imported.output.find("wrote 413 steps of 8 sonars"), std::string::npos)
       << imported.output;
   // The format file also holds the log's run settings ([tbf], [slam]), which the rawlog does not
-  // carry: the import says to pass it as --config (the defaults find 2 lines and no point here).
+  // carry: the import says to pass it as --config (without it the auto defaults find 6 points and
+  // 9 lines here, with it 5 and 9).
   EXPECT_NE(imported.output.find("also holds run settings ([slam], [tbf]): give it to detect, "
                                  "slam and run as --config"),
             std::string::npos)
@@ -78,4 +82,30 @@ TEST(CliInfo, ReportsTheValuesADriverRepeated)
   EXPECT_NE(office.output.find("repeated_readings = drop"), std::string::npos);
   const auto poles = runSonarslam("info " + sourcePath("datasets/poles.rawlog"));
   EXPECT_EQ(poles.output.find("repeated_readings = drop"), std::string::npos) << poles.output;
+}
+
+TEST(CliImportText, RealUdacityLogMakesLandmarksWithoutAConfig)
+{
+  // The real log (8 sonars, 4.7 Hz, 46 % of the echoes new per publish) run as a new user
+  // would, without --config. Before the auto settings: 0 points and 2 lines; with the log's
+  // own file (config/udacity_robond_8sonar.ini: 40 window slots, theta_t 30, 2 confirmations,
+  // 100 steps): 5 points and 9 lines. Auto gives 6 points and 9 lines; the bounds: at least 3
+  // points and 7 lines (within 2 of the configured run) and at most 10 points (twice the
+  // configured run's: more would be a flood of false points from a window too long).
+  if (!std::filesystem::exists(kRealLog)) GTEST_SKIP() << "no real log at " << kRealLog;
+  const auto dir = freshFolder("import_auto");
+  ASSERT_EQ(runSonarslam("import-text --ranges " + kRealLog + "/measurement.txt --poses " + kRealLog +
+                         "/poses.txt --format " + sourcePath("config/udacity_robond_8sonar.ini") +
+                         " --out " + dir + "/u.rawlog")
+                .exitCode,
+            0);
+  const auto run = runSonarslam("run " + dir + "/u.rawlog --out " + dir + "/run");
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  std::ifstream in(dir + "/run/metrics.json");
+  const auto metrics = nlohmann::json::parse(in);
+  const int points = metrics["landmarks"]["points"].get<int>();
+  const int lines = metrics["landmarks"]["lines"].get<int>();
+  EXPECT_GE(points, 3) << run.output;
+  EXPECT_LE(points, 10) << run.output;
+  EXPECT_GE(lines, 7) << run.output;
 }

@@ -81,3 +81,47 @@ TEST(CliRun, TruncatedLogFailsClearlyUnlessAllowed)
   EXPECT_GT(metrics["steps"].get<int>(), 300);
   EXPECT_LT(metrics["steps"].get<int>(), 565);
 }
+
+namespace
+{
+nlohmann::json readJson(const std::string& path)
+{
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+}  // namespace
+
+TEST(CliRun, SparseRepeatingRingMakesLandmarksWithoutAConfig)
+{
+  // pioneer_corridor: a Pioneer's 16 sonars pinged one after another, each value fresh in about
+  // one publish in six, and no --config. With the fixed 16-ring values (10 window slots, 3
+  // confirmations, 30 steps of age) this run made no point landmark (0 points, 5 lines); the
+  // auto settings widen the window to about 10 fresh arcs per sonar (26 slots: a sonar's value is
+  // new in about one publish in six, a slot spans about three) and ask 2 sightings within 30 full-ring looks:
+  // 12 points and 8 lines. The bound, at least 5 points, is half of that and far above zero.
+  const auto out = freshFolder("run") + "/corridor_auto";
+  const auto result = runSonarslam("run " + sourcePath("datasets/pioneer_corridor.rawlog") +
+                                   " --out " + out);
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  const auto metrics = readJson(out + "/metrics.json");
+  EXPECT_GE(metrics["landmarks"]["points"].get<int>(), 5) << metrics["landmarks"];
+  EXPECT_GE(metrics["landmarks"]["lines"].get<int>(), 6) << metrics["landmarks"];
+  // What auto became is in metrics.json and in what the run prints.
+  const auto& resolved = metrics["resolved"];
+  EXPECT_GT(resolved["tbf"]["window_size"].get<int>(), 20) << resolved;
+  EXPECT_EQ(resolved["slam"]["confirmations"].get<int>(), 2) << resolved;
+  EXPECT_NE(result.output.find("[tbf] window_size = auto: "), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("[slam] confirmations = auto: 2"), std::string::npos) << result.output;
+}
+
+TEST(CliRun, RingThatFiresAtOnceResolvesAutoToThePapersValues)
+{
+  // poles: 16 sonars firing at once, every echo new: auto is 10 slots, 3 confirmations, 30 steps.
+  const auto out = freshFolder("run") + "/poles_auto";
+  const auto result = runSonarslam("detect --rawlog " + sourcePath("datasets/poles.rawlog") +
+                                   " --out " + out);
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  const auto detection = readJson(out + "/detection.json");
+  EXPECT_EQ(detection["resolved"]["tbf"]["window_size"].get<int>(), 10) << detection["resolved"];
+  EXPECT_EQ(detection["resolved"]["tbf"]["window_size_max"].get<int>(), 10) << detection["resolved"];
+}

@@ -4,7 +4,7 @@ sonarslam_add_test(detect_tests
   SOURCES
     arc_intersection_test.cpp arc_window_test.cpp triplet_classifier_test.cpp
     tbf_point_detector_test.cpp line_detector_test.cpp detector_options_test.cpp
-    observation_processors_test.cpp motion_line_detector_test.cpp
+    observation_processors_test.cpp motion_line_detector_test.cpp ring_aware_test.cpp
   LINK sonarslam::detect mrpt::config mrpt::obs mrpt::poses)
 
 add_executable(bench_detectors bench_detectors.cpp)

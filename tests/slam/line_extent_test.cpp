@@ -2,6 +2,9 @@
 
 #include "slam/line_extent.h"
 #include "slam/tentative_landmarks.h"
+#include <sonarslam/slam/slam_options.h>
+
+#include <cmath>
 
 #include <gtest/gtest.h>
 
@@ -86,4 +89,56 @@ TEST(SlamTentative, AMotionLineCountsAsTheSightingsOfItsReadings)
   EXPECT_FALSE(triplets.observe(results::LandmarkType::Line, wall, piece, 0));
   EXPECT_FALSE(triplets.observe(results::LandmarkType::Line, wall, piece, 1));
   EXPECT_TRUE(triplets.observe(results::LandmarkType::Line, wall, piece, 2));
+}
+
+TEST(SlamTentativeLandmarks, AutoConfirmationsRule)
+{
+  // max(2, round(3 q)): three sightings on a ring whose every echo is new at every step, two
+  // once fewer than 5/6 of them are (the Udacity log 0.46, the Pioneer 0.2-0.3), never one.
+  EXPECT_EQ(autoConfirmations(1.0), 3);
+  EXPECT_EQ(autoConfirmations(0.9), 3);
+  EXPECT_EQ(autoConfirmations(0.8), 2);
+  EXPECT_EQ(autoConfirmations(0.46), 2);
+  EXPECT_EQ(autoConfirmations(0.0), 2);
+}
+
+TEST(SlamTentativeLandmarks, AutoAgeCountsFullRingLooks)
+{
+  // tentative_max_age_steps = auto: 30 looks. A ring that fires at once adds one look per step,
+  // so a candidate seen at step 0 lives through step 30 and goes at step 31, as the 30 steps of
+  // the explicit setting; a ring a third of whose echoes are new per step adds 1/3 per step:
+  // it waits 90 steps and goes at step 91.
+  for (const double share : {1.0, 1.0 / 3.0})
+  {
+    TentativeGates gates;
+    gates.ageInLooks = true;
+    gates.maxAgeSteps = kAutoTentativeMaxAgeLooks;
+    TentativeLandmarks list(gates);
+    list.advance(share);  // step 0
+    ASSERT_FALSE(list.observe(results::LandmarkType::Point, {1.0, 1.0}, Segment{}, 0));
+    const int lastKept = int(std::lround(kAutoTentativeMaxAgeLooks / share));
+    for (int step = 1; step <= lastKept; ++step)
+    {
+      list.advance(share);
+      list.expire(std::size_t(step));
+    }
+    EXPECT_EQ(list.candidates().size(), 1u) << "share " << share;
+    list.advance(share);
+    list.expire(std::size_t(lastKept + 1));
+    EXPECT_TRUE(list.candidates().empty()) << "share " << share;
+  }
+}
+
+TEST(SlamTentativeLandmarks, AutoConfirmationsFollowTheRunsFreshShare)
+{
+  // confirmations = auto: 3 while every echo is new, 2 once the mean share falls below 5/6.
+  TentativeGates gates;
+  gates.confirmationsAuto = true;
+  TentativeLandmarks list(gates);
+  list.advance(1.0);
+  EXPECT_EQ(list.gates().confirmations, 3);
+  list.advance(0.2);  // mean 0.6
+  EXPECT_EQ(list.gates().confirmations, 2);
+  ASSERT_FALSE(list.observe(results::LandmarkType::Point, {1.0, 1.0}, Segment{}, 1));
+  EXPECT_TRUE(list.observe(results::LandmarkType::Point, {1.0, 1.0}, Segment{}, 2).has_value());
 }

@@ -46,6 +46,9 @@ class OptionReader
   std::optional<double> degreesOrAuto(const std::string& key, std::optional<double> defaultRad,
                                       double minDeg, double maxDeg);
   int integer(const std::string& key, int defaultValue, int min, int max);
+  /// A whole number within [min, max], or the word `auto` (returned as no value).
+  std::optional<int> integerOrAuto(const std::string& key, std::optional<int> defaultValue,
+                                   int min, int max);
   bool flag(const std::string& key, bool defaultValue);
   /// A word from `choices`.
   std::string choice(const std::string& key, const std::string& defaultValue,
@@ -74,5 +77,8 @@ class OptionReader
 
 /// How an angle read by OptionReader::degreesOrAuto is written back: degrees, or `auto`.
 std::string degreesOrAutoText(std::optional<double> radians);
+
+/// How a whole number read by OptionReader::integerOrAuto is written back: it, or `auto`.
+std::string integerOrAutoText(std::optional<int> value);
 
 }  // namespace sonarslam

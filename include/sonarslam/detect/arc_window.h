@@ -93,6 +93,8 @@ class SlidingArcWindow
   std::size_t size() const;  ///< Arcs stored, all transducers together.
   std::size_t slots() const { return slots_.size(); }
   std::size_t capacity() const { return capacity_; }
+  /// Changes the number of slots kept (>= 1); the oldest slots beyond it leave now.
+  void setCapacity(std::size_t capacity);
   void clear();
 
  private:

@@ -36,6 +36,10 @@ struct DetectorOptions
   void saveTo(mrpt::config::CConfigFileBase& config) const;
 };
 
+/// Of the sensors whose published value is an echo (fresh or a repeat), the share whose value
+/// is a new ping; 1 when no sensor echoes (StepFeatures::freshEchoShare).
+double freshEchoShare(const StepReadings& readings);
+
 /// Turns each step into fresh, timed readings (ReadingTimeline) and runs the TBF point
 /// detector and the line detector on them.
 class FeatureDetector

@@ -50,6 +50,12 @@ struct StepFeatures
   std::vector<LineFeature> lines;
   std::size_t freshReadings = 0;     ///< New pings in this step's ring (echo or not).
   std::size_t repeatedReadings = 0;  ///< Values the driver repeated from earlier pings.
+  /// Of the sensors whose published value is an echo, the share that echoed anew in this
+  /// step (1 on a ring that fires at once and always echoes anew; 1 when none echoes): how
+  /// much of a full ring's look the step is (the [slam] tentative list's auto age counts it).
+  double freshEchoShare = 1.0;
+  /// Slots of the TBF window in effect after this step (window_size, or what auto made it).
+  std::size_t windowSlots = 0;
 };
 
 }  // namespace sonarslam::detect

@@ -26,7 +26,14 @@ struct TbfOptions : public mrpt::config::CLoadableOptions
   /// arc_aperture_deg: full angular extent of an arc; auto (the default) takes the aperture
   /// the observation carries (CObservationRange::sensorConeApperture).
   std::optional<double> arcAperture;
-  int windowSize = 10;                  ///< window_size: scans kept in the sliding window.
+  /// window_size: slots kept in the sliding window (a slot starts every d'_t of travel and
+  /// holds at most one arc per transducer); auto (the default): windowSlotsFor(
+  /// windowReadings, the share of slots that bring a transducer a fresh echo, measured as the
+  /// run goes), so that each transducer keeps about window_readings fresh arcs.
+  std::optional<int> windowSize;
+  /// window_readings: fresh arcs per transducer the auto window keeps; 10 is the paper's
+  /// window, 10 scans of a ring whose every sonar echoes anew at every scan.
+  int windowReadings = 10;
   /// window_update = robot (eq. 3, improvement 2) | sensor (eq. 2, original TBF).
   WindowUpdateRule windowUpdate = WindowUpdateRule::RobotDisplacement;
   double minDisplacement = 0.05;        ///< min_displacement_m: d'_t (robot) or d_t (sensor).
@@ -48,6 +55,13 @@ struct TbfOptions : public mrpt::config::CLoadableOptions
   void saveToConfigFile(mrpt::config::CConfigFileBase& config,
                         const std::string& section) const override;
 };
+
+/// The auto window (window_size = auto): slots enough that each transducer keeps `readings`
+/// fresh arcs when a fraction `freshShare` of the slots brings it a fresh echo:
+/// readings / freshShare rounded to the nearest whole number, at most 1000 (the largest window_size). A ring that fires at
+/// once and always echoes anew (freshShare 1) gets `readings` slots, the paper's window;
+/// freshShare outside (0, 1] counts as 1 (nothing measured yet).
+int windowSlotsFor(int readings, double freshShare);
 
 /// Improvement 3 (paper section II-C): readings of adjacent-sonar triplets with similar ranges
 /// are left out of the intersections; optionally also those of parallel neighbour pairs (see

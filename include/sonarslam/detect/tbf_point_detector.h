@@ -45,11 +45,18 @@ class TbfPointDetector
   void reset();
 
   const SlidingArcWindow& window() const { return window_; }
+  /// The share of (slot, transducer) pairs, among transducers whose published value was an
+  /// echo during the slot, in which the transducer echoed anew: what window_size = auto
+  /// divides window_readings by (1 until a slot has been seen).
+  double freshSlotShare() const;
   const TbfOptions& options() const { return tbf_; }
   const WallRejectionOptions& wallRejection() const { return wallRejection_; }
 
  private:
   std::vector<bool> wallReadings(const SonarScan& scan) const;
+  /// Adds the step's fresh echoes to the tally of the slot it went to (`appended`: a new
+  /// slot began) and, with window_size = auto, resizes the window to what the tally says.
+  void tallyFreshEchoes(const StepReadings& readings, bool appended);
   std::optional<PointFeature> featureFromReading(const WindowArc& current);
 
   TbfOptions tbf_;
@@ -59,6 +66,10 @@ class TbfPointDetector
   // featureFromReading's crossings and their window arcs, kept to spare allocations.
   std::vector<Point2> points_;
   std::vector<const SonarArc*> partners_;
+  // The auto window's tally: by ring index, whether the newest slot brought the transducer a
+  // fresh echo / holds an echo value of it; and the counts of the closed slots.
+  std::vector<bool> slotFresh_, slotEchoing_;
+  std::size_t freshPairs_ = 0, echoingPairs_ = 0;
 };
 
 /// Expresses a world-frame (odometry-frame) position and covariance in the robot frame of

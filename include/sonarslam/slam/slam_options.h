@@ -4,6 +4,7 @@
 
 #include <mrpt/config/CLoadableOptions.h>
 
+#include <optional>
 #include <string>
 
 namespace sonarslam::slam
@@ -23,6 +24,19 @@ enum class JacobianPoint
 
 /// The INI word of `point`: "current" or "first_estimates".
 const char* toString(JacobianPoint point);
+
+/// Full-ring looks a candidate waits with tentative_max_age_steps = auto: the 30 steps of the
+/// default on a ring that fires at once and always echoes anew.
+constexpr int kAutoTentativeMaxAgeLooks = 30;
+
+/// confirmations = auto: max(2, round(3 q)) for a run whose steps bring, on average, a share q
+/// of fresh echoes (detect::StepFeatures::freshEchoShare). A ring that fires at once (q = 1)
+/// sees a real landmark again at the next step, so three sightings cost three steps (the
+/// paper's list); on a ring whose values are mostly repeats of older pings (q < 5/6: the
+/// Pioneer's 0.3, the Udacity log's 0.47) a sighting joins readings taken over 1/q steps of
+/// motion (a motion line: >= 4 readings over >= 0.6 m), and two such sightings are the
+/// evidence; never 1, so one outlier never enters the map.
+int autoConfirmations(double meanFreshEchoShare);
 
 /// Every threshold of the EKF-SLAM front end. Defaults equal the `[slam]` block of
 /// config/default.ini.
@@ -75,10 +89,15 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   double lineExtentGapM = 0.5;
 
   /// confirmations: observations (the first included) a tentative landmark needs before it
-  /// enters the map.
-  int confirmations = 3;
-  /// tentative_max_age_steps: a tentative landmark not seen again for this many steps is dropped.
-  int tentativeMaxAgeSteps = 30;
+  /// enters the map; auto (the default): autoConfirmations() of the run's mean fresh-echo
+  /// share (3 on a ring that fires at once and always echoes anew, 2 on a sparse or
+  /// repeating ring).
+  std::optional<int> confirmations;
+  /// tentative_max_age_steps: a tentative landmark not seen again for this many steps is
+  /// dropped; auto (the default): for 30 full-ring looks, each step counting as its share of
+  /// fresh echoes (detect::StepFeatures::freshEchoShare): 30 steps on a ring that fires at
+  /// once, about 90 on one whose values are a third fresh.
+  std::optional<int> tentativeMaxAgeSteps;
   /// tentative_point_gate_m: a point observation confirms a tentative point this close to it.
   double tentativePointGateM = 0.15;
   /// tentative_line_rho_gate_m / tentative_line_alpha_gate_deg: gates for confirming a tentative line.
