@@ -22,6 +22,11 @@ const char* fitName(LineFitMethod fit)
   return "tangent";
 }
 
+const char* extentName(LineExtent extent)
+{
+  return extent == LineExtent::BeamEdges ? "beam_edges" : "feet";
+}
+
 LineFitMethod fitNamed(const std::string& name)
 {
   if (name == "centerline") return LineFitMethod::Centerline;
@@ -46,6 +51,10 @@ void LineDetectorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase
   OptionReader in(config, section);
   enabled = in.flag("enabled", enabled);
   fit = fitNamed(in.choice("fit", fitName(fit), {"centerline", "tangent", "hybrid"}));
+  extent = in.choice("extent", extentName(extent), {"feet", "beam_edges"}) == "beam_edges"
+               ? LineExtent::BeamEdges
+               : LineExtent::Feet;
+  extentMargin = in.real("extent_margin_m", extentMargin, 0.0, 10.0);
   beamAperture = in.degreesOrAuto("beam_aperture_deg", beamAperture, 1.0, 90.0);
   similarity.absolute = in.real("range_tolerance_m", similarity.absolute, 0.0, 10.0);
   similarity.fraction = in.real("range_tolerance_fraction", similarity.fraction, 0.0, 1.0);
@@ -64,6 +73,8 @@ void LineDetectorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config
 {
   config.write(section, "enabled", enabled);
   config.write(section, "fit", std::string(fitName(fit)));
+  config.write(section, "extent", std::string(extentName(extent)));
+  config.write(section, "extent_margin_m", extentMargin);
   config.write(section, "beam_aperture_deg", degreesOrAutoText(beamAperture));
   config.write(section, "range_tolerance_m", similarity.absolute);
   config.write(section, "range_tolerance_fraction", similarity.fraction);
@@ -130,19 +141,42 @@ std::optional<LineFeature> LineDetector::fitTriplet(const SonarRing& ring,
   }
   if (!fitted || !residualsAcceptable(*fitted, options_, residualQuantiles_)) return std::nullopt;
   if (std::abs(angleDifference(fitted->alpha, middle.phi)) > *tolerance) return std::nullopt;
-  const Point2 middleCentre{middle.x, middle.y};
-  const double halfAperture = 0.5 * options_.beamAperture.value_or(ring.aperture());
-  const auto endA = rayMeetsLine(middleCentre, middle.phi - halfAperture, fitted->rho,
-                                 fitted->alpha);
-  const auto endB = rayMeetsLine(middleCentre, middle.phi + halfAperture, fitted->rho,
-                                 fitted->alpha);
-  if (!endA || !endB) return std::nullopt;
+  Point2 endA, endB;
+  if (options_.extent == LineExtent::Feet)
+  {
+    // The foot of each transducer's perpendicular on the line: where the perpendicular-echo
+    // model places the reflection it heard. Ordered along the line direction (-sin, cos).
+    const double c = std::cos(fitted->alpha), s = std::sin(fitted->alpha);
+    double low = 0, high = 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      const double along = -transducers[k].x * s + transducers[k].y * c;
+      low = k == 0 ? along : std::min(low, along);
+      high = k == 0 ? along : std::max(high, along);
+    }
+    low -= options_.extentMargin;
+    high += options_.extentMargin;
+    endA = {fitted->rho * c - low * s, fitted->rho * s + low * c};
+    endB = {fitted->rho * c - high * s, fitted->rho * s + high * c};
+  }
+  else
+  {
+    const Point2 middleCentre{middle.x, middle.y};
+    const double halfAperture = 0.5 * options_.beamAperture.value_or(ring.aperture());
+    const auto edgeA =
+        rayMeetsLine(middleCentre, middle.phi - halfAperture, fitted->rho, fitted->alpha);
+    const auto edgeB =
+        rayMeetsLine(middleCentre, middle.phi + halfAperture, fitted->rho, fitted->alpha);
+    if (!edgeA || !edgeB) return std::nullopt;
+    endA = *edgeA;
+    endB = *edgeB;
+  }
   LineFeature line;
   line.rho = fitted->rho;
   line.alpha = fitted->alpha;
   line.covariance = fitted->covariance;
-  line.endpointA = *endA;
-  line.endpointB = *endB;
+  line.endpointA = endA;
+  line.endpointB = endB;
   line.clockwiseSensor = triplet.sensors.clockwise;
   line.middleSensor = triplet.sensors.middle;
   line.counterClockwiseSensor = triplet.sensors.counterClockwise;

@@ -130,4 +130,68 @@ WallCoverage wallCoverage(const std::vector<TrueFace>& faces, const std::vector<
   return out;
 }
 
+LineExtentAgreement lineExtentAgreement(const std::vector<TrueFace>& faces,
+                                        const std::vector<MapLine>& mapLines,
+                                        const LineExtentOptions& options)
+{
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!positive(options.angleGateDeg) || options.angleGateDeg >= 90 ||
+      !positive(options.offsetGate) || !positive(options.minFaceOverlap) ||
+      !positive(options.sampleStep))
+    throw std::invalid_argument(
+        "lineExtentAgreement: gates and steps must be positive and finite, the angle below 90 "
+        "degrees");
+  const double angleGate = degToRad(options.angleGateDeg);
+  std::vector<FaceFrame> frames;
+  for (const TrueFace& f : faces) frames.emplace_back(f);
+  // Per face, how many map lines overlap it by at least minFaceOverlap.
+  std::vector<std::size_t> linesOnFace(faces.size(), 0);
+  LineExtentAgreement out;
+  for (const MapLine& line : mapLines)
+  {
+    ++out.lines;
+    const double dx = line.extentTo.x - line.extentFrom.x, dy = line.extentTo.y - line.extentFrom.y;
+    const double length = std::hypot(dx, dy);
+    out.extentLength += length;
+    const auto samples = std::size_t(std::ceil(length / options.sampleStep));
+    std::vector<bool> gated(faces.size(), false);
+    for (std::size_t i = 0; i < faces.size(); ++i)
+    {
+      if (!(frames[i].length > 0)) continue;
+      const double dAngle =
+          std::abs(angleDifference(line.alpha, std::atan2(frames[i].ny, frames[i].nx)));
+      gated[i] = std::min(dAngle, kPi - dAngle) <= angleGate;
+    }
+    // Per face, the interval along it that this line's on-face samples cover.
+    std::vector<double> low(faces.size(), 1e300), high(faces.size(), -1e300);
+    std::size_t off = 0;
+    for (std::size_t k = 0; k < samples; ++k)
+    {
+      const double t = (double(k) + 0.5) / double(samples);
+      const double x = line.extentFrom.x + t * dx, y = line.extentFrom.y + t * dy;
+      bool on = false;
+      for (std::size_t i = 0; i < faces.size(); ++i)
+      {
+        if (!gated[i]) continue;
+        const double s = frames[i].along(x, y);
+        if (s < 0 || s > frames[i].length || std::abs(frames[i].normal(x, y)) > options.offsetGate)
+          continue;
+        on = true;
+        low[i] = std::min(low[i], s);
+        high[i] = std::max(high[i], s);
+      }
+      if (!on) ++off;
+    }
+    if (samples > 0) out.offFaces += length * double(off) / double(samples);
+    for (std::size_t i = 0; i < faces.size(); ++i)
+      if (high[i] - low[i] >= options.minFaceOverlap) ++linesOnFace[i];
+  }
+  for (const std::size_t n : linesOnFace)
+  {
+    if (n >= 1) ++out.facesMapped;
+    if (n >= 2) ++out.facesMappedSeveralTimes;
+  }
+  return out;
+}
+
 }  // namespace sonarslam::eval

@@ -50,8 +50,8 @@ std::vector<Pose2> truthOf(const std::vector<Step>& steps)
 /// Issue 8's goal, measured: which wall stretches of at least 3 m the robot drove along are
 /// line landmarks (eval/wall_coverage.h has the definitions), with the map's lines moved into the
 /// true world frame by `toWorld`.
-eval::WallCoverage wallCoverage(const std::vector<eval::TrueFace>& faces, const std::vector<Pose2>& truth,
-                                const Pose2& toWorld, const std::vector<results::Landmark>& map)
+/// The map's line landmarks moved into the true world frame by `toWorld`.
+std::vector<eval::MapLine> mapLinesInWorld(const Pose2& toWorld, const std::vector<results::Landmark>& map)
 {
   const double c = std::cos(toWorld.phi), s = std::sin(toWorld.phi);
   const auto point = [&](const Point2& p) {
@@ -71,7 +71,13 @@ eval::WallCoverage wallCoverage(const std::vector<eval::TrueFace>& faces, const 
     line.id = l.id;
     lines.push_back(line);
   }
-  return eval::wallCoverage(faces, truth, lines);
+  return lines;
+}
+
+eval::WallCoverage wallCoverage(const std::vector<eval::TrueFace>& faces, const std::vector<Pose2>& truth,
+                                const Pose2& toWorld, const std::vector<results::Landmark>& map)
+{
+  return eval::wallCoverage(faces, truth, mapLinesInWorld(toWorld, map));
 }
 
 /// The wall coverage in two frames. `mapped` anchors the first odometry pose (where the filter
@@ -93,8 +99,10 @@ nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& trut
       if (!st.mapped) out.push_back({cm(st.from.x), cm(st.from.y), cm(st.to.x), cm(st.to.y)});
     return out;
   };
-  const eval::WallCoverage anchored =
-      wallCoverage(faces, truth, compose(truth.front(), between(odometryStart, Pose2(0, 0, 0))), map);
+  const Pose2 anchor = compose(truth.front(), between(odometryStart, Pose2(0, 0, 0)));
+  const eval::WallCoverage anchored = wallCoverage(faces, truth, anchor, map);
+  // How far the line landmarks' seen extents reach past the true faces (issue 12 item 6).
+  const eval::LineExtentAgreement extents = eval::lineExtentAgreement(faces, mapLinesInWorld(anchor, map));
   const eval::WallCoverage aligned = wallCoverage(faces, truth, eval::alignPositions(ekf, truth), map);
   return {{"stretches", anchored.stretches.size()},
           {"mapped", anchored.mapped},
@@ -106,7 +114,13 @@ nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& trut
            {{"mapped", aligned.mapped},
             {"mapped_fraction", aligned.mappedFraction},
             {"mapped_length_m", cm(aligned.mappedLength)},
-            {"unmapped", unmapped(aligned)}}}};
+            {"unmapped", unmapped(aligned)}}},
+          {"line_extents",
+           {{"lines", extents.lines},
+            {"extent_m", cm(extents.extentLength)},
+            {"off_faces_m", cm(extents.offFaces)},
+            {"faces_mapped", extents.facesMapped},
+            {"faces_mapped_several_times", extents.facesMappedSeveralTimes}}}};
 }
 
 void saveOptions(const SlamStageOptions& options, mrpt::config::CConfigFileBase& target, bool withBaseline)

@@ -118,6 +118,7 @@ TEST(DetectLineDetector, BothFitsOnTheHandBuiltWallWithEndpointsOnTheMiddleBeamE
   const auto ring = synthetic::uniformRing();
   const SonarScan scan = synthetic::wallEchoScan(ring, Pose2(0, 0, 0), 2.0, 0.0);
   LineDetectorOptions options;
+  options.extent = LineExtent::BeamEdges;
   options.rangeStdFraction = 0;  // equal weights: the centreline result is the mean above
   // Tangent: exact. Centreline: the biased mean. Hybrid: the centreline's direction (exact
   // here by symmetry) with the tangent offset, so exact too.
@@ -142,6 +143,64 @@ TEST(DetectLineDetector, BothFitsOnTheHandBuiltWallWithEndpointsOnTheMiddleBeamE
     EXPECT_NEAR(line.covariance(0, 1), line.covariance(1, 0), 1e-15);
     EXPECT_GT(line.covariance.determinant(), 0.0);
   }
+}
+
+TEST(DetectLineDetector, EndpointsAreTheTransducersFeetWidenedByTheMargin)
+{
+  // The 0.2 m ring's sonars at -22.5, 0 and 22.5 degrees face the wall x = 2: each hears it
+  // at its perpendicular foot (2, y_k) with y_k = 0.2 sin(heading_k), so the readings say the
+  // wall exists at y = -0.0765, 0 and 0.0765 and nothing about it beyond. The segment is the
+  // outer feet moved extent_margin_m outwards: y = -+(0.2 sin 22.5 deg + margin), on x = rho
+  // (for the centreline fit too, whose rho is short of the wall: the feet on its own line).
+  const auto ring = synthetic::uniformRing();
+  const SonarScan scan = synthetic::wallEchoScan(ring, Pose2(0, 0, 0), 2.0, 0.0);
+  const double outerFoot = 0.2 * std::sin(degToRad(22.5));
+  for (const double margin : {0.0, 0.05})
+    for (auto fit : {LineFitMethod::Tangent, LineFitMethod::Centerline})
+    {
+      LineDetectorOptions options;
+      options.fit = fit;
+      options.extentMargin = margin;
+      const auto lines = LineDetector(options).detect(scan);
+      ASSERT_EQ(lines.size(), 1u);
+      const LineFeature& line = lines[0];
+      EXPECT_NEAR(line.endpointA.x, line.rho, 1e-9);
+      EXPECT_NEAR(line.endpointB.x, line.rho, 1e-9);
+      EXPECT_NEAR(std::min(line.endpointA.y, line.endpointB.y), -(outerFoot + margin), 1e-9);
+      EXPECT_NEAR(std::max(line.endpointA.y, line.endpointB.y), outerFoot + margin, 1e-9);
+    }
+}
+
+TEST(DetectLineDetector, FeetOfAnObliqueWallFromAnyRobotPose)
+{
+  // The wall x cos(a) + y sin(a) = 2.5 with a = 2 degrees (inside the 5-degree normal
+  // tolerance of a 16-ring and the 25-degree lobe of the side sonars), seen by a robot at
+  // (0.3, -0.4, 0): the transducers of sonars 15, 0 and 1 sit at c_k = 0.2 (cos h_k, sin h_k)
+  // in the robot frame; in that frame the wall is rho' = 2.5 - (0.3 cos a - 0.4 sin a) and
+  // each foot is c_k + (rho' - n.c_k) n. The ends are the feet of sonars 15 and 1 along the
+  // direction (-sin a, cos a), margin 0.
+  const auto ring = synthetic::uniformRing();
+  const double a = degToRad(2.0);
+  const Pose2 robot(0.3, -0.4, 0.0);
+  const SonarScan scan = synthetic::wallEchoScan(ring, robot, 2.5, a);
+  LineDetectorOptions options;
+  options.extentMargin = 0.0;
+  const auto lines = LineDetector(options).detect(scan);
+  ASSERT_EQ(lines.size(), 1u);
+  const double rho = 2.5 - (0.3 * std::cos(a) - 0.4 * std::sin(a));
+  const Eigen::Vector2d n(std::cos(a), std::sin(a));
+  auto foot = [&](double heading) {
+    const Eigen::Vector2d c = 0.2 * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+    return Eigen::Vector2d(c + (rho - n.dot(c)) * n);
+  };
+  const Eigen::Vector2d low = foot(-degToRad(22.5)), high = foot(degToRad(22.5));
+  const LineFeature& line = lines[0];
+  EXPECT_NEAR(line.rho, rho, 1e-9);
+  EXPECT_NEAR(line.alpha, a, 1e-9);
+  EXPECT_NEAR(line.endpointA.x, low.x(), 1e-9);
+  EXPECT_NEAR(line.endpointA.y, low.y(), 1e-9);
+  EXPECT_NEAR(line.endpointB.x, high.x(), 1e-9);
+  EXPECT_NEAR(line.endpointB.y, high.y(), 1e-9);
 }
 
 TEST(DetectLineDetector, NeedsTheMiddleReadingShortest)

@@ -213,3 +213,30 @@ TEST(WallCoverage, RejectsBadOptions)
   o.minOverlapFraction = 1.5;
   EXPECT_THROW(wallCoverage({kWall}, alongTheWall(), {}, o), std::invalid_argument);
 }
+
+TEST(EvalLineExtentAgreement, CountsTheExtentPastTheFaceAndFacesMappedTwice)
+{
+  // A desk face 1.6 m long, (2, 0) -> (3.6, 0), mapped by a line from x = 1.5 to 4.2: 2.7 m of
+  // extent, of which 0.5 + 0.6 = 1.1 m lie on no face. A second line 0.05 m off, from x = 3 to
+  // 3.5, also lies on it: the face is mapped twice. A third line at y = 1 (1 m from every
+  // face) is off every face over all of its 1 m. The sums: 2.7 + 0.5 + 1 = 4.2 m of extent,
+  // 1.1 + 0 + 1 = 2.1 m off faces, the whole measured to the 1 cm sampling.
+  const std::vector<TrueFace> faces{{Point2(2, 0), Point2(3.6, 0)}};
+  const std::vector<MapLine> lines{{0.0, kPi / 2, Point2(1.5, 0), Point2(4.2, 0), 1},
+                                   {0.05, kPi / 2, Point2(3, 0.05), Point2(3.5, 0.05), 2},
+                                   {1.0, kPi / 2, Point2(2, 1), Point2(3, 1), 3}};
+  const LineExtentAgreement a = lineExtentAgreement(faces, lines);
+  EXPECT_EQ(a.lines, 3u);
+  EXPECT_NEAR(a.extentLength, 4.2, 1e-9);
+  EXPECT_NEAR(a.offFaces, 2.1, 0.011);
+  EXPECT_EQ(a.facesMapped, 1u);
+  EXPECT_EQ(a.facesMappedSeveralTimes, 1u);
+  // A line across the face (normal 90 degrees off) is on no face though it crosses it.
+  const LineExtentAgreement across =
+      lineExtentAgreement(faces, {{2.5, 0.0, Point2(2.5, -0.5), Point2(2.5, 0.5), 4}});
+  EXPECT_NEAR(across.offFaces, 1.0, 1e-9);
+  EXPECT_EQ(across.facesMapped, 0u);
+  LineExtentOptions bad;
+  bad.offsetGate = 0;
+  EXPECT_THROW(lineExtentAgreement(faces, lines, bad), std::invalid_argument);
+}

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -374,6 +375,54 @@ TEST(SlamEkfFilter, AWallSeenAfterTheEstimateDriftedStartsNoSecondLine)
     for (const auto& l : filter.landmarks()) lines += l.type == results::LandmarkType::Line;
     EXPECT_EQ(lines, retraceGate > 0 ? 1u : 2u) << "retrace gate " << retraceGate;
   }
+}
+
+TEST(SlamEkfFilter, ALineExtentIsTheUnionOfItsSightingsAndRepeatsDoNotGrowIt)
+{
+  // The robot drives along the wall y = -1 from x = 0 to x = 1 (0.1 m steps, exact odometry),
+  // then stands at x = 1 for 30 steps; every step it sees the wall as a triplet line whose
+  // segment is its feet, x = -+0.1265 in the robot frame (LineDetector's extent: the 16-ring's
+  // outer feet 0.2 sin 22.5 deg = 0.0765 m plus the 0.05 m margin). The landmark's extent is
+  // the union of the sightings' segments, x from -0.1265 to 1.1265 (world), and the 30
+  // sightings from one place leave it as it was: an extent grows only where the wall was seen.
+  SlamOptions options;
+  options.usePoints = false;
+  EkfSlamFilter filter(options, OdometryNoiseModel{});
+  filter.start(Pose2(0, 0, 0));
+  const double half = 0.2 * std::sin(degToRad(22.5)) + 0.05;
+  auto sighting = [&](std::size_t step) {
+    detect::StepFeatures f;
+    f.step = step;
+    f.time = 0.1 * double(step);
+    detect::LineFeature wall;
+    wall.rho = 1.0;
+    wall.alpha = -kPi / 2;
+    wall.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+    wall.endpointA = {-half, -1.0};
+    wall.endpointB = {half, -1.0};
+    f.lines.push_back(wall);
+    return f;
+  };
+  auto extentX = [&]() {
+    std::vector<std::array<double, 2>> out;
+    for (const auto& l : filter.landmarks())
+      if (l.type == results::LandmarkType::Line && l.extent)
+        out.push_back({std::min((*l.extent)[0].x, (*l.extent)[1].x),
+                       std::max((*l.extent)[0].x, (*l.extent)[1].x)});
+    return out;
+  };
+  std::size_t step = 0;
+  for (; step <= 10; ++step)
+    filter.processStep(sighting(step), Eigen::Vector3d(step == 0 ? 0.0 : 0.1, 0, 0));
+  const auto driven = extentX();
+  ASSERT_EQ(driven.size(), 1u);
+  EXPECT_NEAR(driven[0][0], -half, 1e-6);
+  EXPECT_NEAR(driven[0][1], 1.0 + half, 1e-6);
+  for (; step <= 40; ++step) filter.processStep(sighting(step), Eigen::Vector3d::Zero());
+  const auto stood = extentX();
+  ASSERT_EQ(stood.size(), 1u);
+  EXPECT_NEAR(stood[0][0], driven[0][0], 1e-9);
+  EXPECT_NEAR(stood[0][1], driven[0][1], 1e-9);
 }
 
 // The map frame is fixed by the start pose only: no sighting of landmarks from the robot can

@@ -28,14 +28,35 @@ enum class LineFitMethod
   Hybrid
 };
 
+/// Where a triplet line's endpoints go (`[line_detector] extent`).
+enum class LineExtent
+{
+  /// The feet of the perpendiculars from the three transducers onto the fitted line (the
+  /// points whose echoes the perpendicular-echo model says were heard), the outermost two,
+  /// each moved outwards by extent_margin_m. What the readings constrain: a specular wall
+  /// answers from the foot only, so nothing was heard of the wall beyond the feet.
+  Feet,
+  /// Where the middle beam's edges (+-beam_aperture_deg / 2) meet the line (the paper's
+  /// segment): 2 r tan(aperture / 2) long, 0.4 r on a 16-ring, whether or not the wall is.
+  BeamEdges
+};
+
 /// Options of the line detector, INI section [line_detector]; defaults equal
 /// config/default.ini.
 struct LineDetectorOptions : public mrpt::config::CLoadableOptions
 {
   bool enabled = true;                          ///< enabled
   LineFitMethod fit = LineFitMethod::Tangent;   ///< fit = centerline | tangent | hybrid
-  /// beam_aperture_deg: sets the endpoints; auto (the default) takes the aperture the
-  /// observation carries (CObservationRange::sensorConeApperture, the ring's aperture).
+  /// extent = feet | beam_edges: the segment a triplet line reports (see LineExtent).
+  LineExtent extent = LineExtent::Feet;
+  /// extent_margin_m: with extent = feet, each end is moved this far outwards along the line.
+  /// A reflector smaller than its echo's first Fresnel zone (radius sqrt(lambda d / 2), 5-8 cm
+  /// for a 50 kHz Polaroid at 1-2 m) returns a weak echo, so the wall reaches about that far
+  /// past each foot; the simulator's walls end exactly at the foot, where the margin is the
+  /// error allowed.
+  double extentMargin = 0.05;
+  /// beam_aperture_deg: sets the endpoints with extent = beam_edges; auto (the default) takes
+  /// the aperture the observation carries (CObservationRange::sensorConeApperture).
   std::optional<double> beamAperture;
   RangeSimilarity similarity{0.10, 0.05};       ///< range_tolerance_m, range_tolerance_fraction
   /// wall_lobe_deg: how far off its axis a transducer still hears a specular wall (the
@@ -69,7 +90,8 @@ struct LineDetectorOptions : public mrpt::config::CLoadableOptions
 
 /// Finds walls in one ring scan: every adjacent triplet (by heading) with similar ranges and
 /// its middle reading shortest gives a line, fitted by the centreline or the tangent model,
-/// with endpoints where the middle beam's edges (+-aperture/2) meet it.
+/// with endpoints at the transducers' perpendicular feet on it (or at the middle beam's edges,
+/// see LineExtent).
 class LineDetector
 {
  public:

@@ -94,4 +94,34 @@ struct WallCoverage
 WallCoverage wallCoverage(const std::vector<TrueFace>& faces, const std::vector<Pose2>& truePath,
                           const std::vector<MapLine>& mapLines, const WallCoverageOptions& options = {});
 
+/// How far the map lines' seen extents agree with the true faces (issue 12 item 6: an extent
+/// should reach only as far as the wall was observed). A point of a map line's extent is *on a
+/// face* when some true face runs within `angleGateDeg` of the line (modulo the normal's sign),
+/// the point projects onto the face between its ends and lies within `offsetGate` of the
+/// face's line. Every map line
+/// counts, with its extent in the true world frame.
+struct LineExtentAgreement
+{
+  std::size_t lines = 0;
+  double extentLength = 0;  ///< m: the map lines' extents, summed
+  double offFaces = 0;      ///< m: the parts of those extents on no true face, summed
+  /// The faces a map line's on-face part overlaps by at least `minFaceOverlap` metres, and of
+  /// those the ones two or more map lines overlap (a wall mapped in pieces, or twice).
+  std::size_t facesMapped = 0, facesMappedSeveralTimes = 0;
+};
+
+struct LineExtentOptions
+{
+  double angleGateDeg = 5.0;     ///< map line direction against the face's, modulo sign
+  double offsetGate = 0.15;      ///< m: a point of the extent from the face's line
+  double minFaceOverlap = 0.10;  ///< m: along the face, for facesMapped
+  double sampleStep = 0.01;      ///< m: the extents are measured on points this far apart
+};
+
+/// The agreement of `mapLines`' extents with `faces` (see LineExtentAgreement). Throws
+/// std::invalid_argument for non-positive or non-finite options.
+LineExtentAgreement lineExtentAgreement(const std::vector<TrueFace>& faces,
+                                        const std::vector<MapLine>& mapLines,
+                                        const LineExtentOptions& options = {});
+
 }  // namespace sonarslam::eval
