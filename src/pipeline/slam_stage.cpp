@@ -103,7 +103,10 @@ nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& trut
   const eval::WallCoverage anchored = wallCoverage(faces, truth, anchor, map);
   // How far the line landmarks' seen extents reach past the true faces (issue 12 item 6).
   const eval::LineExtentAgreement extents = eval::lineExtentAgreement(faces, mapLinesInWorld(anchor, map));
-  const eval::WallCoverage aligned = wallCoverage(faces, truth, eval::alignPositions(ekf, truth), map);
+  const Pose2 alignment = eval::alignPositions(ekf, truth);
+  const eval::WallCoverage aligned = wallCoverage(faces, truth, alignment, map);
+  const eval::LineExtentAgreement alignedExtents =
+      eval::lineExtentAgreement(faces, mapLinesInWorld(alignment, map));
   return {{"stretches", anchored.stretches.size()},
           {"mapped", anchored.mapped},
           {"mapped_fraction", anchored.mappedFraction},
@@ -120,7 +123,11 @@ nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& trut
             {"extent_m", cm(extents.extentLength)},
             {"off_faces_m", cm(extents.offFaces)},
             {"faces_mapped", extents.facesMapped},
-            {"faces_mapped_several_times", extents.facesMappedSeveralTimes}}}};
+            {"faces_mapped_several_times", extents.facesMappedSeveralTimes},
+            {"aligned",
+             {{"off_faces_m", cm(alignedExtents.offFaces)},
+              {"faces_mapped", alignedExtents.facesMapped},
+              {"faces_mapped_several_times", alignedExtents.facesMappedSeveralTimes}}}}}};
 }
 
 void saveOptions(const SlamStageOptions& options, mrpt::config::CConfigFileBase& target, bool withBaseline)

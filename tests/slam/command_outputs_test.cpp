@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -123,6 +124,26 @@ TEST_F(SlamCommand, WallCoverageIsGivenAnchoredAndAligned)
   EXPECT_EQ(walls["mapped"].get<std::size_t>() + walls["unmapped"].size(), stretches);
   EXPECT_EQ(walls["aligned"]["mapped"].get<std::size_t>() + walls["aligned"]["unmapped"].size(), stretches);
   EXPECT_EQ(walls["aligned"]["unmapped"], walls["unmapped"]);
+  // The line extents' agreement counts every map line, and its extent length is the sum of the
+  // map's extents (lengths do not change with the frame), to the metrics' 1 cm rounding; the
+  // part on no true face is a part of it.
+  const auto map = nlohmann::json::parse(read(out("map.json")))["landmarks"];
+  std::size_t lines = 0;
+  double length = 0;
+  for (const auto& l : map)
+    if (l["type"] == "line")
+    {
+      ++lines;
+      const auto& e = l["extent"];
+      length += std::hypot(e[1][0].get<double>() - e[0][0].get<double>(),
+                           e[1][1].get<double>() - e[0][1].get<double>());
+    }
+  const auto& extents = walls["line_extents"];
+  EXPECT_EQ(extents["lines"].get<std::size_t>(), lines);
+  EXPECT_NEAR(extents["extent_m"].get<double>(), length, 0.006);
+  EXPECT_GE(extents["off_faces_m"].get<double>(), 0.0);
+  EXPECT_LE(extents["off_faces_m"].get<double>(), extents["extent_m"].get<double>());
+  EXPECT_LE(extents["aligned"]["off_faces_m"].get<double>(), extents["extent_m"].get<double>());
 }
 
 TEST_F(SlamCommand, MapAndAssociationsAgree)
