@@ -33,7 +33,7 @@ struct TentativeGates
   double pointGateM = 0.15;
   double lineRhoGateM = 0.10;
   double lineAlphaGateRad = 0.0873;
-  double lineExtentGapM = 0.5;
+  double lineExtentGapM = 1.0;
 };
 
 /// The tentative list of the paper's section IV practice: a single outlier never enters the

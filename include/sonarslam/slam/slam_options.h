@@ -71,8 +71,12 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   double newLandmarkChi2Probability = 0.999;
 
   /// line_extent_gap_m: an observed wall segment may pair with a map line only when the two
-  /// segments overlap along the line or leave a gap of at most this.
-  double lineExtentGapM = 0.5;
+  /// segments overlap along the line or leave a gap of at most this. A line's extent is only
+  /// where its wall was heard (the detectors' segments are the readings' feet), so a wall seen
+  /// in pieces, between poles or door openings, leaves gaps: 1 m keeps such pieces one line
+  /// (poles seeds 1-10: EKF ATE median 14.6 -> 10.6 mm against 0.5 m, 9 -> 7 lines; README
+  /// "Line extents").
+  double lineExtentGapM = 1.0;
 
   /// confirmations: observations (the first included) a tentative landmark needs before it
   /// enters the map.
