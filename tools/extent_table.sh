@@ -28,7 +28,9 @@ median() { jq -s "map($1) | sort | if length % 2 == 1 then .[length / 2 | floor]
 echo "| scenario, seeds $first-$last, medians | segments | EKF ATE [m] | worst EKF ATE [m] | walls mapped (anchored) | line extents [m] | off the true faces [m] | faces mapped by 2+ lines | line landmarks | line precision |"
 echo "|---|---|---|---|---|---|---|---|---|---|"
 for scenario in home_like poles pioneer_office hall; do
+  # hall is driven by a Pioneer too (tools/hall_table.sh); config_for knows the pioneer_* only.
   config="$(config_for "$scenario")"
+  [[ $scenario == hall ]] && config="$repo/config/pioneer_p3dx.ini"
   beam="$work/$(basename "$config" .ini)_beam.ini"
   for seed in $(seq "$first" "$last"); do
     "$sonarslam" simulate --scenario "$repo/datasets/scenarios/$scenario.ini" --seed "$seed" \

@@ -24,7 +24,9 @@ median() { jq -s "map($1) | sort | if length % 2 == 1 then .[length / 2 | floor]
 echo "| scenario, seeds $first-$last, medians | updates per step (points / lines) | EKF ATE [m] | EKF RPE [m/m] | odometry RPE [m/m] | EKF / odometry RPE | NEES mean (3 dof) |"
 echo "|---|---|---|---|---|---|---|"
 for scenario in home_like poles pioneer_corridor pioneer_office hall; do
+  # hall is driven by a Pioneer too (tools/hall_table.sh); config_for knows the pioneer_* only.
   config="$(config_for "$scenario")"
+  [[ $scenario == hall ]] && config="$repo/config/pioneer_p3dx.ini"
   for seed in $(seq "$first" "$last"); do
     "$sonarslam" simulate --scenario "$repo/datasets/scenarios/$scenario.ini" --seed "$seed" \
       --out "$work/$scenario-$seed.rawlog" >&2
