@@ -28,7 +28,10 @@ void DetectorOptions::saveTo(mrpt::config::CConfigFileBase& config) const
 
 FeatureDetector::FeatureDetector(const DetectorOptions& options)
     : timeline_(options.ringTiming, options.input), points_(options.tbf, options.wallRejection), lines_(options.line),
-      motionLines_(options.motionLines, options.line.wallLobe)
+      motionLines_(options.motionLines, options.line.wallLobe),
+      rangeStd_(options.line.rangeStd),
+      rangeStdFraction_(options.line.rangeStdFraction),
+      wallLobe_(options.line.wallLobe)
 {
 }
 
@@ -41,10 +44,23 @@ StepFeatures FeatureDetector::process(const Step& step)
   const StepReadings readings = timeline_.next(step);
   features.freshReadings = readings.fresh.size() - readings.repeated;
   features.repeatedReadings = readings.repeated;
+  const SonarRing& ring = *step.scan.ring;
+  for (const SonarReading& r : readings.echoes)
+  {
+    RangeReading out;
+    out.sensor = r.sensor;
+    out.range = r.range;
+    out.rangeStd = rangeStd_ + rangeStdFraction_ * r.range;
+    out.transducer = between(step.odometry, r.transducer);
+    out.aperture = ring.aperture();
+    out.wallLobe = wallLobe_;
+    out.minRange = ring.minRange();
+    out.maxRange = ring.maxRange();
+    features.readings.push_back(out);
+  }
   features.lines = lines_.detect(step.odometry, step.scan, readings);
   // Motion lines from the sonars of no usable triplet (where the triplet detector cannot see
   // a wall), and never from readings that already made a triplet line.
-  const SonarRing& ring = *step.scan.ring;
   std::vector<bool> skip(ring.size(), false);
   if (!motionLines_.options().allSensors)
     for (const SonarRing::Triplet& triplet : ring.adjacentTriplets())

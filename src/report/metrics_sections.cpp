@@ -64,7 +64,7 @@ double fractionWithinBounds(const std::vector<results::Innovation>& rows, const 
   for (const auto& r : rows)
   {
     if (!type.empty() && results::toString(r.type) != type) continue;
-    for (int k = 0; k < 2; ++k)
+    for (int k = 0; k < r.components; ++k)
     {
       ++total;
       if (std::abs(r.innovation[k]) <= r.bound2Sigma[k]) ++inside;

@@ -161,14 +161,17 @@ std::vector<Association> readAssociationsCsv(const std::string& path)
   return rows;
 }
 
-std::string innovationsHeader() { return "step,time,landmark_id,type,nu0,nu1,bound0,bound1\n"; }
+std::string innovationsHeader()
+{
+  return "step,time,landmark_id,type,nu0,nu1,bound0,bound1,components\n";
+}
 
 std::string innovationRow(const Innovation& r)
 {
   auto out = rowStream();
   writeUpdateKey(out, r);
   out << r.innovation.x() << ',' << r.innovation.y() << ',' << r.bound2Sigma.x() << ','
-      << r.bound2Sigma.y() << '\n';
+      << r.bound2Sigma.y() << ',' << r.components << '\n';
   return out.str();
 }
 
@@ -190,6 +193,13 @@ InnovationLog readInnovationsCsv(const std::string& path)
     i.bound2Sigma = {row.anyNumber("bound0"), row.anyNumber("bound1")};
     if (i.bound2Sigma[0] < 0) row.fail("bound0", "negative bound");
     if (i.bound2Sigma[1] < 0) row.fail("bound1", "negative bound");
+    // Files written before range readings have no components column: two components.
+    if (table.column("components"))
+    {
+      const long long components = row.whole("components", 1);
+      if (components > 2) row.fail("components", "must be 1 or 2");
+      i.components = int(components);
+    }
     if (i.innovation.allFinite() && i.bound2Sigma.allFinite())
       log.rows.push_back(i);
     else

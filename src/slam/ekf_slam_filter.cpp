@@ -1,4 +1,5 @@
 #include <sonarslam/core/angle.h>
+#include <sonarslam/core/measurement_models.h>
 #include "slam/chi_square.h"
 #include "slam/divergence_guard.h"
 #include "slam/ekf_slam_filter.h"
@@ -7,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -342,6 +344,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   const JcbbResult& result = localAccepted ? localResult : stepResult;
 
   updates_.clear();
+  recordedPoints_.clear();
   updateOfLandmark_.clear();
   updatePairs_.clear();
   newLandmarks_.clear();
@@ -366,6 +369,8 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
                     : stepMeasurements;
   if (!frozen_) handleUnpaired(problem, result, segments, report, ownMeasurements);
 
+  const std::size_t mappedBefore = landmarks_.size();
+  const std::vector<bool> wallSensors = wallSensorsUsed(features, ownMeasurements);
   if (!updates_.empty() || !newLandmarks_.empty())
   {
     phase_ = Phase::Update;
@@ -373,6 +378,13 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
     if (frozen_) restoreFrozenMap();
   }
   finishStep(report);
+  // The readings after the walls' update, against the landmarks mapped before this step
+  // (a new one's TBF feature already used this step's readings).
+  if (options_.usePoints && options_.pointUpdates == PointUpdates::Readings)
+  {
+    updateWithReadings(features, wallSensors, mappedBefore, report);
+    if (frozen_) restoreFrozenMap();
+  }
   if (!frozen_) growPairedLineExtents(problem, result, segments);
   ++stepsProcessed_;
   if (!frozen_ && options_.mergeDuplicates &&
@@ -380,6 +392,205 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
     report.merges = mergeDuplicates();
   checkHealth(true);
   return report;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Point landmarks updated with raw readings (point_updates = readings).
+
+std::vector<bool> EkfSlamFilter::wallSensorsUsed(const detect::StepFeatures& features,
+                                                 std::size_t ownMeasurements) const
+{
+  // The step's own measurements are its point features (when used), then its line features.
+  const std::size_t firstLine = options_.usePoints ? features.points.size() : 0;
+  std::vector<bool> used;
+  for (std::size_t k = 0; k < updates_.size(); ++k)
+  {
+    const std::size_t i = updatePairs_[k].first;
+    if (updates_[k].measurement.type != results::LandmarkType::Line || i >= ownMeasurements || i < firstLine)
+      continue;
+    const detect::LineFeature& line = features.lines.at(i - firstLine);
+    for (std::size_t sensor : {line.clockwiseSensor, line.middleSensor, line.counterClockwiseSensor})
+    {
+      if (sensor >= used.size()) used.resize(sensor + 1, false);
+      used[sensor] = true;
+    }
+  }
+  return used;
+}
+
+PredictedRange EkfSlamFilter::predictReading(std::size_t index, const detect::RangeReading& reading) const
+{
+  const Vector2 mount(reading.transducer.x, reading.transducer.y);
+  const double radius = 0.0;  // point landmarks have no radius yet (issue 12, item 2)
+  if (options_.jacobians == JacobianPoint::Current)
+    return predictRange(robotState(), landmarkState(index), mount, radius);
+  // First estimates: the landmark at its first estimate, the robot at this step's prediction.
+  return predictRangeLinearisedAt(robotState(), landmarkState(index), mount, radius, predictedRobot_,
+                                  landmarks_[index].firstEstimate);
+}
+
+namespace
+{
+/// h P h^T over the five state entries a range reading of landmark offset `a` depends on
+/// (robot x, y, theta and the landmark's two), against those of landmark offset `b`.
+double rangeCovariance(const StateCovarianceRef& P, const PredictedRange& ha, std::size_t a,
+                       const PredictedRange& hb, std::size_t b)
+{
+  Eigen::Matrix<double, 1, 5> ra, rb;
+  ra << ha.dhByRobot, ha.dhByLandmark;
+  rb << hb.dhByRobot, hb.dhByLandmark;
+  const Eigen::Index ia[5] = {0, 1, 2, Eigen::Index(a), Eigen::Index(a + 1)};
+  const Eigen::Index ib[5] = {0, 1, 2, Eigen::Index(b), Eigen::Index(b + 1)};
+  double s = 0;
+  for (int r = 0; r < 5; ++r)
+    for (int c = 0; c < 5; ++c) s += ra[r] * P(ia[r], ib[c]) * rb[c];
+  return s;
+}
+}  // namespace
+
+std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::size_t readingIndex,
+                                                                        const detect::RangeReading& r,
+                                                                        std::size_t mapped) const
+{
+  // No echo: a range at the ring's maximum (a driver's clipped value) or below its minimum.
+  if (!(r.range >= r.minRange && r.range < r.maxRange)) return std::nullopt;
+  const Eigen::Vector3d robot = robotState();
+  const Vector2 s = models::transducerPosition<double>(robot, Vector2(r.transducer.x, r.transducer.y));
+  const double axis = robot.z() + r.transducer.phi, half = 0.5 * r.aperture;
+  const auto inCone = [&](const Vector2& direction) {
+    return std::abs(angleDifference(std::atan2(direction.y(), direction.x()), axis)) <= half;
+  };
+  // The nearest mapped wall heard: one whose normal through the transducer lies within the
+  // wall lobe of the axis (a specular echo, heard farther off the axis than the cone's
+  // aperture), with its foot within the wall's seen extent.
+  const double lobe = std::max(half, r.wallLobe);
+  double nearestWall = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < mapped; ++j)
+  {
+    if (landmarks_[j].type != results::LandmarkType::Line) continue;
+    const Vector2 line = landmarkState(j);
+    const Vector2 normal(std::cos(line.y()), std::sin(line.y()));
+    const double signedDistance = line.x() - s.dot(normal);  // from s along the normal
+    const Vector2 towards = signedDistance >= 0 ? normal : Vector2(-normal);
+    if (std::abs(angleDifference(std::atan2(towards.y(), towards.x()), axis)) > lobe) continue;
+    const Vector2 foot = s + signedDistance * normal;
+    if (gapAlongLine(landmarks_[j].extent, Segment{foot, foot}, line) > options_.lineExtentGapM) continue;
+    nearestWall = std::min(nearestWall, std::abs(signedDistance));
+  }
+  // The point landmarks in the cone within reach: the echo is the nearest one's.
+  const double gate = chiSquareQuantile(options_.individualChi2Probability, 1);
+  const double variance = r.rangeStd * r.rangeStd + options_.pointRangeStdM * options_.pointRangeStdM;
+  const auto P = m_pkk.asEigen();
+  std::optional<ReadingPairing> nearest;
+  double nearestRange = 0;
+  std::size_t compatible = 0;
+  for (std::size_t j = 0; j < mapped; ++j)
+  {
+    if (landmarks_[j].type != results::LandmarkType::Point) continue;
+    const Vector2 d = landmarkState(j) - s;
+    if (!inCone(d) || d.norm() >= r.maxRange) continue;
+    const PredictedRange h = predictReading(j, r);
+    const std::size_t offset = landmarkOffset(j);
+    const double S = rangeCovariance(P, h, offset, h, offset) + variance;
+    const double nu = r.range - h.h;
+    const double distance = nu * nu / S;
+    compatible += distance < gate;
+    if (!nearest || h.h < nearestRange)
+    {
+      nearest = ReadingPairing{readingIndex, j, variance, distance};
+      nearestRange = h.h;
+    }
+  }
+  // The nearest must fit, nothing else in the cone may (ambiguous), no wall may be nearer.
+  if (!nearest || !(nearest->distance < gate) || compatible > 1 || nearestWall < nearestRange)
+    return std::nullopt;
+  return nearest;
+}
+
+void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
+                                       const std::vector<bool>& wallSensor, std::size_t mapped,
+                                       StepReport& report)
+{
+  const std::string where = "step " + std::to_string(features.step);
+  std::vector<ReadingPairing> pairs;
+  for (std::size_t k = 0; k < features.readings.size(); ++k)
+  {
+    const detect::RangeReading& r = features.readings[k];
+    if (!std::isfinite(r.range) || !(r.rangeStd > 0) || !std::isfinite(r.rangeStd) ||
+        !std::isfinite(r.transducer.x) || !std::isfinite(r.transducer.y) ||
+        !std::isfinite(r.transducer.phi) || !(r.aperture > 0) || !(r.maxRange > r.minRange))
+      throw std::invalid_argument(where + " reading " + std::to_string(k) +
+                                  ": range, sigma, transducer pose, aperture or range limits "
+                                  "are not finite and positive");
+    if (r.sensor < wallSensor.size() && wallSensor[r.sensor]) continue;  // the wall's
+    if (const auto p = pairReading(k, r, mapped)) pairs.push_back(*p);
+  }
+  // Jointly compatible: the stacked innovations against their joint covariance (readings of
+  // one step share the robot's error). While the set fails the joint gate, the least
+  // compatible pairing leaves it.
+  while (!pairs.empty())
+  {
+    const std::size_t m = pairs.size();
+    std::vector<PredictedRange> h;
+    Eigen::VectorXd nu(m);
+    for (std::size_t a = 0; a < m; ++a)
+    {
+      h.push_back(predictReading(pairs[a].landmark, features.readings[pairs[a].reading]));
+      nu[Eigen::Index(a)] = features.readings[pairs[a].reading].range - h[a].h;
+    }
+    Eigen::MatrixXd S(m, m);
+    const auto P = m_pkk.asEigen();
+    for (std::size_t a = 0; a < m; ++a)
+      for (std::size_t b = 0; b <= a; ++b)
+        S(Eigen::Index(a), Eigen::Index(b)) = S(Eigen::Index(b), Eigen::Index(a)) =
+            rangeCovariance(P, h[a], landmarkOffset(pairs[a].landmark), h[b],
+                            landmarkOffset(pairs[b].landmark)) +
+            (a == b ? pairs[a].variance : 0.0);
+    const Eigen::LDLT<Eigen::MatrixXd> factor(S);
+    if (factor.info() == Eigen::Success && factor.isPositive() &&
+        nu.dot(factor.solve(nu)) < chiSquareQuantile(options_.jointChi2Probability, int(m)))
+      break;
+    pairs.erase(std::max_element(pairs.begin(), pairs.end(), [](const auto& x, const auto& y) {
+      return x.distance < y.distance;
+    }));
+  }
+  // One scalar update per reading, each linearised at the state the earlier ones left.
+  auto P = m_pkk.asEigen();
+  const auto n = Eigen::Index(m_xkk.size());
+  for (const ReadingPairing& pair : pairs)
+  {
+    const detect::RangeReading& r = features.readings[pair.reading];
+    const PredictedRange h = predictReading(pair.landmark, r);
+    const auto offset = Eigen::Index(landmarkOffset(pair.landmark));
+    // a = P H^T (H has five non-zeros), S = H P H^T + R.
+    const Eigen::VectorXd a = P.leftCols<3>() * h.dhByRobot.transpose() +
+                              P.middleCols<2>(offset) * h.dhByLandmark.transpose();
+    const double S = h.dhByRobot.dot(a.head<3>()) + h.dhByLandmark.dot(a.segment<2>(offset)) + pair.variance;
+    if (!(S > 0) || !std::isfinite(S))
+      throw DivergenceError(where + ": a range reading's innovation variance is not positive");
+    const double nu = r.range - h.h;
+    // x += K nu with K = a / S; P -= K S K^T = a a^T / S, written to both triangles from one
+    // product so that P stays exactly symmetric (for this optimal gain it equals Joseph's form
+    // (I - K H) P (I - K H)^T + K R K^T).
+    for (Eigen::Index i = 0; i < n; ++i) m_xkk[std::size_t(i)] += a[i] * (nu / S);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = i; j < n; ++j)
+      {
+        const double v = P(i, j) - a[i] * a[j] / S;
+        P(i, j) = v;
+        P(j, i) = v;
+      }
+    OnNormalizeStateVector();
+    LandmarkInfo& info = landmarks_[pair.landmark];
+    ++info.observations;
+    if (info.seenSteps.empty() || info.seenSteps.back() != step_) info.seenSteps.push_back(step_);
+    info.lastSeenTravel = travel_;
+    results::Innovation record{step_, time_, info.id, results::LandmarkType::Point,
+                               Vector2(nu, 0.0), Vector2(2 * std::sqrt(S), 0.0)};
+    record.components = 1;
+    report.innovations.push_back(record);
+    ++report.pointUpdates;
+  }
 }
 
 void EkfSlamFilter::forbidDistantWallPieces(AssociationProblem& problem,
@@ -444,11 +655,16 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     u.innovation = problem.innovation(i, j);
     const Matrix2 S = problem.innovationCovariance(i, j) + u.addedCovariance;
     u.bound2Sigma = Vector2(2 * std::sqrt(S(0, 0)), 2 * std::sqrt(S(1, 1)));
+    if (isPoint && options_.pointUpdates == PointUpdates::Readings)
+    {
+      recordedPoints_.push_back(u);  // the readings update the landmark (updateWithReadings)
+      continue;
+    }
     updateOfLandmark_[u.landmark] = updates_.size();
     updates_.push_back(u);
     updatePairs_.emplace_back(i, j);
   }
-  report.pointUpdates = points;
+  report.pointUpdates = options_.pointUpdates == PointUpdates::Features ? points : 0;
   report.lineUpdates = lines;
   computeWhitening(problem);
 }
@@ -572,6 +788,18 @@ void EkfSlamFilter::finishStep(StepReport& report)
         info.recentUpdateTravel.pop_front();
     }
     report.innovations.push_back({step_, time_, info.id, info.type, u.innovation, u.bound2Sigma});
+    report.associations.push_back(
+        {step_, time_, info.id, info.type, u.measurement.z, u.measurement.covariance, false});
+  }
+  for (const PendingUpdate& u : recordedPoints_)
+  {
+    // As the features mode's update would have been, without the update itself.
+    LandmarkInfo& info = landmarks_[u.landmark];
+    info.lastUpdateStep = step_;
+    info.recentUpdateTravel.push_back(travel_);
+    while (!info.recentUpdateTravel.empty() &&
+           travel_ - info.recentUpdateTravel.front() >= options_.pointCorrelationTravelM)
+      info.recentUpdateTravel.pop_front();
     report.associations.push_back(
         {step_, time_, info.id, info.type, u.measurement.z, u.measurement.covariance, false});
   }

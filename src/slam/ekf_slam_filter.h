@@ -47,6 +47,12 @@ namespace sonarslam::slam
 /// confirmed, so the base class never adds a landmark we did not ask for. The update is the
 /// base class's sequential scalar update (kfEKFAlaDavison, O(n^2) per observation) or, with
 /// update_method = joint, its full-gain update (kfEKFNaive, O(n^3)).
+///
+/// With point_updates = readings (SlamOptions::pointUpdates) the base class's iteration only
+/// updates lines and adds landmarks; the point landmarks are then updated with the step's raw
+/// readings, a 1-dof range each (models::observeRange): our own sequential scalar EKF update
+/// on the same state and covariance (updateWithReadings), the base class having a fixed
+/// observation size of 2.
 class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
 {
  public:
@@ -143,6 +149,14 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
     /// jacobians = first_estimates.
     Vector2 firstEstimate = Vector2::Zero();
   };
+  /// A fresh reading paired with the point landmark it hit.
+  struct ReadingPairing
+  {
+    std::size_t reading = 0;   ///< Index into StepFeatures::readings.
+    std::size_t landmark = 0;  ///< Landmark index.
+    double variance = 0;       ///< Of the range: the reading's own and point_range_std_m.
+    double distance = 0;       ///< Squared Mahalanobis distance (1 dof) at association.
+  };
   /// An observation chosen to update landmark `landmark`, with its whitening.
   struct PendingUpdate
   {
@@ -181,6 +195,20 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   void chooseUpdates(const AssociationProblem& problem, const JcbbResult& result, StepReport& report,
                      bool everyPairing);
   double correlationFactor(const LandmarkInfo& landmark) const;
+  /// The predicted range of `reading` off point landmark `index`, with the Jacobians at the
+  /// configured linearisation point (SlamOptions::jacobians).
+  PredictedRange predictReading(std::size_t index, const detect::RangeReading& reading) const;
+  /// The point landmark `reading` hits, if it pairs with one (see SlamOptions::pointUpdates);
+  /// only landmarks below `mapped` (those mapped before this step) are candidates.
+  std::optional<ReadingPairing> pairReading(std::size_t readingIndex, const detect::RangeReading& reading,
+                                            std::size_t mapped) const;
+  /// Pairs the step's readings that no updated wall used (`wallSensor`, by ring index) with
+  /// the point landmarks mapped before this step, keeps a jointly compatible set and updates
+  /// the filter with each, one scalar update at a time.
+  void updateWithReadings(const detect::StepFeatures& features, const std::vector<bool>& wallSensor,
+                          std::size_t mapped, StepReport& report);
+  /// The sensors of the line features that updated a wall this step (by ring index).
+  std::vector<bool> wallSensorsUsed(const detect::StepFeatures& features, std::size_t ownMeasurements) const;
   void computeWhitening(const AssociationProblem& problem);
   /// Unpaired measurements among the first `ownMeasurements` (the step's own, not the local
   /// map's candidates) go to the tentative list or, confirmed, into the map.
@@ -232,6 +260,10 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   /// the next prediction.
   Eigen::Vector3d predictedRobot_ = Eigen::Vector3d::Zero();
   std::vector<PendingUpdate> updates_;
+  /// point_updates = readings: the point-feature pairings chosen as features mode would update
+  /// with (same selection and covariance), recorded as associations (the smoother's point
+  /// factors) without updating the filter.
+  std::vector<PendingUpdate> recordedPoints_;
   std::map<std::size_t, std::size_t> updateOfLandmark_;  ///< landmark index -> updates_ index
   std::vector<std::pair<std::size_t, std::size_t>> updatePairs_;  ///< (measurement, prediction)
   std::vector<PendingLandmark> newLandmarks_;

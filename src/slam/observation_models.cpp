@@ -84,6 +84,29 @@ PredictedMeasurement predictLineLinearisedAt(const Vector3& robot, const Vector2
   return predicted(models::withNonNegativeRho(raw), J);
 }
 
+PredictedRange predictRange(const Vector3& robot, const Vector2& landmark, const Vector2& mount,
+                            double radius)
+{
+  return predictRangeLinearisedAt(robot, landmark, mount, radius, robot, landmark);
+}
+
+PredictedRange predictRangeLinearisedAt(const Vector3& robot, const Vector2& landmark,
+                                        const Vector2& mount, double radius,
+                                        const Vector3& linearisationRobot,
+                                        const Vector2& linearisationLandmark)
+{
+  models::Vector3T<Jet> r;
+  models::Vector2T<Jet> p;
+  for (int k = 0; k < 3; ++k) r[k] = Jet(linearisationRobot[k], k);
+  for (int k = 0; k < 2; ++k) p[k] = Jet(linearisationLandmark[k], 3 + k);
+  const Jet h = models::observeRange(r, p, mount, Jet(radius));
+  PredictedRange out;
+  out.h = models::observeRange<double>(robot, landmark, mount, radius);
+  out.dhByRobot = h.v.head<3>().transpose();
+  out.dhByLandmark = h.v.tail<2>().transpose();
+  return out;
+}
+
 InitialisedLandmark pointFromMeasurement(const Vector3& robot, const Vector2& measurement)
 {
   return initialised(models::pointFromMeasurement<double>(robot, measurement),

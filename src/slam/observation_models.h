@@ -53,6 +53,24 @@ PredictedMeasurement predictLineLinearisedAt(const Vector3& robot, const Vector2
                                              const Vector3& linearisationRobot,
                                              const Vector2& linearisationLandmark);
 
+/// A predicted range reading h(x, y) with dh/dx (robot) and dh/dy (landmark).
+struct PredictedRange
+{
+  double h = 0;
+  Eigen::RowVector3d dhByRobot = Eigen::RowVector3d::Zero();
+  Eigen::RowVector2d dhByLandmark = Eigen::RowVector2d::Zero();
+};
+
+/// The range from the transducer mounted at `mount` (robot frame) on `robot` to the surface of
+/// the point landmark `landmark` of radius `radius` (models::observeRange), with its Jacobians
+/// at `linearisationRobot` and `linearisationLandmark` (the same point for the standard EKF).
+PredictedRange predictRange(const Vector3& robot, const Vector2& landmark, const Vector2& mount,
+                            double radius);
+PredictedRange predictRangeLinearisedAt(const Vector3& robot, const Vector2& landmark,
+                                        const Vector2& mount, double radius,
+                                        const Vector3& linearisationRobot,
+                                        const Vector2& linearisationLandmark);
+
 /// The world point at robot-frame position `measurement` (models::pointFromMeasurement):
 /// t + R(theta) z.
 InitialisedLandmark pointFromMeasurement(const Vector3& robot, const Vector2& measurement);

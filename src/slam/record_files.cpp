@@ -38,7 +38,9 @@ void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& re
   for (const auto& i : report.innovations)
   {
     innovations_.line(results::innovationRow(i));
-    for (int k = 0; k < 2; ++k) innovationsInside_ += std::abs(i.innovation[k]) <= i.bound2Sigma[k];
+    for (int k = 0; k < i.components; ++k)
+      innovationsInside_ += std::abs(i.innovation[k]) <= i.bound2Sigma[k];
+    innovationComponents_ += std::size_t(i.components);
   }
   for (const auto& m : report.merges) merges_.line(results::mergeRow(m));
   associationRows_ += report.associations.size();
@@ -65,7 +67,7 @@ void RecordFiles::commit()
 
 double RecordFiles::innovationsWithin() const
 {
-  return innovationRows_ ? double(innovationsInside_) / double(2 * innovationRows_) : 0.0;
+  return innovationComponents_ ? double(innovationsInside_) / double(innovationComponents_) : 0.0;
 }
 
 }  // namespace sonarslam::slam

@@ -9,6 +9,11 @@ const char* toString(JacobianPoint point)
   return point == JacobianPoint::FirstEstimates ? "first_estimates" : "current";
 }
 
+const char* toString(PointUpdates updates)
+{
+  return updates == PointUpdates::Features ? "features" : "readings";
+}
+
 void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
                                      const std::string& section)
 {
@@ -17,6 +22,11 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   useLines = in.flag("use_lines", useLines);
   maxPointUpdatesPerStep = in.integer("max_point_updates_per_step", maxPointUpdatesPerStep, 0, 100);
   maxLineUpdatesPerStep = in.integer("max_line_updates_per_step", maxLineUpdatesPerStep, 0, 100);
+  pointUpdates = in.choice("point_updates", toString(pointUpdates), {"readings", "features"}) ==
+                         "features"
+                     ? PointUpdates::Features
+                     : PointUpdates::Readings;
+  pointRangeStdM = in.real("point_range_std_m", pointRangeStdM, 0.0, 10.0);
   pointCovarianceScale = in.real("point_covariance_scale", pointCovarianceScale, 1e-6, 1e6);
   lineCovarianceScale = in.real("line_covariance_scale", lineCovarianceScale, 1e-6, 1e6);
   pointUpdateIntervalSteps = in.integer("point_update_interval_steps", pointUpdateIntervalSteps, 1, 100000);
@@ -77,6 +87,8 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "use_lines", useLines);
   target.write(section, "max_point_updates_per_step", maxPointUpdatesPerStep);
   target.write(section, "max_line_updates_per_step", maxLineUpdatesPerStep);
+  target.write(section, "point_updates", std::string(toString(pointUpdates)));
+  target.write(section, "point_range_std_m", pointRangeStdM);
   target.write(section, "point_covariance_scale", pointCovarianceScale);
   target.write(section, "line_covariance_scale", lineCovarianceScale);
   target.write(section, "point_update_interval_steps", pointUpdateIntervalSteps);

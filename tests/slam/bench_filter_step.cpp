@@ -4,7 +4,9 @@
 // The map is built once per size: N point landmarks on a spiral within 4.5 m of a robot that
 // then stands still; each timed step predicts with a zero increment and updates with two
 // point observations that match their landmarks exactly, so nothing new enters the map and
-// every step does the same work. Run: build-slam/bin/bench_filter_step
+// every step does the same work (point_updates = features). BM_EkfStepSequentialReadings adds a
+// 16-sonar ring's readings, each the exact range of the nearest landmark in its cone, and lets
+// them update the points (point_updates = readings): the two features then only associate. Run: build-slam/bin/bench_filter_step
 
 #include <sonarslam/core/angle.h>
 #include "slam/ekf_slam_filter.h"
@@ -58,11 +60,44 @@ detect::StepFeatures twoPoints(const std::vector<Eigen::Vector2d>& points, std::
   return f;
 }
 
+/// The readings of a 16-sonar ring (22.5 degrees apart, 25-degree beams, on a 0.2 m circle)
+/// at the origin: each the exact range of the nearest landmark in its cone, when there is one.
+std::vector<detect::RangeReading> ringReadings(const std::vector<Eigen::Vector2d>& points)
+{
+  std::vector<detect::RangeReading> readings;
+  for (int k = 0; k < 16; ++k)
+  {
+    const double heading = k * kPi / 8, half = degToRad(12.5);
+    const Eigen::Vector2d at(0.2 * std::cos(heading), 0.2 * std::sin(heading));
+    double nearest = 10.0;
+    for (const auto& p : points)
+    {
+      const Eigen::Vector2d d = p - at;
+      if (std::abs(angleDifference(std::atan2(d.y(), d.x()), heading)) <= half) nearest = std::min(nearest, d.norm());
+    }
+    if (nearest >= 10.0) continue;
+    detect::RangeReading r;
+    r.sensor = std::size_t(k);
+    r.range = nearest;
+    r.rangeStd = 0.002 + 0.005 * nearest;
+    r.transducer = Pose2(at.x(), at.y(), heading);
+    r.aperture = degToRad(25.0);
+    r.minRange = 0.1;
+    r.maxRange = 10.0;
+    readings.push_back(r);
+  }
+  return readings;
+}
+
+/// One step of the filter; with `readings` the step's features come with a ring's readings and
+/// point_updates = readings (the readings update the points), otherwise point_updates =
+/// features (the two point features update).
 void ekfStep(benchmark::State& state, const std::string& method,
-             JacobianPoint jacobians = JacobianPoint::Current)
+             JacobianPoint jacobians = JacobianPoint::Current, bool readings = false)
 {
   const auto points = spiral(int(state.range(0)));
   SlamOptions options;
+  options.pointUpdates = readings ? PointUpdates::Readings : PointUpdates::Features;
   options.confirmations = 1;  // the map is built in one step
   options.updateMethod = method;
   options.jacobians = jacobians;
@@ -73,12 +108,19 @@ void ekfStep(benchmark::State& state, const std::string& method,
   filter.processStep(allPoints(points, 0), Eigen::Vector3d::Zero());
   if (filter.landmarkCount() != points.size()) state.SkipWithError("map not built");
   std::size_t step = 1;
+  const std::vector<detect::RangeReading> ring = readings ? ringReadings(points) : std::vector<detect::RangeReading>{};
+  std::size_t pointUpdates = 0, steps = 0;
   for (auto _ : state)
   {
-    const StepReport r = filter.processStep(twoPoints(points, step++), Eigen::Vector3d::Zero());
+    detect::StepFeatures f = twoPoints(points, step++);
+    f.readings = ring;
+    const StepReport r = filter.processStep(f, Eigen::Vector3d::Zero());
+    pointUpdates += r.pointUpdates;
+    ++steps;
     benchmark::DoNotOptimize(r.pointUpdates);
   }
   state.counters["landmarks"] = double(filter.landmarkCount());
+  state.counters["point_updates"] = double(pointUpdates) / double(std::max<std::size_t>(steps, 1));
 }
 
 void BM_EkfStepSequential(benchmark::State& state) { ekfStep(state, "sequential"); }
@@ -86,6 +128,11 @@ void BM_EkfStepJoint(benchmark::State& state) { ekfStep(state, "joint"); }
 void BM_EkfStepSequentialFirstEstimates(benchmark::State& state)
 {
   ekfStep(state, "sequential", JacobianPoint::FirstEstimates);
+}
+
+void BM_EkfStepSequentialReadings(benchmark::State& state)
+{
+  ekfStep(state, "sequential", JacobianPoint::Current, true);
 }
 
 void BM_MrptStockStep(benchmark::State& state)
@@ -104,6 +151,7 @@ void BM_MrptStockStep(benchmark::State& state)
 
 BENCHMARK(BM_EkfStepSequential)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EkfStepSequentialFirstEstimates)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EkfStepSequentialReadings)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EkfStepJoint)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MrptStockStep)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -84,7 +84,7 @@ TEST_F(SlamCommand, WritesEveryFileWithItsContractHeader)
                            "metrics.json", "config.ini", "nees.csv"})
     EXPECT_TRUE(fs::is_regular_file(out(name))) << name;
   EXPECT_EQ(firstLine(out("associations.csv")), "step,time,landmark_id,type,z0,z1,r00,r01,r11,initialised");
-  EXPECT_EQ(firstLine(out("innovations.csv")), "step,time,landmark_id,type,nu0,nu1,bound0,bound1");
+  EXPECT_EQ(firstLine(out("innovations.csv")), "step,time,landmark_id,type,nu0,nu1,bound0,bound1,components");
   EXPECT_EQ(firstLine(out("ekf_covariance.csv")), "step,time,pxx,pxy,pxt,pyy,pyt,ptt");
 }
 

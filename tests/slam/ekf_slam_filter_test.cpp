@@ -218,6 +218,7 @@ TEST(SlamEkfFilter, MalformedFeaturesAreRejectedWithTheStep)
 TEST(SlamEkfFilter, PointUpdateIntervalSpacesTheUpdatesOfEachPoint)
 {
   SlamOptions spaced;
+  spaced.pointUpdates = PointUpdates::Features;  // the TBF features' update policy
   spaced.pointUpdateIntervalSteps = 5;
   const LoopRun r = runLoops(spaced, 1, 5);
   std::map<int, std::size_t> lastUpdate;
@@ -268,6 +269,7 @@ TEST(SlamEkfFilter, PointUpdatesWithinTheCorrelationTravelCountAsOneSighting)
   for (const double correlationTravel : {1.0, 0.0})
   {
     SlamOptions options;
+    options.pointUpdates = PointUpdates::Features;  // the inflation scheme of TBF features
     options.pointCorrelationTravelM = correlationTravel;
     options.useLines = false;
     EkfSlamFilter filter(options, OdometryNoiseModel{});
@@ -309,6 +311,7 @@ TEST(SlamEkfFilter, EstimatesTheScaleErrorOfTheOdometrysTurns)
   // (uncorrected, the scale error alone would be 1 rad off).
   SlamOptions options;
   options.initialSigmaTurnScale = 0.1;
+  options.pointUpdates = PointUpdates::Features;  // a feature stream, no readings
   options.pointCorrelationTravelM = 0;  // exact features here, no TBF window behind them
   options.maxPointUpdatesPerStep = 4;
   options.useLines = false;
@@ -502,6 +505,7 @@ TEST(SlamEkfFilter, LocalMapMatchRecognisesADriftedReturn)
   const auto drive = [&](bool localMatch) {
     SlamOptions options;
     options.useLines = false;
+    options.pointUpdates = PointUpdates::Features;  // a feature stream, no readings
     options.localMatch = localMatch;
     options.localMatchRevisitTravelM = 1.0;
     options.mergeDuplicates = false;
@@ -536,4 +540,186 @@ TEST(SlamEkfFilter, LocalMapMatchRecognisesADriftedReturn)
   EXPECT_EQ(with.landmarks, 3u);
   EXPECT_GE(with.localMatches, 1u);
   EXPECT_LT(with.headingErrorDeg, 3.0);
+}
+
+// ---- Point landmarks updated with raw range readings (point_updates = readings) -------------
+
+namespace
+{
+/// A forward-looking sonar at the robot's centre with a 30-degree cone (15 degrees each side).
+detect::RangeReading forwardReading(double range, double sigma = 0.01)
+{
+  detect::RangeReading r;
+  r.sensor = 0;
+  r.range = range;
+  r.rangeStd = sigma;
+  r.transducer = Pose2(0, 0, 0);
+  r.aperture = degToRad(30.0);
+  r.minRange = 0.1;
+  r.maxRange = 5.0;
+  return r;
+}
+
+/// The ids of the landmarks the step's readings updated.
+SlamOptions readingOptions()
+{
+  SlamOptions o;
+  o.pointUpdates = PointUpdates::Readings;
+  return o;
+}
+
+std::vector<int> updatedBy(const std::vector<results::Landmark>& map, const std::vector<detect::RangeReading>& readings)
+{
+  EkfSlamFilter filter(readingOptions(), OdometryNoiseModel{});
+  filter.start(Pose2(0, 0, 0));
+  filter.addMap(map, false);
+  detect::StepFeatures f;
+  f.readings = readings;
+  const StepReport report = filter.processStep(f, Eigen::Vector3d::Zero());
+  std::vector<int> ids;
+  for (const auto& i : report.innovations)
+  {
+    EXPECT_EQ(i.components, 1);
+    ids.push_back(i.landmarkId);
+  }
+  EXPECT_EQ(report.pointUpdates, ids.size());
+  return ids;
+}
+}  // namespace
+
+TEST(SlamEkfFilter, ReadingsUpdateAPointJustInsideTheConeAndNotOneJustOutside)
+{
+  // 2 m ahead, 14.5 and 15.5 degrees off the axis of a 15-degree half-cone: the reading is
+  // the exact range of either, only the one inside is hit.
+  const double r = 2.0;
+  const auto at = [&](double deg) { return pointLandmark(r * std::cos(degToRad(deg)), r * std::sin(degToRad(deg)), 0.02); };
+  EXPECT_EQ(updatedBy({at(14.5)}, {forwardReading(r)}), std::vector<int>{0});
+  EXPECT_EQ(updatedBy({at(15.5)}, {forwardReading(r)}), std::vector<int>{});
+  EXPECT_EQ(updatedBy({at(-14.5)}, {forwardReading(r)}), std::vector<int>{0});
+  // A range at the sensor's maximum is no echo; a range far from the landmark fails the gate
+  // (sigma_S = sqrt(0.02^2 + 0.01^2) = 0.022 m: 0.2 m is 9 sigma).
+  EXPECT_EQ(updatedBy({pointLandmark(2.0, 0, 0.02)}, {forwardReading(5.0)}), std::vector<int>{});
+  EXPECT_EQ(updatedBy({pointLandmark(2.0, 0, 0.02)}, {forwardReading(2.2)}), std::vector<int>{});
+}
+
+TEST(SlamEkfFilter, AReadingHitsOnlyTheNearestLandmarkInItsCone)
+{
+  // Two poles on the axis at 1 m and 2 m: the echo comes from the near one. A 1 m reading
+  // updates it; a 2 m reading (the far one's range) updates neither: the far pole is hidden.
+  const std::vector<results::Landmark> map = {pointLandmark(1.0, 0.0, 0.02), pointLandmark(2.0, 0.1, 0.02)};
+  EXPECT_EQ(updatedBy(map, {forwardReading(1.0)}), std::vector<int>{0});
+  EXPECT_EQ(updatedBy(map, {forwardReading(2.0)}), std::vector<int>{});
+  // Alone, the far pole is hit by the same reading.
+  EXPECT_EQ(updatedBy({map[1]}, {forwardReading(2.0)}), std::vector<int>{0});
+  // Two poles 1 cm apart in range, both within the gate of a reading between them: ambiguous.
+  EXPECT_EQ(updatedBy({pointLandmark(1.5, -0.2, 0.02), pointLandmark(1.51, 0.2, 0.02)}, {forwardReading(1.505)}),
+            std::vector<int>{});
+  // A mapped wall across the cone nearer than the pole hides it as well.
+  results::Landmark wall;
+  wall.type = results::LandmarkType::Line;
+  wall.params = Eigen::Vector2d(0.8, 0.0);  // x = 0.8
+  wall.covariance = Eigen::Matrix2d::Identity() * 1e-4;
+  wall.extent = std::array<Point2, 2>{Point2(0.8, -1.0), Point2(0.8, 1.0)};
+  EXPECT_EQ(updatedBy({map[0], wall}, {forwardReading(1.0)}), std::vector<int>{});
+}
+
+TEST(SlamEkfFilter, ReadingsFromDifferentPositionsAddTheirInformationToAPoint)
+{
+  // A robot known exactly (tiny prior, no odometry noise) sidesteps 0.5 m four times in front
+  // of a pole with prior covariance P0; each position's reading is the exact range, so the
+  // estimate never moves and the linearisation is the same as the analytic one. The EKF's
+  // covariance must then be the information sum: (P0^-1 + sum u_k u_k^T / sigma^2)^-1, u_k the
+  // unit vector from the k-th transducer position to the pole.
+  SlamOptions options = readingOptions();
+  options.initialSigmaXyM = 1e-7;
+  options.initialSigmaThetaDeg = 1e-7;
+  options.initialSigmaTurnScale = 1e-7;
+  OdometryNoiseModel still;
+  still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
+  EkfSlamFilter filter(options, still);
+  filter.start(Pose2(0, 0, 0));
+  const Eigen::Vector2d pole(3.0, 0.75);
+  const double sigma = 0.01;
+  Eigen::Matrix2d P0;
+  P0 << 0.04, 0.01, 0.01, 0.02;
+  results::Landmark l = pointLandmark(pole.x(), pole.y(), 0.1);
+  l.covariance = P0;
+  filter.addMap({l}, false);
+  Eigen::Matrix2d information = P0.inverse();
+  for (int k = 0; k < 4; ++k)
+  {
+    const Eigen::Vector2d at(0.0, 0.5 * k);
+    detect::StepFeatures f;
+    f.step = std::size_t(k);
+    detect::RangeReading r = forwardReading((pole - at).norm(), sigma);
+    r.aperture = degToRad(60.0);
+    f.readings = {r};
+    const StepReport report = filter.processStep(f, k == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0, 0.5, 0));
+    ASSERT_EQ(report.pointUpdates, 1u) << "position " << k;
+    const Eigen::Vector2d u = (pole - at).normalized();
+    information += u * u.transpose() / (sigma * sigma);
+  }
+  const Eigen::Matrix2d expected = information.inverse();
+  const Eigen::Matrix2d P = filter.landmarks().at(0).covariance;
+  EXPECT_LT((P - expected).cwiseAbs().maxCoeff(), 1e-6 * expected.cwiseAbs().maxCoeff())
+      << "EKF\n" << P << "\nexpected\n" << expected;
+  EXPECT_LT((filter.landmarks().at(0).params - pole).norm(), 1e-9);
+  // The covariance shrank along the directions the readings measured: far below the prior.
+  EXPECT_LT(P.trace(), 0.1 * P0.trace());
+}
+
+TEST(SlamEkfFilter, AReadingOfAnUpdatedWallsSonarDoesNotUpdateAPoint)
+{
+  // A pole 2 m ahead of sonar 0, whose 2 m reading would update it; in the second run a line
+  // feature naming sonar 0 (as a motion line from one sonar does) updates the mapped wall
+  // y = 2 in the same step: the reading is then the wall's and updates no point. (The wall's
+  // normal is 90 degrees off sonar 0's axis, so it hides nothing in the cone.)
+  results::Landmark wall;
+  wall.type = results::LandmarkType::Line;
+  wall.params = Eigen::Vector2d(2.0, kPi / 2);  // y = 2: beside the cone, hides nothing
+  wall.covariance = Eigen::Matrix2d::Identity() * 1e-4;
+  wall.extent = std::array<Point2, 2>{Point2(-1.0, 2.0), Point2(1.0, 2.0)};
+  const results::Landmark pole = pointLandmark(2.0, 0.0, 0.02);
+  for (const bool wallSeen : {false, true})
+  {
+    EkfSlamFilter filter(readingOptions(), OdometryNoiseModel{});
+    filter.start(Pose2(0, 0, 0));
+    filter.addMap({pole, wall}, false);
+    detect::StepFeatures f;
+    f.readings = {forwardReading(2.0)};
+    if (wallSeen)
+    {
+      detect::LineFeature line;
+      line.rho = 2.0;
+      line.alpha = kPi / 2;
+      line.covariance = Eigen::Matrix2d::Identity() * 1e-4;
+      line.endpointA = Point2(-0.5, 2.0);
+      line.endpointB = Point2(0.5, 2.0);
+      line.clockwiseSensor = line.middleSensor = line.counterClockwiseSensor = 0;
+      f.lines = {line};
+    }
+    const StepReport report = filter.processStep(f, Eigen::Vector3d::Zero());
+    EXPECT_EQ(report.lineUpdates, wallSeen ? 1u : 0u);
+    EXPECT_EQ(report.pointUpdates, wallSeen ? 0u : 1u) << "wall seen: " << wallSeen;
+  }
+}
+
+TEST(SlamEkfFilter, ReadingsAloneUpdateThePointsOfTheSyntheticLoops)
+{
+  // The synthetic ring's readings follow the range model exactly (white noise of the sigma they
+  // carry): with point_updates = readings every point update is a 1-component range reading,
+  // and the run ends as close to the truth as the feature test above asks.
+  SlamOptions options;
+  options.pointUpdates = PointUpdates::Readings;
+  const LoopRun r = runLoops(options, 3, 7);
+  std::size_t pointRows = 0;
+  for (const auto& i : r.run->innovations())
+    if (i.type == results::LandmarkType::Point)
+    {
+      ++pointRows;
+      EXPECT_EQ(i.components, 1);
+    }
+  EXPECT_GT(pointRows, r.steps.size());  // more than one reading a step on average
+  EXPECT_EQ(r.run->counts().pointUpdates, pointRows);
+  EXPECT_LT(positionError(r.run->trajectory().back().pose, r.steps.back().truth), 0.10);
 }

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <functional>
 #include <random>
 
@@ -244,4 +246,61 @@ TEST(SlamObservationModels, LinearisedAtAnotherPointKeepsTheCurrentPrediction)
   EXPECT_NEAR(b.h.x(), 0.5, 1e-12);
   EXPECT_NEAR(b.dhByRobot(0, 0), std::cos(0.01), 1e-12);
   EXPECT_NEAR(l.dhByRobot(1, 2), -1.0, 1e-12);
+}
+
+TEST(SlamObservationModels, RangeModelValueAndJacobianMatchAHandComputedGeometry)
+{
+  // Robot at (1, 2) facing +y (theta = pi/2), transducer mounted 0.2 m ahead: it is at
+  // (1, 2.2). A cylinder of radius 0.5 centred at (4, 6.2) lies (3, 4) away: 5 m to the
+  // centre, 4.5 m to the surface. With u = (0.6, 0.8) the unit vector to the centre:
+  // dz/dp = u, dz/dt = -u, dz/dtheta = -u . dR/dtheta m = -u . (-0.2, 0) = 0.12.
+  const Vector3 robot(1.0, 2.0, kPi / 2);
+  const Vector2 centre(4.0, 6.2), mount(0.2, 0.0);
+  const PredictedRange p = predictRange(robot, centre, mount, 0.5);
+  EXPECT_NEAR(p.h, 4.5, 1e-12);
+  EXPECT_NEAR(models::observeRange<double>(robot, centre, mount, 0.5), 4.5, 1e-12);
+  EXPECT_NEAR(p.dhByLandmark[0], 0.6, 1e-12);
+  EXPECT_NEAR(p.dhByLandmark[1], 0.8, 1e-12);
+  EXPECT_NEAR(p.dhByRobot[0], -0.6, 1e-12);
+  EXPECT_NEAR(p.dhByRobot[1], -0.8, 1e-12);
+  EXPECT_NEAR(p.dhByRobot[2], 0.12, 1e-12);
+  // The radius shifts the value only.
+  const PredictedRange bare = predictRange(robot, centre, mount, 0.0);
+  EXPECT_NEAR(bare.h, 5.0, 1e-12);
+  EXPECT_LT((bare.dhByRobot - p.dhByRobot).norm() + (bare.dhByLandmark - p.dhByLandmark).norm(), 1e-15);
+}
+
+TEST(SlamObservationModels, RangeJetJacobiansMatchTheAnalyticOnesAtRandomStates)
+{
+  // The analytic Jacobian of |p - s| - r with s = t + R(theta) m: u = (p - s) / |p - s|,
+  // dz/dp = u, dz/dt = -u, dz/dtheta = -u . R'(theta) m; the EKF's come from ceres::Jet.
+  RandomStates random;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> mountCoordinate(-0.3, 0.3);
+  for (int trial = 0; trial < 500; ++trial)
+  {
+    const Vector3 robot = random.robot();
+    const Vector2 point = random.point(), mount(mountCoordinate(rng), mountCoordinate(rng));
+    const double c = std::cos(robot.z()), s = std::sin(robot.z());
+    const Vector2 at = robot.head<2>() + Eigen::Rotation2Dd(robot.z()) * mount;
+    if ((point - at).norm() < 0.2) continue;
+    const Vector2 u = (point - at).normalized();
+    const Vector2 dRm(-s * mount.x() - c * mount.y(), c * mount.x() - s * mount.y());
+    const PredictedRange p = predictRange(robot, point, mount, 0.1);
+    EXPECT_NEAR(p.h, (point - at).norm() - 0.1, 1e-12);
+    EXPECT_LT((p.dhByLandmark.transpose() - u).norm(), 1e-12);
+    EXPECT_LT((p.dhByRobot.head<2>().transpose() + u).norm(), 1e-12);
+    EXPECT_NEAR(p.dhByRobot[2], -u.dot(dRm), 1e-12);
+  }
+}
+
+TEST(SlamObservationModels, RangeLinearisedAtAnotherPointKeepsTheValue)
+{
+  // First-estimates Jacobians: the value at the current state, the Jacobians at the other.
+  const Vector3 robot(0.1, 0.2, 0.3), firstRobot(0.0, 0.0, 0.25);
+  const Vector2 point(2.0, 1.0), firstPoint(2.1, 0.9), mount(0.15, 0.05);
+  const PredictedRange p = predictRangeLinearisedAt(robot, point, mount, 0.0, firstRobot, firstPoint);
+  const PredictedRange atFirst = predictRange(firstRobot, firstPoint, mount, 0.0);
+  EXPECT_NEAR(p.h, predictRange(robot, point, mount, 0.0).h, 1e-15);
+  EXPECT_LT((p.dhByRobot - atFirst.dhByRobot).norm() + (p.dhByLandmark - atFirst.dhByLandmark).norm(), 1e-15);
 }

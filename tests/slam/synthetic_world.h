@@ -48,11 +48,21 @@ struct SyntheticNoise
   double odometryThetaSigmaPerStep = 0.002;
   double odometryThetaBiasPerStep = 0.0005;  // systematic heading drift, as real odometry has
   double sensorRange = 3.0;
+  double readingSigma = 0.01;  // m, each range reading
 };
+
+/// The synthetic ring: 16 sonars 22.5 degrees apart on a circle of 0.2 m, beams of 25 degrees.
+constexpr int kSyntheticSonars = 16;
+constexpr double kSyntheticRingRadius = 0.2;
+constexpr double kSyntheticAperture = 25.0 * kPi / 180.0;
 
 /// Drives `loops` times around the 4 m x 2 m rectangle (0,0)-(4,2), 0.05 m or 0.1 rad per
 /// step, and observes every point within range and every wall whose perpendicular foot lies
 /// on it, with the noise given. Features are in the true robot frame (what a sensor sees).
+/// Every step also brings one range reading per sonar of the synthetic ring (fired at the
+/// step): the nearest of the points inside its cone and the walls whose normal through the
+/// transducer lies inside it (with the foot on the wall), within range; none otherwise. Line
+/// features name the sonar nearest their normal and its two neighbours.
 inline std::vector<SyntheticStep> driveLoops(const SyntheticWorld& world, int loops,
                                             const SyntheticNoise& noise, unsigned seed)
 {
@@ -124,7 +134,44 @@ inline std::vector<SyntheticStep> driveLoops(const SyntheticWorld& world, int lo
       const Eigen::Vector2d a = f.rho * n - halfLength * dir, b = f.rho * n + halfLength * dir;
       f.endpointA = Point2(a.x(), a.y());
       f.endpointB = Point2(b.x(), b.y());
+      const int middle = int(std::lround(wrapToPi(f.alpha) / (2 * kPi / kSyntheticSonars)) + kSyntheticSonars) %
+                         kSyntheticSonars;
+      f.middleSensor = std::size_t(middle);
+      f.clockwiseSensor = std::size_t((middle + kSyntheticSonars - 1) % kSyntheticSonars);
+      f.counterClockwiseSensor = std::size_t((middle + 1) % kSyntheticSonars);
       s.features.lines.push_back(f);
+    }
+    for (int k = 0; k < kSyntheticSonars; ++k)
+    {
+      const double heading = 2 * kPi * k / kSyntheticSonars;
+      const Pose2 mount(kSyntheticRingRadius * std::cos(heading), kSyntheticRingRadius * std::sin(heading),
+                        heading);
+      const Pose2 sensor = compose(s.truth, mount);
+      const Eigen::Vector2d at(sensor.x, sensor.y);
+      const auto inCone = [&](const Eigen::Vector2d& d) {
+        return std::abs(angleDifference(std::atan2(d.y(), d.x()), sensor.phi)) <= kSyntheticAperture / 2;
+      };
+      double range = noise.sensorRange;
+      for (const auto& p : world.points)
+        if (inCone(p - at)) range = std::min(range, (p - at).norm());
+      for (const auto& w : world.walls)
+      {
+        const Eigen::Vector2d along = (w.b - w.a).normalized();
+        const double u = (at - w.a).dot(along);
+        const Eigen::Vector2d foot = w.a + u * along;
+        if (u >= 0 && u <= (w.b - w.a).norm() && inCone(foot - at)) range = std::min(range, (foot - at).norm());
+      }
+      if (range >= noise.sensorRange) continue;
+      detect::RangeReading r;
+      r.sensor = std::size_t(k);
+      r.range = range + noise.readingSigma * unit(rng);
+      r.rangeStd = noise.readingSigma;
+      // The ring fired at the step: the mount is the transducer's pose in the step's frame.
+      r.transducer = mount;
+      r.aperture = kSyntheticAperture;
+      r.minRange = 0.1;
+      r.maxRange = noise.sensorRange;
+      s.features.readings.push_back(r);
     }
     steps.push_back(s);
   }

@@ -14,6 +14,8 @@
 /// frame as (rho, alpha) with rho >= 0 and alpha in (-pi, pi] (the detectors' convention: the
 /// normal points from the sensor to the wall). A world line may be stored with either sign of
 /// rho; (rho, alpha) and (-rho, alpha + pi) are the same line and predict the same measurement.
+/// A single sonar reading of a point landmark is a range (observeRange): the distance from the
+/// transducer, wherever it was when it fired, to the landmark's surface.
 
 #include <sonarslam/core/angle.h>
 
@@ -108,6 +110,34 @@ Vector2T<T> lineFromMeasurement(const Vector3T<T>& robot, const Vector2T<T>& mea
   const T c = cos(alpha), s = sin(alpha);
   return withNonNegativeRho(
       Vector2T<T>(measurement[0] + robot[0] * c + robot[1] * s, wrapAngle(alpha)));
+}
+
+/// The world position of a transducer mounted at `mount` (x, y in the robot frame) on
+/// `robot`: t + R(theta) mount. The mount is a constant (no derivative slot).
+template <typename T>
+Vector2T<T> transducerPosition(const Vector3T<T>& robot, const Eigen::Vector2d& mount)
+{
+  using std::cos;
+  using std::sin;
+  const T c = cos(robot[2]), s = sin(robot[2]);
+  return Vector2T<T>(robot[0] + (c * mount.x() - s * mount.y()),
+                     robot[1] + (s * mount.x() + c * mount.y()));
+}
+
+/// The range a sonar reading measures of a point landmark (a cylinder of centre `point` and
+/// radius `radius`; radius 0 for a corner, an edge or a thin pole) from the transducer
+/// mounted at `mount` on `robot`: z = |p - s| - r, the distance from the transducer to the
+/// nearest point of the cylinder's surface. Undefined (infinite derivative) with the
+/// transducer at the centre; the EKF never asks there (its cone gate needs a range past the
+/// sensor's minimum).
+template <typename T>
+T observeRange(const Vector3T<T>& robot, const Vector2T<T>& point, const Eigen::Vector2d& mount,
+               const T& radius)
+{
+  using std::sqrt;
+  const Vector2T<T> s = transducerPosition(robot, mount);
+  const T dx = point[0] - s[0], dy = point[1] - s[1];
+  return sqrt(dx * dx + dy * dy) - radius;
 }
 
 /// prediction - measurement, the second component wrapped when it is a line's angle (the

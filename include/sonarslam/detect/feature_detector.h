@@ -59,6 +59,9 @@ class FeatureDetector
   TbfPointDetector points_;
   LineDetector lines_;
   MotionLineDetector motionLines_;
+  /// A reading's standard deviation, rangeStd_ + rangeStdFraction_ x range ([line_detector]).
+  double rangeStd_, rangeStdFraction_;
+  double wallLobe_;  ///< [line_detector] wall_lobe_deg.
 };
 
 /// The features of every step of a run, from a fresh detector.

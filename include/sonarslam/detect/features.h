@@ -40,6 +40,23 @@ struct LineFeature
   std::size_t readings = 3;  ///< Readings the line was fitted to.
 };
 
+/// One fresh sonar reading with an echo, as the EKF uses it to update the point landmarks it
+/// hits ([slam] point_updates = readings), placed in the robot frame of its step.
+struct RangeReading
+{
+  std::size_t sensor = 0;  ///< Ring index.
+  double range = 0;        ///< Metres.
+  double rangeStd = 0;     ///< Its standard deviation ([line_detector] range_std_m, _fraction).
+  /// The transducer's pose when it fired, in the frame of the step's odometry pose: a ring
+  /// fires over a cycle, and the robot's motion since the firing is in this pose.
+  Pose2 transducer;
+  double aperture = 0;                ///< Full cone angle of the beam.
+  /// How far off its axis the transducer hears a specular wall ([line_detector] wall_lobe_deg):
+  /// a wall whose normal through it lies this close to the axis returns the perpendicular range.
+  double wallLobe = 0;
+  double minRange = 0, maxRange = 0;  ///< The ring's limits; a range at maxRange is no echo.
+};
+
 /// Everything the detectors found in one step.
 struct StepFeatures
 {
@@ -48,6 +65,7 @@ struct StepFeatures
   Pose2 odometry;
   std::vector<PointFeature> points;
   std::vector<LineFeature> lines;
+  std::vector<RangeReading> readings;  ///< The step's fresh echoes, in ring order.
   std::size_t freshReadings = 0;     ///< New pings in this step's ring (echo or not).
   std::size_t repeatedReadings = 0;  ///< Values the driver repeated from earlier pings.
 };

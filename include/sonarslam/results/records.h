@@ -67,6 +67,7 @@ struct LandmarkMerge
 };
 
 /// The innovation of one update with its 2-sigma bounds 2 sqrt(S_kk) (an innovations.csv row).
+/// A range reading of a point landmark measures one component: nu0 and bound0 only.
 struct Innovation
 {
   std::size_t step = 0;
@@ -75,6 +76,8 @@ struct Innovation
   LandmarkType type = LandmarkType::Point;
   Eigen::Vector2d innovation = Eigen::Vector2d::Zero();
   Eigen::Vector2d bound2Sigma = Eigen::Vector2d::Zero();
+  /// Measured components, 2 or 1 (a range reading: the second is 0 and means nothing).
+  int components = 2;
 };
 
 }  // namespace sonarslam::results

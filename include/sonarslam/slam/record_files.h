@@ -51,6 +51,7 @@ class RecordFiles : public RecordSink
   std::vector<Pose2> ekf_;
   std::vector<double> neesValues_;
   std::size_t associationRows_ = 0, innovationRows_ = 0, innovationsInside_ = 0;
+  std::size_t innovationComponents_ = 0;  ///< Measured components over the rows (1 or 2 each).
 };
 
 }  // namespace sonarslam::slam

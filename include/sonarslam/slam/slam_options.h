@@ -24,6 +24,22 @@ enum class JacobianPoint
 /// The INI word of `point`: "current" or "first_estimates".
 const char* toString(JacobianPoint point);
 
+/// What updates a mapped point landmark (`[slam] point_updates`).
+enum class PointUpdates
+{
+  /// The raw fresh sonar readings that hit it, each a range from its transducer's position
+  /// at firing time (models::observeRange), each counted once: TBF only detects and
+  /// initialises point landmarks.
+  Readings,
+  /// TBF point features (the paper), each with the detector's covariance inflated by the
+  /// landmark's recent updates (point_correlation_travel_m), since consecutive features
+  /// share most of the sliding window's arcs.
+  Features
+};
+
+/// The INI word of `updates`: "readings" or "features".
+const char* toString(PointUpdates updates);
+
 /// Every threshold of the EKF-SLAM front end. Defaults equal the `[slam]` block of
 /// config/default.ini.
 struct SlamOptions : public mrpt::config::CLoadableOptions
@@ -36,6 +52,22 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// innovation covariance) are used.
   int maxPointUpdatesPerStep = 1;
   int maxLineUpdatesPerStep = 1;
+
+  /// point_updates = readings | features (PointUpdates). With readings, a fresh reading updates
+  /// the point landmark it hits: the landmark lies inside the beam's cone (aperture/2 of its
+  /// axis), within the ring's range limits (a range at the maximum is no echo), it is the
+  /// nearest landmark there (no mapped wall in the cone is nearer: a landmark behind a nearer
+  /// one is not hit), the range passes the individual gate (1 dof) against it and against no
+  /// other point landmark in the cone (ambiguous: no update), and the step's pairings pass the
+  /// joint gate together; readings of the sonars of a line feature that updated a wall this
+  /// step are the wall's. max_point_updates_per_step and point_update_interval_steps then
+  /// only shape the point-feature associations recorded for the smoother; readings are not
+  /// limited per step (each is an independent measurement).
+  PointUpdates pointUpdates = PointUpdates::Features;
+  /// point_range_std_m: added (in quadrature) to each reading's own standard deviation for a
+  /// point landmark: what the point model leaves out (the reflector's extent, until the radius
+  /// is estimated).
+  double pointRangeStdM = 0.0;
 
   /// point_covariance_scale / line_covariance_scale: the filter uses scale x the detector's
   /// covariance of each feature, to calibrate the detectors' noise models against the

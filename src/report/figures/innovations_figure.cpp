@@ -34,7 +34,7 @@ std::vector<Series> componentSeries(const std::vector<results::Innovation>& rows
   std::size_t within = 0;
   for (const auto& row : rows)
   {
-    if (results::toString(row.type) != c.type) continue;
+    if (results::toString(row.type) != c.type || c.index >= row.components) continue;
     nu.time.push_back(row.time - startTime);
     nu.value.push_back(row.innovation[c.index]);
     upper.time.push_back(row.time - startTime);
