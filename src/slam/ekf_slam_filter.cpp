@@ -569,17 +569,12 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     if (!(S > 0) || !std::isfinite(S))
       throw DivergenceError(where + ": a range reading's innovation variance is not positive");
     const double nu = r.range - h.h;
-    // x += K nu with K = a / S; P -= K S K^T = a a^T / S, written to both triangles from one
-    // product so that P stays exactly symmetric (for this optimal gain it equals Joseph's form
-    // (I - K H) P (I - K H)^T + K R K^T).
+    // x += K nu with K = a / S; P -= K S K^T = c c^T with c = a / sqrt(S): element (i, j)
+    // subtracts c_i c_j, the same product as (j, i), so P stays exactly symmetric (for this
+    // optimal gain the update equals Joseph's form (I - K H) P (I - K H)^T + K R K^T).
     for (Eigen::Index i = 0; i < n; ++i) m_xkk[std::size_t(i)] += a[i] * (nu / S);
-    for (Eigen::Index i = 0; i < n; ++i)
-      for (Eigen::Index j = i; j < n; ++j)
-      {
-        const double v = P(i, j) - a[i] * a[j] / S;
-        P(i, j) = v;
-        P(j, i) = v;
-      }
+    const Eigen::VectorXd c = a / std::sqrt(S);
+    P.noalias() -= c * c.transpose();
     OnNormalizeStateVector();
     LandmarkInfo& info = landmarks_[pair.landmark];
     ++info.observations;
