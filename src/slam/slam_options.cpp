@@ -18,6 +18,11 @@ int autoConfirmations(double meanFreshEchoShare)
   return std::max(2, int(std::lround(3.0 * q)));
 }
 
+const char* toString(PointUpdates updates)
+{
+  return updates == PointUpdates::Features ? "features" : "readings";
+}
+
 void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
                                      const std::string& section)
 {
@@ -26,6 +31,11 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   useLines = in.flag("use_lines", useLines);
   maxPointUpdatesPerStep = in.integer("max_point_updates_per_step", maxPointUpdatesPerStep, 0, 100);
   maxLineUpdatesPerStep = in.integer("max_line_updates_per_step", maxLineUpdatesPerStep, 0, 100);
+  pointUpdates = in.choice("point_updates", toString(pointUpdates), {"readings", "features"}) ==
+                         "features"
+                     ? PointUpdates::Features
+                     : PointUpdates::Readings;
+  pointRangeStdM = in.real("point_range_std_m", pointRangeStdM, 0.0, 10.0);
   pointCovarianceScale = in.real("point_covariance_scale", pointCovarianceScale, 1e-6, 1e6);
   lineCovarianceScale = in.real("line_covariance_scale", lineCovarianceScale, 1e-6, 1e6);
   pointUpdateIntervalSteps = in.integer("point_update_interval_steps", pointUpdateIntervalSteps, 1, 100000);
@@ -86,6 +96,8 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "use_lines", useLines);
   target.write(section, "max_point_updates_per_step", maxPointUpdatesPerStep);
   target.write(section, "max_line_updates_per_step", maxLineUpdatesPerStep);
+  target.write(section, "point_updates", std::string(toString(pointUpdates)));
+  target.write(section, "point_range_std_m", pointRangeStdM);
   target.write(section, "point_covariance_scale", pointCovarianceScale);
   target.write(section, "line_covariance_scale", lineCovarianceScale);
   target.write(section, "point_update_interval_steps", pointUpdateIntervalSteps);
