@@ -15,10 +15,7 @@ void RingTimingOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& 
 {
   OptionReader in(config, section);
   source = in.where("").substr(0, in.where("").size() - 1);
-  const std::string mode = in.choice(
-      "firing", firing == RingFiring::Sequential ? "sequential" : "simultaneous",
-      {"simultaneous", "sequential"});
-  firing = mode == "sequential" ? RingFiring::Sequential : RingFiring::Simultaneous;
+  firing = in.choice("firing", firing, kRingFiringNames);
   std::vector<double> defaultOrder(pingOrder.begin(), pingOrder.end());
   const std::vector<double> order = in.reals("ping_order", defaultOrder, 0.0, 1e9);
   pingOrder.clear();
@@ -37,8 +34,7 @@ void RingTimingOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& 
 void RingTimingOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config,
                                          const std::string& section) const
 {
-  config.write(section, "firing",
-               std::string(firing == RingFiring::Sequential ? "sequential" : "simultaneous"));
+  config.write(section, "firing", toString(firing, kRingFiringNames));
   std::ostringstream order;
   for (std::size_t i = 0; i < pingOrder.size(); ++i) order << (i ? " " : "") << pingOrder[i];
   config.write(section, "ping_order", order.str());

@@ -12,12 +12,7 @@ void InputOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& confi
                                       const std::string& section)
 {
   OptionReader in(config, section);
-  repeatedReadings =
-      in.choice("repeated_readings",
-                repeatedReadings == RepeatedReadings::Drop ? "drop" : "keep", {"drop", "keep"}) ==
-              "drop"
-          ? RepeatedReadings::Drop
-          : RepeatedReadings::Keep;
+  repeatedReadings = in.choice("repeated_readings", repeatedReadings, kRepeatedReadingsNames);
   maxOdometryGap = in.real("max_odometry_gap_s", maxOdometryGap, 1e-3, 1e6);
   in.rejectUnknownKeys();
 }
@@ -25,8 +20,7 @@ void InputOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& confi
 void InputOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config,
                                     const std::string& section) const
 {
-  config.write(section, "repeated_readings",
-               std::string(repeatedReadings == RepeatedReadings::Drop ? "drop" : "keep"));
+  config.write(section, "repeated_readings", toString(repeatedReadings, kRepeatedReadingsNames));
   config.write(section, "max_odometry_gap_s", maxOdometryGap);
 }
 

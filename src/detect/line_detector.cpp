@@ -11,24 +11,6 @@ namespace sonarslam::detect
 {
 namespace
 {
-const char* fitName(LineFitMethod fit)
-{
-  switch (fit)
-  {
-    case LineFitMethod::Centerline: return "centerline";
-    case LineFitMethod::Tangent: return "tangent";
-    case LineFitMethod::Hybrid: return "hybrid";
-  }
-  return "tangent";
-}
-
-LineFitMethod fitNamed(const std::string& name)
-{
-  if (name == "centerline") return LineFitMethod::Centerline;
-  if (name == "hybrid") return LineFitMethod::Hybrid;
-  return LineFitMethod::Tangent;
-}
-
 /// Whether the fit's readings are compatible with the perpendicular-echo model.
 bool residualsAcceptable(const FittedLine& fitted, const LineDetectorOptions& options,
                          const ChiSquareQuantiles& quantiles)
@@ -45,7 +27,7 @@ void LineDetectorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase
 {
   OptionReader in(config, section);
   enabled = in.flag("enabled", enabled);
-  fit = fitNamed(in.choice("fit", fitName(fit), {"centerline", "tangent", "hybrid"}));
+  fit = in.choice("fit", fit, kLineFitMethodNames);
   beamAperture = in.degreesOrAuto("beam_aperture_deg", beamAperture, 1.0, 90.0);
   similarity.absolute = in.real("range_tolerance_m", similarity.absolute, 0.0, 10.0);
   similarity.fraction = in.real("range_tolerance_fraction", similarity.fraction, 0.0, 1.0);
@@ -63,7 +45,7 @@ void LineDetectorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config
                                            const std::string& section) const
 {
   config.write(section, "enabled", enabled);
-  config.write(section, "fit", std::string(fitName(fit)));
+  config.write(section, "fit", toString(fit, kLineFitMethodNames));
   config.write(section, "beam_aperture_deg", degreesOrAutoText(beamAperture));
   config.write(section, "range_tolerance_m", similarity.absolute);
   config.write(section, "range_tolerance_fraction", similarity.fraction);

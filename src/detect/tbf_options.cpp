@@ -5,38 +5,19 @@
 
 namespace sonarslam::detect
 {
-namespace
-{
-const char* windowRuleName(WindowUpdateRule rule)
-{
-  return rule == WindowUpdateRule::RobotDisplacement ? "robot" : "sensor";
-}
-
-const char* estimateName(PointEstimateMethod method)
-{
-  return method == PointEstimateMethod::Average ? "average" : "least_squares";
-}
-}  // namespace
-
 void TbfOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
                                     const std::string& section)
 {
   OptionReader in(config, section);
   arcAperture = in.degreesOrAuto("arc_aperture_deg", arcAperture, 1.0, 90.0);
   windowSize = in.integer("window_size", windowSize, 1, 1000);
-  windowUpdate = in.choice("window_update", windowRuleName(windowUpdate), {"robot", "sensor"}) ==
-                         "robot"
-                     ? WindowUpdateRule::RobotDisplacement
-                     : WindowUpdateRule::SensorDisplacement;
+  windowUpdate = in.choice("window_update", windowUpdate, kWindowUpdateRuleNames);
   minDisplacement = in.real("min_displacement_m", minDisplacement, 0.0, 10.0);
   stableIntersections = in.flag("stable_intersections", stableIntersections);
   thetaT = degToRad(in.real("theta_t_deg", radToDeg(thetaT), 0.0, 90.0));
   minIntersections = in.integer("min_intersections", minIntersections, 1, 1000);
   clusterGate = in.real("cluster_gate_m", clusterGate, 0.001, 10.0);
-  estimate = in.choice("position_estimate", estimateName(estimate),
-                       {"average", "least_squares"}) == "average"
-                 ? PointEstimateMethod::Average
-                 : PointEstimateMethod::LeastSquares;
+  estimate = in.choice("position_estimate", estimate, kPointEstimateMethodNames);
   rangeStd = in.real("range_std_m", rangeStd, 1e-4, 10.0);
   positionStdFloor = in.real("position_std_floor_m", positionStdFloor, 0.0, 10.0);
   reflectorRadiusStd = in.real("reflector_radius_std_m", reflectorRadiusStd, 0.0, 10.0);
@@ -48,13 +29,13 @@ void TbfOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config,
 {
   config.write(section, "arc_aperture_deg", degreesOrAutoText(arcAperture));
   config.write(section, "window_size", windowSize);
-  config.write(section, "window_update", std::string(windowRuleName(windowUpdate)));
+  config.write(section, "window_update", toString(windowUpdate, kWindowUpdateRuleNames));
   config.write(section, "min_displacement_m", minDisplacement);
   config.write(section, "stable_intersections", stableIntersections);
   config.write(section, "theta_t_deg", radToDeg(thetaT));
   config.write(section, "min_intersections", minIntersections);
   config.write(section, "cluster_gate_m", clusterGate);
-  config.write(section, "position_estimate", std::string(estimateName(estimate)));
+  config.write(section, "position_estimate", toString(estimate, kPointEstimateMethodNames));
   config.write(section, "range_std_m", rangeStd);
   config.write(section, "position_std_floor_m", positionStdFloor);
   config.write(section, "reflector_radius_std_m", reflectorRadiusStd);

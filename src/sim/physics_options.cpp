@@ -24,10 +24,7 @@ void PhysicsOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& sou
   dropoutProbability = in.real("dropout_probability", dropoutProbability, 0.0, 1.0);
   crosstalkProbability = in.real("crosstalk_probability", crosstalkProbability, 0.0, 1.0);
   ghostProbability = in.real("ghost_probability", ghostProbability, 0.0, 1.0);
-  noEcho = in.choice("no_echo", noEcho == NoEchoConvention::Zero ? "zero" : "max_range",
-                     {"zero", "max_range"}) == "zero"
-               ? NoEchoConvention::Zero
-               : NoEchoConvention::MaxRange;
+  noEcho = in.choice("no_echo", noEcho, kNoEchoConventionNames);
   clipRange = in.real("clip_range", clipRange, 0.0, 1e4);
   diffuseMaxRange = in.real("diffuse_max_range", diffuseMaxRange, 0.0, 1e4);
   diffuseIncidenceExponent =
@@ -53,7 +50,7 @@ void PhysicsOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "crosstalk_probability", crosstalkProbability);
   target.write(section, "ghost_probability", ghostProbability);
   target.write(section, "no_echo",
-               std::string(noEcho == NoEchoConvention::Zero ? "zero" : "max_range"));
+               toString(noEcho, kNoEchoConventionNames));
   target.write(section, "clip_range", clipRange);
   target.write(section, "diffuse_max_range", diffuseMaxRange);
   target.write(section, "diffuse_incidence_exponent", diffuseIncidenceExponent);

@@ -43,7 +43,7 @@ EkfSlamFilter::EkfSlamFilter(const SlamOptions& options, const OdometryNoiseMode
       tentative_(tentativeGatesOf(options)),
       guard_(options.symmetryTolerance, options.fullHealthCheckEverySteps, kVehicleSize)
 {
-  KF_options.method = options.updateMethod == "joint" ? mrpt::bayes::kfEKFNaive
+  KF_options.method = options.updateMethod == UpdateMethod::Joint ? mrpt::bayes::kfEKFNaive
                                                       : mrpt::bayes::kfEKFAlaDavison;
   KF_options.use_analytic_observation_jacobian = true;
   KF_options.use_analytic_transition_jacobian = true;

@@ -31,7 +31,7 @@ void MrptBaselineOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase
   stdSensorRangeM = in.real("std_sensor_range_m", stdSensorRangeM, 1e-6, 10.0);
   stdSensorYawDeg = in.real("std_sensor_yaw_deg", stdSensorYawDeg, 1e-6, 90.0);
   icChi2Probability = in.real("ic_chi2_probability", icChi2Probability, 0.5, 0.999999);
-  associationMethod = in.choice("association_method", associationMethod, {"jcbb", "nn"});
+  associationMethod = in.choice("association_method", associationMethod, kStockAssociationNames);
   maxRangeM = in.real("max_range_m", maxRangeM, 0.1, 100.0);
   in.rejectUnknownKeys();
 }
@@ -42,7 +42,7 @@ void MrptBaselineOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target
   target.write(section, "std_sensor_range_m", stdSensorRangeM);
   target.write(section, "std_sensor_yaw_deg", stdSensorYawDeg);
   target.write(section, "ic_chi2_probability", icChi2Probability);
-  target.write(section, "association_method", associationMethod);
+  target.write(section, "association_method", toString(associationMethod, kStockAssociationNames));
   target.write(section, "max_range_m", maxRangeM);
 }
 
@@ -116,7 +116,7 @@ MrptStockBaseline::MrptStockBaseline(const MrptBaselineOptions& options,
   settings.stdSensorRangeM = options.stdSensorRangeM;
   settings.stdSensorYawDeg = options.stdSensorYawDeg;
   settings.icChi2Probability = options.icChi2Probability;
-  settings.jcbb = options.associationMethod == "jcbb";
+  settings.jcbb = options.associationMethod == StockAssociation::Jcbb;
   settings.maxRangeM = options.maxRangeM;
   filter_.reset(m.create(mrpt_peer::kInterfaceVersion, &settings));
   if (!filter_)

@@ -4,11 +4,6 @@
 
 namespace sonarslam::slam
 {
-const char* toString(JacobianPoint point)
-{
-  return point == JacobianPoint::FirstEstimates ? "first_estimates" : "current";
-}
-
 void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
                                      const std::string& section)
 {
@@ -58,11 +53,8 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   symmetryTolerance = in.real("symmetry_tolerance", symmetryTolerance, 1e-15, 1.0);
   fullHealthCheckEverySteps =
       in.integer("full_health_check_every_steps", fullHealthCheckEverySteps, 1, 1000000);
-  updateMethod = in.choice("update_method", updateMethod, {"sequential", "joint"});
-  jacobians = in.choice("jacobians", toString(jacobians), {"current", "first_estimates"}) ==
-                      "first_estimates"
-                  ? JacobianPoint::FirstEstimates
-                  : JacobianPoint::Current;
+  updateMethod = in.choice("update_method", updateMethod, kUpdateMethodNames);
+  jacobians = in.choice("jacobians", jacobians, kJacobianPointNames);
   in.rejectUnknownKeys();
   if (newLandmarkChi2Probability < individualChi2Probability)
     throw ConfigError(in.where("new_landmark_chi2_probability") +
@@ -110,8 +102,8 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "initial_sigma_turn_scale", initialSigmaTurnScale);
   target.write(section, "symmetry_tolerance", symmetryTolerance);
   target.write(section, "full_health_check_every_steps", fullHealthCheckEverySteps);
-  target.write(section, "update_method", updateMethod);
-  target.write(section, "jacobians", std::string(toString(jacobians)));
+  target.write(section, "update_method", toString(updateMethod, kUpdateMethodNames));
+  target.write(section, "jacobians", toString(jacobians, kJacobianPointNames));
 }
 
 }  // namespace sonarslam::slam

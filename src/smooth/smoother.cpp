@@ -41,20 +41,27 @@ std::unique_ptr<ceres::LossFunction> makeLoss(const SmootherOptions& options)
 {
   // Ceres's scale a puts the knee at squared norm a^2; ours is in standard deviations.
   const double a = options.lossScale;
-  if (options.loss == "huber") return std::make_unique<ceres::HuberLoss>(a);
-  if (options.loss == "cauchy") return std::make_unique<ceres::CauchyLoss>(a);
-  if (options.loss == "none") return nullptr;
-  throw std::invalid_argument("smoother: unknown loss '" + options.loss + "'");
+  switch (options.loss)
+  {
+    case RobustLoss::Huber: return std::make_unique<ceres::HuberLoss>(a);
+    case RobustLoss::Cauchy: return std::make_unique<ceres::CauchyLoss>(a);
+    case RobustLoss::None: break;
+  }
+  return nullptr;
 }
 
-ceres::LinearSolverType linearSolverType(const std::string& name)
+ceres::LinearSolverType linearSolverType(LinearSolver solver)
 {
-  if (name == "sparse_normal_cholesky") return ceres::SPARSE_NORMAL_CHOLESKY;
-  if (name == "sparse_schur") return ceres::SPARSE_SCHUR;
-  if (name == "dense_schur") return ceres::DENSE_SCHUR;
-  if (name == "dense_qr") return ceres::DENSE_QR;
-  if (name == "iterative_schur") return ceres::ITERATIVE_SCHUR;
-  throw std::invalid_argument("smoother: unknown linear solver '" + name + "'");
+  switch (solver)
+  {
+    case LinearSolver::SparseNormalCholesky: return ceres::SPARSE_NORMAL_CHOLESKY;
+    case LinearSolver::SparseSchur: return ceres::SPARSE_SCHUR;
+    case LinearSolver::DenseSchur: return ceres::DENSE_SCHUR;
+    case LinearSolver::DenseQr: return ceres::DENSE_QR;
+    case LinearSolver::IterativeSchur: return ceres::ITERATIVE_SCHUR;
+  }
+  throw std::invalid_argument("smoother: linear solver " +
+                              std::to_string(static_cast<int>(solver)) + " is not one of Ceres's");
 }
 
 /// The parameter blocks Ceres optimises in place, and the problem over them.

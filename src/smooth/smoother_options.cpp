@@ -8,15 +8,13 @@ void SmootherOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& so
                                          const std::string& section)
 {
   OptionReader in(source, section);
-  loss = in.choice("loss", loss, {"none", "huber", "cauchy"});
+  loss = in.choice("loss", loss, kRobustLossNames);
   lossScale = in.real("loss_scale", lossScale, 1e-3, 1e3);
   maxIterations = in.integer("max_iterations", maxIterations, 1, 100000);
   functionTolerance = in.real("function_tolerance", functionTolerance, 0.0, 1.0);
   gradientTolerance = in.real("gradient_tolerance", gradientTolerance, 0.0, 1.0);
   parameterTolerance = in.real("parameter_tolerance", parameterTolerance, 0.0, 1.0);
-  linearSolver = in.choice("linear_solver", linearSolver,
-                           {"sparse_normal_cholesky", "sparse_schur", "dense_schur", "dense_qr",
-                            "iterative_schur"});
+  linearSolver = in.choice("linear_solver", linearSolver, kLinearSolverNames);
   threads = in.integer("threads", threads, 1, 256);
   landmarkCovariance = in.flag("landmark_covariance", landmarkCovariance);
   in.rejectUnknownKeys();
@@ -25,13 +23,13 @@ void SmootherOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& so
 void SmootherOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
                                        const std::string& section) const
 {
-  target.write(section, "loss", loss);
+  target.write(section, "loss", toString(loss, kRobustLossNames));
   target.write(section, "loss_scale", lossScale);
   target.write(section, "max_iterations", maxIterations);
   target.write(section, "function_tolerance", functionTolerance);
   target.write(section, "gradient_tolerance", gradientTolerance);
   target.write(section, "parameter_tolerance", parameterTolerance);
-  target.write(section, "linear_solver", linearSolver);
+  target.write(section, "linear_solver", toString(linearSolver, kLinearSolverNames));
   target.write(section, "threads", threads);
   target.write(section, "landmark_covariance", landmarkCovariance);
 }

@@ -50,3 +50,39 @@ TEST(OptionReader, OutOfRangeAndNonNumericValuesAreErrors)
   EXPECT_THROW(in.flag("flag", true), ConfigError);
   EXPECT_THROW(in.choice("theta_t_deg", "a", {"a", "b"}), ConfigError);
 }
+
+namespace
+{
+enum class Fit
+{
+  Centerline,
+  Tangent
+};
+constexpr EnumNames<Fit, 2> kFitNames{{{"centerline", Fit::Centerline}, {"tangent", Fit::Tangent}}};
+}  // namespace
+
+// An enum option is read as its value, written as its word, and an unknown word is an error
+// listing the table's words (the table is the only place the words are spelled).
+TEST(OptionReader, EnumChoiceReadsTheTablesWords)
+{
+  const auto config = ini("[line_detector]\nfit = tangent\nother = hybrid\n");
+  OptionReader in(config, "line_detector");
+  EXPECT_EQ(in.choice("fit", Fit::Centerline, kFitNames), Fit::Tangent);
+  EXPECT_EQ(in.choice("absent", Fit::Centerline, kFitNames), Fit::Centerline);  // the default
+  try
+  {
+    in.choice("other", Fit::Centerline, kFitNames);
+    FAIL() << "hybrid is not in the table";
+  }
+  catch (const ConfigError& e)
+  {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("[line_detector] other"), std::string::npos) << message;
+    EXPECT_NE(message.find("'hybrid' is not one of: centerline, tangent"), std::string::npos)
+        << message;
+  }
+  EXPECT_EQ(toString(Fit::Tangent, kFitNames), "tangent");
+  EXPECT_EQ(fromString("centerline", kFitNames), Fit::Centerline);
+  EXPECT_FALSE(fromString("Tangent", kFitNames).has_value());  // words are case-sensitive
+  EXPECT_THROW(toString(static_cast<Fit>(7), kFitNames), std::logic_error);  // not in the table
+}

@@ -58,7 +58,7 @@ detect::StepFeatures twoPoints(const std::vector<Eigen::Vector2d>& points, std::
   return f;
 }
 
-void ekfStep(benchmark::State& state, const std::string& method,
+void ekfStep(benchmark::State& state, UpdateMethod method,
              JacobianPoint jacobians = JacobianPoint::Current)
 {
   const auto points = spiral(int(state.range(0)));
@@ -81,11 +81,11 @@ void ekfStep(benchmark::State& state, const std::string& method,
   state.counters["landmarks"] = double(filter.landmarkCount());
 }
 
-void BM_EkfStepSequential(benchmark::State& state) { ekfStep(state, "sequential"); }
-void BM_EkfStepJoint(benchmark::State& state) { ekfStep(state, "joint"); }
+void BM_EkfStepSequential(benchmark::State& state) { ekfStep(state, UpdateMethod::Sequential); }
+void BM_EkfStepJoint(benchmark::State& state) { ekfStep(state, UpdateMethod::Joint); }
 void BM_EkfStepSequentialFirstEstimates(benchmark::State& state)
 {
-  ekfStep(state, "sequential", JacobianPoint::FirstEstimates);
+  ekfStep(state, UpdateMethod::Sequential, JacobianPoint::FirstEstimates);
 }
 
 void BM_MrptStockStep(benchmark::State& state)

@@ -132,7 +132,7 @@ TEST(SlamEkfFilter, SequentialAndJointUpdatesAgree)
   // of 300 steps that stays below 0.05 mm, against estimation errors of centimetres; a wrong
   // decorrelation (whitening alone, no rotation) shows up as 10 mm over the same loop.
   SlamOptions sequential, joint;
-  joint.updateMethod = "joint";
+  joint.updateMethod = UpdateMethod::Joint;
   const LoopRun a = runLoops(sequential, 1, 9);
   const LoopRun b = runLoops(joint, 1, 9);
   const Eigen::VectorXd xa = a.run->filter().stateVector(), xb = b.run->filter().stateVector();

@@ -15,7 +15,7 @@ TEST(SmoothOptions, DefaultsEqualTheDefaultIni)
   const mrpt::config::CConfigFile ini(std::string(SONARSLAM_SOURCE_DIR) + "/config/default.ini");
   const SmootherOptions code;
   SmootherOptions file;
-  file.loss = "?";  // so that a key missing from the file shows as a difference
+  file.loss = RobustLoss::Cauchy;  // not the default: a key missing from the file shows
   file.loadFromConfigFile(ini, "smoother");
   EXPECT_EQ(file.loss, code.loss);
   EXPECT_DOUBLE_EQ(file.lossScale, code.lossScale);
@@ -57,23 +57,23 @@ TEST(SmoothOptions, UnknownKeysAndOutOfRangeValuesAreErrors)
                ConfigError);
   options.loadFromConfigFile(
       mrpt::config::CConfigFileMemory("[smoother]\nloss = cauchy\nloss_scale = 3\n"), "smoother");
-  EXPECT_EQ(options.loss, "cauchy");
+  EXPECT_EQ(options.loss, RobustLoss::Cauchy);
   EXPECT_DOUBLE_EQ(options.lossScale, 3.0);
 }
 
 TEST(SmoothOptions, SavedOptionsLoadBackEqual)
 {
   SmootherOptions options;
-  options.loss = "cauchy";
+  options.loss = RobustLoss::Cauchy;
   options.maxIterations = 42;
-  options.linearSolver = "dense_schur";
+  options.linearSolver = LinearSolver::DenseSchur;
   options.landmarkCovariance = false;
   mrpt::config::CConfigFileMemory ini;
   options.saveToConfigFile(ini, "smoother");
   SmootherOptions back;
   back.loadFromConfigFile(ini, "smoother");
-  EXPECT_EQ(back.loss, "cauchy");
+  EXPECT_EQ(back.loss, RobustLoss::Cauchy);
   EXPECT_EQ(back.maxIterations, 42);
-  EXPECT_EQ(back.linearSolver, "dense_schur");
+  EXPECT_EQ(back.linearSolver, LinearSolver::DenseSchur);
   EXPECT_FALSE(back.landmarkCovariance);
 }

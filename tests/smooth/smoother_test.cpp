@@ -12,7 +12,7 @@ namespace
 SmootherOptions plainLeastSquares()
 {
   SmootherOptions options;
-  options.loss = "none";
+  options.loss = RobustLoss::None;
   options.functionTolerance = 1e-14;
   options.gradientTolerance = 1e-14;
   options.parameterTolerance = 1e-14;
@@ -122,7 +122,7 @@ TEST(SmoothSmoother, SquareLoopWithConsistentDataConvergesToTheTruth)
   input.associations = exactObservations(truth, world);
 
   SmootherOptions options = plainLeastSquares();
-  options.loss = "huber";  // inliers only: a robust loss must not move the optimum
+  options.loss = RobustLoss::Huber;  // inliers only: a robust loss must not move the optimum
   const SmootherResult result = smoothRun(input, options);
   ASSERT_TRUE(result.summary.converged) << result.summary.report;
   EXPECT_GT(result.summary.initialCost, 1.0);
@@ -161,14 +161,14 @@ TEST(SmoothSmoother, RobustLossBoundsThePullOfAnOutlier)
     input.associations.push_back(pointObservation(step, 1, 3.0 - 0.5 * step, 1.0, 0.02));
   input.associations[4].measurement += Eigen::Vector2d(1.0, 0.0);  // the outlier
 
-  auto landmarkError = [&](const std::string& loss) {
+  auto landmarkError = [&](RobustLoss loss) {
     SmootherOptions options;
     options.loss = loss;
     const SmootherResult r = smoothRun(input, options);
     return (r.landmarks[0].params - Eigen::Vector2d(3.0, 1.0)).norm();
   };
-  const double leastSquaresError = landmarkError("none");
-  const double huberError = landmarkError("huber");
+  const double leastSquaresError = landmarkError(RobustLoss::None);
+  const double huberError = landmarkError(RobustLoss::Huber);
   EXPECT_GT(leastSquaresError, 0.05);
   EXPECT_LT(huberError, leastSquaresError / 3.0);
 }

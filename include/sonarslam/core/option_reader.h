@@ -1,6 +1,8 @@
 #pragma once
 /// Strict reading of one INI section: typed values with ranges, and no unknown keys.
 
+#include <sonarslam/core/enum_names.h>
+
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -50,6 +52,14 @@ class OptionReader
   /// A word from `choices`.
   std::string choice(const std::string& key, const std::string& defaultValue,
                      const std::vector<std::string>& choices);
+  /// An enum option: one of the words of `names` (see core/enum_names.h), as its value.
+  template <typename Enum, std::size_t N>
+  Enum choice(const std::string& key, Enum defaultValue, const EnumNames<Enum, N>& names)
+  {
+    std::vector<std::string> words;
+    for (const auto& name : names) words.emplace_back(name.word);
+    return *fromString(choice(key, toString(defaultValue, names), words), names);
+  }
   std::string text(const std::string& key, const std::string& defaultValue);
   /// A whitespace- or comma-separated list of numbers, each within [min, max].
   std::vector<double> reals(const std::string& key, const std::vector<double>& defaultValue,

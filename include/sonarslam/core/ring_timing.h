@@ -8,6 +8,7 @@
 /// place it at the sensor's pose at that time. Scenario files use the same section, so the
 /// simulator fires by the schedule the detectors assume.
 
+#include <sonarslam/core/enum_names.h>
 #include <sonarslam/core/sonar_ring.h>
 
 #include <mrpt/config/CLoadableOptions.h>
@@ -28,6 +29,10 @@ enum class RingFiring
   /// with N the number of transducers in the order and origin the first observation's time.
   Sequential
 };
+
+/// `[ring_timing] firing`.
+inline constexpr EnumNames<RingFiring, 2> kRingFiringNames{
+    {{"simultaneous", RingFiring::Simultaneous}, {"sequential", RingFiring::Sequential}}};
 
 /// INI section [ring_timing]; defaults equal config/default.ini.
 struct RingTimingOptions : public mrpt::config::CLoadableOptions

@@ -9,6 +9,7 @@
 /// ring's FiringSchedule) and the robot's odometry pose at that time (interpolated between the
 /// odometry of the steps around it).
 
+#include <sonarslam/core/enum_names.h>
 #include <sonarslam/core/pose.h>
 #include <sonarslam/core/ring_timing.h>
 #include <sonarslam/core/sonar_scan.h>
@@ -35,6 +36,10 @@ enum class RepeatedReadings
   /// Every published value is a reading (the behaviour before readings existed).
   Keep
 };
+
+/// `[input] repeated_readings`.
+inline constexpr EnumNames<RepeatedReadings, 2> kRepeatedReadingsNames{
+    {{"drop", RepeatedReadings::Drop}, {"keep", RepeatedReadings::Keep}}};
 
 /// INI section [input]; defaults equal config/default.ini.
 struct InputOptions : public mrpt::config::CLoadableOptions

@@ -1,6 +1,7 @@
 #pragma once
 /// The sliding window of past sonar arcs that TBF intersects new readings with.
 
+#include <sonarslam/core/enum_names.h>
 #include <sonarslam/core/pose.h>
 #include <sonarslam/core/sonar_arc.h>
 #include <sonarslam/detect/arc_intersection.h>
@@ -25,6 +26,10 @@ enum class WindowUpdateRule
   /// arc. Turning in place thus keeps the older arcs, taken from other positions.
   RobotDisplacement
 };
+
+/// `[tbf] window_update`.
+inline constexpr EnumNames<WindowUpdateRule, 2> kWindowUpdateRuleNames{
+    {{"robot", WindowUpdateRule::RobotDisplacement}, {"sensor", WindowUpdateRule::SensorDisplacement}}};
 
 /// One fresh reading's arc in the odometry frame, as the window stores it.
 struct WindowArc

@@ -1,6 +1,7 @@
 #pragma once
 /// Line features from the current scan alone (paper section III).
 
+#include <sonarslam/core/enum_names.h>
 #include <sonarslam/core/angle.h>
 #include <sonarslam/core/sonar_readings.h>
 #include <sonarslam/core/sonar_scan.h>
@@ -27,6 +28,12 @@ enum class LineFitMethod
   /// The centreline fit's direction with the tangent model's offset (see fitLineHybrid).
   Hybrid
 };
+
+/// `[line_detector] fit`.
+inline constexpr EnumNames<LineFitMethod, 3> kLineFitMethodNames{
+    {{"centerline", LineFitMethod::Centerline},
+     {"tangent", LineFitMethod::Tangent},
+     {"hybrid", LineFitMethod::Hybrid}}};
 
 /// Options of the line detector, INI section [line_detector]; defaults equal
 /// config/default.ini.

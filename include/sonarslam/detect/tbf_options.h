@@ -19,6 +19,10 @@ enum class PointEstimateMethod
   LeastSquares  ///< Triangulation over the supporting arcs (falls back to the average).
 };
 
+/// `[tbf] position_estimate`.
+inline constexpr EnumNames<PointEstimateMethod, 2> kPointEstimateMethodNames{
+    {{"average", PointEstimateMethod::Average}, {"least_squares", PointEstimateMethod::LeastSquares}}};
+
 /// Triangulation-based fusion with the paper's improvements 1 and 2 switchable. INI section
 /// [tbf]; every value below is the default, equal to config/default.ini.
 struct TbfOptions : public mrpt::config::CLoadableOptions

@@ -1,6 +1,8 @@
 #pragma once
 /// The `[physics]` section of a scenario: every parameter of the simulated sonar echo.
 
+#include <sonarslam/core/enum_names.h>
+
 #include <mrpt/config/CLoadableOptions.h>
 
 #include <string>
@@ -14,6 +16,10 @@ enum class NoEchoConvention
   Zero,
   MaxRange
 };
+
+/// `[physics] no_echo`.
+inline constexpr EnumNames<NoEchoConvention, 2> kNoEchoConventionNames{
+    {{"zero", NoEchoConvention::Zero}, {"max_range", NoEchoConvention::MaxRange}}};
 
 /// Parameters of the amplitude model of SonarPhysics and of its error sources.
 ///

@@ -4,6 +4,7 @@
 /// libsonarslam_mrpt_peer.so, loaded at run time when a MrptStockBaseline is made, so that no
 /// program links libmrpt-slam (and the ~140 shared libraries it brings) for an optional peer.
 
+#include <sonarslam/core/enum_names.h>
 #include <sonarslam/detect/features.h>
 #include <sonarslam/slam/odometry_noise.h>
 #include <sonarslam/slam/slam_records.h>
@@ -37,6 +38,17 @@ struct MrptPeerUnavailable : std::runtime_error
 /// <libdir>/sonarslam/); the configured install prefix's <libdir>/sonarslam/. Throws
 /// MrptPeerUnavailable. MrptStockBaseline calls it; call it first to fail before any work.
 std::string loadMrptStockPeer();
+/// How MRPT's stock filter associates (`[slam_mrpt_baseline] association_method`).
+enum class StockAssociation
+{
+  Jcbb,            ///< MRPT's assocJCBB
+  NearestNeighbour ///< MRPT's assocNN
+};
+
+/// `[slam_mrpt_baseline] association_method`.
+inline constexpr EnumNames<StockAssociation, 2> kStockAssociationNames{
+    {{"jcbb", StockAssociation::Jcbb}, {"nn", StockAssociation::NearestNeighbour}}};
+
 /// The `[slam_mrpt_baseline]` section. The stock filter has one fixed range/bearing noise for
 /// every observation (it cannot use each feature's covariance) and gates with its own JCBB.
 struct MrptBaselineOptions : public mrpt::config::CLoadableOptions
@@ -44,7 +56,7 @@ struct MrptBaselineOptions : public mrpt::config::CLoadableOptions
   double stdSensorRangeM = 0.03;     ///< std_sensor_range_m
   double stdSensorYawDeg = 2.0;      ///< std_sensor_yaw_deg
   double icChi2Probability = 0.95;   ///< ic_chi2_probability: MRPT's data_assoc_IC_chi2_thres
-  std::string associationMethod = "jcbb";  ///< association_method: jcbb or nn (MRPT's assocJCBB / assocNN)
+  StockAssociation associationMethod = StockAssociation::Jcbb;  ///< association_method: jcbb | nn
   double maxRangeM = 5.0;            ///< max_range_m: the bearing-range sensor's reach
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,

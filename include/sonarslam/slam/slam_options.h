@@ -2,6 +2,8 @@
 /// The `[slam]` INI section: data association, update policy, landmark confirmation and the
 /// filter's start.
 
+#include <sonarslam/core/enum_names.h>
+
 #include <mrpt/config/CLoadableOptions.h>
 
 #include <string>
@@ -21,8 +23,22 @@ enum class JacobianPoint
   FirstEstimates
 };
 
-/// The INI word of `point`: "current" or "first_estimates".
-const char* toString(JacobianPoint point);
+/// `[slam] jacobians`.
+inline constexpr EnumNames<JacobianPoint, 2> kJacobianPointNames{
+    {{"current", JacobianPoint::Current}, {"first_estimates", JacobianPoint::FirstEstimates}}};
+
+/// How an observation updates the state (`[slam] update_method`).
+enum class UpdateMethod
+{
+  /// MRPT's scalar-at-a-time kfEKFAlaDavison, O(n^2) per observation.
+  Sequential,
+  /// MRPT's kfEKFNaive full-gain update, O(n^3).
+  Joint
+};
+
+/// `[slam] update_method`.
+inline constexpr EnumNames<UpdateMethod, 2> kUpdateMethodNames{
+    {{"sequential", UpdateMethod::Sequential}, {"joint", UpdateMethod::Joint}}};
 
 /// Every threshold of the EKF-SLAM front end. Defaults equal the `[slam]` block of
 /// config/default.ini.
@@ -147,10 +163,9 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// its work spread evenly over the steps until the next copy (DivergenceGuard).
   int fullHealthCheckEverySteps = 25;
 
-  /// update_method: "sequential" (MRPT's scalar-at-a-time kfEKFAlaDavison, O(n^2) per
-  /// observation) or "joint" (MRPT's kfEKFNaive full-gain update, O(n^3)). Both give the same
-  /// result because each observation is decorrelated before the update (see EkfSlamFilter).
-  std::string updateMethod = "sequential";
+  /// update_method: sequential or joint (see UpdateMethod). Both give the same result because
+  /// each observation is decorrelated before the update (see EkfSlamFilter).
+  UpdateMethod updateMethod = UpdateMethod::Sequential;
 
   /// jacobians: where the observation and motion models are linearised, "current" (the
   /// standard EKF) or "first_estimates" (FEJ-EKF, see JacobianPoint). Measured in README

@@ -1,29 +1,61 @@
 #pragma once
 /// The options of the Ceres smoother (INI section `[smoother]`).
 
+#include <sonarslam/core/enum_names.h>
+
 #include <mrpt/config/CLoadableOptions.h>
 
 #include <string>
 
 namespace sonarslam::smooth
 {
+/// The robust loss on the observation factors (`[smoother] loss`).
+enum class RobustLoss
+{
+  None,
+  Huber,
+  Cauchy
+};
+
+/// `[smoother] loss`.
+inline constexpr EnumNames<RobustLoss, 3> kRobustLossNames{
+    {{"none", RobustLoss::None}, {"huber", RobustLoss::Huber}, {"cauchy", RobustLoss::Cauchy}}};
+
+/// Ceres's linear solvers the smoother offers (`[smoother] linear_solver`; the words are
+/// Ceres's own, lower case). The dense ones factor a matrix of (3 x poses)^2 entries: only for
+/// short runs.
+enum class LinearSolver
+{
+  SparseNormalCholesky,
+  SparseSchur,
+  DenseSchur,
+  DenseQr,
+  IterativeSchur
+};
+
+/// `[smoother] linear_solver`.
+inline constexpr EnumNames<LinearSolver, 5> kLinearSolverNames{
+    {{"sparse_normal_cholesky", LinearSolver::SparseNormalCholesky},
+     {"sparse_schur", LinearSolver::SparseSchur},
+     {"dense_schur", LinearSolver::DenseSchur},
+     {"dense_qr", LinearSolver::DenseQr},
+     {"iterative_schur", LinearSolver::IterativeSchur}}};
+
 /// How the smoother builds and solves its least-squares problem. Defaults equal the
 /// `[smoother]` block of config/default.ini; loading rejects unknown keys and values out of
 /// range (sonarslam::ConfigError).
 struct SmootherOptions : public mrpt::config::CLoadableOptions
 {
-  /// Robust loss on the whitened observation residuals: "none", "huber" or "cauchy". The
-  /// odometry factors are never robustified: odometry has no association errors.
-  std::string loss = "huber";
+  /// Robust loss on the whitened observation residuals. The odometry factors are never
+  /// robustified: odometry has no association errors.
+  RobustLoss loss = RobustLoss::Huber;
   /// Where the loss leaves the quadratic, in whitened units (standard deviations).
   double lossScale = 2.0;
   int maxIterations = 100;
   double functionTolerance = 1e-8;
   double gradientTolerance = 1e-10;
   double parameterTolerance = 1e-8;
-  /// "sparse_normal_cholesky", "sparse_schur", "dense_schur", "dense_qr" or "iterative_schur".
-  /// The dense ones factor a matrix of (3 x poses)^2 entries: only for short runs.
-  std::string linearSolver = "sparse_normal_cholesky";
+  LinearSolver linearSolver = LinearSolver::SparseNormalCholesky;
   int threads = 1;
   /// Also recover the 2x2 covariance of every landmark (the final pose's is always recovered).
   bool landmarkCovariance = true;
