@@ -11,29 +11,6 @@ namespace sonarslam::detect
 {
 namespace
 {
-const char* fitName(LineFitMethod fit)
-{
-  switch (fit)
-  {
-    case LineFitMethod::Centerline: return "centerline";
-    case LineFitMethod::Tangent: return "tangent";
-    case LineFitMethod::Hybrid: return "hybrid";
-  }
-  return "tangent";
-}
-
-const char* extentName(LineExtent extent)
-{
-  return extent == LineExtent::BeamEdges ? "beam_edges" : "feet";
-}
-
-LineFitMethod fitNamed(const std::string& name)
-{
-  if (name == "centerline") return LineFitMethod::Centerline;
-  if (name == "hybrid") return LineFitMethod::Hybrid;
-  return LineFitMethod::Tangent;
-}
-
 /// Whether the fit's readings are compatible with the perpendicular-echo model.
 bool residualsAcceptable(const FittedLine& fitted, const LineDetectorOptions& options,
                          const ChiSquareQuantiles& quantiles)
@@ -50,10 +27,8 @@ void LineDetectorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase
 {
   OptionReader in(config, section);
   enabled = in.flag("enabled", enabled);
-  fit = fitNamed(in.choice("fit", fitName(fit), {"centerline", "tangent", "hybrid"}));
-  extent = in.choice("extent", extentName(extent), {"feet", "beam_edges"}) == "beam_edges"
-               ? LineExtent::BeamEdges
-               : LineExtent::Feet;
+  fit = in.choice("fit", fit, kLineFitMethodNames);
+  extent = in.choice("extent", extent, kLineExtentNames);
   extentMargin = in.real("extent_margin_m", extentMargin, 0.0, 10.0);
   beamAperture = in.degreesOrAuto("beam_aperture_deg", beamAperture, 1.0, 90.0);
   similarity.absolute = in.real("range_tolerance_m", similarity.absolute, 0.0, 10.0);
@@ -72,8 +47,8 @@ void LineDetectorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config
                                            const std::string& section) const
 {
   config.write(section, "enabled", enabled);
-  config.write(section, "fit", std::string(fitName(fit)));
-  config.write(section, "extent", std::string(extentName(extent)));
+  config.write(section, "fit", toString(fit, kLineFitMethodNames));
+  config.write(section, "extent", toString(extent, kLineExtentNames));
   config.write(section, "extent_margin_m", extentMargin);
   config.write(section, "beam_aperture_deg", degreesOrAutoText(beamAperture));
   config.write(section, "range_tolerance_m", similarity.absolute);

@@ -7,20 +7,10 @@
 
 namespace sonarslam::slam
 {
-const char* toString(JacobianPoint point)
-{
-  return point == JacobianPoint::FirstEstimates ? "first_estimates" : "current";
-}
-
 int autoConfirmations(double meanFreshEchoShare)
 {
   const double q = std::clamp(meanFreshEchoShare, 0.0, 1.0);
   return std::max(2, int(std::lround(3.0 * q)));
-}
-
-const char* toString(PointUpdates updates)
-{
-  return updates == PointUpdates::Features ? "features" : "readings";
 }
 
 void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
@@ -31,10 +21,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   useLines = in.flag("use_lines", useLines);
   maxPointUpdatesPerStep = in.integer("max_point_updates_per_step", maxPointUpdatesPerStep, 0, 100);
   maxLineUpdatesPerStep = in.integer("max_line_updates_per_step", maxLineUpdatesPerStep, 0, 100);
-  pointUpdates = in.choice("point_updates", toString(pointUpdates), {"readings", "features"}) ==
-                         "features"
-                     ? PointUpdates::Features
-                     : PointUpdates::Readings;
+  pointUpdates = in.choice("point_updates", pointUpdates, kPointUpdatesNames);
   pointRangeStdM = in.real("point_range_std_m", pointRangeStdM, 0.0, 10.0);
   pointCovarianceScale = in.real("point_covariance_scale", pointCovarianceScale, 1e-6, 1e6);
   lineCovarianceScale = in.real("line_covariance_scale", lineCovarianceScale, 1e-6, 1e6);
@@ -77,11 +64,8 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   symmetryTolerance = in.real("symmetry_tolerance", symmetryTolerance, 1e-15, 1.0);
   fullHealthCheckEverySteps =
       in.integer("full_health_check_every_steps", fullHealthCheckEverySteps, 1, 1000000);
-  updateMethod = in.choice("update_method", updateMethod, {"sequential", "joint"});
-  jacobians = in.choice("jacobians", toString(jacobians), {"current", "first_estimates"}) ==
-                      "first_estimates"
-                  ? JacobianPoint::FirstEstimates
-                  : JacobianPoint::Current;
+  updateMethod = in.choice("update_method", updateMethod, kUpdateMethodNames);
+  jacobians = in.choice("jacobians", jacobians, kJacobianPointNames);
   in.rejectUnknownKeys();
   if (newLandmarkChi2Probability < individualChi2Probability)
     throw ConfigError(in.where("new_landmark_chi2_probability") +
@@ -96,7 +80,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "use_lines", useLines);
   target.write(section, "max_point_updates_per_step", maxPointUpdatesPerStep);
   target.write(section, "max_line_updates_per_step", maxLineUpdatesPerStep);
-  target.write(section, "point_updates", std::string(toString(pointUpdates)));
+  target.write(section, "point_updates", toString(pointUpdates, kPointUpdatesNames));
   target.write(section, "point_range_std_m", pointRangeStdM);
   target.write(section, "point_covariance_scale", pointCovarianceScale);
   target.write(section, "line_covariance_scale", lineCovarianceScale);
@@ -131,8 +115,8 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "initial_sigma_turn_scale", initialSigmaTurnScale);
   target.write(section, "symmetry_tolerance", symmetryTolerance);
   target.write(section, "full_health_check_every_steps", fullHealthCheckEverySteps);
-  target.write(section, "update_method", updateMethod);
-  target.write(section, "jacobians", std::string(toString(jacobians)));
+  target.write(section, "update_method", toString(updateMethod, kUpdateMethodNames));
+  target.write(section, "jacobians", toString(jacobians, kJacobianPointNames));
 }
 
 }  // namespace sonarslam::slam

@@ -92,7 +92,7 @@ std::vector<detect::RangeReading> ringReadings(const std::vector<Eigen::Vector2d
 /// One step of the filter; with `readings` the step's features come with a ring's readings and
 /// point_updates = readings (the readings update the points), otherwise point_updates =
 /// features (the two point features update).
-void ekfStep(benchmark::State& state, const std::string& method,
+void ekfStep(benchmark::State& state, UpdateMethod method,
              JacobianPoint jacobians = JacobianPoint::Current, bool readings = false)
 {
   const auto points = spiral(int(state.range(0)));
@@ -123,16 +123,16 @@ void ekfStep(benchmark::State& state, const std::string& method,
   state.counters["point_updates"] = double(pointUpdates) / double(std::max<std::size_t>(steps, 1));
 }
 
-void BM_EkfStepSequential(benchmark::State& state) { ekfStep(state, "sequential"); }
-void BM_EkfStepJoint(benchmark::State& state) { ekfStep(state, "joint"); }
+void BM_EkfStepSequential(benchmark::State& state) { ekfStep(state, UpdateMethod::Sequential); }
+void BM_EkfStepJoint(benchmark::State& state) { ekfStep(state, UpdateMethod::Joint); }
 void BM_EkfStepSequentialFirstEstimates(benchmark::State& state)
 {
-  ekfStep(state, "sequential", JacobianPoint::FirstEstimates);
+  ekfStep(state, UpdateMethod::Sequential, JacobianPoint::FirstEstimates);
 }
 
 void BM_EkfStepSequentialReadings(benchmark::State& state)
 {
-  ekfStep(state, "sequential", JacobianPoint::Current, true);
+  ekfStep(state, UpdateMethod::Sequential, JacobianPoint::Current, true);
 }
 
 void BM_MrptStockStep(benchmark::State& state)

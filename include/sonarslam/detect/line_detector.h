@@ -1,6 +1,7 @@
 #pragma once
 /// Line features from the current scan alone (paper section III).
 
+#include <sonarslam/core/enum_names.h>
 #include <sonarslam/core/angle.h>
 #include <sonarslam/core/sonar_readings.h>
 #include <sonarslam/core/sonar_scan.h>
@@ -40,6 +41,16 @@ enum class LineExtent
   /// segment): 2 r tan(aperture / 2) long, 0.4 r on a 16-ring, whether or not the wall is.
   BeamEdges
 };
+
+/// `[line_detector] extent`.
+inline constexpr EnumNames<LineExtent, 2> kLineExtentNames{
+    {{"feet", LineExtent::Feet}, {"beam_edges", LineExtent::BeamEdges}}};
+
+/// `[line_detector] fit`.
+inline constexpr EnumNames<LineFitMethod, 3> kLineFitMethodNames{
+    {{"centerline", LineFitMethod::Centerline},
+     {"tangent", LineFitMethod::Tangent},
+     {"hybrid", LineFitMethod::Hybrid}}};
 
 /// Options of the line detector, INI section [line_detector]; defaults equal
 /// config/default.ini.

@@ -2,6 +2,8 @@
 /// The `[slam]` INI section: data association, update policy, landmark confirmation and the
 /// filter's start.
 
+#include <sonarslam/core/enum_names.h>
+
 #include <mrpt/config/CLoadableOptions.h>
 
 #include <optional>
@@ -22,8 +24,22 @@ enum class JacobianPoint
   FirstEstimates
 };
 
-/// The INI word of `point`: "current" or "first_estimates".
-const char* toString(JacobianPoint point);
+/// `[slam] jacobians`.
+inline constexpr EnumNames<JacobianPoint, 2> kJacobianPointNames{
+    {{"current", JacobianPoint::Current}, {"first_estimates", JacobianPoint::FirstEstimates}}};
+
+/// How an observation updates the state (`[slam] update_method`).
+enum class UpdateMethod
+{
+  /// MRPT's scalar-at-a-time kfEKFAlaDavison, O(n^2) per observation.
+  Sequential,
+  /// MRPT's kfEKFNaive full-gain update, O(n^3).
+  Joint
+};
+
+/// `[slam] update_method`.
+inline constexpr EnumNames<UpdateMethod, 2> kUpdateMethodNames{
+    {{"sequential", UpdateMethod::Sequential}, {"joint", UpdateMethod::Joint}}};
 
 /// Full-ring looks a candidate waits with tentative_max_age_steps = auto: the 30 steps of the
 /// default on a ring that fires at once and always echoes anew.
@@ -51,8 +67,9 @@ enum class PointUpdates
   Features
 };
 
-/// The INI word of `updates`: "readings" or "features".
-const char* toString(PointUpdates updates);
+/// `[slam] point_updates`.
+inline constexpr EnumNames<PointUpdates, 2> kPointUpdatesNames{
+    {{"readings", PointUpdates::Readings}, {"features", PointUpdates::Features}}};
 
 /// Every threshold of the EKF-SLAM front end. Defaults equal the `[slam]` block of
 /// config/default.ini.
@@ -202,10 +219,9 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// its work spread evenly over the steps until the next copy (DivergenceGuard).
   int fullHealthCheckEverySteps = 25;
 
-  /// update_method: "sequential" (MRPT's scalar-at-a-time kfEKFAlaDavison, O(n^2) per
-  /// observation) or "joint" (MRPT's kfEKFNaive full-gain update, O(n^3)). Both give the same
-  /// result because each observation is decorrelated before the update (see EkfSlamFilter).
-  std::string updateMethod = "sequential";
+  /// update_method: sequential or joint (see UpdateMethod). Both give the same result because
+  /// each observation is decorrelated before the update (see EkfSlamFilter).
+  UpdateMethod updateMethod = UpdateMethod::Sequential;
 
   /// jacobians: where the observation and motion models are linearised, "current" (the
   /// standard EKF) or "first_estimates" (FEJ-EKF, see JacobianPoint). Measured in README
