@@ -16,20 +16,6 @@ namespace sonarslam::slam
 {
 namespace
 {
-TentativeGates tentativeGatesOf(const SlamOptions& o)
-{
-  TentativeGates g;
-  g.confirmationsAuto = !o.confirmations;
-  g.confirmations = o.confirmations.value_or(autoConfirmations(1.0));
-  g.ageInLooks = !o.tentativeMaxAgeSteps;
-  g.maxAgeSteps = o.tentativeMaxAgeSteps.value_or(kAutoTentativeMaxAgeLooks);
-  g.pointGateM = o.tentativePointGateM;
-  g.lineRhoGateM = o.tentativeLineRhoGateM;
-  g.lineAlphaGateRad = degToRad(o.tentativeLineAlphaGateDeg);
-  g.lineExtentGapM = o.lineExtentGapM;
-  return g;
-}
-
 Eigen::Vector2d toVector(const Point2& p) { return {p.x, p.y}; }
 
 /// A feature covariance must be a finite symmetric positive definite 2x2 matrix.
@@ -44,7 +30,7 @@ void requireCovariance(const Eigen::Matrix2d& c, const std::string& what)
 EkfSlamFilter::EkfSlamFilter(const SlamOptions& options, const OdometryNoiseModel& odometryNoise)
     : options_(options),
       odometryNoise_(odometryNoise),
-      tentative_(tentativeGatesOf(options)),
+      tentative_(TentativeGates(options)),
       guard_(options.symmetryTolerance, options.fullHealthCheckEverySteps, kVehicleSize)
 {
   KF_options.method = options.updateMethod == UpdateMethod::Joint ? mrpt::bayes::kfEKFNaive
@@ -69,7 +55,7 @@ void EkfSlamFilter::start(const Pose2& pose)
   m_pkk(kTurnScaleError, kTurnScaleError) = options_.initialSigmaTurnScale * options_.initialSigmaTurnScale;
   landmarks_.clear();
   nextId_ = 0;
-  tentative_ = TentativeLandmarks(tentativeGatesOf(options_));
+  tentative_ = TentativeLandmarks(TentativeGates(options_));
   stepsProcessed_ = 0;
   localMatches_ = 0;
   guard_.reset();

@@ -7,6 +7,18 @@
 
 namespace sonarslam::slam
 {
+TentativeGates::TentativeGates(const SlamOptions& o)
+    : confirmations(o.confirmations.value_or(autoConfirmations(1.0))),
+      confirmationsAuto(!o.confirmations),
+      maxAgeSteps(o.tentativeMaxAgeSteps.value_or(kAutoTentativeMaxAgeLooks)),
+      ageInLooks(!o.tentativeMaxAgeSteps),
+      pointGateM(o.tentativePointGateM),
+      lineRhoGateM(o.tentativeLineRhoGateM),
+      lineAlphaGateRad(degToRad(o.tentativeLineAlphaGateDeg)),
+      lineExtentGapM(o.lineExtentGapM)
+{
+}
+
 bool TentativeLandmarks::matches(const TentativeLandmark& candidate, results::LandmarkType type,
                                  const Eigen::Vector2d& params, const Segment& extent) const
 {

@@ -26,22 +26,27 @@ struct TentativeLandmark
   Eigen::Matrix2d measurementCovariance = Eigen::Matrix2d::Identity();
 };
 
-/// Gates for recognising a new observation as another sighting of a candidate.
+struct SlamOptions;
+
+/// Gates for recognising a new observation as another sighting of a candidate: the `[slam]`
+/// tentative keys, read from SlamOptions (the one place their defaults are written).
 struct TentativeGates
 {
-  int confirmations = 3;
+  explicit TentativeGates(const SlamOptions& options);
+
+  int confirmations;
   /// confirmations = auto: TentativeLandmarks::advance() sets `confirmations` each step to
   /// autoConfirmations() of the run's mean fresh-echo share so far.
-  bool confirmationsAuto = false;
-  int maxAgeSteps = 30;
+  bool confirmationsAuto;
+  int maxAgeSteps;
   /// tentative_max_age_steps = auto: the age is counted in full-ring looks (each step adds its
   /// fresh-echo share, TentativeLandmarks::advance) instead of steps, and `maxAgeSteps` is in
   /// looks.
-  bool ageInLooks = false;
-  double pointGateM = 0.15;
-  double lineRhoGateM = 0.10;
-  double lineAlphaGateRad = 0.0873;
-  double lineExtentGapM = 1.0;
+  bool ageInLooks;
+  double pointGateM;
+  double lineRhoGateM;
+  double lineAlphaGateRad;
+  double lineExtentGapM;
 };
 
 /// The tentative list of the paper's section IV practice: a single outlier never enters the

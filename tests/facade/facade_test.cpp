@@ -438,9 +438,13 @@ TEST(Facade, AFileThatIsNoMapIsAMapFileErrorNamingIt)
     {
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
       if (name == "version_2.json")
+      {
         EXPECT_NE(std::string(e.what()).find("map version 2"), std::string::npos) << e.what();
+      }
       if (name == "no_version.json")
+      {
         EXPECT_NE(std::string(e.what()).find("no 'version'"), std::string::npos) << e.what();
+      }
     }
     // Still usable, with the empty map: the trajectory of a fresh facade.
     feed(slam, entries(kPoles));

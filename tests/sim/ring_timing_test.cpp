@@ -2,6 +2,7 @@
 // clip, diffuse backscatter, and [ring_timing] in scenario files.
 #include <sonarslam/core/angle.h>
 #include <sonarslam/sim/scenario.h>
+#include "scenario_text.h"
 #include <sonarslam/sim/simulate.h>
 #include <sonarslam/sim/sonar_physics.h>
 
@@ -15,6 +16,9 @@ namespace sonarslam::sim
 {
 namespace
 {
+using test::errorOf;
+using test::replaced;
+
 const std::string kScenarioDir = std::string(SONARSLAM_SOURCE_DIR) + "/datasets/scenarios/";
 
 /// Noise-free, error-free physics lines for a [physics] section (tests that want exact values).
@@ -58,25 +62,7 @@ closed = true
 
 bool bitwiseEqual(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-std::string replaced(std::string text, const std::string& what, const std::string& with)
-{
-  const auto at = text.find(what);
-  if (at == std::string::npos) throw std::logic_error("test text lacks '" + what + "'");
-  return text.replace(at, what.size(), with);
-}
 
-std::string errorOf(const std::string& text)
-{
-  try
-  {
-    Scenario::fromText(text, "broken.ini");
-  }
-  catch (const ScenarioError& e)
-  {
-    return e.what();
-  }
-  return "";
-}
 }  // namespace
 
 TEST(SimSequentialFiring, EachValueIsNewInAboutAThirdOfTheScansAndRepeatsAreIdentical)

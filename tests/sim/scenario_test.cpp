@@ -1,6 +1,7 @@
 // Scenario files: the committed ones load, and bad input is a clear error naming file and key.
 #include <sonarslam/core/angle.h>
 #include <sonarslam/sim/scenario.h>
+#include "scenario_text.h"
 
 #include <gtest/gtest.h>
 
@@ -11,6 +12,9 @@ namespace sonarslam::sim
 {
 namespace
 {
+using test::errorOf;
+using test::replaced;
+
 const std::string kScenarioDir = std::string(SONARSLAM_SOURCE_DIR) + "/datasets/scenarios/";
 
 std::string readFile(const std::string& path)
@@ -34,26 +38,7 @@ points = 0 0, 4 0, 4 3, 0 3
 closed = true
 )";
 
-/// The message of the ScenarioError that parsing `text` throws, or "" when it does not throw.
-std::string errorOf(const std::string& text)
-{
-  try
-  {
-    Scenario::fromText(text, "broken.ini");
-  }
-  catch (const ScenarioError& e)
-  {
-    return e.what();
-  }
-  return "";
-}
 
-std::string replaced(std::string text, const std::string& what, const std::string& with)
-{
-  const auto at = text.find(what);
-  if (at == std::string::npos) throw std::logic_error("test text lacks '" + what + "'");
-  return text.replace(at, what.size(), with);
-}
 }  // namespace
 
 TEST(SimScenario, MinimalScenarioLoadsWithDefaults)

@@ -228,7 +228,10 @@ TEST(SlamEkfFilter, PointUpdateIntervalSpacesTheUpdatesOfEachPoint)
   {
     if (a.type != results::LandmarkType::Point || a.initialised) continue;
     ++updates;
-    if (lastUpdate.count(a.landmarkId)) EXPECT_GE(a.step - lastUpdate[a.landmarkId], 5u) << "landmark " << a.landmarkId;
+    if (lastUpdate.count(a.landmarkId))
+    {
+      EXPECT_GE(a.step - lastUpdate[a.landmarkId], 5u) << "landmark " << a.landmarkId;
+    }
     lastUpdate[a.landmarkId] = a.step;
   }
   // Five poles share the steps: still an update on most steps.
@@ -288,8 +291,10 @@ TEST(SlamEkfFilter, PointUpdatesWithinTheCorrelationTravelCountAsOneSighting)
     for (int k = 0; k < 12; ++k, ++step)  // 1.2 m without seeing the pole
     {
       x += 0.1;
-      keep(filter.processStep(detect::StepFeatures{step, 0.1 * double(step), {}, {}, {}},
-                              Eigen::Vector3d(0.1, 0, 0)));
+      detect::StepFeatures nothingSeen;
+      nothingSeen.step = step;
+      nothingSeen.time = 0.1 * double(step);
+      keep(filter.processStep(nothingSeen, Eigen::Vector3d(0.1, 0, 0)));
     }
     keep(filter.processStep(poleSeenFrom(step, x, R), Eigen::Vector3d::Zero()));
     const auto used = pointUpdateCovariances(records);

@@ -13,6 +13,16 @@ using namespace sonarslam::slam;
 
 namespace
 {
+/// The gates of a `[slam]` section that sets confirmations = 3 and tentative_max_age_steps = 30
+/// (neither auto), the other tentative keys at their defaults.
+TentativeGates fixedGates()
+{
+  SlamOptions options;
+  options.confirmations = 3;
+  options.tentativeMaxAgeSteps = 30;
+  return TentativeGates(options);
+}
+
 // The wall y = 3 as a world line: normal (0, 1), rho = 3, alpha = 90 deg. Its direction
 // (-sin(alpha), cos(alpha)) = (-1, 0), so coordinates along it are -x.
 const Eigen::Vector2d kWall(3.0, M_PI / 2);
@@ -41,8 +51,7 @@ TEST(SlamLineExtent, GrownExtentIsTheUnionOnTheLine)
 
 TEST(SlamTentativeLandmarks, ConfirmsAfterTheConfiguredSightingsOnly)
 {
-  TentativeGates gates;
-  gates.confirmations = 3;
+  const TentativeGates gates = fixedGates();
   TentativeLandmarks list(gates);
   const Segment none;
   EXPECT_FALSE(list.observe(results::LandmarkType::Point, {1.0, 1.0}, none, 0));
@@ -60,7 +69,7 @@ TEST(SlamTentativeLandmarks, ConfirmsAfterTheConfiguredSightingsOnly)
 
 TEST(SlamTentativeLandmarks, CollinearButDistantWallPiecesStaySeparate)
 {
-  TentativeGates gates;
+  TentativeGates gates = fixedGates();
   gates.confirmations = 2;
   gates.lineExtentGapM = 0.5;
   TentativeLandmarks list(gates);
@@ -80,12 +89,12 @@ TEST(SlamTentative, AMotionLineCountsAsTheSightingsOfItsReadings)
   using namespace sonarslam::slam;
   const Eigen::Vector2d wall(1.0, 1.5707963267948966);  // y = 1, normal +y
   const Segment piece{Eigen::Vector2d(0, 1), Eigen::Vector2d(0.6, 1)};
-  TentativeLandmarks motion(TentativeGates{});
+  TentativeLandmarks motion(fixedGates());
   EXPECT_FALSE(motion.observe(results::LandmarkType::Line, wall, piece, 0, 2));
   EXPECT_TRUE(motion.observe(results::LandmarkType::Line, wall, piece, 5, 1));
-  TentativeLandmarks long_(TentativeGates{});
+  TentativeLandmarks long_(fixedGates());
   EXPECT_TRUE(long_.observe(results::LandmarkType::Line, wall, piece, 0, 3));
-  TentativeLandmarks triplets(TentativeGates{});
+  TentativeLandmarks triplets(fixedGates());
   EXPECT_FALSE(triplets.observe(results::LandmarkType::Line, wall, piece, 0));
   EXPECT_FALSE(triplets.observe(results::LandmarkType::Line, wall, piece, 1));
   EXPECT_TRUE(triplets.observe(results::LandmarkType::Line, wall, piece, 2));
@@ -110,7 +119,7 @@ TEST(SlamTentativeLandmarks, AutoAgeCountsFullRingLooks)
   // it waits 90 steps and goes at step 91.
   for (const double share : {1.0, 1.0 / 3.0})
   {
-    TentativeGates gates;
+    TentativeGates gates = fixedGates();
     gates.ageInLooks = true;
     gates.maxAgeSteps = kAutoTentativeMaxAgeLooks;
     TentativeLandmarks list(gates);
@@ -132,7 +141,7 @@ TEST(SlamTentativeLandmarks, AutoAgeCountsFullRingLooks)
 TEST(SlamTentativeLandmarks, AutoConfirmationsFollowTheRunsFreshShare)
 {
   // confirmations = auto: 3 while every echo is new, 2 once the mean share falls below 5/6.
-  TentativeGates gates;
+  TentativeGates gates = fixedGates();
   gates.confirmationsAuto = true;
   TentativeLandmarks list(gates);
   list.advance(1.0);
