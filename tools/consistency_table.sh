@@ -41,12 +41,6 @@ for scenario in home_like pioneer_office; do
 done
 
 r() { jq -r "$1 * $2 | round / $2" "$3"; }
-# median_worst KEY SCALE FILES...: "median / largest" of KEY over the files, rounded to 1/SCALE.
-median_worst() {
-  local key=$1 scale=$2; shift 2
-  jq -rs "[.[] | $key] | sort | ((.[(length-1)/2|floor] + .[length/2|floor]) / 2 * $scale | round / $scale | tostring)
-          + \" / \" + (max * $scale | round / $scale | tostring)" "$@"
-}
 for scenario in home_like pioneer_office; do
   echo
   echo "**$scenario, seeds $first-$last**: robot-pose NEES mean (3 dof; one run's 95 % band" \
@@ -72,15 +66,7 @@ for scenario in home_like pioneer_office; do
   row+=" $(median_worst .ate_rmse_m.odometry 1000 "$work/$scenario"-*-current/metrics.json) |"
   row+=" $(median_worst .rpe_per_m.odometry 1000 "$work/$scenario"-*-current/metrics.json) |"
   echo "$row"
-  seeds=$((last - first + 1))
   for where in current first_estimates; do
-    paste -d, "$work/$scenario"-*-"$where"/nees.csv > "$work/nees_all.csv"
-    awk -F, -v M="$seeds" -v where="$where" '
-      function q(z, k) { return k * (1 - 2 / (9 * k) + z * sqrt(2 / (9 * k)))^3 }
-      NR > 1 { s = 0; for (i = 3; i <= NF; i += 3) s += $i; mean = s / M; total += mean; n++;
-               if (mean >= lo && mean <= hi) inside++ }
-      BEGIN { lo = q(-1.959964, 3 * M) / M; hi = q(1.959964, 3 * M) / M }
-      END { printf "\nMonte-Carlo NEES, %s: mean %.2f, inside its 95%% interval [%.2f, %.2f] on %.3f of the steps\n",
-                   where, total / n, lo, hi, inside / n }' "$work/nees_all.csv"
+    monte_carlo_nees "$where" "$work/$scenario"-*-"$where"/nees.csv
   done
 done

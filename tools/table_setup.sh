@@ -18,3 +18,26 @@ config_for() {
     *) echo "$repo/config/default.ini" ;;
   esac
 }
+
+# monte_carlo_nees LABEL NEES_CSV...: the Monte-Carlo robot-pose NEES of runs of one scenario
+# (each step's NEES, the third column of nees.csv, averaged over the runs) against the 95 %
+# interval of a mean of that many chi-square(3) values (Wilson-Hilferty), as one line.
+monte_carlo_nees() {
+  local label=$1; shift
+  paste -d, "$@" > "$work/nees_all.csv"
+  awk -F, -v M="$#" -v label="$label" '
+    function q(z, k) { return k * (1 - 2 / (9 * k) + z * sqrt(2 / (9 * k)))^3 }
+    NR > 1 { s = 0; for (i = 3; i <= NF; i += 3) s += $i; mean = s / M; total += mean; n++;
+             if (mean >= lo && mean <= hi) inside++ }
+    BEGIN { lo = q(-1.959964, 3 * M) / M; hi = q(1.959964, 3 * M) / M }
+    END { printf "\nMonte-Carlo NEES, %s: mean %.2f, inside its 95%% interval [%.2f, %.2f] on %.3f of the steps\n",
+                 label, total / n, lo, hi, inside / n }' "$work/nees_all.csv"
+}
+
+# median_worst KEY SCALE FILES...: "median / largest" of the JSON KEY over the files, rounded
+# to 1/SCALE.
+median_worst() {
+  local key=$1 scale=$2; shift 2
+  jq -rs "[.[] | $key] | sort | ((.[(length-1)/2|floor] + .[length/2|floor]) / 2 * $scale | round / $scale | tostring)
+          + \" / \" + (max * $scale | round / $scale | tostring)" "$@"
+}

@@ -49,7 +49,7 @@ TEST_P(DatasetsRegenerate, CommittedRawlogIsWhatItsScenarioAndSeedProduce)
 
 INSTANTIATE_TEST_SUITE_P(EveryScenario, DatasetsRegenerate,
                          ::testing::Values("poles", "home_like", "pioneer_corridor",
-                                           "pioneer_office", "hall"));
+                                           "pioneer_office", "hall", "office"));
 
 TEST(CliSimulate, ActionSensoryFrameFormatAndSeedOverride)
 {

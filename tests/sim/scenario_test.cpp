@@ -71,7 +71,7 @@ TEST(SimScenario, TheFormatExampleInTheHeaderIsAValidScenario)
 
 TEST(SimScenario, CommittedScenariosLoad)
 {
-  for (const char* name : {"home_like", "poles", "pioneer_corridor"})
+  for (const char* name : {"home_like", "poles", "pioneer_corridor", "office"})
   {
     const auto scenario = Scenario::fromFile(kScenarioDir + name + ".ini");
     EXPECT_EQ(scenario.name(), name);

@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# The README's table for the scenario nobody tunes on (datasets/scenarios/office.ini; issue 12's
+# consistency goal): the EKF with config/default.ini as it is, with the [odometry_noise] section
+# that `sonarslam calibrate` fits on another log of the same scenario (seed 101, against its
+# ground truth), and with first-estimates Jacobians ([slam] jacobians = first_estimates). Per seed: robot-pose NEES mean (3 dof), EKF ATE and RPE, odometry's; then
+# the Monte-Carlo NEES of each configuration. Markdown on stdout, progress on stderr.
+#
+#   tools/untuned_table.sh [BUILD_DIR] [FIRST_SEED] [LAST_SEED]   (defaults: build, 1, 10)
+#
+# Every run is `sonarslam simulate --scenario datasets/scenarios/office.ini --seed N` then
+# `sonarslam slam --config C`. RAWLOG_CACHE=DIR keeps (and reuses) the simulated logs there.
+set -euo pipefail
+
+source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
+first="${2:-1}"
+last="${3:-10}"
+(( first >= 1 && last >= first )) || { echo "untuned_table.sh: bad seed range" >&2; exit 2; }
+cache="${RAWLOG_CACHE:-$work}"
+mkdir -p "$cache"
+scenario="$repo/datasets/scenarios/office.ini"
+calibration_seed=101
+
+rawlog_of() {  # rawlog_of SEED: the simulated log of that seed (made once)
+  local rawlog="$cache/office-$1.rawlog"
+  [[ -f "$rawlog" ]] || "$sonarslam" simulate --scenario "$scenario" --seed "$1" --out "$rawlog" >&2
+  echo "$rawlog"
+}
+
+# The calibrated configuration: default.ini with its [odometry_noise] section replaced by the
+# one calibrate writes.
+"$sonarslam" calibrate --rawlog "$(rawlog_of $calibration_seed)" --config "$repo/config/default.ini" \
+  --out "$work/noise.ini" >&2
+awk '/^\[/ { skip = ($0 == "[odometry_noise]") } !skip' "$repo/config/default.ini" > "$work/calibrated.ini"
+cat "$work/noise.ini" >> "$work/calibrated.ini"
+grep -q '^sigma_xy_per_m' "$work/calibrated.ini" ||
+  { echo "untuned_table.sh: calibrate wrote no [odometry_noise] section" >&2; exit 1; }
+cp "$repo/config/default.ini" "$work/default.ini"
+awk '/^jacobians *=/ { next } { print } /^\[slam\]$/ { print "jacobians = first_estimates" }' \
+  "$repo/config/default.ini" > "$work/first_estimates.ini"
+configs=(default calibrated first_estimates)
+
+for seed in $(seq "$first" "$last"); do
+  for config in "${configs[@]}"; do
+    "$sonarslam" slam --rawlog "$(rawlog_of "$seed")" --config "$work/$config.ini" \
+      --out "$work/office-$seed-$config" > /dev/null ||
+      { echo "untuned_table.sh: seed $seed ($config) failed" >&2; exit 1; }
+  done
+done
+
+r() { jq -r "$1 * $2 | round / $2" "$3"; }
+m="$work/office-$first-default/metrics.json"
+echo "**office (never tuned on), seeds $first-$last**: robot-pose NEES mean (3 dof; one run's 95 %" \
+     "band $(r .nees.lower_bound_95 100 "$m")-$(r .nees.upper_bound_95 100 "$m")), EKF ATE and RPE;" \
+     "calibrated: [odometry_noise] from \`sonarslam calibrate\` on seed $calibration_seed"
+echo
+header="| seed |"; rule="|---|"
+for key in NEES "ATE [m]" "RPE [m/m]"; do
+  for config in "${configs[@]}"; do header+=" $key, ${config/_/ } |"; rule+="---|"; done
+done
+echo "$header odometry ATE [m] | odometry RPE [m/m] |"
+echo "$rule---|---|"
+row_of() {  # row_of LABEL FUNCTION: a table row, FUNCTION KEY SCALE CONFIG giving each cell
+  local row="| $1 |"
+  for key in nees.mean ate_rmse_m.ekf rpe_per_m.ekf; do
+    scale=1000; [[ $key == nees.mean ]] && scale=100
+    for config in "${configs[@]}"; do row+=" $($2 ".$key" "$scale" "$config") |"; done
+  done
+  row+=" $($2 .ate_rmse_m.odometry 1000 default) | $($2 .rpe_per_m.odometry 1000 default) |"
+  echo "$row"
+}
+for seed in $(seq "$first" "$last"); do
+  cell() { r "$1" "$2" "$work/office-$seed-$3/metrics.json"; }
+  row_of "$seed" cell
+done
+summary() { median_worst "$1" "$2" "$work"/office-*-"$3"/metrics.json; }
+row_of "median / worst" summary
+for config in "${configs[@]}"; do
+  monte_carlo_nees "$config" "$work"/office-*-"$config"/nees.csv
+done
+echo
+echo "The calibrated section:"
+echo
+echo '```'
+grep -v '^;' "$work/noise.ini"
+echo '```'
