@@ -329,18 +329,7 @@ TEST(SimDiffuseEcho, OccludedDiffusePointIsSilent)
 
 TEST(SimScenarioErrors, BadRingTimingNamesFileSectionAndKey)
 {
-  const std::string base = R"([scenario]
-[ring]
-count = 8
-[path]
-start = 1 1 0
-waypoints = 3 1
-[wall room]
-points = 0 0, 4 0, 4 3, 0 3
-closed = true
-[ring_timing]
-firing = sequential
-)";
+  const std::string base = test::kMinimal + "[ring_timing]\nfiring = sequential\n";
   // An id the ring does not have (ids 0..7).
   std::string message = errorOf(base + "ping_order = 0 1 2 3 4 5 6 9\n");
   EXPECT_NE(message.find("broken.ini"), std::string::npos) << message;

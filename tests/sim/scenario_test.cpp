@@ -13,6 +13,7 @@ namespace sonarslam::sim
 namespace
 {
 using test::errorOf;
+using test::kMinimal;
 using test::replaced;
 
 const std::string kScenarioDir = std::string(SONARSLAM_SOURCE_DIR) + "/datasets/scenarios/";
@@ -25,18 +26,6 @@ std::string readFile(const std::string& path)
   return text.str();
 }
 
-/// A small valid scenario; tests append or replace lines to break it.
-const std::string kMinimal = R"([scenario]
-seed = 5
-[ring]
-count = 8
-[path]
-start = 1 1 0
-waypoints = 3 1
-[wall room]
-points = 0 0, 4 0, 4 3, 0 3
-closed = true
-)";
 
 
 }  // namespace

@@ -8,6 +8,18 @@
 
 namespace sonarslam::sim::test
 {
+/// A small valid scenario; tests append or replace lines to break it.
+inline const std::string kMinimal = R"([scenario]
+seed = 5
+[ring]
+count = 8
+[path]
+start = 1 1 0
+waypoints = 3 1
+[wall room]
+points = 0 0, 4 0, 4 3, 0 3
+closed = true
+)";
 /// The message of the ScenarioError that parsing `text` throws, or "" when it does not throw.
 inline std::string errorOf(const std::string& text)
 {

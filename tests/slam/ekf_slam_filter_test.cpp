@@ -51,6 +51,23 @@ LoopRun runLoops(const SlamOptions& options, int loops, unsigned seed)
 }
 
 double positionError(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+/// Step `step` (0.1 s apart) in which the robot sees the wall y = -1 below it (robot frame:
+/// rho 1, alpha -pi/2, sigma 1 cm and 0.01 rad) as a segment from x = -halfLength to +halfLength.
+detect::StepFeatures wallBelowSeen(std::size_t step, double halfLength)
+{
+  detect::StepFeatures f;
+  f.step = step;
+  f.time = 0.1 * double(step);
+  detect::LineFeature wall;
+  wall.rho = 1.0;
+  wall.alpha = -kPi / 2;
+  wall.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+  wall.endpointA = {-halfLength, -1.0};
+  wall.endpointB = {halfLength, -1.0};
+  f.lines.push_back(wall);
+  return f;
+}
 }  // namespace
 
 TEST(SlamEkfFilter, ThreeLoopsEndFarCloserToTruthThanOdometry)
@@ -366,18 +383,8 @@ TEST(SlamEkfFilter, AWallSeenAfterTheEstimateDriftedStartsNoSecondLine)
     filter.start(Pose2(0, 0, 0));
     for (std::size_t step = 0; step < 30; ++step)
     {
-      detect::StepFeatures f;
-      f.step = step;
-      f.time = 0.1 * double(step);
-      detect::LineFeature wall;
-      wall.rho = 1.0;
-      wall.alpha = -kPi / 2;
-      wall.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
-      wall.endpointA = {-0.2, -1.0};
-      wall.endpointB = {0.2, -1.0};
-      f.lines.push_back(wall);
       const Eigen::Vector3d increment(step == 0 ? 0.0 : 0.1, step == 15 ? 0.15 : 0.0, 0.0);
-      filter.processStep(f, increment);
+      filter.processStep(wallBelowSeen(step, 0.2), increment);
     }
     std::size_t lines = 0;
     for (const auto& l : filter.landmarks()) lines += l.type == results::LandmarkType::Line;
@@ -398,19 +405,7 @@ TEST(SlamEkfFilter, ALineExtentIsTheUnionOfItsSightingsAndRepeatsDoNotGrowIt)
   EkfSlamFilter filter(options, OdometryNoiseModel{});
   filter.start(Pose2(0, 0, 0));
   const double half = 0.2 * std::sin(degToRad(22.5)) + 0.05;
-  auto sighting = [&](std::size_t step) {
-    detect::StepFeatures f;
-    f.step = step;
-    f.time = 0.1 * double(step);
-    detect::LineFeature wall;
-    wall.rho = 1.0;
-    wall.alpha = -kPi / 2;
-    wall.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
-    wall.endpointA = {-half, -1.0};
-    wall.endpointB = {half, -1.0};
-    f.lines.push_back(wall);
-    return f;
-  };
+  auto sighting = [&](std::size_t step) { return wallBelowSeen(step, half); };
   auto extentX = [&]() {
     std::vector<std::array<double, 2>> out;
     for (const auto& l : filter.landmarks())
