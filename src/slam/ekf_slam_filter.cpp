@@ -719,9 +719,11 @@ void EkfSlamFilter::handleUnpaired(const AssociationProblem& problem, const Jcbb
     bool ambiguous = false;
     for (std::size_t j = 0; j < problem.predictions().size() && !ambiguous; ++j)
       ambiguous = problem.allowed(i, j) && problem.individualDistance(i, j) < ambiguityGate;
-    if (ambiguous) continue;
     const Measurement& m = problem.measurements()[i];
     const bool isPoint = m.type == results::LandmarkType::Point;
+    // An ambiguous wall piece still goes to the retrace test with retrace_ambiguous_lines: it
+    // starts nothing either way, but when it lies on a map line it shows more of that wall.
+    if (ambiguous && (isPoint || !options_.retraceAmbiguousLines)) continue;
     const InitialisedLandmark world = isPoint ? pointFromMeasurement(robotState(), m.z)
                                               : lineFromMeasurement(robotState(), m.z);
     const Segment worldSegment = isPoint ? Segment{} : toWorld(segments[i]);
@@ -733,6 +735,7 @@ void EkfSlamFilter::handleUnpaired(const AssociationProblem& problem, const Jcbb
         landmarks_[*wall].extent = grownExtent(landmarks_[*wall].extent, worldSegment, landmarkState(*wall));
         continue;
       }
+    if (ambiguous) continue;
     const auto confirmed =
         tentative_.observe(m.type, world.y, worldSegment, step_, m.sightings, m.covariance);
     if (!confirmed) continue;

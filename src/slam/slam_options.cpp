@@ -43,6 +43,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
       in.real("tentative_line_alpha_gate_deg", tentativeLineAlphaGateDeg, 0.0, 90.0);
   retraceLineRhoGateM = in.real("retrace_line_rho_gate_m", retraceLineRhoGateM, 0.0, 10.0);
   retraceLineAlphaGateDeg = in.real("retrace_line_alpha_gate_deg", retraceLineAlphaGateDeg, 0.0, 90.0);
+  retraceAmbiguousLines = in.flag("retrace_ambiguous_lines", retraceAmbiguousLines);
   localMatch = in.flag("local_match", localMatch);
   localMatchRadiusM = in.real("local_match_radius_m", localMatchRadiusM, 0.0, 1000.0);
   localMatchTriggerSigmaM = in.real("local_match_trigger_sigma_m", localMatchTriggerSigmaM, 0.0, 1000.0);
@@ -97,6 +98,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "tentative_line_alpha_gate_deg", tentativeLineAlphaGateDeg);
   target.write(section, "retrace_line_rho_gate_m", retraceLineRhoGateM);
   target.write(section, "retrace_line_alpha_gate_deg", retraceLineAlphaGateDeg);
+  target.write(section, "retrace_ambiguous_lines", retraceAmbiguousLines);
   target.write(section, "local_match", localMatch);
   target.write(section, "local_match_radius_m", localMatchRadiusM);
   target.write(section, "local_match_trigger_sigma_m", localMatchTriggerSigmaM);

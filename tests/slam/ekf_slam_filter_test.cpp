@@ -380,6 +380,59 @@ TEST(SlamEkfFilter, AWallSeenAfterTheEstimateDriftedStartsNoSecondLine)
   }
 }
 
+TEST(SlamEkfFilter, AnAmbiguousWallPieceGrowsTheLineItRetracesSoNoDuplicateStarts)
+{
+  // The robot drives along the wall y = -1 (0.1 m steps, exact odometry apart from one false
+  // 0.03 m sideways jump at step 15), seeing it every step as a line 1 m away (rho sigma 1 cm)
+  // with the segment of its feet, x = -+0.2 m in the robot frame. After the jump the wall is
+  // predicted 1.03 m away: innovation 0.03 m against a sigma of about 1.05 cm, a squared
+  // distance of about 8, outside the 95 % gate (5.99) but inside the new-landmark gate (99.9 %,
+  // 13.8): every later piece is ambiguous, updates nothing and starts nothing. Without
+  // retrace_ambiguous_lines the line's extent stays where the last paired piece ended (x = 1.6,
+  // the step-14 piece); once the robot is more than line_extent_gap_m (1 m) past it, at x > 2.8,
+  // the pieces may no longer pair with the line, are no longer ambiguous, fail the retrace test
+  // (which needs the gap) and confirm a second line (three sightings). With it each ambiguous
+  // piece retraces the line (0.03 m off, within the 0.25 m retrace gate) and grows its extent
+  // to the last piece's end, x = 4.4 + 0.2: one line.
+  for (const bool retraceAmbiguous : {true, false})
+  {
+    SlamOptions options;
+    options.retraceAmbiguousLines = retraceAmbiguous;
+    options.usePoints = false;
+    options.localMatch = false;  // the step's own association only
+    // Nearly exact odometry (as it is, apart from the jump), so that the robot's sigma stays
+    // far below the wall's 1 cm and the innovation stays in the ambiguous band.
+    OdometryNoiseModel odometry;
+    odometry.sigmaXyPerM = odometry.sigmaThetaPerM = odometry.sigmaThetaPerRad = 1e-4;
+    EkfSlamFilter filter(options, odometry);
+    filter.start(Pose2(0, 0, 0));
+    for (std::size_t step = 0; step <= 45; ++step)
+    {
+      detect::StepFeatures f;
+      f.step = step;
+      f.time = 0.1 * double(step);
+      detect::LineFeature wall;
+      wall.rho = 1.0;
+      wall.alpha = -kPi / 2;
+      wall.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+      wall.endpointA = {-0.2, -1.0};
+      wall.endpointB = {0.2, -1.0};
+      f.lines.push_back(wall);
+      filter.processStep(f, Eigen::Vector3d(step == 0 ? 0.0 : 0.1, step == 15 ? 0.03 : 0.0, 0.0));
+    }
+    std::vector<results::Landmark> lines;
+    for (const auto& l : filter.landmarks())
+      if (l.type == results::LandmarkType::Line) lines.push_back(l);
+    ASSERT_EQ(lines.size(), retraceAmbiguous ? 1u : 2u) << "retrace_ambiguous_lines " << retraceAmbiguous;
+    const auto& extent = *lines[0].extent;
+    // The first line's far end: the last piece's (robot at x = 4.5, its estimate 0.03 m off
+    // sideways only) with it, the step-14 piece's without it; projected onto the estimated
+    // line, whose angle is off by microradians.
+    EXPECT_NEAR(std::max(extent[0].x, extent[1].x), retraceAmbiguous ? 4.7 : 1.6, 1e-5)
+        << "retrace_ambiguous_lines " << retraceAmbiguous;
+  }
+}
+
 TEST(SlamEkfFilter, ALineExtentIsTheUnionOfItsSightingsAndRepeatsDoNotGrowIt)
 {
   // The robot drives along the wall y = -1 from x = 0 to x = 1 (0.1 m steps, exact odometry),

@@ -163,6 +163,13 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// e.g. 0.9 m for home_like's sofa).
   double retraceLineRhoGateM = 0.25;
   double retraceLineAlphaGateDeg = 10.0;
+  /// retrace_ambiguous_lines: the retrace test also takes the unpaired wall pieces that are
+  /// ambiguous (individually compatible with a map landmark at the new-landmark gate, so they
+  /// start nothing): a piece that retraces a map line grows that line's extent. Without it such
+  /// a piece is dropped, the line's extent stops where the last paired piece ended, and the next
+  /// piece of the same wall, beyond line_extent_gap_m of it, starts a duplicate (pioneer_office:
+  /// a corridor wall mapped as 2-5 lines; README "Real sonar rings").
+  bool retraceAmbiguousLines = false;
 
   /// local_match: before unpaired measurements may start landmarks, match the step's
   /// measurements together with the tentative candidates of the last steps (the local map,
