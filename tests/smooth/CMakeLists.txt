@@ -11,3 +11,9 @@ sonarslam_add_test(smooth_command_tests
   SOURCES smooth_command_test.cpp
   LINK sonarslam::smooth sonarslam::io nlohmann_json::nlohmann_json)
 add_dependencies(smooth_command_tests sonarslam)
+
+# The scenario's true features for tools/association_audit.py (not a ctest test).
+if(TARGET sonarslam_sim)
+  add_executable(true_features_dump true_features_dump.cpp)
+  target_link_libraries(true_features_dump PRIVATE sonarslam::sim)
+endif()
