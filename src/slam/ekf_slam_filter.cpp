@@ -854,22 +854,30 @@ void EkfSlamFilter::markSeen(const AssociationProblem& problem, const JcbbResult
     }
 }
 
+std::pair<Vector2, Matrix2> EkfSlamFilter::mergeConstraint(std::size_t a, std::size_t b) const
+{
+  const Vector2 ya = landmarkState(a), yb = landmarkState(b);
+  if (landmarks_[a].type == results::LandmarkType::Point) return {ya - yb, -Matrix2::Identity()};
+  // b in a's writing: g = ya - (-rho_b, alpha_b + pi) when their normals point apart.
+  const Vector2 aligned = inWritingOf(yb, ya);
+  const Vector2 d(ya.x() - aligned.x(), angleDifference(ya.y(), aligned.y()));
+  if (!writtenOpposite(yb, ya)) return {d, -Matrix2::Identity()};
+  return {d, Eigen::Vector2d(1.0, -1.0).asDiagonal()};
+}
+
 std::optional<double> EkfSlamFilter::mergeDistance(std::size_t a, std::size_t b) const
 {
   const LandmarkInfo &la = landmarks_[a], &lb = landmarks_[b];
   if (la.type != lb.type) return std::nullopt;
   const bool isLine = la.type == results::LandmarkType::Line;
-  const Vector2 ya = landmarkState(a), yb = landmarkState(b);
-  // Cheap rejections first: a wall facing the other way, or points or walls far apart.
-  if (isLine && (std::abs(angleDifference(ya.y(), yb.y())) > kPi / 2 ||
-                 gapAlongLine(la.extent, lb.extent, ya) > options_.lineExtentGapM))
+  // Cheap rejection first: walls far apart along their line (points: the distance bound below).
+  if (isLine && gapAlongLine(la.extent, lb.extent, landmarkState(a)) > options_.lineExtentGapM)
     return std::nullopt;
-  Vector2 d = ya - yb;
-  if (isLine) d.y() = angleDifference(ya.y(), yb.y());
+  const auto [d, Hb] = mergeConstraint(a, b);
   const auto ia = Eigen::Index(landmarkOffset(a)), ib = Eigen::Index(landmarkOffset(b));
   const auto P = m_pkk.asEigen();
-  const Matrix2 S = P.block<2, 2>(ia, ia) + P.block<2, 2>(ib, ib) - P.block<2, 2>(ia, ib) -
-                    P.block<2, 2>(ib, ia);
+  const Matrix2 S = P.block<2, 2>(ia, ia) + Hb * P.block<2, 2>(ib, ib) * Hb.transpose() +
+                    P.block<2, 2>(ia, ib) * Hb.transpose() + Hb * P.block<2, 2>(ib, ia);
   const double gate = chiSquareQuantile(options_.mergeChi2Probability, 2);
   // d^T S^-1 d >= |d|^2 / trace(S): most pairs fail this bound without a factorisation.
   if (d.squaredNorm() >= gate * S.trace()) return std::nullopt;
@@ -912,12 +920,11 @@ void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
   // variable, so removing the absorbed one's rows and columns loses nothing.
   const bool isLine = landmarks_[into].type == results::LandmarkType::Line;
   const auto ia = Eigen::Index(landmarkOffset(into)), ib = Eigen::Index(landmarkOffset(absorbed));
+  const auto [d, Hb] = mergeConstraint(into, absorbed);
   Eigen::MatrixXd P = m_pkk.asEigen();
   Eigen::VectorXd x = m_xkk.asEigen();
-  Vector2 d = x.segment<2>(ia) - x.segment<2>(ib);
-  if (isLine) d.y() = angleDifference(x[ia + 1], x[ib + 1]);
-  const Eigen::MatrixXd PHt = P.middleCols<2>(ia) - P.middleCols<2>(ib);  // P H^T, n x 2
-  const Matrix2 S = PHt.middleRows<2>(ia) - PHt.middleRows<2>(ib);
+  const Eigen::MatrixXd PHt = P.middleCols<2>(ia) + P.middleCols<2>(ib) * Hb.transpose();  // P H^T, n x 2
+  const Matrix2 S = PHt.middleRows<2>(ia) + Hb * PHt.middleRows<2>(ib);
   const Eigen::MatrixXd K = PHt * S.inverse();
   x -= K * d;
   P -= K * PHt.transpose();

@@ -231,6 +231,10 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   void markSeen(const AssociationProblem& problem, const JcbbResult& result);
   /// Merges duplicate landmarks (see SlamOptions::mergeDuplicates); returns the merges.
   std::vector<results::LandmarkMerge> mergeDuplicates();
+  /// The merge constraint g(y_a, y_b) = 0 of "a and b are one landmark": its value d and its
+  /// Jacobian H_b with respect to y_b (the one with respect to y_a is I). Lines are compared
+  /// in a's writing (inWritingOf): b's (rho, alpha) or (-rho, alpha + pi).
+  std::pair<Vector2, Matrix2> mergeConstraint(std::size_t a, std::size_t b) const;
   /// Whether landmarks a and b pass the merge test, and their squared distance if so.
   std::optional<double> mergeDistance(std::size_t a, std::size_t b) const;
   /// Applies "landmark `absorbed` equals landmark `into`" and removes `absorbed` from the state.

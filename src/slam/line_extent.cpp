@@ -1,5 +1,7 @@
 #include "slam/line_extent.h"
 
+#include <sonarslam/core/angle.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -43,6 +45,17 @@ Segment grownExtent(const Segment& mapExtent, const Segment& observed, const Eig
 Segment projectedOntoLine(const Segment& segment, const Eigen::Vector2d& line)
 {
   return segmentFromInterval(intervalAlongLine(segment, line), line);
+}
+
+bool writtenOpposite(const Eigen::Vector2d& line, const Eigen::Vector2d& reference)
+{
+  return std::abs(angleDifference(line.y(), reference.y())) > kPi / 2;
+}
+
+Eigen::Vector2d inWritingOf(const Eigen::Vector2d& line, const Eigen::Vector2d& reference)
+{
+  if (!writtenOpposite(line, reference)) return line;
+  return {-line.x(), wrapToPi(line.y() + kPi)};
 }
 
 }  // namespace sonarslam::slam

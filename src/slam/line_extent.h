@@ -28,6 +28,14 @@ double gapAlongLine(const Segment& mapExtent, const Segment& observed, const Eig
 /// points on the line.
 Segment grownExtent(const Segment& mapExtent, const Segment& observed, const Eigen::Vector2d& line);
 
+/// `line` (rho, alpha) written as the same line with the normal nearer `reference`'s: itself
+/// when their normals are within 90 degrees, else (-rho, alpha + pi) wrapped. A world line
+/// may carry either sign of rho (a line through the map origin flips when its estimate crosses
+/// it), so two world lines compare only in the same writing.
+Eigen::Vector2d inWritingOf(const Eigen::Vector2d& line, const Eigen::Vector2d& reference);
+/// Whether inWritingOf(line, reference) flips `line` (their normals more than 90 degrees apart).
+bool writtenOpposite(const Eigen::Vector2d& line, const Eigen::Vector2d& reference);
+
 /// The segment of `line` covering `segment`'s interval, end points on the line.
 Segment projectedOntoLine(const Segment& segment, const Eigen::Vector2d& line);
 

@@ -24,8 +24,9 @@ bool TentativeLandmarks::matches(const TentativeLandmark& candidate, results::La
 {
   if (candidate.type != type) return false;
   if (type == results::LandmarkType::Point) return (candidate.params - params).norm() < gates_.pointGateM;
-  return std::abs(candidate.params.x() - params.x()) < gates_.lineRhoGateM &&
-         std::abs(angleDifference(candidate.params.y(), params.y())) < gates_.lineAlphaGateRad &&
+  const Eigen::Vector2d line = inWritingOf(params, candidate.params);
+  return std::abs(candidate.params.x() - line.x()) < gates_.lineRhoGateM &&
+         std::abs(angleDifference(candidate.params.y(), line.y())) < gates_.lineAlphaGateRad &&
          gapAlongLine(candidate.extent, extent, candidate.params) <= gates_.lineExtentGapM;
 }
 
@@ -62,8 +63,9 @@ std::optional<TentativeLandmark> TentativeLandmarks::observe(results::LandmarkTy
     c.params += weight * (params - c.params);
   else
   {
-    c.params.x() += weight * (params.x() - c.params.x());
-    c.params.y() = wrapToPi(c.params.y() + weight * angleDifference(params.y(), c.params.y()));
+    const Eigen::Vector2d line = inWritingOf(params, c.params);
+    c.params.x() += weight * (line.x() - c.params.x());
+    c.params.y() = wrapToPi(c.params.y() + weight * angleDifference(line.y(), c.params.y()));
     c.extent = grownExtent(c.extent, extent, c.params);
   }
   if (c.observations < gates_.confirmations) return std::nullopt;

@@ -632,6 +632,31 @@ TEST(SlamEkfFilter, DuplicateMergeLeavesTheLandmarksAfterTheAbsorbedOneAsTheyWer
   EXPECT_NEAR(map[2].params.y(), 5.0, 1e-12);
 }
 
+TEST(SlamEkfFilter, DuplicateMergeJoinsAWallWrittenWithTheOtherSignOfRho)
+{
+  // One wall along the map's x axis, mapped twice: A as y = 0.02 (rho 0.02, alpha pi/2) and B
+  // as y = -0.01 written (rho 0.01, alpha -pi/2), each with sigma 1 cm and 0.01 rad, their
+  // seen segments overlapping (x from -1 to 1). (rho, alpha) and (-rho, alpha + pi) are one
+  // line: in A's writing B is (-0.01, pi/2), 3 cm from A, squared distance 0.03^2 / 2e-4 = 4.5,
+  // inside the 99 % gate of 9.21, so they merge. With equal covariances the fused wall is their
+  // mean in A's writing, rho 0.005 and alpha pi/2, with half the variance (5e-5). (Compared as
+  // written, their normals are pi apart and the merge test used to reject them as facing
+  // opposite ways: a wall through the map origin was kept twice.)
+  SlamOptions options;
+  options.localMatch = false;
+  options.mergeDuplicates = false;  // merged below, by hand
+  EkfSlamFilter filter(options, OdometryNoiseModel{});
+  filter.start(Pose2(0, 0, 0));
+  filter.addMap({lineLandmark(0.02, kPi / 2, 0.01), lineLandmark(0.01, -kPi / 2, 0.01)}, false);
+  ASSERT_EQ(filter.mergeDuplicatesNow().size(), 1u);
+  const auto map = filter.landmarks();
+  ASSERT_EQ(map.size(), 1u);
+  EXPECT_NEAR(map[0].params.x(), 0.005, 1e-9);
+  EXPECT_NEAR(map[0].params.y(), kPi / 2, 1e-9);
+  EXPECT_NEAR(map[0].covariance(0, 0), 5e-5, 1e-12);
+  EXPECT_NEAR(map[0].covariance(1, 1), 5e-5, 1e-12);
+}
+
 TEST(SlamEkfFilter, DuplicateMergeDownToSixteenStateEntriesKeepsTheStateAndCovarianceInStep)
 {
   // The pioneer_corridor failure (window_size 26: "the covariance does not match the state

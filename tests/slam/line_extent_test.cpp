@@ -1,5 +1,6 @@
 // Segment extents of line landmarks: the overlap test that keeps collinear walls apart.
 
+#include <sonarslam/core/angle.h>
 #include "slam/line_extent.h"
 #include "slam/tentative_landmarks.h"
 #include <sonarslam/slam/slam_options.h>
@@ -64,6 +65,25 @@ TEST(SlamTentativeLandmarks, ConfirmsAfterTheConfiguredSightingsOnly)
   EXPECT_NEAR(confirmed->params.x(), (1.0 + 1.05 + 0.97) / 3, 1e-12);  // running mean
   EXPECT_EQ(list.candidates().size(), 1u);                               // the other one is left
   list.expire(2 + std::size_t(gates.maxAgeSteps) + 1);
+  EXPECT_TRUE(list.candidates().empty());
+}
+
+TEST(SlamTentativeLandmarks, AWallThroughTheOriginConfirmsInEitherWritingOfRho)
+{
+  // The wall y = 0.02 seen as (rho 0.02, alpha pi/2), then, from a pose estimate 3 cm off, as
+  // y = -0.01: a world line from a measurement has rho >= 0, so that is (0.01, -pi/2). Both are
+  // one line, (0.01, -pi/2) = (-0.01, pi/2), within the 0.10 m and 5 degree gates: the second
+  // sighting confirms the first (confirmations 2), and the candidate's running mean in the
+  // first's writing is rho (0.02 - 0.01) / 2 = 0.005 at alpha pi/2.
+  TentativeGates gates = fixedGates();
+  gates.confirmations = 2;
+  TentativeLandmarks list(gates);
+  const Segment seen{Eigen::Vector2d(-0.5, 0.0), Eigen::Vector2d(0.5, 0.0)};
+  EXPECT_FALSE(list.observe(results::LandmarkType::Line, {0.02, kPi / 2}, seen, 0));
+  const auto confirmed = list.observe(results::LandmarkType::Line, {0.01, -kPi / 2}, seen, 1);
+  ASSERT_TRUE(confirmed.has_value());
+  EXPECT_NEAR(confirmed->params.x(), 0.005, 1e-12);
+  EXPECT_NEAR(confirmed->params.y(), kPi / 2, 1e-12);
   EXPECT_TRUE(list.candidates().empty());
 }
 
