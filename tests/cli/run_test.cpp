@@ -98,14 +98,17 @@ TEST(CliRun, SparseRepeatingRingMakesLandmarksWithoutAConfig)
   // confirmations, 30 steps of age) this run made no point landmark (0 points, 5 lines); the
   // auto settings widen the window to about 10 fresh arcs per sonar (26 slots: a sonar's value is
   // new in about one publish in six, a slot spans about three) and ask 2 sightings within 30 full-ring looks:
-  // 12 points and 8 lines. The bound, at least 5 points, is half of that and far above zero.
+  // 12 points. The bound, at least 5 points, is half of that and far above zero. The lines
+  // were there before (5) and are not what auto changes: 5 now, the corridor's two walls in
+  // pieces (8 before the pieces of the wall through the map origin, y = 0, were recognised in
+  // either writing of rho); at least 2, both walls.
   const auto out = freshFolder("run") + "/corridor_auto";
   const auto result = runSonarslam("run " + sourcePath("datasets/pioneer_corridor.rawlog") +
                                    " --out " + out);
   ASSERT_EQ(result.exitCode, 0) << result.output;
   const auto metrics = readJson(out + "/metrics.json");
   EXPECT_GE(metrics["landmarks"]["points"].get<int>(), 5) << metrics["landmarks"];
-  EXPECT_GE(metrics["landmarks"]["lines"].get<int>(), 6) << metrics["landmarks"];
+  EXPECT_GE(metrics["landmarks"]["lines"].get<int>(), 2) << metrics["landmarks"];
   // What auto became is in metrics.json and in what the run prints.
   const auto& resolved = metrics["resolved"];
   EXPECT_GT(resolved["tbf"]["window_size"].get<int>(), 20) << resolved;
