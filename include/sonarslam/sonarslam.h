@@ -8,13 +8,15 @@
 ///     {
 ///       slam.processObservation(observation);  // CObservationOdometry, CObservationRange
 ///       const mrpt::poses::CPosePDFGaussian pose = slam.currentPose();  // map frame
+///       const mrpt::poses::CPose2D steerBy = slam.outputPose();  // without the jumps
 ///     }
 ///     slam.saveMap("map.json");
 ///
 /// SonarSlam runs what `sonarslam slam` runs, observation by observation: each sonar ring
 /// observation (CObservationRange) becomes one step with the latest odometry pose, goes through
 /// the detectors ([ring_timing], [input], [tbf], [wall_rejection], [line_detector],
-/// [motion_lines]) and updates the EKF-SLAM ([slam], [odometry_noise]). On the same log it gives
+/// [motion_lines]) and updates the EKF-SLAM ([slam], [odometry_noise]) and the navigation
+/// output pose ([output_pose]). On the same log it gives
 /// the same trajectory as `sonarslam slam`, number for number. The map frame is the odometry
 /// frame's pose at the first step (the filter starts there).
 ///
@@ -25,6 +27,7 @@
 #include <sonarslam/results/landmark.h>
 
 #include <mrpt/obs/CObservation.h>
+#include <mrpt/poses/CPose2D.h>
 #include <mrpt/poses/CPosePDFGaussian.h>
 
 #include <cstddef>
@@ -94,7 +97,7 @@ class SonarSlam
   /// The sections of config/default.ini; absent sections and keys keep their defaults. A
   /// section that is not one of sonarslam's, and an unknown key in a section SonarSlam reads
   /// ([ring_timing], [input], [tbf], [wall_rejection], [line_detector], [motion_lines], [slam],
-  /// [odometry_noise]), is a ConfigurationError naming it; the other sections of
+  /// [odometry_noise], [output_pose]), is a ConfigurationError naming it; the other sections of
   /// config/default.ini are accepted and not read.
   explicit SonarSlam(const mrpt::config::CConfigFileBase& config);
   /// Same, from an INI file; throws ConfigurationError naming the file when it does not exist.
@@ -125,6 +128,15 @@ class SonarSlam
   /// The robot's pose and its covariance (x, y, yaw) in the map frame after the last step; the
   /// origin with zero covariance before the first.
   mrpt::poses::CPosePDFGaussian currentPose() const;
+  /// The navigation output pose in the map frame after the last step (the origin before the
+  /// first): the pose to steer by. It follows every odometry increment and takes the EKF's
+  /// corrections in at the bounded rates of [output_pose] (so a loop closure moves it by at
+  /// most max_correction_m_per_m per metre driven, not by centimetres at once); a gap of at
+  /// least reset_m / reset_deg makes it jump onto currentPose(), and outputPoseResets() counts
+  /// those jumps. With [output_pose] correction = immediate it is currentPose()'s mean.
+  mrpt::poses::CPose2D outputPose() const;
+  /// How often outputPose() jumped onto the EKF's pose (a gap at a reset threshold).
+  std::size_t outputPoseResets() const;
   /// The number of steps (sonar ring observations) processed.
   std::size_t steps() const;
   /// The map: points (x, y) and lines (rho, alpha) with covariances, line extents.

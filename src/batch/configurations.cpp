@@ -8,6 +8,7 @@
 #include <sonarslam/eval/detection_scoring.h>
 #include <sonarslam/slam/mrpt_stock_baseline.h>
 #include <sonarslam/slam/odometry_noise_options.h>
+#include <sonarslam/slam/output_pose_options.h>
 #include <sonarslam/slam/slam_options.h>
 #include <sonarslam/smooth/oracle_association.h>
 #include <sonarslam/smooth/smoother_options.h>
@@ -38,6 +39,7 @@ struct AllOptions
   eval::DetectionScoringOptions scoring;
   slam::SlamOptions slam;
   slam::OdometryNoiseOptions odometryNoise;
+  slam::OutputPoseOptions outputPose;
   slam::MrptBaselineOptions mrptBaseline;
   smooth::SmootherOptions smoother;
   smooth::OracleOptions oracle;
@@ -53,6 +55,7 @@ struct AllOptions
             {"detection_scoring", &scoring},
             {"slam", &slam},
             {"odometry_noise", &odometryNoise},
+            {"output_pose", &outputPose},
             {"slam_mrpt_baseline", &mrptBaseline},
             {"smoother", &smoother},
             {"smoother_oracle", &oracle}};

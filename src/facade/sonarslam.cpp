@@ -12,6 +12,7 @@
 #include <sonarslam/core/sonar_readings.h>
 #include <sonarslam/detect/feature_detector.h>
 #include <sonarslam/slam/odometry_noise_options.h>
+#include <sonarslam/slam/output_pose_options.h>
 #include <sonarslam/slam/slam_options.h>
 #include <sonarslam/slam/slam_run.h>
 
@@ -41,7 +42,7 @@ namespace
 /// The sections SonarSlam reads (their keys checked strictly by the option loaders).
 const std::vector<std::string> kReadSections = {"ring_timing", "input", "tbf", "wall_rejection",
                                                 "line_detector", "motion_lines", "slam",
-                                                "odometry_noise"};
+                                                "odometry_noise", "output_pose"};
 /// The other sections of config/default.ini and of the `sonarslam` commands' configurations
 /// (scoring, the MRPT baseline, the smoother, text import): accepted, not read, so that one
 /// INI file serves the program and the robot. Their keys are checked by the commands that
@@ -77,6 +78,7 @@ struct Options
   detect::DetectorOptions detectors;
   slam::SlamOptions slam;
   slam::OdometryNoiseOptions odometryNoise;
+  slam::OutputPoseOptions outputPose;
 
   static Options from(const mrpt::config::CConfigFileBase& config, const std::string& source)
   {
@@ -87,6 +89,7 @@ struct Options
       o.detectors = detect::DetectorOptions::fromConfig(config);
       o.slam.loadFromConfigFile(config, "slam");
       o.odometryNoise.loadFromConfigFile(config, "odometry_noise");
+      o.outputPose.loadFromConfigFile(config, "output_pose");
     }
     catch (const ConfigError& e)
     {
@@ -129,7 +132,9 @@ class LatestPose : public slam::RecordSink
 struct SonarSlam::Impl
 {
   explicit Impl(const Options& o)
-      : options(o), detector(o.detectors), run(o.slam, o.odometryNoise.model, latest)
+      : options(o),
+        detector(o.detectors),
+        run(o.slam, o.odometryNoise.model, latest, o.outputPose.settings)
   {
   }
 
@@ -300,6 +305,16 @@ mrpt::poses::CPosePDFGaussian SonarSlam::currentPose() const
   pdf.cov = mrpt::math::CMatrixDouble33(last.covariance);
   return pdf;
 }
+
+mrpt::poses::CPose2D SonarSlam::outputPose() const
+{
+  const slam::OutputPose& output = impl_->run.outputPose();
+  if (!output.started()) return mrpt::poses::CPose2D();
+  const Pose2& p = output.last().pose;
+  return mrpt::poses::CPose2D(p.x, p.y, p.phi);
+}
+
+std::size_t SonarSlam::outputPoseResets() const { return impl_->run.outputPose().resets(); }
 
 std::size_t SonarSlam::steps() const { return impl_->run.counts().steps; }
 

@@ -136,6 +136,7 @@ void saveOptions(const SlamStageOptions& options, mrpt::config::CConfigFileBase&
   options.detectors.saveTo(target);
   options.slam.saveToConfigFile(target, "slam");
   options.odometryNoise.saveToConfigFile(target, "odometry_noise");
+  options.outputPose.saveToConfigFile(target, "output_pose");
   if (withBaseline) options.mrptBaseline.saveToConfigFile(target, "slam_mrpt_baseline");
 }
 
@@ -152,6 +153,7 @@ SlamStageOptions loadSlamOptions(const std::string& path)
     options.detectors = detect::DetectorOptions::fromConfig(file);
     options.slam.loadFromConfigFile(file, "slam");
     options.odometryNoise.loadFromConfigFile(file, "odometry_noise");
+    options.outputPose.loadFromConfigFile(file, "output_pose");
     options.mrptBaseline.loadFromConfigFile(file, "slam_mrpt_baseline");
   });
   return options;
@@ -202,7 +204,7 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
     for (const Step& s : steps) indices.push_back(s.index);
     files.setStepIndices(std::move(indices));
   }
-  slam::SlamRun slamRun(options.slam, options.odometryNoise.model, files);
+  slam::SlamRun slamRun(options.slam, options.odometryNoise.model, files, options.outputPose.settings);
   if (start.map)
   {
     try
@@ -300,6 +302,7 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
   {
     outcome.metrics.setTrajectory("odometry", eval::trajectoryFigures(odometry, truth));
     outcome.metrics.setTrajectory("ekf", eval::trajectoryFigures(ekf, truth));
+    outcome.metrics.setTrajectory("output", eval::trajectoryFigures(files.output(), truth));
     const eval::NeesSummary n = eval::summariseNees(files.nees());
     metrics["nees"] = {{"mean", n.mean},
                        {"lower_bound_95", n.lowerBound},
@@ -324,6 +327,10 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
       }
     }
   }
+  // The navigation output pose (output.tum): how often it jumped onto the EKF's pose.
+  metrics["output_pose"] = {
+      {"correction", toString(options.outputPose.settings.correction, slam::kOutputCorrectionNames)},
+      {"resets", files.outputResets()}};
   // No update, no fraction: null (the summary prints "-"), not 0 (none inside).
   metrics["innovation"] = {{"within_2sigma", files.innovationRows() > 0
                                                  ? nlohmann::json(files.innovationsWithin())

@@ -17,8 +17,8 @@ namespace sonarslam::report
 namespace
 {
 /// Estimators in the order the tables list them; any other key of metrics.json follows.
-const std::vector<std::string> kEstimatorOrder{"odometry", "ekf", "smoother", "smoother_oracle",
-                                               "mrpt_stock"};
+const std::vector<std::string> kEstimatorOrder{"odometry", "ekf", "output", "smoother",
+                                               "smoother_oracle", "mrpt_stock"};
 
 /// Keys of the object at `path` in metrics.json, known estimators first.
 std::vector<std::string> estimatorKeys(const ResultFolder& folder,
@@ -88,6 +88,7 @@ std::string nonFiniteNote(const results::InnovationLog& log)
 std::string estimatorLabel(const std::string& key)
 {
   if (key == "mrpt_stock") return "MRPT stock EKF-SLAM (points only)";
+  if (key == "output") return "Output pose (EKF corrections at bounded rates)";
   for (const auto& source : trajectoryFiles())
     if (source.key == key) return source.label;
   return key;

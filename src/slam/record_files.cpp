@@ -10,6 +10,7 @@ namespace sonarslam::slam
 {
 RecordFiles::RecordFiles(const std::string& dir, const std::vector<Pose2>& truth, RecordMemory* keep)
     : ekfTum_(dir + "ekf.tum", true),
+      outputTum_(dir + "output.tum"),
       covariance_(dir + "ekf_covariance.csv"),
       associations_(dir + "associations.csv"),
       innovations_(dir + "innovations.csv"),
@@ -33,6 +34,7 @@ void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& re
   }
   started_ = true;
   ekfTum_.line(results::tumLine({pose.time, pose.pose}));
+  outputTum_.line(results::tumLine({pose.time, report.output.pose}));
   covariance_.line(results::poseCovarianceRow({pose.step, pose.time, pose.covariance}));
   for (const auto& a : report.associations) associations_.line(results::associationRow(a));
   for (const auto& i : report.innovations)
@@ -56,12 +58,14 @@ void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& re
     nees_->line(row.str());
   }
   ekf_.push_back(pose.pose);
+  output_.push_back(report.output.pose);
+  outputResets_ += report.output.reset;
   if (keep_) keep_->record(pose, report);
 }
 
 void RecordFiles::commit()
 {
-  for (results::RowFile* file : {&ekfTum_, &covariance_, &associations_, &innovations_, &merges_}) file->commit();
+  for (results::RowFile* file : {&ekfTum_, &outputTum_, &covariance_, &associations_, &innovations_, &merges_}) file->commit();
   if (nees_) nees_->commit();
 }
 

@@ -11,15 +11,19 @@ void RecordMemory::record(const results::PoseEstimate& pose, const StepReport& r
   associations.insert(associations.end(), report.associations.begin(), report.associations.end());
   innovations.insert(innovations.end(), report.innovations.begin(), report.innovations.end());
   merges.insert(merges.end(), report.merges.begin(), report.merges.end());
+  output.push_back(report.output.pose);
 }
 
-SlamRun::SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise, RecordSink& sink)
-    : filter_(std::make_unique<EkfSlamFilter>(options, odometryNoise)), sink_(&sink)
+SlamRun::SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise, RecordSink& sink,
+                 const OutputPoseSettings& outputPose)
+    : filter_(std::make_unique<EkfSlamFilter>(options, odometryNoise)), output_(outputPose), sink_(&sink)
 {
 }
 
-SlamRun::SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise)
+SlamRun::SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise,
+                 const OutputPoseSettings& outputPose)
     : filter_(std::make_unique<EkfSlamFilter>(options, odometryNoise)),
+      output_(outputPose),
       ownMemory_(std::make_unique<RecordMemory>()),
       sink_(ownMemory_.get())
 {
@@ -46,7 +50,10 @@ void SlamRun::startFromMap(std::vector<results::Landmark> map, bool frozen)
 const StepReport& SlamRun::process(const detect::StepFeatures& features)
 {
   Eigen::Vector3d increment = Eigen::Vector3d::Zero();
-  if (!previousOdometry_)
+  const bool first = !previousOdometry_;
+  // The turn-scale estimate the prediction of this step uses (before its update).
+  const double turnScaleError = first ? 0.0 : filter_->turnScaleError();
+  if (first)
   {
     filter_->start(features.odometry);
     if (!startMap_.empty() || startMapFrozen_) filter_->addMap(startMap_, startMapFrozen_);
@@ -58,8 +65,14 @@ const StepReport& SlamRun::process(const detect::StepFeatures& features)
   }
   previousOdometry_ = features.odometry;
   lastReport_ = filter_->processStep(features, increment);
+  const Pose2 estimate = filter_->robotPose();
+  lastReport_.output =
+      first ? output_.start(estimate)
+            : output_.step(Pose2(increment[0], increment[1], increment[2]),
+                           features.time - previousTime_, estimate, turnScaleError);
+  previousTime_ = features.time;
 
-  sink_->record({features.step, features.time, filter_->robotPose(), filter_->robotCovariance()},
+  sink_->record({features.step, features.time, estimate, filter_->robotCovariance()},
                 lastReport_);
   ++counts_.steps;
   counts_.pointUpdates += lastReport_.pointUpdates;

@@ -18,7 +18,9 @@
 #include <sonarslam/results/tum.h>
 #include <sonarslam/sonarslam.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
@@ -70,6 +72,7 @@ std::vector<mrpt::serialization::CSerializable::Ptr> entries(const std::string& 
 struct Collected
 {
   std::vector<results::StampedPose> poses;
+  std::vector<results::StampedPose> output;  ///< outputPose() after each step.
   std::size_t rejected = 0;
 };
 
@@ -105,6 +108,8 @@ Collected feed(SonarSlam& slam, const std::vector<mrpt::serialization::CSerializ
     {
       const auto pose = slam.currentPose();
       c.poses.push_back({time, Pose2(pose.mean.x(), pose.mean.y(), pose.mean.phi())});
+      const mrpt::poses::CPose2D output = slam.outputPose();
+      c.output.push_back({time, Pose2(output.x(), output.y(), output.phi())});
     }
   }
   return c;
@@ -143,6 +148,26 @@ TEST(Facade, GivesTheTrajectoryOfTheSlamCommand)
   EXPECT_EQ(readText(dir + "/map.json"), readText(slamCommandFolder() + "/map.json"));
 }
 
+TEST(Facade, GivesTheOutputPoseOfTheSlamCommand)
+{
+  // The navigation output pose a robot steers by: output.tum of `sonarslam slam` byte for byte
+  // (the same [output_pose] defaults), and not the EKF's pose (poles' EKF corrections are
+  // taken in at bounded rates: the two differ by millimetres at some steps).
+  SonarSlam slam = defaults();
+  const Collected c = feed(slam, entries(kPoles));
+  const std::string dir = tempDir("output");
+  results::writeTum(dir + "/facade_output.tum", c.output);
+  const std::string expected = readText(slamCommandFolder() + "/output.tum");
+  ASSERT_FALSE(expected.empty());
+  EXPECT_EQ(readText(dir + "/facade_output.tum"), expected);
+  double largestGap = 0;
+  for (std::size_t k = 0; k < c.poses.size(); ++k)
+    largestGap = std::max(largestGap, std::hypot(c.poses[k].pose.x - c.output[k].pose.x,
+                                                 c.poses[k].pose.y - c.output[k].pose.y));
+  EXPECT_GT(largestGap, 0.001);
+  EXPECT_EQ(slam.outputPoseResets(), 0u);
+}
+
 TEST(Facade, TheGuiObjectHoldsEveryLandmarkAndTheRobot)
 {
   SonarSlam slam = defaults();
@@ -167,6 +192,7 @@ TEST(Facade, CurrentPoseBeforeTheFirstStepIsTheOrigin)
   const SonarSlam slam = defaults();
   EXPECT_EQ(slam.steps(), 0u);
   EXPECT_EQ(slam.currentPose().mean, mrpt::poses::CPose2D(0, 0, 0));
+  EXPECT_EQ(slam.outputPose(), mrpt::poses::CPose2D(0, 0, 0));
   EXPECT_TRUE(slam.landmarks().empty());
 }
 

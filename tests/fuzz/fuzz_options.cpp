@@ -19,6 +19,7 @@
 #include <sonarslam/io/text_log_import.h>
 #include <sonarslam/slam/mrpt_stock_baseline.h>
 #include <sonarslam/slam/odometry_noise_options.h>
+#include <sonarslam/slam/output_pose_options.h>
 #include <sonarslam/slam/slam_options.h>
 #include <sonarslam/smooth/oracle_association.h>
 #include <sonarslam/smooth/smoother_options.h>
@@ -102,6 +103,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   loadCatching([&] { slam::SlamOptions().loadFromConfigFile(config, "slam"); });
   loadCatching([&] { slam::OdometryNoiseOptions().loadFromConfigFile(config, "odometry_noise"); });
+  loadCatching([&] { slam::OutputPoseOptions().loadFromConfigFile(config, "output_pose"); });
   loadCatching([&] { slam::MrptBaselineOptions().loadFromConfigFile(config, "slam_mrpt_baseline"); });
   loadCatching([&] { smooth::SmootherOptions().loadFromConfigFile(config, "smoother"); });
   loadCatching([&] { smooth::OracleOptions().loadFromConfigFile(config, "smoother_oracle"); });

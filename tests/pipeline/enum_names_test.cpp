@@ -10,6 +10,7 @@
 #include <sonarslam/detect/tbf_options.h>
 #include <sonarslam/sim/physics_options.h>
 #include <sonarslam/slam/mrpt_stock_baseline.h>
+#include <sonarslam/slam/output_pose.h>
 #include <sonarslam/slam/slam_options.h>
 #include <sonarslam/smooth/smoother_options.h>
 
@@ -54,6 +55,7 @@ TEST(EnumNames, EveryOptionTableNamesEachValueOnce)
   checkTable(slam::kJacobianPointNames, "[slam] jacobians");
   checkTable(slam::kUpdateMethodNames, "[slam] update_method");
   checkTable(slam::kPointUpdatesNames, "[slam] point_updates");
+  checkTable(slam::kOutputCorrectionNames, "[output_pose] correction");
   checkTable(slam::kStockAssociationNames, "[slam_mrpt_baseline] association_method");
   checkTable(smooth::kRobustLossNames, "[smoother] loss");
   checkTable(smooth::kLinearSolverNames, "[smoother] linear_solver");

@@ -2,12 +2,14 @@
 // report (names, CSV headers, JSON keys), and bad input exits with status 2.
 
 #include <sonarslam/slam/odometry_noise_options.h>
+#include <sonarslam/slam/output_pose_options.h>
 #include <sonarslam/slam/slam_options.h>
 
 #include <mrpt/config/CConfigFile.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -81,8 +83,8 @@ fs::path SlamCommand::dir_;
 
 TEST_F(SlamCommand, WritesEveryFileWithItsContractHeader)
 {
-  for (const char* name : {"odometry.tum", "ekf.tum", "ground_truth.tum", "mrpt_stock.tum", "map.json",
-                           "metrics.json", "config.ini", "nees.csv"})
+  for (const char* name : {"odometry.tum", "ekf.tum", "output.tum", "ground_truth.tum", "mrpt_stock.tum",
+                           "map.json", "metrics.json", "config.ini", "nees.csv"})
     EXPECT_TRUE(fs::is_regular_file(out(name))) << name;
   EXPECT_EQ(firstLine(out("associations.csv")), "step,time,landmark_id,type,z0,z1,r00,r01,r11,initialised");
   EXPECT_EQ(firstLine(out("innovations.csv")), "step,time,landmark_id,type,nu0,nu1,bound0,bound1,components");
@@ -92,7 +94,7 @@ TEST_F(SlamCommand, WritesEveryFileWithItsContractHeader)
 TEST_F(SlamCommand, MetricsHaveTheIssuesKeys)
 {
   const auto m = nlohmann::json::parse(read(out("metrics.json")));
-  for (const char* who : {"odometry", "ekf", "mrpt_stock"})
+  for (const char* who : {"odometry", "ekf", "output", "mrpt_stock"})
   {
     for (const char* axis : {"x_mm", "y_mm", "theta_deg"})
       EXPECT_TRUE(m["final_pose_error"][who][axis].is_number()) << who << " " << axis;
@@ -100,6 +102,9 @@ TEST_F(SlamCommand, MetricsHaveTheIssuesKeys)
   }
   EXPECT_TRUE(m["rpe_per_m"]["odometry"].is_number());
   EXPECT_TRUE(m["rpe_per_m"]["ekf"].is_number());
+  EXPECT_TRUE(m["rpe_per_m"]["output"].is_number());
+  EXPECT_EQ(m["output_pose"]["correction"], "bounded_rate");
+  EXPECT_TRUE(m["output_pose"]["resets"].is_number());
   EXPECT_TRUE(m["innovation"]["within_2sigma"].is_number());
   for (const char* key : {"mean", "lower_bound_95", "upper_bound_95"}) EXPECT_TRUE(m["nees"][key].is_number()) << key;
   EXPECT_TRUE(m["landmarks"]["points"].is_number());
@@ -188,6 +193,9 @@ TEST_F(SlamCommand, EffectiveConfigurationReadsBackStrictly)
   sonarslam::slam::OdometryNoiseOptions noise;
   EXPECT_NO_THROW(slam.loadFromConfigFile(config, "slam"));
   EXPECT_NO_THROW(noise.loadFromConfigFile(config, "odometry_noise"));
+  sonarslam::slam::OutputPoseOptions output;
+  EXPECT_NO_THROW(output.loadFromConfigFile(config, "output_pose"));
+  EXPECT_TRUE(config.keyExists("output_pose", "max_correction_m_per_m"));
   for (const char* key : {"sigma_xy_per_m", "sigma_theta_per_rad", "sigma_theta_per_m", "sigma_xy_min", "sigma_theta_min"})
     EXPECT_TRUE(config.keyExists("odometry_noise", key)) << key;
 }
@@ -200,4 +208,37 @@ TEST_F(SlamCommand, BadInputExitsWithStatusTwo)
             2);
   std::ofstream(dir_ / "broken.rawlog") << "not a rawlog";
   EXPECT_EQ(run("slam --rawlog " + (dir_ / "broken.rawlog").string() + " --out " + (dir_ / "bad").string()), 2);
+}
+
+TEST(SlamCommandOutputPose, OnHomeLikeItKeepsTheOdometrysRpeAndFollowsTheEkf)
+{
+  // The committed home_like log (issue 12 item 5): the EKF's corrections come as jumps (39 mm
+  // and 1.1 degrees at step 785 on seed 1), so its RPE per metre is worse than the odometry's
+  // (0.0057 against 0.0036). The output pose takes them in at 0.5 mm and 0.2 degrees per metre
+  // (config/default.ini): on this log its RPE is 0.0032 and its ATE 12 mm against the EKF's
+  // 9.3 mm and the odometry's 74 mm (seeds 1-10: RPE 0.90 x the odometry's, ATE 1.5 x the
+  // EKF's, medians; README "Output pose"). Bounds: the output's RPE at most 5 % above the
+  // odometry's; its ATE at most twice the EKF's and a quarter of the odometry's (a robot on it
+  // is not lost as on odometry). With correction = immediate the output is the EKF's pose and
+  // the RPE bound fails.
+  const fs::path dir = fs::temp_directory_path() / ("sonarslam_output_pose_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  ASSERT_EQ(run("slam --rawlog " + std::string(SONARSLAM_SOURCE_DIR) + "/datasets/home_like.rawlog --config " +
+                SONARSLAM_SOURCE_DIR + "/config/default.ini --out " + (dir / "out").string()),
+            0);
+  const auto m = nlohmann::json::parse(read(dir / "out" / "metrics.json"));
+  const double odometryRpe = m["rpe_per_m"]["odometry"], ekfRpe = m["rpe_per_m"]["ekf"];
+  const double outputRpe = m["rpe_per_m"]["output"];
+  const double odometryAte = m["ate_rmse_m"]["odometry"], ekfAte = m["ate_rmse_m"]["ekf"];
+  const double outputAte = m["ate_rmse_m"]["output"];
+  EXPECT_GT(ekfRpe, 1.3 * odometryRpe);  // the jumps are there (else the bound proves nothing)
+  EXPECT_LE(outputRpe, 1.05 * odometryRpe) << "EKF " << ekfRpe;
+  EXPECT_LE(outputAte, 2.0 * ekfAte);
+  EXPECT_LE(outputAte, 0.25 * odometryAte);
+  EXPECT_EQ(m["output_pose"]["resets"].get<int>(), 0);  // no gap near 0.5 m or 10 degrees here
+  // One output pose per step, at the EKF's times.
+  const std::string ekf = read(dir / "out" / "ekf.tum"), output = read(dir / "out" / "output.tum");
+  EXPECT_EQ(std::count(output.begin(), output.end(), '\n'), std::count(ekf.begin(), ekf.end(), '\n'));
+  EXPECT_EQ(firstLine(dir / "out" / "output.tum"), firstLine(dir / "out" / "ekf.tum"));  // both start there
+  fs::remove_all(dir);
 }

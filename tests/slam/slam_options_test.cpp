@@ -3,6 +3,7 @@
 #include <sonarslam/core/option_reader.h>
 #include <sonarslam/slam/mrpt_stock_baseline.h>
 #include <sonarslam/slam/odometry_noise_options.h>
+#include <sonarslam/slam/output_pose_options.h>
 #include <sonarslam/slam/slam_options.h>
 
 #include <mrpt/config/CConfigFile.h>
@@ -39,6 +40,7 @@ TEST(SlamOptions, DefaultsInCodeEqualDefaultIni)
   expectDefaultsEqualTheFile<SlamOptions>("slam");
   expectDefaultsEqualTheFile<OdometryNoiseOptions>("odometry_noise");
   expectDefaultsEqualTheFile<MrptBaselineOptions>("slam_mrpt_baseline");
+  expectDefaultsEqualTheFile<OutputPoseOptions>("output_pose");
 }
 
 TEST(SlamOptions, UnknownKeysAndOutOfRangeValuesAreErrors)
@@ -53,6 +55,13 @@ TEST(SlamOptions, UnknownKeysAndOutOfRangeValuesAreErrors)
   mrpt::config::CConfigFileMemory floor(std::string("[odometry_noise]\nsigma_xy_min = 0\n"));
   OdometryNoiseOptions n;
   EXPECT_THROW(n.loadFromConfigFile(floor, "odometry_noise"), ConfigError);
+  OutputPoseOptions output;
+  mrpt::config::CConfigFileMemory outputTypo(std::string("[output_pose]\nmax_correction_m_per_metre = 0.1\n"));
+  EXPECT_THROW(output.loadFromConfigFile(outputTypo, "output_pose"), ConfigError);
+  mrpt::config::CConfigFileMemory outputMode(std::string("[output_pose]\ncorrection = smooth\n"));
+  EXPECT_THROW(output.loadFromConfigFile(outputMode, "output_pose"), ConfigError);
+  mrpt::config::CConfigFileMemory outputRange(std::string("[output_pose]\nreset_deg = 200\n"));
+  EXPECT_THROW(output.loadFromConfigFile(outputRange, "output_pose"), ConfigError);
 }
 
 TEST(SlamOdometryNoise, ModelFollowsItsFormula)

@@ -13,7 +13,7 @@ const std::vector<std::string>& knownConfigSections()
   static const std::vector<std::string> sections = {
       "ring_timing",  "input",          "motion_lines",                               // readings
       "tbf",          "wall_rejection", "line_detector",      "detection_scoring",  // detect
-      "slam",         "odometry_noise", "slam_mrpt_baseline",                       // slam
+      "slam",         "odometry_noise", "slam_mrpt_baseline", "output_pose",        // slam
       "smoother",     "smoother_oracle",                                            // smooth
       "text_log"};                                                                  // import-text
   return sections;

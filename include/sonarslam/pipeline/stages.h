@@ -12,6 +12,7 @@
 #include <sonarslam/results/records.h>
 #include <sonarslam/slam/mrpt_stock_baseline.h>
 #include <sonarslam/slam/odometry_noise_options.h>
+#include <sonarslam/slam/output_pose_options.h>
 #include <sonarslam/slam/slam_options.h>
 #include <sonarslam/slam/slam_run.h>
 #include <sonarslam/smooth/slam_folder.h>
@@ -53,12 +54,14 @@ Detection detectStage(const io::Run& run, const std::string& rawlogPath, const D
 
 // ---- slam ---------------------------------------------------------------------------------
 
-/// [tbf], [wall_rejection], [line_detector], [slam], [odometry_noise], [slam_mrpt_baseline].
+/// [tbf], [wall_rejection], [line_detector], [slam], [odometry_noise], [output_pose],
+/// [slam_mrpt_baseline].
 struct SlamStageOptions
 {
   detect::DetectorOptions detectors;
   slam::SlamOptions slam;
   slam::OdometryNoiseOptions odometryNoise;
+  slam::OutputPoseOptions outputPose;
   slam::MrptBaselineOptions mrptBaseline;
 };
 SlamStageOptions loadSlamOptions(const std::string& configPath);
@@ -110,7 +113,8 @@ struct SlamStart
 
 /// Runs the EKF-SLAM (and with `mrptBaseline` MRPT's stock peer, whose module is loaded first:
 /// requireMrptPeer) over the steps and writes
-/// outDir/{odometry.tum, ekf.tum, ground_truth.tum (with truth), mrpt_stock.tum (peer),
+/// outDir/{odometry.tum, ekf.tum, output.tum (the navigation output pose, slam::OutputPose),
+/// ground_truth.tum (with truth), mrpt_stock.tum (peer),
 /// map.json, associations.csv, innovations.csv, merges.csv, ekf_covariance.csv, nees.csv (with truth),
 /// config.ini, metrics.json}. The trajectory, association, innovation and covariance rows go
 /// to their files as the filter produces them (ekf.tum flushed line by line; every file

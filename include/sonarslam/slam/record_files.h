@@ -11,10 +11,10 @@
 namespace sonarslam::slam
 {
 /// The filter's records as they come: rows to ekf.tum (flushed line by line, for a follower),
-/// ekf_covariance.csv, associations.csv, innovations.csv, merges.csv and, with truth, nees.csv, each a
+/// output.tum (the navigation output pose, StepReport::output), ekf_covariance.csv, associations.csv, innovations.csv, merges.csv and, with truth, nees.csv, each a
 /// temporary file renamed at commit() (destroyed without commit(), it leaves no file). Keeps
-/// only what the run's figures need: the EKF poses (for ATE and RPE), the NEES per step and
-/// the innovation counts; with `keep`, also hands every record on to it.
+/// only what the run's figures need: the EKF and output poses (for ATE and RPE), the output's
+/// resets, the NEES per step and the innovation counts; with `keep`, also hands every record on to it.
 class RecordFiles : public RecordSink
 {
  public:
@@ -34,6 +34,9 @@ class RecordFiles : public RecordSink
   void commit();
 
   const std::vector<Pose2>& ekf() const { return ekf_; }
+  const std::vector<Pose2>& output() const { return output_; }
+  /// Steps at which the output pose jumped onto the EKF's (OutputPoseStep::reset).
+  std::size_t outputResets() const { return outputResets_; }
   const std::vector<double>& nees() const { return neesValues_; }
   std::size_t associationRows() const { return associationRows_; }
   std::size_t innovationRows() const { return innovationRows_; }
@@ -41,14 +44,15 @@ class RecordFiles : public RecordSink
   double innovationsWithin() const;
 
  private:
-  results::RowFile ekfTum_, covariance_, associations_, innovations_, merges_;
+  results::RowFile ekfTum_, outputTum_, covariance_, associations_, innovations_, merges_;
   std::string dir_;
   std::optional<results::RowFile> nees_;
   bool started_ = false;  ///< The first record came (and nees.csv was opened if there is truth).
   const std::vector<Pose2>& truth_;
   RecordMemory* keep_;
   std::vector<std::size_t> stepIndices_;
-  std::vector<Pose2> ekf_;
+  std::vector<Pose2> ekf_, output_;
+  std::size_t outputResets_ = 0;
   std::vector<double> neesValues_;
   std::size_t associationRows_ = 0, innovationRows_ = 0, innovationsInside_ = 0;
   std::size_t innovationComponents_ = 0;  ///< Measured components over the rows (1 or 2 each).

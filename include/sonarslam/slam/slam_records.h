@@ -5,6 +5,7 @@
 #include <sonarslam/core/pose.h>
 #include <sonarslam/results/landmark.h>
 #include <sonarslam/results/records.h>
+#include <sonarslam/slam/output_pose.h>
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -25,6 +26,8 @@ struct StepReport
   std::size_t pointsPaired = 0, linesPaired = 0;         ///< Jointly compatible with the map.
   std::size_t pointUpdates = 0, lineUpdates = 0;         ///< Used to update.
   std::size_t pointsInitialised = 0, linesInitialised = 0;
+  /// The navigation output pose after this step (slam::OutputPose; SlamRun sets it).
+  OutputPoseStep output;
 };
 
 /// Thrown when the filter's state stops being a valid Gaussian: a non-finite mean or a

@@ -3,6 +3,7 @@
 
 #include <sonarslam/detect/features.h>
 #include <sonarslam/slam/odometry_noise.h>
+#include <sonarslam/slam/output_pose.h>
 #include <sonarslam/slam/slam_records.h>
 
 #include <memory>
@@ -44,19 +45,24 @@ class RecordMemory : public RecordSink
   std::vector<results::Association> associations;
   std::vector<results::Innovation> innovations;
   std::vector<results::LandmarkMerge> merges;
+  std::vector<Pose2> output;  ///< The navigation output pose per step (StepReport::output).
 };
 
 /// Feeds StepFeatures to an EkfSlamFilter in order and hands the trajectory (pose and
 /// covariance per step), the associations and the innovations to a RecordSink as they come.
 /// The map frame is the first step's odometry pose; every later step predicts with the
-/// odometry increment from the step before. This header keeps MRPT out of its users' includes.
+/// odometry increment from the step before. Each step also moves the navigation output pose
+/// (OutputPose, in the StepReport): the pose a robot steers by, which takes the filter's
+/// corrections in at bounded rates. This header keeps MRPT out of its users' includes.
 class SlamRun
 {
  public:
   /// Records go to `sink`, which must outlive the run; the run itself keeps none of them.
-  SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise, RecordSink& sink);
+  SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise, RecordSink& sink,
+          const OutputPoseSettings& outputPose = {});
   /// Records are kept in memory: trajectory(), associations(), innovations().
-  SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise);
+  SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise,
+          const OutputPoseSettings& outputPose = {});
   ~SlamRun();
   SlamRun(const SlamRun&) = delete;
   SlamRun& operator=(const SlamRun&) = delete;
@@ -76,6 +82,8 @@ class SlamRun
   std::vector<results::Landmark> map() const;
   const SlamCounts& counts() const { return counts_; }
   const EkfSlamFilter& filter() const { return *filter_; }
+  /// The navigation output pose (its last() is the last step's StepReport::output).
+  const OutputPose& outputPose() const { return output_; }
   /// The odometry turn-scale error the filter estimates, and its standard deviation.
   double turnScaleError() const;
   double turnScaleErrorSigma() const;
@@ -83,6 +91,8 @@ class SlamRun
  private:
   std::unique_ptr<EkfSlamFilter> filter_;
   std::optional<Pose2> previousOdometry_;
+  double previousTime_ = 0;
+  OutputPose output_;
   std::vector<results::Landmark> startMap_;
   bool startMapFrozen_ = false;
   StepReport lastReport_;

@@ -1,0 +1,61 @@
+#include <sonarslam/core/angle.h>
+#include <sonarslam/slam/output_pose.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sonarslam::slam
+{
+OutputPose::OutputPose(const OutputPoseSettings& settings) : settings_(settings) {}
+
+const OutputPoseStep& OutputPose::start(const Pose2& estimate)
+{
+  last_ = OutputPoseStep{estimate, false};
+  return *last_;
+}
+
+const OutputPoseStep& OutputPose::last() const
+{
+  if (!last_) throw std::logic_error("OutputPose: no step yet");
+  return *last_;
+}
+
+const OutputPoseStep& OutputPose::step(const Pose2& increment, double dt, const Pose2& estimate,
+                                       double turnScaleError)
+{
+  if (!last_) throw std::logic_error("OutputPose::step before start()");
+  if (settings_.correction == OutputCorrection::Immediate)
+  {
+    last_ = OutputPoseStep{estimate, false};
+    return *last_;
+  }
+  // Dead reckoning; with useTurnScale as the filter predicts: the turn scaled by its estimated
+  // error.
+  const double turnScale = settings_.useTurnScale ? 1.0 + turnScaleError : 1.0;
+  const Pose2 predicted = compose(last_->pose, Pose2(increment.x, increment.y, increment.phi * turnScale));
+  const double gapX = estimate.x - predicted.x, gapY = estimate.y - predicted.y;
+  const double gap = std::hypot(gapX, gapY);
+  const double gapPhi = angleDifference(estimate.phi, predicted.phi);
+  if (gap >= settings_.resetM || std::abs(gapPhi) >= degToRad(settings_.resetDeg))
+  {
+    ++resets_;
+    last_ = OutputPoseStep{estimate, true};
+    return *last_;
+  }
+  const double travel = std::hypot(increment.x, increment.y);
+  const double turn = std::abs(increment.phi);
+  const double seconds = std::max(0.0, dt);
+  const double maxShift = settings_.maxCorrectionMPerM * travel + settings_.maxCorrectionMPerS * seconds;
+  const double maxTurn = degToRad(settings_.maxCorrectionDegPerM * travel +
+                                  settings_.maxCorrectionDegPerRad * turn +
+                                  settings_.maxCorrectionDegPerS * seconds);
+  // Along the gap, never past the estimate.
+  const double share = gap > maxShift ? maxShift / gap : 1.0;
+  Pose2 out(predicted.x + share * gapX, predicted.y + share * gapY,
+            wrapToPi(predicted.phi + std::clamp(gapPhi, -maxTurn, maxTurn)));
+  last_ = OutputPoseStep{out, false};
+  return *last_;
+}
+
+}  // namespace sonarslam::slam
