@@ -72,6 +72,7 @@ report::ResultFolder resultFolder(const RunRequest& request, const io::Run& inpu
   {
     const std::vector<Pose2>* poses = source.key == "odometry"   ? &odometry
                                       : source.key == "ekf"      ? &ekf
+                                      : source.key == "output"   ? &slam.records.output
                                       : source.key == "smoother" ? &smoothing.smoother.poses
                                       : source.key == "smoother_oracle" && smoothing.oracle
                                           ? &smoothing.oracle->result.poses

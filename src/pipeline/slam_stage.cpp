@@ -204,7 +204,8 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
     for (const Step& s : steps) indices.push_back(s.index);
     files.setStepIndices(std::move(indices));
   }
-  slam::SlamRun slamRun(options.slam, options.odometryNoise.model, files, options.outputPose.settings);
+  slam::SlamRun slamRun(options.slam, options.odometryNoise.model, files,
+                        options.outputPose.settings);
   if (start.map)
   {
     try
@@ -329,7 +330,8 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
   }
   // The navigation output pose (output.tum): how often it jumped onto the EKF's pose.
   metrics["output_pose"] = {
-      {"correction", toString(options.outputPose.settings.correction, slam::kOutputCorrectionNames)},
+      {"correction",
+       toString(options.outputPose.settings.correction, slam::kOutputCorrectionNames)},
       {"resets", files.outputResets()}};
   // No update, no fraction: null (the summary prints "-"), not 0 (none inside).
   metrics["innovation"] = {{"within_2sigma", files.innovationRows() > 0

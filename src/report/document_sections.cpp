@@ -17,6 +17,7 @@ const std::map<std::string, std::string>& consequences()
   static const std::map<std::string, std::string> leftOut{
       {"odometry.tum", "no odometry trajectory"},
       {"ekf.tum", "no EKF trajectory"},
+      {"output.tum", "no navigation output pose (older result folders have none)"},
       {"smoother.tum", "no smoother trajectory"},
       {"smoother_oracle.tum", "no oracle-association smoother trajectory (optional)"},
       {"ground_truth.tum", "no pose error figure and no final errors computed from the files"},

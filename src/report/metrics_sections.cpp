@@ -88,7 +88,6 @@ std::string nonFiniteNote(const results::InnovationLog& log)
 std::string estimatorLabel(const std::string& key)
 {
   if (key == "mrpt_stock") return "MRPT stock EKF-SLAM (points only)";
-  if (key == "output") return "Output pose (EKF corrections at bounded rates)";
   for (const auto& source : trajectoryFiles())
     if (source.key == key) return source.label;
   return key;

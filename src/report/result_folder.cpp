@@ -16,6 +16,7 @@ const std::vector<TrajectoryFile>& trajectoryFiles()
   static const std::vector<TrajectoryFile> files{
       {"odometry", "odometry.tum", "Odometry"},
       {"ekf", "ekf.tum", "EKF-SLAM"},
+      {"output", "output.tum", "Output pose (EKF corrections at bounded rates)"},
       {"smoother", "smoother.tum", "Smoother"},
       {"smoother_oracle", "smoother_oracle.tum", "Smoother (oracle associations)"},
   };

@@ -32,6 +32,7 @@ TColor trajectoryColour(const std::string& key)
   if (key == "ekf") return {20, 90, 200};
   if (key == "smoother") return {40, 160, 40};
   if (key == "smoother_oracle") return {0, 160, 160};
+  if (key == "output") return {220, 190, 0};
   return kTruthColour;
 }
 

@@ -33,7 +33,8 @@ const OutputPoseStep& OutputPose::step(const Pose2& increment, double dt, const 
   // Dead reckoning; with useTurnScale as the filter predicts: the turn scaled by its estimated
   // error.
   const double turnScale = settings_.useTurnScale ? 1.0 + turnScaleError : 1.0;
-  const Pose2 predicted = compose(last_->pose, Pose2(increment.x, increment.y, increment.phi * turnScale));
+  const Pose2 predicted =
+      compose(last_->pose, Pose2(increment.x, increment.y, increment.phi * turnScale));
   const double gapX = estimate.x - predicted.x, gapY = estimate.y - predicted.y;
   const double gap = std::hypot(gapX, gapY);
   const double gapPhi = angleDifference(estimate.phi, predicted.phi);
@@ -46,10 +47,11 @@ const OutputPoseStep& OutputPose::step(const Pose2& increment, double dt, const 
   const double travel = std::hypot(increment.x, increment.y);
   const double turn = std::abs(increment.phi);
   const double seconds = std::max(0.0, dt);
-  const double maxShift = settings_.maxCorrectionMPerM * travel + settings_.maxCorrectionMPerS * seconds;
-  const double maxTurn = degToRad(settings_.maxCorrectionDegPerM * travel +
-                                  settings_.maxCorrectionDegPerRad * turn +
-                                  settings_.maxCorrectionDegPerS * seconds);
+  const double maxShift =
+      settings_.maxCorrectionMPerM * travel + settings_.maxCorrectionMPerS * seconds;
+  const double maxTurn =
+      degToRad(settings_.maxCorrectionDegPerM * travel + settings_.maxCorrectionDegPerRad * turn +
+               settings_.maxCorrectionDegPerS * seconds);
   // Along the gap, never past the estimate.
   const double share = gap > maxShift ? maxShift / gap : 1.0;
   Pose2 out(predicted.x + share * gapX, predicted.y + share * gapY,

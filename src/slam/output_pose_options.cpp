@@ -14,7 +14,8 @@ void OutputPoseOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& 
   s.maxCorrectionMPerM = in.real("max_correction_m_per_m", s.maxCorrectionMPerM, 0.0, 1.0);
   s.maxCorrectionMPerS = in.real("max_correction_m_per_s", s.maxCorrectionMPerS, 0.0, 10.0);
   s.maxCorrectionDegPerM = in.real("max_correction_deg_per_m", s.maxCorrectionDegPerM, 0.0, 360.0);
-  s.maxCorrectionDegPerRad = in.real("max_correction_deg_per_rad", s.maxCorrectionDegPerRad, 0.0, 360.0);
+  s.maxCorrectionDegPerRad =
+      in.real("max_correction_deg_per_rad", s.maxCorrectionDegPerRad, 0.0, 360.0);
   s.maxCorrectionDegPerS = in.real("max_correction_deg_per_s", s.maxCorrectionDegPerS, 0.0, 360.0);
   s.resetM = in.real("reset_m", s.resetM, 0.0, 1e6);
   s.resetDeg = in.real("reset_deg", s.resetDeg, 0.0, 180.0);

@@ -65,7 +65,9 @@ void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& re
 
 void RecordFiles::commit()
 {
-  for (results::RowFile* file : {&ekfTum_, &outputTum_, &covariance_, &associations_, &innovations_, &merges_}) file->commit();
+  for (results::RowFile* file :
+       {&ekfTum_, &outputTum_, &covariance_, &associations_, &innovations_, &merges_})
+    file->commit();
   if (nees_) nees_->commit();
 }
 

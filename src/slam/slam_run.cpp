@@ -14,9 +14,11 @@ void RecordMemory::record(const results::PoseEstimate& pose, const StepReport& r
   output.push_back(report.output.pose);
 }
 
-SlamRun::SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise, RecordSink& sink,
-                 const OutputPoseSettings& outputPose)
-    : filter_(std::make_unique<EkfSlamFilter>(options, odometryNoise)), output_(outputPose), sink_(&sink)
+SlamRun::SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise,
+                 RecordSink& sink, const OutputPoseSettings& outputPose)
+    : filter_(std::make_unique<EkfSlamFilter>(options, odometryNoise)),
+      output_(outputPose),
+      sink_(&sink)
 {
 }
 

@@ -123,8 +123,9 @@ TEST(Pipeline, RunWritesWhatTheFourSubcommandsWriteOneAfterTheOther)
   run("smooth --rawlog " + kRawlog + " --slam " + apart + common);
   run("report --slam " + apart + " --rawlog " + kRawlog);
   // The files of every stage are there (a folder of nothing would compare equal too).
-  for (const char* file : {"features.csv", "ekf.tum", "associations.csv", "smoother_oracle.tum",
-                           "metrics.json", "report.md", "map.png", "scene.3Dscene"})
+  for (const char* file : {"features.csv", "ekf.tum", "output.tum", "associations.csv",
+                           "smoother_oracle.tum", "metrics.json", "report.md", "map.png",
+                           "scene.3Dscene"})
     EXPECT_TRUE(fs::exists(fs::path(together) / file)) << file;
   expectSameFiles(together, apart);
 }

@@ -40,8 +40,8 @@ TEST(ReportInputs, CompleteFolderIsReadWithNothingMissing)
   const auto dir = freshReportFolder("inputs_complete");
   test_support::writeCompleteResultFolder(dir);
   const ResultFolder folder = readResultFolder(dir);
-  EXPECT_EQ(folder.missing, std::vector<std::string>{"smoother_oracle.tum"});
-  // odometry, ekf, smoother (the fixture writes no smoother_oracle.tum).
+  EXPECT_EQ(folder.missing, (std::vector<std::string>{"output.tum", "smoother_oracle.tum"}));
+  // odometry, ekf, smoother (the fixture writes no output.tum, no smoother_oracle.tum).
   ASSERT_EQ(folder.trajectories.size(), 3u);
   EXPECT_EQ(folder.trajectories[1].source.key, "ekf");
   EXPECT_EQ(folder.trajectories[1].poses.size(), 17u);
@@ -65,8 +65,8 @@ TEST(ReportInputs, MissingFilesAreListedNotFatal)
   EXPECT_TRUE(folder.trajectories.empty());
   EXPECT_FALSE(folder.ekfMap);
   EXPECT_FALSE(folder.metrics);
-  // 4 trajectories + truth + 2 maps + innovations + covariance + metrics + detection + features.
-  EXPECT_EQ(folder.missing.size(), 12u);
+  // 5 trajectories + truth + 2 maps + innovations + covariance + metrics + detection + features.
+  EXPECT_EQ(folder.missing.size(), 13u);
   EXPECT_TRUE(folder.isMissing("map.json"));
 }
 

@@ -136,7 +136,7 @@ TEST(ReportWriter, EmptyFolderStillGivesAReportThatSaysWhatIsMissing)
   for (const auto& outcome : summary.figures) EXPECT_FALSE(outcome.figure) << outcome.file;
   EXPECT_EQ(summary.sceneObjects, std::vector<std::string>{"grid"});
   const std::string md = readText(dir + "/report.md");
-  EXPECT_TRUE(contains(md, "12 result file(s) not found"));
+  EXPECT_TRUE(contains(md, "13 result file(s) not found"));
   EXPECT_TRUE(contains(md, "no --rawlog given"));
   // The paper's reference rows are there even without figures of this run.
   EXPECT_TRUE(contains(md, "| Paper: EKF-SLAM | 29.6 | 21.5 | 0.5 |"));

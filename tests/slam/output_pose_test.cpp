@@ -1,10 +1,9 @@
 // The navigation output pose (slam/output_pose.h): hand-computed cases of its bounded rates,
 // its convergence once the corrections stop, and its reset.
 
+#include <gtest/gtest.h>
 #include <sonarslam/core/angle.h>
 #include <sonarslam/slam/output_pose.h>
-
-#include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
@@ -68,7 +67,8 @@ TEST(SlamOutputPose, AHeadingStepIsAbsorbedPerMetreAndPerRadianTurned)
       odometry = compose(odometry, Pose2(0.01, 0, 0));
       Pose2 ekf = odometry;
       ekf.phi = degToRad(2.0);
-      const double gapDeg = radToDeg(angleDifference(ekf.phi, output.step(Pose2(0.01, 0, 0), 0.1, ekf).pose.phi));
+      const double gapDeg =
+          radToDeg(angleDifference(ekf.phi, output.step(Pose2(0.01, 0, 0), 0.1, ekf).pose.phi));
       EXPECT_NEAR(gapDeg, std::max(0.0, 2.0 - 0.01 * k), 1e-9) << "step " << k;
     }
   }
@@ -83,7 +83,9 @@ TEST(SlamOutputPose, AHeadingStepIsAbsorbedPerMetreAndPerRadianTurned)
     {
       const Pose2 ekf(1, 2, 0.01 * k - degToRad(0.5));
       const OutputPoseStep& out = output.step(Pose2(0, 0, 0.01), 0.1, ekf);
-      EXPECT_NEAR(radToDeg(angleDifference(out.pose.phi, ekf.phi)), std::max(0.0, 0.5 - 0.01 * k), 1e-9) << k;
+      EXPECT_NEAR(radToDeg(angleDifference(out.pose.phi, ekf.phi)), std::max(0.0, 0.5 - 0.01 * k),
+                  1e-9)
+          << k;
       EXPECT_DOUBLE_EQ(out.pose.x, 1);
       EXPECT_DOUBLE_EQ(out.pose.y, 2);
     }
@@ -104,7 +106,8 @@ TEST(SlamOutputPose, AStandingRobotConvergesAtThePerSecondRates)
   {
     const Pose2 out = output.step(Pose2(0, 0, 0), 0.1, ekf).pose;
     EXPECT_NEAR(distance(out, ekf), std::max(0.0, 0.01 - 1e-4 * k), 1e-12) << k;
-    EXPECT_NEAR(radToDeg(angleDifference(ekf.phi, out.phi)), std::max(0.0, 0.2 - 0.001 * k), 1e-9) << k;
+    EXPECT_NEAR(radToDeg(angleDifference(ekf.phi, out.phi)), std::max(0.0, 0.2 - 0.001 * k), 1e-9)
+        << k;
   }
   // A step back in time moves nothing (dt counts as 0).
   OutputPose back(s);
@@ -130,17 +133,19 @@ TEST(SlamOutputPose, NeverMovesMoreThanTheBoundsBeyondTheOdometry)
   Pose2 last = output.start(truth).pose;
   for (int k = 1; k <= 2000; ++k)
   {
-    const Pose2 increment(0.01 + 0.005 * std::sin(0.01 * k), 0.001 * noise(rng), 0.02 * std::sin(0.003 * k));
+    const Pose2 increment(0.01 + 0.005 * std::sin(0.01 * k), 0.001 * noise(rng),
+                          0.02 * std::sin(0.003 * k));
     const double dt = 0.1;
     truth = compose(truth, increment);
-    const Pose2 ekf(truth.x + 0.01 * noise(rng), truth.y + 0.01 * noise(rng), truth.phi + degToRad(noise(rng)));
+    const Pose2 ekf(truth.x + 0.01 * noise(rng), truth.y + 0.01 * noise(rng),
+                    truth.phi + degToRad(noise(rng)));
     const Pose2 reckoned = compose(last, increment);
     const Pose2 out = output.step(increment, dt, ekf).pose;
     const double travel = std::hypot(increment.x, increment.y);
     const double maxShift = s.maxCorrectionMPerM * travel + s.maxCorrectionMPerS * dt;
-    const double maxTurn = degToRad(s.maxCorrectionDegPerM * travel +
-                                    s.maxCorrectionDegPerRad * std::abs(increment.phi) +
-                                    s.maxCorrectionDegPerS * dt);
+    const double maxTurn =
+        degToRad(s.maxCorrectionDegPerM * travel +
+                 s.maxCorrectionDegPerRad * std::abs(increment.phi) + s.maxCorrectionDegPerS * dt);
     EXPECT_LE(distance(out, reckoned), maxShift + 1e-12) << k;
     EXPECT_LE(std::abs(angleDifference(out.phi, reckoned.phi)), maxTurn + 1e-12) << k;
     // Along the gap: the shift is parallel to (ekf - reckoned), not past it.

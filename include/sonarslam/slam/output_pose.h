@@ -47,13 +47,13 @@ struct OutputPoseSettings
   OutputCorrection correction = OutputCorrection::BoundedRate;
   /// Dead-reckon with the filter's turn-scale estimate (the turn times 1 + s), not the raw turn.
   bool useTurnScale = false;
-  double maxCorrectionMPerM = 0.0005;    ///< Position correction per metre travelled.
-  double maxCorrectionMPerS = 0.0001;    ///< Position correction per second (a standing robot).
-  double maxCorrectionDegPerM = 0.2;     ///< Heading correction per metre travelled.
-  double maxCorrectionDegPerRad = 0.0;   ///< Heading correction per radian turned.
-  double maxCorrectionDegPerS = 0.01;    ///< Heading correction per second.
-  double resetM = 0.5;                   ///< A position gap this large resets the output.
-  double resetDeg = 10.0;                ///< So does a heading gap this large (degrees).
+  double maxCorrectionMPerM = 0.0005;   ///< Position correction per metre travelled.
+  double maxCorrectionMPerS = 0.0001;   ///< Position correction per second (a standing robot).
+  double maxCorrectionDegPerM = 0.2;    ///< Heading correction per metre travelled.
+  double maxCorrectionDegPerRad = 0.0;  ///< Heading correction per radian turned.
+  double maxCorrectionDegPerS = 0.01;   ///< Heading correction per second.
+  double resetM = 0.5;                  ///< A position gap this large resets the output.
+  double resetDeg = 10.0;               ///< So does a heading gap this large (degrees).
 };
 
 /// The output pose of one step.

@@ -1,9 +1,8 @@
 #pragma once
 /// The `[output_pose]` INI section: the OutputPoseSettings as loadable options.
 
-#include <sonarslam/slam/output_pose.h>
-
 #include <mrpt/config/CLoadableOptions.h>
+#include <sonarslam/slam/output_pose.h>
 
 namespace sonarslam::slam
 {

@@ -11,10 +11,11 @@
 namespace sonarslam::slam
 {
 /// The filter's records as they come: rows to ekf.tum (flushed line by line, for a follower),
-/// output.tum (the navigation output pose, StepReport::output), ekf_covariance.csv, associations.csv, innovations.csv, merges.csv and, with truth, nees.csv, each a
-/// temporary file renamed at commit() (destroyed without commit(), it leaves no file). Keeps
-/// only what the run's figures need: the EKF and output poses (for ATE and RPE), the output's
-/// resets, the NEES per step and the innovation counts; with `keep`, also hands every record on to it.
+/// output.tum (the navigation output pose, StepReport::output), ekf_covariance.csv,
+/// associations.csv, innovations.csv, merges.csv and, with truth, nees.csv, each a temporary
+/// file renamed at commit() (destroyed without commit(), it leaves no file). Keeps only what
+/// the run's figures need: the EKF and output poses (for ATE and RPE), the output's resets, the
+/// NEES per step and the innovation counts; with `keep`, also hands every record on to it.
 class RecordFiles : public RecordSink
 {
  public:

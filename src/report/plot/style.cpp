@@ -18,6 +18,7 @@ cv::Scalar trajectoryColour(const std::string& key)
   if (key == "ekf") return kEkf;
   if (key == "smoother") return kSmoother;
   if (key == "smoother_oracle") return kOracle;
+  if (key == "output") return kOutputPose;
   return kTruth;
 }
 

@@ -20,6 +20,7 @@ inline const cv::Scalar kOdometry{40, 40, 220};       ///< Red, as in the paper'
 inline const cv::Scalar kEkf{200, 90, 20};            ///< Blue, as in the paper's Fig. 8a.
 inline const cv::Scalar kSmoother{40, 160, 40};       ///< Green.
 inline const cv::Scalar kOracle{160, 160, 0};         ///< Teal.
+inline const cv::Scalar kOutputPose{0, 190, 220};     ///< Gold: the navigation output pose.
 inline const cv::Scalar kBound{90, 90, 90};           ///< 2-sigma bounds (dark grey).
 inline const cv::Scalar kContextPath{235, 200, 160};  ///< Light blue: a path behind a map.
 inline const cv::Scalar kMapEkf{200, 0, 200};         ///< Magenta, the paper's map colour.
