@@ -17,8 +17,8 @@ namespace sonarslam::report
 namespace
 {
 /// Estimators in the order the tables list them; any other key of metrics.json follows.
-const std::vector<std::string> kEstimatorOrder{"odometry", "ekf", "smoother", "smoother_oracle",
-                                               "mrpt_stock"};
+const std::vector<std::string> kEstimatorOrder{"odometry", "ekf", "output", "smoother",
+                                               "smoother_oracle", "mrpt_stock"};
 
 /// Keys of the object at `path` in metrics.json, known estimators first.
 std::vector<std::string> estimatorKeys(const ResultFolder& folder,
