@@ -84,6 +84,13 @@ class EntryReader
         fail("'observations' is not a non-negative integer");
       landmark.observations = observations.get<int>();
     }
+    // Points may carry a radius (cylinder landmarks); maps without one have radius 0.
+    if (entry_.contains("radius"))
+    {
+      if (landmark.type != LandmarkType::Point) fail("'radius' on a line (only points have one)");
+      landmark.radius = number(entry_.at("radius"), "radius");
+      if (landmark.radius < 0) fail("'radius' is negative");
+    }
     return landmark;
   }
 
@@ -190,6 +197,7 @@ void writeMapJson(const std::string& path, const std::vector<Landmark>& landmark
       entry["extent"] = {{a.x, a.y}, {b.x, b.y}};
     }
     entry["observations"] = landmark.observations;
+    if (landmark.type == LandmarkType::Point) entry["radius"] = landmark.radius;
     entries.push_back(std::move(entry));
   }
   // Format and version first, for a reader looking at the file's head.

@@ -110,12 +110,89 @@ void EkfSlamFilter::addMap(const std::vector<results::Landmark>& map, bool froze
                             Eigen::Vector2d((*l.extent)[1].x, (*l.extent)[1].y)};
     info.observations = l.observations;
     info.firstEstimate = landmarkState(first + k);
+    // A saved radius is a fitted one: used as it is (no sightings of this run yet to refit).
+    if (l.type == results::LandmarkType::Point && cylinders()) info.radius = l.radius;
     info.id = nextId_++;
     // No sighting in this run yet: a saved map's duplicates merge as the run's own would.
     landmarks_.push_back(info);
   }
   frozen_ = frozen;
   frozenMap_ = frozen ? landmarks() : std::vector<results::Landmark>{};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cylinder landmarks (point_model = cylinder).
+
+void EkfSlamFilter::addCylinderView(std::size_t index, const Vector2& z, double variance)
+{
+  const Eigen::Vector3d robot = robotState();
+  LandmarkInfo& info = landmarks_[index];
+  info.views.push_back({models::pointFromMeasurement<double>(robot, z),
+                        models::transducerPosition<double>(robot, cylinderViewOffset())});
+  info.viewVarianceSum += variance;
+  // Bounded memory and fitting time: past 64 sightings every other one goes (the span they
+  // cover stays).
+  if (info.views.size() > 64)
+  {
+    std::vector<CylinderView> thinned;
+    for (std::size_t k = 0; k < info.views.size(); k += 2) thinned.push_back(info.views[k]);
+    info.viewVarianceSum *= double(thinned.size()) / double(info.views.size());
+    info.views = std::move(thinned);
+  }
+}
+
+void EkfSlamFilter::refitRadius(std::size_t index)
+{
+  LandmarkInfo& info = landmarks_[index];
+  if (info.views.empty()) return;
+  const Vector2 centre = landmarkState(index);
+  const double sigma = std::sqrt(info.viewVarianceSum / double(info.views.size()));
+  const CylinderFit fit = fitCylinder(info.views, centre, sigma, degToRad(options_.cylinderMinSpanDeg),
+                                      options_.cylinderMaxRadiusM);
+  info.meanViewDirection = fit.meanDirection;
+  if (!fit.trusted) return;
+  info.radiusTrusted = true;
+  // The state's centre was estimated with the old radius: the same predicted surface points
+  // (in the least-squares sense over the sightings) with the new one.
+  const Vector2 shift = -(fit.radius - info.radius) * fit.meanDirection;
+  const std::size_t offset = landmarkOffset(index);
+  m_xkk[offset] += shift.x();
+  m_xkk[offset + 1] += shift.y();
+  // The first estimate stays: first-estimates Jacobians keep one linearisation point per
+  // landmark (moving it would let them gain information about the unobservable directions).
+  info.radius = fit.radius;
+  info.radiusSigma = fit.radiusSigma;
+}
+
+Matrix2 EkfSlamFilter::radiusCovariance(std::size_t index) const
+{
+  const LandmarkInfo& info = landmarks_[index];
+  if (!cylinders() || info.type != results::LandmarkType::Point || info.views.empty()) return Matrix2::Zero();
+  const Eigen::Vector3d robot = robotState();
+  const Vector2 toRobot = models::transducerPosition<double>(robot, cylinderViewOffset()) - landmarkState(index);
+  if (toRobot.norm() < 1e-9) return Matrix2::Zero();
+  // The surface point seen from direction u is c + r u. With the radius fitted, its error
+  // dr moves it along u; before, the centre holds what the sightings (mean direction u_bar)
+  // saw, c + r u_bar, and an unknown r (prior sigma) moves the point by r (u - u_bar).
+  const Vector2 u = toRobot.normalized();
+  const Vector2 d = info.radiusTrusted ? u : Vector2(u - info.meanViewDirection);
+  const double sigma = info.radiusTrusted ? info.radiusSigma : options_.cylinderRadiusPriorStdM;
+  const Eigen::Rotation2Dd toRobotFrame(-robot.z());
+  const Vector2 dRobot = toRobotFrame * d;
+  return sigma * sigma * dRobot * dRobot.transpose();
+}
+
+void EkfSlamFilter::updateRadii(const AssociationProblem& problem, const JcbbResult& result,
+                                std::size_t ownMeasurements)
+{
+  for (std::size_t i = 0; i < std::min(ownMeasurements, result.pairing.size()); ++i)
+  {
+    const Measurement& m = problem.measurements()[i];
+    if (!result.pairing[i] || m.type != results::LandmarkType::Point) continue;
+    const std::size_t j = problem.predictions()[*result.pairing[i]].landmark;
+    addCylinderView(j, m.z, 0.5 * m.covariance.trace());
+    refitRadius(j);
+  }
 }
 
 void EkfSlamFilter::restoreFrozenMap()
@@ -177,6 +254,7 @@ std::vector<results::Landmark> EkfSlamFilter::landmarks() const
       r.extent = std::array<Point2, 2>{Point2(seen.a.x(), seen.a.y()), Point2(seen.b.x(), seen.b.y())};
     }
     r.observations = landmarks_[i].observations;
+    if (r.type == results::LandmarkType::Point) r.radius = landmarks_[i].radius;
     out.push_back(r);
   }
   return out;
@@ -188,6 +266,11 @@ PredictedMeasurement EkfSlamFilter::predictRaw(std::size_t index) const
   const bool isPoint = info.type == results::LandmarkType::Point;
   const Eigen::Vector3d robot = robotState();
   const Vector2 landmark = landmarkState(index);
+  if (isPoint && info.radius > 0)  // a cylinder (point_model = cylinder, its radius fitted)
+    return options_.jacobians == JacobianPoint::Current
+               ? predictCylinderPoint(robot, landmark, info.radius, cylinderViewOffset())
+               : predictCylinderPointLinearisedAt(robot, landmark, info.radius, cylinderViewOffset(), robot,
+                                                  info.firstEstimate);
   if (options_.jacobians == JacobianPoint::Current)
     return isPoint ? predictPoint(robot, landmark) : predictLine(robot, landmark);
   // First-estimates Jacobians: the landmark at its first estimate; the robot at its current
@@ -267,7 +350,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   std::vector<LandmarkPrediction> predictions;
   predictions.reserve(landmarks_.size());
   for (std::size_t j = 0; j < landmarks_.size(); ++j)
-    predictions.push_back({j, landmarks_[j].type, landmarkOffset(j), predictRaw(j)});
+    predictions.push_back({j, landmarks_[j].type, landmarkOffset(j), predictRaw(j), radiusCovariance(j)});
   const JcbbGates gates{options_.individualChi2Probability, options_.jointChi2Probability, 0};
   const std::size_t stepMeasurements = measurements.size();
   std::optional<AssociationProblem> stepProblem(std::in_place, measurements, std::move(predictions),
@@ -304,7 +387,8 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
       localCandidates.push_back(k);
     }
     std::vector<LandmarkPrediction> group;
-    for (std::size_t j : localGroup()) group.push_back({j, landmarks_[j].type, landmarkOffset(j), predictRaw(j)});
+    for (std::size_t j : localGroup())
+      group.push_back({j, landmarks_[j].type, landmarkOffset(j), predictRaw(j), radiusCovariance(j)});
     StateCovariance widened = m_pkk.asEigen();
     const double sxy = options_.localMatchSigmaXyM, sth = degToRad(options_.localMatchSigmaThetaDeg);
     widened(0, 0) += sxy * sxy;
@@ -389,6 +473,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
     if (frozen_) restoreFrozenMap();
   }
   if (!frozen_) growPairedLineExtents(problem, result, segments);
+  if (!frozen_ && cylinders()) updateRadii(problem, result, ownMeasurements);
   ++stepsProcessed_;
   if (!frozen_ && options_.mergeDuplicates &&
       stepsProcessed_ % std::size_t(options_.mergeCheckEverySteps) == 0)
@@ -424,7 +509,7 @@ std::vector<bool> EkfSlamFilter::wallSensorsUsed(const detect::StepFeatures& fea
 PredictedRange EkfSlamFilter::predictReading(std::size_t index, const detect::RangeReading& reading) const
 {
   const Vector2 mount(reading.transducer.x, reading.transducer.y);
-  const double radius = 0.0;  // point landmarks have no radius yet (issue 12, item 2)
+  const double radius = landmarks_[index].radius;  // 0 unless point_model = cylinder fitted one
   if (options_.jacobians == JacobianPoint::Current)
     return predictRange(robotState(), landmarkState(index), mount, radius);
   // First estimates: the landmark at its first estimate, the robot at this step's prediction.
@@ -645,7 +730,10 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     if (isPoint)
     {
       u.addedCovariance = (correlationFactor(landmarks_[u.landmark]) - 1.0) * m.covariance;
-      u.measurement.covariance += u.addedCovariance;
+      // The update's noise includes the radius's (problem's S already does); the smoother,
+      // which estimates the radius itself, is given the covariance without it.
+      u.measurement.covariance += u.addedCovariance + problem.predictions()[j].modelCovariance;
+      u.modelCovariance = problem.predictions()[j].modelCovariance;
     }
     u.linearisedPrediction = problem.predictions()[j].prediction.h;
     // The innovation and its bounds before the update (the problem's covariance view is not
@@ -786,8 +874,8 @@ void EkfSlamFilter::finishStep(StepReport& report)
         info.recentUpdateTravel.pop_front();
     }
     report.innovations.push_back({step_, time_, info.id, info.type, u.innovation, u.bound2Sigma});
-    report.associations.push_back(
-        {step_, time_, info.id, info.type, u.measurement.z, u.measurement.covariance, false});
+    report.associations.push_back({step_, time_, info.id, info.type, u.measurement.z,
+                                   u.measurement.covariance - u.modelCovariance, false});
   }
   for (const PendingUpdate& u : recordedPoints_)
   {
@@ -798,8 +886,8 @@ void EkfSlamFilter::finishStep(StepReport& report)
     while (!info.recentUpdateTravel.empty() &&
            travel_ - info.recentUpdateTravel.front() >= options_.pointCorrelationTravelM)
       info.recentUpdateTravel.pop_front();
-    report.associations.push_back(
-        {step_, time_, info.id, info.type, u.measurement.z, u.measurement.covariance, false});
+    report.associations.push_back({step_, time_, info.id, info.type, u.measurement.z,
+                                   u.measurement.covariance - u.modelCovariance, false});
   }
   for (const auto& r : newLandmarkRecords_) report.associations.push_back(r);
 }
@@ -961,13 +1049,17 @@ void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
   if (gone.lastUpdateStep && (!survivor.lastUpdateStep || *gone.lastUpdateStep > *survivor.lastUpdateStep))
     survivor.lastUpdateStep = gone.lastUpdateStep;
   for (double t : gone.recentUpdateTravel) survivor.recentUpdateTravel.push_back(t);
+  survivor.views.insert(survivor.views.end(), gone.views.begin(), gone.views.end());
+  survivor.viewVarianceSum += gone.viewVarianceSum;
   std::sort(survivor.recentUpdateTravel.begin(), survivor.recentUpdateTravel.end());
   landmarks_.erase(landmarks_.begin() + long(absorbed));
+  const std::size_t survivorIndex = absorbed < into ? into - 1 : into;
   // Only now: the normalisation wraps the angle of each line by landmarks_, which must list
   // the landmarks of the shrunk state (before the erase it wrapped, from the absorbed one on,
   // the next landmark's second entry by the type of the one before it, and past the end of
   // the state: at 16 entries that is the state vector's size field).
   OnNormalizeStateVector();
+  if (!isLine && cylinders()) refitRadius(survivorIndex);
 }
 
 void EkfSlamFilter::checkHealth(bool stepDone)
@@ -1163,6 +1255,14 @@ void EkfSlamFilter::OnNewLandmarkAddedToMap(size_t observationIndex, size_t land
                            ? pointFromMeasurement(robotState(), n.measurement.z).y
                            : lineFromMeasurement(robotState(), n.measurement.z).y;
   landmarks_.push_back(info);
+  if (n.measurement.type == results::LandmarkType::Point && cylinders())
+  {
+    // The first sighting; the landmark starts at its surface point, seen from its viewpoint.
+    addCylinderView(landmarks_.size() - 1, n.measurement.z, 0.5 * n.measurement.covariance.trace());
+    const CylinderView& first = landmarks_.back().views.back();
+    if ((first.viewpoint - first.surface).norm() > 0)
+      landmarks_.back().meanViewDirection = (first.viewpoint - first.surface).normalized();
+  }
   newLandmarkRecords_.push_back({step_, time_, info.id, n.measurement.type, n.measurement.z,
                                  n.measurement.covariance, true});
 }

@@ -5,6 +5,7 @@
 /// use SlamRun (slam_run.h), which keeps MRPT out of its includes.
 
 #include <sonarslam/detect/features.h>
+#include "slam/cylinder_fit.h"
 #include "slam/divergence_guard.h"
 #include "slam/jcbb.h"
 #include <sonarslam/slam/odometry_noise.h>
@@ -148,6 +149,14 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
     /// The parameters the landmark entered the map with: its linearisation point with
     /// jacobians = first_estimates.
     Vector2 firstEstimate = Vector2::Zero();
+    /// Points with point_model = cylinder: the radius (0 until a fit is trusted) and its
+    /// standard deviation, and the sightings it is fitted to (SlamOptions::pointModel).
+    double radius = 0;
+    double radiusSigma = 0;
+    std::vector<CylinderView> views;
+    double viewVarianceSum = 0;  ///< Of the sightings' measurement noise (per axis).
+    Vector2 meanViewDirection = Vector2::Zero();  ///< Of the sightings, at the last fit.
+    bool radiusTrusted = false;  ///< A fit was trusted (CylinderFit::trusted) at least once.
   };
   /// A fresh reading paired with the point landmark it hit.
   struct ReadingPairing
@@ -164,6 +173,8 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
     Measurement measurement;  ///< With the covariance the update uses (see correlationFactor).
     /// What the update adds to the detector's covariance (the problem's measurement).
     Matrix2 addedCovariance = Matrix2::Zero();
+    /// The cylinder radius's part of the update's covariance (radiusCovariance), not recorded.
+    Matrix2 modelCovariance = Matrix2::Zero();
     Matrix2 whitening = Matrix2::Identity();  ///< T = V^T L^-1 (see the class comment).
     Vector2 linearisedPrediction = Vector2::Zero();  ///< h at association time (unwrapping).
     Vector2 innovation = Vector2::Zero();            ///< z - h before the update.
@@ -235,6 +246,26 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   std::optional<double> mergeDistance(std::size_t a, std::size_t b) const;
   /// Applies "landmark `absorbed` equals landmark `into`" and removes `absorbed` from the state.
   void mergeInto(std::size_t into, std::size_t absorbed);
+  /// Whether point landmarks are cylinders (point_model = cylinder).
+  bool cylinders() const { return options_.pointModel == PointModel::Cylinder; }
+  /// Where a cylinder's surface point is seen from, in the robot frame (cylinder_view_lag_m).
+  Vector2 cylinderViewOffset() const { return {-options_.cylinderViewLagM, 0.0}; }
+  /// Adds a sighting (the robot-frame surface point `z` of variance `variance` per axis, seen
+  /// from the current robot state) to point landmark `index`.
+  void addCylinderView(std::size_t index, const Vector2& z, double variance);
+  /// Refits point landmark `index`'s radius to its sightings; when the fit is trusted, the
+  /// radius takes its value and the centre moves by -dr times the mean view direction, so
+  /// that the surface points predicted for the sightings stay where they were.
+  void refitRadius(std::size_t index);
+  /// What the cylinder model leaves out for point landmark `index` seen from the robot now
+  /// (robot frame; zero unless point_model = cylinder): the fitted radius's variance along
+  /// the line of sight or, before a fit is trusted, cylinder_radius_prior_std_m's along how
+  /// far the view direction has turned from the sightings' mean.
+  Matrix2 radiusCovariance(std::size_t index) const;
+  /// The paired point measurements of the step (the step's own, below `ownMeasurements`)
+  /// become sightings of their landmarks, whose radii are refitted.
+  void updateRadii(const AssociationProblem& problem, const JcbbResult& result,
+                   std::size_t ownMeasurements);
   /// Puts the frozen map's means and covariances back (see addMap).
   void restoreFrozenMap();
 

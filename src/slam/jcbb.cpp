@@ -62,7 +62,8 @@ Matrix2 AssociationProblem::predictionCrossCovariance(std::size_t a, std::size_t
 Matrix2 AssociationProblem::innovationCovariance(std::size_t measurement,
                                                  std::size_t prediction) const
 {
-  return predictionCrossCovariance(prediction, prediction) + measurements_.at(measurement).covariance;
+  return predictionCrossCovariance(prediction, prediction) + measurements_.at(measurement).covariance +
+         predictions_.at(prediction).modelCovariance;
 }
 
 double AssociationProblem::individualDistance(std::size_t measurement, std::size_t prediction) const
@@ -84,7 +85,7 @@ Eigen::MatrixXd AssociationProblem::jointInnovationCovariance(
     {
       const auto [ma, pa] = pairings[std::size_t(a)];
       Matrix2 block = predictionCrossCovariance(pa, pairings[std::size_t(b)].second);
-      if (a == b) block += measurements_.at(ma).covariance;
+      if (a == b) block += measurements_.at(ma).covariance + predictions_.at(pa).modelCovariance;
       S.block<2, 2>(2 * a, 2 * b) = block;
       S.block<2, 2>(2 * b, 2 * a) = block.transpose();
     }

@@ -36,6 +36,10 @@ struct LandmarkPrediction
   results::LandmarkType type = results::LandmarkType::Point;
   std::size_t stateOffset = 0;  ///< Index of the landmark's first parameter in the state.
   PredictedMeasurement prediction;
+  /// What the model leaves out for this landmark (a cylinder's radius not yet or not exactly
+  /// known), in the measurement's frame: added to the innovation covariance of every pairing
+  /// with it.
+  Matrix2 modelCovariance = Matrix2::Zero();
 };
 
 /// The association problem of one step: measurements, candidate landmarks, and the state
@@ -57,7 +61,7 @@ class AssociationProblem
 
   /// Innovation z_i - h_j (line angles wrapped).
   Vector2 innovation(std::size_t measurement, std::size_t prediction) const;
-  /// Innovation covariance H_j P H_j^T + R_i.
+  /// Innovation covariance H_j P H_j^T + R_i + M_j (M: LandmarkPrediction::modelCovariance).
   Matrix2 innovationCovariance(std::size_t measurement, std::size_t prediction) const;
   /// Squared Mahalanobis distance of one pairing.
   double individualDistance(std::size_t measurement, std::size_t prediction) const;

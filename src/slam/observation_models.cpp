@@ -5,6 +5,8 @@
 
 #include <ceres/jet.h>
 
+#include <type_traits>
+
 namespace sonarslam::slam
 {
 namespace
@@ -82,6 +84,25 @@ PredictedMeasurement predictLineLinearisedAt(const Vector3& robot, const Vector2
   Eigen::Matrix<double, 2, 5> J = jacobian(kRawLineModel, linearisationRobot, linearisationLandmark);
   if (raw.x() < 0.0) J.row(0) *= -1.0;  // the writing observeLine chooses for this side
   return predicted(models::withNonNegativeRho(raw), J);
+}
+
+PredictedMeasurement predictCylinderPoint(const Vector3& robot, const Vector2& centre, double radius,
+                                          const Vector2& viewOffset)
+{
+  return predictCylinderPointLinearisedAt(robot, centre, radius, viewOffset, robot, centre);
+}
+
+PredictedMeasurement predictCylinderPointLinearisedAt(const Vector3& robot, const Vector2& centre,
+                                                      double radius, const Vector2& viewOffset,
+                                                      const Vector3& linearisationRobot,
+                                                      const Vector2& linearisationCentre)
+{
+  const auto model = [radius, &viewOffset](const auto& r, const auto& c) {
+    using Scalar = typename std::decay_t<decltype(c)>::Scalar;
+    return models::observeCylinderPoint(r, c, Scalar(radius), viewOffset);
+  };
+  return predicted(models::observeCylinderPoint<double>(robot, centre, radius, viewOffset),
+                   jacobian(model, linearisationRobot, linearisationCentre));
 }
 
 PredictedRange predictRange(const Vector3& robot, const Vector2& landmark, const Vector2& mount,

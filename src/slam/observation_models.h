@@ -53,6 +53,19 @@ PredictedMeasurement predictLineLinearisedAt(const Vector3& robot, const Vector2
                                              const Vector3& linearisationRobot,
                                              const Vector2& linearisationLandmark);
 
+/// The cylinder of centre `centre` and radius `radius` seen from `robot`
+/// (models::observeCylinderPoint): the surface point facing the robot, in the robot frame. The
+/// radius is a constant here (no Jacobian: the EKF keeps it beside the state); radius 0 is
+/// predictPoint.
+/// The surface point faces the viewpoint at `viewOffset` in the robot frame.
+PredictedMeasurement predictCylinderPoint(const Vector3& robot, const Vector2& centre, double radius,
+                                          const Vector2& viewOffset);
+/// predictCylinderPoint with the Jacobians at another linearisation point (first estimates).
+PredictedMeasurement predictCylinderPointLinearisedAt(const Vector3& robot, const Vector2& centre,
+                                                      double radius, const Vector2& viewOffset,
+                                                      const Vector3& linearisationRobot,
+                                                      const Vector2& linearisationCentre);
+
 /// A predicted range reading h(x, y) with dh/dx (robot) and dh/dy (landmark).
 struct PredictedRange
 {

@@ -102,6 +102,69 @@ class LandmarkObservationResidual
   Eigen::Matrix2d sqrtInformation_;
 };
 
+/// A point feature of a cylinder landmark (a pole, a column): the surface point facing the
+/// robot (models::observeCylinderPoint, the EKF's model too) in the robot frame. Blocks: pose
+/// (3), centre (2), radius (1). The surface point faces the robot-frame point `viewOffset`
+/// (see models::observeCylinderPoint).
+class CylinderObservationResidual
+{
+ public:
+  CylinderObservationResidual(const Eigen::Vector2d& measurement, const Eigen::Matrix2d& sqrtInformation,
+                              const Eigen::Vector2d& viewOffset)
+      : measurement_(measurement), sqrtInformation_(sqrtInformation), viewOffset_(viewOffset)
+  {
+  }
+
+  template <typename T>
+  bool operator()(const T* pose, const T* centre, const T* radius, T* residual) const
+  {
+    const models::Vector3T<T> robot(pose[0], pose[1], pose[2]);
+    const models::Vector2T<T> c(centre[0], centre[1]);
+    const models::Vector2T<T> error = models::measurementError<T>(
+        false, models::observeCylinderPoint(robot, c, radius[0], viewOffset_), measurement_.cast<T>());
+    Eigen::Map<Eigen::Matrix<T, 2, 1>> whitened(residual);
+    whitened = sqrtInformation_.cast<T>() * error;
+    return true;
+  }
+
+  static ceres::CostFunction* create(const Eigen::Vector2d& measurement,
+                                     const Eigen::Matrix2d& sqrtInformation,
+                                     const Eigen::Vector2d& viewOffset)
+  {
+    return new ceres::AutoDiffCostFunction<CylinderObservationResidual, 2, 3, 2, 1>(
+        new CylinderObservationResidual(measurement, sqrtInformation, viewOffset));
+  }
+
+ private:
+  Eigen::Vector2d measurement_;
+  Eigen::Matrix2d sqrtInformation_;
+  Eigen::Vector2d viewOffset_;
+};
+
+/// A zero-mean Gaussian prior of standard deviation sigma on a radius: residual r / sigma.
+/// Keeps the radius of a cylinder seen from one direction only (where r and the centre are
+/// confounded) near 0. Block: radius (1).
+class RadiusPriorResidual
+{
+ public:
+  explicit RadiusPriorResidual(double sigma) : sigma_(sigma) {}
+
+  template <typename T>
+  bool operator()(const T* radius, T* residual) const
+  {
+    residual[0] = radius[0] / T(sigma_);
+    return true;
+  }
+
+  static ceres::CostFunction* create(double sigma)
+  {
+    return new ceres::AutoDiffCostFunction<RadiusPriorResidual, 1, 1>(new RadiusPriorResidual(sigma));
+  }
+
+ private:
+  double sigma_;
+};
+
 /// models::observePoint as a functor.
 struct ObservePoint
 {

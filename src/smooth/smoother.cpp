@@ -69,7 +69,7 @@ class SmoothingProblem
 {
  public:
   SmoothingProblem(const SmootherInput& input, const SmootherOptions& options)
-      : input_(input), loss_(makeLoss(options))
+      : input_(input), options_(options), loss_(makeLoss(options))
   {
     // The loss is shared by every observation factor: the problem must not delete it.
     ceres::Problem::Options problemOptions;
@@ -89,6 +89,7 @@ class SmoothingProblem
   Pose2 pose(std::size_t i) const { return {poses_[i][0], poses_[i][1], wrapToPi(poses_[i][2])}; }
   double* poseBlock(std::size_t i) { return poses_[i]; }
   double* landmarkBlock(std::size_t i) { return landmarks_[i]; }
+  double radius(std::size_t i) const { return radii_[i][0]; }
   bool observed(std::size_t i) const { return observationCount_[i] > 0; }
   int observationCount(std::size_t i) const { return observationCount_[i]; }
 
@@ -99,7 +100,7 @@ class SmoothingProblem
     // sparse solve by the blocks' addresses, so they must follow the blocks' indices (a
     // result that depended on where the heap put two vectors would differ between runs in
     // one process).
-    storage_.assign(3 * input_.initialPoses.size() + 2 * input_.landmarks.size(), 0.0);
+    storage_.assign(3 * input_.initialPoses.size() + 3 * input_.landmarks.size(), 0.0);
     double* next = storage_.data();
     for (const auto& p : input_.initialPoses)
     {
@@ -108,6 +109,7 @@ class SmoothingProblem
       next += 3;
     }
     for (std::size_t i = 0; i < input_.landmarks.size(); ++i, next += 2) landmarks_.push_back(next);
+    for (std::size_t i = 0; i < input_.landmarks.size(); ++i, next += 1) radii_.push_back(next);
     ceres::Manifold* manifold = detail::newPoseManifold();  // shared; the problem owns it
     for (double* block : poses_) problem_->AddParameterBlock(block, 3, manifold);
     // Gauge: the first pose is where the run starts; everything else is relative to it.
@@ -138,6 +140,10 @@ class SmoothingProblem
         throw std::invalid_argument("smoother: duplicate landmark id " + std::to_string(landmark.id));
       landmarks_[i][0] = landmark.params[0];
       landmarks_[i][1] = landmark.params[1];
+      if (!(std::isfinite(landmark.radius) && landmark.radius >= 0))
+        throw std::invalid_argument("smoother: landmark " + std::to_string(landmark.id) +
+                                    " has a radius that is not finite and non-negative");
+      radii_[i][0] = landmark.radius;
     }
     observationCount_.assign(landmarks_.size(), 0);
   }
@@ -174,9 +180,24 @@ class SmoothingProblem
       double* landmark = landmarks_[index];
       if (a.type == results::LandmarkType::Point)
       {
+        // A cylinder (radius 0: a point); the radius is estimated, or held at the map's.
+        double* radius = radii_[index];
         problem_->AddResidualBlock(
-            detail::PointObservationResidual::create(a.measurement, sqrtInformation), loss_.get(),
-            poses_[a.step], landmark);
+            detail::CylinderObservationResidual::create(a.measurement, sqrtInformation,
+                                                        Eigen::Vector2d(-options_.cylinderViewLagM, 0.0)),
+            loss_.get(),
+            poses_[a.step], landmark, radius);
+        if (observationCount_[index] == 0)
+        {
+          if (options_.radiusPriorStdM > 0)
+          {
+            problem_->AddResidualBlock(detail::RadiusPriorResidual::create(options_.radiusPriorStdM),
+                                       nullptr, radius);
+            problem_->SetParameterLowerBound(radius, 0, 0.0);
+          }
+          else
+            problem_->SetParameterBlockConstant(radius);
+        }
         ++pointFactors_;
       }
       else
@@ -194,11 +215,13 @@ class SmoothingProblem
   }
 
   const SmootherInput& input_;
+  const SmootherOptions& options_;
   std::unique_ptr<ceres::LossFunction> loss_;
   std::unique_ptr<ceres::Problem> problem_;
-  std::vector<double> storage_;   ///< Every block's parameters: poses (3 each), landmarks (2).
+  std::vector<double> storage_;   ///< Every block's parameters: poses (3 each), landmarks (2), radii (1).
   std::vector<double*> poses_;     ///< Into storage_.
   std::vector<double*> landmarks_;
+  std::vector<double*> radii_;  ///< Into storage_: one per landmark (points' cylinder radius).
   std::map<int, std::size_t> indexOfId_;
   std::vector<int> observationCount_;
   std::size_t odometryFactors_ = 0, pointFactors_ = 0, lineFactors_ = 0;
@@ -219,13 +242,15 @@ ceres::Solver::Options solverOptions(const SmootherOptions& options)
 }
 
 /// The landmark as the solver left it: parameters normalised, extent moved onto the new line.
-results::Landmark smoothedLandmark(const results::Landmark& initial, const double* params, int observations)
+results::Landmark smoothedLandmark(const results::Landmark& initial, const double* params,
+                                   double radius, int observations)
 {
   results::Landmark landmark = initial;
   landmark.observations = observations;
   if (initial.type == results::LandmarkType::Point)
   {
     landmark.params = {params[0], params[1]};
+    landmark.radius = radius;
     return landmark;
   }
   landmark.params = normalisedLine(params[0], params[1]);
@@ -286,7 +311,8 @@ SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& opti
   for (std::size_t i = 0; i < input.landmarks.size(); ++i)
   {
     result.landmarks.push_back(
-        smoothedLandmark(input.landmarks[i], smoothing.landmarkBlock(i), smoothing.observationCount(i)));
+        smoothedLandmark(input.landmarks[i], smoothing.landmarkBlock(i), smoothing.radius(i),
+                         smoothing.observationCount(i)));
     if (!smoothing.observed(i)) ++result.unobservedLandmarks;
   }
 

@@ -17,6 +17,8 @@ void SmootherOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& so
   linearSolver = in.choice("linear_solver", linearSolver, kLinearSolverNames);
   threads = in.integer("threads", threads, 1, 256);
   landmarkCovariance = in.flag("landmark_covariance", landmarkCovariance);
+  radiusPriorStdM = in.real("radius_prior_std_m", radiusPriorStdM, 0.0, 10.0);
+  cylinderViewLagM = in.real("cylinder_view_lag_m", cylinderViewLagM, 0.0, 10.0);
   in.rejectUnknownKeys();
 }
 
@@ -32,6 +34,8 @@ void SmootherOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "linear_solver", toString(linearSolver, kLinearSolverNames));
   target.write(section, "threads", threads);
   target.write(section, "landmark_covariance", landmarkCovariance);
+  target.write(section, "radius_prior_std_m", radiusPriorStdM);
+  target.write(section, "cylinder_view_lag_m", cylinderViewLagM);
 }
 
 }  // namespace sonarslam::smooth

@@ -73,6 +73,31 @@ TEST(ResultsCodecs, MapJsonRoundTripKeepsEveryField)
   EXPECT_NE(errorOf([&] { readMapJson(path); }).find("landmarks[1]: duplicate id 4"), std::string::npos);
 }
 
+TEST(ResultsCodecs, MapJsonCarriesPointRadiiAndOldMapsHaveNone)
+{
+  // A cylinder landmark's radius goes out and comes back; a point without "radius" (every
+  // map before cylinder landmarks) reads as radius 0; a negative radius or one on a line is
+  // an error naming the entry.
+  Landmark column;
+  column.id = 2;
+  column.params = {3, 2.5};
+  column.covariance << 1e-4, 0, 0, 1e-4;
+  column.radius = 0.1875;
+  const auto path = test_support::temporaryPath("radius_map.json");
+  writeMapJson(path, {column});
+  EXPECT_NE(contents(path).find("\"radius\": 0.1875"), std::string::npos) << contents(path);
+  EXPECT_EQ(readMapJson(path).at(0).radius, 0.1875);
+  const std::string head = R"({"format":"sonarslam-map","version":1,"landmarks":[)";
+  std::ofstream(path) << head + R"({"id":0,"type":"point","params":[1,2],"covariance":[[1,0],[0,1]]}]})";
+  EXPECT_EQ(readMapJson(path).at(0).radius, 0.0);
+  std::ofstream(path) << head +
+                             R"({"id":0,"type":"point","params":[1,2],"covariance":[[1,0],[0,1]],"radius":-0.1}]})";
+  EXPECT_NE(errorOf([&] { readMapJson(path); }).find("landmarks[0]: 'radius' is negative"), std::string::npos);
+  std::ofstream(path) << head +
+                             R"({"id":0,"type":"line","params":[1,2],"covariance":[[1,0],[0,1]],"radius":0.1}]})";
+  EXPECT_NE(errorOf([&] { readMapJson(path); }).find("landmarks[0]: 'radius' on a line"), std::string::npos);
+}
+
 TEST(ResultsCodecs, MapJsonStartsWithItsFormatAndVersion)
 {
   const auto path = test_support::temporaryPath("versioned_map.json");

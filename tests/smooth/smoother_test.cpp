@@ -1,6 +1,7 @@
 #include "hand_made_world.h"
 
 #include <gtest/gtest.h>
+#include <sonarslam/core/measurement_models.h>
 #include <sonarslam/smooth/smoother.h>
 
 using namespace sonarslam;
@@ -205,4 +206,66 @@ TEST(SmoothSmoother, UnobservedLandmarksAreKeptUnchanged)
   EXPECT_EQ(result.unobservedLandmarks, 1u);
   EXPECT_EQ(result.landmarks[1].params, Eigen::Vector2d(-4.0, 2.0));
   EXPECT_EQ(result.landmarks[1].observations, 0);
+}
+
+// A column of radius 0.25 m in the middle of the square loop, seen from every side: each
+// sighting is the surface point facing 0.15 m behind the robot (models::observeCylinderPoint
+// with the default cylinder_view_lag_m, exact). The
+// smoother starts it at its first surface point with radius 0 and must recover both the
+// centre and the radius (the prior, 0.1 m, pulls the radius by about r sigma_z^2 /
+// (n sigma_prior^2) ~ 1e-4 m); the true point reflectors keep radius 0 (lower bound).
+TEST(SmoothSmoother, RecoversTheRadiusOfACylinderSeenFromEverySide)
+{
+  const TrueFeatures world = handMadeRoom();
+  const std::vector<Pose2> truth = squareLoop();
+  const Eigen::Vector2d centre(1.0, 0.9);
+  const double radius = 0.25;
+  SmootherInput input;
+  input.odometry = truth;
+  input.initialPoses = truth;
+  for (std::size_t i = 0; i < world.pointReflectors.size(); ++i)
+    input.landmarks.push_back(pointLandmark(static_cast<int>(i), world.pointReflectors[i].x + 0.05,
+                                            world.pointReflectors[i].y - 0.05));
+  for (std::size_t w = 0; w < world.walls.size(); ++w)
+  {
+    results::Landmark line;
+    line.id = 100 + static_cast<int>(w);
+    line.type = results::LandmarkType::Line;
+    line.params = wallInRobotFrame({0, 0, 0}, world.walls[w]);
+    input.landmarks.push_back(line);
+  }
+  input.associations = exactObservations(truth, world);
+  const int columnId = 50;
+  for (std::size_t step = 0; step < truth.size(); ++step)
+  {
+    const Eigen::Vector3d robot(truth[step].x, truth[step].y, truth[step].phi);
+    if ((robot.head<2>() - centre).norm() < radius + 0.1) continue;
+    const Eigen::Vector2d z = models::observeCylinderPoint<double>(robot, centre, radius, Eigen::Vector2d(-0.15, 0.0));
+    input.associations.push_back(pointObservation(step, columnId, z.x(), z.y(), 0.01));
+  }
+  const Eigen::Vector3d first(truth[0].x, truth[0].y, truth[0].phi);
+  const Eigen::Vector2d firstSurface = models::cylinderSurfacePoint<double>(first.head<2>(), centre, radius);
+  input.landmarks.push_back(pointLandmark(columnId, firstSurface.x(), firstSurface.y()));
+
+  const SmootherResult result = smoothRun(input, plainLeastSquares());
+  ASSERT_TRUE(result.summary.converged) << result.summary.report;
+  const results::Landmark& column = result.landmarks.back();
+  EXPECT_NEAR(column.radius, radius, 1e-3);
+  EXPECT_NEAR((column.params - centre).norm(), 0.0, 1e-3);
+  for (std::size_t i = 0; i < world.pointReflectors.size(); ++i)
+  {
+    EXPECT_LT(result.landmarks[i].radius, 1e-4) << "point reflector " << i;
+    EXPECT_GE(result.landmarks[i].radius, 0.0) << "point reflector " << i;
+  }
+
+  // Exact data: what is left is the prior's cost, (0.25 / 0.1)^2 / 2 = 3.1.
+  EXPECT_LT(result.summary.finalCost, 3.5);
+
+  // With the radii held at the map's (0, the paper's points) the column is a point: no
+  // radius, and sightings 0.25 m (25 sigma) off whatever centre it takes.
+  SmootherOptions held = plainLeastSquares();
+  held.radiusPriorStdM = 0;
+  const SmootherResult points = smoothRun(input, held);
+  EXPECT_EQ(points.landmarks.back().radius, 0.0);
+  EXPECT_GT(points.summary.finalCost, 100.0);
 }

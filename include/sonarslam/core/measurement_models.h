@@ -15,7 +15,9 @@
 /// normal points from the sensor to the wall). A world line may be stored with either sign of
 /// rho; (rho, alpha) and (-rho, alpha + pi) are the same line and predict the same measurement.
 /// A single sonar reading of a point landmark is a range (observeRange): the distance from the
-/// transducer, wherever it was when it fired, to the landmark's surface.
+/// transducer, wherever it was when it fired, to the landmark's surface. A point landmark may
+/// be a cylinder (a pole, a column) of centre (x, y) and radius r >= 0: a point feature then
+/// measures the surface point facing the robot (observeCylinderPoint).
 
 #include <sonarslam/core/angle.h>
 
@@ -122,6 +124,32 @@ Vector2T<T> transducerPosition(const Vector3T<T>& robot, const Eigen::Vector2d& 
   const T c = cos(robot[2]), s = sin(robot[2]);
   return Vector2T<T>(robot[0] + (c * mount.x() - s * mount.y()),
                      robot[1] + (s * mount.x() + c * mount.y()));
+}
+
+/// The point of the cylinder of centre `centre` and radius `radius` that faces the world
+/// point `viewpoint` t: c + r (t - c) / |t - c|, the point TBF finds of a pole or column (the
+/// echo comes from the nearest surface). Radius 0 gives the centre itself. Undefined
+/// (infinite derivative) with the viewpoint at the centre.
+template <typename T>
+Vector2T<T> cylinderSurfacePoint(const Vector2T<T>& viewpoint, const Vector2T<T>& centre, const T& radius)
+{
+  using std::sqrt;
+  const T dx = viewpoint[0] - centre[0], dy = viewpoint[1] - centre[1];
+  const T distance = sqrt(dx * dx + dy * dy);
+  return Vector2T<T>(centre[0] + radius * dx / distance, centre[1] + radius * dy / distance);
+}
+
+/// A point feature of the cylinder (centre, radius) seen from `robot`: the surface point
+/// facing the viewpoint at `viewOffset` in the robot frame (cylinderSurfacePoint), in the
+/// robot frame. TBF intersects the current reading's arc with arcs of the last half metre of
+/// travel, so the surface point it finds faces a point behind the robot: viewOffset (-lag, 0);
+/// (0, 0) is the robot itself. The offset is a constant (no derivative slot). With radius 0 it
+/// is observePoint(robot, centre).
+template <typename T>
+Vector2T<T> observeCylinderPoint(const Vector3T<T>& robot, const Vector2T<T>& centre, const T& radius,
+                                 const Eigen::Vector2d& viewOffset)
+{
+  return observePoint(robot, cylinderSurfacePoint(transducerPosition(robot, viewOffset), centre, radius));
 }
 
 /// The range a sonar reading measures of a point landmark (a cylinder of centre `point` and

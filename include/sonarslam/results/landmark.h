@@ -15,7 +15,7 @@ namespace sonarslam::results
 /// CKalmanFilterCapable with a fixed feature size hold them both.
 enum class LandmarkType
 {
-  Point,  ///< A point reflector (corner, edge, pole); parameters (x, y) in the world frame.
+  Point,  ///< A point reflector (corner, edge, pole); parameters (x, y) in the world frame (a cylinder's centre).
   Line    ///< A wall; parameters (rho, alpha): the points p with p.x cos(alpha) + p.y sin(alpha) = rho.
 };
 
@@ -35,6 +35,10 @@ struct Landmark
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
   std::optional<std::array<Point2, 2>> extent;  ///< Lines only: the seen segment's end points.
   int observations = 0;                          ///< Sightings that updated or created it.
+  /// Points only: the radius of the cylinder (pole, table leg, column) whose centre `params`
+  /// is, 0 for a corner, an edge or a thin pole ([slam] point_model). map.json's optional
+  /// "radius" (0 when absent).
+  double radius = 0;
 };
 
 }  // namespace sonarslam::results

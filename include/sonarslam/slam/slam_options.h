@@ -71,6 +71,22 @@ enum class PointUpdates
 inline constexpr EnumNames<PointUpdates, 2> kPointUpdatesNames{
     {{"readings", PointUpdates::Readings}, {"features", PointUpdates::Features}}};
 
+/// What a point landmark is (`[slam] point_model`).
+enum class PointModel
+{
+  /// A cylinder of estimated radius r >= 0 (a pole, a table leg, a column): the state holds
+  /// its centre, a point feature measures the surface point facing the robot
+  /// (models::observeCylinderPoint), a reading the range to the surface. r is kept beside the
+  /// state, fitted to the landmark's sightings (slam/cylinder_fit.h).
+  Cylinder,
+  /// A point (r = 0): the feature is taken as the landmark itself (the paper).
+  Point
+};
+
+/// `[slam] point_model`.
+inline constexpr EnumNames<PointModel, 2> kPointModelNames{
+    {{"cylinder", PointModel::Cylinder}, {"point", PointModel::Point}}};
+
 /// Every threshold of the EKF-SLAM front end. Defaults equal the `[slam]` block of
 /// config/default.ini.
 struct SlamOptions : public mrpt::config::CLoadableOptions
@@ -95,6 +111,22 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// only shape the point-feature associations recorded for the smoother; readings are not
   /// limited per step (each is an independent measurement).
   PointUpdates pointUpdates = PointUpdates::Features;
+  /// point_model = cylinder | point (PointModel). With cylinder, each point landmark's radius
+  /// is the least-squares fit of (centre, r) to its paired sightings (the world surface point
+  /// and the robot position of each), used once the sightings' view directions span
+  /// cylinder_min_span_deg (from one direction the radius and the centre are confounded),
+  /// clamped to [0, cylinder_max_radius_m]. Until then, cylinder_radius_prior_std_m is the
+  /// radius's standard deviation in association and update: the surface point seen moves by
+  /// r (u - u_bar) as the view direction u turns away from the sightings' mean u_bar.
+  PointModel pointModel = PointModel::Cylinder;
+  double cylinderRadiusPriorStdM = 0.1;
+  /// cylinder_view_lag_m: a point feature of a cylinder is the surface point facing this far
+  /// behind the robot (robot frame (-lag, 0)): TBF intersects the current arc with arcs of
+  /// the last [tbf] window_size x min_displacement_m of travel, so what it finds faces a point
+  /// the robot has passed (models::observeCylinderPoint).
+  double cylinderViewLagM = 0.15;
+  double cylinderMinSpanDeg = 30.0;
+  double cylinderMaxRadiusM = 0.5;
   /// point_range_std_m: added (in quadrature) to each reading's own standard deviation for a
   /// point landmark: what the point model leaves out (the reflector's extent, until the radius
   /// is estimated).

@@ -59,6 +59,14 @@ struct SmootherOptions : public mrpt::config::CLoadableOptions
   int threads = 1;
   /// Also recover the 2x2 covariance of every landmark (the final pose's is always recovered).
   bool landmarkCovariance = true;
+  /// radius_prior_std_m: every point landmark is a cylinder whose radius (lower bound 0) is
+  /// estimated with its centre, under a zero-mean prior of this standard deviation (weak: a
+  /// radius seen from one side only stays near 0, where it is confounded with the centre);
+  /// 0 holds each radius at the map's value (the EKF's, 0 with [slam] point_model = point).
+  double radiusPriorStdM = 0.1;
+  /// cylinder_view_lag_m: a cylinder's point feature is the surface point facing this far
+  /// behind the robot (the model of [slam] cylinder_view_lag_m; give both the same value).
+  double cylinderViewLagM = 0.15;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
                           const std::string& section) override;

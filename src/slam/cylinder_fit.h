@@ -1,0 +1,56 @@
+#pragma once
+/// Private to the slam stage: the radius of a cylinder landmark (a pole, a table leg, a
+/// column) from its sightings.
+///
+/// TBF finds the surface point of a cylinder that faces the robot: seen from position t, a
+/// cylinder of centre c and radius r gives q = c + r u with u = (t - c) / |t - c|
+/// (models::cylinderSurfacePoint). Sightings from view directions u_k fit (c, r) by linear
+/// least squares, sum_k |q_k - c - r u_k|^2, with the u_k taken at the current centre and
+/// iterated. The radius is told apart from the centre only by how the surface point moves
+/// tangentially as the view direction turns (r per radian): from one direction c + r u is all
+/// that is seen, so a fit is trusted only once the directions span enough of a turn.
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace sonarslam::slam
+{
+/// One sighting of a cylinder: the surface point seen and where the robot was (world frame).
+struct CylinderView
+{
+  Eigen::Vector2d surface = Eigen::Vector2d::Zero();
+  Eigen::Vector2d viewpoint = Eigen::Vector2d::Zero();
+};
+
+/// The fit of fitCylinder.
+struct CylinderFit
+{
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0;  ///< In [0, the maximum asked for].
+  /// Standard deviation of the radius for sightings of `pointSigma` standard deviation per
+  /// axis, independent (infinite with fewer than two directions).
+  double radiusSigma = 0;
+  /// The turn the view directions span (radians, in [0, 2 pi)): the smallest arc of directions
+  /// that holds them all.
+  double span = 0;
+  /// The mean view direction (not normalised: its length is 1 for one direction, less the
+  /// more they spread).
+  Eigen::Vector2d meanDirection = Eigen::Vector2d::Zero();
+  /// Whether the radius is determined: at least three sightings spanning at least minSpan.
+  bool trusted = false;
+};
+
+/// Fits the cylinder to `views` (at least one), starting from `centreGuess` (the u_k are
+/// taken there first). The radius is clamped to [0, maxRadius] (a negative least-squares
+/// radius: the centre then is the mean of what was seen, minus maxRadius times the mean view
+/// direction when clamped above). Viewpoints at the centre are skipped in the direction
+/// count.
+CylinderFit fitCylinder(const std::vector<CylinderView>& views, const Eigen::Vector2d& centreGuess,
+                        double pointSigma, double minSpan, double maxRadius);
+
+/// The smallest arc of directions (radians, [0, 2 pi)) that holds every unit vector of
+/// `directions` (0 for none or one).
+double directionSpan(const std::vector<Eigen::Vector2d>& directions);
+
+}  // namespace sonarslam::slam

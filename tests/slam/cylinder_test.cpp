@@ -1,0 +1,176 @@
+// Cylinder landmarks (issue 12 item 2): the shared model of a point feature of a cylinder
+// against hand-computed geometry, its EKF Jacobians against central differences, and the
+// radius fit from sightings.
+
+#include <sonarslam/core/angle.h>
+#include <sonarslam/core/measurement_models.h>
+#include "slam/cylinder_fit.h"
+#include "slam/observation_models.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace sonarslam;
+using namespace sonarslam::slam;
+
+TEST(SlamCylinder, SurfacePointFacesTheRobot)
+{
+  // Robot at (3, 4) heading 90 degrees, cylinder of radius 0.5 at the origin: the robot is
+  // 5 m away along (0.6, 0.8), so the nearest surface point is 0.5 (0.6, 0.8) = (0.3, 0.4).
+  // World offset from the robot (-2.7, -3.6); in the robot frame (x forward = world +y,
+  // y left = world -x) that is (-3.6, 2.7): behind and to the left.
+  const Vector3 robot(3.0, 4.0, kPi / 2);
+  const Vector2 centre(0.0, 0.0);
+  const Vector2 surface = models::cylinderSurfacePoint<double>(robot.head<2>(), centre, 0.5);
+  EXPECT_NEAR(surface.x(), 0.3, 1e-12);
+  EXPECT_NEAR(surface.y(), 0.4, 1e-12);
+  const Vector2 z = models::observeCylinderPoint<double>(robot, centre, 0.5, Vector2::Zero());
+  EXPECT_NEAR(z.x(), -3.6, 1e-12);
+  EXPECT_NEAR(z.y(), 2.7, 1e-12);
+  // The measured range is the distance to the centre less the radius: 4.5 m.
+  EXPECT_NEAR(z.norm(), 4.5, 1e-12);
+  // Radius 0: the plain point model.
+  const Vector2 point = models::observePoint<double>(robot, centre);
+  const Vector2 zero = models::observeCylinderPoint<double>(robot, centre, 0.0, Vector2(-0.15, 0.0));
+  EXPECT_NEAR((point - zero).norm(), 0.0, 1e-12);
+  // Seen from 1 m behind the robot (robot frame (-1, 0), heading +y: the world point (3, 3)):
+  // the surface point faces (3, 3), 0.5 (1, 1) / sqrt(2) = (0.35355, 0.35355); world offset
+  // from the robot (-2.64645, -3.64645), in the robot frame (-3.64645, 2.64645).
+  const Vector2 lagged = models::observeCylinderPoint<double>(robot, centre, 0.5, Vector2(-1.0, 0.0));
+  EXPECT_NEAR(lagged.x(), -4.0 + 0.5 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(lagged.y(), 3.0 - 0.5 / std::sqrt(2.0), 1e-12);
+}
+
+TEST(SlamCylinder, JacobiansMatchNumeric)
+{
+  const double h = 1e-6;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0), angle(-kPi, kPi), radius(0.0, 0.4);
+  for (int trial = 0; trial < 50; ++trial)
+  {
+    const Vector3 robot(u(rng), u(rng), angle(rng));
+    Vector2 centre(u(rng), u(rng));
+    if ((centre - robot.head<2>()).norm() < 1.0) centre += Vector2(2.0, 0.0);  // outside the cylinder
+    const double r = radius(rng);
+    const Vector2 view(-0.3 * trial / 50.0, 0.0);  // from the robot itself to 0.3 m behind it
+    const auto predict = [&](const Vector3& x, const Vector2& c) { return predictCylinderPoint(x, c, r, view).h; };
+    const PredictedMeasurement p = predictCylinderPoint(robot, centre, r, view);
+    EXPECT_NEAR((p.h - models::observeCylinderPoint<double>(robot, centre, r, view)).norm(), 0.0, 1e-12);
+    for (int k = 0; k < 3; ++k)
+    {
+      Vector3 plus = robot, minus = robot;
+      plus[k] += h;
+      minus[k] -= h;
+      const Vector2 d = (predict(plus, centre) - predict(minus, centre)) / (2 * h);
+      EXPECT_LT((p.dhByRobot.col(k) - d).cwiseAbs().maxCoeff(), 1e-6) << "trial " << trial << " robot " << k;
+    }
+    for (int k = 0; k < 2; ++k)
+    {
+      Vector2 plus = centre, minus = centre;
+      plus[k] += h;
+      minus[k] -= h;
+      const Vector2 d = (predict(robot, plus) - predict(robot, minus)) / (2 * h);
+      EXPECT_LT((p.dhByLandmark.col(k) - d).cwiseAbs().maxCoeff(), 1e-6) << "trial " << trial << " centre " << k;
+    }
+    // With a radius the centre's Jacobian is not the point model's: the surface point turns
+    // with the centre (unless r = 0).
+    if (r > 0.05)
+      EXPECT_GT((p.dhByLandmark - predictPoint(robot, centre).dhByLandmark).cwiseAbs().maxCoeff(), 1e-3);
+  }
+}
+
+namespace
+{
+/// Sightings of a cylinder from viewpoints on a circle of `distance` round it, at the angles
+/// first + k step, without noise.
+std::vector<CylinderView> viewsAround(const Eigen::Vector2d& centre, double radius, double distance,
+                                      double first, double step, int count)
+{
+  std::vector<CylinderView> views;
+  for (int k = 0; k < count; ++k)
+  {
+    const double a = first + k * step;
+    const Eigen::Vector2d u(std::cos(a), std::sin(a));
+    views.push_back({centre + radius * u, centre + distance * u});
+  }
+  return views;
+}
+}  // namespace
+
+TEST(SlamCylinder, DirectionSpanIsTheSmallestHoldingArc)
+{
+  auto dir = [](double deg) { return Eigen::Vector2d(std::cos(degToRad(deg)), std::sin(degToRad(deg))); };
+  EXPECT_NEAR(directionSpan({dir(10)}), 0.0, 1e-12);
+  EXPECT_NEAR(directionSpan({dir(10), dir(50)}), degToRad(40), 1e-12);
+  // Across the +-180 wrap: 170 and -170 are 20 degrees apart.
+  EXPECT_NEAR(directionSpan({dir(170), dir(-170)}), degToRad(20), 1e-12);
+  // Four quadrants: the largest gap is 90, so the arc is 270.
+  EXPECT_NEAR(directionSpan({dir(0), dir(90), dir(180), dir(270)}), degToRad(270), 1e-12);
+}
+
+TEST(SlamCylinder, FitRecoversTheRadiusFromViewsAroundIt)
+{
+  // A 0.2 m column at (3, 2.5) seen from 1.4 m away over a half turn: exact views determine
+  // r = 0.2 and the centre, starting from the first surface point (as a new landmark starts).
+  const Eigen::Vector2d centre(3.0, 2.5);
+  const auto views = viewsAround(centre, 0.2, 1.4, -1.0, 0.1, 32);
+  const CylinderFit fit = fitCylinder(views, views.front().surface, 0.02, degToRad(30), 0.5);
+  EXPECT_TRUE(fit.trusted);
+  EXPECT_NEAR(fit.radius, 0.2, 1e-9);
+  EXPECT_NEAR((fit.centre - centre).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(fit.span, 3.1, 1e-9);
+  // sigma_r = sigma / sqrt(n (1 - |mean u|^2)): finite and below the per-point sigma here.
+  EXPECT_GT(fit.radiusSigma, 0.0);
+  EXPECT_LT(fit.radiusSigma, 0.02);
+}
+
+TEST(SlamCylinder, FitWithNoiseIsWithinItsSigma)
+{
+  // 40 noisy views (2 cm per axis) over 90 degrees: the radius within 3 sigma of 0.2.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  const Eigen::Vector2d centre(-1.0, 0.5);
+  auto views = viewsAround(centre, 0.2, 1.5, 0.3, degToRad(90.0 / 39), 40);
+  for (auto& v : views) v.surface += Eigen::Vector2d(noise(rng), noise(rng));
+  const CylinderFit fit = fitCylinder(views, views.front().surface, 0.02, degToRad(30), 0.5);
+  ASSERT_TRUE(fit.trusted);
+  EXPECT_NEAR(fit.radius, 0.2, 3 * fit.radiusSigma);
+  EXPECT_LT(fit.radiusSigma, 0.03);
+}
+
+TEST(SlamCylinder, OneViewingDirectionIsNotTrusted)
+{
+  // Twenty sightings from one direction (the robot backing away along a ray): the surface
+  // point never moves, r and the centre are confounded, so no radius is trusted; the fit
+  // keeps r = 0 with the centre at the point seen.
+  const Eigen::Vector2d centre(1.0, 1.0), u(0.6, 0.8);
+  std::vector<CylinderView> views;
+  for (int k = 0; k < 20; ++k) views.push_back({centre + 0.2 * u, centre + (1.0 + 0.1 * k) * u});
+  const CylinderFit fit = fitCylinder(views, views.front().surface, 0.02, degToRad(30), 0.5);
+  EXPECT_FALSE(fit.trusted);
+  EXPECT_NEAR(fit.span, 0.0, 1e-9);
+  EXPECT_FALSE(std::isfinite(fit.radiusSigma));
+  EXPECT_NEAR(fit.radius, 0.0, 1e-12);
+  EXPECT_NEAR((fit.centre - (centre + 0.2 * u)).norm(), 0.0, 1e-9);
+}
+
+TEST(SlamCylinder, NarrowSpanIsNotTrustedAndAPointStaysAtZero)
+{
+  // A 10-degree span: below the 30 asked for.
+  const auto narrow = viewsAround(Eigen::Vector2d(0, 0), 0.2, 1.4, 0.0, degToRad(1.0), 11);
+  EXPECT_FALSE(fitCylinder(narrow, narrow.front().surface, 0.02, degToRad(30), 0.5).trusted);
+  // A corner (radius 0) seen over a half turn: the surface point never moves, r = 0.
+  const auto corner = viewsAround(Eigen::Vector2d(2, -1), 0.0, 2.0, 0.0, 0.1, 30);
+  const CylinderFit fit = fitCylinder(corner, corner.front().surface + Eigen::Vector2d(0.05, 0), 0.02,
+                                      degToRad(30), 0.5);
+  EXPECT_TRUE(fit.trusted);
+  EXPECT_NEAR(fit.radius, 0.0, 1e-9);
+  EXPECT_NEAR((fit.centre - Eigen::Vector2d(2, -1)).norm(), 0.0, 1e-9);
+  // Seen from inside the cylinder's side the least-squares radius would be negative
+  // (surface points moving against the view): clamped to 0.
+  auto inverted = viewsAround(Eigen::Vector2d(0, 0), 0.2, 1.4, 0.0, 0.1, 20);
+  for (auto& v : inverted) v.surface = -v.surface;
+  EXPECT_NEAR(fitCylinder(inverted, Eigen::Vector2d(0, 0), 0.02, degToRad(30), 0.5).radius, 0.0, 1e-12);
+}

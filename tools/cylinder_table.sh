@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# The README's cylinder-landmarks table (issue 12 item 2): [slam] point_model = cylinder (the
+# default) against point (the paper's points; the smoother's radii then held at 0,
+# [smoother] radius_prior_std_m = 0). For the column scenario (a 0.2 m column at (3, 2.5)
+# driven round twice): point landmarks within 0.4 m of the column's centre in map.json (goal
+# 1) and the radius of the nearest (goal 0.2 within 3 cm), EKF and smoother. For home_like,
+# poles (config/default.ini) and pioneer_office (config/pioneer_p3dx.ini): EKF and smoother
+# ATE. Medians and worst over the seeds. Markdown on stdout, progress on stderr.
+#
+#   tools/cylinder_table.sh [BUILD_DIR] [FIRST_SEED] [LAST_SEED]     (defaults: build, 1, 10)
+set -euo pipefail
+
+source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
+first="${2:-1}"
+last="${3:-10}"
+
+# as_points CONFIG OUT: CONFIG with point_model = point and the smoother's radii held.
+as_points() {
+  awk '/^point_model *=/ || /^radius_prior_std_m *=/ { next } { print }
+       /^\[slam\]$/ { print "point_model = point" }
+       /^\[smoother\]$/ { print "radius_prior_std_m = 0" }' "$1" > "$2"
+}
+as_points "$repo/config/default.ini" "$work/default_point.ini"
+as_points "$repo/config/pioneer_p3dx.ini" "$work/pioneer_p3dx_point.ini"
+grep -q '^point_model = point$' "$work/pioneer_p3dx_point.ini" ||
+  { echo "cylinder_table.sh: config/pioneer_p3dx.ini lost its [slam] section" >&2; exit 2; }
+
+stat() { jq -s "map($1) | sort | (if length % 2 == 1 then .[length / 2 | floor] else (.[length / 2 - 1] + .[length / 2]) / 2 end * $2 | round / $2 | tostring) + \" / \" + (${3:-max} * $2 | round / $2 | tostring)"; }
+# near MAP: {count, radius of the nearest} of the point landmarks within 0.4 m of (3, 2.5).
+near() {
+  jq '[.landmarks[] | select(.type == "point") | {d: (((.params[0] - 3.0) | . * .) + ((.params[1] - 2.5) | . * .) | sqrt), r: (.radius // 0)} | select(.d < 0.4)]
+      | {count: length, radius: (if length == 0 then null else (sort_by(.d) | .[0].r) end)}' "$1"
+}
+
+echo "| scenario, seeds $first-$last | point_model | EKF ATE [mm] median / worst | smoother ATE [mm] median / worst | column: landmarks within 0.4 m, median / worst | column radius EKF [m], median / worst error | column radius smoother [m], median / worst error |"
+echo "|---|---|---|---|---|---|---|"
+for scenario in column home_like poles pioneer_office; do
+  config="$(config_for "$scenario")"
+  for seed in $(seq "$first" "$last"); do
+    "$sonarslam" simulate --scenario "$repo/datasets/scenarios/$scenario.ini" --seed "$seed" \
+      --out "$work/$scenario-$seed.rawlog" >&2
+  done
+  for variant in cylinder point; do
+    c=$([[ $variant == point ]] && echo "$work/$(basename "$config" .ini)_point.ini" || echo "$config")
+    m=() e=() s=()
+    for seed in $(seq "$first" "$last"); do
+      out="$work/$scenario-$variant-$seed"
+      "$sonarslam" run "$work/$scenario-$seed.rawlog" --config "$c" --out "$out" > /dev/null ||
+        { echo "cylinder_table.sh: $scenario seed $seed ($variant) failed" >&2; exit 1; }
+      m+=("$out/metrics.json")
+      if [[ $scenario == column ]]; then
+        near "$out/map.json" > "$out/near_ekf.json" && e+=("$out/near_ekf.json")
+        near "$out/smoothed_map.json" > "$out/near_smoother.json" && s+=("$out/near_smoother.json")
+      fi
+    done
+    row="| $scenario | $variant | $(cat "${m[@]}" | stat '.ate_rmse_m.ekf' 10000 | jq -r 'split(" / ") | map(tonumber * 1000 | . * 10 | round / 10 | tostring) | join(" / ")')"
+    row+=" | $(cat "${m[@]}" | stat '.ate_rmse_m.smoother' 10000 | jq -r 'split(" / ") | map(tonumber * 1000 | . * 10 | round / 10 | tostring) | join(" / ")')"
+    if [[ $scenario == column ]]; then
+      row+=" | $(cat "${e[@]}" | stat '.count' 1 | jq -r .)"
+      row+=" | $(cat "${e[@]}" | stat '.radius // 0' 1000 'map(. - 0.2 | fabs) | max' | jq -r .)"
+      row+=" | $(cat "${s[@]}" | stat '.radius // 0' 1000 'map(. - 0.2 | fabs) | max' | jq -r .) |"
+    else
+      row+=" | | | |"
+    fi
+    echo "$row"
+  done
+done
