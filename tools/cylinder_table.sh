@@ -4,8 +4,9 @@
 # [smoother] radius_prior_std_m = 0). For the column scenario (a 0.2 m column at (3, 2.5)
 # driven round twice): point landmarks within 0.4 m of the column's centre in map.json (goal
 # 1) and the radius of the nearest (goal 0.2 within 3 cm), EKF and smoother. For home_like,
-# poles (config/default.ini) and pioneer_office (config/pioneer_p3dx.ini): EKF and smoother
-# ATE. Medians and worst over the seeds. Markdown on stdout, progress on stderr.
+# poles (config/default.ini): EKF and smoother ATE over the seeds; pioneer_office
+# (config/pioneer_p3dx.ini) on seed 11 only (its runs are long). Medians and worst over the
+# seeds. Markdown on stdout, progress on stderr.
 #
 #   tools/cylinder_table.sh [BUILD_DIR] [FIRST_SEED] [LAST_SEED]     (defaults: build, 1, 10)
 set -euo pipefail
@@ -18,7 +19,8 @@ last="${3:-10}"
 as_points() {
   awk '/^point_model *=/ || /^radius_prior_std_m *=/ { next } { print }
        /^\[slam\]$/ { print "point_model = point" }
-       /^\[smoother\]$/ { print "radius_prior_std_m = 0" }' "$1" > "$2"
+       /^\[smoother\]$/ { print "radius_prior_std_m = 0"; smoother = 1 }
+       END { if (!smoother) print "[smoother]\nradius_prior_std_m = 0" }' "$1" > "$2"
 }
 as_points "$repo/config/default.ini" "$work/default_point.ini"
 as_points "$repo/config/pioneer_p3dx.ini" "$work/pioneer_p3dx_point.ini"
@@ -32,18 +34,20 @@ near() {
       | {count: length, radius: (if length == 0 then null else (sort_by(.d) | .[0].r) end)}' "$1"
 }
 
-echo "| scenario, seeds $first-$last | point_model | EKF ATE [mm] median / worst | smoother ATE [mm] median / worst | column: landmarks within 0.4 m, median / worst | column radius EKF [m], median / worst error | column radius smoother [m], median / worst error |"
-echo "|---|---|---|---|---|---|---|"
+echo "| scenario (seeds $first-$last; pioneer_office 11) | point_model | odometry ATE [mm] median | EKF ATE [mm] median / worst | smoother ATE [mm] median / worst | column: landmarks within 0.4 m, median / worst | column radius EKF [m], median / worst error | column radius smoother [m], median / worst error |"
+echo "|---|---|---|---|---|---|---|---|"
 for scenario in column home_like poles pioneer_office; do
   config="$(config_for "$scenario")"
-  for seed in $(seq "$first" "$last"); do
+  seeds="$(seq "$first" "$last")"
+  [[ $scenario == pioneer_office ]] && seeds=11
+  for seed in $seeds; do
     "$sonarslam" simulate --scenario "$repo/datasets/scenarios/$scenario.ini" --seed "$seed" \
       --out "$work/$scenario-$seed.rawlog" >&2
   done
   for variant in cylinder point; do
     c=$([[ $variant == point ]] && echo "$work/$(basename "$config" .ini)_point.ini" || echo "$config")
     m=() e=() s=()
-    for seed in $(seq "$first" "$last"); do
+    for seed in $seeds; do
       out="$work/$scenario-$variant-$seed"
       "$sonarslam" run "$work/$scenario-$seed.rawlog" --config "$c" --out "$out" > /dev/null ||
         { echo "cylinder_table.sh: $scenario seed $seed ($variant) failed" >&2; exit 1; }
@@ -53,7 +57,8 @@ for scenario in column home_like poles pioneer_office; do
         near "$out/smoothed_map.json" > "$out/near_smoother.json" && s+=("$out/near_smoother.json")
       fi
     done
-    row="| $scenario | $variant | $(cat "${m[@]}" | stat '.ate_rmse_m.ekf' 10000 | jq -r 'split(" / ") | map(tonumber * 1000 | . * 10 | round / 10 | tostring) | join(" / ")')"
+    row="| $scenario | $variant | $(cat "${m[@]}" | stat '.ate_rmse_m.odometry' 10000 | jq -r 'split(" / ") | .[0] | tonumber * 1000 | . * 10 | round / 10')"
+    row+=" | $(cat "${m[@]}" | stat '.ate_rmse_m.ekf' 10000 | jq -r 'split(" / ") | map(tonumber * 1000 | . * 10 | round / 10 | tostring) | join(" / ")')"
     row+=" | $(cat "${m[@]}" | stat '.ate_rmse_m.smoother' 10000 | jq -r 'split(" / ") | map(tonumber * 1000 | . * 10 | round / 10 | tostring) | join(" / ")')"
     if [[ $scenario == column ]]; then
       row+=" | $(cat "${e[@]}" | stat '.count' 1 | jq -r .)"

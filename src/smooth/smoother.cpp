@@ -90,6 +90,13 @@ class SmoothingProblem
   double* poseBlock(std::size_t i) { return poses_[i]; }
   double* landmarkBlock(std::size_t i) { return landmarks_[i]; }
   double radius(std::size_t i) const { return radii_[i][0]; }
+  /// Holds every estimated radius at its value (before the covariance recovery).
+  void holdRadii()
+  {
+    for (double* radius : radii_)
+      if (problem_->HasParameterBlock(radius) && !problem_->IsParameterBlockConstant(radius))
+        problem_->SetParameterBlockConstant(radius);
+  }
   bool observed(std::size_t i) const { return observationCount_[i] > 0; }
   int observationCount(std::size_t i) const { return observationCount_[i]; }
 
@@ -275,6 +282,10 @@ bool recoverCovariances(SmoothingProblem& smoothing, const SmootherInput& input,
   if (options.landmarkCovariance)
     for (std::size_t i = 0; i < input.landmarks.size(); ++i)
       if (smoothing.observed(i)) blocks.emplace_back(smoothing.landmarkBlock(i), smoothing.landmarkBlock(i));
+  // The covariances are those given the radii: with the radius blocks in the Jacobian, SPQR's
+  // result varied in the last bits between a run alone and two at once (its threading), and
+  // outputs must not depend on what else runs.
+  smoothing.holdRadii();
   if (!covariance.Compute(blocks, &smoothing.problem())) return false;
 
   Eigen::Matrix<double, 3, 3, Eigen::RowMajor> pose;
