@@ -5,6 +5,7 @@
 #include <sonarslam/core/angle.h>
 #include <sonarslam/core/measurement_models.h>
 #include "slam/cylinder_fit.h"
+#include "slam/ekf_slam_filter.h"
 #include "slam/observation_models.h"
 
 #include <gtest/gtest.h>
@@ -173,4 +174,62 @@ TEST(SlamCylinder, NarrowSpanIsNotTrustedAndAPointStaysAtZero)
   auto inverted = viewsAround(Eigen::Vector2d(0, 0), 0.2, 1.4, 0.0, 0.1, 20);
   for (auto& v : inverted) v.surface = -v.surface;
   EXPECT_NEAR(fitCylinder(inverted, Eigen::Vector2d(0, 0), 0.02, degToRad(30), 0.5).radius, 0.0, 1e-12);
+}
+
+namespace
+{
+/// One lap on a circle of radius `distance` round a column of radius `radius` at `centre`,
+/// counter-clockwise, heading along the circle, `steps` steps; at each step the column's
+/// point feature: the surface point facing the viewpoint 0.15 m behind the robot (the model of
+/// the default cylinder_view_lag_m), exact, with covariance (2 cm)^2 I. Returns the map.
+std::vector<results::Landmark> circleTheColumn(const SlamOptions& options, const Eigen::Vector2d& centre,
+                                               double radius, double distance, int steps)
+{
+  EkfSlamFilter filter(options, OdometryNoiseModel{});
+  const double dphi = 2 * kPi / steps;
+  // The chord between neighbouring positions on the circle, in the robot frame, and the turn.
+  const Eigen::Vector3d increment(distance * std::sin(dphi), distance * (1 - std::cos(dphi)), dphi);
+  Eigen::Vector3d robot(centre.x(), centre.y() - distance, 0.0);  // south of it, heading east
+  filter.start(Pose2(robot.x(), robot.y(), robot.z()));
+  for (int k = 0; k <= steps; ++k)
+  {
+    if (k > 0)
+      robot = Eigen::Vector3d(
+          robot.x() + std::cos(robot.z()) * increment.x() - std::sin(robot.z()) * increment.y(),
+          robot.y() + std::sin(robot.z()) * increment.x() + std::cos(robot.z()) * increment.y(),
+          wrapToPi(robot.z() + dphi));
+    detect::StepFeatures f;
+    f.step = std::size_t(k);
+    f.time = 0.1 * k;
+    const Eigen::Vector2d z =
+        models::observeCylinderPoint<double>(robot, centre, radius, Eigen::Vector2d(-0.15, 0));
+    detect::PointFeature p;
+    p.position = {z.x(), z.y()};
+    p.covariance = 0.02 * 0.02 * Eigen::Matrix2d::Identity();
+    f.points.push_back(p);
+    filter.processStep(f, k == 0 ? Eigen::Vector3d::Zero() : increment);
+  }
+  return filter.landmarks();
+}
+}  // namespace
+
+TEST(SlamCylinder, AColumnSeenFromEverySideIsOneLandmarkWithItsRadius)
+{
+  // A 0.2 m column circled at 1.3 m with exact odometry and exact surface-point features: the
+  // cylinder model keeps one landmark whose fitted radius and centre are the column's within
+  // the 3 cm (measured: r 0.187 m, centre 2.4 cm off; the sightings before the radius
+  // was known pull the robot's estimate, and the fit uses the sightings as placed then); the
+  // paper's points (point_model = point) map the surface several times (its point moves
+  // 2 r = 0.4 m round the lap, far beyond the 2 cm features' gate).
+  SlamOptions options;
+  options.useLines = false;
+  const Eigen::Vector2d centre(3.0, 2.5);
+  const auto map = circleTheColumn(options, centre, 0.2, 1.3, 160);
+  ASSERT_EQ(map.size(), 1u);
+  EXPECT_NEAR(map[0].radius, 0.2, 0.03);
+  EXPECT_NEAR((map[0].params - centre).norm(), 0.0, 0.03);
+  options.pointModel = PointModel::Point;
+  const auto points = circleTheColumn(options, centre, 0.2, 1.3, 160);
+  EXPECT_GT(points.size(), 1u);
+  for (const auto& l : points) EXPECT_EQ(l.radius, 0.0);
 }
