@@ -214,10 +214,11 @@ TEST(SlamCommandOutputPose, OnHomeLikeItKeepsTheOdometrysRpeAndFollowsTheEkf)
 {
   // The committed home_like log (issue 12 item 5): the EKF's corrections come as jumps (39 mm
   // and 1.1 degrees at step 785 on seed 1), so its RPE per metre is worse than the odometry's
-  // (0.0057 against 0.0036). The output pose takes them in at 0.5 mm and 0.2 degrees per metre
-  // (config/default.ini): on this log its RPE is 0.0032 and its ATE 12 mm against the EKF's
-  // 9.3 mm and the odometry's 74 mm (seeds 1-10: RPE 0.90 x the odometry's, ATE 1.5 x the
-  // EKF's, medians; README "Output pose"). Bounds: the output's RPE at most 5 % above the
+  // (0.0044 against 0.0036 with cylinder landmarks; 0.0057 with points). The output pose takes
+  // them in at 0.5 mm and 0.2 degrees per metre (config/default.ini): on this log its RPE is
+  // 0.0032 and its ATE 9.5 mm against the EKF's 6.9 mm and the odometry's 74 mm (seeds 1-10,
+  // points: RPE 0.90 x the odometry's, ATE 1.5 x the EKF's, medians; README "Output pose").
+  // Bounds: the output's RPE at most 5 % above the
   // odometry's; its ATE at most twice the EKF's and a quarter of the odometry's (a robot on it
   // is not lost as on odometry). With correction = immediate the output is the EKF's pose and
   // the RPE bound fails.
@@ -231,7 +232,7 @@ TEST(SlamCommandOutputPose, OnHomeLikeItKeepsTheOdometrysRpeAndFollowsTheEkf)
   const double outputRpe = m["rpe_per_m"]["output"];
   const double odometryAte = m["ate_rmse_m"]["odometry"], ekfAte = m["ate_rmse_m"]["ekf"];
   const double outputAte = m["ate_rmse_m"]["output"];
-  EXPECT_GT(ekfRpe, 1.3 * odometryRpe);  // the jumps are there (else the bound proves nothing)
+  EXPECT_GT(ekfRpe, 1.2 * odometryRpe);  // the jumps are there (else the bound proves nothing)
   EXPECT_LE(outputRpe, 1.05 * odometryRpe) << "EKF " << ekfRpe;
   EXPECT_LE(outputAte, 2.0 * ekfAte);
   EXPECT_LE(outputAte, 0.25 * odometryAte);
