@@ -5,7 +5,8 @@
 # driven round twice): point landmarks within 0.4 m of the column's centre in map.json (goal
 # 1) and the radius of the nearest (goal 0.2 within 3 cm), EKF and smoother. For home_like,
 # poles (config/default.ini): EKF and smoother ATE over the seeds; pioneer_office
-# (config/pioneer_p3dx.ini) on seed 11 only (its runs are long). Medians and worst over the
+# and hall (config/pioneer_p3dx.ini, both models set explicitly) on seed 11 only (their runs
+# are long). Medians and worst over the
 # seeds. Markdown on stdout, progress on stderr.
 #
 #   tools/cylinder_table.sh [BUILD_DIR] [FIRST_SEED] [LAST_SEED]     (defaults: build, 1, 10)
@@ -15,17 +16,22 @@ source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
 first="${2:-1}"
 last="${3:-10}"
 
-# as_points CONFIG OUT: CONFIG with point_model = point and the smoother's radii held.
-as_points() {
-  awk '/^point_model *=/ || /^radius_prior_std_m *=/ { next } { print }
-       /^\[slam\]$/ { print "point_model = point" }
-       /^\[smoother\]$/ { print "radius_prior_std_m = 0"; smoother = 1 }
-       END { if (!smoother) print "[smoother]\nradius_prior_std_m = 0" }' "$1" > "$2"
+# with_model MODEL PRIOR CONFIG OUT: CONFIG with [slam] point_model = MODEL and [smoother]
+# radius_prior_std_m = PRIOR (0 holds the smoother's radii at the map's).
+with_model() {
+  awk -v model="$1" -v prior="$2" '/^point_model *=/ || /^radius_prior_std_m *=/ { next } { print }
+       /^\[slam\]$/ { print "point_model = " model }
+       /^\[smoother\]$/ { print "radius_prior_std_m = " prior; smoother = 1 }
+       END { if (!smoother) print "[smoother]\nradius_prior_std_m = " prior }' "$3" > "$4"
 }
-as_points "$repo/config/default.ini" "$work/default_point.ini"
-as_points "$repo/config/pioneer_p3dx.ini" "$work/pioneer_p3dx_point.ini"
-grep -q '^point_model = point$' "$work/pioneer_p3dx_point.ini" ||
-  { echo "cylinder_table.sh: config/pioneer_p3dx.ini lost its [slam] section" >&2; exit 2; }
+# The Pioneer configuration keeps points as points (its comments say why): both variants are
+# set explicitly, so the table compares the models on every scenario.
+for config in default pioneer_p3dx; do
+  with_model point 0 "$repo/config/$config.ini" "$work/${config}_point.ini"
+  with_model cylinder 0.1 "$repo/config/$config.ini" "$work/${config}_cylinder.ini"
+  grep -q '^point_model = cylinder$' "$work/${config}_cylinder.ini" ||
+    { echo "cylinder_table.sh: config/$config.ini lost its [slam] section" >&2; exit 2; }
+done
 
 stat() { jq -s "map($1) | sort | (if length % 2 == 1 then .[length / 2 | floor] else (.[length / 2 - 1] + .[length / 2]) / 2 end * $2 | round / $2 | tostring) + \" / \" + (${3:-max} * $2 | round / $2 | tostring)"; }
 # near MAP: {count, radius of the nearest} of the point landmarks within 0.4 m of (3, 2.5).
@@ -34,18 +40,18 @@ near() {
       | {count: length, radius: (if length == 0 then null else (sort_by(.d) | .[0].r) end)}' "$1"
 }
 
-echo "| scenario (seeds $first-$last; pioneer_office 11) | point_model | odometry ATE [mm] median | EKF ATE [mm] median / worst | smoother ATE [mm] median / worst | column: landmarks within 0.4 m, median / worst | column radius EKF [m], median / worst error | column radius smoother [m], median / worst error |"
+echo "| scenario (seeds $first-$last; pioneer_office, hall 11) | point_model | odometry ATE [mm] median | EKF ATE [mm] median / worst | smoother ATE [mm] median / worst | column: landmarks within 0.4 m, median / worst | column radius EKF [m], median / worst error | column radius smoother [m], median / worst error |"
 echo "|---|---|---|---|---|---|---|---|"
-for scenario in column home_like poles pioneer_office; do
+for scenario in column home_like poles pioneer_office hall; do
   config="$(config_for "$scenario")"
   seeds="$(seq "$first" "$last")"
-  [[ $scenario == pioneer_office ]] && seeds=11
+  [[ $scenario == pioneer_office || $scenario == hall ]] && seeds=11
   for seed in $seeds; do
     "$sonarslam" simulate --scenario "$repo/datasets/scenarios/$scenario.ini" --seed "$seed" \
       --out "$work/$scenario-$seed.rawlog" >&2
   done
   for variant in cylinder point; do
-    c=$([[ $variant == point ]] && echo "$work/$(basename "$config" .ini)_point.ini" || echo "$config")
+    c="$work/$(basename "$config" .ini)_$variant.ini"
     m=() e=() s=()
     for seed in $seeds; do
       out="$work/$scenario-$variant-$seed"

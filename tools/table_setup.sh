@@ -10,11 +10,12 @@ command -v jq >/dev/null || { echo "$script_name: needs jq" >&2; exit 2; }
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-# The configuration a committed scenario's ring needs: the simulated Pioneers fire their rings
-# as ARIA does (config/pioneer_p3dx.ini), the others at once (config/default.ini).
+# The configuration a committed scenario's ring needs: the simulated Pioneers (the hall's too)
+# fire their rings as ARIA does (config/pioneer_p3dx.ini), the others at once
+# (config/default.ini).
 config_for() {
   case "$1" in
-    pioneer_*) echo "$repo/config/pioneer_p3dx.ini" ;;
+    pioneer_* | hall) echo "$repo/config/pioneer_p3dx.ini" ;;
     *) echo "$repo/config/default.ini" ;;
   esac
 }
