@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <memory>
 
 using namespace sonarslam;
 using namespace sonarslam::slam;
@@ -601,6 +602,19 @@ results::Landmark lineLandmark(double rho, double alpha, double sigma)
                                    Point2((foot + along).x(), (foot + along).y())};
   return l;
 }
+
+/// A filter started at the origin on `map` (not frozen), for merges run by hand
+/// (mergeDuplicatesNow): no automatic merge, no local-map match.
+std::unique_ptr<EkfSlamFilter> filterForHandMerges(const std::vector<results::Landmark>& map)
+{
+  SlamOptions options;
+  options.localMatch = false;
+  options.mergeDuplicates = false;
+  auto filter = std::make_unique<EkfSlamFilter>(options, OdometryNoiseModel{});
+  filter->start(Pose2(0, 0, 0));
+  filter->addMap(map, false);
+  return filter;
+}
 }  // namespace
 
 TEST(SlamEkfFilter, DuplicateMergeLeavesTheLandmarksAfterTheAbsorbedOneAsTheyWere)
@@ -612,14 +626,9 @@ TEST(SlamEkfFilter, DuplicateMergeLeavesTheLandmarksAfterTheAbsorbedOneAsTheyWer
   // normalise the shrunk state by the landmark list from before the removal: the slot of
   // landmark 2 (now C) was wrapped as landmark 2 of the old list, the wall, giving C a y of
   // 5 - 2 pi = -1.28.)
-  SlamOptions options;
-  options.localMatch = false;
-  options.mergeDuplicates = false;  // merged below, by hand
-  EkfSlamFilter filter(options, OdometryNoiseModel{});
-  filter.start(Pose2(0, 0, 0));
-  filter.addMap({pointLandmark(2, 0, 0.04), pointLandmark(2.06, 0.03, 0.08), lineLandmark(3, 0.5, 0.05),
-                 pointLandmark(1, 5, 0.05)},
-                false);
+  const auto owned = filterForHandMerges({pointLandmark(2, 0, 0.04), pointLandmark(2.06, 0.03, 0.08),
+                                          lineLandmark(3, 0.5, 0.05), pointLandmark(1, 5, 0.05)});
+  EkfSlamFilter& filter = *owned;
   ASSERT_EQ(filter.mergeDuplicatesNow().size(), 1u);
   const auto map = filter.landmarks();
   ASSERT_EQ(map.size(), 3u);
@@ -642,12 +651,8 @@ TEST(SlamEkfFilter, DuplicateMergeJoinsAWallWrittenWithTheOtherSignOfRho)
   // mean in A's writing, rho 0.005 and alpha pi/2, with half the variance (5e-5). (Compared as
   // written, their normals are pi apart and the merge test used to reject them as facing
   // opposite ways: a wall through the map origin was kept twice.)
-  SlamOptions options;
-  options.localMatch = false;
-  options.mergeDuplicates = false;  // merged below, by hand
-  EkfSlamFilter filter(options, OdometryNoiseModel{});
-  filter.start(Pose2(0, 0, 0));
-  filter.addMap({lineLandmark(0.02, kPi / 2, 0.01), lineLandmark(0.01, -kPi / 2, 0.01)}, false);
+  const auto owned = filterForHandMerges({lineLandmark(0.02, kPi / 2, 0.01), lineLandmark(0.01, -kPi / 2, 0.01)});
+  EkfSlamFilter& filter = *owned;
   ASSERT_EQ(filter.mergeDuplicatesNow().size(), 1u);
   const auto map = filter.landmarks();
   ASSERT_EQ(map.size(), 1u);
