@@ -21,6 +21,8 @@ struct CylinderView
 {
   Eigen::Vector2d surface = Eigen::Vector2d::Zero();
   Eigen::Vector2d viewpoint = Eigen::Vector2d::Zero();
+  double travel = 0;    ///< The robot's odometry travel when it was seen (m).
+  double variance = 0;  ///< Of its measurement noise, per axis (m^2).
 };
 
 /// The fit of fitCylinder.

@@ -114,15 +114,31 @@ void EkfSlamFilter::addCylinderView(std::size_t index, const Vector2& z, double 
   const Eigen::Vector3d robot = robotState();
   LandmarkInfo& info = landmarks_[index];
   info.views.push_back({models::pointFromMeasurement<double>(robot, z),
-                        models::transducerPosition<double>(robot, cylinderViewOffset())});
+                        models::transducerPosition<double>(robot, cylinderViewOffset()), travel_,
+                        variance});
   info.viewVarianceSum += variance;
+  // Sightings placed with the pose estimates of their time agree with each other only as far
+  // as the robot has not drifted between them: with cylinder_fit_travel_m the fit uses those
+  // of the last stretch of travel (a pass by the landmark), not a drifted earlier pass.
+  if (options_.cylinderFitTravelM > 0)
+  {
+    const double oldest = travel_ - options_.cylinderFitTravelM;
+    auto stale = std::find_if(info.views.begin(), info.views.end(),
+                              [&](const CylinderView& v) { return v.travel >= oldest; });
+    for (auto v = info.views.begin(); v != stale; ++v) info.viewVarianceSum -= v->variance;
+    info.views.erase(info.views.begin(), stale);
+  }
   // Bounded memory and fitting time: past 64 sightings every other one goes (the span they
   // cover stays).
   if (info.views.size() > 64)
   {
     std::vector<CylinderView> thinned;
-    for (std::size_t k = 0; k < info.views.size(); k += 2) thinned.push_back(info.views[k]);
-    info.viewVarianceSum *= double(thinned.size()) / double(info.views.size());
+    info.viewVarianceSum = 0;
+    for (std::size_t k = 0; k < info.views.size(); k += 2)
+    {
+      thinned.push_back(info.views[k]);
+      info.viewVarianceSum += info.views[k].variance;
+    }
     info.views = std::move(thinned);
   }
 }

@@ -25,6 +25,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   pointModel = in.choice("point_model", pointModel, kPointModelNames);
   cylinderMinSpanDeg = in.real("cylinder_min_span_deg", cylinderMinSpanDeg, 1.0, 360.0);
   cylinderMaxRadiusM = in.real("cylinder_max_radius_m", cylinderMaxRadiusM, 0.0, 10.0);
+  cylinderFitTravelM = in.real("cylinder_fit_travel_m", cylinderFitTravelM, 0.0, 1e6);
   cylinderRadiusPriorStdM = in.real("cylinder_radius_prior_std_m", cylinderRadiusPriorStdM, 0.0, 10.0);
   cylinderViewLagM = in.real("cylinder_view_lag_m", cylinderViewLagM, 0.0, 10.0);
   pointRangeStdM = in.real("point_range_std_m", pointRangeStdM, 0.0, 10.0);
@@ -90,6 +91,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "point_model", toString(pointModel, kPointModelNames));
   target.write(section, "cylinder_min_span_deg", cylinderMinSpanDeg);
   target.write(section, "cylinder_max_radius_m", cylinderMaxRadiusM);
+  target.write(section, "cylinder_fit_travel_m", cylinderFitTravelM);
   target.write(section, "cylinder_radius_prior_std_m", cylinderRadiusPriorStdM);
   target.write(section, "cylinder_view_lag_m", cylinderViewLagM);
   target.write(section, "point_range_std_m", pointRangeStdM);

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
+#include <string>
 
 using namespace sonarslam::test_support;
 
@@ -35,4 +37,42 @@ TEST(CliHall, EkfSurvivesTheDriftOfALargeHall)
   EXPECT_LT(ekf, 0.3 * odometry);
   EXPECT_LT(ekf, 3.0 * oracle);
   EXPECT_LE(duplicates, 8);
+}
+
+TEST(CliHall, CylinderRadiiFittedPerPassSurviveTheDrift)
+{
+  // The same log with cylinder landmarks ([slam] point_model = cylinder, the smoother's radii
+  // estimated). A pillar's sightings are placed with the pose estimates of their time; between
+  // two passes the robot drifts by decimetres, so a radius fitted to every sighting takes the
+  // drift for radius: with cylinder_fit_travel_m = 0 the fitted radii reach 0.43 m for pillars
+  // of 0.1 m and the EKF ends at 1.24 m ATE (0.64 x odometry's). Fitted to the sightings of the
+  // last 5 m of travel (one pass, the default) the largest radius is 0.12 m and the ATE 0.29 m.
+  // Bounds: the 0.3 x odometry's ATE, and no radius above 0.2 m (twice the pillars').
+  const std::string dir = freshFolder("hall_cylinders");
+  const std::string config = dir + "/cylinders.ini";
+  {
+    std::ifstream pioneer(sourcePath("config/pioneer_p3dx.ini"));
+    std::ofstream out(config);
+    for (std::string line; std::getline(pioneer, line);)
+    {
+      if (line == "point_model = point") line = "point_model = cylinder";
+      if (line == "radius_prior_std_m = 0") line = "radius_prior_std_m = 0.1";
+      out << line << '\n';
+    }
+  }
+  const auto result = runSonarslam("run " + sourcePath("datasets/hall.rawlog") + " --config " + config +
+                                   " --out " + dir + "/run");
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  std::ifstream in(dir + "/run/metrics.json");
+  const auto metrics = nlohmann::json::parse(in);
+  EXPECT_LT(metrics["ate_rmse_m"]["ekf"].get<double>(), 0.3 * metrics["ate_rmse_m"]["odometry"].get<double>());
+  std::ifstream mapFile(dir + "/run/map.json");
+  const auto map = nlohmann::json::parse(mapFile);
+  double largest = 0;
+  int points = 0;
+  for (const auto& l : map["landmarks"])
+    if (l["type"] == "point") ++points, largest = std::max(largest, l.value("radius", 0.0));
+  ASSERT_GT(points, 10);  // the pillars are mapped (else the radius bound proves nothing)
+  ASSERT_GT(largest, 0.05);  // radii are fitted: the cylinder model is on (points all have 0)
+  EXPECT_LT(largest, 0.2);
 }

@@ -127,6 +127,11 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   double cylinderViewLagM = 0.15;
   double cylinderMinSpanDeg = 30.0;
   double cylinderMaxRadiusM = 0.5;
+  /// cylinder_fit_travel_m: the radius is fitted to the sightings of the last this many metres
+  /// of travel (0: all of them, at most 64): sightings from two passes disagree by the drift
+  /// between them, which a fit over both takes for radius (hall seed 11: radii up to 0.43 m for
+  /// pillars of 0.1 m and EKF ATE 1.24 m with all, 0.12 m and 0.29 m with 5 m).
+  double cylinderFitTravelM = 5.0;
   /// point_range_std_m: added (in quadrature) to each reading's own standard deviation for a
   /// point landmark: what the point model leaves out (the reflector's extent, until the radius
   /// is estimated).
