@@ -421,17 +421,8 @@ TEST(SlamEkfFilter, AnAmbiguousWallPieceGrowsTheLineItRetracesSoNoDuplicateStart
     filter.start(Pose2(0, 0, 0));
     for (std::size_t step = 0; step <= 45; ++step)
     {
-      detect::StepFeatures f;
-      f.step = step;
-      f.time = 0.1 * double(step);
-      detect::LineFeature wall;
-      wall.rho = 1.0;
-      wall.alpha = -kPi / 2;
-      wall.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
-      wall.endpointA = {-0.2, -1.0};
-      wall.endpointB = {0.2, -1.0};
-      f.lines.push_back(wall);
-      filter.processStep(f, Eigen::Vector3d(step == 0 ? 0.0 : 0.1, step == 15 ? 0.03 : 0.0, 0.0));
+      filter.processStep(wallBelowSeen(step, 0.2),
+                         Eigen::Vector3d(step == 0 ? 0.0 : 0.1, step == 15 ? 0.03 : 0.0, 0.0));
     }
     std::vector<results::Landmark> lines;
     for (const auto& l : filter.landmarks())
