@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <fstream>
+#include <map>
 #include <sstream>
 
 namespace sonarslam
@@ -187,6 +189,37 @@ void OptionReader::rejectUnknownKeys() const
   for (const auto& key : known_) knownList += (knownList.empty() ? "" : ", ") + key;
   throw ConfigError((source_.empty() ? std::string() : source_ + " ") + "[" + section_ +
                     "]: unknown key(s) " + unknown + " (known: " + knownList + ")");
+}
+
+void rejectDuplicateKeys(const std::string& path)
+{
+  std::ifstream in(path);
+  const auto trimmed = [](const std::string& text) {
+    const auto first = text.find_first_not_of(" \t\r");
+    if (first == std::string::npos) return std::string();
+    return text.substr(first, text.find_last_not_of(" \t\r") - first + 1);
+  };
+  std::map<std::pair<std::string, std::string>, int> firstLine;  // (section, key) -> line
+  std::string line, section, sectionName;
+  for (int number = 1; std::getline(in, line); ++number)
+  {
+    const std::string text = trimmed(line);
+    if (text.empty() || text[0] == ';' || text[0] == '#') continue;
+    if (text[0] == '[')
+    {
+      sectionName = trimmed(text.substr(1, text.find(']') - 1));
+      section = lowercase(sectionName);
+      continue;
+    }
+    const auto equals = text.find('=');
+    if (equals == std::string::npos) continue;
+    const std::string key = trimmed(text.substr(0, equals));
+    const auto [where, inserted] = firstLine.try_emplace({section, lowercase(key)}, number);
+    if (!inserted)
+      throw ConfigError(path + ":" + std::to_string(number) + ": [" + sectionName + "] " + key +
+                        " is given twice (first on line " + std::to_string(where->second) +
+                        "); only the last value would count, so remove one");
+  }
 }
 
 }  // namespace sonarslam

@@ -104,6 +104,14 @@ const mrpt::config::CConfigFile& existingFile(const std::string& path,
 {
   if (!std::filesystem::is_regular_file(path))
     throw ConfigurationError("sonarslam: config file " + path + " does not exist");
+  try
+  {
+    rejectDuplicateKeys(path);
+  }
+  catch (const ConfigError& e)
+  {
+    throw ConfigurationError(std::string("sonarslam: ") + e.what());
+  }
   file.emplace(path);
   return *file;
 }

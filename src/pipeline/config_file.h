@@ -22,6 +22,7 @@ void loadConfigFile(const std::string& command, const std::string& path, Load&& 
     throw InputError(command + ": config file " + path + " does not exist");
   try
   {
+    rejectDuplicateKeys(path);
     mrpt::config::CConfigFile file(path);
     load(file);
   }

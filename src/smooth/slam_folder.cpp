@@ -8,6 +8,7 @@
 #include <sonarslam/results/slam_csv.h>
 #include <sonarslam/results/tum.h>
 #include <sonarslam/sim/scenario.h>
+#include <sonarslam/slam/slam_options.h>
 #include "smooth/run_input.h"
 #include <sonarslam/smooth/slam_folder.h>
 
@@ -70,6 +71,7 @@ void writeEffectiveOptions(const std::string& slamDir, const SmoothFolderOptions
   options.smoother.saveToConfigFile(ini, "smoother");
   options.oracle.saveToConfigFile(ini, "smoother_oracle");
   options.odometryNoise.saveToConfigFile(ini, "odometry_noise");
+  ini.write("slam", "cylinder_view_lag_m", options.smoother.cylinderViewLagM);
   std::string text;
   ini.getContent(text);
   writeTextFileAtomically((fs::path(slamDir) / "smoother_config.ini").string(),
@@ -178,6 +180,9 @@ SmoothFolderOptions loadSmoothFolderOptions(const std::string& configPath, const
     options.smoother.loadFromConfigFile(ini, "smoother");
     options.oracle.loadFromConfigFile(ini, "smoother_oracle");
     options.odometryNoise.loadFromConfigFile(ini, "odometry_noise");
+    slam::SlamOptions filter;  // the measurement model the smoother shares with the filter
+    filter.loadFromConfigFile(ini, "slam");
+    options.smoother.cylinderViewLagM = filter.cylinderViewLagM;
   }
   catch (const ConfigError& e)
   {

@@ -18,7 +18,9 @@ void SmootherOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& so
   threads = in.integer("threads", threads, 1, 256);
   landmarkCovariance = in.flag("landmark_covariance", landmarkCovariance);
   radiusPriorStdM = in.real("radius_prior_std_m", radiusPriorStdM, 0.0, 10.0);
-  cylinderViewLagM = in.real("cylinder_view_lag_m", cylinderViewLagM, 0.0, 10.0);
+  if (in.present("cylinder_view_lag_m"))
+    throw ConfigError(in.where("cylinder_view_lag_m") +
+                      ": the smoother uses the filter's model, set [slam] cylinder_view_lag_m");
   in.rejectUnknownKeys();
 }
 
@@ -35,7 +37,6 @@ void SmootherOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "threads", threads);
   target.write(section, "landmark_covariance", landmarkCovariance);
   target.write(section, "radius_prior_std_m", radiusPriorStdM);
-  target.write(section, "cylinder_view_lag_m", cylinderViewLagM);
 }
 
 }  // namespace sonarslam::smooth

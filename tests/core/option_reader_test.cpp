@@ -2,6 +2,8 @@
 #include <mrpt/config/CConfigFileMemory.h>
 #include <sonarslam/core/option_reader.h>
 
+#include <fstream>
+
 using namespace sonarslam;
 
 namespace
@@ -85,4 +87,45 @@ TEST(OptionReader, EnumChoiceReadsTheTablesWords)
   EXPECT_EQ(fromString("centerline", kFitNames), Fit::Centerline);
   EXPECT_FALSE(fromString("Tangent", kFitNames).has_value());  // words are case-sensitive
   EXPECT_THROW(toString(static_cast<Fit>(7), kFitNames), std::logic_error);  // not in the table
+}
+
+namespace
+{
+std::string writtenIni(const std::string& name, const std::string& text)
+{
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+}  // namespace
+
+TEST(OptionReader, KeyGivenTwiceInASectionIsAnErrorNamingBothLines)
+{
+  // MRPT keeps the last value of a repeated key (checked: `confirmations = 2` then `= 5` runs
+  // with 5), so an edit of the first line would silently change nothing. Keys and sections
+  // compare without case, as MRPT reads them, and a section opened again is the same section.
+  const std::string path = writtenIni(
+      "twice.ini", "[slam]\nconfirmations = 2\n; comment = 1\n[tbf]\ntheta_t_deg = 20\n"
+                   "[SLAM]\nConfirmations = 5\n");
+  try
+  {
+    rejectDuplicateKeys(path);
+    FAIL() << "a repeated key was accepted";
+  }
+  catch (const ConfigError& e)
+  {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(path + ":7:"), std::string::npos) << message;  // the second
+    EXPECT_NE(message.find("[SLAM] Confirmations"), std::string::npos) << message;
+    EXPECT_NE(message.find("first on line 2"), std::string::npos) << message;
+  }
+}
+
+TEST(OptionReader, OneKeyInTwoSectionsIsNoDuplicate)
+{
+  // [slam] and [smoother] both have a radius key of their own; comments repeat keys freely.
+  const std::string path = writtenIni(
+      "distinct.ini", "[slam]\nmerge_chi2_probability = 0.99\n;merge_chi2_probability = 1\n"
+                      "[smoother]\nmerge_chi2_probability = 0.9\n");
+  EXPECT_NO_THROW(rejectDuplicateKeys(path));
 }

@@ -4,7 +4,10 @@
 #include <sonarslam/core/angle.h>
 #include <sonarslam/core/option_reader.h>
 #include <sonarslam/smooth/oracle_association.h>
+#include <sonarslam/smooth/slam_folder.h>
 #include <sonarslam/smooth/smoother_options.h>
+
+#include <fstream>
 
 using namespace sonarslam;
 using namespace sonarslam::smooth;
@@ -76,4 +79,26 @@ TEST(SmoothOptions, SavedOptionsLoadBackEqual)
   EXPECT_EQ(back.maxIterations, 42);
   EXPECT_EQ(back.linearSolver, LinearSolver::DenseSchur);
   EXPECT_FALSE(back.landmarkCovariance);
+}
+
+// The cylinder view lag is one model of the TBF feature: the smoother takes the filter's
+// [slam] value, and a [smoother] key of its own would be a second definition.
+TEST(SmoothOptions, TheViewLagIsTheFiltersSlamKey)
+{
+  const std::string dir = ::testing::TempDir();
+  const std::string path = dir + "view_lag.ini";
+  std::ofstream(path) << "[slam]\ncylinder_view_lag_m = 0.3\n";
+  EXPECT_DOUBLE_EQ(loadSmoothFolderOptions(path, dir).smoother.cylinderViewLagM, 0.3);
+
+  std::ofstream(path) << "[smoother]\ncylinder_view_lag_m = 0.3\n";
+  try
+  {
+    loadSmoothFolderOptions(path, dir);
+    FAIL() << "[smoother] cylinder_view_lag_m was accepted";
+  }
+  catch (const SlamFolderError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("[slam] cylinder_view_lag_m"), std::string::npos)
+        << e.what();
+  }
 }

@@ -3,6 +3,7 @@
 #include "command.h"
 
 #include <mrpt/config/CConfigFile.h>
+#include <sonarslam/core/option_reader.h>
 
 #include <algorithm>
 
@@ -21,6 +22,14 @@ const std::vector<std::string>& knownConfigSections()
 
 void rejectUnknownSections(const std::string& path)
 {
+  try
+  {
+    rejectDuplicateKeys(path);
+  }
+  catch (const ConfigError& e)
+  {
+    throw UsageError(e.what());
+  }
   const mrpt::config::CConfigFile file(path);
   std::vector<std::string> sections;
   file.getAllSections(sections);

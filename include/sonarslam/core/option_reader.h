@@ -85,6 +85,13 @@ class OptionReader
   std::set<std::string> known_;
 };
 
+/// Throws ConfigError when the INI file at `path` gives a key twice in one section, naming the
+/// file, both lines, the section and the key: MRPT's CConfigFile silently keeps the last
+/// value, so editing the first would change nothing. Sections and keys compare without case,
+/// as MRPT reads them; a section opened twice is one section. A file that cannot be read
+/// passes (the caller's open reports it).
+void rejectDuplicateKeys(const std::string& path);
+
 /// How an angle read by OptionReader::degreesOrAuto is written back: degrees, or `auto`.
 std::string degreesOrAutoText(std::optional<double> radians);
 

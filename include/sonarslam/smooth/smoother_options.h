@@ -64,8 +64,9 @@ struct SmootherOptions : public mrpt::config::CLoadableOptions
   /// radius seen from one side only stays near 0, where it is confounded with the centre);
   /// 0 holds each radius at the map's value (the EKF's, 0 with [slam] point_model = point).
   double radiusPriorStdM = 0.1;
-  /// cylinder_view_lag_m: a cylinder's point feature is the surface point facing this far
-  /// behind the robot (the model of [slam] cylinder_view_lag_m; give both the same value).
+  /// A cylinder's point feature is the surface point facing this far behind the robot: the
+  /// filter's model, one value for both estimators. Not a [smoother] key: loadSmoothFolderOptions
+  /// sets it from [slam] cylinder_view_lag_m.
   double cylinderViewLagM = 0.15;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
