@@ -975,7 +975,7 @@ std::optional<double> EkfSlamFilter::mergeDistance(std::size_t a, std::size_t b)
   if (la.type != lb.type) return std::nullopt;
   const bool isLine = la.type == results::LandmarkType::Line;
   // Cheap rejection first: walls far apart along their line (points: the distance bound below).
-  if (isLine && gapAlongLine(la.extent, lb.extent, landmarkState(a)) > options_.lineExtentGapM)
+  if (isLine && gapAlongLine(la.extent, lb.extent, landmarkState(a)) > options_.mergeLineGapM)
     return std::nullopt;
   const auto [d, Hb] = mergeConstraint(a, b);
   const auto ia = Eigen::Index(landmarkOffset(a)), ib = Eigen::Index(landmarkOffset(b));

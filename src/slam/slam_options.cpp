@@ -65,6 +65,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   mergeDuplicates = in.flag("merge_duplicates", mergeDuplicates);
   mergeChi2Probability = in.real("merge_chi2_probability", mergeChi2Probability, 0.5, 0.999999);
   mergeCheckEverySteps = in.integer("merge_check_every_steps", mergeCheckEverySteps, 1, 1000000);
+  mergeLineGapM = in.real("merge_line_gap_m", mergeLineGapM, 0.0, 100.0);
   initialSigmaXyM = in.real("initial_sigma_xy_m", initialSigmaXyM, 1e-9, 100.0);
   initialSigmaThetaDeg = in.real("initial_sigma_theta_deg", initialSigmaThetaDeg, 1e-9, 180.0);
   initialSigmaTurnScale = in.real("initial_sigma_turn_scale", initialSigmaTurnScale, 1e-9, 1.0);
@@ -124,6 +125,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "merge_duplicates", mergeDuplicates);
   target.write(section, "merge_chi2_probability", mergeChi2Probability);
   target.write(section, "merge_check_every_steps", mergeCheckEverySteps);
+  target.write(section, "merge_line_gap_m", mergeLineGapM);
   target.write(section, "initial_sigma_xy_m", initialSigmaXyM);
   target.write(section, "initial_sigma_theta_deg", initialSigmaThetaDeg);
   target.write(section, "initial_sigma_turn_scale", initialSigmaTurnScale);

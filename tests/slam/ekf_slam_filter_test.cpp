@@ -594,13 +594,24 @@ results::Landmark lineLandmark(double rho, double alpha, double sigma)
   return l;
 }
 
+/// The wall y = rho (alpha pi/2) seen from x = fromX to x = toX.
+results::Landmark wallAlongX(double rho, double fromX, double toX, double sigma)
+{
+  results::Landmark l = lineLandmark(rho, kPi / 2, sigma);
+  l.extent = std::array<Point2, 2>{Point2(fromX, rho), Point2(toX, rho)};
+  return l;
+}
+
 /// A filter started at the origin on `map` (not frozen), for merges run by hand
-/// (mergeDuplicatesNow): no automatic merge, no local-map match.
-std::unique_ptr<EkfSlamFilter> filterForHandMerges(const std::vector<results::Landmark>& map)
+/// (mergeDuplicatesNow): no automatic merge, no local-map match; lines merge across gaps of
+/// up to `mergeLineGapM` between their extents.
+std::unique_ptr<EkfSlamFilter> filterForHandMerges(const std::vector<results::Landmark>& map,
+                                                   double mergeLineGapM = SlamOptions{}.mergeLineGapM)
 {
   SlamOptions options;
   options.localMatch = false;
   options.mergeDuplicates = false;
+  options.mergeLineGapM = mergeLineGapM;
   auto filter = std::make_unique<EkfSlamFilter>(options, OdometryNoiseModel{});
   filter->start(Pose2(0, 0, 0));
   filter->addMap(map, false);
@@ -651,6 +662,50 @@ TEST(SlamEkfFilter, DuplicateMergeJoinsAWallWrittenWithTheOtherSignOfRho)
   EXPECT_NEAR(map[0].params.y(), kPi / 2, 1e-9);
   EXPECT_NEAR(map[0].covariance(0, 0), 5e-5, 1e-12);
   EXPECT_NEAR(map[0].covariance(1, 1), 5e-5, 1e-12);
+}
+
+TEST(SlamEkfFilter, DuplicateMergeJoinsCollinearPiecesAcrossADoorAndNothingElse)
+{
+  // A corridor wall y = 2 mapped in pieces (sigma 1 cm in rho and 0.01 rad in alpha each,
+  // independent of each other and of the robot):
+  //  A: y = 2, seen from x = 0 to 3;
+  //  B: y = 2.01, seen from x = 4.2 to 7: the piece after a 0.9 m door (the feet of the motion
+  //     lines either side of a door are 1.15-1.2 m apart on pioneer_office). Their difference
+  //     (0.01, 0) has covariance 2e-4 I: squared distance 0.5, inside the 99 % gate (9.21);
+  //     the gap between their extents along the line is 1.2 m.
+  //  C: y = 2.3 over x = 0 to 3: the parallel wall 0.3 m off (a recess back, a desk front):
+  //     squared distance 0.09 / 2e-4 = 450 to A, never one wall.
+  //  D: y = 2 from x = 9.5 to 12: collinear, but 2.5 m beyond B's end (6.5 m beyond A's):
+  //     another room's wall on the same line, kept apart.
+  // With merge_line_gap_m = 2 exactly B joins A: the fused wall is their mean, y = 2.005
+  // (equal covariances), variance 5e-5 in each component, and its extent the union x = 0 to 7
+  // on the fused line. With the default 1 m (the old rule, line_extent_gap_m) nothing merges.
+  const std::vector<results::Landmark> map{wallAlongX(2.0, 0, 3, 0.01), wallAlongX(2.01, 4.2, 7, 0.01),
+                                           wallAlongX(2.3, 0, 3, 0.01), wallAlongX(2.0, 9.5, 12, 0.01)};
+  EXPECT_TRUE(filterForHandMerges(map, 1.0)->mergeDuplicatesNow().empty());
+
+  const auto owned = filterForHandMerges(map, 2.0);
+  EkfSlamFilter& filter = *owned;
+  const auto merges = filter.mergeDuplicatesNow();
+  ASSERT_EQ(merges.size(), 1u);
+  EXPECT_EQ(merges[0].absorbedId, 1);  // B into A
+  EXPECT_EQ(merges[0].intoId, 0);
+  const auto landmarks = filter.landmarks();
+  ASSERT_EQ(landmarks.size(), 3u);
+  EXPECT_NEAR(landmarks[0].params.x(), 2.005, 1e-9);
+  EXPECT_NEAR(landmarks[0].params.y(), kPi / 2, 1e-9);
+  EXPECT_NEAR(landmarks[0].covariance(0, 0), 5e-5, 1e-12);
+  EXPECT_NEAR(landmarks[0].covariance(1, 1), 5e-5, 1e-12);
+  ASSERT_TRUE(landmarks[0].extent.has_value());
+  const auto& ends = *landmarks[0].extent;
+  EXPECT_NEAR(std::min(ends[0].x, ends[1].x), 0.0, 1e-9);
+  EXPECT_NEAR(std::max(ends[0].x, ends[1].x), 7.0, 1e-9);
+  EXPECT_NEAR(ends[0].y, 2.005, 1e-9);
+  EXPECT_NEAR(ends[1].y, 2.005, 1e-9);
+  // C and D as they were.
+  EXPECT_NEAR(landmarks[1].params.x(), 2.3, 1e-12);
+  EXPECT_NEAR(landmarks[2].params.x(), 2.0, 1e-12);
+  EXPECT_TRUE(filter.mergeDuplicatesNow().empty());  // D stays 2.5 m beyond the grown extent
 }
 
 TEST(SlamEkfFilter, DuplicateMergeDownToSixteenStateEntriesKeepsTheStateAndCovarianceInStep)

@@ -242,10 +242,14 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// their cross-covariance) are one landmark mapped twice: the filter applies the constraint
   /// "the two are equal" as a noise-free observation and removes the younger from the state;
   /// merges.csv records it, and its earlier associations count as the survivor's. Lines must
-  /// also overlap along the line or leave a gap of at most line_extent_gap_m.
+  /// also overlap along the line or leave a gap of at most merge_line_gap_m between their
+  /// extents (projected on the older line).
   bool mergeDuplicates = false;
   double mergeChi2Probability = 0.99;
   int mergeCheckEverySteps = 10;
+  /// merge_line_gap_m: the largest gap along the line between two line landmarks' extents that
+  /// the merge still takes for one wall (the pieces either side of a door).
+  double mergeLineGapM = 1.0;
 
   /// initial_sigma_xy_m / initial_sigma_theta_deg: the start pose's uncertainty (the map frame is
   /// the start pose, so this is small but positive to keep the covariance definite).
