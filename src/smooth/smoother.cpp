@@ -5,11 +5,16 @@
 #include <sonarslam/smooth/smoother.h>
 #include "smooth/whitening.h"
 
+#include <SuiteSparse_config.h>
 #include <ceres/ceres.h>
+#include <malloc.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -18,6 +23,48 @@ namespace sonarslam::smooth
 {
 namespace
 {
+// SuiteSparse's memory on 64-byte boundaries. SuiteSparseQR (the covariances below) does its
+// dense work in BLAS (ATLAS on Debian), whose kernels take different paths, and so round
+// differently, by the alignment of the arrays they get; glibc's malloc aligns to 16 bytes
+// only, so the smoother's covariances changed in the last bits with the heap's layout (the
+// length of the output folder's name changed them; so did `sonarslam run` against the four
+// subcommands one after the other). Every SuiteSparse allocation starting on a cache line
+// makes them a function of the problem alone. Installed before main (no thread runs yet);
+// memory from glibc's malloc and from posix_memalign are both released by free.
+constexpr std::size_t kSuiteSparseAlignment = 64;
+
+void* alignedMalloc(std::size_t size)
+{
+  void* p = nullptr;
+  return posix_memalign(&p, kSuiteSparseAlignment, size > 0 ? size : 1) == 0 ? p : nullptr;
+}
+
+void* alignedCalloc(std::size_t count, std::size_t size)
+{
+  if (size > 0 && count > std::size_t(-1) / size) return nullptr;
+  void* p = alignedMalloc(count * size);
+  if (p) std::memset(p, 0, count * size);
+  return p;
+}
+
+void* alignedRealloc(void* old, std::size_t size)
+{
+  if (!old) return alignedMalloc(size);
+  void* p = alignedMalloc(size);
+  if (!p) return nullptr;  // realloc's contract: the old block stays valid
+  std::memcpy(p, old, std::min(size, malloc_usable_size(old)));
+  std::free(old);
+  return p;
+}
+
+const bool kSuiteSparseAligned = [] {
+  SuiteSparse_config.malloc_func = alignedMalloc;
+  SuiteSparse_config.calloc_func = alignedCalloc;
+  SuiteSparse_config.realloc_func = alignedRealloc;
+  SuiteSparse_config.free_func = std::free;
+  return true;
+}();
+
 bool isFinite(const Pose2& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.phi); }
 
 /// Throws std::invalid_argument naming the first inconsistency of the input.

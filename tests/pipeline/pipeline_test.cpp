@@ -130,6 +130,32 @@ TEST(Pipeline, RunWritesWhatTheFourSubcommandsWriteOneAfterTheOther)
   expectSameFiles(together, apart);
 }
 
+TEST(Pipeline, TheSmoothersCovariancesDoNotDependOnTheOutputFoldersName)
+{
+  // The smoother's covariances come from SuiteSparseQR, whose BLAS rounds by the alignment of
+  // the arrays it is given; with glibc's 16-byte malloc that alignment moved with the heap's
+  // layout, and the name of the output folder (its length) moves the layout. On poles seed 6
+  // one name in four gave covariances different in the last bits (and `run` differed from
+  // the four subcommands on it). With SuiteSparse's memory on 64-byte boundaries every name
+  // gives the same bits. Folder names of 1 to 12 characters, each run a process of its own.
+  const std::string dir = freshOut("names", "sim");
+  fs::create_directories(dir);
+  const std::string rawlog = dir + "/poles6.rawlog";
+  run("simulate --scenario " + kSource + "/datasets/scenarios/poles.ini --seed 6 --out " + rawlog);
+  std::string first;
+  for (std::size_t length = 1; length <= 12; ++length)
+  {
+    const std::string out = dir + "/" + std::string(length, 'o');
+    run("run " + rawlog + " --config " + kConfig + " --out " + out);
+    const std::string map = contents(fs::path(out) / "smoothed_map.json");
+    ASSERT_FALSE(map.empty());
+    if (first.empty())
+      first = map;
+    else
+      EXPECT_TRUE(map == first) << "smoothed_map.json in " << out << " differs from the first";
+  }
+}
+
 TEST(Pipeline, TwoConcurrentRunsWriteWhatOneRunAloneWrites)
 {
   pipeline::RunRequest request;
