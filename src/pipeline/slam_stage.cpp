@@ -276,6 +276,7 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
   for (const Step& s : steps) odometry.push_back(s.odometry);
   const bool hasTruth = !truth.empty();
 
+  slamRun.finish();  // the final merge pass, before the map and the records are written
   const std::vector<Pose2>& ekf = files.ekf();
   files.commit();
   results::writeTum(dir + "odometry.tum", stamped(steps, odometry));

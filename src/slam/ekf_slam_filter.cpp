@@ -479,7 +479,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   ++stepsProcessed_;
   if (!frozen_ && options_.mergeDuplicates &&
       stepsProcessed_ % std::size_t(options_.mergeCheckEverySteps) == 0)
-    report.merges = mergeDuplicates();
+    report.merges = mergeDuplicates(options_.mergeLineGapM);
   checkHealth(true);
   return report;
 }
@@ -969,13 +969,13 @@ std::pair<Vector2, Matrix2> EkfSlamFilter::mergeConstraint(std::size_t a, std::s
   return {d, Eigen::Vector2d(1.0, -1.0).asDiagonal()};
 }
 
-std::optional<double> EkfSlamFilter::mergeDistance(std::size_t a, std::size_t b) const
+std::optional<double> EkfSlamFilter::mergeDistance(std::size_t a, std::size_t b, double lineGapM) const
 {
   const LandmarkInfo &la = landmarks_[a], &lb = landmarks_[b];
   if (la.type != lb.type) return std::nullopt;
   const bool isLine = la.type == results::LandmarkType::Line;
   // Cheap rejection first: walls far apart along their line (points: the distance bound below).
-  if (isLine && gapAlongLine(la.extent, lb.extent, landmarkState(a)) > options_.mergeLineGapM)
+  if (isLine && gapAlongLine(la.extent, lb.extent, landmarkState(a)) > lineGapM)
     return std::nullopt;
   const auto [d, Hb] = mergeConstraint(a, b);
   const auto ia = Eigen::Index(landmarkOffset(a)), ib = Eigen::Index(landmarkOffset(b));
@@ -997,7 +997,13 @@ std::optional<double> EkfSlamFilter::mergeDistance(std::size_t a, std::size_t b)
   return d2;
 }
 
-std::vector<results::LandmarkMerge> EkfSlamFilter::mergeDuplicates()
+std::vector<results::LandmarkMerge> EkfSlamFilter::finalMerges()
+{
+  if (frozen_ || !options_.mergeDuplicates || !(options_.finalMergeLineGapM > 0)) return {};
+  return mergeDuplicates(options_.finalMergeLineGapM);
+}
+
+std::vector<results::LandmarkMerge> EkfSlamFilter::mergeDuplicates(double lineGapM)
 {
   std::vector<results::LandmarkMerge> merges;
   for (;;)
@@ -1007,7 +1013,7 @@ std::vector<results::LandmarkMerge> EkfSlamFilter::mergeDuplicates()
     double bestDistance = 0;
     for (std::size_t a = 0; a < landmarks_.size(); ++a)
       for (std::size_t b = a + 1; b < landmarks_.size(); ++b)
-        if (const auto d2 = mergeDistance(a, b); d2 && (!best || *d2 < bestDistance))
+        if (const auto d2 = mergeDistance(a, b, lineGapM); d2 && (!best || *d2 < bestDistance))
           best = {a, b}, bestDistance = *d2;
     if (!best) break;
     // The older landmark (lower index, created first) survives.

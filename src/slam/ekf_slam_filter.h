@@ -104,7 +104,10 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
 
   /// Runs the duplicate merge now (as processStep does every merge_check_every_steps steps),
   /// exposed for tests; returns the merges made.
-  std::vector<results::LandmarkMerge> mergeDuplicatesNow() { return mergeDuplicates(); }
+  std::vector<results::LandmarkMerge> mergeDuplicatesNow() { return mergeDuplicates(options_.mergeLineGapM); }
+  /// The merge pass after the last step (SlamOptions::finalMergeLineGapM): none when merges
+  /// are off, the map is frozen or the gap is 0; returns the merges made.
+  std::vector<results::LandmarkMerge> finalMerges();
 
  protected:
   // CKalmanFilterCapable's interface.
@@ -240,14 +243,15 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   std::vector<std::size_t> localGroup() const;
   /// Marks the landmarks paired in this step as seen.
   void markSeen(const AssociationProblem& problem, const JcbbResult& result);
-  /// Merges duplicate landmarks (see SlamOptions::mergeDuplicates); returns the merges.
-  std::vector<results::LandmarkMerge> mergeDuplicates();
+  /// Merges duplicate landmarks (see SlamOptions::mergeDuplicates), lines whose extents lie
+  /// within `lineGapM` along the line; returns the merges.
+  std::vector<results::LandmarkMerge> mergeDuplicates(double lineGapM);
   /// The merge constraint g(y_a, y_b) = 0 of "a and b are one landmark": its value d and its
   /// Jacobian H_b with respect to y_b (the one with respect to y_a is I). Lines are compared
   /// in a's writing (inWritingOf): b's (rho, alpha) or (-rho, alpha + pi).
   std::pair<Vector2, Matrix2> mergeConstraint(std::size_t a, std::size_t b) const;
   /// Whether landmarks a and b pass the merge test, and their squared distance if so.
-  std::optional<double> mergeDistance(std::size_t a, std::size_t b) const;
+  std::optional<double> mergeDistance(std::size_t a, std::size_t b, double lineGapM) const;
   /// Applies "landmark `absorbed` equals landmark `into`" and removes `absorbed` from the state.
   void mergeInto(std::size_t into, std::size_t absorbed);
   /// Whether point landmarks are cylinders (point_model = cylinder).

@@ -63,6 +63,12 @@ void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& re
   if (keep_) keep_->record(pose, report);
 }
 
+void RecordFiles::recordFinalMerges(const std::vector<results::LandmarkMerge>& merges)
+{
+  for (const auto& m : merges) merges_.line(results::mergeRow(m));
+  if (keep_) keep_->recordFinalMerges(merges);
+}
+
 void RecordFiles::commit()
 {
   for (results::RowFile* file :

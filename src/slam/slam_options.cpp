@@ -66,6 +66,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   mergeChi2Probability = in.real("merge_chi2_probability", mergeChi2Probability, 0.5, 0.999999);
   mergeCheckEverySteps = in.integer("merge_check_every_steps", mergeCheckEverySteps, 1, 1000000);
   mergeLineGapM = in.real("merge_line_gap_m", mergeLineGapM, 0.0, 100.0);
+  finalMergeLineGapM = in.real("final_merge_line_gap_m", finalMergeLineGapM, 0.0, 100.0);
   initialSigmaXyM = in.real("initial_sigma_xy_m", initialSigmaXyM, 1e-9, 100.0);
   initialSigmaThetaDeg = in.real("initial_sigma_theta_deg", initialSigmaThetaDeg, 1e-9, 180.0);
   initialSigmaTurnScale = in.real("initial_sigma_turn_scale", initialSigmaTurnScale, 1e-9, 1.0);
@@ -126,6 +127,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "merge_chi2_probability", mergeChi2Probability);
   target.write(section, "merge_check_every_steps", mergeCheckEverySteps);
   target.write(section, "merge_line_gap_m", mergeLineGapM);
+  target.write(section, "final_merge_line_gap_m", finalMergeLineGapM);
   target.write(section, "initial_sigma_xy_m", initialSigmaXyM);
   target.write(section, "initial_sigma_theta_deg", initialSigmaThetaDeg);
   target.write(section, "initial_sigma_turn_scale", initialSigmaTurnScale);

@@ -14,6 +14,11 @@ void RecordMemory::record(const results::PoseEstimate& pose, const StepReport& r
   output.push_back(report.output.pose);
 }
 
+void RecordMemory::recordFinalMerges(const std::vector<results::LandmarkMerge>& more)
+{
+  merges.insert(merges.end(), more.begin(), more.end());
+}
+
 SlamRun::SlamRun(const SlamOptions& options, const OdometryNoiseModel& odometryNoise,
                  RecordSink& sink, const OutputPoseSettings& outputPose)
     : filter_(std::make_unique<EkfSlamFilter>(options, odometryNoise)),
@@ -49,8 +54,17 @@ void SlamRun::startFromMap(std::vector<results::Landmark> map, bool frozen)
   startMapFrozen_ = frozen;
 }
 
+const std::vector<results::LandmarkMerge>& SlamRun::finish()
+{
+  if (finalMerges_) throw std::logic_error("SlamRun::finish called twice");
+  finalMerges_ = previousOdometry_ ? filter_->finalMerges() : std::vector<results::LandmarkMerge>{};
+  sink_->recordFinalMerges(*finalMerges_);
+  return *finalMerges_;
+}
+
 const StepReport& SlamRun::process(const detect::StepFeatures& features)
 {
+  if (finalMerges_) throw std::logic_error("SlamRun::process after finish");
   Eigen::Vector3d increment = Eigen::Vector3d::Zero();
   const bool first = !previousOdometry_;
   // The turn-scale estimate the prediction of this step uses (before its update).

@@ -708,6 +708,53 @@ TEST(SlamEkfFilter, DuplicateMergeJoinsCollinearPiecesAcrossADoorAndNothingElse)
   EXPECT_TRUE(filter.mergeDuplicatesNow().empty());  // D stays 2.5 m beyond the grown extent
 }
 
+TEST(SlamEkfFilter, TheFinalMergePassJoinsAcrossTheDoorTheRunningMergeLeftApart)
+{
+  // The door pair of the test above (A: y = 2 over x 0-3, B: y = 2.01 over x 4.2-7, squared
+  // distance 0.5, a 1.2 m gap) and the parallel wall C (y = 2.3). The merge while the filter
+  // runs keeps merge_line_gap_m = 1: B stays apart. SlamRun::finish, after the last step, runs
+  // one more pass with final_merge_line_gap_m = 2: B joins A (fused y = 2.005), recorded with
+  // the last step in the run's merges; C stays. With final_merge_line_gap_m = 0 (the default)
+  // finish merges nothing.
+  const std::vector<results::Landmark> map{wallAlongX(2.0, 0, 3, 0.01), wallAlongX(2.01, 4.2, 7, 0.01),
+                                           wallAlongX(2.3, 0, 3, 0.01)};
+  for (const double finalGap : {0.0, 2.0})
+  {
+    SlamOptions options;
+    options.localMatch = false;
+    options.mergeDuplicates = true;
+    options.mergeCheckEverySteps = 1;  // the running merge looks at every step
+    options.mergeLineGapM = 1.0;
+    options.finalMergeLineGapM = finalGap;
+    SlamRun run(options, OdometryNoiseModel{});
+    run.startFromMap(map, false);
+    detect::StepFeatures f;  // two steps standing at the origin, seeing nothing
+    for (std::size_t step = 0; step < 2; ++step)
+    {
+      f.step = step;
+      f.time = double(step);
+      EXPECT_TRUE(run.process(f).merges.empty());
+    }
+    const auto merges = run.finish();
+    if (finalGap == 0.0)
+    {
+      EXPECT_TRUE(merges.empty());
+      EXPECT_EQ(run.map().size(), 3u);
+      continue;
+    }
+    ASSERT_EQ(merges.size(), 1u);
+    EXPECT_EQ(merges[0].absorbedId, 1);
+    EXPECT_EQ(merges[0].intoId, 0);
+    EXPECT_EQ(merges[0].step, 1u);  // the last step
+    ASSERT_EQ(run.merges().size(), 1u);
+    const auto landmarks = run.map();
+    ASSERT_EQ(landmarks.size(), 2u);
+    EXPECT_NEAR(landmarks[0].params.x(), 2.005, 1e-9);
+    EXPECT_NEAR(landmarks[1].params.x(), 2.3, 1e-12);
+    EXPECT_THROW(run.finish(), std::logic_error);
+  }
+}
+
 TEST(SlamEkfFilter, DuplicateMergeDownToSixteenStateEntriesKeepsTheStateAndCovarianceInStep)
 {
   // The pioneer_corridor failure (window_size 26: "the covariance does not match the state

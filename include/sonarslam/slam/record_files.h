@@ -25,6 +25,7 @@ class RecordFiles : public RecordSink
   RecordFiles(const std::string& dir, const std::vector<Pose2>& truth, RecordMemory* keep);
 
   void record(const results::PoseEstimate& pose, const StepReport& report) override;
+  void recordFinalMerges(const std::vector<results::LandmarkMerge>& merges) override;
 
   /// The step index nees.csv names for the k-th record (the rawlog's step numbering).
   void setStepIndices(std::vector<std::size_t> indices) { stepIndices_ = std::move(indices); }

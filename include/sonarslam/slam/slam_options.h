@@ -250,6 +250,11 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// merge_line_gap_m: the largest gap along the line between two line landmarks' extents that
   /// the merge still takes for one wall (the pieces either side of a door).
   double mergeLineGapM = 1.0;
+  /// final_merge_line_gap_m: with merge_duplicates on and a value above 0, one more merge pass
+  /// after the last step (SlamRun::finish) whose line gap is this. Walls the filter had to keep
+  /// apart while it ran (merged then, their landmarks turn with the robot's heading error) are
+  /// one in the final map and in the smoother's associations; the trajectory is not changed.
+  double finalMergeLineGapM = 0.0;
 
   /// initial_sigma_xy_m / initial_sigma_theta_deg: the start pose's uncertainty (the map frame is
   /// the start pose, so this is small but positive to keep the covariance definite).

@@ -33,6 +33,8 @@ class RecordSink
   virtual ~RecordSink() = default;
   /// The robot pose after a step, then that step's associations and innovations.
   virtual void record(const results::PoseEstimate& pose, const StepReport& report) = 0;
+  /// The merges of the pass after the last step (SlamRun::finish); ignored by default.
+  virtual void recordFinalMerges(const std::vector<results::LandmarkMerge>& /*merges*/) {}
 };
 
 /// Keeps every record in memory.
@@ -40,6 +42,7 @@ class RecordMemory : public RecordSink
 {
  public:
   void record(const results::PoseEstimate& pose, const StepReport& report) override;
+  void recordFinalMerges(const std::vector<results::LandmarkMerge>& merges) override;
 
   std::vector<results::PoseEstimate> trajectory;
   std::vector<results::Association> associations;
@@ -74,11 +77,15 @@ class SlamRun
 
   /// Processes one step; throws what EkfSlamFilter::processStep throws.
   const StepReport& process(const detect::StepFeatures& features);
+  /// After the last step: the final merge pass (SlamOptions::finalMergeLineGapM), its merges
+  /// recorded (merges.csv, at the last step). Once; process() may not follow.
+  const std::vector<results::LandmarkMerge>& finish();
 
   /// The records kept by a run constructed without a sink; std::logic_error otherwise.
   const std::vector<results::PoseEstimate>& trajectory() const { return memory().trajectory; }
   const std::vector<results::Association>& associations() const { return memory().associations; }
   const std::vector<results::Innovation>& innovations() const { return memory().innovations; }
+  const std::vector<results::LandmarkMerge>& merges() const { return memory().merges; }
   std::vector<results::Landmark> map() const;
   const SlamCounts& counts() const { return counts_; }
   const EkfSlamFilter& filter() const { return *filter_; }
@@ -96,6 +103,7 @@ class SlamRun
   std::vector<results::Landmark> startMap_;
   bool startMapFrozen_ = false;
   StepReport lastReport_;
+  std::optional<std::vector<results::LandmarkMerge>> finalMerges_;  ///< Once finish() ran.
   const RecordMemory& memory() const;
 
   std::unique_ptr<RecordMemory> ownMemory_;  ///< Without a sink of the caller's.
