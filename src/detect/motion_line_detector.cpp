@@ -4,6 +4,7 @@
 
 #include <mrpt/config/CConfigFileBase.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 
 namespace sonarslam::detect
@@ -20,6 +21,7 @@ void MotionLineOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& 
   rangeStd = in.real("range_std_m", rangeStd, 1e-4, 10.0);
   rangeStdFraction = in.real("range_std_fraction", rangeStdFraction, 0.0, 1.0);
   odometryStdPerM = in.real("odometry_std_per_m", odometryStdPerM, 0.0, 1.0);
+  correlatedOdometry = in.flag("correlated_odometry", correlatedOdometry);
   maxAlphaStd = degToRad(in.real("max_alpha_std_deg", radToDeg(maxAlphaStd), 0.01, 90.0));
   residualChi2Probability =
       in.real("residual_chi2_probability", residualChi2Probability, 0.5, 1.0);
@@ -39,6 +41,7 @@ void MotionLineOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config,
   config.write(section, "range_std_m", rangeStd);
   config.write(section, "range_std_fraction", rangeStdFraction);
   config.write(section, "odometry_std_per_m", odometryStdPerM);
+  config.write(section, "correlated_odometry", correlatedOdometry);
   config.write(section, "max_alpha_std_deg", radToDeg(maxAlphaStd));
   config.write(section, "residual_chi2_probability", residualChi2Probability);
   config.write(section, "skip_triplet_readings", skipTripletReadings);
@@ -97,6 +100,33 @@ std::optional<LineFeature> MotionLineDetector::fitRun(const Pose2& odometry,
   line.rho = fitted->rho;
   line.alpha = fitted->alpha;
   line.covariance = fitted->covariance;
+  if (options_.correlatedOdometry && options_.odometryStdPerM > 0)
+  {
+    // The residual of reading k, e_k = rho - n(alpha).c_k - r_k, with its Jacobian J (every
+    // centre on the origin's side, checked above); W the fit's weights. An error d_k of the
+    // reading's distance from the wall moves e_k by d_k, so the fit's (rho, alpha) move by
+    // P J^T W d: the covariance P J^T W C W J P with the readings' true covariance C.
+    const auto n = Eigen::Index(run.size());
+    Eigen::MatrixX2d jacobian(n, 2);
+    Eigen::VectorXd weights(n), rangeVariance(n), lever(n);
+    for (Eigen::Index k = 0; k < n; ++k)
+    {
+      const Pose2& t = transducers[std::size_t(k)];
+      jacobian(k, 0) = 1.0;
+      jacobian(k, 1) = t.x * s - t.y * c;
+      const double range = options_.rangeStd + options_.rangeStdFraction * radii[std::size_t(k)];
+      rangeVariance(k) = range * range;
+      lever(k) = options_.odometryStdPerM * travel(run[std::size_t(k)], newest);
+      weights(k) = 1.0 / (sigmas[std::size_t(k)] * sigmas[std::size_t(k)]);
+    }
+    const Eigen::Matrix2d information = jacobian.transpose() * weights.asDiagonal() * jacobian;
+    const Eigen::Matrix2d p = information.inverse();
+    const Eigen::MatrixX2d weighted = weights.asDiagonal() * jacobian;  // W J
+    const Eigen::Vector2d rotation = weighted.transpose() * lever;      // J^T W (k s)
+    const Eigen::Matrix2d inner = weighted.transpose() * rangeVariance.asDiagonal() * weighted +
+                                  rotation * rotation.transpose();
+    line.covariance = p * inner * p;
+  }
   line.endpointA = foot(transducers.front());
   line.endpointB = foot(transducers.back());
   line.clockwiseSensor = line.middleSensor = line.counterClockwiseSensor = newest.sensor;

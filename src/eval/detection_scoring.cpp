@@ -268,6 +268,19 @@ void scoreLines(const std::vector<detect::StepFeatures>& features,
 {
   double squaredAngles = 0, squaredOffsets = 0, signedOffsets = 0, endpointErrors = 0, nees = 0;
   std::size_t endpoints = 0, neesCount = 0;
+  // The true travel at every step (byIndex is ordered by step index).
+  std::map<std::size_t, double> travelAt;
+  {
+    double travel = 0;
+    const Pose2* previous = nullptr;
+    for (const auto& [index, step] : byIndex)
+    {
+      if (!step->truth) continue;
+      if (previous) travel += std::hypot(step->truth->x - previous->x, step->truth->y - previous->y);
+      previous = &*step->truth;
+      travelAt[index] = travel;
+    }
+  }
   for (const auto& stepFeatures : features)
   {
     if (stepFeatures.lines.empty()) continue;
@@ -292,6 +305,16 @@ void scoreLines(const std::vector<detect::StepFeatures>& features,
           Eigen::Vector2d(line.rho - trueRho, angleDifference(line.alpha, trueAlpha)),
           line.covariance);
       if (std::isfinite(d2)) nees += d2, ++neesCount;
+      LineErrorRecord record;
+      record.step = stepFeatures.step;
+      record.face = std::size_t(match->face - world.walls().data());
+      record.faceName = match->face->name;
+      record.origin = line.origin;
+      record.readings = line.readings;
+      record.travel = travelAt[stepFeatures.step];
+      record.error = Eigen::Vector2d(line.rho - trueRho, angleDifference(line.alpha, trueAlpha));
+      record.covariance = line.covariance;
+      score.errors.push_back(std::move(record));
       if (!step.scan.ring) continue;
       const Pose2& mount = step.scan.ring->sensor(line.middleSensor).onRobot;
       const Pose2 sensor = compose(truth, mount);

@@ -18,6 +18,8 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iomanip>
+#include <sstream>
 
 namespace sonarslam::pipeline
 {
@@ -127,6 +129,24 @@ DetectOptions loadDetectOptions(const std::string& path)
   return options;
 }
 
+namespace
+{
+/// Every correct line detection's error against its true face (tools/line_errors.py).
+void writeLineErrorsCsv(const std::string& path, const std::vector<eval::LineErrorRecord>& errors)
+{
+  std::ostringstream out;
+  out << std::setprecision(9)
+      << "step,face,face_name,line_origin,readings,true_travel_m,error_rho,error_alpha,"
+         "cov_rho_rho,cov_rho_alpha,cov_alpha_alpha\n";
+  for (const auto& e : errors)
+    out << e.step << ',' << e.face << ',' << e.faceName << ','
+        << (e.origin == detect::LineOrigin::Motion ? "motion" : "triplet") << ',' << e.readings
+        << ',' << e.travel << ',' << e.error.x() << ',' << e.error.y() << ','
+        << e.covariance(0, 0) << ',' << e.covariance(0, 1) << ',' << e.covariance(1, 1) << '\n';
+  writeTextFileAtomically(path, out.str());
+}
+}  // namespace
+
 Detection detectStage(const io::Run& run, const std::string& rawlogPath, const DetectOptions& options,
                       const std::string& scenarioPath, const std::string& outDir)
 {
@@ -163,6 +183,7 @@ Detection detectStage(const io::Run& run, const std::string& rawlogPath, const D
 
   std::filesystem::create_directories(outDir);
   results::writeFeaturesCsv(outDir + "/features.csv", detection.features, run.steps);
+  if (score) writeLineErrorsCsv(outDir + "/line_errors.csv", score->line.errors);
   detection.summary = detectionJson(detection.features, score, options, truthSource);
   writeTextFileAtomically(outDir + "/detection.json", detection.summary.dump(2) + "\n");
   return detection;

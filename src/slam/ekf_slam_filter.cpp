@@ -737,6 +737,12 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
       u.measurement.covariance += u.addedCovariance + problem.predictions()[j].modelCovariance;
       u.modelCovariance = problem.predictions()[j].modelCovariance;
     }
+    else
+    {
+      // A line's sightings within line_correlation_travel_m count together as one.
+      u.addedCovariance = (correlationFactor(landmarks_[u.landmark]) - 1.0) * m.covariance;
+      u.measurement.covariance += u.addedCovariance;
+    }
     u.linearisedPrediction = problem.predictions()[j].prediction.h;
     // The innovation and its bounds before the update (the problem's covariance view is not
     // valid after the update: adding landmarks reallocates the base class's matrix).
@@ -757,13 +763,30 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
   computeWhitening(problem);
 }
 
+double EkfSlamFilter::correlationTravel(results::LandmarkType type) const
+{
+  return type == results::LandmarkType::Point ? options_.pointCorrelationTravelM
+                                              : options_.lineCorrelationTravelM;
+}
+
 double EkfSlamFilter::correlationFactor(const LandmarkInfo& landmark) const
 {
-  if (options_.pointCorrelationTravelM <= 0) return 1.0;
-  const auto sharing = std::count_if(
-      landmark.recentUpdateTravel.begin(), landmark.recentUpdateTravel.end(),
-      [&](double t) { return travel_ - t < options_.pointCorrelationTravelM; });
+  const double window = correlationTravel(landmark.type);
+  if (window <= 0) return 1.0;
+  const auto sharing =
+      std::count_if(landmark.recentUpdateTravel.begin(), landmark.recentUpdateTravel.end(),
+                    [&](double t) { return travel_ - t < window; });
   return 1.0 + double(sharing);
+}
+
+void EkfSlamFilter::recordUpdateTravel(LandmarkInfo& landmark) const
+{
+  const double window = correlationTravel(landmark.type);
+  if (window <= 0) return;
+  landmark.recentUpdateTravel.push_back(travel_);
+  while (!landmark.recentUpdateTravel.empty() &&
+         travel_ - landmark.recentUpdateTravel.front() >= window)
+    landmark.recentUpdateTravel.pop_front();
 }
 
 void EkfSlamFilter::computeWhitening(const AssociationProblem& problem)
@@ -871,13 +894,7 @@ void EkfSlamFilter::finishStep(StepReport& report)
     LandmarkInfo& info = landmarks_[u.landmark];
     ++info.observations;
     info.lastUpdateStep = step_;
-    if (info.type == results::LandmarkType::Point)
-    {
-      info.recentUpdateTravel.push_back(travel_);
-      while (!info.recentUpdateTravel.empty() &&
-             travel_ - info.recentUpdateTravel.front() >= options_.pointCorrelationTravelM)
-        info.recentUpdateTravel.pop_front();
-    }
+    recordUpdateTravel(info);
     report.innovations.push_back({step_, time_, info.id, info.type, u.innovation, u.bound2Sigma});
     report.associations.push_back({step_, time_, info.id, info.type, u.measurement.z,
                                    u.measurement.covariance - u.modelCovariance, false});
@@ -887,10 +904,7 @@ void EkfSlamFilter::finishStep(StepReport& report)
     // As the features mode's update would have been, without the update itself.
     LandmarkInfo& info = landmarks_[u.landmark];
     info.lastUpdateStep = step_;
-    info.recentUpdateTravel.push_back(travel_);
-    while (!info.recentUpdateTravel.empty() &&
-           travel_ - info.recentUpdateTravel.front() >= options_.pointCorrelationTravelM)
-      info.recentUpdateTravel.pop_front();
+    recordUpdateTravel(info);
     report.associations.push_back({step_, time_, info.id, info.type, u.measurement.z,
                                    u.measurement.covariance - u.modelCovariance, false});
   }

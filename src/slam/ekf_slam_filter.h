@@ -144,7 +144,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
     std::vector<std::size_t> seenSteps;
     double lastSeenTravel = 0;  ///< travel_ when it was last paired or initialised.
     std::optional<std::size_t> lastUpdateStep;
-    /// Points: the robot's travel at each update within the last point_correlation_travel_m.
+    /// The robot's travel at each update within the last correlationTravel(type) metres.
     std::deque<double> recentUpdateTravel;
     /// The parameters the landmark entered the map with: its linearisation point with
     /// jacobians = first_estimates.
@@ -206,6 +206,11 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   void chooseUpdates(const AssociationProblem& problem, const JcbbResult& result, StepReport& report,
                      bool everyPairing);
   double correlationFactor(const LandmarkInfo& landmark) const;
+  /// Over how much travel one landmark type's features err alike ([slam]
+  /// point_correlation_travel_m, line_correlation_travel_m; 0 = independent).
+  double correlationTravel(results::LandmarkType type) const;
+  /// Records an update of `landmark` at the current travel for correlationFactor.
+  void recordUpdateTravel(LandmarkInfo& landmark) const;
   /// The predicted range of `reading` off point landmark `index`, with the Jacobians at the
   /// configured linearisation point (SlamOptions::jacobians).
   PredictedRange predictReading(std::size_t index, const detect::RangeReading& reading) const;

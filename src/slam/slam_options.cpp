@@ -34,6 +34,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   pointUpdateIntervalSteps = in.integer("point_update_interval_steps", pointUpdateIntervalSteps, 1, 100000);
   pointCorrelationTravelM =
       in.real("point_correlation_travel_m", pointCorrelationTravelM, 0.0, 100.0);
+  lineCorrelationTravelM = in.real("line_correlation_travel_m", lineCorrelationTravelM, 0.0, 100.0);
   // Probabilities of exactly 0 or 1 have no finite chi-square quantile.
   individualChi2Probability =
       in.real("individual_chi2_probability", individualChi2Probability, 0.5, 0.999999);
@@ -99,6 +100,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "line_covariance_scale", lineCovarianceScale);
   target.write(section, "point_update_interval_steps", pointUpdateIntervalSteps);
   target.write(section, "point_correlation_travel_m", pointCorrelationTravelM);
+  target.write(section, "line_correlation_travel_m", lineCorrelationTravelM);
   target.write(section, "individual_chi2_probability", individualChi2Probability);
   target.write(section, "joint_chi2_probability", jointChi2Probability);
   target.write(section, "new_landmark_chi2_probability", newLandmarkChi2Probability);

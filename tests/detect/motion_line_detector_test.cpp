@@ -15,9 +15,10 @@ namespace
 /// One sonar (ring index 0) facing left (+90 degrees), 0.2 m left of the robot centre; the
 /// robot drives +x in steps of 0.1 m and the sonar reads `range(transducer x)` each step.
 std::vector<std::vector<LineFeature>> driveAlong(const std::function<double(double)>& range,
-                                                 int steps, std::vector<Pose2>* poses = nullptr)
+                                                 int steps, std::vector<Pose2>* poses = nullptr,
+                                                 const MotionLineOptions& options = {})
 {
-  MotionLineDetector detector(MotionLineOptions{}, degToRad(27.5));
+  MotionLineDetector detector(options, degToRad(27.5));
   std::vector<std::vector<LineFeature>> found;
   for (int k = 0; k < steps; ++k)
   {
@@ -62,6 +63,31 @@ TEST(DetectMotionLines, AWallBesideTheRobotBecomesOneLinePerRun)
   // rho's standard deviation below that of one reading, alpha's well under a degree.
   EXPECT_LT(std::sqrt(line.covariance(0, 0)), 0.006);
   EXPECT_LT(std::sqrt(line.covariance(1, 1)), degToRad(1.0));
+}
+
+TEST(DetectMotionLines, ARunsHeadingErrorTurnsTheLineByTheSameAngle)
+{
+  // The wall y = 1 with (nearly) exact ranges, 1 cm of odometry error per metre: the readings
+  // 0.1 .. 0.6 m behind the newest are off by 0.01 x their travel s_k. With correlated_odometry
+  // that is one heading error of the run, which turns every older reading about the newest by
+  // the same angle: the fitted line turns by it exactly, so alpha's sigma is 0.01 rad and
+  // rho's (through the newest reading's foot, x = 0) zero. Counted as independent errors, the
+  // six lever-arm readings average it out: alpha's information is sum_k s_k^2 / (0.01 s_k)^2
+  // = 6 / 1e-4, a sigma of 0.01 / sqrt(6).
+  for (const bool correlated : {true, false})
+  {
+    MotionLineOptions options;
+    options.rangeStd = 1e-6;
+    options.rangeStdFraction = 0;
+    options.odometryStdPerM = 0.01;
+    options.correlatedOdometry = correlated;
+    const auto found = driveAlong([](double) { return 0.8; }, 7, nullptr, options);
+    ASSERT_EQ(found[6].size(), 1u);
+    const Eigen::Matrix2d& covariance = found[6][0].covariance;
+    const double expected = correlated ? 0.01 : 0.01 / std::sqrt(6.0);
+    EXPECT_NEAR(std::sqrt(covariance(1, 1)), expected, 1e-5) << "correlated " << correlated;
+    EXPECT_LT(std::sqrt(covariance(0, 0)), 1e-5);
+  }
 }
 
 TEST(DetectMotionLines, AnObliqueWallGivesItsDirection)

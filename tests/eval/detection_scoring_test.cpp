@@ -118,6 +118,41 @@ TEST(DetectionScoring, LinesAngleOffsetAndEndpointErrors)
   EXPECT_NEAR(score.line.endpointError, expected, 1e-9);
   // NEES: (rho, alpha) error (2.96 - 3, 0) against sigma_rho = 0.02: 4.
   EXPECT_NEAR(score.line.neesMean, 4.0, 1e-9);
+  // The correct line's record (line_errors.csv): the room's second face, (4, 0) -> (4, 4).
+  ASSERT_EQ(score.line.errors.size(), 1u);
+  const LineErrorRecord& record = score.line.errors[0];
+  EXPECT_EQ(record.step, 0u);
+  EXPECT_EQ(record.face, 1u);
+  EXPECT_EQ(record.faceName, room().walls()[1].name);
+  EXPECT_EQ(record.origin, detect::LineOrigin::Triplet);
+  EXPECT_NEAR(record.error.x(), -0.04, 1e-9);
+  EXPECT_NEAR(record.error.y(), 0.0, 1e-9);
+  EXPECT_NEAR((record.covariance - near.covariance).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(record.travel, 0.0, 1e-12);
+}
+
+TEST(DetectionScoring, LineErrorRecordsCarryTheTrueTravel)
+{
+  // The robot drives from (1, 1) to (2, 1) and (2, 2) in true poses (its odometry elsewhere):
+  // 1 m and then 2 m of true travel. The wall x = 4 seen exactly from the last step, 2 m
+  // ahead, is recorded at travel 2 with zero error.
+  std::vector<Step> steps{stepAt(0), stepAt(1), stepAt(2)};
+  steps[1].truth = Pose2(2, 1, 0);
+  steps[2].truth = Pose2(2, 2, 0);
+  std::vector<detect::StepFeatures> features(3);
+  for (std::size_t k = 0; k < 3; ++k) features[k].step = k;
+  detect::LineFeature wall;
+  wall.rho = 2.0;
+  wall.alpha = 0;
+  wall.endpointA = {2.0, -0.5};
+  wall.endpointB = {2.0, 0.5};
+  wall.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+  features[2].lines = {wall};
+  const DetectionScore score = scoreDetections(features, steps, room());
+  ASSERT_EQ(score.line.errors.size(), 1u);
+  EXPECT_EQ(score.line.errors[0].step, 2u);
+  EXPECT_NEAR(score.line.errors[0].travel, 2.0, 1e-12);
+  EXPECT_NEAR(score.line.errors[0].error.norm(), 0.0, 1e-12);
 }
 
 TEST(DetectionScoring, NothingDetectedGivesUndefinedRatios)

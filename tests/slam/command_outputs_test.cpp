@@ -222,10 +222,19 @@ TEST(SlamCommandOutputPose, OnHomeLikeItKeepsTheOdometrysRpeAndFollowsTheEkf)
   // odometry's; its ATE at most twice the EKF's and a quarter of the odometry's (a robot on it
   // is not lost as on odometry). With correction = immediate the output is the EKF's pose and
   // the RPE bound fails.
+  // Lines as every update independent (line_correlation_travel_m = 0, the default before
+  // session 7): counting a wall's sightings within 0.5 m as one took this log's EKF RPE to
+  // 0.0032, below the odometry's, and left no jumps to bound here.
   const fs::path dir = fs::temp_directory_path() / ("sonarslam_output_pose_" + std::to_string(::getpid()));
   fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string defaults = read(fs::path(SONARSLAM_SOURCE_DIR) / "config" / "default.ini");
+  const std::string independentLines = std::regex_replace(
+      defaults, std::regex("\nline_correlation_travel_m = [0-9.]+\n"), "\nline_correlation_travel_m = 0\n");
+  ASSERT_NE(independentLines, defaults);
+  std::ofstream(dir / "independent_lines.ini") << independentLines;
   ASSERT_EQ(run("slam --rawlog " + std::string(SONARSLAM_SOURCE_DIR) + "/datasets/home_like.rawlog --config " +
-                SONARSLAM_SOURCE_DIR + "/config/default.ini --out " + (dir / "out").string()),
+                (dir / "independent_lines.ini").string() + " --out " + (dir / "out").string()),
             0);
   const auto m = nlohmann::json::parse(read(dir / "out" / "metrics.json"));
   const double odometryRpe = m["rpe_per_m"]["odometry"], ekfRpe = m["rpe_per_m"]["ekf"];

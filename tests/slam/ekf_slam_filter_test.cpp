@@ -326,6 +326,38 @@ TEST(SlamEkfFilter, PointUpdatesWithinTheCorrelationTravelCountAsOneSighting)
   }
 }
 
+TEST(SlamEkfFilter, LineUpdatesWithinTheCorrelationTravelCountAsOneSighting)
+{
+  // The same mechanism for lines (line_correlation_travel_m): a robot driving 0.15 m a step
+  // along the wall y = -1 sees it every step. Within 0.5 m of travel lie the updates 0.15,
+  // 0.30 and 0.45 m back (0.60 m is outside), so the n-th update uses min(n, 4) x R; with the
+  // inflation off (0) every update uses R.
+  const Eigen::Matrix2d R = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+  for (const double correlationTravel : {0.5, 0.0})
+  {
+    SlamOptions options;
+    options.lineCorrelationTravelM = correlationTravel;
+    options.usePoints = false;
+    EkfSlamFilter filter(options, OdometryNoiseModel{});
+    filter.start(Pose2(0, 0, 0));
+    std::vector<Eigen::Matrix2d> used;
+    for (std::size_t step = 0; step < 10; ++step)
+    {
+      const StepReport report = filter.processStep(
+          wallBelowSeen(step, 1.0), step == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0.15, 0, 0));
+      for (const auto& a : report.associations)
+        if (a.type == results::LandmarkType::Line && !a.initialised) used.push_back(a.covariance);
+    }
+    // Sightings before the wall is confirmed and initialised update nothing.
+    ASSERT_GE(used.size(), 6u);
+    for (std::size_t n = 0; n < used.size(); ++n)
+    {
+      const double factor = correlationTravel > 0 ? double(std::min<std::size_t>(n + 1, 4)) : 1.0;
+      EXPECT_NEAR((used[n] - factor * R).norm(), 0.0, 1e-15) << "update " << n + 1;
+    }
+  }
+}
+
 TEST(SlamEkfFilter, EstimatesTheScaleErrorOfTheOdometrysTurns)
 {
   // A robot turning on the spot among four poles 2 m away; its odometry reports every true
@@ -413,6 +445,9 @@ TEST(SlamEkfFilter, AnAmbiguousWallPieceGrowsTheLineItRetracesSoNoDuplicateStart
     options.retraceAmbiguousLines = retraceAmbiguous;
     options.usePoints = false;
     options.localMatch = false;  // the step's own association only
+    // Each sighting with its own 1 cm (the gate arithmetic above): inflated by the updates of
+    // the last 0.5 m, the jump's innovation would lie inside the 95 % gate.
+    options.lineCorrelationTravelM = 0;
     // Nearly exact odometry (as it is, apart from the jump), so that the robot's sigma stays
     // far below the wall's 1 cm and the innovation stays in the ambiguous band.
     OdometryNoiseModel odometry;

@@ -63,7 +63,9 @@ const CommandRegistration registration{"detect", [](CLI::App& program) {
   command->add_option("--config", args->config,
                       "INI with [tbf], [wall_rejection], [line_detector], [detection_scoring] "
                       "(default: the built-in defaults, equal to config/default.ini)");
-  command->add_option("--out", args->out, "Output folder (features.csv, detection.json)")
+  command->add_option("--out", args->out,
+                      "Output folder (features.csv, detection.json; line_errors.csv when scored "
+                      "against a scenario)")
       ->required();
   command->add_option("--scenario", args->scenario,
                       "Ground-truth scenario (default: the one embedded in the rawlog)")

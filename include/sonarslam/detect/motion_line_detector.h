@@ -41,6 +41,16 @@ struct MotionLineOptions : public mrpt::config::CLoadableOptions
   /// added to each reading's standard deviation by its travel to the run's newest reading
   /// (heading error x lever arm, and lateral slip).
   double odometryStdPerM = 0.01;
+  /// correlated_odometry: the odometry's error places the run's older readings together, not
+  /// each on its own: a heading error of the run turns every reading about the newest by the
+  /// same angle, so reading k is off by about odometryStdPerM x its travel s_k, fully
+  /// correlated. The fit still weights each reading by range + odometry variance; with this
+  /// on, its covariance is the sandwich P J^T W C W J P with C = diag(range variances) +
+  /// odometryStdPerM^2 s s^T (the correlated error), instead of P = (J^T W J)^-1, which
+  /// treats the odometry errors as independent and lets them average out in the direction.
+  /// Measured on pioneer_office seeds 1-10 (tools/line_errors.py on `sonarslam detect`):
+  /// motion-line NEES 3.52 with false (rho 1.94, alpha 1.41 of 1), see config/default.ini.
+  bool correlatedOdometry = false;
   /// max_alpha_std_deg: a run whose direction is this uncertain is no line (driving straight
   /// at a wall leaves its direction unobservable).
   double maxAlphaStd = degToRad(3.0);

@@ -72,12 +72,28 @@ struct PointDetectionScore
   double neesMean = 0;
 };
 
+/// One correct line detection against its true face: what tools/line_errors.py reads
+/// (`sonarslam detect` writes them as line_errors.csv) to measure how the errors of one face's
+/// consecutive features correlate with the travel between them, and the NEES by origin.
+struct LineErrorRecord
+{
+  std::size_t step = 0;
+  std::size_t face = 0;     ///< Index into World::walls() of the matched face.
+  std::string faceName;     ///< Its name (a closed room wall names all its faces alike).
+  detect::LineOrigin origin = detect::LineOrigin::Triplet;
+  std::size_t readings = 0;
+  double travel = 0;        ///< The true path length from the first step to this one [m].
+  Eigen::Vector2d error = Eigen::Vector2d::Zero();  ///< (rho, alpha) minus the true face's.
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  ///< The detector's.
+};
+
 /// Line-detector figures. Ratios and errors are NaN when nothing was there to measure.
 struct LineDetectionScore
 {
   std::size_t stepsWithFeature = 0, count = 0, correct = 0;
   double precision = 0, angleRmseDeg = 0, offsetRmse = 0, offsetMean = 0, endpointError = 0;
   double neesMean = 0;
+  std::vector<LineErrorRecord> errors;  ///< Every correct line, in step order.
 };
 
 /// The figures of both detectors on one run.

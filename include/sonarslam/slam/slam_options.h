@@ -159,6 +159,11 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// (itself included): together they count about as one independent sighting. 0 = every
   /// update independent.
   double pointCorrelationTravelM = 1.0;
+  /// line_correlation_travel_m: the same for line landmarks (the mechanism is one, see
+  /// point_correlation_travel_m): each line update uses the detector's covariance times the
+  /// number of that landmark's line updates within this travel, itself included. 0 = every
+  /// line update independent.
+  double lineCorrelationTravelM = 0.5;
 
   /// individual_chi2_probability: a measurement may pair with a landmark when its squared
   /// Mahalanobis distance is below the chi-square quantile of this probability (2 dof).
