@@ -896,8 +896,16 @@ void EkfSlamFilter::finishStep(StepReport& report)
     info.lastUpdateStep = step_;
     recordUpdateTravel(info);
     report.innovations.push_back({step_, time_, info.id, info.type, u.innovation, u.bound2Sigma});
-    report.associations.push_back({step_, time_, info.id, info.type, u.measurement.z,
-                                   u.measurement.covariance - u.modelCovariance, false});
+    // What the smoother is given: a point's features err alike over the correlation travel
+    // (measured), so its inflation stays; a line's do not (tools/line_errors.py: independent
+    // beyond one common bias), and the smoother, which linearises every sighting at the joint
+    // optimum, takes each at the detector's covariance. The filter's line inflation stands for
+    // what it loses relinearising at every step.
+    const Matrix2 smootherCovariance =
+        info.type == results::LandmarkType::Line ? Matrix2(u.measurement.covariance - u.addedCovariance)
+                                                 : Matrix2(u.measurement.covariance - u.modelCovariance);
+    report.associations.push_back(
+        {step_, time_, info.id, info.type, u.measurement.z, smootherCovariance, false});
   }
   for (const PendingUpdate& u : recordedPoints_)
   {

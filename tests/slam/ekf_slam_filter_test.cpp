@@ -331,8 +331,12 @@ TEST(SlamEkfFilter, LineUpdatesWithinTheCorrelationTravelCountAsOneSighting)
   // The same mechanism for lines (line_correlation_travel_m): a robot driving 0.15 m a step
   // along the wall y = -1 sees it every step. Within 0.5 m of travel lie the updates 0.15,
   // 0.30 and 0.45 m back (0.60 m is outside), so the n-th update uses min(n, 4) x R; with the
-  // inflation off (0) every update uses R.
+  // inflation off (0) every update uses R. The first update is the same in both runs, so the
+  // second meets the same state covariance P: its innovation covariance H P H^T + n R differs
+  // between the runs by exactly (2 - 1) R. The smoother is given R for every line sighting
+  // (line errors are independent, tools/line_errors.py), whatever the filter used.
   const Eigen::Matrix2d R = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+  std::map<double, std::vector<Eigen::Vector2d>> bounds;
   for (const double correlationTravel : {0.5, 0.0})
   {
     SlamOptions options;
@@ -340,22 +344,30 @@ TEST(SlamEkfFilter, LineUpdatesWithinTheCorrelationTravelCountAsOneSighting)
     options.usePoints = false;
     EkfSlamFilter filter(options, OdometryNoiseModel{});
     filter.start(Pose2(0, 0, 0));
-    std::vector<Eigen::Matrix2d> used;
+    std::size_t recorded = 0;
     for (std::size_t step = 0; step < 10; ++step)
     {
       const StepReport report = filter.processStep(
           wallBelowSeen(step, 1.0), step == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0.15, 0, 0));
       for (const auto& a : report.associations)
-        if (a.type == results::LandmarkType::Line && !a.initialised) used.push_back(a.covariance);
+        if (a.type == results::LandmarkType::Line && !a.initialised)
+        {
+          EXPECT_NEAR((a.covariance - R).norm(), 0.0, 1e-15) << "step " << step;
+          ++recorded;
+        }
+      for (const auto& i : report.innovations)
+        if (i.type == results::LandmarkType::Line) bounds[correlationTravel].push_back(i.bound2Sigma);
     }
     // Sightings before the wall is confirmed and initialised update nothing.
-    ASSERT_GE(used.size(), 6u);
-    for (std::size_t n = 0; n < used.size(); ++n)
-    {
-      const double factor = correlationTravel > 0 ? double(std::min<std::size_t>(n + 1, 4)) : 1.0;
-      EXPECT_NEAR((used[n] - factor * R).norm(), 0.0, 1e-15) << "update " << n + 1;
-    }
+    ASSERT_GE(recorded, 6u);
   }
+  ASSERT_GE(bounds[0.5].size(), 2u);
+  const auto variance = [](const Eigen::Vector2d& bound2Sigma) {
+    return Eigen::Vector2d(bound2Sigma.cwiseProduct(bound2Sigma) / 4);
+  };
+  EXPECT_NEAR((variance(bounds[0.5][0]) - variance(bounds[0.0][0])).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((variance(bounds[0.5][1]) - variance(bounds[0.0][1]) - R.diagonal()).norm(), 0.0,
+              1e-12);
 }
 
 TEST(SlamEkfFilter, EstimatesTheScaleErrorOfTheOdometrysTurns)
