@@ -86,8 +86,9 @@ int main(int argc, char** argv)
       }
       if (slam.steps() > before) printPose(time, slam.currentPose());
     }
+    const std::size_t merges = slam.finish();  // the merge pass after the last step
     std::cerr << "robot_loop: " << slam.steps() << " steps, " << slam.landmarks().size()
-              << " landmarks\n";
+              << " landmarks (" << merges << " merged after the last step)\n";
     if (argc == 4) slam.saveMap(argv[3]);
   }
   catch (const sonarslam::Error& e)

@@ -145,6 +145,12 @@ class SonarSlam
   /// landmark, a segment per line landmark's extent, the robot's position ellipse and axes.
   /// Replaces the contents of `out`.
   void getAs3DObject(mrpt::opengl::CSetOfObjects& out) const;
+  /// Ends a mapping run: the merge pass after the last step ([slam] final_merge_line_gap_m;
+  /// e.g. the wall pieces either side of a door become one landmark), as `sonarslam slam` runs
+  /// it before writing map.json. Call it before saveMap() at the end; returns the number of
+  /// merges (0 when the key is 0, its default, and on a second call). Afterwards
+  /// processObservation and processActionObservation throw ObservationError.
+  std::size_t finish();
   /// Writes the map as map.json (the file `sonarslam slam` writes), atomically; throws
   /// MapFileError naming the file when it cannot be written.
   void saveMap(const std::string& path) const;

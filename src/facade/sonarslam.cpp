@@ -154,6 +154,14 @@ struct SonarSlam::Impl
                         "); start a new SonarSlam");
   }
 
+  /// Observations after finish(): the run is over.
+  void requireRunning() const
+  {
+    requireWorking();
+    if (finished)
+      throw ObservationError("sonarslam: the run was ended by finish(); start a new SonarSlam");
+  }
+
   /// A sonar ring observation: one step. Everything that can reject it is checked before any
   /// state changes; what the detectors reject leaves them as they were (ReadingTimeline::next
   /// undoes itself); a failure of the filter leaves the facade failed.
@@ -251,6 +259,7 @@ struct SonarSlam::Impl
   std::shared_ptr<const SonarRing> ring;
   std::vector<results::Landmark> loadedMap;  ///< By loadMap, until the first step.
   std::optional<std::string> failure;        ///< What failed in the filter, if it did.
+  bool finished = false;                     ///< finish() ran.
 };
 
 SonarSlam::SonarSlam(const mrpt::config::CConfigFileBase& config)
@@ -270,7 +279,7 @@ SonarSlam& SonarSlam::operator=(SonarSlam&&) noexcept = default;
 
 void SonarSlam::processObservation(const mrpt::obs::CObservation::Ptr& observation)
 {
-  impl_->requireWorking();
+  impl_->requireRunning();
   if (!observation) throw ObservationError("sonarslam: processObservation got a null observation");
   impl_->onObservation(*observation);
 }
@@ -278,7 +287,7 @@ void SonarSlam::processObservation(const mrpt::obs::CObservation::Ptr& observati
 void SonarSlam::processActionObservation(const mrpt::obs::CActionCollection& action,
                                          const mrpt::obs::CSensoryFrame& observations)
 {
-  impl_->requireWorking();
+  impl_->requireRunning();
   for (const auto& obs : observations)
     if (!obs) throw ObservationError("sonarslam: the sensory frame holds an empty observation");
   // The odometry pose accumulates the movements' mean increments, from the origin; a
@@ -370,6 +379,22 @@ void SonarSlam::getAs3DObject(mrpt::opengl::CSetOfObjects& out) const
   position->setCovMatrix(mrpt::math::CMatrixDouble22(robot.cov.blockCopy<2, 2>(0, 0)));
   position->setLocation(robot.mean.x(), robot.mean.y(), 0);
   out.insert(position);
+}
+
+std::size_t SonarSlam::finish()
+{
+  impl_->requireWorking();
+  if (impl_->finished) return 0;
+  impl_->finished = true;
+  try
+  {
+    return impl_->run.finish().size();
+  }
+  catch (const std::exception& e)  // slam::DivergenceError in a merge's update
+  {
+    impl_->failure = std::string("the final merge pass: ") + e.what();
+    throw FilterError("sonarslam: " + *impl_->failure);
+  }
 }
 
 void SonarSlam::saveMap(const std::string& path) const { facade::writeMap(path, impl_->run.map()); }

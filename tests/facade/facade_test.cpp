@@ -148,6 +148,51 @@ TEST(Facade, GivesTheTrajectoryOfTheSlamCommand)
   EXPECT_EQ(readText(dir + "/map.json"), readText(slamCommandFolder() + "/map.json"));
 }
 
+TEST(Facade, FinishRunsTheFinalMergePassOfTheSlamCommand)
+{
+  // config/pioneer_p3dx.ini merges walls split at doors once after the last step
+  // (final_merge_line_gap_m = 2): on the committed pioneer_office log `sonarslam slam` maps 10
+  // lines where the running filter holds 17. A robot calling finish() before saveMap() gets
+  // that map.json byte for byte; without finish() it keeps the unmerged pieces.
+  const std::string config = std::string(SONARSLAM_SOURCE_DIR) + "/config/pioneer_p3dx.ini";
+  const std::string rawlog = std::string(SONARSLAM_SOURCE_DIR) + "/datasets/pioneer_office.rawlog";
+  const std::string out = tempDir("finish");
+  const std::string command = std::string(SONARSLAM_BINARY_DIR) + "/bin/sonarslam slam --rawlog " +
+                              rawlog + " --config " + config + " --out " + out + "/slam > " + out +
+                              "/log.txt 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << readText(out + "/log.txt");
+
+  SonarSlam slam(config);
+  const auto log = entries(rawlog);
+  feed(slam, log);
+  const auto lines = [&] {
+    std::size_t n = 0;
+    for (const auto& l : slam.landmarks()) n += l.type == results::LandmarkType::Line;
+    return n;
+  };
+  const std::size_t before = lines();
+  const std::size_t merges = slam.finish();
+  EXPECT_GT(merges, 0u);
+  EXPECT_EQ(lines(), before - merges);
+  slam.saveMap(out + "/facade_map.json");
+  EXPECT_EQ(readText(out + "/facade_map.json"), readText(out + "/slam/map.json"));
+  EXPECT_EQ(slam.finish(), 0u) << "a second call merges nothing";
+  // The run is over: a further ring is refused, naming finish().
+  mrpt::obs::CObservation::Ptr ring;
+  for (const auto& entry : log)
+    if (auto r = std::dynamic_pointer_cast<mrpt::obs::CObservationRange>(entry)) ring = r;
+  ASSERT_TRUE(ring);
+  try
+  {
+    slam.processObservation(ring);
+    FAIL() << "an observation after finish() was accepted";
+  }
+  catch (const ObservationError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("finish()"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Facade, GivesTheOutputPoseOfTheSlamCommand)
 {
   // The navigation output pose a robot steers by: output.tum of `sonarslam slam` byte for byte
