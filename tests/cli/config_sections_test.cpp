@@ -31,30 +31,36 @@ TEST(CliConfigSections, EverySectionOfTheShippedConfigsIsRead)
   }
 }
 
+namespace
+{
+/// `sonarslam detect` on poles with a --config holding `ini`: it must stop with a usage error
+/// (exit 2) whose message contains `message`, before writing anything.
+void expectRejectedBeforeAnythingIsWritten(const std::string& name, const std::string& ini,
+                                           const std::string& message)
+{
+  const auto folder = freshFolder(name);
+  std::ofstream(folder + "/" + name + ".ini") << ini;
+  const auto result = runSonarslam("detect --rawlog " + sourcePath("datasets/poles.rawlog") +
+                                   " --config " + folder + "/" + name + ".ini --out " + folder +
+                                   "/out");
+  EXPECT_EQ(result.exitCode, 2) << result.output;
+  EXPECT_NE(result.output.find(message), std::string::npos) << result.output;
+  EXPECT_FALSE(std::filesystem::exists(folder + "/out/detection.json"));
+}
+}  // namespace
+
 TEST(CliConfigSections, MisspeltSectionIsAnErrorBeforeAnythingIsWritten)
 {
-  const auto folder = freshFolder("sections");
-  std::ofstream(folder + "/typo.ini") << "[wall_rejektion]\nenabled = false\n";
-  const auto result = runSonarslam("detect --rawlog " + sourcePath("datasets/poles.rawlog") +
-                                   " --config " + folder + "/typo.ini --out " + folder + "/out");
-  EXPECT_EQ(result.exitCode, 2) << result.output;
-  EXPECT_NE(result.output.find("unknown section [wall_rejektion]"), std::string::npos)
-      << result.output;
-  EXPECT_FALSE(std::filesystem::exists(folder + "/out/detection.json"));
+  expectRejectedBeforeAnythingIsWritten("typo", "[wall_rejektion]\nenabled = false\n",
+                                        "unknown section [wall_rejektion]");
 }
 
 TEST(CliConfigSections, AKeyGivenTwiceIsAnErrorBeforeAnythingIsWritten)
 {
   // MRPT would run with the second value; the user who edited the first would never know.
-  const auto folder = freshFolder("twice");
-  std::ofstream(folder + "/twice.ini") << "[tbf]\ntheta_t_deg = 30\ntheta_t_deg = 20\n";
-  const auto result = runSonarslam("detect --rawlog " + sourcePath("datasets/poles.rawlog") +
-                                   " --config " + folder + "/twice.ini --out " + folder + "/out");
-  EXPECT_EQ(result.exitCode, 2) << result.output;
-  EXPECT_NE(result.output.find("twice.ini:3: [tbf] theta_t_deg is given twice (first on line 2)"),
-            std::string::npos)
-      << result.output;
-  EXPECT_FALSE(std::filesystem::exists(folder + "/out/detection.json"));
+  expectRejectedBeforeAnythingIsWritten(
+      "twice", "[tbf]\ntheta_t_deg = 30\ntheta_t_deg = 20\n",
+      "twice.ini:3: [tbf] theta_t_deg is given twice (first on line 2)");
 }
 
 TEST(CliConfigSections, TheCommittedConfigurationsGiveNoKeyTwice)
