@@ -323,7 +323,7 @@ std::vector<Measurement> EkfSlamFilter::measurementsOf(const detect::StepFeature
       requireCovariance(l.covariance, what);
       out.push_back({results::LandmarkType::Line, Vector2(l.rho, wrapToPi(l.alpha)),
                      options_.lineCovarianceScale * l.covariance,
-                     std::max(1, int(l.readings / 3))});
+                     std::max(1, int(l.readings / 3)), l.origin == detect::LineOrigin::Motion});
       segments.push_back({toVector(l.endpointA), toVector(l.endpointB)});
     }
   return out;
@@ -433,7 +433,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   const JcbbResult& result = localAccepted ? localResult : stepResult;
 
   updates_.clear();
-  recordedPoints_.clear();
+  recordedOnly_.clear();
   updateOfLandmark_.clear();
   updatePairs_.clear();
   newLandmarks_.clear();
@@ -469,7 +469,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   finishStep(report);
   // The readings after the walls' update, against the landmarks mapped before this step
   // (a new one's TBF feature already used this step's readings).
-  if (options_.usePoints && options_.pointUpdates == PointUpdates::Readings)
+  if (pointReadings() || lineReadings())
   {
     updateWithReadings(features, wallSensors, mappedBefore, report);
     if (frozen_) restoreFrozenMap();
@@ -485,7 +485,17 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
 }
 
 // ---------------------------------------------------------------------------------------------
-// Point landmarks updated with raw readings (point_updates = readings).
+// Landmarks updated with raw readings (point_updates = readings, line_updates = readings).
+
+bool EkfSlamFilter::pointReadings() const
+{
+  return options_.usePoints && options_.pointUpdates == PointUpdates::Readings;
+}
+
+bool EkfSlamFilter::lineReadings() const
+{
+  return options_.useLines && options_.lineUpdates == LineUpdates::Readings;
+}
 
 std::vector<bool> EkfSlamFilter::wallSensorsUsed(const detect::StepFeatures& features,
                                                  std::size_t ownMeasurements) const
@@ -511,6 +521,11 @@ std::vector<bool> EkfSlamFilter::wallSensorsUsed(const detect::StepFeatures& fea
 PredictedRange EkfSlamFilter::predictReading(std::size_t index, const detect::RangeReading& reading) const
 {
   const Vector2 mount(reading.transducer.x, reading.transducer.y);
+  if (landmarks_[index].type == results::LandmarkType::Line)
+    return options_.jacobians == JacobianPoint::Current
+               ? predictWallRange(robotState(), landmarkState(index), mount)
+               : predictWallRangeLinearisedAt(robotState(), landmarkState(index), mount, predictedRobot_,
+                                              landmarks_[index].firstEstimate);
   const double radius = landmarks_[index].radius;  // 0 unless point_model = cylinder fitted one
   if (options_.jacobians == JacobianPoint::Current)
     return predictRange(robotState(), landmarkState(index), mount, radius);
@@ -550,50 +565,71 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
   const auto inCone = [&](const Vector2& direction) {
     return std::abs(angleDifference(std::atan2(direction.y(), direction.x()), axis)) <= half;
   };
-  // The nearest mapped wall heard: one whose normal through the transducer lies within the
-  // wall lobe of the axis (a specular echo, heard farther off the axis than the cone's
-  // aperture), with its foot within the wall's seen extent.
-  const double lobe = std::max(half, r.wallLobe);
-  double nearestWall = std::numeric_limits<double>::infinity();
-  for (std::size_t j = 0; j < mapped; ++j)
-  {
-    if (landmarks_[j].type != results::LandmarkType::Line) continue;
-    const Vector2 line = landmarkState(j);
-    const Vector2 normal(std::cos(line.y()), std::sin(line.y()));
-    const double signedDistance = line.x() - s.dot(normal);  // from s along the normal
-    const Vector2 towards = signedDistance >= 0 ? normal : Vector2(-normal);
-    if (std::abs(angleDifference(std::atan2(towards.y(), towards.x()), axis)) > lobe) continue;
-    const Vector2 foot = s + signedDistance * normal;
-    if (gapAlongLine(landmarks_[j].extent, Segment{foot, foot}, line) > options_.lineExtentGapM) continue;
-    nearestWall = std::min(nearestWall, std::abs(signedDistance));
-  }
-  // The point landmarks in the cone within reach: the echo is the nearest one's.
   const double gate = chiSquareQuantile(options_.individualChi2Probability, 1);
-  const double variance = r.rangeStd * r.rangeStd + options_.pointRangeStdM * options_.pointRangeStdM;
+  const double readingVariance = r.rangeStd * r.rangeStd;
   const auto P = m_pkk.asEigen();
+  // What the beam reaches: the mapped walls heard (one whose normal through the transducer
+  // lies within the wall lobe of the axis, a specular echo heard farther off the axis than the
+  // cone's aperture, with its foot within the wall's seen extent) and the point landmarks in
+  // the cone within reach. The echo is the nearest one's; it pairs when that one may be
+  // updated with readings, fits, and nothing else there fits (ambiguous).
   std::optional<ReadingPairing> nearest;
-  double nearestRange = 0;
+  double nearestRange = std::numeric_limits<double>::infinity();
+  bool nearestUpdatable = false;
   std::size_t compatible = 0;
-  for (std::size_t j = 0; j < mapped; ++j)
-  {
-    if (landmarks_[j].type != results::LandmarkType::Point) continue;
-    const Vector2 d = landmarkState(j) - s;
-    if (!inCone(d) || d.norm() >= r.maxRange) continue;
+  const auto consider = [&](std::size_t j, double modelStd, bool updatable) {
     const PredictedRange h = predictReading(j, r);
     const std::size_t offset = landmarkOffset(j);
+    const double variance = readingVariance + modelStd * modelStd;
     const double S = rangeCovariance(P, h, offset, h, offset) + variance;
     const double nu = r.range - h.h;
     const double distance = nu * nu / S;
-    compatible += distance < gate;
-    if (!nearest || h.h < nearestRange)
+    compatible += updatable && distance < gate;
+    if (h.h < nearestRange)
     {
       nearest = ReadingPairing{readingIndex, j, variance, distance};
       nearestRange = h.h;
+      nearestUpdatable = updatable;
+    }
+  };
+  const double lobe = std::max(half, r.wallLobe);
+  for (std::size_t j = 0; j < mapped; ++j)
+  {
+    if (landmarks_[j].type == results::LandmarkType::Line)
+    {
+      const Vector2 line = landmarkState(j);
+      const Vector2 normal(std::cos(line.y()), std::sin(line.y()));
+      const double signedDistance = line.x() - s.dot(normal);  // from s along the normal
+      const Vector2 towards = signedDistance >= 0 ? normal : Vector2(-normal);
+      if (std::abs(angleDifference(std::atan2(towards.y(), towards.x()), axis)) > lobe) continue;
+      const Vector2 foot = s + signedDistance * normal;
+      if (gapAlongLine(landmarks_[j].extent, Segment{foot, foot}, line) > options_.lineExtentGapM) continue;
+      if (lineReadings())
+        consider(j, options_.wallRangeStdM, true);
+      else if (std::abs(signedDistance) < nearestRange)
+      {
+        // A wall only hides the point landmarks behind it.
+        nearest.reset();
+        nearestRange = std::abs(signedDistance);
+        nearestUpdatable = false;
+      }
+    }
+    else
+    {
+      const Vector2 d = landmarkState(j) - s;
+      if (!inCone(d) || d.norm() >= r.maxRange) continue;
+      if (pointReadings())
+        consider(j, options_.pointRangeStdM, true);
+      else if (const PredictedRange h = predictReading(j, r); h.h < nearestRange)
+      {
+        // A point landmark hides the walls behind it.
+        nearest.reset();
+        nearestRange = h.h;
+        nearestUpdatable = false;
+      }
     }
   }
-  // The nearest must fit, nothing else in the cone may (ambiguous), no wall may be nearer.
-  if (!nearest || !(nearest->distance < gate) || compatible > 1 || nearestWall < nearestRange)
-    return std::nullopt;
+  if (!nearest || !nearestUpdatable || !(nearest->distance < gate) || compatible > 1) return std::nullopt;
   return nearest;
 }
 
@@ -670,11 +706,21 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     ++info.observations;
     if (info.seenSteps.empty() || info.seenSteps.back() != step_) info.seenSteps.push_back(step_);
     info.lastSeenTravel = travel_;
-    results::Innovation record{step_, time_, info.id, results::LandmarkType::Point,
-                               Vector2(nu, 0.0), Vector2(2 * std::sqrt(S), 0.0)};
+    results::Innovation record{step_, time_, info.id, info.type, Vector2(nu, 0.0), Vector2(2 * std::sqrt(S), 0.0)};
     record.components = 1;
     report.innovations.push_back(record);
-    ++report.pointUpdates;
+    if (info.type == results::LandmarkType::Point)
+    {
+      ++report.pointUpdates;
+      continue;
+    }
+    ++report.lineUpdates;
+    // The echo came from the foot of the transducer's normal on the wall: seen wall.
+    const Vector2 line = landmarkState(pair.landmark);
+    const Vector2 normal(std::cos(line.y()), std::sin(line.y()));
+    const Vector2 t = models::transducerPosition<double>(robotState(), Vector2(r.transducer.x, r.transducer.y));
+    const Vector2 foot = t + (line.x() - t.dot(normal)) * normal;
+    info.extent = grownExtent(info.extent, Segment{foot, foot}, line);
   }
 }
 
@@ -749,17 +795,19 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     u.innovation = problem.innovation(i, j);
     const Matrix2 S = problem.innovationCovariance(i, j) + u.addedCovariance;
     u.bound2Sigma = Vector2(2 * std::sqrt(S(0, 0)), 2 * std::sqrt(S(1, 1)));
-    if (isPoint && options_.pointUpdates == PointUpdates::Readings)
+    if ((isPoint && pointReadings()) || (!isPoint && m.fromMotion && lineReadings()))
     {
-      recordedPoints_.push_back(u);  // the readings update the landmark (updateWithReadings)
+      recordedOnly_.push_back(u);  // the readings update the landmark (updateWithReadings)
       continue;
     }
     updateOfLandmark_[u.landmark] = updates_.size();
     updates_.push_back(u);
     updatePairs_.emplace_back(i, j);
   }
-  report.pointUpdates = options_.pointUpdates == PointUpdates::Features ? points : 0;
-  report.lineUpdates = lines;
+  report.pointUpdates = pointReadings() ? 0 : points;
+  report.lineUpdates = lines - std::size_t(std::count_if(recordedOnly_.begin(), recordedOnly_.end(), [](const PendingUpdate& r) {
+                         return r.measurement.type == results::LandmarkType::Line;
+                       }));
   computeWhitening(problem);
 }
 
@@ -887,6 +935,17 @@ std::optional<std::size_t> EkfSlamFilter::retracedMapLine(const Vector2& line,
   return std::nullopt;
 }
 
+Matrix2 EkfSlamFilter::smootherCovariance(const PendingUpdate& u) const
+{
+  // What the smoother is given: a point's features err alike over the correlation travel
+  // (measured), so its inflation stays; a line's do not (tools/line_errors.py: independent
+  // beyond one common bias), and the smoother, which linearises every sighting at the joint
+  // optimum, takes each at the detector's covariance. The filter's line inflation stands for
+  // what it loses relinearising at every step.
+  return u.measurement.type == results::LandmarkType::Line ? Matrix2(u.measurement.covariance - u.addedCovariance)
+                                                           : Matrix2(u.measurement.covariance - u.modelCovariance);
+}
+
 void EkfSlamFilter::finishStep(StepReport& report)
 {
   for (const PendingUpdate& u : updates_)
@@ -896,25 +955,17 @@ void EkfSlamFilter::finishStep(StepReport& report)
     info.lastUpdateStep = step_;
     recordUpdateTravel(info);
     report.innovations.push_back({step_, time_, info.id, info.type, u.innovation, u.bound2Sigma});
-    // What the smoother is given: a point's features err alike over the correlation travel
-    // (measured), so its inflation stays; a line's do not (tools/line_errors.py: independent
-    // beyond one common bias), and the smoother, which linearises every sighting at the joint
-    // optimum, takes each at the detector's covariance. The filter's line inflation stands for
-    // what it loses relinearising at every step.
-    const Matrix2 smootherCovariance =
-        info.type == results::LandmarkType::Line ? Matrix2(u.measurement.covariance - u.addedCovariance)
-                                                 : Matrix2(u.measurement.covariance - u.modelCovariance);
     report.associations.push_back(
-        {step_, time_, info.id, info.type, u.measurement.z, smootherCovariance, false});
+        {step_, time_, info.id, info.type, u.measurement.z, smootherCovariance(u), false});
   }
-  for (const PendingUpdate& u : recordedPoints_)
+  for (const PendingUpdate& u : recordedOnly_)
   {
     // As the features mode's update would have been, without the update itself.
+    // A motion line that updated nothing does not count in a wall's correlation travel.
     LandmarkInfo& info = landmarks_[u.landmark];
     info.lastUpdateStep = step_;
-    recordUpdateTravel(info);
-    report.associations.push_back({step_, time_, info.id, info.type, u.measurement.z,
-                                   u.measurement.covariance - u.modelCovariance, false});
+    if (info.type == results::LandmarkType::Point) recordUpdateTravel(info);
+    report.associations.push_back({step_, time_, info.id, info.type, u.measurement.z, smootherCovariance(u), false});
   }
   for (const auto& r : newLandmarkRecords_) report.associations.push_back(r);
 }

@@ -161,12 +161,12 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
     Vector2 meanViewDirection = Vector2::Zero();  ///< Of the sightings, at the last fit.
     bool radiusTrusted = false;  ///< A fit was trusted (CylinderFit::trusted) at least once.
   };
-  /// A fresh reading paired with the point landmark it hit.
+  /// A fresh reading paired with the landmark it hit (a point landmark or a wall).
   struct ReadingPairing
   {
     std::size_t reading = 0;   ///< Index into StepFeatures::readings.
     std::size_t landmark = 0;  ///< Landmark index.
-    double variance = 0;       ///< Of the range: the reading's own and point_range_std_m.
+    double variance = 0;       ///< Of the range: the reading's own and point_range_std_m or wall_range_std_m.
     double distance = 0;       ///< Squared Mahalanobis distance (1 dof) at association.
   };
   /// An observation chosen to update landmark `landmark`, with its whitening.
@@ -214,15 +214,21 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   double correlationTravel(results::LandmarkType type) const;
   /// Records an update of `landmark` at the current travel for correlationFactor.
   void recordUpdateTravel(LandmarkInfo& landmark) const;
-  /// The predicted range of `reading` off point landmark `index`, with the Jacobians at the
+  /// Whether readings update point landmarks (point_updates = readings) and walls
+  /// (line_updates = readings).
+  bool pointReadings() const;
+  bool lineReadings() const;
+  /// The covariance the smoother is given for an update's sighting (finishStep).
+  Matrix2 smootherCovariance(const PendingUpdate& u) const;
+  /// The predicted range of `reading` off landmark `index` (a point or a wall), with the Jacobians at the
   /// configured linearisation point (SlamOptions::jacobians).
   PredictedRange predictReading(std::size_t index, const detect::RangeReading& reading) const;
-  /// The point landmark `reading` hits, if it pairs with one (see SlamOptions::pointUpdates);
-  /// only landmarks below `mapped` (those mapped before this step) are candidates.
+  /// The landmark `reading` hits, if it pairs with one (see SlamOptions::pointUpdates and
+  /// lineUpdates); only landmarks below `mapped` (those mapped before this step) are candidates.
   std::optional<ReadingPairing> pairReading(std::size_t readingIndex, const detect::RangeReading& reading,
                                             std::size_t mapped) const;
   /// Pairs the step's readings that no updated wall used (`wallSensor`, by ring index) with
-  /// the point landmarks mapped before this step, keeps a jointly compatible set and updates
+  /// the landmarks mapped before this step, keeps a jointly compatible set and updates
   /// the filter with each, one scalar update at a time.
   void updateWithReadings(const detect::StepFeatures& features, const std::vector<bool>& wallSensor,
                           std::size_t mapped, StepReport& report);
@@ -304,10 +310,10 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   /// the next prediction.
   Eigen::Vector3d predictedRobot_ = Eigen::Vector3d::Zero();
   std::vector<PendingUpdate> updates_;
-  /// point_updates = readings: the point-feature pairings chosen as features mode would update
-  /// with (same selection and covariance), recorded as associations (the smoother's point
-  /// factors) without updating the filter.
-  std::vector<PendingUpdate> recordedPoints_;
+  /// point_updates = readings, and motion lines with line_updates = readings: the pairings
+  /// chosen as features mode would update with (same selection and covariance), recorded as
+  /// associations (the smoother's sightings) without updating the filter.
+  std::vector<PendingUpdate> recordedOnly_;
   std::map<std::size_t, std::size_t> updateOfLandmark_;  ///< landmark index -> updates_ index
   std::vector<std::pair<std::size_t, std::size_t>> updatePairs_;  ///< (measurement, prediction)
   std::vector<PendingLandmark> newLandmarks_;

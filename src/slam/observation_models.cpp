@@ -128,6 +128,31 @@ PredictedRange predictRangeLinearisedAt(const Vector3& robot, const Vector2& lan
   return out;
 }
 
+PredictedRange predictWallRange(const Vector3& robot, const Vector2& line, const Vector2& mount)
+{
+  return predictWallRangeLinearisedAt(robot, line, mount, robot, line);
+}
+
+PredictedRange predictWallRangeLinearisedAt(const Vector3& robot, const Vector2& line, const Vector2& mount,
+                                            const Vector3& linearisationRobot,
+                                            const Vector2& linearisationLine)
+{
+  // The linearisation line in the writing of `line` ((rho, alpha) and (-rho, alpha + pi) are
+  // one line, but the derivatives by rho and alpha are those of the writing the state holds).
+  Vector2 at = linearisationLine;
+  if (std::abs(wrapToPi(at.y() - line.y())) > 0.5 * kPi) at = Vector2(-at.x(), wrapToPi(at.y() + kPi));
+  models::Vector3T<Jet> r;
+  models::Vector2T<Jet> l;
+  for (int k = 0; k < 3; ++k) r[k] = Jet(linearisationRobot[k], k);
+  for (int k = 0; k < 2; ++k) l[k] = Jet(at[k], 3 + k);
+  const Jet h = models::observeWallRange(r, l, mount);
+  PredictedRange out;
+  out.h = models::observeWallRange<double>(robot, line, mount);
+  out.dhByRobot = h.v.head<3>().transpose();
+  out.dhByLandmark = h.v.tail<2>().transpose();
+  return out;
+}
+
 InitialisedLandmark pointFromMeasurement(const Vector3& robot, const Vector2& measurement)
 {
   return initialised(models::pointFromMeasurement<double>(robot, measurement),

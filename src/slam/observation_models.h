@@ -84,6 +84,15 @@ PredictedRange predictRangeLinearisedAt(const Vector3& robot, const Vector2& lan
                                         const Vector3& linearisationRobot,
                                         const Vector2& linearisationLandmark);
 
+/// The range from the transducer mounted at `mount` on `robot` to the wall `line` (world
+/// rho, alpha; models::observeWallRange), with its Jacobians at `linearisationRobot` and
+/// `linearisationLine` (the same point for the standard EKF; either writing of a line gives
+/// the same range, and the Jacobians are taken in the writing of `line`).
+PredictedRange predictWallRange(const Vector3& robot, const Vector2& line, const Vector2& mount);
+PredictedRange predictWallRangeLinearisedAt(const Vector3& robot, const Vector2& line, const Vector2& mount,
+                                            const Vector3& linearisationRobot,
+                                            const Vector2& linearisationLine);
+
 /// The world point at robot-frame position `measurement` (models::pointFromMeasurement):
 /// t + R(theta) z.
 InitialisedLandmark pointFromMeasurement(const Vector3& robot, const Vector2& measurement);

@@ -22,6 +22,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   maxPointUpdatesPerStep = in.integer("max_point_updates_per_step", maxPointUpdatesPerStep, 0, 100);
   maxLineUpdatesPerStep = in.integer("max_line_updates_per_step", maxLineUpdatesPerStep, 0, 100);
   pointUpdates = in.choice("point_updates", pointUpdates, kPointUpdatesNames);
+  lineUpdates = in.choice("line_updates", lineUpdates, kLineUpdatesNames);
   pointModel = in.choice("point_model", pointModel, kPointModelNames);
   cylinderMinSpanDeg = in.real("cylinder_min_span_deg", cylinderMinSpanDeg, 1.0, 360.0);
   cylinderMaxRadiusM = in.real("cylinder_max_radius_m", cylinderMaxRadiusM, 0.0, 10.0);
@@ -29,6 +30,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   cylinderRadiusPriorStdM = in.real("cylinder_radius_prior_std_m", cylinderRadiusPriorStdM, 0.0, 10.0);
   cylinderViewLagM = in.real("cylinder_view_lag_m", cylinderViewLagM, 0.0, 10.0);
   pointRangeStdM = in.real("point_range_std_m", pointRangeStdM, 0.0, 10.0);
+  wallRangeStdM = in.real("wall_range_std_m", wallRangeStdM, 0.0, 10.0);
   pointCovarianceScale = in.real("point_covariance_scale", pointCovarianceScale, 1e-6, 1e6);
   lineCovarianceScale = in.real("line_covariance_scale", lineCovarianceScale, 1e-6, 1e6);
   pointUpdateIntervalSteps = in.integer("point_update_interval_steps", pointUpdateIntervalSteps, 1, 100000);
@@ -91,6 +93,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "max_point_updates_per_step", maxPointUpdatesPerStep);
   target.write(section, "max_line_updates_per_step", maxLineUpdatesPerStep);
   target.write(section, "point_updates", toString(pointUpdates, kPointUpdatesNames));
+  target.write(section, "line_updates", toString(lineUpdates, kLineUpdatesNames));
   target.write(section, "point_model", toString(pointModel, kPointModelNames));
   target.write(section, "cylinder_min_span_deg", cylinderMinSpanDeg);
   target.write(section, "cylinder_max_radius_m", cylinderMaxRadiusM);
@@ -98,6 +101,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "cylinder_radius_prior_std_m", cylinderRadiusPriorStdM);
   target.write(section, "cylinder_view_lag_m", cylinderViewLagM);
   target.write(section, "point_range_std_m", pointRangeStdM);
+  target.write(section, "wall_range_std_m", wallRangeStdM);
   target.write(section, "point_covariance_scale", pointCovarianceScale);
   target.write(section, "line_covariance_scale", lineCovarianceScale);
   target.write(section, "point_update_interval_steps", pointUpdateIntervalSteps);

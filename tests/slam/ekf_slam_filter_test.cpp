@@ -1078,3 +1078,156 @@ TEST(SlamEkfFilter, ReadingsAloneUpdateThePointsOfTheSyntheticLoops)
   EXPECT_EQ(r.run->counts().pointUpdates, pointRows);
   EXPECT_LT(positionError(r.run->trajectory().back().pose, r.steps.back().truth), 0.10);
 }
+
+// ---- Walls updated with raw range readings (line_updates = readings) ------------------------
+
+namespace
+{
+results::Landmark wallLandmark(double rho, double alpha, const Point2& a, const Point2& b)
+{
+  results::Landmark wall;
+  wall.type = results::LandmarkType::Line;
+  wall.params = Eigen::Vector2d(rho, alpha);
+  wall.covariance = Eigen::Matrix2d::Identity() * 1e-4;
+  wall.extent = std::array<Point2, 2>{a, b};
+  return wall;
+}
+
+SlamOptions wallReadingOptions()
+{
+  SlamOptions o;
+  o.lineUpdates = LineUpdates::Readings;
+  return o;
+}
+
+detect::LineFeature wallFeature(double rho, double alpha, detect::LineOrigin origin)
+{
+  detect::LineFeature line;
+  line.rho = rho;
+  line.alpha = alpha;
+  line.covariance = Eigen::Matrix2d::Identity() * 1e-4;
+  line.endpointA = Point2(rho * std::cos(alpha) - 0.3 * std::sin(alpha), rho * std::sin(alpha) + 0.3 * std::cos(alpha));
+  line.endpointB = Point2(rho * std::cos(alpha) + 0.3 * std::sin(alpha), rho * std::sin(alpha) - 0.3 * std::cos(alpha));
+  line.clockwiseSensor = line.middleSensor = line.counterClockwiseSensor = 0;
+  line.origin = origin;
+  line.readings = origin == detect::LineOrigin::Motion ? 6 : 3;
+  return line;
+}
+}  // namespace
+
+TEST(SlamEkfFilter, WallReadingsFromDifferentPositionsAddTheirInformationToAWall)
+{
+  // The wall x = 2, world (rho, alpha) = (2, 0), prior P0; a robot known exactly sidesteps
+  // 0.5 m three times, its forward sonar reading the exact range 2 from each place. A reading
+  // from (0, y) measures d = rho - y sin(alpha) - x cos(alpha), so H = (1, -y) by (rho, alpha):
+  // the EKF's covariance must be the information sum (P0^-1 + sum H^T H / sigma^2)^-1 and the
+  // estimate must not move. With line_updates = features the same readings update nothing.
+  const double sigma = 0.01;
+  Eigen::Matrix2d P0;
+  P0 << 0.01, 0.002, 0.002, 0.004;
+  results::Landmark wall = wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, 3.0));
+  wall.covariance = P0;
+  OdometryNoiseModel still;
+  still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
+  for (const LineUpdates mode : {LineUpdates::Readings, LineUpdates::Features})
+  {
+    SlamOptions options = wallReadingOptions();
+    options.lineUpdates = mode;
+    options.initialSigmaXyM = 1e-7;
+    options.initialSigmaThetaDeg = 1e-7;
+    options.initialSigmaTurnScale = 1e-7;
+    EkfSlamFilter filter(options, still);
+    filter.start(Pose2(0, 0, 0));
+    filter.addMap({wall}, false);
+    Eigen::Matrix2d information = P0.inverse();
+    std::size_t updates = 0;
+    for (int k = 0; k < 4; ++k)
+    {
+      detect::StepFeatures f;
+      f.step = std::size_t(k);
+      detect::RangeReading r = forwardReading(2.0, sigma);
+      r.wallLobe = degToRad(20.0);
+      f.readings = {r};
+      const StepReport report = filter.processStep(f, k == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0, 0.5, 0));
+      updates += report.lineUpdates;
+      for (const auto& i : report.innovations) EXPECT_EQ(i.type, results::LandmarkType::Line);
+      const Eigen::RowVector2d H(1.0, -0.5 * k);
+      information += H.transpose() * H / (sigma * sigma);
+    }
+    const Eigen::Matrix2d P = filter.landmarks().at(0).covariance;
+    EXPECT_LT((filter.landmarks().at(0).params - Eigen::Vector2d(2.0, 0.0)).norm(), 1e-9);
+    if (mode == LineUpdates::Features)
+    {
+      EXPECT_EQ(updates, 0u);
+      EXPECT_LT((P - P0).cwiseAbs().maxCoeff(), 1e-12);
+      continue;
+    }
+    EXPECT_EQ(updates, 4u);
+    const Eigen::Matrix2d expected = information.inverse();
+    EXPECT_LT((P - expected).cwiseAbs().maxCoeff(), 1e-6 * expected.cwiseAbs().maxCoeff())
+        << "EKF\n" << P << "\nexpected\n" << expected;
+    EXPECT_LT(P.trace(), 0.1 * P0.trace());
+  }
+}
+
+TEST(SlamEkfFilter, AWallReadingNeedsTheLobeTheExtentAndTheNearestEcho)
+{
+  // The wall x = 2 ahead of a forward sonar whose wall lobe is 20 degrees.
+  const auto updates = [](const std::vector<results::Landmark>& map, const detect::RangeReading& r) {
+    EkfSlamFilter filter(wallReadingOptions(), OdometryNoiseModel{});
+    filter.start(Pose2(0, 0, 0));
+    filter.addMap(map, false);
+    detect::StepFeatures f;
+    f.readings = {r};
+    return filter.processStep(f, Eigen::Vector3d::Zero()).lineUpdates;
+  };
+  detect::RangeReading ahead = forwardReading(2.0);
+  ahead.wallLobe = degToRad(20.0);
+  const results::Landmark wall = wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, 1.0));
+  EXPECT_EQ(updates({wall}, ahead), 1u);
+  // Turned 19 and 21 degrees (the wall's normal 19 / 21 degrees off the axis): in and out
+  // of the lobe; the reading is the perpendicular range either way.
+  for (const auto& [deg, expected] : {std::pair{19.0, 1u}, std::pair{21.0, 0u}})
+  {
+    detect::RangeReading turned = ahead;
+    turned.transducer = Pose2(0, 0, degToRad(deg));
+    EXPECT_EQ(updates({wall}, turned), expected) << deg << " degrees";
+  }
+  // The foot of the normal, (2, 0), 1.5 m beyond a seen extent ending at y = 1.5 (more than
+  // line_extent_gap_m, 1 m): a wall not seen there yet.
+  EXPECT_EQ(updates({wallLandmark(2.0, 0.0, Point2(2.0, 1.5), Point2(2.0, 3.0))}, ahead), 0u);
+  // A range 0.2 m off (20 sigma) fails the gate; a pole 1 m ahead in the cone hides the wall.
+  EXPECT_EQ(updates({wall}, forwardReading(2.2)), 0u);
+  EXPECT_EQ(updates({wall, pointLandmark(1.0, 0.0, 0.02)}, ahead), 0u);
+  // Two parallel walls 1 cm apart, both within the gate: ambiguous.
+  EXPECT_EQ(updates({wall, wallLandmark(2.01, 0.0, Point2(2.01, -1.0), Point2(2.01, 1.0))}, ahead), 0u);
+}
+
+TEST(SlamEkfFilter, WithWallReadingsAMotionLineIsRecordedAndATripletLineStillUpdates)
+{
+  // A mapped wall y = 2 and a line feature of it, exact. A motion line places readings of
+  // earlier steps with the odometry, so with line_updates = readings it updates nothing (the
+  // covariance stays) but is still the smoother's association; a triplet line updates.
+  const results::Landmark wall = wallLandmark(2.0, kPi / 2, Point2(-1.0, 2.0), Point2(1.0, 2.0));
+  for (const auto origin : {detect::LineOrigin::Motion, detect::LineOrigin::Triplet})
+    for (const LineUpdates mode : {LineUpdates::Readings, LineUpdates::Features})
+    {
+      SlamOptions options;
+      options.lineUpdates = mode;
+      EkfSlamFilter filter(options, OdometryNoiseModel{});
+      filter.start(Pose2(0, 0, 0));
+      filter.addMap({wall}, false);
+      detect::StepFeatures f;
+      f.lines = {wallFeature(2.0, kPi / 2, origin)};
+      const StepReport report = filter.processStep(f, Eigen::Vector3d::Zero());
+      const bool updated = !(origin == detect::LineOrigin::Motion && mode == LineUpdates::Readings);
+      EXPECT_EQ(report.lineUpdates, updated ? 1u : 0u);
+      ASSERT_EQ(report.associations.size(), 1u);
+      EXPECT_EQ(report.associations[0].landmarkId, 0);
+      const double change = (filter.landmarks().at(0).covariance - wall.covariance).cwiseAbs().maxCoeff();
+      if (updated)
+        EXPECT_GT(change, 1e-6);
+      else
+        EXPECT_LT(change, 1e-12);
+    }
+}

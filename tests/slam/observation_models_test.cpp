@@ -304,3 +304,73 @@ TEST(SlamObservationModels, RangeLinearisedAtAnotherPointKeepsTheValue)
   EXPECT_NEAR(p.h, predictRange(robot, point, mount, 0.0).h, 1e-15);
   EXPECT_LT((p.dhByRobot - atFirst.dhByRobot).norm() + (p.dhByLandmark - atFirst.dhByLandmark).norm(), 1e-15);
 }
+
+TEST(SlamObservationModels, WallRangeIsThePerpendicularDistanceFromTheTransducer)
+{
+  // Robot at (1, 2) facing +y, transducer 0.2 m ahead: s = (1, 2.2). The wall x = 4, world
+  // (rho, alpha) = (4, 0): d = rho - s . n = 4 - 1 = 3. By hand: dd/drho = 1,
+  // dd/dalpha = s.x sin(alpha) - s.y cos(alpha) = -2.2, dd/dt = -n = (-1, 0), and
+  // dd/dtheta = -n . R'(theta) m with R'(pi/2) (0.2, 0) = (-0.2, 0): 0.2.
+  const Vector3 robot(1.0, 2.0, kPi / 2);
+  const Vector2 mount(0.2, 0.0), wall(4.0, 0.0);
+  const PredictedRange p = predictWallRange(robot, wall, mount);
+  EXPECT_NEAR(p.h, 3.0, 1e-12);
+  EXPECT_NEAR(models::observeWallRange<double>(robot, wall, mount), 3.0, 1e-12);
+  EXPECT_NEAR(p.dhByLandmark[0], 1.0, 1e-12);
+  EXPECT_NEAR(p.dhByLandmark[1], -2.2, 1e-12);
+  EXPECT_NEAR(p.dhByRobot[0], -1.0, 1e-12);
+  EXPECT_NEAR(p.dhByRobot[1], 0.0, 1e-12);
+  EXPECT_NEAR(p.dhByRobot[2], 0.2, 1e-12);
+  // The other writing of the same wall, (rho', alpha') = (-4, pi): the same range, d' = -3,
+  // h = -d'. The derivatives by the robot are the same; by the writing's own parameters
+  // dh/drho' = -1 and dh/dalpha' = -(s.x sin(pi) - s.y cos(pi)) = -2.2.
+  const PredictedRange q = predictWallRange(robot, Vector2(-4.0, kPi), mount);
+  EXPECT_NEAR(q.h, 3.0, 1e-12);
+  EXPECT_LT((q.dhByRobot - p.dhByRobot).norm(), 1e-12);
+  EXPECT_NEAR(q.dhByLandmark[0], -1.0, 1e-12);
+  EXPECT_NEAR(q.dhByLandmark[1], -2.2, 1e-12);
+}
+
+TEST(SlamObservationModels, WallRangeJetJacobiansMatchCentralDifferencesAtRandomStates)
+{
+  RandomStates random;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> mountCoordinate(-0.3, 0.3);
+  int checked = 0;
+  for (int trial = 0; trial < 500; ++trial)
+  {
+    const Vector3 robot = random.robot();
+    const Vector2 wall = random.line(), mount(mountCoordinate(rng), mountCoordinate(rng));
+    const auto h = [&](const Vector3& r, const Vector2& l) { return models::observeWallRange<double>(r, l, mount); };
+    if (h(robot, wall) < 0.05) continue;  // not differentiable on the line
+    const PredictedRange p = predictWallRange(robot, wall, mount);
+    const double e = 1e-6;
+    for (int k = 0; k < 3; ++k)
+    {
+      Vector3 plus = robot, minus = robot;
+      plus[k] += e, minus[k] -= e;
+      EXPECT_NEAR(p.dhByRobot[k], (h(plus, wall) - h(minus, wall)) / (2 * e), 1e-6);
+    }
+    for (int k = 0; k < 2; ++k)
+    {
+      Vector2 plus = wall, minus = wall;
+      plus[k] += e, minus[k] -= e;
+      EXPECT_NEAR(p.dhByLandmark[k], (h(robot, plus) - h(robot, minus)) / (2 * e), 1e-6);
+    }
+    ++checked;
+  }
+  EXPECT_GT(checked, 400);
+}
+
+TEST(SlamObservationModels, WallRangeLinearisedAtTheOtherWritingTakesTheStatesWriting)
+{
+  // First estimates stored as (-rho, alpha + pi) while the state holds (rho, alpha): the
+  // Jacobians must be those of the state's writing at the same line, not of the other.
+  const Vector3 robot(0.3, -0.4, 0.2);
+  const Vector2 mount(0.1, 0.12), wall(2.5, 0.7), otherWriting(-2.5, 0.7 - kPi);
+  const PredictedRange direct = predictWallRange(robot, wall, mount);
+  const PredictedRange viaOther = predictWallRangeLinearisedAt(robot, wall, mount, robot, otherWriting);
+  EXPECT_NEAR(viaOther.h, direct.h, 1e-15);
+  EXPECT_LT((viaOther.dhByRobot - direct.dhByRobot).norm() + (viaOther.dhByLandmark - direct.dhByLandmark).norm(),
+            1e-12);
+}

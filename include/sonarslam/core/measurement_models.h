@@ -15,7 +15,8 @@
 /// normal points from the sensor to the wall). A world line may be stored with either sign of
 /// rho; (rho, alpha) and (-rho, alpha + pi) are the same line and predict the same measurement.
 /// A single sonar reading of a point landmark is a range (observeRange): the distance from the
-/// transducer, wherever it was when it fired, to the landmark's surface. A point landmark may
+/// transducer, wherever it was when it fired, to the landmark's surface; of a wall, the
+/// transducer's perpendicular distance to it (observeWallRange). A point landmark may
 /// be a cylinder (a pole, a column) of centre (x, y) and radius r >= 0: a point feature then
 /// measures the surface point facing the robot (observeCylinderPoint).
 
@@ -166,6 +167,23 @@ T observeRange(const Vector3T<T>& robot, const Vector2T<T>& point, const Eigen::
   const Vector2T<T> s = transducerPosition(robot, mount);
   const T dx = point[0] - s[0], dy = point[1] - s[1];
   return sqrt(dx * dx + dy * dy) - radius;
+}
+
+/// The range a sonar reading measures of a wall (the world line `line`) from the transducer
+/// mounted at `mount` on `robot`, when the wall's normal through the transducer lies within
+/// the wall lobe of the beam's axis (a specular echo: the first echo comes from the foot of
+/// the perpendicular): z = |rho - s . (cos alpha, sin alpha)|, the transducer's distance to
+/// the line. Either writing of the line gives the same range. Not differentiable with the
+/// transducer on the line; the EKF never asks there (its gates need a range past the
+/// sensor's minimum).
+template <typename T>
+T observeWallRange(const Vector3T<T>& robot, const Vector2T<T>& line, const Eigen::Vector2d& mount)
+{
+  using std::cos;
+  using std::sin;
+  const Vector2T<T> s = transducerPosition(robot, mount);
+  const T d = line[0] - s[0] * cos(line[1]) - s[1] * sin(line[1]);
+  return d < T(0.0) ? T(-d) : d;
 }
 
 /// prediction - measurement, the second component wrapped when it is a line's angle (the

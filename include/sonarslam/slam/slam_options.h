@@ -71,6 +71,24 @@ enum class PointUpdates
 inline constexpr EnumNames<PointUpdates, 2> kPointUpdatesNames{
     {{"readings", PointUpdates::Readings}, {"features", PointUpdates::Features}}};
 
+/// What updates a mapped wall (`[slam] line_updates`).
+enum class LineUpdates
+{
+  /// Line features: triplet lines and motion lines (the paper's, with motion lines added).
+  Features,
+  /// Triplet lines, and the raw fresh readings that hit the wall in place of motion lines:
+  /// each reading a range from its transducer's position at firing time
+  /// (models::observeWallRange), counted once. A motion line places readings of earlier steps
+  /// with the odometry between them, which the filter has already integrated into the pose;
+  /// a reading places nothing. Motion lines still detect, start and extend walls and are the
+  /// smoother's line sightings.
+  Readings
+};
+
+/// `[slam] line_updates`.
+inline constexpr EnumNames<LineUpdates, 2> kLineUpdatesNames{
+    {{"features", LineUpdates::Features}, {"readings", LineUpdates::Readings}}};
+
 /// What a point landmark is (`[slam] point_model`).
 enum class PointModel
 {
@@ -111,6 +129,18 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// only shape the point-feature associations recorded for the smoother; readings are not
   /// limited per step (each is an independent measurement).
   PointUpdates pointUpdates = PointUpdates::Features;
+  /// line_updates = features | readings (LineUpdates). With readings, a fresh reading
+  /// updates the mapped wall it hits: the wall's normal through the transducer lies within
+  /// the wall lobe of the beam's axis, the foot of that normal within line_extent_gap_m of
+  /// the wall's seen extent, the wall is nearer than any other mapped wall or point landmark
+  /// the beam reaches, the range passes the individual gate (1 dof) against it and against
+  /// nothing else there, and the step's pairings pass the joint gate together (with the
+  /// point readings, if point_updates = readings). The readings of a triplet line that
+  /// updated a wall this step are that line's. The foot grows the wall's seen extent.
+  LineUpdates lineUpdates = LineUpdates::Features;
+  /// wall_range_std_m: added in quadrature to a reading's own sigma for a wall (what the
+  /// straight-wall model leaves out: an uneven surface).
+  double wallRangeStdM = 0.0;
   /// point_model = cylinder | point (PointModel). With cylinder, each point landmark's radius
   /// is the least-squares fit of (centre, r) to its paired sightings (the world surface point
   /// and the robot position of each), used once the sightings' view directions span
