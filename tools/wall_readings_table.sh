@@ -5,10 +5,11 @@
 # (median / worst), robot-pose NEES mean (median / worst), EKF RPE per metre over the
 # odometry's (median of the per-seed ratios, as the output-pose table), wall updates per run,
 # and on the Pioneer office loop the walls mapped (metrics.json walls.mapped, anchored / after
-# the ATE's alignment). Markdown on stdout, progress on stderr.
+# the ATE's alignment), and the range scale error the filter estimated (median of the runs).
+# Markdown on stdout, progress on stderr.
 #
 #   tools/wall_readings_table.sh [BUILD_DIR] [FIRST_SEED] [LAST_SEED] [SCENARIO...]
-#   (defaults: build, 1, 10, pioneer_corridor pioneer_office home_like poles)
+#   (defaults: build, 1, 10, pioneer_corridor pioneer_office home_like poles column office hall)
 #
 # Every run is `sonarslam simulate --scenario datasets/scenarios/S.ini --seed N` then
 # `sonarslam slam --config C`. RAWLOG_CACHE=DIR keeps (and reuses) the simulated logs there.
@@ -20,14 +21,14 @@ last="${3:-10}"
 (( first >= 1 && last >= first )) || { echo "wall_readings_table.sh: bad seed range" >&2; exit 2; }
 shift $(( $# < 3 ? $# : 3 ))
 scenarios=("$@")
-(( ${#scenarios[@]} )) || scenarios=(pioneer_corridor pioneer_office home_like poles)
+(( ${#scenarios[@]} )) || scenarios=(pioneer_corridor pioneer_office home_like poles column office hall)
 cache="${RAWLOG_CACHE:-$work}"
 mkdir -p "$cache"
 modes=(features readings)
 
 echo "| scenario, seeds $first-$last | line_updates | EKF ATE [m] median / worst | NEES median / worst |" \
-     "EKF / odometry RPE | wall updates per run | walls mapped (anchored / aligned) |"
-echo "|---|---|---|---|---|---|---|"
+     "EKF / odometry RPE | wall updates per run | walls mapped (anchored / aligned) | range scale error |"
+echo "|---|---|---|---|---|---|---|---|"
 for scenario in "${scenarios[@]}"; do
   base="$(config_for "$scenario")"
   for mode in "${modes[@]}"; do
@@ -54,6 +55,7 @@ for scenario in "${scenarios[@]}"; do
 / $(jq -s '[.[] | .walls.aligned.mapped] | sort | ((.[(length-1)/2|floor] + .[length/2|floor]) / 2)' "${files[@]}") of
 $(jq -r '.walls.aligned.mapped + (.walls.aligned.unmapped | length)' "${files[0]}")"
     echo "| $scenario | $mode | $(median_worst .ate_rmse_m.ekf 10000 "${files[@]}") |" \
-         "$(median_worst .nees.mean 100 "${files[@]}") | $ratio | $updates | ${walls//$'\n'/ } |"
+         "$(median_worst .nees.mean 100 "${files[@]}") | $ratio | $updates | ${walls//$'\n'/ } |" \
+         "$(jq -s '[.[] | .range_scale_error.estimate] | sort | ((.[(length-1)/2|floor] + .[length/2|floor]) / 2 * 100000 | round / 100000)' "${files[@]}") |"
   done
 done

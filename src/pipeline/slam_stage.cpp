@@ -347,6 +347,10 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
   // d (1 + s)): a wrong value here explains heading drift during turns.
   metrics["turn_scale_error"] = {{"estimate", slamRun.turnScaleError()},
                                  {"sigma", slamRun.turnScaleErrorSigma()}};
+  // The sonar's range scale error the filter learned from raw readings (a reading of
+  // geometric range d is taken as d (1 + k)); at its prior when no reading updates.
+  metrics["range_scale_error"] = {{"estimate", slamRun.rangeScaleError()},
+                                  {"sigma", slamRun.rangeScaleErrorSigma()}};
   metrics["associations"] = {{"point_updates", counts.pointUpdates},
                              {"line_updates", counts.lineUpdates},
                              {"points_initialised", counts.pointsInitialised},

@@ -47,12 +47,14 @@ void EkfSlamFilter::start(const Pose2& pose)
   m_xkk[1] = pose.y;
   m_xkk[2] = wrapToPi(pose.phi);
   m_xkk[kTurnScaleError] = 0.0;  // the odometry's turns taken as calibrated, until seen otherwise
+  m_xkk[kRangeScaleError] = 0.0;  // the ranges likewise
   m_pkk.setSize(kVehicleSize, kVehicleSize);
   m_pkk.setZero();
   const double sxy = options_.initialSigmaXyM, sth = degToRad(options_.initialSigmaThetaDeg);
   m_pkk(0, 0) = m_pkk(1, 1) = sxy * sxy;
   m_pkk(2, 2) = sth * sth;
   m_pkk(kTurnScaleError, kTurnScaleError) = options_.initialSigmaTurnScale * options_.initialSigmaTurnScale;
+  m_pkk(kRangeScaleError, kRangeScaleError) = options_.initialSigmaRangeScale * options_.initialSigmaRangeScale;
   landmarks_.clear();
   nextId_ = 0;
   tentative_ = TentativeLandmarks(TentativeGates(options_));
@@ -229,6 +231,13 @@ double EkfSlamFilter::turnScaleErrorSigma() const
   return std::sqrt(m_pkk(kTurnScaleError, kTurnScaleError));
 }
 
+double EkfSlamFilter::rangeScaleError() const { return m_xkk[kRangeScaleError]; }
+
+double EkfSlamFilter::rangeScaleErrorSigma() const
+{
+  return std::sqrt(m_pkk(kRangeScaleError, kRangeScaleError));
+}
+
 Pose2 EkfSlamFilter::robotPose() const { return Pose2(m_xkk[0], m_xkk[1], m_xkk[2]); }
 
 Eigen::Matrix3d EkfSlamFilter::robotCovariance() const
@@ -323,7 +332,7 @@ std::vector<Measurement> EkfSlamFilter::measurementsOf(const detect::StepFeature
       requireCovariance(l.covariance, what);
       out.push_back({results::LandmarkType::Line, Vector2(l.rho, wrapToPi(l.alpha)),
                      options_.lineCovarianceScale * l.covariance,
-                     std::max(1, int(l.readings / 3)), l.origin == detect::LineOrigin::Motion});
+                     std::max(1, int(l.readings / 3))});
       segments.push_back({toVector(l.endpointA), toVector(l.endpointB)});
     }
   return out;
@@ -521,34 +530,46 @@ std::vector<bool> EkfSlamFilter::wallSensorsUsed(const detect::StepFeatures& fea
 PredictedRange EkfSlamFilter::predictReading(std::size_t index, const detect::RangeReading& reading) const
 {
   const Vector2 mount(reading.transducer.x, reading.transducer.y);
+  const bool first = options_.jacobians == JacobianPoint::FirstEstimates;
+  PredictedRange p;
   if (landmarks_[index].type == results::LandmarkType::Line)
-    return options_.jacobians == JacobianPoint::Current
-               ? predictWallRange(robotState(), landmarkState(index), mount)
-               : predictWallRangeLinearisedAt(robotState(), landmarkState(index), mount, predictedRobot_,
-                                              landmarks_[index].firstEstimate);
-  const double radius = landmarks_[index].radius;  // 0 unless point_model = cylinder fitted one
-  if (options_.jacobians == JacobianPoint::Current)
-    return predictRange(robotState(), landmarkState(index), mount, radius);
-  // First estimates: the landmark at its first estimate, the robot at this step's prediction.
-  return predictRangeLinearisedAt(robotState(), landmarkState(index), mount, radius, predictedRobot_,
-                                  landmarks_[index].firstEstimate);
+    p = first ? predictWallRangeLinearisedAt(robotState(), landmarkState(index), mount, predictedRobot_,
+                                             landmarks_[index].firstEstimate)
+              : predictWallRange(robotState(), landmarkState(index), mount);
+  else
+  {
+    const double radius = landmarks_[index].radius;  // 0 unless point_model = cylinder fitted one
+    // First estimates: the landmark at its first estimate, the robot at this step's prediction.
+    p = first ? predictRangeLinearisedAt(robotState(), landmarkState(index), mount, radius, predictedRobot_,
+                                         landmarks_[index].firstEstimate)
+              : predictRange(robotState(), landmarkState(index), mount, radius);
+  }
+  // What the sonar reads of the geometric range d: d (1 + k).
+  const double scale = 1.0 + m_xkk[kRangeScaleError];
+  p.dhByRangeScale = p.h;
+  p.h *= scale;
+  p.dhByRobot *= scale;
+  p.dhByLandmark *= scale;
+  return p;
 }
 
 namespace
 {
-/// h P h^T over the five state entries a range reading of landmark offset `a` depends on
-/// (robot x, y, theta and the landmark's two), against those of landmark offset `b`.
+/// h P h^T over the six state entries a range reading of landmark offset `a` depends on
+/// (robot x, y, theta, the range scale error and the landmark's two), against those of
+/// landmark offset `b`.
 double rangeCovariance(const StateCovarianceRef& P, const PredictedRange& ha, std::size_t a,
-                       const PredictedRange& hb, std::size_t b)
+                       const PredictedRange& hb, std::size_t b, std::size_t rangeScale)
 {
-  Eigen::Matrix<double, 1, 5> ra, rb;
-  ra << ha.dhByRobot, ha.dhByLandmark;
-  rb << hb.dhByRobot, hb.dhByLandmark;
-  const Eigen::Index ia[5] = {0, 1, 2, Eigen::Index(a), Eigen::Index(a + 1)};
-  const Eigen::Index ib[5] = {0, 1, 2, Eigen::Index(b), Eigen::Index(b + 1)};
+  Eigen::Matrix<double, 1, 6> ra, rb;
+  ra << ha.dhByRobot, ha.dhByRangeScale, ha.dhByLandmark;
+  rb << hb.dhByRobot, hb.dhByRangeScale, hb.dhByLandmark;
+  const auto k = Eigen::Index(rangeScale);
+  const Eigen::Index ia[6] = {0, 1, 2, k, Eigen::Index(a), Eigen::Index(a + 1)};
+  const Eigen::Index ib[6] = {0, 1, 2, k, Eigen::Index(b), Eigen::Index(b + 1)};
   double s = 0;
-  for (int r = 0; r < 5; ++r)
-    for (int c = 0; c < 5; ++c) s += ra[r] * P(ia[r], ib[c]) * rb[c];
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) s += ra[r] * P(ia[r], ib[c]) * rb[c];
   return s;
 }
 }  // namespace
@@ -581,7 +602,7 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
     const PredictedRange h = predictReading(j, r);
     const std::size_t offset = landmarkOffset(j);
     const double variance = readingVariance + modelStd * modelStd;
-    const double S = rangeCovariance(P, h, offset, h, offset) + variance;
+    const double S = rangeCovariance(P, h, offset, h, offset, kRangeScaleError) + variance;
     const double nu = r.range - h.h;
     const double distance = nu * nu / S;
     compatible += updatable && distance < gate;
@@ -670,7 +691,7 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
       for (std::size_t b = 0; b <= a; ++b)
         S(Eigen::Index(a), Eigen::Index(b)) = S(Eigen::Index(b), Eigen::Index(a)) =
             rangeCovariance(P, h[a], landmarkOffset(pairs[a].landmark), h[b],
-                            landmarkOffset(pairs[b].landmark)) +
+                            landmarkOffset(pairs[b].landmark), kRangeScaleError) +
             (a == b ? pairs[a].variance : 0.0);
     const Eigen::LDLT<Eigen::MatrixXd> factor(S);
     if (factor.info() == Eigen::Success && factor.isPositive() &&
@@ -688,10 +709,12 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     const detect::RangeReading& r = features.readings[pair.reading];
     const PredictedRange h = predictReading(pair.landmark, r);
     const auto offset = Eigen::Index(landmarkOffset(pair.landmark));
-    // a = P H^T (H has five non-zeros), S = H P H^T + R.
-    const Eigen::VectorXd a = P.leftCols<3>() * h.dhByRobot.transpose() +
+    // a = P H^T (H has six non-zeros), S = H P H^T + R.
+    const auto k = Eigen::Index(kRangeScaleError);
+    const Eigen::VectorXd a = P.leftCols<3>() * h.dhByRobot.transpose() + P.col(k) * h.dhByRangeScale +
                               P.middleCols<2>(offset) * h.dhByLandmark.transpose();
-    const double S = h.dhByRobot.dot(a.head<3>()) + h.dhByLandmark.dot(a.segment<2>(offset)) + pair.variance;
+    const double S = h.dhByRobot.dot(a.head<3>()) + h.dhByRangeScale * a[k] +
+                     h.dhByLandmark.dot(a.segment<2>(offset)) + pair.variance;
     if (!(S > 0) || !std::isfinite(S))
       throw DivergenceError(where + ": a range reading's innovation variance is not positive");
     const double nu = r.range - h.h;
@@ -795,7 +818,7 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     u.innovation = problem.innovation(i, j);
     const Matrix2 S = problem.innovationCovariance(i, j) + u.addedCovariance;
     u.bound2Sigma = Vector2(2 * std::sqrt(S(0, 0)), 2 * std::sqrt(S(1, 1)));
-    if ((isPoint && pointReadings()) || (!isPoint && m.fromMotion && lineReadings()))
+    if (isPoint ? pointReadings() : lineReadings())
     {
       recordedOnly_.push_back(u);  // the readings update the landmark (updateWithReadings)
       continue;
@@ -1207,7 +1230,7 @@ void EkfSlamFilter::OnTransitionNoise(KFMatrix_VxV& Q) const
   Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
   G.block<2, 2>(0, 0) = Eigen::Rotation2Dd(theta).toRotationMatrix();
   const Eigen::Matrix3d U = odometryNoise_.incrementCovariance(increment_[0], increment_[1], increment_[2]);
-  Q.setZero();  // the turn scale is a calibration constant: no process noise
+  Q.setZero();  // the scale errors are calibration constants: no process noise
   Q.asEigen().block<3, 3>(0, 0) = G * U * G.transpose();
 }
 
@@ -1280,7 +1303,7 @@ void EkfSlamFilter::OnObservationJacobians(size_t index, KFMatrix_OxV& Hx, KFMat
   const auto pending = updateOfLandmark_.find(index);
   if (phase_ == Phase::Update && pending != updateOfLandmark_.end())
     W = updates_[pending->second].whitening;
-  Hx.setZero();  // the turn scale does not enter the observation
+  Hx.setZero();  // neither scale error enters a feature
   Hx.asEigen().block<2, 3>(0, 0) = W * p.dhByRobot;
   Hy.asEigen() = W * p.dhByLandmark;
 }

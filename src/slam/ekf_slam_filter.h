@@ -8,6 +8,7 @@
 #include "slam/cylinder_fit.h"
 #include "slam/divergence_guard.h"
 #include "slam/jcbb.h"
+#include "slam/mrpt_fixed_matrix5.h"  // before CKalmanFilterCapable<5, ...> is used
 #include <sonarslam/slam/odometry_noise.h>
 #include <sonarslam/slam/slam_options.h>
 #include <sonarslam/slam/slam_records.h>
@@ -22,8 +23,8 @@
 
 namespace sonarslam::slam
 {
-/// The EKF: state (x, y, theta) of the robot and the scale error s of the odometry's turns,
-/// then two parameters per landmark, points as world (x, y) and lines as world (rho, alpha),
+/// The EKF: state (x, y, theta) of the robot, the scale error s of the odometry's turns and
+/// the scale error k of the sonar's ranges, then two parameters per landmark, points as world (x, y) and lines as world (rho, alpha),
 /// told apart by a per-landmark type table.
 ///
 /// The odometry's heading error is mostly systematic: a wheelbase that is not the nominal one
@@ -32,7 +33,15 @@ namespace sonarslam::slam
 /// estimates it: a turn dtheta reported by the odometry is taken as dtheta (1 + s), with s a
 /// constant starting at 0 with sigma initial_sigma_turn_scale.
 ///
-/// MRPT's CKalmanFilterCapable<4, 2, 2, 3> has one compile-time landmark size and one
+/// Every range of one run shares one scale error: the electronics turn time of flight into
+/// range with an assumed speed of sound, 0.17 % off per degree C of air temperature. A raw
+/// reading (point_updates or line_updates = readings) of geometric range d is taken as
+/// d (1 + k), with k a constant starting at 0 with sigma initial_sigma_range_scale; thousands
+/// of readings with independent noise but one shared scale would otherwise make the filter
+/// certain of a map that is too small or too large. Features (TBF points, line fits) are
+/// taken as the detectors give them: k does not enter them.
+///
+/// MRPT's CKalmanFilterCapable<5, 2, 2, 3> has one compile-time landmark size and one
 /// observation-noise matrix per iteration, while every feature comes with its own covariance.
 /// Each step therefore runs two iterations of the base class:
 ///  1. prediction from the odometry increment, with no observations;
@@ -54,12 +63,13 @@ namespace sonarslam::slam
 /// readings, a 1-dof range each (models::observeRange): our own sequential scalar EKF update
 /// on the same state and covariance (updateWithReadings), the base class having a fixed
 /// observation size of 2.
-class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
+class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<5, 2, 2, 3>
 {
  public:
   /// Vehicle part of the state: x, y, theta, turn scale error.
-  static constexpr std::size_t kVehicleSize = 4;
-  static constexpr std::size_t kTurnScaleError = 3;  ///< Index of s in the state.
+  static constexpr std::size_t kVehicleSize = 5;
+  static constexpr std::size_t kTurnScaleError = 3;   ///< Index of s in the state.
+  static constexpr std::size_t kRangeScaleError = 4;  ///< Index of k in the state.
 
   EkfSlamFilter(const SlamOptions& options, const OdometryNoiseModel& odometryNoise);
 
@@ -87,6 +97,11 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<4, 2, 2, 3>
   Pose2 robotPose() const;
   /// The estimated scale error s of the odometry's turns (true turn = reported x (1 + s)).
   double turnScaleError() const;
+  /// The sonar's range scale error k the filter learned from raw readings (a reading of
+  /// geometric range d reads d (1 + k): the speed of sound the electronics assume against the
+  /// air's), and its standard deviation.
+  double rangeScaleError() const;
+  double rangeScaleErrorSigma() const;
   double turnScaleErrorSigma() const;
   Eigen::Matrix3d robotCovariance() const;
   std::size_t landmarkCount() const { return landmarks_.size(); }

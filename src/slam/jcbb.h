@@ -26,9 +26,6 @@ struct Measurement
   /// a line fitted to n readings of one sonar in motion stands for n / 3 (a triplet line's
   /// three readings are one sighting), its consistency already tested by its own chi-square.
   int sightings = 1;
-  /// A motion line: readings of several steps placed with the odometry between them
-  /// (SlamOptions::lineUpdates).
-  bool fromMotion = false;
 };
 
 /// A map landmark's predicted measurement, linearised at the current state: h, and the

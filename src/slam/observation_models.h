@@ -72,6 +72,9 @@ struct PredictedRange
   double h = 0;
   Eigen::RowVector3d dhByRobot = Eigen::RowVector3d::Zero();
   Eigen::RowVector2d dhByLandmark = Eigen::RowVector2d::Zero();
+  /// By the range scale error k of the filter's state (EkfSlamFilter: a reading is d (1 + k));
+  /// 0 from the geometric models here.
+  double dhByRangeScale = 0;
 };
 
 /// The range from the transducer mounted at `mount` (robot frame) on `robot` to the surface of

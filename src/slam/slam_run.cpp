@@ -108,4 +108,8 @@ double SlamRun::turnScaleError() const { return filter_->turnScaleError(); }
 
 double SlamRun::turnScaleErrorSigma() const { return filter_->turnScaleErrorSigma(); }
 
+double SlamRun::rangeScaleError() const { return filter_->rangeScaleError(); }
+
+double SlamRun::rangeScaleErrorSigma() const { return filter_->rangeScaleErrorSigma(); }
+
 }  // namespace sonarslam::slam

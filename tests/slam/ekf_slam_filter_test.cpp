@@ -681,7 +681,7 @@ TEST(SlamEkfFilter, DuplicateMergeLeavesTheLandmarksAfterTheAbsorbedOneAsTheyWer
   ASSERT_EQ(filter.mergeDuplicatesNow().size(), 1u);
   const auto map = filter.landmarks();
   ASSERT_EQ(map.size(), 3u);
-  EXPECT_EQ(filter.stateVector().size(), 4 + 2 * 3);  // the vehicle's 4 and 2 per landmark
+  EXPECT_EQ(filter.stateVector().size(), 5 + 2 * 3);  // the vehicle's 5 and 2 per landmark
   EXPECT_EQ(map[1].type, results::LandmarkType::Line);
   EXPECT_NEAR(map[1].params.x(), 3.0, 1e-12);
   EXPECT_NEAR(map[1].params.y(), 0.5, 1e-12);
@@ -802,15 +802,16 @@ TEST(SlamEkfFilter, TheFinalMergePassJoinsAcrossTheDoorTheRunningMergeLeftApart)
   }
 }
 
-TEST(SlamEkfFilter, DuplicateMergeDownToSixteenStateEntriesKeepsTheStateAndCovarianceInStep)
+TEST(SlamEkfFilter, DuplicateMergeDownToFifteenStateEntriesKeepsTheStateAndCovarianceInStep)
 {
   // The pioneer_corridor failure (window_size 26: "the covariance does not match the state
-  // size" at step 629): a merge shrinking the state from 18 entries (the vehicle's 4 and 7
-  // landmarks) to 16, the last landmark a wall. The old normalisation, run before the
-  // landmark list dropped the absorbed one, wrapped the wall's "angle" at entry 17, past the
-  // end of the 16 entries; MRPT's CVectorDynamic stores up to 16 entries in place, followed by
-  // its size, which the wrap set to 0. Landmarks: the compatible pair A, B of the tests above,
-  // four points far apart (squared distances >= 50 at sigma 0.05: never merged) and a wall.
+  // size" at step 629): a merge shrinking the state from 17 entries (the vehicle's 5 and 6
+  // landmarks) to 15, the last landmark a wall. The old normalisation, run before the
+  // landmark list dropped the absorbed one, wrapped the wall's "angle" at entry 16, past the
+  // end of the 15 entries; MRPT's CVectorDynamic stores up to 16 entries in place, followed by
+  // its size, which the wrap set to 0. (Found with the vehicle's 4 entries, 18 -> 16.)
+  // Landmarks: the compatible pair A, B of the tests above, three points far apart (squared
+  // distances >= 50 at sigma 0.05: never merged) and a wall.
   SlamOptions options;
   options.localMatch = false;
   options.mergeDuplicates = true;
@@ -818,22 +819,22 @@ TEST(SlamEkfFilter, DuplicateMergeDownToSixteenStateEntriesKeepsTheStateAndCovar
   EkfSlamFilter filter(options, OdometryNoiseModel{});
   filter.start(Pose2(0, 0, 0));
   filter.addMap({pointLandmark(2, 0, 0.04), pointLandmark(2.06, 0.03, 0.08), pointLandmark(5, 0, 0.05),
-                 pointLandmark(5.5, 0, 0.05), pointLandmark(0, -3, 0.05), pointLandmark(-3, 0, 0.05),
+                 pointLandmark(5.5, 0, 0.05), pointLandmark(0, -3, 0.05),
                  lineLandmark(4, 1.0, 0.05)},
                 false);
-  ASSERT_EQ(filter.stateVector().size(), 18);
+  ASSERT_EQ(filter.stateVector().size(), 17);
   detect::StepFeatures nothingSeen;
   StepReport report;
   ASSERT_NO_THROW(report = filter.processStep(nothingSeen, Eigen::Vector3d::Zero()));
   ASSERT_EQ(report.merges.size(), 1u);
   EXPECT_EQ(report.merges[0].absorbedId, 1);
-  ASSERT_EQ(filter.stateVector().size(), 16);
-  EXPECT_EQ(filter.stateCovariance().rows(), 16);
+  ASSERT_EQ(filter.stateVector().size(), 15);
+  EXPECT_EQ(filter.stateCovariance().rows(), 15);
   const auto map = filter.landmarks();
-  ASSERT_EQ(map.size(), 6u);
-  EXPECT_EQ(map[5].type, results::LandmarkType::Line);
-  EXPECT_NEAR(map[5].params.x(), 4.0, 1e-12);
-  EXPECT_NEAR(map[5].params.y(), 1.0, 1e-12);
+  ASSERT_EQ(map.size(), 5u);
+  EXPECT_EQ(map[4].type, results::LandmarkType::Line);
+  EXPECT_NEAR(map[4].params.x(), 4.0, 1e-12);
+  EXPECT_NEAR(map[4].params.y(), 1.0, 1e-12);
   // The next step runs on the consistent state (the divergence guard checks it again).
   nothingSeen.step = 1;
   EXPECT_NO_THROW(filter.processStep(nothingSeen, Eigen::Vector3d::Zero()));
@@ -989,6 +990,7 @@ TEST(SlamEkfFilter, ReadingsFromDifferentPositionsAddTheirInformationToAPoint)
   options.initialSigmaXyM = 1e-7;
   options.initialSigmaThetaDeg = 1e-7;
   options.initialSigmaTurnScale = 1e-7;
+  options.initialSigmaRangeScale = 1e-9;  // ranges of known scale: the information sum is exact
   OdometryNoiseModel still;
   still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
   EkfSlamFilter filter(options, still);
@@ -1136,6 +1138,7 @@ TEST(SlamEkfFilter, WallReadingsFromDifferentPositionsAddTheirInformationToAWall
     options.initialSigmaXyM = 1e-7;
     options.initialSigmaThetaDeg = 1e-7;
     options.initialSigmaTurnScale = 1e-7;
+    options.initialSigmaRangeScale = 1e-9;  // ranges of known scale: the information sum is exact
     EkfSlamFilter filter(options, still);
     filter.start(Pose2(0, 0, 0));
     filter.addMap({wall}, false);
@@ -1203,11 +1206,12 @@ TEST(SlamEkfFilter, AWallReadingNeedsTheLobeTheExtentAndTheNearestEcho)
   EXPECT_EQ(updates({wall, wallLandmark(2.01, 0.0, Point2(2.01, -1.0), Point2(2.01, 1.0))}, ahead), 0u);
 }
 
-TEST(SlamEkfFilter, WithWallReadingsAMotionLineIsRecordedAndATripletLineStillUpdates)
+TEST(SlamEkfFilter, WithWallReadingsALineFeatureIsRecordedWithoutUpdating)
 {
-  // A mapped wall y = 2 and a line feature of it, exact. A motion line places readings of
-  // earlier steps with the odometry, so with line_updates = readings it updates nothing (the
-  // covariance stays) but is still the smoother's association; a triplet line updates.
+  // A mapped wall y = 2 and a line feature of it, exact. With line_updates = readings the
+  // wall's readings update it, so neither a motion line nor a triplet line (fits to readings)
+  // updates anything (the covariance stays), but each is still the smoother's association;
+  // with features both update.
   const results::Landmark wall = wallLandmark(2.0, kPi / 2, Point2(-1.0, 2.0), Point2(1.0, 2.0));
   for (const auto origin : {detect::LineOrigin::Motion, detect::LineOrigin::Triplet})
     for (const LineUpdates mode : {LineUpdates::Readings, LineUpdates::Features})
@@ -1220,7 +1224,7 @@ TEST(SlamEkfFilter, WithWallReadingsAMotionLineIsRecordedAndATripletLineStillUpd
       detect::StepFeatures f;
       f.lines = {wallFeature(2.0, kPi / 2, origin)};
       const StepReport report = filter.processStep(f, Eigen::Vector3d::Zero());
-      const bool updated = !(origin == detect::LineOrigin::Motion && mode == LineUpdates::Readings);
+      const bool updated = mode == LineUpdates::Features;
       EXPECT_EQ(report.lineUpdates, updated ? 1u : 0u);
       ASSERT_EQ(report.associations.size(), 1u);
       EXPECT_EQ(report.associations[0].landmarkId, 0);
@@ -1230,4 +1234,45 @@ TEST(SlamEkfFilter, WithWallReadingsAMotionLineIsRecordedAndATripletLineStillUpd
       else
         EXPECT_LT(change, 1e-12);
     }
+}
+
+TEST(SlamEkfFilter, WallReadingsAtDifferentRangesEstimateTheRangeScale)
+{
+  // The robot and the wall x = 2 known exactly; the robot backs away 0.5 m at a time and every
+  // reading is the geometric range d_k times 1.004 (air 2.4 degrees C warmer than the
+  // electronics assume, with the sign the electronics give it). A reading is h = (1 + k) d_k,
+  // linear in the scale error k, so the EKF's sequential updates are the linear least squares
+  // exactly: k = sum(d (z - d)) / (sigma^2 / sigma0^2 + sum d^2), its variance
+  // (1 / sigma0^2 + sum d^2 / sigma^2)^-1.
+  const double sigma = 0.01, sigma0 = 0.005, trueScale = 0.004;
+  SlamOptions options = wallReadingOptions();
+  options.initialSigmaXyM = 1e-9;
+  options.initialSigmaThetaDeg = 1e-9;
+  options.initialSigmaTurnScale = 1e-9;
+  options.initialSigmaRangeScale = sigma0;
+  OdometryNoiseModel still;
+  still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
+  EkfSlamFilter filter(options, still);
+  filter.start(Pose2(0, 0, 0));
+  results::Landmark wall = wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, 1.0));
+  wall.covariance = Eigen::Matrix2d::Identity() * 1e-18;
+  filter.addMap({wall}, false);
+  double numerator = 0, information = sigma * sigma / (sigma0 * sigma0);
+  for (int k = 0; k < 4; ++k)
+  {
+    const double d = 2.0 + 0.5 * k;
+    detect::StepFeatures f;
+    f.step = std::size_t(k);
+    detect::RangeReading r = forwardReading(d * (1 + trueScale), sigma);
+    r.wallLobe = degToRad(20.0);
+    f.readings = {r};
+    const StepReport report = filter.processStep(f, k == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(-0.5, 0, 0));
+    ASSERT_EQ(report.lineUpdates, 1u) << "position " << k;
+    numerator += d * (r.range - d);
+    information += d * d;
+  }
+  EXPECT_NEAR(filter.rangeScaleError(), numerator / information, 1e-9);
+  EXPECT_NEAR(filter.rangeScaleErrorSigma(), sigma / std::sqrt(information), 1e-9);
+  // Four readings of 1 cm noise at 2-3.5 m against a 0.5 % prior: most of the way to the truth.
+  EXPECT_NEAR(filter.rangeScaleError(), trueScale, 0.001);
 }

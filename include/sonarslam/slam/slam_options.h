@@ -76,12 +76,12 @@ enum class LineUpdates
 {
   /// Line features: triplet lines and motion lines (the paper's, with motion lines added).
   Features,
-  /// Triplet lines, and the raw fresh readings that hit the wall in place of motion lines:
-  /// each reading a range from its transducer's position at firing time
-  /// (models::observeWallRange), counted once. A motion line places readings of earlier steps
-  /// with the odometry between them, which the filter has already integrated into the pose;
-  /// a reading places nothing. Motion lines still detect, start and extend walls and are the
-  /// smoother's line sightings.
+  /// The raw fresh readings that hit it, each a range from its transducer's position at
+  /// firing time (models::observeWallRange), counted once: line features only detect, start
+  /// and extend walls and are the smoother's line sightings. A motion line places readings of
+  /// earlier steps with the odometry between them, which the filter has already integrated
+  /// into the pose, and a line fit carries the range scale error of its readings; a reading
+  /// places nothing, and its scale is the state's (initialSigmaRangeScale).
   Readings
 };
 
@@ -135,8 +135,9 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// the wall's seen extent, the wall is nearer than any other mapped wall or point landmark
   /// the beam reaches, the range passes the individual gate (1 dof) against it and against
   /// nothing else there, and the step's pairings pass the joint gate together (with the
-  /// point readings, if point_updates = readings). The readings of a triplet line that
-  /// updated a wall this step are that line's. The foot grows the wall's seen extent.
+  /// point readings, if point_updates = readings). The foot grows the wall's seen extent.
+  /// max_line_updates_per_step then only shapes the line associations recorded for the
+  /// smoother.
   LineUpdates lineUpdates = LineUpdates::Features;
   /// wall_range_std_m: added in quadrature to a reading's own sigma for a wall (what the
   /// straight-wall model leaves out: an uneven surface).
@@ -298,6 +299,10 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// initial_sigma_turn_scale: prior standard deviation of the odometry's turn scale error,
   /// which the filter estimates (a wheelbase calibrated to better than about 1 %).
   double initialSigmaTurnScale = 0.01;
+  /// initial_sigma_range_scale: prior standard deviation of the sonar's range scale error
+  /// (a reading of geometric range d reads d (1 + k); 0.17 % per degree C between the air and
+  /// the speed of sound the electronics assume). Only raw readings measure it; 1e-9 (the least) holds it at 0.
+  double initialSigmaRangeScale = 0.005;
 
   /// symmetry_tolerance: largest |P - P^T| relative to the largest |P| before the divergence
   /// guard stops the run.

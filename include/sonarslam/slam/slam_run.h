@@ -94,6 +94,10 @@ class SlamRun
   /// The odometry turn-scale error the filter estimates, and its standard deviation.
   double turnScaleError() const;
   double turnScaleErrorSigma() const;
+  /// The sonar range scale error the filter estimates from raw readings (a reading of
+  /// geometric range d reads d (1 + k)), and its standard deviation.
+  double rangeScaleError() const;
+  double rangeScaleErrorSigma() const;
 
  private:
   std::unique_ptr<EkfSlamFilter> filter_;
