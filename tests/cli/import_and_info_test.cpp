@@ -89,9 +89,10 @@ TEST(CliImportText, RealUdacityLogMakesLandmarksWithoutAConfig)
   // The real log (8 sonars, 4.7 Hz, 46 % of the echoes new per publish) run as a new user
   // would, without --config. Before the auto settings: 0 points and 2 lines; with the log's
   // own file (config/udacity_robond_8sonar.ini: 40 window slots, theta_t 30, 2 confirmations,
-  // 100 steps): 5 points and 9 lines. Auto gives 6 points and 9 lines; the bounds: at least 3
-  // points and 7 lines (within 2 of the configured run) and at most 10 points (twice the
-  // configured run's: more would be a flood of false points from a window too long).
+  // 100 steps): 5 points and 5 lines (walls updated by readings; 8-9 pieces with line features).
+  // Auto gives 5 points and 5 lines; the bounds: at least 3 points and 3 lines (within 2 of the
+  // configured run) and at most 10 points (twice the configured run's: more would be a flood
+  // of false points from a window too long).
   if (!std::filesystem::exists(kRealLog)) GTEST_SKIP() << "no real log at " << kRealLog;
   const auto dir = freshFolder("import_auto");
   ASSERT_EQ(runSonarslam("import-text --ranges " + kRealLog + "/measurement.txt --poses " + kRealLog +
@@ -107,5 +108,5 @@ TEST(CliImportText, RealUdacityLogMakesLandmarksWithoutAConfig)
   const int lines = metrics["landmarks"]["lines"].get<int>();
   EXPECT_GE(points, 3) << run.output;
   EXPECT_LE(points, 10) << run.output;
-  EXPECT_GE(lines, 7) << run.output;
+  EXPECT_GE(lines, 3) << run.output;
 }

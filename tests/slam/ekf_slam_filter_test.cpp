@@ -22,6 +22,15 @@ using namespace sonarslam::slam::testing;
 
 namespace
 {
+/// The options for a synthetic feature stream (no raw readings): walls updated by their line
+/// features (default.ini's line_updates = readings would leave them without updates).
+SlamOptions featureStreamOptions()
+{
+  SlamOptions o;
+  o.lineUpdates = LineUpdates::Features;
+  return o;
+}
+
 // The filter's odometry model matching the synthetic odometry: 0.002 m per 0.05 m step
 // (0.04 per metre) and 0.002 rad random plus 0.0005 rad bias per step, covered by a 0.003 rad
 // floor (the bias is not white noise, so the model is a little pessimistic on purpose).
@@ -73,7 +82,7 @@ detect::StepFeatures wallBelowSeen(std::size_t step, double halfLength)
 
 TEST(SlamEkfFilter, ThreeLoopsEndFarCloserToTruthThanOdometry)
 {
-  const LoopRun r = runLoops(SlamOptions{}, 3, 7);
+  const LoopRun r = runLoops(featureStreamOptions(), 3, 7);
   const Pose2 truth = r.steps.back().truth;
   const double odometryError = positionError(r.steps.back().odometry, truth);
   const double ekfError = positionError(r.run->trajectory().back().pose, truth);
@@ -87,7 +96,7 @@ TEST(SlamEkfFilter, ThreeLoopsEndFarCloserToTruthThanOdometry)
 
 TEST(SlamEkfFilter, MapHasExactlyTheWorldsLandmarksAndNoDuplicates)
 {
-  const LoopRun r = runLoops(SlamOptions{}, 3, 11);
+  const LoopRun r = runLoops(featureStreamOptions(), 3, 11);
   const auto map = r.run->map();
   const SyntheticWorld world = roomWorld();
   std::size_t points = 0, lines = 0;
@@ -114,7 +123,7 @@ TEST(SlamEkfFilter, MapHasExactlyTheWorldsLandmarksAndNoDuplicates)
 
 TEST(SlamEkfFilter, InnovationsStayInsideTwoSigmaWithACorrectNoiseModel)
 {
-  const LoopRun r = runLoops(SlamOptions{}, 2, 3);
+  const LoopRun r = runLoops(featureStreamOptions(), 2, 3);
   std::size_t inside = 0, total = 0;
   for (const auto& i : r.run->innovations())
     for (int k = 0; k < 2; ++k)
@@ -130,7 +139,7 @@ TEST(SlamEkfFilter, InnovationsStayInsideTwoSigmaWithACorrectNoiseModel)
 
 TEST(SlamEkfFilter, AtMostOnePointAndOneLineUpdatePerStepByDefault)
 {
-  const LoopRun r = runLoops(SlamOptions{}, 1, 5);
+  const LoopRun r = runLoops(featureStreamOptions(), 1, 5);
   std::map<std::size_t, std::pair<int, int>> perStep;  // step -> (point updates, line updates)
   for (const auto& a : r.run->associations())
     if (!a.initialised) (a.type == results::LandmarkType::Point ? perStep[a.step].first : perStep[a.step].second)++;
@@ -339,7 +348,7 @@ TEST(SlamEkfFilter, LineUpdatesWithinTheCorrelationTravelCountAsOneSighting)
   std::map<double, std::vector<Eigen::Vector2d>> bounds;
   for (const double correlationTravel : {0.5, 0.0})
   {
-    SlamOptions options;
+    SlamOptions options = featureStreamOptions();
     options.lineCorrelationTravelM = correlationTravel;
     options.usePoints = false;
     EkfSlamFilter filter(options, OdometryNoiseModel{});
@@ -453,7 +462,7 @@ TEST(SlamEkfFilter, AnAmbiguousWallPieceGrowsTheLineItRetracesSoNoDuplicateStart
   // to the last piece's end, x = 4.4 + 0.2: one line.
   for (const bool retraceAmbiguous : {true, false})
   {
-    SlamOptions options;
+    SlamOptions options = featureStreamOptions();
     options.retraceAmbiguousLines = retraceAmbiguous;
     options.usePoints = false;
     options.localMatch = false;  // the step's own association only
@@ -919,7 +928,7 @@ detect::RangeReading forwardReading(double range, double sigma = 0.01)
 /// The ids of the landmarks the step's readings updated.
 SlamOptions readingOptions()
 {
-  SlamOptions o;
+  SlamOptions o = featureStreamOptions();  // walls by their line features
   o.pointUpdates = PointUpdates::Readings;
   return o;
 }

@@ -138,7 +138,7 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// point readings, if point_updates = readings). The foot grows the wall's seen extent.
   /// max_line_updates_per_step then only shapes the line associations recorded for the
   /// smoother.
-  LineUpdates lineUpdates = LineUpdates::Features;
+  LineUpdates lineUpdates = LineUpdates::Readings;
   /// wall_range_std_m: added in quadrature to a reading's own sigma for a wall (what the
   /// straight-wall model leaves out: an uneven surface).
   double wallRangeStdM = 0.0;
@@ -319,7 +319,7 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// jacobians: where the observation and motion models are linearised, "current" (the
   /// standard EKF) or "first_estimates" (FEJ-EKF, see JacobianPoint). Measured in README
   /// "Consistency: first-estimates Jacobians".
-  JacobianPoint jacobians = JacobianPoint::Current;
+  JacobianPoint jacobians = JacobianPoint::FirstEstimates;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
                           const std::string& section) override;
