@@ -718,12 +718,51 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     if (!(S > 0) || !std::isfinite(S))
       throw DivergenceError(where + ": a range reading's innovation variance is not positive");
     const double nu = r.range - h.h;
+    // The walls' directions before this update, for the transport of their covariance below.
+    const bool turnWallsAboutThemselves = options_.jacobians == JacobianPoint::Current;
+    std::vector<double> alphaBefore(landmarks_.size(), 0.0);
+    for (std::size_t j = 0; turnWallsAboutThemselves && j < landmarks_.size(); ++j)
+      if (landmarks_[j].type == results::LandmarkType::Line) alphaBefore[j] = m_xkk[landmarkOffset(j) + 1];
     // x += K nu with K = a / S; P -= K S K^T = c c^T with c = a / sqrt(S): element (i, j)
     // subtracts c_i c_j, the same product as (j, i), so P stays exactly symmetric (for this
     // optimal gain the update equals Joseph's form (I - K H) P (I - K H)^T + K R K^T).
     for (Eigen::Index i = 0; i < n; ++i) m_xkk[std::size_t(i)] += a[i] * (nu / S);
     const Eigen::VectorXd c = a / std::sqrt(S);
     P.noalias() -= c * c.transpose();
+    // A wall's error is a turn about a point of the wall (its seen extent's middle A), not
+    // about the world origin. In (rho, alpha) the lines through A lie on the curve
+    // rho = A . n(alpha), so a Gaussian in (rho, alpha) knows the wall well near A only for the
+    // alpha it was computed at: when an update turns the estimate by d alpha, the point that
+    // (rho, alpha)'s covariance pins moves along the wall by about rho d alpha (1 degree of a
+    // wall 10 m from the origin: 17 cm), and readings taken at A then look like readings from
+    // that far away, a lever that tells alpha. From a turn in place the readings' only true
+    // lever is the ring's radius, so the walls became sure of a wrong direction and the robot
+    // heading followed (office seed 1: alpha 2.0 +- 0.48 degrees off where a least-squares fit
+    // of the same readings gives 0.8 +- 0.54). Kept in the chart (d, alpha) with
+    // rho = A . n(alpha) + d, an update is a turn about A: rho follows it exactly and the
+    // covariance is carried by the change of chart, a shear that adds A . (t(alpha1) -
+    // t(alpha0)) times alpha's row and column to rho's (t = dn / dalpha). The estimate and
+    // covariance then do not depend on where the world's origin is. Only with the current
+    // estimate's Jacobians: first estimates keep every wall's Jacobian at one alpha, so its
+    // readings' levers stay those of that linearisation and gain no such information (office
+    // seeds 1-10 with the transport under first estimates: NEES median 8.8 -> 39). Features
+    // (line_updates = features) keep the plain update.
+    for (std::size_t j = 0; turnWallsAboutThemselves && j < landmarks_.size(); ++j)
+    {
+      if (landmarks_[j].type != results::LandmarkType::Line) continue;
+      const auto o = Eigen::Index(landmarkOffset(j));
+      const double a0 = alphaBefore[j], a1 = m_xkk[std::size_t(o + 1)];
+      if (a1 == a0) continue;
+      const Vector2 A = 0.5 * (landmarks_[j].extent.a + landmarks_[j].extent.b);
+      const Vector2 n0(std::cos(a0), std::sin(a0)), n1(std::cos(a1), std::sin(a1));
+      const Vector2 t0(-n0.y(), n0.x()), t1(-n1.y(), n1.x());
+      // The linear update moved rho by dd + (A . t0) d alpha; the turn about A moves it by
+      // dd + A . (n1 - n0).
+      m_xkk[std::size_t(o)] += A.dot(n1 - n0) - A.dot(t0) * (a1 - a0);
+      const double shear = A.dot(t1 - t0);
+      P.row(o) += shear * P.row(o + 1);
+      P.col(o) += shear * P.col(o + 1);
+    }
     OnNormalizeStateVector();
     LandmarkInfo& info = landmarks_[pair.landmark];
     ++info.observations;

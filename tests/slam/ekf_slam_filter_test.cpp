@@ -1276,3 +1276,80 @@ TEST(SlamEkfFilter, WallReadingsAtDifferentRangesEstimateTheRangeScale)
   // Four readings of 1 cm noise at 2-3.5 m against a 0.5 % prior: most of the way to the truth.
   EXPECT_NEAR(filter.rangeScaleError(), trueScale, 0.001);
 }
+
+TEST(SlamEkfFilter, WallReadingsGiveTheSameWallWhereverTheWorldsOriginIs)
+{
+  // One room, written in two world frames: origin at the robot (the wall x = 2, rho = 2) and
+  // origin 20 m away on each axis (the same wall x = 22, rho = 22). The robot, known exactly,
+  // turns in place; three sonars of a 0.2 m ring read the wall with the same noisy ranges in
+  // both. The wall's prior is one Gaussian: well known at the robot's foot (1 cm), its
+  // direction to 4.6 degrees (a triplet line's), carried to the second frame by
+  // rho' = rho + T . n(alpha), T = (20, 20). The geometry and the readings are the same, so
+  // the posterior must be too: alpha and its variance equal, rho equal after the same change
+  // of frame. (Before the walls' errors were taken as turns about the seen wall, the frame
+  // 20 m away gained alpha information that the readings do not hold: the ring's 0.2 m is
+  // their only lever.)
+  const double sigma = 0.008, sigmaAlpha = 0.08;
+  OdometryNoiseModel still;
+  still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
+  struct Result
+  {
+    Eigen::Vector2d wall;
+    Eigen::Matrix2d covariance;
+  };
+  const auto run = [&](const Eigen::Vector2d& T) {
+    SlamOptions options = wallReadingOptions();
+    options.jacobians = JacobianPoint::Current;  // the transport is for the current estimate's
+    options.initialSigmaXyM = 1e-7;
+    options.initialSigmaThetaDeg = 1e-7;
+    options.initialSigmaTurnScale = 1e-7;
+    options.initialSigmaRangeScale = 1e-9;
+    EkfSlamFilter filter(options, still);
+    filter.start(Pose2(T.x(), T.y(), 0));
+    // The wall x = 2 + T.x, rho = 2 + T . n(0) = 2 + T.x; d rho / d alpha = T . t(0) = T.y.
+    results::Landmark wall = wallLandmark(2.0 + T.x(), 0.0, Point2(2.0 + T.x(), T.y() - 0.3),
+                                          Point2(2.0 + T.x(), T.y() + 0.3));
+    Eigen::Matrix2d J;
+    J << 1, T.y(), 0, 1;
+    wall.covariance = J * Eigen::Vector2d(0.01 * 0.01, sigmaAlpha * sigmaAlpha).asDiagonal() * J.transpose();
+    filter.addMap({wall}, false);
+    const double noise[] = {0.011, -0.007, 0.004, -0.012, 0.009, 0.002, -0.005, 0.013, -0.010, 0.006, -0.003, 0.008};
+    int drawn = 0;
+    double heading = 0;
+    for (int k = 0; k < 4; ++k)
+    {
+      const double turn = k == 0 ? 0.0 : degToRad(-3.0);
+      heading += turn;
+      detect::StepFeatures f;
+      f.step = std::size_t(k);
+      for (int s = 0; s < 3; ++s)
+      {
+        const double phi = degToRad(22.5 * (s - 1));
+        // The transducer is 0.2 m out along its axis: its distance to the wall 2 m ahead.
+        detect::RangeReading r = forwardReading(2.0 - 0.2 * std::cos(heading + phi) + noise[drawn++], sigma);
+        r.sensor = std::size_t(s);
+        r.transducer = Pose2(0.2 * std::cos(phi), 0.2 * std::sin(phi), phi);
+        r.wallLobe = degToRad(40.0);
+        f.readings.push_back(r);
+      }
+      const StepReport report = filter.processStep(f, Eigen::Vector3d(0, 0, turn));
+      EXPECT_EQ(report.lineUpdates, 3u) << "step " << k;
+    }
+    const results::Landmark& l = filter.landmarks().at(0);
+    // Back to the first frame: rho = rho' - T . n(alpha), d rho / d rho' = 1, d rho / d alpha = -T . t(alpha).
+    const double alpha = l.params.y();
+    Eigen::Matrix2d back;
+    back << 1, -T.dot(Eigen::Vector2d(-std::sin(alpha), std::cos(alpha))), 0, 1;
+    return Result{Eigen::Vector2d(l.params.x() - T.dot(Eigen::Vector2d(std::cos(alpha), std::sin(alpha))), alpha),
+                  back * l.covariance * back.transpose()};
+  };
+  const Result near = run(Eigen::Vector2d::Zero()), far = run(Eigen::Vector2d(20.0, 20.0));
+  EXPECT_NEAR(far.wall.x(), near.wall.x(), 1e-7);
+  EXPECT_NEAR(far.wall.y(), near.wall.y(), 1e-8);
+  EXPECT_NEAR(std::sqrt(far.covariance(1, 1)), std::sqrt(near.covariance(1, 1)), 1e-6 * sigmaAlpha);
+  EXPECT_NEAR(far.covariance(0, 0), near.covariance(0, 0), 1e-6 * near.covariance(0, 0));
+  // Twelve readings 0.08 m apart at most along the wall: alpha stays uncertain (no better
+  // than a 1.5-degree sigma), while the wall at the robot's foot is known to a few millimetres.
+  EXPECT_GT(std::sqrt(near.covariance(1, 1)), degToRad(1.5));
+  EXPECT_LT(std::sqrt(near.covariance(0, 0)), 0.005);
+}
