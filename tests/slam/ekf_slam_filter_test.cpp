@@ -1344,7 +1344,7 @@ TEST(SlamEkfFilter, WallReadingsGiveTheSameWallWhereverTheWorldsOriginIs)
       const StepReport report = filter.processStep(f, Eigen::Vector3d(0, 0, turn));
       EXPECT_EQ(report.lineUpdates, 3u) << "step " << k;
     }
-    const results::Landmark& l = filter.landmarks().at(0);
+    const results::Landmark l = filter.landmarks().at(0);  // a copy: landmarks() returns by value
     // Back to the first frame: rho = rho' - T . n(alpha), d rho / d rho' = 1, d rho / d alpha = -T . t(alpha).
     const double alpha = l.params.y();
     Eigen::Matrix2d back;
