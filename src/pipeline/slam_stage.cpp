@@ -334,11 +334,13 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
       {"correction",
        toString(options.outputPose.settings.correction, slam::kOutputCorrectionNames)},
       {"resets", files.outputResets()}};
-  // No update, no fraction: null (the summary prints "-"), not 0 (none inside).
-  metrics["innovation"] = {{"within_2sigma", files.innovationRows() > 0
+  // No feature update, no fraction: null (the summary prints "-"), not 0 (none inside). Raw
+  // readings are gated inside 2 sigma, so only features count in the fraction.
+  metrics["innovation"] = {{"within_2sigma", files.innovationRows() > files.readingRows()
                                                  ? nlohmann::json(files.innovationsWithin())
                                                  : nlohmann::json(nullptr)},
-                           {"updates", files.innovationRows()}};
+                           {"updates", files.innovationRows()},
+                           {"reading_updates", files.readingRows()}};
   std::size_t points = 0, lines = 0;
   for (const auto& l : outcome.map) (l.type == results::LandmarkType::Point ? points : lines)++;
   metrics["landmarks"] = {{"points", points}, {"lines", lines}};

@@ -40,6 +40,14 @@ void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& re
   for (const auto& i : report.innovations)
   {
     innovations_.line(results::innovationRow(i));
+    // A raw reading (1 component) is only used inside the 1-dof individual gate, at most
+    // 1.96 sigma with the default 95 %: inside 2 sigma by construction, so it is counted
+    // apart and left out of the fraction.
+    if (i.components == 1)
+    {
+      ++readingRows_;
+      continue;
+    }
     for (int k = 0; k < i.components; ++k)
       innovationsInside_ += std::abs(i.innovation[k]) <= i.bound2Sigma[k];
     innovationComponents_ += std::size_t(i.components);

@@ -106,6 +106,33 @@ TEST_F(SlamCommand, MetricsHaveTheIssuesKeys)
   EXPECT_EQ(m["output_pose"]["correction"], "bounded_rate");
   EXPECT_TRUE(m["output_pose"]["resets"].is_number());
   EXPECT_TRUE(m["innovation"]["within_2sigma"].is_number());
+  {
+    // The fraction counts the features' components only: a raw reading (components = 1) is
+    // used only inside its 1-dof gate (1.96 sigma), inside 2 sigma by construction, and is
+    // counted apart. Recomputed from innovations.csv.
+    std::ifstream csv(out("innovations.csv"));
+    std::string row;
+    std::getline(csv, row);  // header: step,time,landmark_id,type,nu0,nu1,bound0,bound1,components
+    std::size_t readings = 0, components = 0, inside = 0;
+    while (std::getline(csv, row))
+    {
+      std::vector<std::string> f;
+      std::stringstream cells(row);
+      for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+      ASSERT_EQ(f.size(), 9u) << row;
+      if (f[8] == "1")
+      {
+        ++readings;
+        EXPECT_LE(std::abs(std::stod(f[4])), std::stod(f[6])) << "a reading outside 2 sigma: " << row;
+        continue;
+      }
+      for (int k = 0; k < 2; ++k, ++components) inside += std::abs(std::stod(f[4 + k])) <= std::stod(f[6 + k]);
+    }
+    EXPECT_GT(readings, 0u);  // default.ini updates walls with readings
+    EXPECT_EQ(m["innovation"]["reading_updates"].get<std::size_t>(), readings);
+    ASSERT_GT(components, 0u);
+    EXPECT_NEAR(m["innovation"]["within_2sigma"].get<double>(), double(inside) / double(components), 1e-12);
+  }
   for (const char* key : {"mean", "lower_bound_95", "upper_bound_95"}) EXPECT_TRUE(m["nees"][key].is_number()) << key;
   EXPECT_TRUE(m["landmarks"]["points"].is_number());
   EXPECT_TRUE(m["landmarks"]["lines"].is_number());

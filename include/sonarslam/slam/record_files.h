@@ -42,7 +42,10 @@ class RecordFiles : public RecordSink
   const std::vector<double>& nees() const { return neesValues_; }
   std::size_t associationRows() const { return associationRows_; }
   std::size_t innovationRows() const { return innovationRows_; }
-  /// As eval::fractionWithinBounds: the fraction of innovation components inside their bound.
+  /// The rows of raw-reading updates (1 component) among them.
+  std::size_t readingRows() const { return readingRows_; }
+  /// As eval::fractionWithinBounds: the fraction of the features' innovation components inside
+  /// their bound (readings, gated inside it, are left out).
   double innovationsWithin() const;
 
  private:
@@ -57,7 +60,8 @@ class RecordFiles : public RecordSink
   std::size_t outputResets_ = 0;
   std::vector<double> neesValues_;
   std::size_t associationRows_ = 0, innovationRows_ = 0, innovationsInside_ = 0;
-  std::size_t innovationComponents_ = 0;  ///< Measured components over the rows (1 or 2 each).
+  std::size_t innovationComponents_ = 0;  ///< Components of the feature rows (2 each).
+  std::size_t readingRows_ = 0;
 };
 
 }  // namespace sonarslam::slam
