@@ -576,7 +576,8 @@ double rangeCovariance(const StateCovarianceRef& P, const PredictedRange& ha, st
 
 std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::size_t readingIndex,
                                                                         const detect::RangeReading& r,
-                                                                        std::size_t mapped) const
+                                                                        std::size_t mapped,
+                                                                        std::optional<std::size_t>* gateRefusedWall) const
 {
   // No echo: a range at the ring's maximum (a driver's clipped value) or below its minimum.
   if (!(r.range >= r.minRange && r.range < r.maxRange)) return std::nullopt;
@@ -650,8 +651,61 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
       }
     }
   }
+  if (gateRefusedWall && nearest && nearestUpdatable && !(nearest->distance < gate) &&
+      landmarks_[nearest->landmark].type == results::LandmarkType::Line)
+    *gateRefusedWall = nearest->landmark;
   if (!nearest || !nearestUpdatable || !(nearest->distance < gate) || compatible > 1) return std::nullopt;
   return nearest;
+}
+
+Segment EkfSlamFilter::wallFootprint(std::size_t index, const detect::RangeReading& r) const
+{
+  const Eigen::Vector3d robot = robotState();
+  const Vector2 s = models::transducerPosition<double>(robot, Vector2(r.transducer.x, r.transducer.y));
+  const Vector2 line = landmarkState(index);
+  const Vector2 normal(std::cos(line.y()), std::sin(line.y())), tangent(-normal.y(), normal.x());
+  const double signedDistance = line.x() - s.dot(normal);
+  const Vector2 towards = signedDistance >= 0 ? normal : Vector2(-normal);
+  const double d = std::abs(signedDistance);
+  const Vector2 foot = s + signedDistance * normal;
+  // Along the wall from the foot to where the cone's two edge rays meet it (a ray that runs
+  // along the wall or away from it is taken to the ring's maximum range).
+  double lo = 0, hi = 0;
+  const double axis = robot.z() + r.transducer.phi;
+  for (const double edge : {-0.5 * r.aperture, 0.5 * r.aperture})
+  {
+    const Vector2 u(std::cos(axis + edge), std::sin(axis + edge));
+    const double c = u.dot(towards);
+    const double reach = c * r.maxRange > d ? d / c : r.maxRange;
+    const double along = (s + reach * u - foot).dot(tangent);
+    lo = std::min(lo, along);
+    hi = std::max(hi, along);
+  }
+  return Segment{foot + lo * tangent, foot + hi * tangent};
+}
+
+bool EkfSlamFilter::followsRefusedBeam(std::size_t index, std::size_t sensor, const Segment& footprint,
+                                       bool refused)
+{
+  const Vector2 line = landmarkState(index);
+  const Vector2 tangent(-std::sin(line.y()), std::cos(line.y()));
+  const auto interval = [&](const Segment& a) {
+    const double u = a.a.dot(tangent), v = a.b.dot(tangent);
+    return std::pair{std::min(u, v), std::max(u, v)};
+  };
+  const auto [lo, hi] = interval(footprint);
+  auto& beams = landmarks_[index].refusedBeams;
+  bool follows = false;
+  for (auto it = beams.begin(); it != beams.end(); ++it)
+  {
+    if (it->first != sensor) continue;
+    const auto [rlo, rhi] = interval(it->second);
+    follows = std::max(lo, rlo) <= std::min(hi, rhi);
+    beams.erase(it);
+    break;
+  }
+  if (refused) beams.emplace_back(sensor, footprint);
+  return follows;
 }
 
 void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
@@ -670,7 +724,21 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
                                   ": range, sigma, transducer pose, aperture or range limits "
                                   "are not finite and positive");
     if (r.sensor < wallSensor.size() && wallSensor[r.sensor]) continue;  // the wall's
-    if (const auto p = pairReading(k, r, mapped)) pairs.push_back(*p);
+    // A reading is the first echo inside its beam: the wall's perpendicular range only where
+    // the wall is flat across the beam's footprint. One that fails the gate says the wall
+    // there is not the mapped plane (a door recess, an object in front, a door frame); the
+    // transducer's next reading, whose beam covers the same stretch, is not trusted either.
+    // pioneer_office's framed doors have jambs 4 cm proud of the corridor wall: between
+    // readings of the recess 12 cm long (refused) the jambs' readings, 2-4 cm short, passed
+    // the gate (about 1 cm sigma) and each turned the heading by up to 0.5 degrees (seeds 1
+    // and 9, steps 372-394 and 730-740). A stray echo costs one reading of that transducer.
+    std::optional<std::size_t> refusedWall;
+    const auto p = pairReading(k, r, mapped, &refusedWall);
+    bool afterRefusal = false;
+    if (p && landmarks_[p->landmark].type == results::LandmarkType::Line)
+      afterRefusal = followsRefusedBeam(p->landmark, r.sensor, wallFootprint(p->landmark, r), false);
+    if (refusedWall) followsRefusedBeam(*refusedWall, r.sensor, wallFootprint(*refusedWall, r), true);
+    if (p && !afterRefusal) pairs.push_back(*p);
   }
   // Jointly compatible: the stacked innovations against their joint covariance (readings of
   // one step share the robot's error). While the set fails the joint gate, the least

@@ -175,6 +175,10 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<5, 2, 2, 3>
     double viewVarianceSum = 0;  ///< Of the sightings' measurement noise (per axis).
     Vector2 meanViewDirection = Vector2::Zero();  ///< Of the sightings, at the last fit.
     bool radiusTrusted = false;  ///< A fit was trusted (CylinderFit::trusted) at least once.
+    /// Walls with line_updates = readings: per transducer (ring index), the stretch of this
+    /// wall its latest reading's beam covered, when that reading failed the gate against the
+    /// wall; cleared by the transducer's next reading of the wall (see updateWithReadings).
+    std::vector<std::pair<std::size_t, Segment>> refusedBeams;
   };
   /// A fresh reading paired with the landmark it hit (a point landmark or a wall).
   struct ReadingPairing
@@ -240,8 +244,19 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<5, 2, 2, 3>
   PredictedRange predictReading(std::size_t index, const detect::RangeReading& reading) const;
   /// The landmark `reading` hits, if it pairs with one (see SlamOptions::pointUpdates and
   /// lineUpdates); only landmarks below `mapped` (those mapped before this step) are candidates.
+  /// When the echo is an updatable wall's but fails the gate against it, `gateRefusedWall`
+  /// (if given) is set to that wall.
   std::optional<ReadingPairing> pairReading(std::size_t readingIndex, const detect::RangeReading& reading,
-                                            std::size_t mapped) const;
+                                            std::size_t mapped,
+                                            std::optional<std::size_t>* gateRefusedWall = nullptr) const;
+  /// The stretch of wall `index` inside the cone of `reading`'s beam, with the foot of the
+  /// transducer's normal (a wall-lobe echo comes from outside the cone), at the current estimate.
+  Segment wallFootprint(std::size_t index, const detect::RangeReading& reading) const;
+  /// Records a reading of transducer `sensor` that hit wall `index` with beam `footprint`:
+  /// returns whether the transducer's previous reading of the wall failed the gate with a
+  /// beam overlapping this one (along the wall), and keeps this one's footprint when it
+  /// failed the gate itself (`refused`) (LandmarkInfo::refusedBeams).
+  bool followsRefusedBeam(std::size_t index, std::size_t sensor, const Segment& footprint, bool refused);
   /// Pairs the step's readings that no updated wall used (`wallSensor`, by ring index) with
   /// the landmarks mapped before this step, keeps a jointly compatible set and updates
   /// the filter with each, one scalar update at a time.

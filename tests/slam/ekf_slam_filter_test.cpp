@@ -1215,6 +1215,48 @@ TEST(SlamEkfFilter, AWallReadingNeedsTheLobeTheExtentAndTheNearestEcho)
   EXPECT_EQ(updates({wall, wallLandmark(2.01, 0.0, Point2(2.01, -1.0), Point2(2.01, 1.0))}, ahead), 0u);
 }
 
+TEST(SlamEkfFilter, AWallReadingAfterARefusedOneOfTheSameStretchDoesNotUpdate)
+{
+  // A sonar reading is the first echo inside its beam, so it is the wall's perpendicular range
+  // only where the wall is flat across the beam's footprint. A door frame is not: its jambs
+  // stand 4 cm proud of the corridor wall (pioneer_office), and between them the recess gives
+  // readings 12 cm long that fail the gate, while the jambs' readings, 2-4 cm short, pass it
+  // (about 1 cm sigma) and each turned the heading by up to 0.5 degrees. So the transducer's
+  // next reading after a refused one is not trusted where its beam covers the same stretch.
+  // The wall x = 2 ahead, the beam 30 degrees wide: its footprint on the wall is
+  // y = +-2 tan(15 deg) = +-0.54 m.
+  EkfSlamFilter filter(wallReadingOptions(), OdometryNoiseModel{});
+  filter.start(Pose2(0, 0, 0));
+  filter.addMap({wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, 1.0))}, false);
+  const auto step = [&](std::size_t k, const detect::RangeReading& r) {
+    detect::StepFeatures f;
+    f.step = k;
+    f.readings = {r};
+    return filter.processStep(f, Eigen::Vector3d::Zero()).lineUpdates;
+  };
+  // 0.12 m long (a recess): fails the gate; its beam covered y in [-0.54, 0.54].
+  EXPECT_EQ(step(1, forwardReading(2.12)), 0u);
+  // 2 cm short (a jamb) from the same place: within the gate (it updates a fresh filter), but
+  // it is the same transducer's next reading and its beam covers the same stretch.
+  {
+    EkfSlamFilter fresh(wallReadingOptions(), OdometryNoiseModel{});
+    fresh.start(Pose2(0, 0, 0));
+    fresh.addMap({wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, 1.0))}, false);
+    detect::StepFeatures f;
+    f.readings = {forwardReading(1.98)};
+    EXPECT_EQ(fresh.processStep(f, Eigen::Vector3d::Zero()).lineUpdates, 1u);
+  }
+  EXPECT_EQ(step(2, forwardReading(1.98)), 0u);
+  // Its next reading, exact, updates (the refusal is forgotten after one reading).
+  EXPECT_EQ(step(3, forwardReading(2.0)), 1u);
+  // Another refusal, then the next reading from 1.2 m along the wall (beam y in [0.66, 1.74],
+  // clear of the refused one's; the foot 0.2 m beyond the seen extent): updates.
+  EXPECT_EQ(step(4, forwardReading(2.12)), 0u);
+  detect::RangeReading along = forwardReading(2.0);
+  along.transducer = Pose2(0, 1.2, 0);
+  EXPECT_EQ(step(5, along), 1u);
+}
+
 TEST(SlamEkfFilter, WithWallReadingsALineFeatureIsRecordedWithoutUpdating)
 {
   // A mapped wall y = 2 and a line feature of it, exact. With line_updates = readings the
