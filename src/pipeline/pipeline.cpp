@@ -11,6 +11,7 @@
 #include <sonarslam/report/result_folder.h>
 #include <sonarslam/report/true_world.h>
 #include <sonarslam/results/features_csv.h>
+#include <sonarslam/results/readings_csv.h>
 #include <sonarslam/results/slam_csv.h>
 #include <sonarslam/results/tum.h>
 
@@ -140,7 +141,9 @@ RunSummary run(const RunRequest& request)
   for (const auto& p : slam.records.trajectory) ekf.trajectory.push_back(results::asWrittenToTum({p.time, p.pose}));
   ekf.map = slam.map;
   for (const auto& a : slam.records.associations) ekf.associations.push_back(results::asWrittenToCsv(a));
+  ekf.readings = slam.records.readings;  // 17 digits in readings.csv: they read back exactly
   results::applyMerges(ekf.associations, slam.records.merges);
+  results::applyMerges(ekf.readings, slam.records.merges);
   RunSummary summary;
   summary.metrics = slam.metrics;
   const smooth::FolderSmoothing smoothing =

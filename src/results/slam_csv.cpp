@@ -1,9 +1,11 @@
 #include <sonarslam/core/atomic_file.h>
 #include "results/csv_table.h"
+#include "results/row_reader.h"
 #include <sonarslam/results/slam_csv.h>
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <iomanip>
@@ -29,66 +31,6 @@ void writeRows(const std::string& path, const std::string& header, const std::ve
   for (const auto& row : rows) text += format(row);
   writeTextFileAtomically(path, text);
 }
-
-/// The table of `path`, whose header must be `expected` exactly (the files whose columns are a
-/// fixed contract: associations.csv, merges.csv).
-CsvTable readWithHeader(const std::string& path, const std::string& expected)
-{
-  CsvTable table = CsvTable::read(path);
-  std::string header;
-  for (const auto& column : table.header()) header += (header.empty() ? "" : ",") + column;
-  if (header != expected) throw FormatError(path + ":1: expected the header '" + expected + "'");
-  return table;
-}
-
-/// One row of a table, with its errors naming file, line and column.
-class RowReader
-{
- public:
-  RowReader(const CsvTable& table, std::size_t row) : table_(table), row_(row) {}
-
-  [[noreturn]] void fail(const std::string& column, const std::string& problem) const
-  {
-    throw FormatError(table_.path() + ":" + std::to_string(table_.lineOf(row_)) + ": column '" +
-                      column + "': " + problem);
-  }
-
-  double number(const std::string& column) const
-  {
-    return table_.number(row_, table_.requiredColumn(column));
-  }
-
-  double anyNumber(const std::string& column) const
-  {
-    return table_.anyNumber(row_, table_.requiredColumn(column));
-  }
-
-  /// A whole number in [minimum, 9e15] (beyond it a double is no exact integer).
-  long long whole(const std::string& column, double minimum) const
-  {
-    const double value = number(column);
-    const std::string& text = table_.text(row_, table_.requiredColumn(column));
-    if (value != std::floor(value)) fail(column, "'" + text + "' is not whole");
-    if (value < minimum || std::fabs(value) > 9.0e15) fail(column, "'" + text + "' is out of range");
-    return static_cast<long long>(value);
-  }
-
-  LandmarkType type() const
-  {
-    try
-    {
-      return parseLandmarkType(table_.text(row_, table_.requiredColumn("type")));
-    }
-    catch (const std::invalid_argument& e)
-    {
-      fail("type", e.what());
-    }
-  }
-
- private:
-  const CsvTable& table_;
-  std::size_t row_;
-};
 
 /// step, time, landmark_id, type: the columns an association and an innovation row begin with.
 template <typename Record>
@@ -293,21 +235,29 @@ std::vector<LandmarkMerge> readMergesCsv(const std::string& path)
   return rows;
 }
 
+int mergeSurvivor(int id, const std::vector<LandmarkMerge>& merges)
+{
+  // Later merges come later in the list; a chain is at most as long as the list (a cycle
+  // would be a corrupt file).
+  for (std::size_t hops = 0; hops <= merges.size(); ++hops)
+  {
+    const auto found = std::find_if(merges.rbegin(), merges.rend(),
+                                    [&](const LandmarkMerge& m) { return m.absorbedId == id; });
+    if (found == merges.rend()) return id;
+    id = found->intoId;
+  }
+  throw FormatError("merges: the merges form a cycle through landmark " + std::to_string(id));
+}
+
 void applyMerges(std::vector<Association>& associations, const std::vector<LandmarkMerge>& merges)
 {
-  std::map<int, int> into;
-  for (const auto& m : merges) into[m.absorbedId] = m.intoId;
-  const auto survivor = [&](int id) {
-    // A chain is at most as long as the list of merges (a cycle would be a corrupt file).
-    for (std::size_t hops = 0; hops <= merges.size(); ++hops)
-    {
-      const auto found = into.find(id);
-      if (found == into.end()) return id;
-      id = found->second;
-    }
-    throw FormatError("merges: the merges form a cycle through landmark " + std::to_string(id));
-  };
-  for (auto& a : associations) a.landmarkId = survivor(a.landmarkId);
+  std::map<int, int> survivors;  // each id's once, not once per row
+  for (auto& a : associations)
+  {
+    auto [at, isNew] = survivors.emplace(a.landmarkId, 0);
+    if (isNew) at->second = mergeSurvivor(a.landmarkId, merges);
+    a.landmarkId = at->second;
+  }
 }
 
 }  // namespace sonarslam::results

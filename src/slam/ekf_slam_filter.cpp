@@ -771,6 +771,8 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     results::Innovation record{step_, time_, info.id, info.type, Vector2(nu, 0.0), Vector2(2 * std::sqrt(S), 0.0)};
     record.components = 1;
     report.innovations.push_back(record);
+    // What the smoother needs to use the same measurement (readings.csv).
+    report.readings.push_back({step_, time_, info.id, info.type, r.transducer, r.range, std::sqrt(pair.variance)});
     if (info.type == results::LandmarkType::Point)
     {
       ++report.pointUpdates;

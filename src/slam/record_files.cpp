@@ -1,4 +1,5 @@
 #include <sonarslam/eval/consistency.h>
+#include <sonarslam/results/readings_csv.h>
 #include <sonarslam/results/slam_csv.h>
 #include <sonarslam/results/tum.h>
 #include <sonarslam/slam/record_files.h>
@@ -15,6 +16,7 @@ RecordFiles::RecordFiles(const std::string& dir, const std::vector<Pose2>& truth
       associations_(dir + "associations.csv"),
       innovations_(dir + "innovations.csv"),
       merges_(dir + "merges.csv"),
+      readings_(dir + "readings.csv"),
       dir_(dir),
       truth_(truth),
       keep_(keep)
@@ -23,6 +25,7 @@ RecordFiles::RecordFiles(const std::string& dir, const std::vector<Pose2>& truth
   associations_.line(results::associationsHeader());
   innovations_.line(results::innovationsHeader());
   merges_.line(results::mergesHeader());
+  readings_.line(results::readingsHeader());
 }
 
 void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& report)
@@ -53,6 +56,7 @@ void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& re
     innovationComponents_ += std::size_t(i.components);
   }
   for (const auto& m : report.merges) merges_.line(results::mergeRow(m));
+  for (const auto& r : report.readings) readings_.line(results::readingRow(r));
   associationRows_ += report.associations.size();
   innovationRows_ += report.innovations.size();
   if (nees_)
@@ -80,7 +84,7 @@ void RecordFiles::recordFinalMerges(const std::vector<results::LandmarkMerge>& m
 void RecordFiles::commit()
 {
   for (results::RowFile* file :
-       {&ekfTum_, &outputTum_, &covariance_, &associations_, &innovations_, &merges_})
+       {&ekfTum_, &outputTum_, &covariance_, &associations_, &innovations_, &merges_, &readings_})
     file->commit();
   if (nees_) nees_->commit();
 }

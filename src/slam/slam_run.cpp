@@ -10,6 +10,7 @@ void RecordMemory::record(const results::PoseEstimate& pose, const StepReport& r
   trajectory.push_back(pose);
   associations.insert(associations.end(), report.associations.begin(), report.associations.end());
   innovations.insert(innovations.end(), report.innovations.begin(), report.innovations.end());
+  readings.insert(readings.end(), report.readings.begin(), report.readings.end());
   merges.insert(merges.end(), report.merges.begin(), report.merges.end());
   output.push_back(report.output.pose);
 }

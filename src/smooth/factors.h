@@ -141,7 +141,8 @@ class CylinderObservationResidual
   Eigen::Vector2d viewOffset_;
 };
 
-/// A zero-mean Gaussian prior of standard deviation sigma on a radius: residual r / sigma.
+/// A zero-mean Gaussian prior of standard deviation sigma on a radius (or on the range scale
+/// error k): residual r / sigma.
 /// Keeps the radius of a cylinder seen from one direction only (where r and the centre are
 /// confounded) near 0. Block: radius (1).
 class RadiusPriorResidual
@@ -163,6 +164,71 @@ class RadiusPriorResidual
 
  private:
   double sigma_;
+};
+
+/// A raw reading of a wall (models::observeWallRange, the EKF's model): the transducer's
+/// perpendicular range to the line from `mount` (its position at firing time in the frame of
+/// the step's pose), read as d (1 + k) with k the run's range scale error, as the EKF applies
+/// it. Residual ((1 + k) d - range) / sigma. Blocks: pose (3), line (2), k (1).
+class WallReadingResidual
+{
+ public:
+  WallReadingResidual(const Eigen::Vector2d& mount, double range, double sigma)
+      : mount_(mount), range_(range), sigma_(sigma)
+  {
+  }
+
+  template <typename T>
+  bool operator()(const T* pose, const T* line, const T* rangeScale, T* residual) const
+  {
+    const models::Vector3T<T> robot(pose[0], pose[1], pose[2]);
+    const models::Vector2T<T> l(line[0], line[1]);
+    residual[0] = (models::observeWallRange(robot, l, mount_) * (T(1.0) + rangeScale[0]) - T(range_)) / T(sigma_);
+    return true;
+  }
+
+  static ceres::CostFunction* create(const Eigen::Vector2d& mount, double range, double sigma)
+  {
+    return new ceres::AutoDiffCostFunction<WallReadingResidual, 1, 3, 2, 1>(
+        new WallReadingResidual(mount, range, sigma));
+  }
+
+ private:
+  Eigen::Vector2d mount_;
+  double range_, sigma_;
+};
+
+/// A raw reading of a point landmark, a cylinder of centre c and radius r
+/// (models::observeRange, the EKF's model: |c - s| - r from the transducer s at `mount`), read
+/// as d (1 + k). Residual ((1 + k) d - range) / sigma. Blocks: pose (3), centre (2), radius
+/// (1), k (1).
+class PointReadingResidual
+{
+ public:
+  PointReadingResidual(const Eigen::Vector2d& mount, double range, double sigma)
+      : mount_(mount), range_(range), sigma_(sigma)
+  {
+  }
+
+  template <typename T>
+  bool operator()(const T* pose, const T* centre, const T* radius, const T* rangeScale, T* residual) const
+  {
+    const models::Vector3T<T> robot(pose[0], pose[1], pose[2]);
+    const models::Vector2T<T> c(centre[0], centre[1]);
+    residual[0] =
+        (models::observeRange(robot, c, mount_, radius[0]) * (T(1.0) + rangeScale[0]) - T(range_)) / T(sigma_);
+    return true;
+  }
+
+  static ceres::CostFunction* create(const Eigen::Vector2d& mount, double range, double sigma)
+  {
+    return new ceres::AutoDiffCostFunction<PointReadingResidual, 1, 3, 2, 1, 1>(
+        new PointReadingResidual(mount, range, sigma));
+  }
+
+ private:
+  Eigen::Vector2d mount_;
+  double range_, sigma_;
 };
 
 /// models::observePoint as a functor.

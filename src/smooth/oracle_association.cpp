@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <stdexcept>
 
 namespace sonarslam::smooth
@@ -141,7 +142,106 @@ EkfLandmarkAudit auditEkfLandmarks(const std::vector<std::pair<int, FeatureKey>>
   for (const auto& [key, landmarks] : landmarksPerFeature) audit.duplicatedLandmarks += landmarks - 1;
   return audit;
 }
+/// Where a reading's transducer was, by the true pose, and the beam's axis (world frame).
+struct TrueBeam
+{
+  Eigen::Vector2d position;
+  double axis;
+};
+
+TrueBeam trueBeam(const results::ReadingUpdate& r, const Pose2& truePose)
+{
+  const Eigen::Vector2d s = models::transducerPosition<double>(
+      poseVector(truePose), Eigen::Vector2d(r.transducer.x, r.transducer.y));
+  return {s, truePose.phi + r.transducer.phi};
+}
+
+/// How far off its axis a reading may have come from: wider than a sonar's half aperture and
+/// wall lobe ([line_detector] wall_lobe_deg, 27.5 degrees by default), narrow enough that of
+/// two perpendicular walls only one is a candidate.
+constexpr double kReadingAxisGate = kPi / 4;
+
+bool inFront(const TrueBeam& beam, const Eigen::Vector2d& direction)
+{
+  return std::abs(angleDifference(std::atan2(direction.y(), direction.x()), beam.axis)) <= kReadingAxisGate;
+}
+
+std::optional<FeatureKey> matchWallReading(const results::ReadingUpdate& r, const TrueBeam& beam,
+                                           const TrueFeatures& world, const OracleOptions& options)
+{
+  std::optional<FeatureKey> best;
+  double bestOffset = options.lineRhoGate;
+  for (std::size_t i = 0; i < world.walls.size(); ++i)
+  {
+    const auto& wall = world.walls[i];
+    const Eigen::Vector2d a(wall[0].x, wall[0].y), b(wall[1].x, wall[1].y);
+    if ((b - a).norm() <= 0) continue;
+    const Eigen::Vector2d along = (b - a).normalized();
+    const Eigen::Vector2d normal(-along.y(), along.x());
+    const double signedDistance = (a - beam.position).dot(normal);  // from s along the normal
+    const Eigen::Vector2d towards = signedDistance >= 0 ? normal : Eigen::Vector2d(-normal);
+    if (!inFront(beam, towards)) continue;
+    if (footOutsideWall(wall, {beam.position.x(), beam.position.y()}) > options.lineEndMargin) continue;
+    const double offset = std::abs(std::abs(signedDistance) - r.range);
+    if (offset <= bestOffset) best = FeatureKey{results::LandmarkType::Line, i}, bestOffset = offset;
+  }
+  return best;
+}
+
+std::optional<FeatureKey> matchPointReading(const results::ReadingUpdate& r, const TrueBeam& beam,
+                                            const TrueFeatures& world, const OracleOptions& options)
+{
+  std::optional<FeatureKey> best;
+  double bestOffset = options.pointGate;
+  for (std::size_t i = 0; i < world.pointReflectors.size(); ++i)
+  {
+    const Eigen::Vector2d d = Eigen::Vector2d(world.pointReflectors[i].x, world.pointReflectors[i].y) - beam.position;
+    if (!inFront(beam, d)) continue;
+    const double offset = std::abs(d.norm() - r.range);
+    if (offset <= bestOffset) best = FeatureKey{results::LandmarkType::Point, i}, bestOffset = offset;
+  }
+  return best;
+}
 }  // namespace
+
+OracleReadings assignTrueReadings(const std::vector<results::ReadingUpdate>& readings,
+                                  const std::vector<Pose2>& truePoses, const TrueFeatures& world,
+                                  const OracleOptions& options, const OracleAssociations& oracle)
+{
+  std::set<int> landmarkIds;
+  for (const auto& landmark : oracle.landmarks) landmarkIds.insert(landmark.id);
+  OracleReadings out;
+  std::vector<std::pair<int, FeatureKey>> ekfAndTrue;
+  for (std::size_t row = 0; row < readings.size(); ++row)
+  {
+    const results::ReadingUpdate& r = readings[row];
+    if (r.step >= truePoses.size())
+      throw std::invalid_argument("oracle: reading " + std::to_string(row) + " refers to step " +
+                                  std::to_string(r.step) + " which has no true pose");
+    const TrueBeam beam = trueBeam(r, truePoses[r.step]);
+    const auto key = r.type == results::LandmarkType::Point ? matchPointReading(r, beam, world, options)
+                                                            : matchWallReading(r, beam, world, options);
+    if (!key)
+    {
+      ++out.unmatched;
+      continue;
+    }
+    ekfAndTrue.emplace_back(r.landmarkId, *key);
+    const int id = static_cast<int>(key->type == results::LandmarkType::Point
+                                        ? key->index
+                                        : world.pointReflectors.size() + key->index);
+    if (!landmarkIds.count(id))
+    {
+      ++out.withoutLandmark;
+      continue;
+    }
+    results::ReadingUpdate relabelled = r;
+    relabelled.landmarkId = id;
+    out.readings.push_back(relabelled);
+  }
+  out.associationErrors = auditEkfLandmarks(ekfAndTrue).associationErrors;
+  return out;
+}
 
 OracleAssociations assignTrueAssociations(const std::vector<results::Association>& associations,
                                           const std::vector<Pose2>& truePoses,

@@ -44,6 +44,22 @@ SmootherInput makeSmootherInput(const std::vector<Step>& steps,
   return input;
 }
 
+void checkReadingSteps(const std::vector<Step>& steps, const std::vector<results::ReadingUpdate>& readings,
+                       double timeTolerance)
+{
+  for (std::size_t row = 0; row < readings.size(); ++row)
+  {
+    const results::ReadingUpdate& r = readings[row];
+    if (r.step >= steps.size())
+      throw std::runtime_error("reading " + std::to_string(row) + ": step " + std::to_string(r.step) +
+                               " beyond the " + std::to_string(steps.size()) + " steps of the rawlog");
+    if (std::abs(r.time - steps[r.step].time) > timeTolerance)
+      throw std::runtime_error("reading " + std::to_string(row) + ": time " + std::to_string(r.time) +
+                               " is not the time of step " + std::to_string(r.step) + " (" +
+                               std::to_string(steps[r.step].time) + "): the readings belong to another run");
+  }
+}
+
 std::vector<results::StampedPose> stampedTrajectory(const std::vector<Step>& steps,
                                                const std::vector<Pose2>& poses)
 {

@@ -22,6 +22,11 @@ SmootherInput makeSmootherInput(const std::vector<Step>& steps,
                                 const slam::OdometryNoiseModel& odometryNoise,
                                 double timeTolerance = 1e-3);
 
+/// Throws std::runtime_error when a reading's step is beyond `steps` or its time is not its
+/// step's (by more than `timeTolerance` seconds): readings of another run.
+void checkReadingSteps(const std::vector<Step>& steps, const std::vector<results::ReadingUpdate>& readings,
+                       double timeTolerance = 1e-3);
+
 /// The smoothed poses stamped with the times of the steps.
 std::vector<results::StampedPose> stampedTrajectory(const std::vector<Step>& steps,
                                                const std::vector<Pose2>& poses);

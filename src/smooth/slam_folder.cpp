@@ -5,6 +5,7 @@
 #include <sonarslam/eval/trajectory_metrics.h>
 #include <sonarslam/results/map_json.h>
 #include <sonarslam/results/metrics.h>
+#include <sonarslam/results/readings_csv.h>
 #include <sonarslam/results/slam_csv.h>
 #include <sonarslam/results/tum.h>
 #include <sonarslam/sim/scenario.h>
@@ -48,8 +49,11 @@ SmootherInput smootherInput(const io::Run& run, const EkfOutput& ekf, const Smoo
 {
   try
   {
-    return makeSmootherInput(run.steps, ekf.trajectory, ekf.trajectoryName, ekf.map, ekf.associations,
-                             options.odometryNoise.model);
+    SmootherInput input = makeSmootherInput(run.steps, ekf.trajectory, ekf.trajectoryName, ekf.map,
+                                            ekf.associations, options.odometryNoise.model);
+    input.readings = ekf.readings;
+    checkReadingSteps(run.steps, input.readings);
+    return input;
   }
   catch (const std::runtime_error& e)
   {
@@ -72,6 +76,7 @@ void writeEffectiveOptions(const std::string& slamDir, const SmoothFolderOptions
   options.oracle.saveToConfigFile(ini, "smoother_oracle");
   options.odometryNoise.saveToConfigFile(ini, "odometry_noise");
   ini.write("slam", "cylinder_view_lag_m", options.smoother.cylinderViewLagM);
+  ini.write("slam", "initial_sigma_range_scale", options.smoother.rangeScalePriorStd);
   std::string text;
   ini.getContent(text);
   writeTextFileAtomically((fs::path(slamDir) / "smoother_config.ini").string(),
@@ -127,9 +132,12 @@ std::optional<OracleRun> runOracle(const io::Run& run, const std::string& rawlog
   OracleRun oracle;
   oracle.associations = assignTrueAssociations(ekfInput.associations, *truth, ekfInput.initialPoses,
                                                trueFeaturesOf(run, rawlogName), options.oracle);
+  oracle.readings = assignTrueReadings(ekfInput.readings, *truth, trueFeaturesOf(run, rawlogName),
+                                       options.oracle, oracle.associations);
   SmootherInput input = ekfInput;
   input.associations = oracle.associations.associations;
   input.landmarks = oracle.associations.landmarks;
+  input.readings = oracle.readings.readings;
   oracle.result = solve(input, options.smoother);
   return oracle;
 }
@@ -144,7 +152,10 @@ nlohmann::json solverMetrics(const SmootherResult& result)
                             {"converged", result.summary.converged},
                             {"odometry_factors", result.odometryFactors},
                             {"point_factors", result.pointFactors},
-                            {"line_factors", result.lineFactors}};
+                            {"line_factors", result.lineFactors},
+                            {"reading_factors", result.readingFactors}};
+  if (result.rangeScaleError) summary["range_scale_error"] = *result.rangeScaleError;
+  if (result.rangeScaleErrorSigma) summary["range_scale_error_sigma"] = *result.rangeScaleErrorSigma;
   if (result.finalPoseCovariance)
   {
     const Eigen::Matrix3d& c = *result.finalPoseCovariance;
@@ -162,6 +173,9 @@ nlohmann::json oracleMetrics(const OracleRun& oracle)
   entry["duplicated_landmarks"] = oracle.associations.duplicatedLandmarks;
   entry["unmatched_observations"] = oracle.associations.unmatched;
   entry["landmarks"] = oracle.associations.landmarks.size();
+  entry["reading_association_errors"] = oracle.readings.associationErrors;
+  entry["unmatched_readings"] = oracle.readings.unmatched;
+  entry["readings_without_landmark"] = oracle.readings.withoutLandmark;
   return entry;
 }
 }  // namespace
@@ -183,6 +197,7 @@ SmoothFolderOptions loadSmoothFolderOptions(const std::string& configPath, const
     slam::SlamOptions filter;  // the measurement model the smoother shares with the filter
     filter.loadFromConfigFile(ini, "slam");
     options.smoother.cylinderViewLagM = filter.cylinderViewLagM;
+    options.smoother.rangeScalePriorStd = filter.initialSigmaRangeScale;
   }
   catch (const ConfigError& e)
   {
@@ -200,11 +215,22 @@ EkfOutput readEkfOutput(const std::string& slamDir)
   const std::string associationsPath = inputFile(slamDir, "associations.csv");
   try
   {
-    EkfOutput out{results::readTum(ekfPath), results::readMapJson(mapPath),
-                  results::readAssociationsCsv(associationsPath), ekfPath};
+    EkfOutput out;
+    out.trajectory = results::readTum(ekfPath);
+    out.map = results::readMapJson(mapPath);
+    out.associations = results::readAssociationsCsv(associationsPath);
+    out.trajectoryName = ekfPath;
+    // The raw readings that updated landmarks (absent in folders of older runs).
+    const fs::path readings = fs::path(slamDir) / "readings.csv";
+    if (fs::exists(readings)) out.readings = results::readReadingsCsv(readings.string());
     // Landmarks the EKF found to be duplicates and merged (absent in folders of older runs).
     const fs::path merges = fs::path(slamDir) / "merges.csv";
-    if (fs::exists(merges)) results::applyMerges(out.associations, results::readMergesCsv(merges.string()));
+    if (fs::exists(merges))
+    {
+      const std::vector<results::LandmarkMerge> list = results::readMergesCsv(merges.string());
+      results::applyMerges(out.associations, list);
+      results::applyMerges(out.readings, list);
+    }
     return out;
   }
   catch (const std::runtime_error& e)
@@ -221,11 +247,14 @@ FolderSmoothing smoothEkfOutput(const io::Run& run, const std::string& rawlogNam
   FolderSmoothing folder;
   folder.truth = truePoses(run);
   checkOracleIsPossible(run, rawlogName, folder.truth, oracleMode);
-  const SmootherInput input = smootherInput(run, ekf, options);
+  SmootherInput input = smootherInput(run, ekf, options);
+  // The measurements the EKF used: a landmark's readings in place of its features.
+  const std::size_t replaced = useReadingsInPlaceOfFeatures(input);
   folder.smoother = solve(input, options.smoother);
   writeResult(run, outDir, folder.smoother, "smoother.tum", "smoothed_map.json");
   writeEffectiveOptions(outDir, options);
   nlohmann::json solver = {{"smoother", solverMetrics(folder.smoother)}};
+  solver["smoother"]["features_replaced_by_readings"] = replaced;
 
   folder.oracle = runOracle(run, rawlogName, folder.truth, input, options, oracleMode);
   if (folder.oracle)

@@ -17,6 +17,7 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <set>
 #include <stdexcept>
 
 namespace sonarslam::smooth
@@ -126,12 +127,16 @@ class SmoothingProblem
     addOdometryFactors();
     indexLandmarks();
     addObservationFactors();
+    addReadingFactors();
   }
 
   ceres::Problem& problem() { return *problem_; }
   std::size_t odometryFactors() const { return odometryFactors_; }
   std::size_t pointFactors() const { return pointFactors_; }
   std::size_t lineFactors() const { return lineFactors_; }
+  std::size_t readingFactors() const { return readingFactors_; }
+  /// The range scale error k's block, when readings use it.
+  double* rangeScaleBlock() { return readingFactors_ > 0 ? rangeScale_ : nullptr; }
 
   Pose2 pose(std::size_t i) const { return {poses_[i][0], poses_[i][1], wrapToPi(poses_[i][2])}; }
   double* poseBlock(std::size_t i) { return poses_[i]; }
@@ -154,7 +159,7 @@ class SmoothingProblem
     // sparse solve by the blocks' addresses, so they must follow the blocks' indices (a
     // result that depended on where the heap put two vectors would differ between runs in
     // one process).
-    storage_.assign(3 * input_.initialPoses.size() + 3 * input_.landmarks.size(), 0.0);
+    storage_.assign(3 * input_.initialPoses.size() + 3 * input_.landmarks.size() + 1, 0.0);
     double* next = storage_.data();
     for (const auto& p : input_.initialPoses)
     {
@@ -164,6 +169,7 @@ class SmoothingProblem
     }
     for (std::size_t i = 0; i < input_.landmarks.size(); ++i, next += 2) landmarks_.push_back(next);
     for (std::size_t i = 0; i < input_.landmarks.size(); ++i, next += 1) radii_.push_back(next);
+    rangeScale_ = next;  // k starts at 0, its prior's mean
     ceres::Manifold* manifold = detail::newPoseManifold();  // shared; the problem owns it
     for (double* block : poses_) problem_->AddParameterBlock(block, 3, manifold);
     // Gauge: the first pose is where the run starts; everything else is relative to it.
@@ -204,8 +210,6 @@ class SmoothingProblem
 
   void addObservationFactors()
   {
-    ceres::Manifold* lineManifold = detail::newLineManifold();
-    bool lineManifoldUsed = false;
     for (std::size_t row = 0; row < input_.associations.size(); ++row)
     {
       const results::Association& a = input_.associations[row];
@@ -235,23 +239,11 @@ class SmoothingProblem
       if (a.type == results::LandmarkType::Point)
       {
         // A cylinder (radius 0: a point); the radius is estimated, or held at the map's.
-        double* radius = radii_[index];
         problem_->AddResidualBlock(
             detail::CylinderObservationResidual::create(a.measurement, sqrtInformation,
                                                         Eigen::Vector2d(-options_.cylinderViewLagM, 0.0)),
             loss_.get(),
-            poses_[a.step], landmark, radius);
-        if (observationCount_[index] == 0)
-        {
-          if (options_.radiusPriorStdM > 0)
-          {
-            problem_->AddResidualBlock(detail::RadiusPriorResidual::create(options_.radiusPriorStdM),
-                                       nullptr, radius);
-            problem_->SetParameterLowerBound(radius, 0, 0.0);
-          }
-          else
-            problem_->SetParameterBlockConstant(radius);
-        }
+            poses_[a.step], landmark, radii_[index]);
         ++pointFactors_;
       }
       else
@@ -259,13 +251,75 @@ class SmoothingProblem
         problem_->AddResidualBlock(
             detail::LineObservationResidual::create(a.measurement, sqrtInformation), loss_.get(),
             poses_[a.step], landmark);
-        if (observationCount_[index] == 0) problem_->SetManifold(landmark, lineManifold);
-        lineManifoldUsed = true;
         ++lineFactors_;
       }
-      ++observationCount_[index];
+      countObservation(index);
     }
-    if (!lineManifoldUsed) delete lineManifold;
+  }
+
+  /// A range factor per reading, on the landmark's blocks and the run's k.
+  void addReadingFactors()
+  {
+    for (std::size_t row = 0; row < input_.readings.size(); ++row)
+    {
+      const results::ReadingUpdate& r = input_.readings[row];
+      const std::string where = "smoother: reading " + std::to_string(row) + " (step " +
+                                std::to_string(r.step) + ", landmark " +
+                                std::to_string(r.landmarkId) + "): ";
+      if (r.step >= poses_.size())
+        throw std::invalid_argument(where + "step beyond the " + std::to_string(poses_.size()) +
+                                    " poses of the run");
+      const auto found = indexOfId_.find(r.landmarkId);
+      if (found == indexOfId_.end()) throw std::invalid_argument(where + "no such landmark in the map");
+      const std::size_t index = found->second;
+      if (input_.landmarks[index].type != r.type)
+        throw std::invalid_argument(where + "type " + toString(r.type) + " but the landmark is a " +
+                                    toString(input_.landmarks[index].type));
+      if (!(std::isfinite(r.range) && r.range > 0 && std::isfinite(r.sigma) && r.sigma > 0 &&
+            std::isfinite(r.transducer.x) && std::isfinite(r.transducer.y)))
+        throw std::invalid_argument(where + "range, sigma or transducer position not finite and positive");
+      const Eigen::Vector2d mount(r.transducer.x, r.transducer.y);
+      if (r.type == results::LandmarkType::Point)
+        problem_->AddResidualBlock(detail::PointReadingResidual::create(mount, r.range, r.sigma),
+                                   loss_.get(), poses_[r.step], landmarks_[index], radii_[index],
+                                   rangeScale_);
+      else
+        problem_->AddResidualBlock(detail::WallReadingResidual::create(mount, r.range, r.sigma),
+                                   loss_.get(), poses_[r.step], landmarks_[index], rangeScale_);
+      if (readingFactors_++ == 0)
+      {
+        // k, shared by every reading, under the filter's prior N(0, sigma^2).
+        if (!(options_.rangeScalePriorStd > 0 && std::isfinite(options_.rangeScalePriorStd)))
+          throw std::invalid_argument("smoother: the range scale prior's sigma must be positive");
+        problem_->AddResidualBlock(detail::RadiusPriorResidual::create(options_.rangeScalePriorStd),
+                                   nullptr, rangeScale_);
+      }
+      countObservation(index);
+    }
+  }
+
+  /// Counts an observation of landmark `index`; at the first, sets up its blocks: a line's
+  /// wrapping manifold, a cylinder's radius prior (or the radius held at the map's).
+  void countObservation(std::size_t index)
+  {
+    if (observationCount_[index]++ > 0) return;
+    double* landmark = landmarks_[index];
+    if (input_.landmarks[index].type == results::LandmarkType::Line)
+    {
+      // One manifold for every line (the problem owns it).
+      if (!lineManifold_) lineManifold_ = detail::newLineManifold();
+      problem_->SetManifold(landmark, lineManifold_);
+      return;
+    }
+    double* radius = radii_[index];
+    if (options_.radiusPriorStdM > 0)
+    {
+      problem_->AddResidualBlock(detail::RadiusPriorResidual::create(options_.radiusPriorStdM), nullptr,
+                                 radius);
+      problem_->SetParameterLowerBound(radius, 0, 0.0);
+    }
+    else
+      problem_->SetParameterBlockConstant(radius);
   }
 
   const SmootherInput& input_;
@@ -276,9 +330,11 @@ class SmoothingProblem
   std::vector<double*> poses_;     ///< Into storage_.
   std::vector<double*> landmarks_;
   std::vector<double*> radii_;  ///< Into storage_: one per landmark (points' cylinder radius).
+  double* rangeScale_ = nullptr;  ///< Into storage_, last: the range scale error k.
+  ceres::Manifold* lineManifold_ = nullptr;  ///< Shared by the line blocks; the problem owns it.
   std::map<int, std::size_t> indexOfId_;
   std::vector<int> observationCount_;
-  std::size_t odometryFactors_ = 0, pointFactors_ = 0, lineFactors_ = 0;
+  std::size_t odometryFactors_ = 0, pointFactors_ = 0, lineFactors_ = 0, readingFactors_ = 0;
 };
 
 ceres::Solver::Options solverOptions(const SmootherOptions& options)
@@ -329,6 +385,7 @@ bool recoverCovariances(SmoothingProblem& smoothing, const SmootherInput& input,
   if (options.landmarkCovariance)
     for (std::size_t i = 0; i < input.landmarks.size(); ++i)
       if (smoothing.observed(i)) blocks.emplace_back(smoothing.landmarkBlock(i), smoothing.landmarkBlock(i));
+  if (const double* k = smoothing.rangeScaleBlock()) blocks.emplace_back(k, k);
   // The covariances are those given the radii: with the radius blocks in the Jacobian, SPQR's
   // result varied in the last bits between a run alone and two at once (its threading), and
   // outputs must not depend on what else runs.
@@ -339,6 +396,12 @@ bool recoverCovariances(SmoothingProblem& smoothing, const SmootherInput& input,
   covariance.GetCovarianceBlockInTangentSpace(smoothing.poseBlock(last), smoothing.poseBlock(last),
                                               pose.data());
   result.finalPoseCovariance = Eigen::Matrix3d(pose);
+  if (const double* k = smoothing.rangeScaleBlock())
+  {
+    double variance = 0;
+    covariance.GetCovarianceBlock(k, k, &variance);
+    result.rangeScaleErrorSigma = std::sqrt(variance);
+  }
   if (!options.landmarkCovariance) return true;
   for (std::size_t i = 0; i < input.landmarks.size(); ++i)
   {
@@ -351,6 +414,18 @@ bool recoverCovariances(SmoothingProblem& smoothing, const SmootherInput& input,
   return true;
 }
 }  // namespace
+
+std::size_t useReadingsInPlaceOfFeatures(SmootherInput& input)
+{
+  std::set<int> readBy;  // the landmarks the EKF updated with raw readings
+  for (const auto& r : input.readings) readBy.insert(r.landmarkId);
+  const std::size_t before = input.associations.size();
+  input.associations.erase(
+      std::remove_if(input.associations.begin(), input.associations.end(),
+                     [&](const results::Association& a) { return !a.initialised && readBy.count(a.landmarkId); }),
+      input.associations.end());
+  return before - input.associations.size();
+}
 
 SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& options)
 {
@@ -365,6 +440,8 @@ SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& opti
   result.odometryFactors = smoothing.odometryFactors();
   result.pointFactors = smoothing.pointFactors();
   result.lineFactors = smoothing.lineFactors();
+  result.readingFactors = smoothing.readingFactors();
+  if (const double* k = smoothing.rangeScaleBlock()) result.rangeScaleError = *k;
   for (std::size_t i = 0; i < input.initialPoses.size(); ++i) result.poses.push_back(smoothing.pose(i));
   for (std::size_t i = 0; i < input.landmarks.size(); ++i)
   {

@@ -6,6 +6,7 @@
 #include <sonarslam/results/features_csv.h>
 #include <sonarslam/results/map_json.h>
 #include <sonarslam/results/metrics.h>
+#include <sonarslam/results/readings_csv.h>
 #include <sonarslam/results/row_file.h>
 #include <sonarslam/results/slam_csv.h>
 
@@ -326,4 +327,56 @@ TEST(ResultsCodecs, MergesRelabelAssociationsThroughChainsAndRejectBadRows)
   EXPECT_NE(errorOf([&] { readMergesCsv(path); }).find("merges.csv:2: column 'into_id'"), std::string::npos);
   std::ofstream(path) << mergesHeader() << "4,0.4,7,6\n3,0.3,6,5\n";
   EXPECT_NE(errorOf([&] { readMergesCsv(path); }).find("step order"), std::string::npos);
+}
+
+TEST(ResultsCodecs, ReadingsRoundTripExactlyAndBadRowsAreNamed)
+{
+  // Numbers that need all 17 digits (1/3, pi/7) come back bit for bit.
+  std::vector<ReadingUpdate> rows(2);
+  rows[0] = {12, 1.2000000000000002, 4, LandmarkType::Line, Pose2(0.1 / 3, -0.2, 3.14159265358979 / 7),
+             2.0 / 3, 0.012345678901234567};
+  rows[1] = {13, 1.3, 9, LandmarkType::Point, Pose2(-0.15, 0.1, -1.5), 1.75, 0.02};
+  const auto path = test_support::temporaryPath("readings.csv");
+  writeReadingsCsv(path, rows);
+  EXPECT_EQ(contents(path).substr(0, readingsHeader().size()),
+            "step,time,landmark_id,type,sensor_x,sensor_y,sensor_yaw,range,sigma\n");
+  const std::vector<ReadingUpdate> back = readReadingsCsv(path);
+  ASSERT_EQ(back.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i)
+  {
+    EXPECT_EQ(back[i].step, rows[i].step);
+    EXPECT_EQ(back[i].time, rows[i].time);
+    EXPECT_EQ(back[i].landmarkId, rows[i].landmarkId);
+    EXPECT_EQ(back[i].type, rows[i].type);
+    EXPECT_EQ(back[i].transducer.x, rows[i].transducer.x);
+    EXPECT_EQ(back[i].transducer.y, rows[i].transducer.y);
+    EXPECT_EQ(back[i].transducer.phi, rows[i].transducer.phi);
+    EXPECT_EQ(back[i].range, rows[i].range);
+    EXPECT_EQ(back[i].sigma, rows[i].sigma);
+  }
+  // Malformed rows: the file, the line and the column.
+  std::ofstream(path) << readingsHeader() << readingRow(rows[0]) << "13,1.3,9,point,-0.15,0.1,-1.5,1.75,0\n";
+  EXPECT_NE(errorOf([&] { readReadingsCsv(path); }).find("readings.csv:3: column 'sigma': must be positive"),
+            std::string::npos);
+  std::ofstream(path) << readingsHeader() << "13,1.3,9,wall,-0.15,0.1,-1.5,1.75,0.02\n";
+  EXPECT_NE(errorOf([&] { readReadingsCsv(path); }).find("readings.csv:2: column 'type'"), std::string::npos);
+  std::ofstream(path) << readingsHeader() << "13,1.3,9,point,-0.15,x,-1.5,1.75,0.02\n";
+  EXPECT_NE(errorOf([&] { readReadingsCsv(path); }).find("readings.csv:2"), std::string::npos);
+  std::ofstream(path) << readingsHeader() << "13,1.3,9,point,-0.15,0.1,-1.5,-1.75,0.02\n";
+  EXPECT_NE(errorOf([&] { readReadingsCsv(path); }).find("readings.csv:2: column 'range'"), std::string::npos);
+  std::ofstream(path) << readingsHeader() << "13,1.3,9,point,-0.15,0.1,-1.5,1.75\n";
+  EXPECT_NE(errorOf([&] { readReadingsCsv(path); }).find("readings.csv:2"), std::string::npos);
+  std::ofstream(path) << "step,time,landmark_id,type,x,y,yaw,range,sigma\n";
+  EXPECT_NE(errorOf([&] { readReadingsCsv(path); }).find("readings.csv:1: expected the header"), std::string::npos);
+}
+
+TEST(ResultsCodecs, MergesRelabelReadingsAsTheyDoAssociations)
+{
+  const std::vector<LandmarkMerge> merges{{10, 1.0, 5, 3}, {20, 2.0, 3, 1}};
+  std::vector<ReadingUpdate> rows(3);
+  rows[0].landmarkId = 5, rows[1].landmarkId = 3, rows[2].landmarkId = 2;
+  applyMerges(rows, merges);
+  EXPECT_EQ(rows[0].landmarkId, 1);
+  EXPECT_EQ(rows[1].landmarkId, 1);
+  EXPECT_EQ(rows[2].landmarkId, 2);
 }

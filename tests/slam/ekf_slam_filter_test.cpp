@@ -1362,3 +1362,43 @@ TEST(SlamEkfFilter, WallReadingsGiveTheSameWallWhereverTheWorldsOriginIs)
   EXPECT_GT(std::sqrt(near.covariance(1, 1)), degToRad(1.5));
   EXPECT_LT(std::sqrt(near.covariance(0, 0)), 0.005);
 }
+
+TEST(SlamEkfFilter, EveryWallReadingUpdateIsRecordedAsTheFilterUsedIt)
+{
+  // The wall x = 2 and one reading a step from a transducer mounted at (0.1, 0.05), turned
+  // 10 degrees: each update's record (readings.csv, the smoother's range factor) carries the
+  // step, the wall's id, that mount, the range and the update's sigma,
+  // sqrt(reading sigma^2 + wall_range_std_m^2) = sqrt(0.01^2 + 0.02^2).
+  SlamOptions options = wallReadingOptions();
+  options.wallRangeStdM = 0.02;
+  EkfSlamFilter filter(options, OdometryNoiseModel{});
+  filter.start(Pose2(0, 0, 0));
+  filter.addMap({wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, 1.0))}, false);
+  std::size_t records = 0;
+  for (std::size_t k = 0; k < 3; ++k)
+  {
+    detect::StepFeatures f;
+    f.step = 5 + k;
+    f.time = 0.1 * double(k);
+    detect::RangeReading r = forwardReading(1.9 - 0.1 * double(k), 0.01);
+    r.transducer = Pose2(0.1, 0.05, degToRad(10.0));
+    r.wallLobe = degToRad(20.0);
+    f.readings = {r};
+    const StepReport report = filter.processStep(f, k == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0.1, 0, 0));
+    ASSERT_EQ(report.readings.size(), report.lineUpdates) << "step " << k;
+    for (const results::ReadingUpdate& u : report.readings)
+    {
+      EXPECT_EQ(u.step, f.step);
+      EXPECT_EQ(u.time, f.time);
+      EXPECT_EQ(u.landmarkId, 0);
+      EXPECT_EQ(u.type, results::LandmarkType::Line);
+      EXPECT_EQ(u.transducer.x, 0.1);
+      EXPECT_EQ(u.transducer.y, 0.05);
+      EXPECT_EQ(u.transducer.phi, degToRad(10.0));
+      EXPECT_EQ(u.range, r.range);
+      EXPECT_NEAR(u.sigma, std::sqrt(0.01 * 0.01 + 0.02 * 0.02), 1e-15);
+      ++records;
+    }
+  }
+  EXPECT_EQ(records, 3u);
+}

@@ -191,3 +191,55 @@ TEST(SmoothFactors, ResidualsAndJacobiansAreTheEkfsAtRandomStates)
   }
   EXPECT_GT(farSide, 50);  // the flip to rho >= 0 was compared too
 }
+
+// A raw reading's factor is the EKF's predicted reading (predictReading: predictWallRange or
+// predictRange times 1 + k) against the range, over sigma. Robot (1, 2, 90 deg), transducer
+// mounted at (0.2, 0.1): in the world it is at (1 - 0.1, 2 + 0.2) = (0.9, 2.2).
+//  - The wall x = 5 (rho 5, alpha 0) is 5 - 0.9 = 4.1 away; with k = 0.01 it reads 4.141, and
+//    a measured 4.2 with sigma 0.05 leaves (4.141 - 4.2) / 0.05 = -1.18.
+//  - The cylinder of centre (3.9, 6.2), radius 0.3 is |(3, 4)| - 0.3 = 4.7 away; with
+//    k = -0.004 it reads 4.6812, and a measured 4.65 with sigma 0.02 leaves 1.56.
+// The Jacobians are the EKF's (1 + k) dh / dx over sigma, and d / dk = d / sigma.
+TEST(SmoothFactors, ReadingResidualsAreTheEkfsPredictedReadingsAtAHandGeometry)
+{
+  const double pose[] = {1.0, 2.0, degToRad(90)};
+  const Eigen::Vector3d robot(pose[0], pose[1], pose[2]);
+  const Eigen::Vector2d mount(0.2, 0.1);
+  {
+    const double line[] = {5.0, 0.0}, k[] = {0.01};
+    const std::unique_ptr<ceres::CostFunction> f(WallReadingResidual::create(mount, 4.2, 0.05));
+    const double* blocks[] = {pose, line, k};
+    double residual = 0;
+    Eigen::Matrix<double, 1, 3, Eigen::RowMajor> byPose;
+    Eigen::Matrix<double, 1, 2, Eigen::RowMajor> byLine;
+    double byK = 0;
+    double* jacobians[] = {byPose.data(), byLine.data(), &byK};
+    ASSERT_TRUE(f->Evaluate(blocks, &residual, jacobians));
+    EXPECT_NEAR(residual, -1.18, 1e-12);
+    const slam::PredictedRange ekf = slam::predictWallRange(robot, Eigen::Vector2d(5.0, 0.0), mount);
+    EXPECT_NEAR(ekf.h, 4.1, 1e-12);
+    EXPECT_NEAR(residual, (ekf.h * 1.01 - 4.2) / 0.05, 1e-12);
+    EXPECT_LT((byPose - 1.01 * ekf.dhByRobot / 0.05).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((byLine - 1.01 * ekf.dhByLandmark / 0.05).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_NEAR(byK, 4.1 / 0.05, 1e-12);
+  }
+  {
+    const double centre[] = {3.9, 6.2}, radius[] = {0.3}, k[] = {-0.004};
+    const std::unique_ptr<ceres::CostFunction> f(PointReadingResidual::create(mount, 4.65, 0.02));
+    const double* blocks[] = {pose, centre, radius, k};
+    double residual = 0;
+    Eigen::Matrix<double, 1, 3, Eigen::RowMajor> byPose;
+    Eigen::Matrix<double, 1, 2, Eigen::RowMajor> byCentre;
+    double byRadius = 0, byK = 0;
+    double* jacobians[] = {byPose.data(), byCentre.data(), &byRadius, &byK};
+    ASSERT_TRUE(f->Evaluate(blocks, &residual, jacobians));
+    EXPECT_NEAR(residual, 1.56, 1e-12);
+    const slam::PredictedRange ekf = slam::predictRange(robot, Eigen::Vector2d(3.9, 6.2), mount, 0.3);
+    EXPECT_NEAR(ekf.h, 4.7, 1e-12);
+    EXPECT_NEAR(residual, (ekf.h * 0.996 - 4.65) / 0.02, 1e-12);
+    EXPECT_LT((byPose - 0.996 * ekf.dhByRobot / 0.02).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((byCentre - 0.996 * ekf.dhByLandmark / 0.02).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_NEAR(byRadius, -0.996 / 0.02, 1e-12);
+    EXPECT_NEAR(byK, 4.7 / 0.02, 1e-12);
+  }
+}

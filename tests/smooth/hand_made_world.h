@@ -3,6 +3,7 @@
 // a square loop driven in it, and exact (noise-free) measurements of what each pose sees.
 
 #include <sonarslam/core/angle.h>
+#include <sonarslam/core/measurement_models.h>
 #include <sonarslam/results/records.h>
 #include <sonarslam/results/slam_csv.h>
 #include <sonarslam/smooth/oracle_association.h>
@@ -93,6 +94,59 @@ inline std::vector<results::Association> exactObservations(const std::vector<Pos
     }
   }
   return rows;
+}
+
+/// Four transducers on the ring: ahead, left, behind, right, 0.2 m from the centre.
+inline const std::vector<Pose2>& ringMounts()
+{
+  static const std::vector<Pose2> mounts{
+      {0.2, 0, 0}, {0, 0.2, kPi / 2}, {-0.2, 0, kPi}, {0, -0.2, -kPi / 2}};
+  return mounts;
+}
+
+/// The walls of `world` as (rho, alpha) landmarks 100 + index, each off by (0.1, 0.05).
+inline std::vector<results::Landmark> wallLandmarksOff(const TrueFeatures& world)
+{
+  std::vector<results::Landmark> walls;
+  for (std::size_t w = 0; w < world.walls.size(); ++w)
+  {
+    results::Landmark line;
+    line.id = 100 + static_cast<int>(w);
+    line.type = results::LandmarkType::Line;
+    line.params = wallInRobotFrame({0, 0, 0}, world.walls[w]) + Eigen::Vector2d(0.1, 0.05);
+    walls.push_back(line);
+  }
+  return walls;
+}
+
+/// Every reading of a wall the ring hears from every pose of `truth` (a wall within 30 degrees
+/// of a transducer's axis along its normal), read as (1 + k) times the true perpendicular
+/// range, exactly (models::observeWallRange, the EKF's model).
+inline std::vector<results::ReadingUpdate> exactWallReadings(const std::vector<Pose2>& truth,
+                                                      const TrueFeatures& world, double k, double sigma)
+{
+  std::vector<results::ReadingUpdate> readings;
+  for (std::size_t step = 0; step < truth.size(); ++step)
+    for (const Pose2& mount : ringMounts())
+      for (std::size_t w = 0; w < world.walls.size(); ++w)
+      {
+        const Eigen::Vector2d line = wallInRobotFrame({0, 0, 0}, world.walls[w]);  // world frame
+        const Eigen::Vector3d robot(truth[step].x, truth[step].y, truth[step].phi);
+        const Eigen::Vector2d s = models::transducerPosition<double>(robot, Eigen::Vector2d(mount.x, mount.y));
+        const double towards = s.x() * std::cos(line[1]) + s.y() * std::sin(line[1]) < line[0]
+                                   ? line[1]
+                                   : line[1] + kPi;
+        if (std::abs(angleDifference(towards, truth[step].phi + mount.phi)) > kPi / 6) continue;
+        results::ReadingUpdate r;
+        r.step = step;
+        r.landmarkId = 100 + static_cast<int>(w);
+        r.type = results::LandmarkType::Line;
+        r.transducer = mount;
+        r.range = models::observeWallRange<double>(robot, line, Eigen::Vector2d(mount.x, mount.y)) * (1 + k);
+        r.sigma = sigma;
+        readings.push_back(r);
+      }
+  return readings;
 }
 
 }  // namespace sonarslam::smooth::testing

@@ -139,3 +139,49 @@ TEST(SmoothOracle, FalseDetectionsAreLeftOut)
   EXPECT_EQ(oracle.unmatched, 1u);
   EXPECT_EQ(oracle.associations.size(), rows.size() - 1);
 }
+
+// Exact wall readings of the noise-free loop, those of wall 1 labelled wall 0 from step 10 on
+// (an EKF association error), and exact point readings of reflector 2 from a transducer
+// looking at it: the oracle gives each reading its true feature's id and counts the mislabelled
+// ones; a reading of nothing (a range no feature explains) is unmatched.
+TEST(SmoothOracle, RelabelsEveryExactReadingWithItsTrueFeature)
+{
+  const NoiseFreeRun run;
+  const OracleAssociations oracle = assignTrueAssociations(
+      run.ekfProblem.associations, run.truth, run.ekfProblem.initialPoses, run.world, {});
+  std::vector<results::ReadingUpdate> readings = exactWallReadings(run.truth, run.world, 0.0, 0.01);
+  std::size_t mislabelled = 0;
+  for (auto& r : readings)
+    if (r.landmarkId == 101 && r.step >= 10) r.landmarkId = 100, ++mislabelled;
+  ASSERT_GT(mislabelled, 0u);
+  const std::size_t wallReadings = readings.size();
+  const Point2 reflector = run.world.pointReflectors[2];
+  for (std::size_t step = 0; step < run.truth.size(); ++step)
+  {
+    const Pose2& p = run.truth[step];
+    results::ReadingUpdate r;
+    r.step = step;
+    r.landmarkId = 2;
+    r.type = results::LandmarkType::Point;
+    // A transducer at the robot's centre, its axis on the reflector.
+    r.transducer = Pose2(0, 0, wrapToPi(std::atan2(reflector.y - p.y, reflector.x - p.x) - p.phi));
+    r.range = std::hypot(reflector.x - p.x, reflector.y - p.y);
+    r.sigma = 0.01;
+    readings.push_back(r);
+  }
+  results::ReadingUpdate nothing = readings.front();
+  nothing.range = 40.0;
+  readings.push_back(nothing);
+
+  const OracleReadings relabelled = assignTrueReadings(readings, run.truth, run.world, {}, oracle);
+  EXPECT_EQ(relabelled.unmatched, 1u);
+  EXPECT_EQ(relabelled.withoutLandmark, 0u);
+  EXPECT_EQ(relabelled.associationErrors, mislabelled);
+  ASSERT_EQ(relabelled.readings.size(), readings.size() - 1);
+  const std::vector<results::ReadingUpdate> truthRows = exactWallReadings(run.truth, run.world, 0.0, 0.01);
+  const int walls = static_cast<int>(run.world.pointReflectors.size()) - 100;
+  for (std::size_t i = 0; i < wallReadings; ++i)
+    EXPECT_EQ(relabelled.readings[i].landmarkId, truthRows[i].landmarkId + walls) << "reading " << i;
+  for (std::size_t i = wallReadings; i < relabelled.readings.size(); ++i)
+    EXPECT_EQ(relabelled.readings[i].landmarkId, 2) << "reading " << i;
+}

@@ -269,3 +269,159 @@ TEST(SmoothSmoother, RecoversTheRadiusOfACylinderSeenFromEverySide)
   EXPECT_EQ(points.landmarks.back().radius, 0.0);
   EXPECT_GT(points.summary.finalCost, 100.0);
 }
+
+namespace
+{
+/// Largest position error of `poses` against `truth`.
+double worstPositionError(const std::vector<Pose2>& poses, const std::vector<Pose2>& truth)
+{
+  double worst = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    worst = std::max(worst, std::hypot(poses[i].x - truth[i].x, poses[i].y - truth[i].y));
+  return worst;
+}
+}  // namespace
+
+// Walls seen only by raw readings, from poses whose initial values drift (2 cm and 1 degree a
+// step), the readings 0.34 % short (k = -0.0034, a room 2 degrees C warmer than the sonar's
+// calibration). Odometry and readings are exact, so the optimum is the truth: every pose,
+// every wall and k (under a prior of sigma 1, which moves it by k sigma_k^2 / 1: nothing).
+TEST(SmoothSmoother, WallReadingsFromKnownPosesRecoverThePosesTheWallsAndTheRangeScale)
+{
+  const TrueFeatures world = handMadeRoom();
+  const std::vector<Pose2> truth = squareLoop();
+  const double k = -0.0034;
+  SmootherInput input;
+  input.odometry = truth;
+  for (std::size_t i = 0; i < truth.size(); ++i)
+  {
+    const double drift = degToRad(1.0) * static_cast<double>(i);
+    input.initialPoses.push_back({truth[i].x + 0.02 * i, truth[i].y - 0.01 * i, truth[i].phi + drift});
+  }
+  input.landmarks = wallLandmarksOff(world);
+  input.readings = exactWallReadings(truth, world, k, 0.01);
+  ASSERT_GT(input.readings.size(), 50u);
+
+  SmootherOptions options = plainLeastSquares();
+  options.rangeScalePriorStd = 1.0;
+  const SmootherResult result = smoothRun(input, options);
+  ASSERT_TRUE(result.summary.converged) << result.summary.report;
+  EXPECT_EQ(result.readingFactors, input.readings.size());
+  EXPECT_EQ(result.lineFactors, 0u);
+  ASSERT_TRUE(result.rangeScaleError.has_value());
+  EXPECT_NEAR(*result.rangeScaleError, k, 1e-7);
+  ASSERT_TRUE(result.rangeScaleErrorSigma.has_value());
+  EXPECT_GT(*result.rangeScaleErrorSigma, 0.0);
+  EXPECT_LT(*result.rangeScaleErrorSigma, 0.01);  // the readings, not the prior, know k
+  EXPECT_LT(worstPositionError(result.poses, truth), 1e-6);
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    EXPECT_NEAR(angleDifference(result.poses[i].phi, truth[i].phi), 0.0, 1e-6) << "step " << i;
+  for (std::size_t w = 0; w < world.walls.size(); ++w)
+  {
+    const Eigen::Vector2d expected = wallInRobotFrame({0, 0, 0}, world.walls[w]);
+    EXPECT_NEAR(result.landmarks[w].params[0], expected[0], 1e-6) << "wall " << w;
+    EXPECT_NEAR(angleDifference(result.landmarks[w].params[1], expected[1]), 0.0, 1e-6) << "wall " << w;
+  }
+
+  // Under the filter's prior N(0, 0.005^2) the estimate is the Gaussian product of the
+  // prior and what the readings alone say (k, with the sigma_k the weak prior left):
+  // k 0.005^2 / (0.005^2 + sigma_k^2).
+  options.rangeScalePriorStd = 0.005;
+  const SmootherResult filterPrior = smoothRun(input, options);
+  ASSERT_TRUE(filterPrior.rangeScaleError.has_value());
+  const double sk2 = *result.rangeScaleErrorSigma * *result.rangeScaleErrorSigma;
+  EXPECT_NEAR(*filterPrior.rangeScaleError, k * 0.005 * 0.005 / (0.005 * 0.005 + sk2), 1e-6);
+}
+
+// The odometry turns every corner by 95 degrees instead of 90 (a turn scale error of 5.6 %),
+// its noise model lax (0.3 rad per rad, 27 degrees a corner): alone it ends the loop almost
+// half a metre off. Exact readings of the walls (sigma 1 mm) bring every pose back to within
+// 2 cm; a smoother that ignored them would not. Not to the millimetre: the readings tell the
+// heading only through the transducers' 0.2 m lever, and the odometry's 5-degree turn errors
+// still pull against them.
+TEST(SmoothSmoother, ReadingsCorrectWhatTheOdometryGetsWrong)
+{
+  const TrueFeatures world = handMadeRoom();
+  const std::vector<Pose2> truth = squareLoop();
+  SmootherInput input;
+  input.odometryNoise.sigmaThetaPerRad = 0.3;
+  Pose2 odometry = truth[0];
+  input.odometry.push_back(odometry);
+  for (std::size_t i = 1; i < truth.size(); ++i)
+  {
+    Pose2 increment = between(truth[i - 1], truth[i]);
+    increment.phi *= 95.0 / 90.0;
+    odometry = compose(odometry, increment);
+    input.odometry.push_back(odometry);
+  }
+  input.initialPoses = input.odometry;
+  input.landmarks = wallLandmarksOff(world);
+  input.readings = exactWallReadings(truth, world, 0.0, 0.001);
+
+  const SmootherResult withReadings = smoothRun(input, plainLeastSquares());
+  ASSERT_TRUE(withReadings.summary.converged) << withReadings.summary.report;
+  SmootherInput withoutReadings = input;
+  withoutReadings.readings.clear();
+  const SmootherResult odometryOnly = smoothRun(withoutReadings, plainLeastSquares());
+  EXPECT_GT(worstPositionError(odometryOnly.poses, truth), 0.2);
+  EXPECT_LT(worstPositionError(withReadings.poses, truth), 0.02);
+}
+
+// The EKF updated wall 100 with readings (the feature that initialised it was its only
+// update with a feature), wall 101 only with features: the smoother keeps 100's initialising
+// feature and its readings, and every feature of 101.
+TEST(SmoothSmoother, ReadingsReplaceTheFeaturesOfTheLandmarksTheyUpdated)
+{
+  SmootherInput input;
+  const auto line = [](std::size_t step, int id, bool initialised) {
+    results::Association a;
+    a.step = step;
+    a.landmarkId = id;
+    a.type = results::LandmarkType::Line;
+    a.measurement = {1.0, 0.0};
+    a.initialised = initialised;
+    return a;
+  };
+  input.associations = {line(0, 100, true), line(1, 100, false), line(1, 101, true),
+                        line(2, 100, false), line(2, 101, false)};
+  results::ReadingUpdate reading;
+  reading.step = 1;
+  reading.landmarkId = 100;
+  input.readings = {reading};
+  EXPECT_EQ(useReadingsInPlaceOfFeatures(input), 2u);
+  ASSERT_EQ(input.associations.size(), 3u);
+  EXPECT_TRUE(input.associations[0].landmarkId == 100 && input.associations[0].initialised);
+  EXPECT_TRUE(input.associations[1].landmarkId == 101 && input.associations[1].initialised);
+  EXPECT_TRUE(input.associations[2].landmarkId == 101 && !input.associations[2].initialised);
+}
+
+// A reading of a landmark the map does not have, or of a line landmark as a point, is named.
+TEST(SmoothSmoother, InconsistentReadingsAreAClearError)
+{
+  SmootherInput input = twoPoseProblem();
+  results::ReadingUpdate r;
+  r.step = 1;
+  r.landmarkId = 8;
+  r.type = results::LandmarkType::Point;
+  r.range = 1.0;
+  r.sigma = 0.01;
+  input.readings = {r};
+  const auto message = [&] {
+    try
+    {
+      smoothRun(input, plainLeastSquares());
+    }
+    catch (const std::invalid_argument& e)
+    {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message().find("reading 0 (step 1, landmark 8): no such landmark"), std::string::npos) << message();
+  input.readings[0].landmarkId = 7;
+  input.readings[0].type = results::LandmarkType::Line;
+  EXPECT_NE(message().find("type line but the landmark is a point"), std::string::npos) << message();
+  input.readings[0].type = results::LandmarkType::Point;
+  input.readings[0].step = 2;
+  EXPECT_NE(message().find("step beyond the 2 poses"), std::string::npos) << message();
+}

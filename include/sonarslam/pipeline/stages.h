@@ -115,7 +115,7 @@ struct SlamStart
 /// requireMrptPeer) over the steps and writes
 /// outDir/{odometry.tum, ekf.tum, output.tum (the navigation output pose, slam::OutputPose),
 /// ground_truth.tum (with truth), mrpt_stock.tum (peer),
-/// map.json, associations.csv, innovations.csv, merges.csv, ekf_covariance.csv, nees.csv (with truth),
+/// map.json, associations.csv, innovations.csv, merges.csv, readings.csv, ekf_covariance.csv, nees.csv (with truth),
 /// config.ini, metrics.json}. The trajectory, association, innovation and covariance rows go
 /// to their files as the filter produces them (ekf.tum flushed line by line; every file
 /// complete or absent), so a long log keeps none of them in memory unless `keepRecords`.

@@ -56,6 +56,28 @@ struct Association
   bool initialised = false;  ///< The observation that created the landmark in the EKF.
 };
 
+/// One raw sonar reading that updated a landmark in the EKF (a readings.csv row; [slam]
+/// point_updates or line_updates = readings): what the filter's scalar update used, so that the
+/// smoother can use the same measurement. A reading of geometric range d reads d (1 + k), k the
+/// run's range scale error; the geometric range is models::observeWallRange (a wall) or
+/// models::observeRange (a point landmark, a cylinder of the landmark's radius) from the
+/// transducer at `transducer` of the step's robot pose.
+struct ReadingUpdate
+{
+  std::size_t step = 0;  ///< Index of the step (and of its pose in the trajectory).
+  double time = 0;
+  int landmarkId = 0;
+  LandmarkType type = LandmarkType::Line;
+  /// The transducer's pose when it fired, in the frame of the step's robot pose (the ring
+  /// fires over a cycle: the robot's motion since the firing is in it). The range models use
+  /// its position; the yaw is the beam's axis.
+  Pose2 transducer;
+  double range = 0;  ///< Metres, as measured (d (1 + k) plus noise).
+  /// Standard deviation (m) of the range in the update: the square root of the variance the
+  /// filter used (the reading's own and [slam] point_range_std_m or wall_range_std_m).
+  double sigma = 0;
+};
+
 /// Two EKF landmarks found to be one (a merges.csv row): from step `step` on, landmark
 /// `absorbedId` is `intoId`; its earlier associations are observations of `intoId`.
 struct LandmarkMerge

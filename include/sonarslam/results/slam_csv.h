@@ -52,6 +52,9 @@ std::vector<LandmarkMerge> readMergesCsv(const std::string& path);
 /// Relabels the associations of every absorbed landmark with the landmark it ended in
 /// (following chains: a merged into b, later b into c, gives c).
 void applyMerges(std::vector<Association>& associations, const std::vector<LandmarkMerge>& merges);
+/// The landmark `id` ended in after `merges` (itself if it was never absorbed); throws
+/// FormatError when the merges form a cycle.
+int mergeSurvivor(int id, const std::vector<LandmarkMerge>& merges);
 
 std::string poseCovarianceHeader();
 std::string poseCovarianceRow(const PoseCovariance& row);

@@ -12,7 +12,7 @@ namespace sonarslam::slam
 {
 /// The filter's records as they come: rows to ekf.tum (flushed line by line, for a follower),
 /// output.tum (the navigation output pose, StepReport::output), ekf_covariance.csv,
-/// associations.csv, innovations.csv, merges.csv and, with truth, nees.csv, each a temporary
+/// associations.csv, innovations.csv, merges.csv, readings.csv and, with truth, nees.csv, each a temporary
 /// file renamed at commit() (destroyed without commit(), it leaves no file). Keeps only what
 /// the run's figures need: the EKF and output poses (for ATE and RPE), the output's resets, the
 /// NEES per step and the innovation counts; with `keep`, also hands every record on to it.
@@ -49,7 +49,7 @@ class RecordFiles : public RecordSink
   double innovationsWithin() const;
 
  private:
-  results::RowFile ekfTum_, outputTum_, covariance_, associations_, innovations_, merges_;
+  results::RowFile ekfTum_, outputTum_, covariance_, associations_, innovations_, merges_, readings_;
   std::string dir_;
   std::optional<results::RowFile> nees_;
   bool started_ = false;  ///< The first record came (and nees.csv was opened if there is truth).

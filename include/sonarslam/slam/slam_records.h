@@ -20,6 +20,8 @@ struct StepReport
 {
   std::vector<results::Association> associations;
   std::vector<results::Innovation> innovations;
+  /// The raw readings that updated a landmark in this step (readings.csv), in update order.
+  std::vector<results::ReadingUpdate> readings;
   /// Duplicate landmarks merged after this step's update (see merge_duplicates).
   std::vector<results::LandmarkMerge> merges;
   std::size_t pointsOffered = 0, linesOffered = 0;       ///< Features given to the filter.

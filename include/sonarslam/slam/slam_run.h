@@ -47,6 +47,7 @@ class RecordMemory : public RecordSink
   std::vector<results::PoseEstimate> trajectory;
   std::vector<results::Association> associations;
   std::vector<results::Innovation> innovations;
+  std::vector<results::ReadingUpdate> readings;
   std::vector<results::LandmarkMerge> merges;
   std::vector<Pose2> output;  ///< The navigation output pose per step (StepReport::output).
 };
@@ -85,6 +86,8 @@ class SlamRun
   const std::vector<results::PoseEstimate>& trajectory() const { return memory().trajectory; }
   const std::vector<results::Association>& associations() const { return memory().associations; }
   const std::vector<results::Innovation>& innovations() const { return memory().innovations; }
+  /// The raw readings that updated a landmark (readings.csv rows).
+  const std::vector<results::ReadingUpdate>& readings() const { return memory().readings; }
   const std::vector<results::LandmarkMerge>& merges() const { return memory().merges; }
   std::vector<results::Landmark> map() const;
   const SlamCounts& counts() const { return counts_; }

@@ -72,4 +72,32 @@ OracleAssociations assignTrueAssociations(const std::vector<results::Association
                                           const TrueFeatures& world,
                                           const OracleOptions& options);
 
+/// The raw readings relabelled with true landmarks.
+struct OracleReadings
+{
+  /// The readings matched to a true feature the oracle has a landmark for, relabelled with
+  /// that landmark's id.
+  std::vector<results::ReadingUpdate> readings;
+  std::size_t unmatched = 0;  ///< Readings that matched no true feature.
+  /// Readings of a true feature that no association was matched to (the oracle has no
+  /// landmark, so no initial value, for it): left out.
+  std::size_t withoutLandmark = 0;
+  /// Matched readings whose true feature is not the one most readings of their EKF landmark
+  /// point at (as OracleAssociations::associationErrors).
+  std::size_t associationErrors = 0;
+};
+
+/// Matches every reading to the true feature it ranged, with the transducer placed at the
+/// true pose of its step: a wall whose perpendicular distance from the transducer is within
+/// line_rho_gate of the range, the foot of that perpendicular within line_end_margin of the
+/// wall and the wall in front of the beam (its normal towards it within 45 degrees of the
+/// axis), the nearest in range; or a point reflector within 45 degrees of the axis whose
+/// distance is within point_gate of the range (a cylinder's radius is within the gate), the nearest in
+/// range. The reading's type decides which. Ids are those of assignTrueAssociations; `oracle`
+/// is its result for the same run. Throws std::invalid_argument when a reading's step has no
+/// true pose.
+OracleReadings assignTrueReadings(const std::vector<results::ReadingUpdate>& readings,
+                                  const std::vector<Pose2>& truePoses, const TrueFeatures& world,
+                                  const OracleOptions& options, const OracleAssociations& oracle);
+
 }  // namespace sonarslam::smooth

@@ -47,11 +47,12 @@ enum class OracleMode
   Off
 };
 
-/// The oracle's solve and how it relabelled the EKF's observations.
+/// The oracle's solve and how it relabelled the EKF's observations and readings.
 struct OracleRun
 {
   SmootherResult result;
   OracleAssociations associations;
+  OracleReadings readings;
 };
 
 /// What smoothing a folder produced.
@@ -70,17 +71,22 @@ struct EkfOutput
   std::vector<results::Landmark> map;
   std::vector<results::Association> associations;
   std::string trajectoryName = "ekf.tum";  ///< Names the trajectory in errors.
+  /// The raw readings that updated landmarks (readings.csv; none in folders of runs before
+  /// it, or with features only).
+  std::vector<results::ReadingUpdate> readings;
 };
 
-/// Reads `slamDir`/{ekf.tum, map.json, associations.csv}; throws SlamFolderError naming a
-/// missing or malformed file.
+/// Reads `slamDir`/{ekf.tum, map.json, associations.csv} and, when present, readings.csv and
+/// merges.csv (the merges relabel the associations and readings); throws SlamFolderError
+/// naming a missing or malformed file.
 EkfOutput readEkfOutput(const std::string& slamDir);
 
-/// Smooths with the EKF's associations from the EKF's estimate, and writes `outDir`/
+/// Smooths with the EKF's associations and readings (smooth::useReadingsInPlaceOfFeatures
+/// chooses which features stay) from the EKF's estimate, and writes `outDir`/
 /// {smoother.tum, smoothed_map.json, smoother_config.ini}; with the oracle also
 /// smoother_oracle.tum and smoothed_map_oracle.json. Adds to `metrics` the solver entries
 /// `smoother` and `smoother_oracle` (costs, iterations, seconds, factor counts, final pose
-/// covariance; the oracle's association audit) and, when the log has truth, the trajectory
+/// covariance, the range scale error k with readings; the oracle's association audit) and, when the log has truth, the trajectory
 /// figures of both (results::Metrics::setTrajectory). `run` is the rawlog the slam run read;
 /// `rawlogName` names it in errors. Throws SlamFolderError for bad input.
 FolderSmoothing smoothEkfOutput(const io::Run& run, const std::string& rawlogName,

@@ -24,6 +24,10 @@ struct SmootherInput
   std::vector<Pose2> initialPoses;  ///< Initial estimate of each step's pose (the EKF's).
   std::vector<results::Landmark> landmarks;  ///< Initial landmark estimates (the EKF's map).
   std::vector<results::Association> associations;  ///< Association::step indexes the two vectors above.
+  /// The raw readings the EKF updated landmarks with (readings.csv), each a range factor on the
+  /// same model (models::observeWallRange, models::observeRange) with the run's range scale
+  /// error k; ReadingUpdate::step indexes the poses too.
+  std::vector<results::ReadingUpdate> readings;
   /// The EKF's odometry noise model (the slam stage's `[odometry_noise]`), so that both
   /// estimators weigh the odometry alike.
   slam::OdometryNoiseModel odometryNoise;
@@ -51,11 +55,25 @@ struct SmootherResult
   /// Covariance of the final pose (x, y, theta) relative to the first one (the fixed gauge).
   std::optional<Eigen::Matrix3d> finalPoseCovariance;
   std::size_t odometryFactors = 0, pointFactors = 0, lineFactors = 0;
+  std::size_t readingFactors = 0;  ///< Range factors of raw readings (walls and points).
+  /// The range scale error k the readings measure (a reading of geometric range d reads
+  /// d (1 + k)), when there are readings, and its standard deviation when the covariances
+  /// were recovered.
+  std::optional<double> rangeScaleError, rangeScaleErrorSigma;
   std::size_t unobservedLandmarks = 0;  ///< Landmarks without observations, left unchanged.
 };
 
+/// The measurements the EKF used, so that the smoother does not count a reading twice: a
+/// landmark the EKF updated with raw readings (any row of `input.readings`) keeps only the
+/// associations that initialised it (Association::initialised; the EKF's update with features
+/// was skipped for it, and its line or point features share readings with each other and with
+/// the raw ones); every other landmark keeps its features. Returns how many associations were
+/// dropped.
+std::size_t useReadingsInPlaceOfFeatures(SmootherInput& input);
+
 /// Builds and solves the problem: odometry factors between consecutive poses, a point or line
-/// factor per association, all whitened by the square root of their information; poses and
+/// factor per association, a range factor per reading (with one range scale error k for the run
+/// under the prior N(0, rangeScalePriorStd^2)), all whitened by the square root of their information; poses and
 /// lines have their angles on a wrapping manifold; the first pose is held fixed (the gauge).
 /// Throws std::invalid_argument for inconsistent input (sizes, unknown landmark ids, type
 /// mismatches, step indices out of range, covariances not positive definite).

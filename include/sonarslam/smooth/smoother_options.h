@@ -68,6 +68,10 @@ struct SmootherOptions : public mrpt::config::CLoadableOptions
   /// filter's model, one value for both estimators. Not a [smoother] key: loadSmoothFolderOptions
   /// sets it from [slam] cylinder_view_lag_m.
   double cylinderViewLagM = 0.15;
+  /// The prior standard deviation of the range scale error k the readings' factors share: the
+  /// filter's, one value for both estimators. Not a [smoother] key: loadSmoothFolderOptions sets
+  /// it from [slam] initial_sigma_range_scale.
+  double rangeScalePriorStd = 0.005;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
                           const std::string& section) override;
