@@ -206,10 +206,13 @@ std::optional<FeatureKey> matchPointReading(const results::ReadingUpdate& r, con
 
 OracleReadings assignTrueReadings(const std::vector<results::ReadingUpdate>& readings,
                                   const std::vector<Pose2>& truePoses, const TrueFeatures& world,
-                                  const OracleOptions& options, const OracleAssociations& oracle)
+                                  const OracleOptions& options, OracleAssociations& oracle,
+                                  const std::vector<results::Landmark>& ekfMap)
 {
   std::set<int> landmarkIds;
   for (const auto& landmark : oracle.landmarks) landmarkIds.insert(landmark.id);
+  std::map<int, const results::Landmark*> ekfLandmark;
+  for (const auto& landmark : ekfMap) ekfLandmark[landmark.id] = &landmark;
   OracleReadings out;
   std::vector<std::pair<int, FeatureKey>> ekfAndTrue;
   for (std::size_t row = 0; row < readings.size(); ++row)
@@ -232,8 +235,22 @@ OracleReadings assignTrueReadings(const std::vector<results::ReadingUpdate>& rea
                                         : world.pointReflectors.size() + key->index);
     if (!landmarkIds.count(id))
     {
-      ++out.withoutLandmark;
-      continue;
+      // Only readings point at this true feature: it starts where the EKF's landmark of its
+      // first reading is (where the EKF problem starts it).
+      const auto found = ekfLandmark.find(r.landmarkId);
+      if (found == ekfLandmark.end() || found->second->type != r.type)
+      {
+        ++out.withoutLandmark;
+        continue;
+      }
+      results::Landmark landmark = *found->second;
+      landmark.id = id;
+      landmark.observations = 0;
+      if (r.type == results::LandmarkType::Line) landmark.extent = world.walls[key->index];
+      oracle.landmarks.push_back(landmark);
+      oracle.trueFeatureIndex.push_back(key->index);
+      landmarkIds.insert(id);
+      ++out.landmarksAdded;
     }
     results::ReadingUpdate relabelled = r;
     relabelled.landmarkId = id;

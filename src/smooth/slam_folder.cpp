@@ -133,7 +133,7 @@ std::optional<OracleRun> runOracle(const io::Run& run, const std::string& rawlog
   oracle.associations = assignTrueAssociations(ekfInput.associations, *truth, ekfInput.initialPoses,
                                                trueFeaturesOf(run, rawlogName), options.oracle);
   oracle.readings = assignTrueReadings(ekfInput.readings, *truth, trueFeaturesOf(run, rawlogName),
-                                       options.oracle, oracle.associations);
+                                       options.oracle, oracle.associations, ekfInput.landmarks);
   SmootherInput input = ekfInput;
   input.associations = oracle.associations.associations;
   input.landmarks = oracle.associations.landmarks;
@@ -172,10 +172,11 @@ nlohmann::json oracleMetrics(const OracleRun& oracle)
   entry["association_errors"] = oracle.associations.associationErrors;
   entry["duplicated_landmarks"] = oracle.associations.duplicatedLandmarks;
   entry["unmatched_observations"] = oracle.associations.unmatched;
-  entry["landmarks"] = oracle.associations.landmarks.size();
+  entry["landmarks"] = oracle.associations.landmarks.size();  // with those from readings
   entry["reading_association_errors"] = oracle.readings.associationErrors;
   entry["unmatched_readings"] = oracle.readings.unmatched;
   entry["readings_without_landmark"] = oracle.readings.withoutLandmark;
+  entry["landmarks_from_readings"] = oracle.readings.landmarksAdded;
   return entry;
 }
 }  // namespace

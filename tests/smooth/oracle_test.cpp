@@ -143,12 +143,17 @@ TEST(SmoothOracle, FalseDetectionsAreLeftOut)
 // Exact wall readings of the noise-free loop, those of wall 1 labelled wall 0 from step 10 on
 // (an EKF association error), and exact point readings of reflector 2 from a transducer
 // looking at it: the oracle gives each reading its true feature's id and counts the mislabelled
-// ones; a reading of nothing (a range no feature explains) is unmatched.
+// ones; a reading of nothing (a range no feature explains) is unmatched. Wall 2 has no
+// feature (its rows are left out): its readings give it a landmark, where the EKF's is.
 TEST(SmoothOracle, RelabelsEveryExactReadingWithItsTrueFeature)
 {
   const NoiseFreeRun run;
-  const OracleAssociations oracle = assignTrueAssociations(
-      run.ekfProblem.associations, run.truth, run.ekfProblem.initialPoses, run.world, {});
+  std::vector<results::Association> features;
+  for (const auto& a : run.ekfProblem.associations)
+    if (a.landmarkId != 102) features.push_back(a);
+  OracleAssociations oracle =
+      assignTrueAssociations(features, run.truth, run.ekfProblem.initialPoses, run.world, {});
+  ASSERT_EQ(oracle.landmarks.size(), run.world.pointReflectors.size() + run.world.walls.size() - 1);
   std::vector<results::ReadingUpdate> readings = exactWallReadings(run.truth, run.world, 0.0, 0.01);
   std::size_t mislabelled = 0;
   for (auto& r : readings)
@@ -173,9 +178,17 @@ TEST(SmoothOracle, RelabelsEveryExactReadingWithItsTrueFeature)
   nothing.range = 40.0;
   readings.push_back(nothing);
 
-  const OracleReadings relabelled = assignTrueReadings(readings, run.truth, run.world, {}, oracle);
+  const OracleReadings relabelled =
+      assignTrueReadings(readings, run.truth, run.world, {}, oracle, run.ekfProblem.landmarks);
   EXPECT_EQ(relabelled.unmatched, 1u);
   EXPECT_EQ(relabelled.withoutLandmark, 0u);
+  EXPECT_EQ(relabelled.landmarksAdded, 1u);
+  ASSERT_EQ(oracle.landmarks.size(), run.world.pointReflectors.size() + run.world.walls.size());
+  const results::Landmark& added = oracle.landmarks.back();
+  EXPECT_EQ(added.id, static_cast<int>(run.world.pointReflectors.size()) + 2);
+  EXPECT_EQ(added.type, results::LandmarkType::Line);
+  for (const auto& l : run.ekfProblem.landmarks)
+    if (l.id == 102) EXPECT_EQ(added.params, l.params);
   EXPECT_EQ(relabelled.associationErrors, mislabelled);
   ASSERT_EQ(relabelled.readings.size(), readings.size() - 1);
   const std::vector<results::ReadingUpdate> truthRows = exactWallReadings(run.truth, run.world, 0.0, 0.01);

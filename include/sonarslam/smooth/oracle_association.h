@@ -79,8 +79,12 @@ struct OracleReadings
   /// that landmark's id.
   std::vector<results::ReadingUpdate> readings;
   std::size_t unmatched = 0;  ///< Readings that matched no true feature.
-  /// Readings of a true feature that no association was matched to (the oracle has no
-  /// landmark, so no initial value, for it): left out.
+  /// True features that only readings were matched to (e.g. a stretch of a wall the EKF
+  /// mapped as one with its neighbour, whose features were all the neighbour's): landmarks
+  /// added to the oracle's, initialised as the EKF landmark of their first reading.
+  std::size_t landmarksAdded = 0;
+  /// Readings of a true feature without an oracle landmark whose EKF landmark is not in the
+  /// EKF's map either (no initial value): left out.
   std::size_t withoutLandmark = 0;
   /// Matched readings whose true feature is not the one most readings of their EKF landmark
   /// point at (as OracleAssociations::associationErrors).
@@ -94,10 +98,13 @@ struct OracleReadings
 /// axis), the nearest in range; or a point reflector within 45 degrees of the axis whose
 /// distance is within point_gate of the range (a cylinder's radius is within the gate), the nearest in
 /// range. The reading's type decides which. Ids are those of assignTrueAssociations; `oracle`
-/// is its result for the same run. Throws std::invalid_argument when a reading's step has no
-/// true pose.
+/// is its result for the same run, and gains a landmark for every true feature only readings
+/// point at (initialised as the EKF landmark, in `ekfMap`, of its first reading; a wall's
+/// extent is the true wall). Throws std::invalid_argument when a reading's step has no true
+/// pose.
 OracleReadings assignTrueReadings(const std::vector<results::ReadingUpdate>& readings,
                                   const std::vector<Pose2>& truePoses, const TrueFeatures& world,
-                                  const OracleOptions& options, const OracleAssociations& oracle);
+                                  const OracleOptions& options, OracleAssociations& oracle,
+                                  const std::vector<results::Landmark>& ekfMap);
 
 }  // namespace sonarslam::smooth
