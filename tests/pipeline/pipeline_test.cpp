@@ -21,6 +21,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace sonarslam;
@@ -33,10 +34,11 @@ const std::string kRawlog = kSource + "/datasets/poles.rawlog";
 const std::string kConfig = kSource + "/config/default.ini";
 
 /// A fresh folder for one test, with `leaf` inside it (the report's title names the leaf, so
-/// every run compared writes into a folder of the same name).
+/// every run compared writes into a folder of the same name). Per process, so that two test
+/// runs at once on one machine never share a folder.
 std::string freshOut(const std::string& name, const std::string& leaf = "out")
 {
-  const fs::path dir = fs::temp_directory_path() / ("sonarslam_pipeline_" + name);
+  const fs::path dir = fs::temp_directory_path() / ("sonarslam_pipeline_" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return (dir / leaf).string();
