@@ -80,4 +80,78 @@ CylinderFit fitCylinder(const std::vector<CylinderView>& views, const Eigen::Vec
   return fit;
 }
 
+CylinderFit fitCylinderToRanges(const std::vector<CylinderRange>& ranges,
+                                const Eigen::Vector2d& centreGuess, double radiusPriorSigma,
+                                double minSpan, double maxRadius)
+{
+  CylinderFit fit;
+  fit.centre = centreGuess;
+  fit.radiusSigma = std::numeric_limits<double>::infinity();
+  if (ranges.empty()) return fit;
+  // Gauss-Newton on (c, r), or on c alone with r held where it is. Returns the normal matrix
+  // at the solution (of (c, r) in either case).
+  const auto solve = [&](Eigen::Vector2d& c, double& r, bool holdRadius) {
+    Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+    for (int iteration = 0; iteration < 50; ++iteration)
+    {
+      N.setZero();
+      Eigen::Vector3d g = Eigen::Vector3d::Zero();
+      for (const auto& k : ranges)
+      {
+        const Eigen::Vector2d d = c - k.viewpoint;
+        const double distance = d.norm();
+        if (distance < 1e-9 || !(k.variance > 0)) continue;
+        const Eigen::Vector3d J(d.x() / distance, d.y() / distance, -1.0);  // of the residual
+        const double e = distance - r - k.range, w = 1.0 / k.variance;
+        N += w * J * J.transpose();
+        g += w * J * e;
+      }
+      // The prior r ~ N(0, radiusPriorSigma^2): a radius the directions barely tell apart from
+      // the centre stays near 0 (a point) instead of following the readings' noise.
+      N(2, 2) += 1.0 / (radiusPriorSigma * radiusPriorSigma);
+      g[2] += r / (radiusPriorSigma * radiusPriorSigma);
+      Eigen::Vector3d step = Eigen::Vector3d::Zero();
+      if (holdRadius)
+        step.head<2>() = -N.topLeftCorner<2, 2>().ldlt().solve(g.head<2>());
+      else
+        step = -N.ldlt().solve(g);
+      if (!step.allFinite()) break;
+      c += step.head<2>();
+      r += step[2];
+      if (step.norm() < 1e-10) break;
+    }
+    return N;
+  };
+  Eigen::Vector2d c = centreGuess;
+  double r = 0;
+  Eigen::Matrix3d N = solve(c, r, false);
+  if (!(r >= 0 && r <= maxRadius) || !c.allFinite())
+  {
+    c = centreGuess;
+    r = std::isfinite(r) && r > maxRadius ? maxRadius : 0.0;
+    N = solve(c, r, true);
+  }
+  fit.centre = c;
+  fit.radius = r;
+  // r's marginal information: the Schur complement of the centre's block.
+  const Eigen::Matrix2d Ncc = N.topLeftCorner<2, 2>();
+  const double radiusInformation =
+      N(2, 2) - N.block<1, 2>(2, 0) * Ncc.ldlt().solve(N.block<2, 1>(0, 2));
+  if (std::abs(Ncc.determinant()) > 0 && radiusInformation > 1e-9 * N(2, 2))
+    fit.radiusSigma = 1.0 / std::sqrt(radiusInformation);
+  std::vector<Eigen::Vector2d> seen;
+  Eigen::Vector2d sumU = Eigen::Vector2d::Zero();
+  for (const auto& k : ranges)
+  {
+    const Eigen::Vector2d d = k.viewpoint - c;
+    if (d.norm() < 1e-9) continue;
+    seen.push_back(d.normalized());
+    sumU += seen.back();
+  }
+  fit.span = directionSpan(seen);
+  fit.meanDirection = seen.empty() ? Eigen::Vector2d::Zero() : Eigen::Vector2d(sumU / double(seen.size()));
+  fit.trusted = ranges.size() >= 3 && fit.span >= minSpan && std::isfinite(fit.radiusSigma);
+  return fit;
+}
+
 }  // namespace sonarslam::slam

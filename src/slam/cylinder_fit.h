@@ -51,6 +51,29 @@ struct CylinderFit
 CylinderFit fitCylinder(const std::vector<CylinderView>& views, const Eigen::Vector2d& centreGuess,
                         double pointSigma, double minSpan, double maxRadius);
 
+/// One range reading of a cylinder (point_updates = readings): where the transducer was
+/// (world frame, from the state before the reading's update) and the geometric range it
+/// read to the surface (the range scale error divided out), |c - viewpoint| - r.
+struct CylinderRange
+{
+  Eigen::Vector2d viewpoint = Eigen::Vector2d::Zero();
+  double range = 0;
+  double travel = 0;    ///< The robot's odometry travel when it fired (m).
+  double variance = 0;  ///< Of the range (m^2).
+};
+
+/// Fits the cylinder (c, r) to range readings by weighted least squares with a prior on r,
+/// sum_k (|c - t_k| - r - z_k)^2 / sigma_k^2 + r^2 / radiusPriorSigma^2 (Gauss-Newton from
+/// `centreGuess`, r from 0).
+/// A range tells r apart from the centre only as the directions turn (from one direction
+/// c + r u is all that is seen), so the fit is trusted as fitCylinder's: at least three
+/// readings whose directions span minSpan. r is clamped to [0, maxRadius] (the centre then
+/// refitted with r at the bound); radiusSigma is r's marginal standard deviation from the
+/// readings' variances; meanDirection the mean of (t_k - c) / |t_k - c| at the fit.
+CylinderFit fitCylinderToRanges(const std::vector<CylinderRange>& ranges,
+                                const Eigen::Vector2d& centreGuess, double radiusPriorSigma,
+                                double minSpan, double maxRadius);
+
 /// The smallest arc of directions (radians, [0, 2 pi)) that holds every unit vector of
 /// `directions` (0 for none or one).
 double directionSpan(const std::vector<Eigen::Vector2d>& directions);

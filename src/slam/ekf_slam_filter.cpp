@@ -153,6 +153,12 @@ void EkfSlamFilter::refitRadius(std::size_t index)
   const double sigma = std::sqrt(info.viewVarianceSum / double(info.views.size()));
   const CylinderFit fit = fitCylinder(info.views, centre, sigma, degToRad(options_.cylinderMinSpanDeg),
                                       options_.cylinderMaxRadiusM);
+  applyRadiusFit(index, fit);
+}
+
+void EkfSlamFilter::applyRadiusFit(std::size_t index, const CylinderFit& fit)
+{
+  LandmarkInfo& info = landmarks_[index];
   info.meanViewDirection = fit.meanDirection;
   if (!fit.trusted) return;
   info.radiusTrusted = true;
@@ -166,6 +172,42 @@ void EkfSlamFilter::refitRadius(std::size_t index)
   // landmark (moving it would let them gain information about the unobservable directions).
   info.radius = fit.radius;
   info.radiusSigma = fit.radiusSigma;
+}
+
+namespace
+{
+/// Bounded memory and fitting time for a cylinder's readings: past this many, every other one
+/// goes. Each reading holds millimetres of the radius only through how its direction turns,
+/// so a pass by a pole needs its hundreds of readings, not a thinned few (a fit to 64 of them
+/// scattered the radius of home_like's table legs by +-1 cm, all of a pass's by 0.3 mm).
+constexpr std::size_t kMaxCylinderRanges = 1024;
+}  // namespace
+
+void EkfSlamFilter::addCylinderRange(std::size_t index, const Vector2& transducer, double range,
+                                     double variance)
+{
+  LandmarkInfo& info = landmarks_[index];
+  info.ranges.push_back({transducer, range, travel_, variance});
+  // No cylinder_fit_travel_m window (the sightings' against drift between passes): the
+  // readings are placed with poses the readings themselves keep consistent, and the radius
+  // needs all of them (home_like seeds 1-10, point_updates = readings: a 5 m window ATE 4.1 mm,
+  // NEES 8.9; the whole run 2.4 mm, NEES 3.2).
+  if (info.ranges.size() > kMaxCylinderRanges)
+  {
+    std::vector<CylinderRange> thinned;
+    for (std::size_t k = 0; k < info.ranges.size(); k += 2) thinned.push_back(info.ranges[k]);
+    info.ranges = std::move(thinned);
+  }
+}
+
+void EkfSlamFilter::refitRadiusToRanges(std::size_t index)
+{
+  const LandmarkInfo& info = landmarks_[index];
+  if (info.ranges.empty()) return;
+  applyRadiusFit(index, fitCylinderToRanges(info.ranges, landmarkState(index),
+                                            options_.cylinderRadiusPriorStdM,
+                                            degToRad(options_.cylinderMinSpanDeg),
+                                            options_.cylinderMaxRadiusM));
 }
 
 Matrix2 EkfSlamFilter::radiusCovariance(std::size_t index) const
@@ -484,7 +526,9 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
     if (frozen_) restoreFrozenMap();
   }
   if (!frozen_) growPairedLineExtents(problem, result, segments);
-  if (!frozen_ && cylinders()) updateRadii(problem, result, ownMeasurements);
+  // With point_updates = readings the radius is fitted to the readings (updateWithReadings):
+  // a TBF sighting's centimetres of error would bias every reading of the landmark alike.
+  if (!frozen_ && cylinders() && !pointReadings()) updateRadii(problem, result, ownMeasurements);
   ++stepsProcessed_;
   if (!frozen_ && options_.mergeDuplicates &&
       stepsProcessed_ % std::size_t(options_.mergeCheckEverySteps) == 0)
@@ -702,6 +746,7 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     }));
   }
   // One scalar update per reading, each linearised at the state the earlier ones left.
+  std::vector<std::size_t> refit;  // the cylinders the readings updated
   auto P = m_pkk.asEigen();
   const auto n = Eigen::Index(m_xkk.size());
   for (const ReadingPairing& pair : pairs)
@@ -718,6 +763,16 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     if (!(S > 0) || !std::isfinite(S))
       throw DivergenceError(where + ": a range reading's innovation variance is not positive");
     const double nu = r.range - h.h;
+    // A cylinder's radius is fitted to the readings that update it: where the transducer was
+    // (before this update moves the robot) and the geometric range read.
+    if (!frozen_ && cylinders() && landmarks_[pair.landmark].type == results::LandmarkType::Point)
+    {
+      const double scale = 1.0 + m_xkk[kRangeScaleError];
+      addCylinderRange(pair.landmark,
+                       models::transducerPosition<double>(robotState(), Vector2(r.transducer.x, r.transducer.y)),
+                       r.range / scale, pair.variance / (scale * scale));
+      if (std::find(refit.begin(), refit.end(), pair.landmark) == refit.end()) refit.push_back(pair.landmark);
+    }
     // The walls' directions before this update, for the transport of their covariance below.
     const bool turnWallsAboutThemselves = options_.jacobians == JacobianPoint::Current;
     std::vector<double> alphaBefore(landmarks_.size(), 0.0);
@@ -784,6 +839,7 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     const Vector2 foot = t + (line.x() - t.dot(normal)) * normal;
     info.extent = grownExtent(info.extent, Segment{foot, foot}, line);
   }
+  for (std::size_t j : refit) refitRadiusToRanges(j);
 }
 
 void EkfSlamFilter::forbidDistantWallPieces(AssociationProblem& problem,

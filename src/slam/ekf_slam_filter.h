@@ -175,6 +175,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<5, 2, 2, 3>
     double viewVarianceSum = 0;  ///< Of the sightings' measurement noise (per axis).
     Vector2 meanViewDirection = Vector2::Zero();  ///< Of the sightings, at the last fit.
     bool radiusTrusted = false;  ///< A fit was trusted (CylinderFit::trusted) at least once.
+    /// With point_updates = readings: the readings that updated it, which the radius is
+    /// fitted to instead of the sightings (refitRadiusToRanges).
+    std::vector<CylinderRange> ranges;
   };
   /// A fresh reading paired with the landmark it hit (a point landmark or a wall).
   struct ReadingPairing
@@ -291,6 +294,17 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<5, 2, 2, 3>
   /// radius takes its value and the centre moves by -dr times the mean view direction, so
   /// that the surface points predicted for the sightings stay where they were.
   void refitRadius(std::size_t index);
+  /// Point_updates = readings: adds the reading of geometric range `range` (variance
+  /// `variance`) from transducer position `transducer` (world frame) to point landmark
+  /// `index`'s ranges (those of the whole run: no cylinder_fit_travel_m window; every other
+  /// one dropped past kMaxCylinderRanges).
+  void addCylinderRange(std::size_t index, const Vector2& transducer, double range, double variance);
+  /// Point_updates = readings: refits point landmark `index`'s radius to its ranges (a
+  /// reading's sigma of millimetres, against the centimetres of a TBF sighting); applied as
+  /// refitRadius's fit.
+  void refitRadiusToRanges(std::size_t index);
+  /// Applies a radius fit to point landmark `index` (see refitRadius).
+  void applyRadiusFit(std::size_t index, const CylinderFit& fit);
   /// What the cylinder model leaves out for point landmark `index` seen from the robot now
   /// (robot frame; zero unless point_model = cylinder): the fitted radius's variance along
   /// the line of sight or, before a fit is trusted, cylinder_radius_prior_std_m's along how

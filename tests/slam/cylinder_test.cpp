@@ -233,3 +233,132 @@ TEST(SlamCylinder, AColumnSeenFromEverySideIsOneLandmarkWithItsRadius)
   EXPECT_GT(points.size(), 1u);
   for (const auto& l : points) EXPECT_EQ(l.radius, 0.0);
 }
+
+namespace
+{
+/// Range readings of a cylinder of `radius` at `centre` from viewpoints `distance` from its
+/// centre at directions first + k step: each the exact |c - t| - r, of sigma `sigma`.
+std::vector<CylinderRange> rangesAround(const Eigen::Vector2d& centre, double radius, double distance,
+                                        double first, double step, int count, double sigma)
+{
+  std::vector<CylinderRange> ranges;
+  for (int k = 0; k < count; ++k)
+  {
+    const double a = first + k * step;
+    ranges.push_back({centre + distance * Eigen::Vector2d(std::cos(a), std::sin(a)), distance - radius, 0.0,
+                      sigma * sigma});
+  }
+  return ranges;
+}
+}  // namespace
+
+TEST(SlamCylinder, RangeFitRecoversTheRadiusAndCentre)
+{
+  // A 0.2 m column at (3, 2.5), 40 exact ranges of 5 mm sigma from 1.4 m over 90 degrees,
+  // starting from a centre 5 cm off (a new landmark starts at a surface point).
+  const Eigen::Vector2d centre(3.0, 2.5);
+  const auto ranges = rangesAround(centre, 0.2, 1.4, 0.3, degToRad(90.0 / 39), 40, 0.005);
+  const CylinderFit fit = fitCylinderToRanges(ranges, centre + Eigen::Vector2d(0.05, 0.0), 0.1, degToRad(30), 0.5);
+  EXPECT_TRUE(fit.trusted);
+  // r's information once the centre's is taken out, with u_k the unit vectors from the
+  // viewpoints to the centre: (n - (sum u)^T (sum u u^T)^-1 (sum u)) / sigma^2. The prior
+  // r ~ N(0, 0.1^2) adds 1 / 0.1^2 and, the model being nearly linear, shrinks the exact
+  // data's r by the ratio of the two (0.2 -> 0.1988 here: a 90-degree arc tells r from the
+  // centre only to 7.7 mm); the centre moves with r along the mean direction (1.3 mm).
+  Eigen::Matrix2d uu = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d su = Eigen::Vector2d::Zero();
+  for (const auto& k : ranges)
+  {
+    const Eigen::Vector2d u = (centre - k.viewpoint).normalized();
+    uu += u * u.transpose();
+    su += u;
+  }
+  const double data = (double(ranges.size()) - su.dot(uu.inverse() * su)) / (0.005 * 0.005);
+  const double prior = 1 / (0.1 * 0.1);
+  EXPECT_NEAR(fit.radius, 0.2 * data / (data + prior), 2e-5);
+  EXPECT_NEAR(fit.radiusSigma, 1 / std::sqrt(data + prior), 3e-5);  // its u_k at the fitted centre
+  EXPECT_NEAR((fit.centre - centre).norm(), 0.0, 2e-3);
+  // The span is taken at the fitted centre.
+  EXPECT_NEAR(fit.span, degToRad(90.0), 2e-3);
+  // Noisy readings: within 3 sigma of the radius.
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.005);
+  auto noisy = ranges;
+  for (auto& k : noisy) k.range += noise(rng);
+  const CylinderFit noisyFit = fitCylinderToRanges(noisy, centre, 0.1, degToRad(30), 0.5);
+  ASSERT_TRUE(noisyFit.trusted);
+  EXPECT_NEAR(noisyFit.radius, 0.2, 3 * noisyFit.radiusSigma);
+}
+
+TEST(SlamCylinder, RangeFitOfACornerIsZeroAndANarrowSpanIsNotTrusted)
+{
+  // A corner (r = 0) over a half turn: r = 0 (clamped at 0 if the least squares went below).
+  const auto corner = rangesAround(Eigen::Vector2d(2, -1), 0.0, 2.0, 0.0, 0.1, 30, 0.005);
+  const CylinderFit fit = fitCylinderToRanges(corner, Eigen::Vector2d(2.03, -1.0), 0.1, degToRad(30), 0.5);
+  EXPECT_TRUE(fit.trusted);
+  EXPECT_NEAR(fit.radius, 0.0, 1e-6);
+  EXPECT_NEAR((fit.centre - Eigen::Vector2d(2, -1)).norm(), 0.0, 1e-6);
+  // Ten degrees of directions: below the 30 asked for.
+  const auto narrow = rangesAround(Eigen::Vector2d(0, 0), 0.2, 1.4, 0.0, degToRad(1.0), 11, 0.005);
+  EXPECT_FALSE(fitCylinderToRanges(narrow, Eigen::Vector2d(0, 0), 0.1, degToRad(30), 0.5).trusted);
+}
+
+TEST(SlamCylinder, WithReadingUpdatesTheRadiusIsTheReadingsNotTheSightings)
+{
+  // point_updates = readings: a 0.2 m column circled at 1.3 m with exact odometry; a sonar
+  // looking left (at the column) reads the exact 1.1 m each step, while the TBF sightings
+  // place the surface 2 cm too far (their surface points those of a 0.18 m column, the
+  // centimetres TBF errs by). The readings update the landmark, so its radius must be theirs:
+  // a fit to the sightings (the radius of point_updates = features) gives 0.18, biasing each
+  // reading by 2 cm alike (on home_like such radius errors made the filter 3x overconfident).
+  // The robot is known exactly (tiny prior, no odometry noise): range-only readings of one
+  // landmark do not fix the heading, and a robot allowed to turn about the column would see it
+  // from a smaller circle than the one it drives.
+  SlamOptions options;
+  options.useLines = false;
+  options.pointUpdates = PointUpdates::Readings;
+  options.initialSigmaXyM = 1e-7;
+  options.initialSigmaThetaDeg = 1e-7;
+  options.initialSigmaTurnScale = 1e-7;
+  options.initialSigmaRangeScale = 1e-9;
+  OdometryNoiseModel still;
+  still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
+  const Eigen::Vector2d centre(3.0, 2.5);
+  const double radius = 0.2, distance = 1.3;
+  const int steps = 160;
+  EkfSlamFilter filter(options, still);
+  const double dphi = 2 * kPi / steps;
+  const Eigen::Vector3d increment(distance * std::sin(dphi), distance * (1 - std::cos(dphi)), dphi);
+  Eigen::Vector3d robot(centre.x(), centre.y() - distance, 0.0);  // south of it, heading east
+  filter.start(Pose2(robot.x(), robot.y(), robot.z()));
+  for (int k = 0; k <= steps; ++k)
+  {
+    if (k > 0)
+      robot = Eigen::Vector3d(
+          robot.x() + std::cos(robot.z()) * increment.x() - std::sin(robot.z()) * increment.y(),
+          robot.y() + std::sin(robot.z()) * increment.x() + std::cos(robot.z()) * increment.y(),
+          wrapToPi(robot.z() + dphi));
+    detect::StepFeatures f;
+    f.step = std::size_t(k);
+    f.time = 0.1 * k;
+    const Eigen::Vector2d z =
+        models::observeCylinderPoint<double>(robot, centre, 0.18, Eigen::Vector2d(-0.15, 0));
+    detect::PointFeature p;
+    p.position = {z.x(), z.y()};
+    p.covariance = 0.02 * 0.02 * Eigen::Matrix2d::Identity();
+    f.points.push_back(p);
+    detect::RangeReading r;
+    r.range = distance - radius;
+    r.rangeStd = 0.005;
+    r.transducer = Pose2(0, 0, kPi / 2);
+    r.aperture = degToRad(30.0);
+    r.minRange = 0.1;
+    r.maxRange = 5.0;
+    f.readings.push_back(r);
+    filter.processStep(f, k == 0 ? Eigen::Vector3d::Zero() : increment);
+  }
+  const auto map = filter.landmarks();
+  ASSERT_EQ(map.size(), 1u);
+  EXPECT_NEAR(map[0].radius, radius, 0.005);
+  EXPECT_NEAR((map[0].params - centre).norm(), 0.0, 0.01);
+}
