@@ -14,8 +14,13 @@ source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
 p3dx="$repo/config/pioneer_p3dx.ini"
 sed 's/^repeated_readings = drop$/repeated_readings = keep/' "$p3dx" > "$work/keep.ini"
 sed 's/^firing = sequential$/firing = simultaneous/' "$p3dx" > "$work/simultaneous.ini"
-grep -q '^repeated_readings = keep$' "$work/keep.ini" && grep -q '^firing = simultaneous$' "$work/simultaneous.ini" ||
-  { echo "real_rings_table.sh: config/pioneer_p3dx.ini lost its [input] or [ring_timing] line" >&2; exit 2; }
+# The option config/pioneer_p3dx.ini describes for corridors and offices: walls updated by
+# readings, carried across doors (1.5 m).
+sed -e 's/^line_updates = features$/line_updates = readings/' \
+    -e 's/^line_extent_gap_m = 1.0$/line_extent_gap_m = 1.5/' "$p3dx" > "$work/readings.ini"
+grep -q '^repeated_readings = keep$' "$work/keep.ini" && grep -q '^firing = simultaneous$' "$work/simultaneous.ini" &&
+  grep -q '^line_updates = readings$' "$work/readings.ini" && grep -q '^line_extent_gap_m = 1.5$' "$work/readings.ini" ||
+  { echo "real_rings_table.sh: config/pioneer_p3dx.ini lost its [input], [ring_timing] or [slam] line" >&2; exit 2; }
 # pioneer_office without repeats: every sonar pings at every publish (simultaneous firing).
 sed 's/^firing = sequential$/firing = simultaneous/' "$repo/datasets/scenarios/pioneer_office.ini" \
   > "$work/pioneer_office_no_repeats.ini"
@@ -99,10 +104,10 @@ seeds_row() {  # seeds_row LABEL CONFIG RAWLOG_PREFIX FIRST LAST
        "| $(m .ate_rmse_m.smoother) | $(m .ate_rmse_m.smoother_oracle)" \
        "| $(m '.ate_rmse_m.ekf / .ate_rmse_m.odometry') | $worst | $(m .walls.mapped) / $(m .walls.aligned.mapped) of 20 |"
 }
-for seed in $(seq 1 20); do
+for seed in $(seq 1 60); do
   "$sonarslam" simulate --scenario "$repo/datasets/scenarios/pioneer_office.ini" --seed "$seed" \
     --out "$work/office$seed.rawlog" >&2
-  [[ $seed -le 10 ]] && continue
+  [[ $seed -le 10 || $seed -gt 20 ]] && continue
   "$sonarslam" simulate --scenario "$work/pioneer_office_no_repeats.ini" --seed "$seed" \
     --out "$work/norepeats$seed.rawlog" >&2
 done
@@ -113,3 +118,9 @@ seeds_row "pioneer_p3dx (tuning seeds)" "$p3dx" office 1 10
 seeds_row "pioneer_p3dx" "$p3dx" office 11 20
 seeds_row "pioneer_p3dx, repeats kept" "$work/keep.ini" office 11 20
 seeds_row "no repeats, pioneer_p3dx simultaneous" "$work/simultaneous.ini" norepeats 11 20
+# Seeds 21-60 were simulated in session 9 to compare the two ways of updating walls (41-60
+# looked at only after 1-40), since ten seeds of this log decide little.
+seeds_row "pioneer_p3dx (further seeds)" "$p3dx" office 21 60
+seeds_row "readings, gap 1.5 m (tuning seeds)" "$work/readings.ini" office 1 10
+seeds_row "readings, gap 1.5 m" "$work/readings.ini" office 11 20
+seeds_row "readings, gap 1.5 m (further seeds)" "$work/readings.ini" office 21 60
