@@ -57,13 +57,7 @@ std::vector<ReadingUpdate> readReadingsCsv(const std::string& path)
 
 void applyMerges(std::vector<ReadingUpdate>& readings, const std::vector<LandmarkMerge>& merges)
 {
-  std::map<int, int> survivors;  // each id's once, not once per row
-  for (auto& r : readings)
-  {
-    auto [at, isNew] = survivors.emplace(r.landmarkId, 0);
-    if (isNew) at->second = mergeSurvivor(r.landmarkId, merges);
-    r.landmarkId = at->second;
-  }
+  relabelMerged(readings, merges);
 }
 
 }  // namespace sonarslam::results

@@ -251,13 +251,7 @@ int mergeSurvivor(int id, const std::vector<LandmarkMerge>& merges)
 
 void applyMerges(std::vector<Association>& associations, const std::vector<LandmarkMerge>& merges)
 {
-  std::map<int, int> survivors;  // each id's once, not once per row
-  for (auto& a : associations)
-  {
-    auto [at, isNew] = survivors.emplace(a.landmarkId, 0);
-    if (isNew) at->second = mergeSurvivor(a.landmarkId, merges);
-    a.landmarkId = at->second;
-  }
+  relabelMerged(associations, merges);
 }
 
 }  // namespace sonarslam::results

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
 
 using namespace sonarslam;
@@ -78,7 +79,9 @@ TEST(SlamCylinder, JacobiansMatchNumeric)
     // With a radius the centre's Jacobian is not the point model's: the surface point turns
     // with the centre (unless r = 0).
     if (r > 0.05)
+    {
       EXPECT_GT((p.dhByLandmark - predictPoint(robot, centre).dhByLandmark).cwiseAbs().maxCoeff(), 1e-3);
+    }
   }
 }
 
@@ -178,14 +181,25 @@ TEST(SlamCylinder, NarrowSpanIsNotTrustedAndAPointStaysAtZero)
 
 namespace
 {
+/// What circleTheColumn's robot senses besides its exact odometry.
+struct ColumnSensing
+{
+  OdometryNoiseModel odometryNoise;   ///< The filter's odometry model.
+  std::optional<double> seenRadius;   ///< The point features' column radius (default: the true one).
+  bool leftReading = false;           ///< Also the exact range of a sonar looking left, 5 mm sigma.
+};
+
 /// One lap on a circle of radius `distance` round a column of radius `radius` at `centre`,
 /// counter-clockwise, heading along the circle, `steps` steps; at each step the column's
-/// point feature: the surface point facing the viewpoint 0.15 m behind the robot (the model of
-/// the default cylinder_view_lag_m), exact, with covariance (2 cm)^2 I. Returns the map.
+/// point feature: the surface point (of a column of `sensing.seenRadius`) facing the viewpoint
+/// 0.15 m behind the robot (the model of the default cylinder_view_lag_m), with covariance
+/// (2 cm)^2 I, and with `sensing.leftReading` a reading of the surface at distance - radius.
+/// Returns the map.
 std::vector<results::Landmark> circleTheColumn(const SlamOptions& options, const Eigen::Vector2d& centre,
-                                               double radius, double distance, int steps)
+                                               double radius, double distance, int steps,
+                                               const ColumnSensing& sensing = {})
 {
-  EkfSlamFilter filter(options, OdometryNoiseModel{});
+  EkfSlamFilter filter(options, sensing.odometryNoise);
   const double dphi = 2 * kPi / steps;
   // The chord between neighbouring positions on the circle, in the robot frame, and the turn.
   const Eigen::Vector3d increment(distance * std::sin(dphi), distance * (1 - std::cos(dphi)), dphi);
@@ -201,12 +215,23 @@ std::vector<results::Landmark> circleTheColumn(const SlamOptions& options, const
     detect::StepFeatures f;
     f.step = std::size_t(k);
     f.time = 0.1 * k;
-    const Eigen::Vector2d z =
-        models::observeCylinderPoint<double>(robot, centre, radius, Eigen::Vector2d(-0.15, 0));
+    const Eigen::Vector2d z = models::observeCylinderPoint<double>(
+        robot, centre, sensing.seenRadius.value_or(radius), Eigen::Vector2d(-0.15, 0));
     detect::PointFeature p;
     p.position = {z.x(), z.y()};
     p.covariance = 0.02 * 0.02 * Eigen::Matrix2d::Identity();
     f.points.push_back(p);
+    if (sensing.leftReading)
+    {
+      detect::RangeReading r;
+      r.range = distance - radius;
+      r.rangeStd = 0.005;
+      r.transducer = Pose2(0, 0, kPi / 2);
+      r.aperture = degToRad(30.0);
+      r.minRange = 0.1;
+      r.maxRange = 5.0;
+      f.readings.push_back(r);
+    }
     filter.processStep(f, k == 0 ? Eigen::Vector3d::Zero() : increment);
   }
   return filter.landmarks();
@@ -321,43 +346,15 @@ TEST(SlamCylinder, WithReadingUpdatesTheRadiusIsTheReadingsNotTheSightings)
   options.initialSigmaThetaDeg = 1e-7;
   options.initialSigmaTurnScale = 1e-7;
   options.initialSigmaRangeScale = 1e-9;
-  OdometryNoiseModel still;
-  still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
+  ColumnSensing sensing;
+  sensing.odometryNoise.sigmaXyPerM = sensing.odometryNoise.sigmaXyMin = 0;
+  sensing.odometryNoise.sigmaThetaPerRad = sensing.odometryNoise.sigmaThetaPerM = 0;
+  sensing.odometryNoise.sigmaThetaMin = 0;
+  sensing.seenRadius = 0.18;
+  sensing.leftReading = true;
   const Eigen::Vector2d centre(3.0, 2.5);
-  const double radius = 0.2, distance = 1.3;
-  const int steps = 160;
-  EkfSlamFilter filter(options, still);
-  const double dphi = 2 * kPi / steps;
-  const Eigen::Vector3d increment(distance * std::sin(dphi), distance * (1 - std::cos(dphi)), dphi);
-  Eigen::Vector3d robot(centre.x(), centre.y() - distance, 0.0);  // south of it, heading east
-  filter.start(Pose2(robot.x(), robot.y(), robot.z()));
-  for (int k = 0; k <= steps; ++k)
-  {
-    if (k > 0)
-      robot = Eigen::Vector3d(
-          robot.x() + std::cos(robot.z()) * increment.x() - std::sin(robot.z()) * increment.y(),
-          robot.y() + std::sin(robot.z()) * increment.x() + std::cos(robot.z()) * increment.y(),
-          wrapToPi(robot.z() + dphi));
-    detect::StepFeatures f;
-    f.step = std::size_t(k);
-    f.time = 0.1 * k;
-    const Eigen::Vector2d z =
-        models::observeCylinderPoint<double>(robot, centre, 0.18, Eigen::Vector2d(-0.15, 0));
-    detect::PointFeature p;
-    p.position = {z.x(), z.y()};
-    p.covariance = 0.02 * 0.02 * Eigen::Matrix2d::Identity();
-    f.points.push_back(p);
-    detect::RangeReading r;
-    r.range = distance - radius;
-    r.rangeStd = 0.005;
-    r.transducer = Pose2(0, 0, kPi / 2);
-    r.aperture = degToRad(30.0);
-    r.minRange = 0.1;
-    r.maxRange = 5.0;
-    f.readings.push_back(r);
-    filter.processStep(f, k == 0 ? Eigen::Vector3d::Zero() : increment);
-  }
-  const auto map = filter.landmarks();
+  const double radius = 0.2;
+  const auto map = circleTheColumn(options, centre, radius, 1.3, 160, sensing);
   ASSERT_EQ(map.size(), 1u);
   EXPECT_NEAR(map[0].radius, radius, 0.005);
   EXPECT_NEAR((map[0].params - centre).norm(), 0.0, 0.01);

@@ -188,7 +188,10 @@ TEST(SmoothOracle, RelabelsEveryExactReadingWithItsTrueFeature)
   EXPECT_EQ(added.id, static_cast<int>(run.world.pointReflectors.size()) + 2);
   EXPECT_EQ(added.type, results::LandmarkType::Line);
   for (const auto& l : run.ekfProblem.landmarks)
-    if (l.id == 102) EXPECT_EQ(added.params, l.params);
+    if (l.id == 102)
+    {
+      EXPECT_EQ(added.params, l.params);
+    }
   EXPECT_EQ(relabelled.associationErrors, mislabelled);
   ASSERT_EQ(relabelled.readings.size(), readings.size() - 1);
   const std::vector<results::ReadingUpdate> truthRows = exactWallReadings(run.truth, run.world, 0.0, 0.01);

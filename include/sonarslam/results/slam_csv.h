@@ -12,6 +12,7 @@
 
 #include <sonarslam/results/records.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,19 @@ void applyMerges(std::vector<Association>& associations, const std::vector<Landm
 /// The landmark `id` ended in after `merges` (itself if it was never absorbed); throws
 /// FormatError when the merges form a cycle.
 int mergeSurvivor(int id, const std::vector<LandmarkMerge>& merges);
+/// Relabels each row's `landmarkId` with the landmark it ended in (mergeSurvivor, once per
+/// id): applyMerges for associations.csv and readings.csv rows.
+template <typename Row>
+void relabelMerged(std::vector<Row>& rows, const std::vector<LandmarkMerge>& merges)
+{
+  std::map<int, int> survivors;
+  for (auto& row : rows)
+  {
+    auto [at, isNew] = survivors.emplace(row.landmarkId, 0);
+    if (isNew) at->second = mergeSurvivor(row.landmarkId, merges);
+    row.landmarkId = at->second;
+  }
+}
 
 std::string poseCovarianceHeader();
 std::string poseCovarianceRow(const PoseCovariance& row);
