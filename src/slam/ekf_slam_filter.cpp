@@ -485,6 +485,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
 
   updates_.clear();
   recordedOnly_.clear();
+  matchedWalls_.clear();
   updateOfLandmark_.clear();
   updatePairs_.clear();
   newLandmarks_.clear();
@@ -647,7 +648,7 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
     const PredictedRange h = predictReading(j, r);
     const std::size_t offset = landmarkOffset(j);
     const double variance = readingVariance + modelStd * modelStd;
-    const double S = rangeCovariance(P, h, offset, h, offset, kRangeScaleError) + variance;
+    const double S = rangeCovariance(P, h, offset, h, offset, kRangeScaleError) + variance + matchWidening(j, h);
     const double nu = r.range - h.h;
     const double distance = nu * nu / S;
     compatible += updatable && distance < gate;
@@ -804,7 +805,7 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
         S(Eigen::Index(a), Eigen::Index(b)) = S(Eigen::Index(b), Eigen::Index(a)) =
             rangeCovariance(P, h[a], landmarkOffset(pairs[a].landmark), h[b],
                             landmarkOffset(pairs[b].landmark), kRangeScaleError) +
-            (a == b ? pairs[a].variance : 0.0);
+            (a == b ? pairs[a].variance : 0.0) + matchWidening(pairs[a].landmark, h[a], pairs[b].landmark, h[b]);
     const Eigen::LDLT<Eigen::MatrixXd> factor(S);
     if (factor.info() == Eigen::Success && factor.isPositive() &&
         nu.dot(factor.solve(nu)) < chiSquareQuantile(options_.jointChi2Probability, int(m)))
@@ -931,6 +932,24 @@ void EkfSlamFilter::forbidDistantWallPieces(AssociationProblem& problem,
   }
 }
 
+double EkfSlamFilter::matchWidening(std::size_t landmark, const PredictedRange& h) const
+{
+  return matchWidening(landmark, h, landmark, h);
+}
+
+double EkfSlamFilter::matchWidening(std::size_t a, const PredictedRange& ha, std::size_t b,
+                                    const PredictedRange& hb) const
+{
+  const auto matched = [&](std::size_t j) {
+    return std::find(matchedWalls_.begin(), matchedWalls_.end(), j) != matchedWalls_.end();
+  };
+  if (matchedWalls_.empty() || !matched(a) || !matched(b)) return 0.0;
+  // The widening the match was accepted under (processStep): sxy^2 on x and y, sth^2 on theta.
+  const double sxy = options_.localMatchSigmaXyM, sth = degToRad(options_.localMatchSigmaThetaDeg);
+  return (ha.dhByRobot[0] * hb.dhByRobot[0] + ha.dhByRobot[1] * hb.dhByRobot[1]) * sxy * sxy +
+         ha.dhByRobot[2] * hb.dhByRobot[2] * sth * sth;
+}
+
 void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbResult& result,
                                   StepReport& report, bool everyPairing)
 {
@@ -986,6 +1005,7 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     if (isPoint ? pointReadings() : lineReadings())
     {
       recordedOnly_.push_back(u);  // the readings update the landmark (updateWithReadings)
+      if (everyPairing && !isPoint && options_.localMatchGatesWallReadings) matchedWalls_.push_back(u.landmark);
       continue;
     }
     updateOfLandmark_[u.landmark] = updates_.size();

@@ -358,6 +358,13 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<5, 2, 2, 3>
   /// chosen as features mode would update with (same selection and covariance), recorded as
   /// associations (the smoother's sightings) without updating the filter.
   std::vector<PendingUpdate> recordedOnly_;
+  /// Walls an accepted local-map match recognised this step, whose readings are gated with the
+  /// match's widened robot covariance (SlamOptions::localMatchGatesWallReadings).
+  std::vector<std::size_t> matchedWalls_;
+  /// The robot part of the local match's widening on the variance of h (zero for a wall the
+  /// match did not recognise this step), and on the covariance of two such readings.
+  double matchWidening(std::size_t landmark, const PredictedRange& h) const;
+  double matchWidening(std::size_t a, const PredictedRange& ha, std::size_t b, const PredictedRange& hb) const;
   std::map<std::size_t, std::size_t> updateOfLandmark_;  ///< landmark index -> updates_ index
   std::vector<std::pair<std::size_t, std::size_t>> updatePairs_;  ///< (measurement, prediction)
   std::vector<PendingLandmark> newLandmarks_;

@@ -60,6 +60,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   localMatchSigmaXyM = in.real("local_match_sigma_xy_m", localMatchSigmaXyM, 0.0, 100.0);
   localMatchSigmaThetaDeg = in.real("local_match_sigma_theta_deg", localMatchSigmaThetaDeg, 0.0, 90.0);
   localMatchMinPairings = in.integer("local_match_min_pairings", localMatchMinPairings, 1, 100);
+  localMatchGatesWallReadings = in.flag("local_match_gates_wall_readings", localMatchGatesWallReadings);
   localMatchUnambiguousPairings =
       in.integer("local_match_unambiguous_pairings", localMatchUnambiguousPairings, 1, 100);
   localMatchMaxMeasurements =
@@ -127,6 +128,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "local_match_sigma_xy_m", localMatchSigmaXyM);
   target.write(section, "local_match_sigma_theta_deg", localMatchSigmaThetaDeg);
   target.write(section, "local_match_min_pairings", localMatchMinPairings);
+  target.write(section, "local_match_gates_wall_readings", localMatchGatesWallReadings);
   target.write(section, "local_match_unambiguous_pairings", localMatchUnambiguousPairings);
   target.write(section, "local_match_max_measurements", localMatchMaxMeasurements);
   target.write(section, "local_match_max_nodes", localMatchMaxNodes);

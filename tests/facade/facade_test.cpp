@@ -151,12 +151,27 @@ TEST(Facade, GivesTheTrajectoryOfTheSlamCommand)
 TEST(Facade, FinishRunsTheFinalMergePassOfTheSlamCommand)
 {
   // config/pioneer_p3dx.ini merges walls split at doors once after the last step
-  // (final_merge_line_gap_m = 2): on the committed pioneer_office log `sonarslam slam` maps 10
-  // lines where the running filter holds 17. A robot calling finish() before saveMap() gets
-  // that map.json byte for byte; without finish() it keeps the unmerged pieces.
-  const std::string config = std::string(SONARSLAM_SOURCE_DIR) + "/config/pioneer_p3dx.ini";
-  const std::string rawlog = std::string(SONARSLAM_SOURCE_DIR) + "/datasets/pioneer_office.rawlog";
+  // (final_merge_line_gap_m = 2). With its walls updated by line features within 1 m of their
+  // extent (its settings before session 9, whose readings carry a wall across a door and leave
+  // nothing to merge here) the committed pioneer_office log's running filter holds wall
+  // pieces either side of doors, and `sonarslam slam` maps fewer lines. A robot calling
+  // finish() before saveMap() gets that map.json byte for byte; without finish() it keeps the
+  // unmerged pieces.
   const std::string out = tempDir("finish");
+  const std::string config = out + "/pieces.ini";
+  {
+    std::ifstream pioneer(std::string(SONARSLAM_SOURCE_DIR) + "/config/pioneer_p3dx.ini");
+    std::ofstream copy(config);
+    int replaced = 0;
+    for (std::string line; std::getline(pioneer, line);)
+    {
+      if (line == "line_updates = readings") line = "line_updates = features", ++replaced;
+      if (line == "line_extent_gap_m = 1.5") line = "line_extent_gap_m = 1.0", ++replaced;
+      copy << line << '\n';
+    }
+    ASSERT_EQ(replaced, 2) << "config/pioneer_p3dx.ini changed its [slam] lines";
+  }
+  const std::string rawlog = std::string(SONARSLAM_SOURCE_DIR) + "/datasets/pioneer_office.rawlog";
   const std::string command = std::string(SONARSLAM_BINARY_DIR) + "/bin/sonarslam slam --rawlog " +
                               rawlog + " --config " + config + " --out " + out + "/slam > " + out +
                               "/log.txt 2>&1";

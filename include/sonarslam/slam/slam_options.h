@@ -264,6 +264,12 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   double localMatchSigmaXyM = 0.3;
   double localMatchSigmaThetaDeg = 5.0;
   int localMatchMinPairings = 1;
+  /// local_match_gates_wall_readings: with line_updates = readings a line pairing of an
+  /// accepted match updates nothing itself (the wall's readings do), so the step's readings of
+  /// a wall the match recognised are gated (1 dof and jointly) with the robot's covariance
+  /// widened as the match was accepted under; the update uses the filter's own covariance.
+  /// Without it the readings that carry the recognition fail the unwidened gate.
+  bool localMatchGatesWallReadings = false;
   /// local_match_unambiguous_pairings: a match with fewer pairings is accepted only when each
   /// paired measurement is individually compatible (widened gate) with one landmark only.
   int localMatchUnambiguousPairings = 3;
