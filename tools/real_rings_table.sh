@@ -14,12 +14,12 @@ source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
 p3dx="$repo/config/pioneer_p3dx.ini"
 sed 's/^repeated_readings = drop$/repeated_readings = keep/' "$p3dx" > "$work/keep.ini"
 sed 's/^firing = sequential$/firing = simultaneous/' "$p3dx" > "$work/simultaneous.ini"
-# The option config/pioneer_p3dx.ini describes for corridors and offices: walls updated by
-# readings, carried across doors (1.5 m).
-sed -e 's/^line_updates = features$/line_updates = readings/' \
-    -e 's/^line_extent_gap_m = 1.0$/line_extent_gap_m = 1.5/' "$p3dx" > "$work/readings.ini"
+# config/pioneer_p3dx.ini before session 9: walls updated by line features, pieces paired
+# within 1 m of their extent.
+sed -e 's/^line_updates = readings$/line_updates = features/' \
+    -e 's/^line_extent_gap_m = 1.5$/line_extent_gap_m = 1.0/' "$p3dx" > "$work/features.ini"
 grep -q '^repeated_readings = keep$' "$work/keep.ini" && grep -q '^firing = simultaneous$' "$work/simultaneous.ini" &&
-  grep -q '^line_updates = readings$' "$work/readings.ini" && grep -q '^line_extent_gap_m = 1.5$' "$work/readings.ini" ||
+  grep -q '^line_updates = features$' "$work/features.ini" && grep -q '^line_extent_gap_m = 1.0$' "$work/features.ini" ||
   { echo "real_rings_table.sh: config/pioneer_p3dx.ini lost its [input], [ring_timing] or [slam] line" >&2; exit 2; }
 # pioneer_office without repeats: every sonar pings at every publish (simultaneous firing).
 sed 's/^firing = sequential$/firing = simultaneous/' "$repo/datasets/scenarios/pioneer_office.ini" \
@@ -119,8 +119,9 @@ seeds_row "pioneer_p3dx" "$p3dx" office 11 20
 seeds_row "pioneer_p3dx, repeats kept" "$work/keep.ini" office 11 20
 seeds_row "no repeats, pioneer_p3dx simultaneous" "$work/simultaneous.ini" norepeats 11 20
 # Seeds 21-60 were simulated in session 9 to compare the two ways of updating walls (41-60
-# looked at only after 1-40), since ten seeds of this log decide little.
+# looked at only after 1-40), since ten seeds of this log decide little; the file's walls are
+# updated by readings since, and the last rows are its line features before.
 seeds_row "pioneer_p3dx (further seeds)" "$p3dx" office 21 60
-seeds_row "readings, gap 1.5 m (tuning seeds)" "$work/readings.ini" office 1 10
-seeds_row "readings, gap 1.5 m" "$work/readings.ini" office 11 20
-seeds_row "readings, gap 1.5 m (further seeds)" "$work/readings.ini" office 21 60
+seeds_row "line features, gap 1 m (before session 9; tuning seeds)" "$work/features.ini" office 1 10
+seeds_row "line features, gap 1 m (before session 9)" "$work/features.ini" office 11 20
+seeds_row "line features, gap 1 m (before session 9; further seeds)" "$work/features.ini" office 21 60
