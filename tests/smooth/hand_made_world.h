@@ -8,6 +8,7 @@
 #include <sonarslam/results/slam_csv.h>
 #include <sonarslam/smooth/oracle_association.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -147,6 +148,15 @@ inline std::vector<results::ReadingUpdate> exactWallReadings(const std::vector<P
         readings.push_back(r);
       }
   return readings;
+}
+
+/// Largest position error of `estimate` against `truth` (pose by pose).
+inline double worstPositionError(const std::vector<Pose2>& estimate, const std::vector<Pose2>& truth)
+{
+  double worst = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    worst = std::max(worst, std::hypot(estimate[i].x - truth[i].x, estimate[i].y - truth[i].y));
+  return worst;
 }
 
 }  // namespace sonarslam::smooth::testing

@@ -54,14 +54,6 @@ struct NoiseFreeRun
     }
   }
 };
-
-double maxPositionError(const std::vector<Pose2>& estimate, const std::vector<Pose2>& truth)
-{
-  double worst = 0;
-  for (std::size_t i = 0; i < truth.size(); ++i)
-    worst = std::max(worst, std::hypot(estimate[i].x - truth[i].x, estimate[i].y - truth[i].y));
-  return worst;
-}
 }  // namespace
 
 TEST(SmoothOracle, MatchesEveryExactObservationToItsTrueFeature)
@@ -93,7 +85,7 @@ TEST(SmoothOracle, RecoversTheTruthOnANoiseFreeLogWhereTheEkfAssociationsDoNot)
   SmootherOptions options;
   options.functionTolerance = options.gradientTolerance = options.parameterTolerance = 1e-14;
   const SmootherResult ekf = smoothRun(run.ekfProblem, options);
-  EXPECT_GT(maxPositionError(ekf.poses, run.truth), 1e-3);
+  EXPECT_GT(worstPositionError(ekf.poses, run.truth), 1e-3);
 
   const OracleAssociations oracle = assignTrueAssociations(
       run.ekfProblem.associations, run.truth, run.ekfProblem.initialPoses, run.world, {});
@@ -102,7 +94,7 @@ TEST(SmoothOracle, RecoversTheTruthOnANoiseFreeLogWhereTheEkfAssociationsDoNot)
   oracleProblem.landmarks = oracle.landmarks;
   const SmootherResult result = smoothRun(oracleProblem, options);
   EXPECT_LT(result.summary.finalCost, 1e-12);
-  EXPECT_LT(maxPositionError(result.poses, run.truth), 1e-6);
+  EXPECT_LT(worstPositionError(result.poses, run.truth), 1e-6);
   for (std::size_t i = 0; i < result.landmarks.size(); ++i)
     if (result.landmarks[i].type == results::LandmarkType::Point)
     {

@@ -270,18 +270,6 @@ TEST(SmoothSmoother, RecoversTheRadiusOfACylinderSeenFromEverySide)
   EXPECT_GT(points.summary.finalCost, 100.0);
 }
 
-namespace
-{
-/// Largest position error of `poses` against `truth`.
-double worstPositionError(const std::vector<Pose2>& poses, const std::vector<Pose2>& truth)
-{
-  double worst = 0;
-  for (std::size_t i = 0; i < truth.size(); ++i)
-    worst = std::max(worst, std::hypot(poses[i].x - truth[i].x, poses[i].y - truth[i].y));
-  return worst;
-}
-}  // namespace
-
 // Walls seen only by raw readings, from poses whose initial values drift (2 cm and 1 degree a
 // step), the readings 0.34 % short (k = -0.0034, a room 2 degrees C warmer than the sonar's
 // calibration). Odometry and readings are exact, so the optimum is the truth: every pose,
