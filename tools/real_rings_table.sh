@@ -2,8 +2,10 @@
 # Regenerates the README's real-rings tables (issue 8): the simulated Pioneer logs, whose rings
 # fire one transducer after another and whose drivers repeat old values, through `sonarslam
 # run` with config/pioneer_p3dx.ini, with the repeats dropped (the default) and kept; the same
-# pioneer_office run simulated without repeats (every sonar fresh at every publish); and the
-# real Udacity RoboND log when ../shared/datasets/real/ has it. Markdown on stdout, progress on
+# pioneer_office run simulated without repeats (`[ring_timing] publish = fresh`: the same pings,
+# each published once, as a driver that sends one message per ping); pioneer_office with every
+# sonar pinging at every publish (simultaneous firing, 3x the pings: another run); and the real
+# Udacity RoboND log when ../shared/datasets/real/ has it. Markdown on stdout, progress on
 # stderr.
 #
 #   tools/real_rings_table.sh [BUILD_DIR]      (default: build)
@@ -21,10 +23,18 @@ sed -e 's/^line_updates = readings$/line_updates = features/' \
 grep -q '^repeated_readings = keep$' "$work/keep.ini" && grep -q '^firing = simultaneous$' "$work/simultaneous.ini" &&
   grep -q '^line_updates = features$' "$work/features.ini" && grep -q '^line_extent_gap_m = 1.0$' "$work/features.ini" ||
   { echo "real_rings_table.sh: config/pioneer_p3dx.ini lost its [input], [ring_timing] or [slam] line" >&2; exit 2; }
-# pioneer_office without repeats: every sonar pings at every publish (simultaneous firing).
+# pioneer_office without repeats: the same pings, each published once (the same run: the
+# sequential schedule and the same noise draws).
+sed 's/^firing = sequential$/firing = sequential\npublish = fresh/' \
+  "$repo/datasets/scenarios/pioneer_office.ini" > "$work/pioneer_office_fresh.ini"
+# pioneer_office with every sonar pinging at every publish (simultaneous firing, 3x the pings).
 sed 's/^firing = sequential$/firing = simultaneous/' "$repo/datasets/scenarios/pioneer_office.ini" \
-  > "$work/pioneer_office_no_repeats.ini"
-"$sonarslam" simulate --scenario "$work/pioneer_office_no_repeats.ini" --out "$work/no_repeats.rawlog" >&2
+  > "$work/pioneer_office_every_sonar.ini"
+grep -q '^publish = fresh$' "$work/pioneer_office_fresh.ini" &&
+  grep -q '^firing = simultaneous$' "$work/pioneer_office_every_sonar.ini" ||
+  { echo "real_rings_table.sh: datasets/scenarios/pioneer_office.ini lost its 'firing = sequential'" >&2; exit 2; }
+"$sonarslam" simulate --scenario "$work/pioneer_office_fresh.ini" --out "$work/fresh.rawlog" >&2
+"$sonarslam" simulate --scenario "$work/pioneer_office_every_sonar.ini" --out "$work/every_sonar.rawlog" >&2
 
 r() { jq -r "$1 | if . == null then \"n/a\" else (. * ${3:-1000} | round / ${3:-1000} | tostring) end" "$2"; }
 
@@ -38,7 +48,8 @@ run corridor "$repo/datasets/pioneer_corridor.rawlog" "$p3dx"
 run office "$repo/datasets/pioneer_office.rawlog" "$p3dx"
 run office_keep "$repo/datasets/pioneer_office.rawlog" "$work/keep.ini"
 run office_default "$repo/datasets/pioneer_office.rawlog" "$repo/config/default.ini"
-run office_no_repeats "$work/no_repeats.rawlog" "$work/simultaneous.ini"
+run office_fresh "$work/fresh.rawlog" "$p3dx"
+run office_every_sonar "$work/every_sonar.rawlog" "$work/simultaneous.ini"
 
 echo "| log | config | fresh readings | steps with a point / steps | point precision | recall | on-wall | lines (motion) | line precision | EKF ATE [m] | odometry ATE [m] | stock ATE [m] | oracle ATE [m] | map points / lines |"
 echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -54,7 +65,8 @@ row corridor pioneer_corridor "pioneer_p3dx"
 row office pioneer_office "pioneer_p3dx"
 row office_keep pioneer_office "pioneer_p3dx, repeats kept"
 row office_default pioneer_office "default (timing and repeats ignored)"
-row office_no_repeats "pioneer_office, no repeats" "pioneer_p3dx, simultaneous"
+row office_fresh "pioneer_office, no repeats (each ping published once)" "pioneer_p3dx"
+row office_every_sonar "pioneer_office, every sonar at every publish (3x the pings)" "pioneer_p3dx, simultaneous"
 
 udacity="$repo/../shared/datasets/real/udacity-robond-8sonar"
 if [[ -f "$udacity/measurement.txt" ]]; then
@@ -107,9 +119,12 @@ seeds_row() {  # seeds_row LABEL CONFIG RAWLOG_PREFIX FIRST LAST
 for seed in $(seq 1 60); do
   "$sonarslam" simulate --scenario "$repo/datasets/scenarios/pioneer_office.ini" --seed "$seed" \
     --out "$work/office$seed.rawlog" >&2
-  [[ $seed -le 10 || $seed -gt 20 ]] && continue
-  "$sonarslam" simulate --scenario "$work/pioneer_office_no_repeats.ini" --seed "$seed" \
-    --out "$work/norepeats$seed.rawlog" >&2
+  [[ $seed -gt 20 ]] && continue
+  "$sonarslam" simulate --scenario "$work/pioneer_office_fresh.ini" --seed "$seed" \
+    --out "$work/fresh$seed.rawlog" >&2
+  [[ $seed -le 10 ]] && continue
+  "$sonarslam" simulate --scenario "$work/pioneer_office_every_sonar.ini" --seed "$seed" \
+    --out "$work/everysonar$seed.rawlog" >&2
 done
 echo
 echo "| pioneer_office, medians over seeds | seeds | odometry ATE [m] | EKF ATE [m] | stock ATE [m] | smoother ATE [m] | oracle ATE [m] | EKF / odometry | worst EKF / odometry | walls mapped (anchored / aligned) |"
@@ -117,7 +132,9 @@ echo "|---|---|---|---|---|---|---|---|---|---|"
 seeds_row "pioneer_p3dx (tuning seeds)" "$p3dx" office 1 10
 seeds_row "pioneer_p3dx" "$p3dx" office 11 20
 seeds_row "pioneer_p3dx, repeats kept" "$work/keep.ini" office 11 20
-seeds_row "no repeats, pioneer_p3dx simultaneous" "$work/simultaneous.ini" norepeats 11 20
+seeds_row "no repeats (each ping published once; tuning seeds)" "$p3dx" fresh 1 10
+seeds_row "no repeats (each ping published once)" "$p3dx" fresh 11 20
+seeds_row "every sonar at every publish (3x the pings), pioneer_p3dx simultaneous" "$work/simultaneous.ini" everysonar 11 20
 # Seeds 21-60 were simulated in session 9 to compare the two ways of updating walls (41-60
 # looked at only after 1-40), since ten seeds of this log decide little; the file's walls are
 # updated by readings since, and the last rows are its line features before.

@@ -2,7 +2,9 @@
 #include <sonarslam/core/angle.h>
 #include <sonarslam/core/observation_conversion.h>
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace sonarslam
@@ -43,6 +45,21 @@ std::shared_ptr<const SonarRing> ringFromObservation(const mrpt::obs::CObservati
                                            maxAdjacentGapRad);
 }
 
+namespace
+{
+/// The range of one measurement on `ring` (none: no echo); throws for an unusable value.
+std::optional<double> rangeOf(const mrpt::obs::CObservationRange::TMeasurement& m,
+                              const SonarRing& ring)
+{
+  const double range = m.sensedDistance;
+  if (!std::isfinite(range) || range < 0.0)
+    throw std::invalid_argument("sonar id " + std::to_string(m.sensorID) + " has range " +
+                                std::to_string(range) + " (must be a finite value >= 0)");
+  if (range > 0.0 && range < ring.maxRange()) return range;
+  return std::nullopt;
+}
+}  // namespace
+
 SonarScan scanFromObservation(const mrpt::obs::CObservationRange& obs,
                               std::shared_ptr<const SonarRing> ring)
 {
@@ -54,11 +71,7 @@ SonarScan scanFromObservation(const mrpt::obs::CObservationRange& obs,
     if (!index)
       throw std::invalid_argument("sonar id " + std::to_string(m.sensorID) +
                                   " is not part of the ring");
-    const double range = m.sensedDistance;
-    if (!std::isfinite(range) || range < 0.0)
-      throw std::invalid_argument("sonar id " + std::to_string(m.sensorID) + " has range " +
-                                  std::to_string(range) + " (must be a finite value >= 0)");
-    if (range > 0.0 && range < ring->maxRange()) scan.ranges[*index] = range;
+    scan.ranges[*index] = rangeOf(m, *ring);
   }
   scan.ring = std::move(ring);
   return scan;
@@ -74,6 +87,7 @@ void scanToObservation(const SonarScan& scan, mrpt::obs::CObservationRange& obs,
   obs.sensedData.clear();
   for (std::size_t i = 0; i < ring.size(); ++i)
   {
+    if (!scan.isListed(i)) continue;
     mrpt::obs::CObservationRange::TMeasurement m;
     const auto& sensor = ring.sensor(i);
     m.sensorID = static_cast<uint16_t>(sensor.id);
@@ -82,6 +96,102 @@ void scanToObservation(const SonarScan& scan, mrpt::obs::CObservationRange& obs,
     m.sensedDistance = static_cast<float>(scan.ranges[i] ? *scan.ranges[i] : noEchoValue);
     obs.sensedData.push_back(m);
   }
+}
+
+namespace
+{
+std::string idList(const SonarRing& ring)
+{
+  std::vector<int> ids;
+  for (const SonarSensor& sensor : ring.sensors()) ids.push_back(sensor.id);
+  std::sort(ids.begin(), ids.end());
+  std::string text;
+  for (const int id : ids) text += (text.empty() ? "" : " ") + std::to_string(id);
+  return text;
+}
+
+std::string poseText(double x, double y, double yaw)
+{
+  std::ostringstream text;
+  text << "(" << x << ", " << y << ", " << radToDeg(yaw) << " deg)";
+  return text.str();
+}
+}  // namespace
+
+ObservationScans::ObservationScans(double maxAdjacentGapRad) : maxAdjacentGap_(maxAdjacentGapRad)
+{
+}
+
+SonarScan ObservationScans::scan(const mrpt::obs::CObservationRange& obs)
+{
+  const std::string label = "range observation '" + obs.sensorLabel + "'";
+  const auto known = known_.find(obs.sensorLabel);
+  if (known == known_.end())
+  {
+    SonarScan scan = scanFromObservation(obs, ringFromObservation(obs, maxAdjacentGap_));
+    known_[obs.sensorLabel] = {scan.ring, scan.ranges};
+    return scan;
+  }
+  KnownRing& ring = known->second;
+  // Which of the ring's sensors it lists; an id the ring does not have is refused.
+  std::vector<bool> listed(ring.ring->size(), false);
+  std::size_t count = 0;
+  for (const auto& m : obs.sensedData)
+  {
+    const auto index = ring.ring->indexOfId(m.sensorID);
+    if (!index)
+      throw std::invalid_argument(
+          label + " lists sonar id " + std::to_string(m.sensorID) + ", which its ring (ids " +
+          idList(*ring.ring) + ", from the label's first observation) does not have: the first " +
+          "observation of a sensor label must list its whole ring, and later ones the whole " +
+          "ring or part of it");
+    if (listed[*index])
+      throw std::invalid_argument(label + " lists sonar id " + std::to_string(m.sensorID) +
+                                  " twice");
+    listed[*index] = true;
+    ++count;
+  }
+  if (count == ring.ring->size())  // the whole ring, perhaps of new geometry
+  {
+    auto geometry = ringFromObservation(obs, maxAdjacentGap_);
+    SonarScan scan =
+        scanFromObservation(obs, geometry->sameGeometryAs(*ring.ring) ? ring.ring : geometry);
+    ring = {scan.ring, scan.ranges};
+    return scan;
+  }
+  // Part of the ring: the listed sensors as the ring has them, with the ring's beam.
+  constexpr double kTolerance = 1e-6;  // the ring's values came from floats too
+  const auto differs = [&](double a, double b) { return !(std::abs(a - b) <= kTolerance); };
+  if (differs(obs.sensorConeApperture, ring.ring->aperture()) ||
+      differs(obs.minSensorDistance, ring.ring->minRange()) ||
+      differs(obs.maxSensorDistance, ring.ring->maxRange()))
+  {
+    std::ostringstream msg;
+    msg << label << " lists part of its ring with another beam (aperture "
+        << radToDeg(obs.sensorConeApperture) << " deg, ranges " << obs.minSensorDistance
+        << " to " << obs.maxSensorDistance << " m) than the ring's ("
+        << radToDeg(ring.ring->aperture()) << " deg, " << ring.ring->minRange() << " to "
+        << ring.ring->maxRange() << " m)";
+    throw std::invalid_argument(msg.str());
+  }
+  SonarScan scan;
+  scan.ring = ring.ring;
+  scan.ranges = ring.values;
+  scan.listed = listed;
+  for (const auto& m : obs.sensedData)
+  {
+    const std::size_t index = *ring.ring->indexOfId(m.sensorID);
+    const Pose2& pose = ring.ring->sensor(index).onRobot;
+    const auto& p = m.sensorPose;
+    if (differs(p.x, pose.x) || differs(p.y, pose.y) ||
+        differs(angleDifference(wrapToPi(p.yaw), pose.phi), 0.0))
+      throw std::invalid_argument(label + " lists sonar id " + std::to_string(m.sensorID) +
+                                  " at the pose " + poseText(p.x, p.y, p.yaw) +
+                                  ", its ring has it at " + poseText(pose.x, pose.y, pose.phi));
+    scan.ranges[index] = rangeOf(m, *ring.ring);
+  }
+  ring.values = scan.ranges;
+  return scan;
 }
 
 }  // namespace sonarslam

@@ -87,7 +87,8 @@ Pose2 ReadingTimeline::odometryAt(double time, const Step& step) const
 
 StepReadings ReadingTimeline::next(const Step& step)
 {
-  if (!step.scan.ring || step.scan.ranges.size() != step.scan.ring->size())
+  if (!step.scan.ring || step.scan.ranges.size() != step.scan.ring->size() ||
+      !(step.scan.listed.empty() || step.scan.listed.size() == step.scan.ring->size()))
     throw std::invalid_argument("ReadingTimeline: step " + std::to_string(step.index) +
                                 " has no ring or a scan of the wrong size");
   if (!history_.empty() && step.time < history_.back().time)
@@ -125,13 +126,19 @@ StepReadings ReadingTimeline::next(const Step& step)
     history_.push_back({step.time, step.odometry, step.index});
 
     const bool first = history_.size() == 1;
+    // An observation that lists part of the ring says which values are new pings: the
+    // unlisted ones are no readings (whatever repeated_readings says: nothing was published
+    // for them), the listed ones are, even when equal to the previous value.
+    const bool partial = !step.scan.listed.empty();
     StepReadings readings;
     readings.fresh.assign(ring.size(), false);
     for (std::size_t i = 0; i < ring.size(); ++i)
     {
       const std::optional<double>& value = step.scan.ranges[i];
-      const bool repeat = !first && input_.repeatedReadings == RepeatedReadings::Drop &&
-                          value == previous_[i];
+      const bool repeat =
+          partial ? !step.scan.listed[i]
+                  : !first && input_.repeatedReadings == RepeatedReadings::Drop &&
+                        value == previous_[i];
       previous_[i] = value;
       if (repeat)
       {

@@ -238,14 +238,14 @@ class StepAssembler
   void onRange(const mrpt::obs::CObservationRange& range)
   {
     if (!options_.sonarLabel.empty() && range.sensorLabel != options_.sonarLabel) return;
+    // Read even when it is skipped: an observation that lists part of the ring needs the
+    // ring (and its values) from the label's observations before it.
+    SonarScan scan = scans_.scan(range);
     if (!odometry_)
     {
       run_.summary.sonarBeforeOdometry++;
       return;
     }
-    auto ring = ringFromObservation(range);
-    if (ring_ && ring_->sameGeometryAs(*ring)) ring = ring_;
-    ring_ = ring;
     Step step;
     step.index = run_.steps.size();
     step.time = mrpt::Clock::toDouble(range.timestamp);
@@ -259,7 +259,7 @@ class StepAssembler
       throw std::invalid_argument(msg.str());
     }
     step.odometry = *odometry_;
-    step.scan = scanFromObservation(range, ring);
+    step.scan = std::move(scan);
     step.truth = truth_;
     run_.steps.push_back(std::move(step));
   }
@@ -267,7 +267,7 @@ class StepAssembler
   const RawlogReadOptions& options_;
   Run& run_;
   std::optional<Pose2> odometry_, truth_;
-  std::shared_ptr<const SonarRing> ring_;
+  ObservationScans scans_;  ///< The rings by sensor label; partial observations.
 };
 
 std::string entryContext(const std::string& path, std::size_t entry)

@@ -7,6 +7,7 @@
 #include <mrpt/config/CConfigFileMemory.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -32,6 +33,27 @@ std::string stem(const std::string& path)
 bool startsWith(const std::string& text, const std::string& prefix)
 {
   return text.compare(0, prefix.size(), prefix) == 0;
+}
+
+/// Reads `[ring_timing] publish`, a key of the scenario only (a log says what it publishes by
+/// what its observations list), and copies the section's other keys to `timing`, from which
+/// RingTimingOptions reads the schedule (rejecting any key it does not know).
+RingPublish readPublish(const mrpt::config::CConfigFileBase& config,
+                        mrpt::config::CConfigFileMemory& timing)
+{
+  const std::string section = "ring_timing";
+  OptionReader in(config, section);
+  const RingPublish publish = in.choice("publish", RingPublish::Latest, kRingPublishNames);
+  std::vector<std::string> keys;
+  config.getAllKeys(section, keys);
+  for (const std::string& key : keys)
+  {
+    std::string lower = key;
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return std::tolower(c); });
+    if (lower != "publish") timing.write(section, key, config.read_string(section, key, ""));
+  }
+  return publish;
 }
 
 std::uint64_t parseSeed(OptionReader& in, std::uint64_t defaultSeed)
@@ -218,7 +240,9 @@ Scenario Scenario::fromText(const std::string& text, const std::string& sourceNa
     scenario.physics_ = std::make_shared<const SonarPhysics>(
         physics, scenario.ring_->minRange(), scenario.ring_->maxRange(),
         scenario.ring_->aperture());
-    scenario.ringTiming_.loadFromConfigFile(config, "ring_timing");
+    mrpt::config::CConfigFileMemory timing;
+    scenario.publish_ = readPublish(config, timing);
+    scenario.ringTiming_.loadFromConfigFile(timing, "ring_timing");
     // Checks ping_order against the ring now (a ConfigError naming the key), not when run.
     FiringSchedule(scenario.ringTiming_, *scenario.ring_, scenario.startTime_);
     scenario.odometry_.loadFromConfigFile(config, "odometry");

@@ -26,7 +26,8 @@ SonarScan fireRing(const Scenario& scenario, const Pose2& truePose, Rng& rng)
 
 /// The ring as a sequentially firing driver reports it: every sensor pings by the schedule
 /// from its own true pose at its firing time, and each publish repeats each sensor's latest
-/// value (the identical double when it has not pinged since the previous publish).
+/// value (the identical double when it has not pinged since the previous publish) or, with
+/// `[ring_timing] publish = fresh`, lists only the sensors that pinged (SonarScan::listed).
 class SequentialRing
 {
  public:
@@ -57,13 +58,20 @@ class SequentialRing
     }
     // In firing order, so that the sonar stream is drawn in time order.
     std::sort(pings.begin(), pings.end());
+    std::vector<bool> pinged(sensors.size(), false);
     for (const auto& [fired, s] : pings)
     {
       latest_[s] = scenario_.physics().echoRange(
           scenario_.world(), compose(path_.poseAt(fired), sensors[s].onRobot), rng);
       lastPing_[s] = fired;
+      pinged[s] = true;
     }
-    return SonarScan{scenario_.ring(), latest_};
+    SonarScan scan{scenario_.ring(), latest_, {}};
+    // publish = fresh lists the sensors that pinged, after the first publish (which lists
+    // the whole ring, so that a reader knows it). The values are the same either way.
+    if (scenario_.publish() == RingPublish::Fresh && published_) scan.listed = std::move(pinged);
+    published_ = true;
+    return scan;
   }
 
  private:
@@ -72,6 +80,7 @@ class SequentialRing
   FiringSchedule schedule_;
   std::vector<std::optional<double>> latest_;
   std::vector<double> lastPing_;
+  bool published_ = false;
 };
 }  // namespace
 

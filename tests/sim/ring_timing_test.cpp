@@ -1,6 +1,7 @@
 // The simulator's ring timing (issue 8): sequential firing with repeated values, the driver's
 // clip, diffuse backscatter, and [ring_timing] in scenario files.
 #include <sonarslam/core/angle.h>
+#include <sonarslam/core/sonar_readings.h>
 #include <sonarslam/sim/scenario.h>
 #include "scenario_text.h"
 #include <sonarslam/sim/simulate.h>
@@ -368,6 +369,118 @@ TEST(SimScenario, PioneerOfficeIsTheFrontRingFiredSequentially)
   EXPECT_NEAR(wrapToPi(end.phi), 0.0, 1e-9);
   EXPECT_DOUBLE_EQ(scenario.physics().options().clipRange, 4.335);
   EXPECT_GT(scenario.physics().options().diffuseMaxRange, 0.0);
+}
+
+namespace
+{
+bool sameValue(const std::optional<double>& a, const std::optional<double>& b)
+{
+  return a.has_value() == b.has_value() && (!a || bitwiseEqual(*a, *b));
+}
+
+/// The readings a run gives the detectors with [input] repeated_readings = drop.
+std::vector<StepReadings> readingsOf(const std::vector<Step>& steps, const Scenario& scenario)
+{
+  ReadingTimeline timeline(scenario.ringTiming(), InputOptions{});
+  std::vector<StepReadings> readings;
+  for (const Step& step : steps) readings.push_back(timeline.next(step));
+  return readings;
+}
+}  // namespace
+
+TEST(SimFreshPublish, ListsExactlyThePingsOfLatestWithTheSameValues)
+{
+  // publish = fresh changes what each step lists, not the pings: the same seed gives the same
+  // values bit for bit (the sonar stream is drawn in the same order), the same odometry, and
+  // each step after the first lists exactly the sensors whose value is new. On this ring every
+  // ping hears its wall with its own noise, so "new" is "differs from the previous step's".
+  const auto latest = Scenario::fromText(kSquareRing, "latest.ini");
+  const auto fresh = Scenario::fromText(
+      replaced(kSquareRing, "first_ping_offset_s = 0.013", "first_ping_offset_s = 0.013\npublish = fresh"),
+      "fresh.ini");
+  ASSERT_EQ(latest.publish(), RingPublish::Latest);
+  ASSERT_EQ(fresh.publish(), RingPublish::Fresh);
+  const auto a = simulate(latest, 4), b = simulate(fresh, 4);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_TRUE(b.front().scan.listed.empty());  // the first step lists the whole ring
+  std::size_t listedTotal = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
+    EXPECT_TRUE(a[i].scan.listed.empty()) << i;
+    EXPECT_EQ(a[i].odometry.x, b[i].odometry.x) << i;
+    EXPECT_EQ(a[i].odometry.phi, b[i].odometry.phi) << i;
+    for (std::size_t s = 0; s < 8; ++s)
+    {
+      ASSERT_TRUE(sameValue(a[i].scan.ranges[s], b[i].scan.ranges[s])) << i << " " << s;
+      if (i == 0) continue;
+      ASSERT_EQ(b[i].scan.listed.size(), 8u);
+      const bool changed = !sameValue(a[i].scan.ranges[s], a[i - 1].scan.ranges[s]);
+      EXPECT_EQ(b[i].scan.isListed(s), changed) << i << " " << s;
+      listedTotal += b[i].scan.isListed(s);
+    }
+  }
+  // 2 or 3 pings per 0.1 s publish (one every 40 ms): 2.5 per step on average.
+  EXPECT_NEAR(double(listedTotal) / double(a.size() - 1), 2.5, 0.05);
+  // Hence the detectors' fresh readings of the two logs are the same readings: sensor, range,
+  // firing time and pose (the latest log's found by the repeat test, the fresh log's listed).
+  const auto ra = readingsOf(a, latest), rb = readingsOf(b, fresh);
+  std::size_t echoes = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+  {
+    EXPECT_EQ(ra[i].fresh, rb[i].fresh) << i;
+    EXPECT_EQ(ra[i].repeated, rb[i].repeated) << i;
+    ASSERT_EQ(ra[i].echoes.size(), rb[i].echoes.size()) << i;
+    for (std::size_t k = 0; k < ra[i].echoes.size(); ++k)
+    {
+      EXPECT_EQ(ra[i].echoes[k].sensor, rb[i].echoes[k].sensor);
+      EXPECT_TRUE(bitwiseEqual(ra[i].echoes[k].range, rb[i].echoes[k].range));
+      EXPECT_TRUE(bitwiseEqual(ra[i].echoes[k].time, rb[i].echoes[k].time));
+      EXPECT_TRUE(bitwiseEqual(ra[i].echoes[k].transducer.x, rb[i].echoes[k].transducer.x));
+    }
+    echoes += rb[i].echoes.size();
+  }
+  EXPECT_GT(echoes, 900u);  // about 2.5 x 400 pings, all heard
+}
+
+TEST(SimFreshPublish, AStepWithoutAPingListsNoSensorAndKeepsItsOdometry)
+{
+  // One ping every 0.15 s against a publish every 0.1 s: a third of the publishes come after
+  // no ping at all. They are still steps (same count, same odometry), listing no sensor.
+  const std::string slow = replaced(kSquareRing, "ping_period_s = 0.04", "ping_period_s = 0.15");
+  const auto latest = Scenario::fromText(slow, "latest.ini");
+  const auto fresh =
+      Scenario::fromText(replaced(slow, "firing = sequential", "firing = sequential\npublish = fresh"),
+                         "fresh.ini");
+  const auto a = simulate(latest, 4), b = simulate(fresh, 4);
+  ASSERT_EQ(a.size(), b.size());
+  std::size_t empty = 0;
+  for (std::size_t i = 1; i < b.size(); ++i)
+  {
+    std::size_t listed = 0;
+    for (std::size_t s = 0; s < 8; ++s) listed += b[i].scan.isListed(s);
+    EXPECT_LE(listed, 1u) << i;  // never two pings 0.15 s apart within 0.1 s
+    empty += listed == 0;
+    EXPECT_EQ(a[i].odometry.x, b[i].odometry.x) << i;
+  }
+  // Pings at 0.013 + 0.15 k: publish i (at 0.1 i) holds one when a ping falls in
+  // (0.1 (i - 1), 0.1 i]; 2 of every 3 publishes do.
+  EXPECT_NEAR(double(empty) / double(b.size() - 1), 1.0 / 3.0, 0.01);
+}
+
+TEST(SimScenarioErrors, BadPublishNamesTheKey)
+{
+  const std::string base = test::kMinimal + "[ring_timing]\nfiring = sequential\n";
+  const std::string message = errorOf(base + "publish = sometimes\n");
+  EXPECT_NE(message.find("broken.ini"), std::string::npos) << message;
+  EXPECT_NE(message.find("[ring_timing] publish"), std::string::npos) << message;
+  EXPECT_NE(message.find("sometimes"), std::string::npos) << message;
+  // The rest of the section is still checked as before.
+  EXPECT_NE(errorOf(base + "publish = fresh\nping_perod_s = 0.04\n").find("ping_perod_s"),
+            std::string::npos);
+  EXPECT_EQ(Scenario::fromText(base + "publish = fresh\nping_period_s = 0.05\n", "ok.ini")
+                .ringTiming()
+                .pingPeriod,
+            0.05);
 }
 
 }  // namespace sonarslam::sim

@@ -24,7 +24,9 @@
 
 namespace sonarslam
 {
-/// What to do with a value the driver repeated from an earlier scan.
+/// What to do with a value the driver repeated from an earlier scan. Both apply to
+/// observations of the whole ring; an observation that lists part of the ring
+/// (SonarScan::listed) says itself which values are new, and no repeat test is made on it.
 enum class RepeatedReadings
 {
   /// A value equal to the sensor's previous published value is a repeat and is not a reading.

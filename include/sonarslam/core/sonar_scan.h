@@ -16,8 +16,16 @@ struct SonarScan
 {
   std::shared_ptr<const SonarRing> ring;
   std::vector<std::optional<double>> ranges;
+  /// By ring index: whether the observation listed the sensor. Empty (the usual case): it
+  /// listed the whole ring, each value the sensor's latest, new or a repeat. A driver that
+  /// publishes each ping on its own (a ROS sensor_msgs/Range per ping, a rawlog converted from
+  /// it) lists a subset: a listed sensor's value is a new ping, an unlisted one's range holds
+  /// its previous value and is no reading of this step (ReadingTimeline marks it not fresh).
+  std::vector<bool> listed;
 
   bool hasEcho(std::size_t index) const { return ranges.at(index).has_value(); }
+  /// Whether the observation listed sensor `index` (always, for a whole-ring observation).
+  bool isListed(std::size_t index) const { return listed.empty() || listed.at(index); }
   std::size_t echoCount() const;
 };
 

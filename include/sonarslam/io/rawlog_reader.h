@@ -54,7 +54,12 @@ struct Run
 
 /// Reads every step of a rawlog. A step is one sonar ring observation, paired with the latest
 /// odometry pose (CObservationOdometry, or the accumulated CActionRobotMovement2D increments)
-/// and the latest ground-truth pose at or before it. Throws RawlogError for a missing or
+/// and the latest ground-truth pose at or before it. An observation that lists only part of
+/// its ring (a driver that publishes each ping on its own) is a step whose scan marks the
+/// unlisted sensors (SonarScan::listed, read by ObservationScans in
+/// core/observation_conversion.h): the first observation of each sensor label must list the
+/// whole ring, and a later one naming a sensor id that ring does not have is an error naming
+/// the entry. Throws RawlogError for a missing or
 /// unreadable file, a truncated or corrupt entry (unless options.allowTruncated), a log without
 /// sonar observations or without odometry, invalid ranges or missing sensor poses. Sonar
 /// observations that come before the first odometry reading are skipped and counted.

@@ -37,6 +37,10 @@
 ///     ; from start_time on, and each step reports every sensor's latest ping.
 ///     [ring_timing]
 ///     firing = simultaneous
+///     ; What each step publishes (RingPublish; only the simulator reads this key): latest =
+///     ; the whole ring, each sensor's latest value (repeats included); fresh = only the
+///     ; sensors that pinged since the previous step, each once.
+///     publish = latest
 ///
 ///     ; Optional: PhysicsOptions (physics_options.h) and OdometryOptions (odometry_model.h).
 ///     [physics]
@@ -62,6 +66,7 @@
 ///     centre = 2.5 2.0
 ///     radius = 0.025
 
+#include <sonarslam/core/enum_names.h>
 #include <sonarslam/core/ring_timing.h>
 #include <sonarslam/core/sonar_ring.h>
 #include <sonarslam/sim/odometry_model.h>
@@ -77,6 +82,25 @@
 
 namespace sonarslam::sim
 {
+/// What the simulated driver publishes at each step (`[ring_timing] publish`).
+enum class RingPublish
+{
+  /// The whole ring, each sensor's latest value: a value is repeated unchanged while the
+  /// sensor has not pinged again (ARIA/RosAria's sonar message).
+  Latest,
+  /// Only the sensors that pinged since the previous step, each once (a driver that publishes
+  /// each ping on its own, as a ROS sensor_msgs/Range per ping). The pings are the same as
+  /// with `latest`, drawn in the same order: the two logs differ only in what they list. The
+  /// first step lists the whole ring (its values as with `latest`), so that a reader knows
+  /// the ring's geometry; a step in which no sensor pinged lists none (an observation
+  /// without readings: the step, its time and odometry are kept).
+  Fresh
+};
+
+/// `[ring_timing] publish`.
+inline constexpr EnumNames<RingPublish, 2> kRingPublishNames{
+    {{"latest", RingPublish::Latest}, {"fresh", RingPublish::Fresh}}};
+
 /// A scenario file that cannot be used: the message names the file, section, key and problem.
 struct ScenarioError : std::runtime_error
 {
@@ -105,6 +129,8 @@ class Scenario
   /// The optional [ring_timing] section (simultaneous firing when absent), checked against
   /// the ring.
   const RingTimingOptions& ringTiming() const { return ringTiming_; }
+  /// `[ring_timing] publish` (latest when absent).
+  RingPublish publish() const { return publish_; }
 
   std::uint64_t defaultSeed() const { return seed_; }
   double startTime() const { return startTime_; }  ///< Seconds since the Unix epoch.
@@ -122,6 +148,7 @@ class Scenario
   PathOptions path_;
   OdometryOptions odometry_;
   RingTimingOptions ringTiming_;
+  RingPublish publish_ = RingPublish::Latest;
   std::uint64_t seed_ = 1;
   double startTime_ = 0, rateHz_ = 10;
   std::size_t steps_ = 0;

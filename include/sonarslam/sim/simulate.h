@@ -17,7 +17,11 @@ class Scenario;
 /// each sensor pings at its schedule times (FiringSchedule with origin start_time), from the
 /// true pose at that time, and each step reports every sensor's latest ping at or before the
 /// step's time, repeated unchanged while no new ping came (as ARIA/RosAria do); before its
-/// first ping a sensor reports no echo. The same seed gives the same steps, bit for bit;
+/// first ping a sensor reports no echo. With `[ring_timing] publish = fresh` each step after
+/// the first lists only the sensors that pinged since the previous step (SonarScan::listed;
+/// the ranges, and the random draws, are those of `publish = latest`). With simultaneous
+/// firing every sensor pings at every step: both publish the whole ring. The same seed gives
+/// the same steps, bit for bit;
 /// odometry and sonar draw from separate random streams, the sonar's in firing order.
 std::vector<Step> simulate(const Scenario& scenario, std::uint64_t seed);
 
