@@ -11,7 +11,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <iostream>
+#include <iterator>
 
 namespace sonarslam::sim
 {
@@ -440,6 +442,51 @@ TEST(SimFreshPublish, ListsExactlyThePingsOfLatestWithTheSameValues)
     echoes += rb[i].echoes.size();
   }
   EXPECT_GT(echoes, 900u);  // about 2.5 x 400 pings, all heard
+}
+
+TEST(SimFreshPublish, OnPioneerOfficeDropFindsEveryEchoAndMissesOnlyNoEchoAfterNoEcho)
+{
+  // The Pioneer log with repeats, read with repeated_readings = drop, against the same pings
+  // published once: the fresh echoes are the same readings, step by step. What drop cannot
+  // tell from a repeat is a new ping whose value equals the old one: on this log (no echo
+  // reported as the maximum range, clipped) only a new "no echo" after a "no echo", which
+  // ends no wall run and removes no arc (the sensor's previous reading had none), so the
+  // detectors and the filter do the same on both logs (tools/real_rings_table.sh).
+  const auto latest = Scenario::fromFile(kScenarioDir + "pioneer_office.ini");
+  std::ifstream file(kScenarioDir + "pioneer_office.ini");
+  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const auto fresh = Scenario::fromText(
+      replaced(text, "firing = sequential", "firing = sequential\npublish = fresh"), "fresh.ini");
+  const auto a = simulate(latest, 11), b = simulate(fresh, 11);
+  const auto ra = readingsOf(a, latest), rb = readingsOf(b, fresh);
+  ASSERT_EQ(ra.size(), rb.size());
+  std::size_t freshA = 0, freshB = 0, missed = 0;
+  for (std::size_t i = 0; i < ra.size(); ++i)
+  {
+    ASSERT_EQ(ra[i].echoes.size(), rb[i].echoes.size()) << i;
+    for (std::size_t k = 0; k < ra[i].echoes.size(); ++k)
+    {
+      EXPECT_EQ(ra[i].echoes[k].sensor, rb[i].echoes[k].sensor) << i;
+      EXPECT_TRUE(bitwiseEqual(ra[i].echoes[k].range, rb[i].echoes[k].range)) << i;
+    }
+    for (std::size_t s = 0; s < 8; ++s)
+    {
+      freshA += ra[i].fresh[s];
+      freshB += rb[i].fresh[s];
+      EXPECT_TRUE(!ra[i].fresh[s] || rb[i].fresh[s]) << i << " " << s;  // drop adds none
+      if (rb[i].fresh[s] && !ra[i].fresh[s])
+      {
+        ++missed;
+        EXPECT_FALSE(b[i].scan.hasEcho(s)) << i << " " << s;
+        EXPECT_FALSE(b[i - 1].scan.hasEcho(s)) << i << " " << s;
+      }
+    }
+  }
+  // One ping per 40 ms over 173 s: a 0.3125 share of the 8 x 1731 published values.
+  EXPECT_NEAR(double(freshB) / double(8 * a.size()), 0.3125, 0.001);
+  std::cout << "[ measured ] fresh pings " << freshB << ", found by drop " << freshA
+            << ", missed (no echo after no echo) " << missed << "\n";
+  EXPECT_GT(missed, 0u);
 }
 
 TEST(SimFreshPublish, AStepWithoutAPingListsNoSensorAndKeepsItsOdometry)
