@@ -66,7 +66,7 @@ class SequentialRing
       lastPing_[s] = fired;
       pinged[s] = true;
     }
-    SonarScan scan{scenario_.ring(), latest_, {}};
+    SonarScan scan{scenario_.ring(), latest_};
     // publish = fresh lists the sensors that pinged, after the first publish (which lists
     // the whole ring, so that a reader knows it). The values are the same either way.
     if (scenario_.publish() == RingPublish::Fresh && published_) scan.listed = std::move(pinged);

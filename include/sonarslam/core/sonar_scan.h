@@ -21,7 +21,7 @@ struct SonarScan
   /// publishes each ping on its own (a ROS sensor_msgs/Range per ping, a rawlog converted from
   /// it) lists a subset: a listed sensor's value is a new ping, an unlisted one's range holds
   /// its previous value and is no reading of this step (ReadingTimeline marks it not fresh).
-  std::vector<bool> listed;
+  std::vector<bool> listed{};
 
   bool hasEcho(std::size_t index) const { return ranges.at(index).has_value(); }
   /// Whether the observation listed sensor `index` (always, for a whole-ring observation).
