@@ -40,6 +40,7 @@ void LineDetectorOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase
   rangeStdFraction = in.real("range_std_fraction", rangeStdFraction, 0.0, 1.0);
   residualChi2Probability =
       in.real("residual_chi2_probability", residualChi2Probability, 0.5, 1.0);
+  rejectUnresolvedNormal = in.flag("reject_unresolved_normal", rejectUnresolvedNormal);
   in.rejectUnknownKeys();
 }
 
@@ -58,6 +59,7 @@ void LineDetectorOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config
   config.write(section, "range_std_m", rangeStd);
   config.write(section, "range_std_fraction", rangeStdFraction);
   config.write(section, "residual_chi2_probability", residualChi2Probability);
+  config.write(section, "reject_unresolved_normal", rejectUnresolvedNormal);
 }
 
 LineDetector::LineDetector(const LineDetectorOptions& options)
@@ -116,6 +118,11 @@ std::optional<LineFeature> LineDetector::fitTriplet(const SonarRing& ring,
   }
   if (!fitted || !residualsAcceptable(*fitted, options_, residualQuantiles_)) return std::nullopt;
   if (std::abs(angleDifference(fitted->alpha, middle.phi)) > *tolerance) return std::nullopt;
+  // A direction known less well than the tolerance passes the test above by noise alone, and
+  // so does the bearing of a compact reflector that all three beams hear (LineDetectorOptions::
+  // rejectUnresolvedNormal).
+  if (options_.rejectUnresolvedNormal && !(std::sqrt(fitted->covariance(1, 1)) <= *tolerance))
+    return std::nullopt;
   Point2 endA, endB;
   if (options_.extent == LineExtent::Feet)
   {

@@ -303,3 +303,64 @@ TEST(DetectChiSquareQuantiles, TabulatedValuesAreTheDistributionsQuantiles)
   EXPECT_DOUBLE_EQ(ChiSquareQuantiles(0.99, 16)(10), q(10));
   EXPECT_DOUBLE_EQ(q.probability(), 0.99);
 }
+
+namespace
+{
+/// ARIA's P3-DX front ring (DESIGN.md): 8 sonars at 90, 50, 30, 10, -10, -30, -50, -90 deg,
+/// ids 0..7.
+std::shared_ptr<const SonarRing> pioneerFrontRing()
+{
+  const double xy[8][3] = {{0.069, 0.136, 90},  {0.114, 0.119, 50},  {0.148, 0.078, 30},
+                           {0.166, 0.027, 10},  {0.166, -0.027, -10}, {0.148, -0.078, -30},
+                           {0.114, -0.119, -50}, {0.069, -0.136, -90}};
+  std::vector<SonarSensor> sensors;
+  for (int i = 0; i < 8; ++i) sensors.push_back({i, Pose2(xy[i][0], xy[i][1], degToRad(xy[i][2]))});
+  return std::make_shared<const SonarRing>(sensors, degToRad(22.5), 0.1, 5.0);
+}
+}  // namespace
+
+TEST(DetectLineDetector, APioneerTripletWhoseDirectionIsNotResolvedIsNoLine)
+{
+  // The Pioneer's 50 / 30 / 10 degree triplet (ids 1, 2, 3) with the 5 degree normal tolerance
+  // of config/pioneer_p3dx.ini, default range noise (2 mm + 0.5 % of the range).
+  //  - A corner reflector (a door frame's concave corner) 2.3 m out on the 30 degree axis: each
+  //    sonar reads its distance to that point, 2.30954 / 2.3 / 2.31052 m. The sides sit 9-10 mm
+  //    behind the middle along the axis, so the middle is shortest, and a tangent line fits the
+  //    three circles to within a millimetre: the fit's normal is the point's bearing, 30 deg.
+  //  - The fit's direction variance, rho eliminated, is 1 / sum w_k (u_k - u_mean)^2, u_k the
+  //    transducers' positions along the line (0.0461, -0.0065, -0.0596 m: 0.106 m across),
+  //    w_k = 1 / sigma_k^2 with sigma = 0.0135 m: alpha sigma 10.39 deg, twice the tolerance.
+  //  - A wall 0.8 m from the middle transducer, normal 30 deg (ranges 0.80894 / 0.8 / 0.80991
+  //    m): alpha sigma 4.64 deg, inside the tolerance.
+  // Without reject_unresolved_normal both are lines; with it only the wall is.
+  const auto ring = pioneerFrontRing();
+  const std::size_t left = *ring->indexOfId(1), middle = *ring->indexOfId(2),
+                    right = *ring->indexOfId(3);
+  const auto scanOf = [&](double l, double m, double r) {
+    SonarScan scan{ring, std::vector<std::optional<double>>(ring->size())};
+    scan.ranges[left] = l;
+    scan.ranges[middle] = m;
+    scan.ranges[right] = r;
+    return scan;
+  };
+  const SonarScan corner = scanOf(2.309541810, 2.3, 2.310523338);
+  const SonarScan wall = scanOf(0.808944864, 0.8, 0.809911543);
+  LineDetectorOptions options;
+  options.maxNormalDeviation = degToRad(5.0);
+
+  const auto cornerLines = LineDetector(options).detect(corner);
+  ASSERT_EQ(cornerLines.size(), 1u);  // the phantom: a point reflector taken for a wall
+  EXPECT_NEAR(radToDeg(cornerLines[0].alpha), 30.0, 0.1);
+  EXPECT_NEAR(radToDeg(std::sqrt(cornerLines[0].covariance(1, 1))), 10.39, 0.01);
+  const auto wallLines = LineDetector(options).detect(wall);
+  ASSERT_EQ(wallLines.size(), 1u);
+  EXPECT_NEAR(radToDeg(wallLines[0].alpha), 30.0, 1e-6);
+  EXPECT_NEAR(radToDeg(std::sqrt(wallLines[0].covariance(1, 1))), 4.64, 0.01);
+
+  options.rejectUnresolvedNormal = true;
+  EXPECT_TRUE(LineDetector(options).detect(corner).empty());
+  EXPECT_EQ(LineDetector(options).detect(wall).size(), 1u);
+  // The rule compares with the tolerance in force: at 11 degrees the corner's line is back.
+  options.maxNormalDeviation = degToRad(11.0);
+  EXPECT_EQ(LineDetector(options).detect(corner).size(), 1u);
+}

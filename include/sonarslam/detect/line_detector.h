@@ -92,6 +92,19 @@ struct LineDetectorOptions : public mrpt::config::CLoadableOptions
   /// the similarity tolerance): no line. 1 turns the test off; the centreline fit is not
   /// tested (its residuals are the model's own error).
   double residualChi2Probability = 0.99;
+  /// reject_unresolved_normal: a triplet line whose fitted direction has a standard deviation
+  /// above its normal tolerance (max_normal_deviation_deg, or its auto value) is no line. The
+  /// normal test asks whether the wall's normal is one all three beams hear specularly; a fit
+  /// whose direction error exceeds the tolerance passes it by noise alone, and so does any
+  /// compact reflector all three sonars hear: a corner or edge gives three ranges that a
+  /// tangent line fits to within millimetres (the circles' curvature over the 0.1 m baseline,
+  /// far below the range noise), its "normal" along the reflector's bearing. On the Pioneer's
+  /// front ring (0.1 m across a triplet) the direction error grows with range, 4-5 degrees at
+  /// 0.8 m and 8-17 degrees at 2-4 m, where the only three-sonar echoes of pioneer_office are
+  /// the block's door-frame corners (seeds 1-20: 181 such lines, all false). Off by default:
+  /// on a 16-ring (0.15 m across a triplet, rooms of several metres) the lines it removes are
+  /// walls (home_like seeds 1-3: 31 % of the lines, line precision 0.983 -> 0.982).
+  bool rejectUnresolvedNormal = false;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
                           const std::string& section) override;
