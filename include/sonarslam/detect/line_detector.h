@@ -103,7 +103,10 @@ struct LineDetectorOptions : public mrpt::config::CLoadableOptions
   /// 0.8 m and 8-17 degrees at 2-4 m, where the only three-sonar echoes of pioneer_office are
   /// the block's door-frame corners (seeds 1-20: 181 such lines, all false). Off by default:
   /// on a 16-ring (0.15 m across a triplet, rooms of several metres) the lines it removes are
-  /// walls (home_like seeds 1-3: 31 % of the lines, line precision 0.983 -> 0.982).
+  /// walls (home_like seeds 1-3: 31 % of the lines, line precision 0.983 -> 0.982) and the EKF
+  /// loses (seeds 1-10, default.ini: home_like 2.9 -> 3.1 mm, poles 3.0 -> 4.7 mm); off in
+  /// config/pioneer_p3dx.ini too, where it removes only false lines but the EKF does not gain
+  /// (measurements there).
   bool rejectUnresolvedNormal = false;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& config,
