@@ -99,7 +99,11 @@ void EkfSlamFilter::addMap(const std::vector<results::Landmark>& map, bool froze
     info.observations = l.observations;
     info.firstEstimate = landmarkState(first + k);
     // A saved radius is a fitted one: used as it is (no sightings of this run yet to refit).
-    if (l.type == results::LandmarkType::Point && cylinders()) info.radius = l.radius;
+    if (l.type == results::LandmarkType::Point && cylinders())
+    {
+      info.radius = l.radius;
+      info.savedRadius = true;
+    }
     info.id = nextId_++;
     // No sighting in this run yet: a saved map's duplicates merge as the run's own would.
     landmarks_.push_back(info);
@@ -153,7 +157,13 @@ void EkfSlamFilter::refitRadius(std::size_t index)
   const double sigma = std::sqrt(info.viewVarianceSum / double(info.views.size()));
   const CylinderFit fit = fitCylinder(info.views, centre, sigma, degToRad(options_.cylinderMinSpanDeg),
                                       options_.cylinderMaxRadiusM);
-  applyRadiusFit(index, fit);
+  if (!pointReadings())
+  {
+    applyRadiusFit(index, fit);
+    return;
+  }
+  info.sightingsFit = fit;
+  chooseReadingsRadius(index);
 }
 
 void EkfSlamFilter::applyRadiusFit(std::size_t index, const CylinderFit& fit)
@@ -181,6 +191,15 @@ namespace
 /// so a pass by a pole needs its hundreds of readings, not a thinned few (a fit to 64 of them
 /// scattered the radius of home_like's table legs by +-1 cm, all of a pass's by 0.3 mm).
 constexpr std::size_t kMaxCylinderRanges = 1024;
+/// A cylinder whose sightings' fit puts its radius more than this many of the fit's sigmas
+/// above 0 is thick (a column, not a pole or a table leg): with point_updates = readings its
+/// radius is the sightings' fit (chooseReadingsRadius). Column seeds 1-10 (a 0.2 m column,
+/// sightings' sigma 7-9 mm), reading_chi2_probability = 0.99, EKF ATE median: ranges' fit
+/// always 11.4 mm (radius 0.174-0.199 m); sightings' above 3 / 5 sigma 3.2 / 2.9 mm. home_like
+/// (table legs of 25 mm, a plant stand of 0.12 m): 2.1 mm with the ranges' fit always, 3.7 / 2.2
+/// mm above 3 / 5 sigma, 3.1 mm with the sightings' always (legs fitted 24-46 mm against the
+/// ranges' 25-27 mm).
+constexpr double kThickCylinderSigmas = 5.0;
 }  // namespace
 
 void EkfSlamFilter::addCylinderRange(std::size_t index, const Vector2& transducer, double range,
@@ -202,12 +221,24 @@ void EkfSlamFilter::addCylinderRange(std::size_t index, const Vector2& transduce
 
 void EkfSlamFilter::refitRadiusToRanges(std::size_t index)
 {
-  const LandmarkInfo& info = landmarks_[index];
+  LandmarkInfo& info = landmarks_[index];
   if (info.ranges.empty()) return;
-  applyRadiusFit(index, fitCylinderToRanges(info.ranges, landmarkState(index),
-                                            options_.cylinderRadiusPriorStdM,
-                                            degToRad(options_.cylinderMinSpanDeg),
-                                            options_.cylinderMaxRadiusM));
+  info.rangesFit = fitCylinderToRanges(info.ranges, landmarkState(index), options_.cylinderRadiusPriorStdM,
+                                       degToRad(options_.cylinderMinSpanDeg), options_.cylinderMaxRadiusM);
+  chooseReadingsRadius(index);
+}
+
+void EkfSlamFilter::chooseReadingsRadius(std::size_t index)
+{
+  LandmarkInfo& info = landmarks_[index];
+  const CylinderFit& sightings = info.sightingsFit;
+  const CylinderFit& ranges = info.rangesFit;
+  // Before any range is fitted the sightings' fit is all there is; a thick cylinder's radius
+  // is the sightings'.
+  const bool thick = sightings.trusted && sightings.radius > kThickCylinderSigmas * sightings.radiusSigma;
+  const bool useSightings = info.ranges.empty() || (sightings.trusted && (!ranges.trusted || thick));
+  info.radiusFromSightings = useSightings;
+  applyRadiusFit(index, useSightings ? sightings : ranges);
 }
 
 Matrix2 EkfSlamFilter::radiusCovariance(std::size_t index) const
@@ -226,6 +257,38 @@ Matrix2 EkfSlamFilter::radiusCovariance(std::size_t index) const
   const Eigen::Rotation2Dd toRobotFrame(-robot.z());
   const Vector2 dRobot = toRobotFrame * d;
   return sigma * sigma * dRobot * dRobot.transpose();
+}
+
+double EkfSlamFilter::radiusRangeVariance(std::size_t index, const Vector2& sensor) const
+{
+  const LandmarkInfo& info = landmarks_[index];
+  // A saved map's radius is used as it is until a fit of this run is trusted.
+  if (!cylinders() || info.type != results::LandmarkType::Point || (info.savedRadius && !info.radiusTrusted))
+    return 0.0;
+  const Vector2 toSensor = sensor - landmarkState(index);
+  if (toSensor.norm() < 1e-9) return 0.0;
+  const Vector2 u = toSensor.normalized();
+  if (!info.radiusTrusted)
+  {
+    // Before a fit the centre holds c + r u_bar (what was seen, mean view direction u_bar) for
+    // an unknown r (prior sigma), so the range |c - s| - r errs by r (1 - u . u_bar).
+    const double along = 1.0 - u.dot(info.meanViewDirection);
+    return std::pow(options_.cylinderRadiusPriorStdM * along, 2);
+  }
+  // The ranges' own fit: its uncertainty is these readings' information, not noise added to
+  // them.
+  if (!info.radiusFromSightings) return 0.0;
+  // The sightings' radius errs by dr alike for every reading of the landmark, which a
+  // variance per reading lets the readings average away. As the features' covariance
+  // (point_correlation_travel_m), it is multiplied by the number of the landmark's readings
+  // within that travel, this one included: they count as one. Column seeds 1-10,
+  // reading_chi2_probability = 0.99: EKF ATE median 5.8 mm, NEES 8.3 with the radius taken
+  // as exact; 4.1 mm, NEES 3.5 with its variance on each reading; 2.1 mm, NEES 1.5 counted
+  // over 1 m.
+  double count = 1;
+  if (options_.pointCorrelationTravelM > 0)
+    for (const CylinderRange& r : info.ranges) count += r.travel >= travel_ - options_.pointCorrelationTravelM;
+  return count * info.radiusSigma * info.radiusSigma;
 }
 
 void EkfSlamFilter::updateRadii(const AssociationProblem& problem, const JcbbResult& result,
@@ -527,9 +590,9 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
     if (frozen_) restoreFrozenMap();
   }
   if (!frozen_) growPairedLineExtents(problem, result, segments);
-  // With point_updates = readings the radius is fitted to the readings (updateWithReadings):
-  // a TBF sighting's centimetres of error would bias every reading of the landmark alike.
-  if (!frozen_ && cylinders() && !pointReadings()) updateRadii(problem, result, ownMeasurements);
+  // With point_updates = readings the sightings' fit is one of two the radius is chosen from
+  // (chooseReadingsRadius).
+  if (!frozen_ && cylinders()) updateRadii(problem, result, ownMeasurements);
   ++stepsProcessed_;
   if (!frozen_ && options_.mergeDuplicates &&
       stepsProcessed_ % std::size_t(options_.mergeCheckEverySteps) == 0)
@@ -632,7 +695,8 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
   const auto inCone = [&](const Vector2& direction) {
     return std::abs(angleDifference(std::atan2(direction.y(), direction.x()), axis)) <= half;
   };
-  const double gate = chiSquareQuantile(options_.individualChi2Probability, 1);
+  // One range: its own 1-dof gate (reading_chi2_probability), not the features' 2-dof one.
+  const double gate = chiSquareQuantile(options_.readingChi2Probability, 1);
   const double readingVariance = r.rangeStd * r.rangeStd;
   const auto P = m_pkk.asEigen();
   // What the beam reaches: the mapped walls heard (one whose normal through the transducer
@@ -647,14 +711,15 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
   const auto consider = [&](std::size_t j, double modelStd, bool updatable) {
     const PredictedRange h = predictReading(j, r);
     const std::size_t offset = landmarkOffset(j);
-    const double variance = readingVariance + modelStd * modelStd;
+    const double radiusVariance = radiusRangeVariance(j, s);
+    const double variance = readingVariance + modelStd * modelStd + radiusVariance;
     const double S = rangeCovariance(P, h, offset, h, offset, kRangeScaleError) + variance + matchWidening(j, h);
     const double nu = r.range - h.h;
     const double distance = nu * nu / S;
     compatible += updatable && distance < gate;
     if (h.h < nearestRange)
     {
-      nearest = ReadingPairing{readingIndex, j, variance, distance};
+      nearest = ReadingPairing{readingIndex, j, variance, radiusVariance, distance};
       nearestRange = h.h;
       nearestUpdatable = updatable;
     }
@@ -786,8 +851,9 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     if (p && !afterRefusal) pairs.push_back(*p);
   }
   // Jointly compatible: the stacked innovations against their joint covariance (readings of
-  // one step share the robot's error). While the set fails the joint gate, the least
-  // compatible pairing leaves it.
+  // one step share the robot's error), gated at reading_chi2_probability with m dof (with the
+  // features' joint_chi2_probability a lone reading would meet a second, tighter 1-dof gate).
+  // While the set fails the joint gate, the least compatible pairing leaves it.
   while (!pairs.empty())
   {
     const std::size_t m = pairs.size();
@@ -808,7 +874,7 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
             (a == b ? pairs[a].variance : 0.0) + matchWidening(pairs[a].landmark, h[a], pairs[b].landmark, h[b]);
     const Eigen::LDLT<Eigen::MatrixXd> factor(S);
     if (factor.info() == Eigen::Success && factor.isPositive() &&
-        nu.dot(factor.solve(nu)) < chiSquareQuantile(options_.jointChi2Probability, int(m)))
+        nu.dot(factor.solve(nu)) < chiSquareQuantile(options_.readingChi2Probability, int(m)))
       break;
     pairs.erase(std::max_element(pairs.begin(), pairs.end(), [](const auto& x, const auto& y) {
       return x.distance < y.distance;
@@ -839,7 +905,7 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
       const double scale = 1.0 + m_xkk[kRangeScaleError];
       addCylinderRange(pair.landmark,
                        models::transducerPosition<double>(robotState(), Vector2(r.transducer.x, r.transducer.y)),
-                       r.range / scale, pair.variance / (scale * scale));
+                       r.range / scale, (pair.variance - pair.radiusVariance) / (scale * scale));
       if (std::find(refit.begin(), refit.end(), pair.landmark) == refit.end()) refit.push_back(pair.landmark);
     }
     // The walls' directions before this update, for the transport of their covariance below.

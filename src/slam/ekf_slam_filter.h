@@ -180,8 +180,13 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<5, 2, 2, 3>
     /// wall; cleared by the transducer's next reading of the wall (see updateWithReadings).
     std::vector<std::pair<std::size_t, Segment>> refusedBeams;
     /// With point_updates = readings: the readings that updated it, which the radius is
-    /// fitted to instead of the sightings (refitRadiusToRanges).
+    /// fitted to besides the sightings (refitRadiusToRanges, chooseReadingsRadius).
     std::vector<CylinderRange> ranges;
+    /// With point_updates = readings: the latest fits to the sightings and to the ranges, and
+    /// whether the radius in use is the sightings' (chooseReadingsRadius).
+    CylinderFit sightingsFit, rangesFit;
+    bool radiusFromSightings = false;
+    bool savedRadius = false;  ///< From a saved map (addMap): its radius is a fitted one.
   };
   /// A fresh reading paired with the landmark it hit (a point landmark or a wall).
   struct ReadingPairing
@@ -189,6 +194,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<5, 2, 2, 3>
     std::size_t reading = 0;   ///< Index into StepFeatures::readings.
     std::size_t landmark = 0;  ///< Landmark index.
     double variance = 0;       ///< Of the range: the reading's own and point_range_std_m or wall_range_std_m.
+    double radiusVariance = 0;  ///< Of `variance`, what a cylinder's radius adds (radiusRangeVariance).
     double distance = 0;       ///< Squared Mahalanobis distance (1 dof) at association.
   };
   /// An observation chosen to update landmark `landmark`, with its whitening.
@@ -318,6 +324,17 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<5, 2, 2, 3>
   /// reading's sigma of millimetres, against the centimetres of a TBF sighting); applied as
   /// refitRadius's fit.
   void refitRadiusToRanges(std::size_t index);
+  /// Point_updates = readings: the radius of point landmark `index` from its two latest fits:
+  /// the ranges' (millimetres, right for table legs and thin poles), except for a thick
+  /// cylinder (kThickCylinderSigmas in the definition) or while the ranges' fit is not
+  /// trusted, which take the sightings'. A range tells the radius only against the distance
+  /// of the transducer positions, and those are the pose estimates of their time: driven
+  /// round a column the readings pulled the path towards it while its radius was still
+  /// wrong, and a fit to them keeps that error (column seed 3: 0.176 m from the EKF's
+  /// transducer positions, 0.1995 m from the true ones, for a 0.2 m column). The sightings'
+  /// fit rests on how the seen surface point moves across the view as it turns, which such a
+  /// radial error hardly changes.
+  void chooseReadingsRadius(std::size_t index);
   /// Applies a radius fit to point landmark `index` (see refitRadius).
   void applyRadiusFit(std::size_t index, const CylinderFit& fit);
   /// What the cylinder model leaves out for point landmark `index` seen from the robot now
@@ -325,6 +342,10 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<5, 2, 2, 3>
   /// the line of sight or, before a fit is trusted, cylinder_radius_prior_std_m's along how
   /// far the view direction has turned from the sightings' mean.
   Matrix2 radiusCovariance(std::size_t index) const;
+  /// The same for a range reading of point landmark `index` from transducer position `sensor`
+  /// (world frame): the variance the radius's uncertainty adds to the range (see the
+  /// definition for which uncertainty).
+  double radiusRangeVariance(std::size_t index, const Vector2& sensor) const;
   /// The paired point measurements of the step (the step's own, below `ownMeasurements`)
   /// become sightings of their landmarks, whose radii are refitted.
   void updateRadii(const AssociationProblem& problem, const JcbbResult& result,

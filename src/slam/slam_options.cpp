@@ -40,6 +40,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   // Probabilities of exactly 0 or 1 have no finite chi-square quantile.
   individualChi2Probability =
       in.real("individual_chi2_probability", individualChi2Probability, 0.5, 0.999999);
+  readingChi2Probability = in.real("reading_chi2_probability", readingChi2Probability, 0.5, 0.999999);
   jointChi2Probability = in.real("joint_chi2_probability", jointChi2Probability, 0.5, 0.999999);
   newLandmarkChi2Probability =
       in.real("new_landmark_chi2_probability", newLandmarkChi2Probability, 0.5, 0.999999);
@@ -110,6 +111,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "point_correlation_travel_m", pointCorrelationTravelM);
   target.write(section, "line_correlation_travel_m", lineCorrelationTravelM);
   target.write(section, "individual_chi2_probability", individualChi2Probability);
+  target.write(section, "reading_chi2_probability", readingChi2Probability);
   target.write(section, "joint_chi2_probability", jointChi2Probability);
   target.write(section, "new_landmark_chi2_probability", newLandmarkChi2Probability);
   target.write(section, "line_extent_gap_m", lineExtentGapM);

@@ -328,17 +328,13 @@ TEST(SlamCylinder, RangeFitOfACornerIsZeroAndANarrowSpanIsNotTrusted)
   EXPECT_FALSE(fitCylinderToRanges(narrow, Eigen::Vector2d(0, 0), 0.1, degToRad(30), 0.5).trusted);
 }
 
-TEST(SlamCylinder, WithReadingUpdatesTheRadiusIsTheReadingsNotTheSightings)
+TEST(SlamCylinder, WithReadingUpdatesAThinPolesRadiusIsTheReadingsAndAColumnsTheSightings)
 {
-  // point_updates = readings: a 0.2 m column circled at 1.3 m with exact odometry; a sonar
-  // looking left (at the column) reads the exact 1.1 m each step, while the TBF sightings
-  // place the surface 2 cm too far (their surface points those of a 0.18 m column, the
-  // centimetres TBF errs by). The readings update the landmark, so its radius must be theirs:
-  // a fit to the sightings (the radius of point_updates = features) gives 0.18, biasing each
-  // reading by 2 cm alike (on home_like such radius errors made the filter 3x overconfident).
-  // The robot is known exactly (tiny prior, no odometry noise): range-only readings of one
-  // landmark do not fix the heading, and a robot allowed to turn about the column would see it
-  // from a smaller circle than the one it drives.
+  // point_updates = readings, circled at 1.3 m with exact odometry; a sonar looking left (at
+  // the cylinder) reads the exact range each step, while the TBF sightings place the surface
+  // 2 cm too far (the centimetres TBF errs by). The robot is known exactly (tiny prior, no
+  // odometry noise): range-only readings of one landmark do not fix the heading, and a robot
+  // allowed to turn about the cylinder would see it from a smaller circle than it drives.
   SlamOptions options;
   options.useLines = false;
   options.pointUpdates = PointUpdates::Readings;
@@ -350,12 +346,24 @@ TEST(SlamCylinder, WithReadingUpdatesTheRadiusIsTheReadingsNotTheSightings)
   sensing.odometryNoise.sigmaXyPerM = sensing.odometryNoise.sigmaXyMin = 0;
   sensing.odometryNoise.sigmaThetaPerRad = sensing.odometryNoise.sigmaThetaPerM = 0;
   sensing.odometryNoise.sigmaThetaMin = 0;
-  sensing.seenRadius = 0.18;
   sensing.leftReading = true;
   const Eigen::Vector2d centre(3.0, 2.5);
-  const double radius = 0.2;
-  const auto map = circleTheColumn(options, centre, radius, 1.3, 160, sensing);
-  ASSERT_EQ(map.size(), 1u);
-  EXPECT_NEAR(map[0].radius, radius, 0.005);
-  EXPECT_NEAR((map[0].params - centre).norm(), 0.0, 0.01);
+  // A 3 cm pole seen as 1 cm: the sightings' fit (2 cm per axis over the last 5 m of the lap,
+  // radius sigma about 4 mm) leaves 1 cm within 5 of its sigmas of 0, so the pole is thin and
+  // its radius is the readings' fit, the true 3 cm.
+  sensing.seenRadius = 0.01;
+  const auto pole = circleTheColumn(options, centre, 0.03, 1.3, 160, sensing);
+  ASSERT_EQ(pole.size(), 1u);
+  EXPECT_NEAR(pole[0].radius, 0.03, 0.003);
+  EXPECT_NEAR((pole[0].params - centre).norm(), 0.0, 0.005);
+  // A 0.2 m column seen as 0.18 m: many sigmas thick, so its radius is the sightings' 0.18 m
+  // (on the column scenario the readings' fit, placed with estimated poses, is the one that
+  // errs; here the poses are exact and the readings would be right). Its centre is off by
+  // more than the radius's error (measured 3.3 cm; with the readings' 0.2 m radius it is
+  // within 1 cm): readings from one side of a full lap only, each 2 cm short of the model.
+  sensing.seenRadius = 0.18;
+  const auto column = circleTheColumn(options, centre, 0.2, 1.3, 160, sensing);
+  ASSERT_EQ(column.size(), 1u);
+  EXPECT_NEAR(column[0].radius, 0.18, 0.005);
+  EXPECT_LT((column[0].params - centre).norm(), 0.04);
 }

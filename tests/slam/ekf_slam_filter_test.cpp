@@ -933,9 +933,10 @@ SlamOptions readingOptions()
   return o;
 }
 
-std::vector<int> updatedBy(const std::vector<results::Landmark>& map, const std::vector<detect::RangeReading>& readings)
+std::vector<int> updatedBy(const std::vector<results::Landmark>& map, const std::vector<detect::RangeReading>& readings,
+                           const SlamOptions& options = readingOptions())
 {
-  EkfSlamFilter filter(readingOptions(), OdometryNoiseModel{});
+  EkfSlamFilter filter(options, OdometryNoiseModel{});
   filter.start(Pose2(0, 0, 0));
   filter.addMap(map, false);
   detect::StepFeatures f;
@@ -965,6 +966,33 @@ TEST(SlamEkfFilter, ReadingsUpdateAPointJustInsideTheConeAndNotOneJustOutside)
   // (sigma_S = sqrt(0.02^2 + 0.01^2) = 0.022 m: 0.2 m is 9 sigma).
   EXPECT_EQ(updatedBy({pointLandmark(2.0, 0, 0.02)}, {forwardReading(5.0)}), std::vector<int>{});
   EXPECT_EQ(updatedBy({pointLandmark(2.0, 0, 0.02)}, {forwardReading(2.2)}), std::vector<int>{});
+}
+
+TEST(SlamEkfFilter, AReadingIsGatedByTheReadingGateNotTheFeaturesOne)
+{
+  // A pole 2 m ahead on the axis, sigma 0.02 m, a reading of sigma 0.01 m, the robot and the
+  // range scale known (priors of 1e-7 m and 1e-9): S = 0.02^2 + 0.01^2 = 5e-4 (the odometry
+  // floor of a step in place adds 9e-10), sqrt(S) = 0.02236 m. A reading 2.2 sigma long
+  // (d^2 = 4.84) passes the 1-dof gate at 0.99 (6.63, 2.58 sigma) and fails it at 0.95 (3.84,
+  // 1.96 sigma), whatever the features' individual_chi2_probability.
+  SlamOptions o = readingOptions();
+  o.initialSigmaXyM = 1e-7;
+  o.initialSigmaThetaDeg = 1e-7;
+  o.initialSigmaRangeScale = 1e-9;
+  const double sigmaS = std::sqrt(0.02 * 0.02 + 0.01 * 0.01);
+  const std::vector<results::Landmark> pole = {pointLandmark(2.0, 0.0, 0.02)};
+  const std::vector<detect::RangeReading> off = {forwardReading(2.0 + 2.2 * sigmaS)};
+  for (const double features : {0.5, 0.95, 0.99})
+  {
+    o.individualChi2Probability = features;
+    o.readingChi2Probability = 0.99;
+    EXPECT_EQ(updatedBy(pole, off, o), std::vector<int>{0}) << features;
+    o.readingChi2Probability = 0.95;
+    EXPECT_EQ(updatedBy(pole, off, o), std::vector<int>{}) << features;
+  }
+  // 1.9 sigma (d^2 = 3.61) passes both.
+  o.readingChi2Probability = 0.95;
+  EXPECT_EQ(updatedBy(pole, {forwardReading(2.0 + 1.9 * sigmaS)}, o), std::vector<int>{0});
 }
 
 TEST(SlamEkfFilter, AReadingHitsOnlyTheNearestLandmarkInItsCone)

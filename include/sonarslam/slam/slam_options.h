@@ -199,6 +199,15 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// individual_chi2_probability: a measurement may pair with a landmark when its squared
   /// Mahalanobis distance is below the chi-square quantile of this probability (2 dof).
   double individualChi2Probability = 0.95;
+  /// reading_chi2_probability: a raw range reading (point_updates or line_updates = readings)
+  /// may pair with the landmark its beam reaches when its squared Mahalanobis distance is
+  /// below the chi-square quantile of this probability (1 dof), and a step's m paired readings
+  /// are jointly compatible below its quantile with m dof. Apart from
+  /// individual_chi2_probability / joint_chi2_probability (the features' JCBB gates, 2 dof per
+  /// pairing) because the two are chosen on different grounds: a gate of 2 sigma (0.95) keeps
+  /// every recorded reading innovation inside 2 sigma, while the features' gates at 0.99 make
+  /// the features' association worse (config/default.ini has the figures).
+  double readingChi2Probability = 0.95;
   /// joint_chi2_probability: a set of k pairings is jointly compatible when its joint squared
   /// Mahalanobis distance is below the quantile of this probability with 2k dof.
   double jointChi2Probability = 0.95;
