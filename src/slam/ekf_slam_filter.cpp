@@ -282,9 +282,9 @@ double EkfSlamFilter::radiusRangeVariance(std::size_t index, const Vector2& sens
   // variance per reading lets the readings average away. As the features' covariance
   // (point_correlation_travel_m), it is multiplied by the number of the landmark's readings
   // within that travel, this one included: they count as one. Column seeds 1-10,
-  // reading_chi2_probability = 0.99: EKF ATE median 5.8 mm, NEES 8.3 with the radius taken
-  // as exact; 4.1 mm, NEES 3.5 with its variance on each reading; 2.1 mm, NEES 1.5 counted
-  // over 1 m.
+  // reading_chi2_probability = 0.99, every radius the sightings': EKF ATE median 5.8 mm,
+  // NEES 8.3 with the radius taken as exact; 4.1 mm, NEES 3.5 with its variance on each
+  // reading; 2.1 mm, NEES 1.5 counted over 1 m.
   double count = 1;
   if (options_.pointCorrelationTravelM > 0)
     for (const CylinderRange& r : info.ranges) count += r.travel >= travel_ - options_.pointCorrelationTravelM;
