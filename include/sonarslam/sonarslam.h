@@ -22,7 +22,7 @@
 ///
 /// Errors are sonarslam::Error (std::runtime_error) subclasses whose message names the problem.
 /// A rejected observation leaves the estimate as it was: the next observations are processed
-/// as if it had never come.
+/// as if it had never come (except that a ring before any odometry makes its ring known).
 
 #include <sonarslam/results/landmark.h>
 
@@ -110,13 +110,21 @@ class SonarSlam
 
   /// Observations in time order, as a robot receives them or a rawlog holds them:
   /// CObservationOdometry sets the odometry pose, each CObservationRange (the sonar ring) is a
-  /// step; other classes are ignored. Throws ObservationError for a null pointer, a timestamp
-  /// earlier than the previous observation of its class, a ring observation before any
-  /// odometry, an odometry pose that is not finite, a ring observation MRPT's fields make
-  /// unusable (missing sensor poses, NaN ranges), a ring that does not fit the [ring_timing]
-  /// schedule, or a ring with a reading in an odometry gap longer than [input]
-  /// max_odometry_gap_s; the estimate is then unchanged. Throws FilterError when the filter
-  /// fails (see FilterError).
+  /// step; other classes are ignored. A CObservationRange may list part of the ring (a driver
+  /// that publishes one range per ping, e.g. a ROS sensor_msgs/Range per transducer,
+  /// converted): once an observation of its sensor label listed the whole ring, one listing
+  /// some of its sensors is a step in which only those have fresh readings, as `sonarslam
+  /// slam` reads such a log (ObservationScans in core/observation_conversion.h).
+  ///
+  /// Throws ObservationError for a null pointer, a timestamp earlier than the previous
+  /// observation of its class, a ring observation before any odometry (no step; but, as in
+  /// `sonarslam slam`, its label's ring is known from it), an odometry pose that is not
+  /// finite, a ring observation MRPT's fields make unusable (missing sensor poses, NaN ranges;
+  /// a sonar id, pose or beam its label's ring does not have: the message names the label and
+  /// the id), a ring that does not fit the [ring_timing] schedule, or a ring with a reading in
+  /// an odometry gap longer than [input] max_odometry_gap_s; the estimate, and the ring and
+  /// values later observations are read on, are then unchanged. Throws FilterError when the
+  /// filter fails (see FilterError).
   void processObservation(const mrpt::obs::CObservation::Ptr& observation);
 
   /// The action/sensory-frame rawlog layout: the CActionRobotMovement2D increments of `action`

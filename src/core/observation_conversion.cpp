@@ -124,15 +124,25 @@ ObservationScans::ObservationScans(double maxAdjacentGapRad) : maxAdjacentGap_(m
 
 SonarScan ObservationScans::scan(const mrpt::obs::CObservationRange& obs)
 {
+  SonarScan scan = check(obs);
+  commit(obs.sensorLabel, scan);
+  return scan;
+}
+
+void ObservationScans::commit(const std::string& sensorLabel, const SonarScan& scan)
+{
+  // Whatever the observation listed, the scan holds the ring's latest values: whole-ring
+  // scans all of them, partial ones the previous values where a sensor was not listed.
+  known_[sensorLabel] = {scan.ring, scan.ranges};
+}
+
+SonarScan ObservationScans::check(const mrpt::obs::CObservationRange& obs) const
+{
   const std::string label = "range observation '" + obs.sensorLabel + "'";
   const auto known = known_.find(obs.sensorLabel);
   if (known == known_.end())
-  {
-    SonarScan scan = scanFromObservation(obs, ringFromObservation(obs, maxAdjacentGap_));
-    known_[obs.sensorLabel] = {scan.ring, scan.ranges};
-    return scan;
-  }
-  KnownRing& ring = known->second;
+    return scanFromObservation(obs, ringFromObservation(obs, maxAdjacentGap_));
+  const KnownRing& ring = known->second;
   // Which of the ring's sensors it lists; an id the ring does not have is refused.
   std::vector<bool> listed(ring.ring->size(), false);
   std::size_t count = 0;
@@ -154,10 +164,7 @@ SonarScan ObservationScans::scan(const mrpt::obs::CObservationRange& obs)
   if (count == ring.ring->size())  // the whole ring, perhaps of new geometry
   {
     auto geometry = ringFromObservation(obs, maxAdjacentGap_);
-    SonarScan scan =
-        scanFromObservation(obs, geometry->sameGeometryAs(*ring.ring) ? ring.ring : geometry);
-    ring = {scan.ring, scan.ranges};
-    return scan;
+    return scanFromObservation(obs, geometry->sameGeometryAs(*ring.ring) ? ring.ring : geometry);
   }
   // Part of the ring: the listed sensors as the ring has them, with the ring's beam.
   constexpr double kTolerance = 1e-6;  // the ring's values came from floats too
@@ -190,7 +197,6 @@ SonarScan ObservationScans::scan(const mrpt::obs::CObservationRange& obs)
                                   ", its ring has it at " + poseText(pose.x, pose.y, pose.phi));
     scan.ranges[index] = rangeOf(m, *ring.ring);
   }
-  ring.values = scan.ranges;
   return scan;
 }
 

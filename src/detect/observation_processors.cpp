@@ -12,9 +12,18 @@ namespace sonarslam::detect
 {
 SonarScan ObservationScanner::scan(const mrpt::obs::CObservationRange& observation)
 {
-  auto ring = ringFromObservation(observation);
-  if (!ring_ || !ring_->sameGeometryAs(*ring)) ring_ = std::move(ring);
-  return scanFromObservation(observation, ring_);
+  return scans_.scan(observation);
+}
+
+SonarScan ObservationScanner::check(const mrpt::obs::CObservationRange& observation) const
+{
+  return scans_.check(observation);
+}
+
+void ObservationScanner::commit(const mrpt::obs::CObservationRange& observation,
+                                const SonarScan& scan)
+{
+  scans_.commit(observation.sensorLabel, scan);
 }
 
 SonarObservationProcessor::SonarObservationProcessor(const DetectorOptions& options)
@@ -26,11 +35,15 @@ StepFeatures SonarObservationProcessor::process(const mrpt::obs::CObservationRan
                                                 const mrpt::poses::CPose2D& odometry)
 {
   Step step;
-  step.index = processed_++;
+  step.index = processed_;
   step.time = mrpt::Clock::toDouble(observation.timestamp);
   step.odometry = odometry.asTPose();
-  step.scan = scanner_.scan(observation);
-  return detector_.process(step);
+  step.scan = scanner_.check(observation);
+  // Taken in only when the detectors accept the step (they undo a refused one themselves).
+  StepFeatures features = detector_.process(step);
+  scanner_.commit(observation, step.scan);
+  ++processed_;
+  return features;
 }
 
 TbfObservationProcessor::TbfObservationProcessor(const TbfOptions& tbf,

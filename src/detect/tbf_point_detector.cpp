@@ -141,9 +141,13 @@ std::optional<PointFeature> TbfPointDetector::featureFromReading(const WindowArc
 std::vector<PointFeature> TbfPointDetector::process(const Pose2& odometry, const SonarScan& scan,
                                                     std::size_t step)
 {
+  // Every value is fresh, except in a scan that lists part of the ring (SonarScan::listed):
+  // there only the listed sensors' values are new pings.
   StepReadings readings;
-  readings.echoes = simultaneousReadings(odometry, scan, step);
+  for (const SonarReading& echo : simultaneousReadings(odometry, scan, step))
+    if (scan.isListed(echo.sensor)) readings.echoes.push_back(echo);
   readings.fresh.assign(scan.ranges.size(), true);
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) readings.fresh[i] = scan.isListed(i);
   readings.latest.assign(scan.ranges.size(), std::nullopt);
   for (const SonarReading& echo : readings.echoes) readings.latest[echo.sensor] = echo;
   return process(odometry, scan, readings);

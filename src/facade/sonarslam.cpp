@@ -1,8 +1,8 @@
 // SonarSlam: the detectors and the EKF-SLAM of `sonarslam slam`, fed observation by observation.
 //
 // The step a ring observation makes is built exactly as io::readRun builds it (latest odometry,
-// the ring geometry cached while it does not change, the scan converted by
-// core/observation_conversion.h), then goes through detect::FeatureDetector and slam::SlamRun
+// the scan read by core/observation_conversion.h's ObservationScans: the ring of the sensor
+// label, whole or listed in part), then goes through detect::FeatureDetector and slam::SlamRun
 // as in `sonarslam slam`: the same numbers on the same log.
 
 #include <sonarslam/sonarslam.h>
@@ -163,35 +163,41 @@ struct SonarSlam::Impl
   }
 
   /// A sonar ring observation: one step. Everything that can reject it is checked before any
-  /// state changes; what the detectors reject leaves them as they were (ReadingTimeline::next
-  /// undoes itself); a failure of the filter leaves the facade failed.
+  /// state changes: the scan is read on the known ring without taking it in
+  /// (ObservationScans::check), the detectors undo a step they refuse (ReadingTimeline::next
+  /// undoes itself), and only a step they accept is taken in (ObservationScans::commit: the
+  /// ring and the latest values the next partial observations are read on). A failure of the
+  /// filter leaves the facade failed.
   void onRange(const mrpt::obs::CObservationRange& range)
   {
     const double time = mrpt::Clock::toDouble(range.timestamp);
     if (!std::isfinite(time))
       throw ObservationError("sonarslam: the sonar observation '" + range.sensorLabel +
                              "' has no valid timestamp");
-    if (!odometry)
-      throw ObservationError("sonarslam: the sonar observation '" + range.sensorLabel + "' at " +
-                             timeText(time) + " comes before any odometry (CObservationOdometry "
-                             "or CActionRobotMovement2D): its pose is unknown");
     if (lastRangeTime && time < *lastRangeTime)
       throw ObservationError("sonarslam: the sonar observation's timestamp " + timeText(time) +
                              " is earlier than the previous one's (" + timeText(*lastRangeTime) +
                              ", step " + std::to_string(run.counts().steps - 1) +
                              "): observations must come in time order");
     Step step;
-    std::shared_ptr<const SonarRing> nextRing;
     try
     {
-      nextRing = ringFromObservation(range);
-      if (ring && ring->sameGeometryAs(*nextRing)) nextRing = ring;
-      step.scan = scanFromObservation(range, nextRing);
+      // The whole ring, or part of the ring its label's first observation listed.
+      step.scan = scans.check(range);
     }
-    catch (const std::invalid_argument& e)
+    catch (const std::invalid_argument& e)  // names the observation's label and the sonar id
     {
       throw ObservationError("sonarslam: the sonar observation at " + timeText(time) +
                              " is unusable: " + e.what());
+    }
+    if (!odometry)
+    {
+      // No step, but the ring is known from it, as `sonarslam slam` reads a log: the
+      // observations of part of the ring that follow it are read on it.
+      scans.commit(range.sensorLabel, step.scan);
+      throw ObservationError("sonarslam: the sonar observation '" + range.sensorLabel + "' at " +
+                             timeText(time) + " comes before any odometry (CObservationOdometry "
+                             "or CActionRobotMovement2D): its pose is unknown");
     }
     step.index = run.counts().steps;
     step.time = time;
@@ -216,6 +222,8 @@ struct SonarSlam::Impl
       failure = "the detectors at step " + std::to_string(step.index) + ": " + e.what();
       throw FilterError("sonarslam: " + *failure);
     }
+    scans.commit(range.sensorLabel, step.scan);  // the detectors took the step
+    lastRangeTime = time;
     try
     {
       run.process(features);
@@ -225,8 +233,6 @@ struct SonarSlam::Impl
       failure = std::string("the EKF at step ") + std::to_string(step.index) + ": " + e.what();
       throw FilterError("sonarslam: " + *failure);
     }
-    ring = nextRing;
-    lastRangeTime = time;
   }
 
   void onObservation(const mrpt::obs::CObservation& observation)
@@ -256,7 +262,7 @@ struct SonarSlam::Impl
   slam::SlamRun run;
   std::optional<Pose2> odometry;
   std::optional<double> lastOdometryTime, lastRangeTime;
-  std::shared_ptr<const SonarRing> ring;
+  ObservationScans scans;  ///< The rings by sensor label, with their latest values.
   std::vector<results::Landmark> loadedMap;  ///< By loadMap, until the first step.
   std::optional<std::string> failure;        ///< What failed in the filter, if it did.
   bool finished = false;                     ///< finish() ran.

@@ -25,6 +25,7 @@
 #include <filesystem>
 #include <limits>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <unistd.h>
 
@@ -566,4 +567,162 @@ TEST(Facade, ASavedMapLoadsBackAndStaysFrozenWhenLocalising)
   compare(localising.landmarks(), "after localising");  // frozen: nothing moved or was added
   // A map is loaded before the first step only.
   EXPECT_THROW(localising.loadMap(path, true), MapFileError);
+}
+
+namespace
+{
+/// pioneer_office's first 300 steps (30 s, 12 m of its first corridor) simulated as a driver
+/// that publishes each ping on its own ([ring_timing] publish = fresh: every observation after
+/// the first lists only the two or three transducers that pinged since the one before), and
+/// what `sonarslam slam` makes of it with config/pioneer_p3dx.ini.
+struct PerPingLog
+{
+  std::string folder, rawlog, config;
+};
+
+const PerPingLog& perPingLog()
+{
+  static const PerPingLog log = [] {
+    PerPingLog l;
+    l.folder = tempDir("per_ping");
+    l.rawlog = l.folder + "/fresh.rawlog";
+    l.config = std::string(SONARSLAM_SOURCE_DIR) + "/config/pioneer_p3dx.ini";
+    std::ifstream in(std::string(SONARSLAM_SOURCE_DIR) + "/datasets/scenarios/pioneer_office.ini");
+    std::ofstream scenario(l.folder + "/fresh.ini");
+    int replaced = 0;
+    for (std::string line; std::getline(in, line);)
+    {
+      if (line == "steps = 0") line = "steps = 300", ++replaced;
+      if (line == "firing = sequential") line += "\npublish = fresh", ++replaced;
+      scenario << line << '\n';
+    }
+    scenario.close();
+    EXPECT_EQ(replaced, 2) << "datasets/scenarios/pioneer_office.ini changed its steps or firing";
+    const std::string bin = std::string(SONARSLAM_BINARY_DIR) + "/bin/sonarslam ";
+    const std::string simulate = bin + "simulate --scenario " + l.folder + "/fresh.ini --out " +
+                                 l.rawlog + " > " + l.folder + "/sim.txt 2>&1";
+    EXPECT_EQ(std::system(simulate.c_str()), 0) << readText(l.folder + "/sim.txt");
+    const std::string slam = bin + "slam --rawlog " + l.rawlog + " --config " + l.config +
+                             " --out " + l.folder + "/slam > " + l.folder + "/slam.txt 2>&1";
+    EXPECT_EQ(std::system(slam.c_str()), 0) << readText(l.folder + "/slam.txt");
+    return l;
+  }();
+  return log;
+}
+
+/// The sonar observations of a log, in order, with their entry positions.
+std::vector<std::pair<std::size_t, std::shared_ptr<mrpt::obs::CObservationRange>>> rings(
+    const std::vector<mrpt::serialization::CSerializable::Ptr>& log)
+{
+  std::vector<std::pair<std::size_t, std::shared_ptr<mrpt::obs::CObservationRange>>> out;
+  for (std::size_t k = 0; k < log.size(); ++k)
+    if (auto r = std::dynamic_pointer_cast<mrpt::obs::CObservationRange>(log[k]))
+      out.emplace_back(k, r);
+  return out;
+}
+}  // namespace
+
+TEST(FacadePartialObservations, APerPingLogGivesWhatTheSlamCommandMakesOfIt)
+{
+  // The log lists part of the ring: the first observation the whole front ring (8 sonars),
+  // then the pings of each 0.1 s (ARIA's 40 ms per transducer: 2 or 3). The facade reads them
+  // as `sonarslam slam` does (scans of the known ring whose unlisted sonars have no fresh
+  // reading), so the same steps go through the same detectors and filter: ekf.tum and, after
+  // finish(), map.json byte for byte. Read as rings of their own (two- and three-sonar rings,
+  // empty ones refused), they would give other features, landmarks and poses.
+  const PerPingLog& fresh = perPingLog();
+  const auto log = entries(fresh.rawlog);
+  const auto observations = rings(log);
+  ASSERT_EQ(observations.size(), 300u);
+  EXPECT_EQ(observations.front().second->sensedData.size(), 8u);
+  for (std::size_t k = 1; k < observations.size(); ++k)
+    ASSERT_LE(observations[k].second->sensedData.size(), 3u) << "observation " << k;
+
+  SonarSlam slam(fresh.config);
+  const Collected c = feed(slam, log);
+  EXPECT_EQ(c.rejected, 0u);
+  EXPECT_EQ(slam.steps(), 300u);
+  const std::string dir = tempDir("per_ping_facade");
+  results::writeTum(dir + "/facade.tum", c.poses);
+  const std::string expected = readText(fresh.folder + "/slam/ekf.tum");
+  ASSERT_FALSE(expected.empty());
+  EXPECT_EQ(readText(dir + "/facade.tum"), expected);
+  std::size_t points = 0, lines = 0;
+  for (const Landmark& l : slam.landmarks()) (l.type == results::LandmarkType::Point ? points : lines)++;
+  EXPECT_GT(points, 0u);
+  EXPECT_GT(lines, 0u);  // the corridor's walls, from the side sonars' readings in motion
+  slam.finish();
+  slam.saveMap(dir + "/map.json");
+  EXPECT_EQ(readText(dir + "/map.json"), readText(fresh.folder + "/slam/map.json"));
+  std::cout << "[ measured ] per-ping pioneer_office, 300 steps: " << points << " point and "
+            << lines << " line landmarks before finish()\n";
+}
+
+TEST(FacadePartialObservations, ARefusedObservationLeavesTheFacadeAsItWas)
+{
+  // Observations refused in the middle of the per-ping log, by the ring (a sonar id it does
+  // not have, a sonar at another pose) and by the detectors (a ping in a 100 s odometry gap,
+  // and a whole ring of another geometry in that gap): each is an ObservationError, and the
+  // rest of the log then gives the trajectory of the log without them, pose for pose. Were
+  // the refused ring geometry or ping taken in, the later observations would be read on it
+  // (the old-geometry pings refused, another value for the pinged sonar).
+  const PerPingLog& fresh = perPingLog();
+  const auto log = entries(fresh.rawlog);
+  SonarSlam clean(fresh.config);
+  const Collected expected = feed(clean, log);
+  ASSERT_EQ(expected.rejected, 0u);
+
+  const auto observations = rings(log);
+  const auto& [entry, middle] = observations[observations.size() / 2];
+  const auto& next = observations[observations.size() / 2 + 1].second;
+  ASSERT_FALSE(next->sensedData.empty());
+  const std::string label = "'" + middle->sensorLabel + "'";
+  SonarSlam slam(fresh.config);
+  feed(slam, {log.begin(), log.begin() + long(entry) + 1});
+  const std::size_t steps = slam.steps();
+  const auto refused = [&](const std::shared_ptr<mrpt::obs::CObservationRange>& obs,
+                           const std::vector<std::string>& parts) {
+    try
+    {
+      slam.processObservation(obs);
+      ADD_FAILURE() << "accepted; expected an error with '" << parts.front() << "'";
+    }
+    catch (const ObservationError& e)
+    {
+      for (const std::string& part : parts)
+        EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(slam.steps(), steps);
+  };
+  const auto copy = [&](const std::shared_ptr<mrpt::obs::CObservationRange>& obs) {
+    return std::make_shared<mrpt::obs::CObservationRange>(*obs);
+  };
+  // An id the front ring (0..7) does not have: the rawlog reader's message.
+  auto unknown = copy(next);
+  unknown->sensedData[0].sensorID = 9;
+  refused(unknown, {label, "sonar id 9", "ids 0 1 2 3 4 5 6 7",
+                    "first observation of a sensor label must list its whole ring"});
+  // A listed sonar 5 cm from where the ring has it.
+  auto moved = copy(next);
+  moved->sensedData[0].sensorPose.x += 0.05;
+  refused(moved, {label, "sonar id " + std::to_string(next->sensedData[0].sensorID), "at the pose"});
+  // The pings after the next 100 s late, with other ranges: no odometry to place them (max
+  // gap 1 s). Taken in, their sonars (mostly not the next observation's) would carry 1 m.
+  auto late = copy(observations[observations.size() / 2 + 2].second);
+  late->timestamp = middle->timestamp + std::chrono::seconds(100);
+  for (auto& m : late->sensedData) m.sensedDistance = 1.0f;
+  refused(late, {"odometry gap"});
+  // The whole ring 100 s late with every sonar 5 cm further out and an echo at 1 m: a ring
+  // of new geometry, refused by the detectors too. (The log's first observation, copied,
+  // holds no echo: no sonar had pinged yet.)
+  auto regeometry = copy(observations.front().second);
+  regeometry->timestamp = late->timestamp;
+  for (auto& m : regeometry->sensedData) m.sensorPose.x += 0.05, m.sensedDistance = 1.0f;
+  refused(regeometry, {"odometry gap"});
+
+  const Collected rest = feed(slam, {log.begin() + long(entry) + 1, log.end()});
+  EXPECT_EQ(rest.rejected, 0u);
+  ASSERT_EQ(steps + rest.poses.size(), expected.poses.size());
+  for (std::size_t k = 0; k < rest.poses.size(); ++k)
+    ASSERT_EQ(rest.poses[k].pose, expected.poses[steps + k].pose) << "step " << steps + k;
 }

@@ -64,6 +64,15 @@ class ObservationScans
   /// nothing: the stream may go on as if the observation had not come.
   SonarScan scan(const mrpt::obs::CObservationRange& obs);
 
+  /// The two halves of scan(), for a caller that must not take an observation in before
+  /// something else accepted it (the facade: its detectors may still refuse the step). check
+  /// gives the scan scan() would give and changes nothing, whether it throws or not;
+  /// commit(obs.sensorLabel, that scan) then takes it in (the ring and the latest values the
+  /// label's next observations are read on). A scan not committed leaves the stream as if
+  /// its observation had not come.
+  SonarScan check(const mrpt::obs::CObservationRange& obs) const;
+  void commit(const std::string& sensorLabel, const SonarScan& scan);
+
  private:
   struct KnownRing
   {

@@ -4,6 +4,7 @@
 ///
 /// Thin adapters over TbfPointDetector and LineDetector, which work on core types.
 
+#include <sonarslam/core/observation_conversion.h>
 #include <sonarslam/core/sonar_scan.h>
 #include <sonarslam/detect/feature_detector.h>
 #include <sonarslam/detect/features.h>
@@ -25,15 +26,25 @@ class CPose2D;
 
 namespace sonarslam::detect
 {
-/// Converts each observation to a scan on a ring cached from the first observation (rebuilt
-/// when a later observation describes another geometry).
+/// Converts each observation to a scan as the rawlog reader does (ObservationScans in
+/// core/observation_conversion.h): the ring of a sensor label comes from its first observation
+/// (rebuilt when a later whole-ring observation describes another geometry), and a later
+/// observation may list only part of it (a driver that publishes each ping on its own, one
+/// CObservationRange per ping): a scan of that ring whose unlisted sensors have no fresh
+/// reading. Throws std::invalid_argument, naming the observation's label and the sonar id,
+/// for an observation the ring refuses (an id it does not have, another pose or beam); the
+/// scanner is then unchanged.
 class ObservationScanner
 {
  public:
   SonarScan scan(const mrpt::obs::CObservationRange& observation);
+  /// scan() in two halves (see ObservationScans::check): the scan, without taking it in.
+  SonarScan check(const mrpt::obs::CObservationRange& observation) const;
+  /// Takes in the scan check() gave for `observation`.
+  void commit(const mrpt::obs::CObservationRange& observation, const SonarScan& scan);
 
  private:
-  std::shared_ptr<const SonarRing> ring_;
+  ObservationScans scans_;
 };
 
 /// Every feature of a stream of sonar ring observations, as `sonarslam detect` finds them:
@@ -45,8 +56,10 @@ class SonarObservationProcessor
   explicit SonarObservationProcessor(const DetectorOptions& options);
 
   /// The features of the next observation, with `odometry` the robot's odometry pose at the
-  /// observation's timestamp; features are in the robot frame of that pose. Throws
-  /// ReadingStreamError when observations come out of time order.
+  /// observation's timestamp; features are in the robot frame of that pose. The observation
+  /// may list part of the ring (see ObservationScanner). Throws ReadingStreamError when
+  /// observations come out of time order, std::invalid_argument for an observation the ring
+  /// refuses; the processor is then unchanged.
   StepFeatures process(const mrpt::obs::CObservationRange& observation,
                        const mrpt::poses::CPose2D& odometry);
 
@@ -57,7 +70,7 @@ class SonarObservationProcessor
 };
 
 /// TBF point features from a stream of sonar ring observations of a ring that fires at once,
-/// every value fresh (see SonarObservationProcessor for timed rings and repeats).
+/// every listed value fresh (see SonarObservationProcessor for timed rings and repeats).
 class TbfObservationProcessor
 {
  public:
