@@ -74,3 +74,100 @@ TEST(DetectObservationProcessors, LineProcessorFindsTheWallOfAnObservation)
   EXPECT_NEAR(lines[0].rho, 2.0, 1e-5);
   EXPECT_NEAR(lines[0].alpha, 0.0, 1e-5);
 }
+
+TEST(DetectObservationProcessors, PerPingObservationsAreScansOfTheKnownRing)
+{
+  // A driver that publishes each ping on its own: the whole 16-ring first, then observations
+  // listing two sonars each (k and k + 1), driving along a wall. The processor reads each as
+  // a scan of the known ring whose 14 unlisted sonars keep their values and have no fresh
+  // reading, so it gives what the detectors give on those steps built by hand (read as rings
+  // of their own, the two-sonar observations would be 2-sonar rings with every value fresh).
+  const auto ring = synthetic::uniformRing();
+  SonarObservationProcessor processor{DetectorOptions{}};
+  FeatureDetector direct{DetectorOptions{}};
+  std::vector<std::optional<double>> values(ring->size());
+  std::size_t lines = 0;
+  for (int k = 0; k < 40; ++k)
+  {
+    const Pose2 robot(0.05 * k, 0.0, 0.0);
+    const SonarScan pinged = synthetic::wallEchoScan(ring, robot, 1.5, degToRad(90.0));
+    Step step;
+    step.index = std::size_t(k);
+    step.time = 1000.0 + 0.1 * k;
+    step.odometry = robot;
+    step.scan.ring = ring;
+    if (k > 0) step.scan.listed.assign(ring->size(), false);
+    for (std::size_t i = 0; i < ring->size(); ++i)
+      if (k == 0 || i == std::size_t(k) % 16 || i == std::size_t(k + 1) % 16)
+      {
+        values[i] = pinged.ranges[i];
+        if (k > 0) step.scan.listed[i] = true;
+      }
+    step.scan.ranges = values;
+    const auto obs = observationOf(step.scan, step.time);
+    ASSERT_EQ(obs.sensedData.size(), k == 0 ? 16u : 2u);
+    const StepFeatures got = processor.process(obs, mrpt::poses::CPose2D(robot.x, robot.y, 0));
+    const StepFeatures expected = direct.process(step);
+    EXPECT_EQ(got.freshReadings, k == 0 ? 16u : 2u) << k;
+    EXPECT_EQ(got.repeatedReadings, k == 0 ? 0u : 14u) << k;
+    ASSERT_EQ(got.readings.size(), expected.readings.size()) << k;
+    for (std::size_t r = 0; r < got.readings.size(); ++r)
+    {
+      EXPECT_EQ(got.readings[r].sensor, expected.readings[r].sensor) << k;
+      EXPECT_NEAR(got.readings[r].range, expected.readings[r].range, 1e-5) << k;
+    }
+    ASSERT_EQ(got.lines.size(), expected.lines.size()) << k;
+    ASSERT_EQ(got.points.size(), expected.points.size()) << k;
+    lines += got.lines.size();
+  }
+  EXPECT_GT(lines, 0u);  // the wall at y = 1.5, seen by the sonars facing it
+}
+
+TEST(DetectObservationProcessors, AnObservationTheRingRefusesNamesLabelAndIdAndChangesNothing)
+{
+  const auto ring = synthetic::uniformRing();
+  const auto scanAt = [&](int k) {
+    return synthetic::pointEchoScan(ring, Pose2(0.05 * k, 0, 0), Point2{2.0, 1.0});
+  };
+  ObservationScanner scanner, untouched;
+  scanner.scan(observationOf(scanAt(0), 1000.0));
+  untouched.scan(observationOf(scanAt(0), 1000.0));
+  // A per-ping observation naming sonar 40 of a 16-ring (ids 0..15).
+  SonarScan partial = scanAt(1);
+  partial.listed.assign(ring->size(), false);
+  partial.listed[3] = true;
+  auto bad = observationOf(partial, 1000.1);
+  bad.sensedData[0].sensorID = 40;
+  try
+  {
+    scanner.scan(bad);
+    FAIL() << "an unknown sonar id was accepted";
+  }
+  catch (const std::invalid_argument& e)
+  {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("range observation 'SONAR'"), std::string::npos) << message;
+    EXPECT_NE(message.find("sonar id 40"), std::string::npos) << message;
+  }
+  // check() takes nothing in: a partial observation checked, not committed, leaves the next
+  // scan as it would have been.
+  // The sonar that hears the reflector (ring index, not id: the ring orders by heading),
+  // 5 cm nearer at step 1 than at step 0.
+  std::size_t heard = 0;
+  while (heard < ring->size() && !scanAt(0).ranges[heard]) ++heard;
+  ASSERT_TRUE(heard < ring->size() && partial.ranges[heard]);
+  ASSERT_NE(*partial.ranges[heard], *scanAt(0).ranges[heard]);
+  partial.listed[3] = false;
+  partial.listed[heard] = true;
+  scanner.check(observationOf(partial, 1000.1));
+  partial.listed[heard] = false;
+  partial.listed[(heard + 4) % ring->size()] = true;
+  const auto next = observationOf(partial, 1000.2);
+  const SonarScan a = scanner.scan(next), b = untouched.scan(next);
+  EXPECT_EQ(a.ranges, b.ranges);
+  EXPECT_EQ(a.listed, b.listed);
+  EXPECT_EQ(a.ring, scanner.check(observationOf(scanAt(0), 1000.3)).ring);
+  // The hearing sonar's value is still step 0's (the checked observation's was not taken in).
+  ASSERT_TRUE(a.ranges[heard]);
+  EXPECT_NEAR(*a.ranges[heard], *scanAt(0).ranges[heard], 1e-6);
+}
