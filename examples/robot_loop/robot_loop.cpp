@@ -3,6 +3,13 @@
 // ring, as a TUM line (time x y z qx qy qz qw), the format of `sonarslam slam`'s ekf.tum.
 //
 //   robot_loop <log.rawlog> [config.ini] [map.json to save]
+//
+// A sonar driver that publishes one range per ping (ROS sensor_msgs/Range per transducer,
+// converted to a CObservationRange listing that sonar) is fine: once an observation of the
+// sensor label has listed the whole ring (its geometry), each later one may list only the
+// sonars that pinged, and only those are fresh readings of that step. A log of such
+// observations (`sonarslam simulate` with [ring_timing] publish = fresh writes one) runs
+// through this loop unchanged.
 
 #include <sonarslam/sonarslam.h>
 

@@ -648,7 +648,8 @@ TEST(FacadePartialObservations, APerPingLogGivesWhatTheSlamCommandMakesOfIt)
   ASSERT_FALSE(expected.empty());
   EXPECT_EQ(readText(dir + "/facade.tum"), expected);
   std::size_t points = 0, lines = 0;
-  for (const Landmark& l : slam.landmarks()) (l.type == results::LandmarkType::Point ? points : lines)++;
+  for (const Landmark& l : slam.landmarks())
+    (l.type == results::LandmarkType::Point ? points : lines)++;
   EXPECT_GT(points, 0u);
   EXPECT_GT(lines, 0u);  // the corridor's walls, from the side sonars' readings in motion
   slam.finish();
@@ -705,7 +706,8 @@ TEST(FacadePartialObservations, ARefusedObservationLeavesTheFacadeAsItWas)
   // A listed sonar 5 cm from where the ring has it.
   auto moved = copy(next);
   moved->sensedData[0].sensorPose.x += 0.05;
-  refused(moved, {label, "sonar id " + std::to_string(next->sensedData[0].sensorID), "at the pose"});
+  refused(moved,
+          {label, "sonar id " + std::to_string(next->sensedData[0].sensorID), "at the pose"});
   // The pings after the next 100 s late, with other ranges: no odometry to place them (max
   // gap 1 s). Taken in, their sonars (mostly not the next observation's) would carry 1 m.
   auto late = copy(observations[observations.size() / 2 + 2].second);
@@ -725,4 +727,44 @@ TEST(FacadePartialObservations, ARefusedObservationLeavesTheFacadeAsItWas)
   ASSERT_EQ(steps + rest.poses.size(), expected.poses.size());
   for (std::size_t k = 0; k < rest.poses.size(); ++k)
     ASSERT_EQ(rest.poses[k].pose, expected.poses[steps + k].pose) << "step " << steps + k;
+}
+
+TEST(FacadePartialObservations, ARingBeforeAnyOdometryMakesItsRingKnown)
+{
+  // As `sonarslam slam` reads a log: the whole ring that came before any odometry is no step
+  // (ObservationError), but the pings after it are read on its ring. Without that they would
+  // find no ring of their label: the first would be a ring of its own two or three sonars and
+  // every later ping of another sonar refused.
+  const PerPingLog& fresh = perPingLog();
+  auto log = entries(fresh.rawlog);
+  const auto observations = rings(log);
+  const auto whole = observations.front().second;
+  log.erase(log.begin() + long(observations.front().first));
+  SonarSlam slam(fresh.config);
+  try
+  {
+    slam.processObservation(whole);
+    FAIL() << "a ring before any odometry was accepted";
+  }
+  catch (const ObservationError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("before any odometry"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(slam.steps(), 0u);
+  const Collected c = feed(slam, log);
+  EXPECT_EQ(c.rejected, 0u);
+  EXPECT_EQ(slam.steps(), 299u);
+  auto unknown = std::make_shared<mrpt::obs::CObservationRange>(*observations.back().second);
+  unknown->timestamp += std::chrono::milliseconds(100);
+  ASSERT_FALSE(unknown->sensedData.empty());
+  unknown->sensedData[0].sensorID = 9;
+  try
+  {
+    slam.processObservation(unknown);
+    FAIL() << "an unknown sonar id was accepted";
+  }
+  catch (const ObservationError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("ids 0 1 2 3 4 5 6 7"), std::string::npos) << e.what();
+  }
 }
