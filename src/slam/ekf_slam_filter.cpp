@@ -976,6 +976,11 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     const Vector2 foot = t + (line.x() - t.dot(normal)) * normal;
     info.extent = grownExtent(info.extent, Segment{foot, foot}, line);
   }
+  // The rank-one updates keep P exactly as symmetric as they found it, but the prediction and
+  // a new landmark's initialisation (MRPT's products F P F^T, J P J^T) leave it asymmetric at
+  // rounding level, which MRPT's own update clears by writing its upper triangle to both. With
+  // every landmark updated by readings no MRPT update runs, so do the same here.
+  if (!pairs.empty()) P.triangularView<Eigen::StrictlyLower>() = P.transpose();
   for (std::size_t j : refit) refitRadiusToRanges(j);
 }
 

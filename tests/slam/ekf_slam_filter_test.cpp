@@ -1116,6 +1116,12 @@ TEST(SlamEkfFilter, ReadingsAloneUpdateThePointsOfTheSyntheticLoops)
   EXPECT_GT(pointRows, r.steps.size());  // more than one reading a step on average
   EXPECT_EQ(r.run->counts().pointUpdates, pointRows);
   EXPECT_LT(positionError(r.run->trajectory().back().pose, r.steps.back().truth), 0.10);
+  // No MRPT update runs when every landmark takes readings, so nothing but the filter's own
+  // mirroring after its rank-one updates clears the rounding-level asymmetry the prediction and
+  // the initialisations leave: every landmark's covariance must be exactly symmetric.
+  std::size_t asymmetric = 0;
+  for (const results::Landmark& l : r.run->map()) asymmetric += l.covariance(0, 1) != l.covariance(1, 0);
+  EXPECT_EQ(asymmetric, 0u);
 }
 
 // ---- Walls updated with raw range readings (line_updates = readings) ------------------------
