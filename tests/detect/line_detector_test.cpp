@@ -304,21 +304,6 @@ TEST(DetectChiSquareQuantiles, TabulatedValuesAreTheDistributionsQuantiles)
   EXPECT_DOUBLE_EQ(q.probability(), 0.99);
 }
 
-namespace
-{
-/// ARIA's P3-DX front ring (DESIGN.md): 8 sonars at 90, 50, 30, 10, -10, -30, -50, -90 deg,
-/// ids 0..7.
-std::shared_ptr<const SonarRing> pioneerFrontRing()
-{
-  const double xy[8][3] = {{0.069, 0.136, 90},  {0.114, 0.119, 50},  {0.148, 0.078, 30},
-                           {0.166, 0.027, 10},  {0.166, -0.027, -10}, {0.148, -0.078, -30},
-                           {0.114, -0.119, -50}, {0.069, -0.136, -90}};
-  std::vector<SonarSensor> sensors;
-  for (int i = 0; i < 8; ++i) sensors.push_back({i, Pose2(xy[i][0], xy[i][1], degToRad(xy[i][2]))});
-  return std::make_shared<const SonarRing>(sensors, degToRad(22.5), 0.1, 5.0);
-}
-}  // namespace
-
 TEST(DetectLineDetector, APioneerTripletWhoseDirectionIsNotResolvedIsNoLine)
 {
   // The Pioneer's 50 / 30 / 10 degree triplet (ids 1, 2, 3) with the 5 degree normal tolerance
@@ -333,7 +318,7 @@ TEST(DetectLineDetector, APioneerTripletWhoseDirectionIsNotResolvedIsNoLine)
   //  - A wall 0.8 m from the middle transducer, normal 30 deg (ranges 0.80894 / 0.8 / 0.80991
   //    m): alpha sigma 4.64 deg, inside the tolerance.
   // Without reject_unresolved_normal both are lines; with it only the wall is.
-  const auto ring = pioneerFrontRing();
+  const auto ring = synthetic::pioneerFrontRing();
   const std::size_t left = *ring->indexOfId(1), middle = *ring->indexOfId(2),
                     right = *ring->indexOfId(3);
   const auto scanOf = [&](double l, double m, double r) {

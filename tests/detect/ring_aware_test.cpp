@@ -21,17 +21,6 @@ using namespace sonarslam::detect;
 
 namespace
 {
-/// ARIA's P3-DX front ring (DESIGN.md): 8 sonars at 90, 50, 30, 10, -10, -30, -50, -90 deg.
-std::shared_ptr<const SonarRing> pioneerFrontRing()
-{
-  const double xy[8][3] = {{0.069, 0.136, 90},  {0.114, 0.119, 50},  {0.148, 0.078, 30},
-                           {0.166, 0.027, 10},  {0.166, -0.027, -10}, {0.148, -0.078, -30},
-                           {0.114, -0.119, -50}, {0.069, -0.136, -90}};
-  std::vector<SonarSensor> sensors;
-  for (int i = 0; i < 8; ++i) sensors.push_back({i, Pose2(xy[i][0], xy[i][1], degToRad(xy[i][2]))});
-  return std::make_shared<const SonarRing>(sensors, degToRad(22.5), 0.1, 5.0);
-}
-
 /// Runs `steps` steps of a robot driving along x by `stepLength` per step through a default
 /// FeatureDetector (every setting auto). `value(step, sensor)` is the published value; the
 /// detector sees a value equal to the previous one as a driver's repeat.
@@ -112,7 +101,7 @@ TEST(DetectRingAware, RepeatingDriverWidensTheWindowByItsRepeats)
     const int lastPing = k - ((k + int(i)) % 3);  // the newest step <= k at which i pinged
     return 2.0 + 0.001 * std::max(lastPing, 0) + 0.0001 * i;
   };
-  const Drive fast = drive(pioneerFrontRing(), 301, 0.06, repeating);
+  const Drive fast = drive(synthetic::pioneerFrontRing(), 301, 0.06, repeating);
   EXPECT_EQ(fast.windowSlots, 30u);
   // Per step a third of the echoes is new (the first step all): the tentative list's share.
   EXPECT_NEAR(fast.meanShare, 808.0 / 2408.0, 1e-12);
@@ -120,7 +109,7 @@ TEST(DetectRingAware, RepeatingDriverWidensTheWindowByItsRepeats)
   // The same driver at 3 cm per step: a slot starts at every second step (6 cm > d'_t = 5 cm),
   // so two publishes share a slot and a sonar pinging every third step is fresh in two of
   // every three slots: 10 / (2/3) = 15 slots (the first slot's 8 fresh sonars: 15.0 still).
-  const Drive slow = drive(pioneerFrontRing(), 301, 0.03, repeating);
+  const Drive slow = drive(synthetic::pioneerFrontRing(), 301, 0.03, repeating);
   EXPECT_EQ(slow.windowSlots, 15u);
 }
 
@@ -131,5 +120,5 @@ TEST(DetectRingAware, ExplicitWindowSizeWins)
   const auto repeating = [](int k, std::size_t i) -> std::optional<double> {
     return 2.0 + 0.001 * (k / 3) + 0.0001 * i;  // every value repeated twice
   };
-  EXPECT_EQ(drive(pioneerFrontRing(), 60, 0.06, repeating, options).windowSlots, 7u);
+  EXPECT_EQ(drive(synthetic::pioneerFrontRing(), 60, 0.06, repeating, options).windowSlots, 7u);
 }

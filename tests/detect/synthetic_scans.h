@@ -27,6 +27,18 @@ inline std::shared_ptr<const SonarRing> uniformRing(int count = 16, double radiu
   return std::make_shared<const SonarRing>(sensors, degToRad(22.5), 0.1, maxRange);
 }
 
+/// ARIA's P3-DX front ring (DESIGN.md): 8 sonars at 90, 50, 30, 10, -10, -30, -50, -90 deg,
+/// ids 0..7; 22.5 degree aperture, 0.1-5 m.
+inline std::shared_ptr<const SonarRing> pioneerFrontRing()
+{
+  const double xy[8][3] = {{0.069, 0.136, 90},  {0.114, 0.119, 50},  {0.148, 0.078, 30},
+                           {0.166, 0.027, 10},  {0.166, -0.027, -10}, {0.148, -0.078, -30},
+                           {0.114, -0.119, -50}, {0.069, -0.136, -90}};
+  std::vector<SonarSensor> sensors;
+  for (int i = 0; i < 8; ++i) sensors.push_back({i, Pose2(xy[i][0], xy[i][1], degToRad(xy[i][2]))});
+  return std::make_shared<const SonarRing>(sensors, degToRad(22.5), 0.1, 5.0);
+}
+
 /// Each sonar hears the point `reflector` (world frame) when it lies within +-halfAperture of
 /// its axis, at the exact distance; otherwise no echo.
 inline SonarScan pointEchoScan(const std::shared_ptr<const SonarRing>& ring, const Pose2& robot,
