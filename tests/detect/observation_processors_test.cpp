@@ -171,3 +171,48 @@ TEST(DetectObservationProcessors, AnObservationTheRingRefusesNamesLabelAndIdAndC
   ASSERT_TRUE(a.ranges[heard]);
   EXPECT_NEAR(*a.ranges[heard], *scanAt(0).ranges[heard], 1e-6);
 }
+
+TEST(DetectObservationProcessors, PerPingObservationsGiveTheTbfProcessorTheListedReadingsOnly)
+{
+  // The point processor on a per-ping stream (the whole ring first, then observations listing
+  // four adjacent sonars each, turning through the ring twice per eight steps) while the robot
+  // turns in place next to a pole: it must give what TbfPointDetector gives on the same steps
+  // built by hand as whole-ring scans whose listed mask names the fresh sonars. Read as rings
+  // of their own, the four-sonar observations would be a different ring every step and the
+  // window would hold arcs of sonars that never pinged again.
+  const auto ring = synthetic::uniformRing();
+  const Point2 reflector{1.2, 0.4};
+  TbfOptions tbf;
+  tbf.stableIntersections = false;  // so that this short run finds features at most steps
+  TbfObservationProcessor processor{tbf, WallRejectionOptions{}};
+  TbfPointDetector direct{tbf, WallRejectionOptions{}};
+  std::vector<std::optional<double>> values(ring->size());
+  std::size_t features = 0;
+  for (int k = 0; k < 48; ++k)
+  {
+    const Pose2 robot(0.02 * k, 0.0, degToRad(4.0 * k));
+    const SonarScan pinged = synthetic::pointEchoScan(ring, robot, reflector);
+    SonarScan scan;
+    scan.ring = ring;
+    if (k > 0) scan.listed.assign(ring->size(), false);
+    for (std::size_t i = 0; i < ring->size(); ++i)
+      if (k == 0 || (i / 4) == std::size_t(k) % 4)
+      {
+        values[i] = pinged.ranges[i];
+        if (k > 0) scan.listed[i] = true;
+      }
+    scan.ranges = values;
+    const auto obs = observationOf(scan, 1000.0 + 0.1 * k);
+    ASSERT_EQ(obs.sensedData.size(), k == 0 ? 16u : 4u);
+    const auto got = processor.process(obs, robot);
+    const auto expected = direct.process(robot, scan, std::size_t(k));
+    ASSERT_EQ(got.size(), expected.size()) << k;
+    for (std::size_t i = 0; i < got.size(); ++i)
+    {
+      EXPECT_NEAR(got[i].position.x, expected[i].position.x, 1e-5) << k;
+      EXPECT_NEAR(got[i].position.y, expected[i].position.y, 1e-5) << k;
+    }
+    features += got.size();
+  }
+  EXPECT_GT(features, 0u);  // the pole, heard by the sonars turning past it
+}
