@@ -349,6 +349,10 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
   // d (1 + s)): a wrong value here explains heading drift during turns.
   metrics["turn_scale_error"] = {{"estimate", slamRun.turnScaleError()},
                                  {"sigma", slamRun.turnScaleErrorSigma()}};
+  // The odometry's heading drift per metre the filter learned (a forward increment dx turns
+  // the robot by c dx): unequal wheel radii, a slow curve on every straight drive.
+  metrics["heading_drift_rad_per_m"] = {{"estimate", slamRun.headingDrift()},
+                                        {"sigma", slamRun.headingDriftSigma()}};
   // The sonar's range scale error the filter learned from raw readings (a reading of
   // geometric range d is taken as d (1 + k)); at its prior when no reading updates.
   metrics["range_scale_error"] = {{"estimate", slamRun.rangeScaleError()},

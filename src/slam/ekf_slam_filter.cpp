@@ -48,6 +48,7 @@ void EkfSlamFilter::start(const Pose2& pose)
   m_xkk[2] = wrapToPi(pose.phi);
   m_xkk[kTurnScaleError] = 0.0;  // the odometry's turns taken as calibrated, until seen otherwise
   m_xkk[kRangeScaleError] = 0.0;  // the ranges likewise
+  m_xkk[kHeadingDrift] = 0.0;     // and the wheels' radii
   m_pkk.setSize(kVehicleSize, kVehicleSize);
   m_pkk.setZero();
   const double sxy = options_.initialSigmaXyM, sth = degToRad(options_.initialSigmaThetaDeg);
@@ -55,6 +56,7 @@ void EkfSlamFilter::start(const Pose2& pose)
   m_pkk(2, 2) = sth * sth;
   m_pkk(kTurnScaleError, kTurnScaleError) = options_.initialSigmaTurnScale * options_.initialSigmaTurnScale;
   m_pkk(kRangeScaleError, kRangeScaleError) = options_.initialSigmaRangeScale * options_.initialSigmaRangeScale;
+  m_pkk(kHeadingDrift, kHeadingDrift) = options_.initialSigmaHeadingDrift * options_.initialSigmaHeadingDrift;
   landmarks_.clear();
   nextId_ = 0;
   tentative_ = TentativeLandmarks(TentativeGates(options_));
@@ -334,6 +336,13 @@ double EkfSlamFilter::turnScaleError() const { return m_xkk[kTurnScaleError]; }
 double EkfSlamFilter::turnScaleErrorSigma() const
 {
   return std::sqrt(m_pkk(kTurnScaleError, kTurnScaleError));
+}
+
+double EkfSlamFilter::headingDrift() const { return m_xkk[kHeadingDrift]; }
+
+double EkfSlamFilter::headingDriftSigma() const
+{
+  return std::sqrt(m_pkk(kHeadingDrift, kHeadingDrift));
 }
 
 double EkfSlamFilter::rangeScaleError() const { return m_xkk[kRangeScaleError]; }
@@ -1453,8 +1462,9 @@ void EkfSlamFilter::OnTransitionModel(const KFArray_ACT& u, KFArray_VEH& x, bool
   const double c = std::cos(x[2]), s = std::sin(x[2]);
   x[0] += c * u[0] - s * u[1];
   x[1] += s * u[0] + c * u[1];
-  // The odometry's turn, corrected by the estimated scale error of its wheelbase.
-  x[2] = wrapToPi(x[2] + u[2] * (1.0 + x[kTurnScaleError]));
+  // The odometry's turn, corrected by the estimated scale error of its turns and by the
+  // heading drift of its forward travel.
+  x[2] = wrapToPi(x[2] + u[2] * (1.0 + x[kTurnScaleError]) + u[0] * x[kHeadingDrift]);
   // The update iteration must not predict a second time.
   skipPrediction = phase_ == Phase::Update;
 }
@@ -1476,6 +1486,7 @@ void EkfSlamFilter::OnTransitionJacobian(KFMatrix_VxV& F) const
     F(1, 2) += m_xkk[0] - predictedRobot_.x();
   }
   F(2, kTurnScaleError) = u[2];
+  F(2, kHeadingDrift) = u[0];
 }
 
 void EkfSlamFilter::OnTransitionNoise(KFMatrix_VxV& Q) const

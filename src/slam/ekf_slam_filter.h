@@ -8,7 +8,6 @@
 #include "slam/cylinder_fit.h"
 #include "slam/divergence_guard.h"
 #include "slam/jcbb.h"
-#include "slam/mrpt_fixed_matrix5.h"  // before CKalmanFilterCapable<5, ...> is used
 #include <sonarslam/slam/odometry_noise.h>
 #include <sonarslam/slam/slam_options.h>
 #include <sonarslam/slam/slam_records.h>
@@ -23,15 +22,22 @@
 
 namespace sonarslam::slam
 {
-/// The EKF: state (x, y, theta) of the robot, the scale error s of the odometry's turns and
-/// the scale error k of the sonar's ranges, then two parameters per landmark, points as world (x, y) and lines as world (rho, alpha),
+/// The EKF: state (x, y, theta) of the robot, the scale error s of the odometry's turns,
+/// the scale error k of the sonar's ranges and the odometry's heading drift c per metre, then two parameters per landmark, points as world (x, y) and lines as world (rho, alpha),
 /// told apart by a per-landmark type table.
 ///
 /// The odometry's heading error is mostly systematic: a wheelbase that is not the nominal one
 /// scales every turn (0.5 % in the simulated home_like, about 1.8 degrees a lap). White
 /// increment noise cannot represent an error that repeats at every turn, so the filter
 /// estimates it: a turn dtheta reported by the odometry is taken as dtheta (1 + s), with s a
-/// constant starting at 0 with sigma initial_sigma_turn_scale.
+/// constant starting at 0 with sigma initial_sigma_turn_scale. Wheels whose radii differ make
+/// every straight drive a slow curve: a P3-DX whose wheels differ by 0.04 % drifts 0.0012 rad
+/// per metre, 1.4 degrees along a 20 m corridor, which no turn scale holds (the robot does not
+/// turn) and which walls seen along the way cannot hold either when each is mapped after the
+/// heading has already drifted. The filter estimates this drift c too: a forward increment dx
+/// turns the robot by c dx besides its reported turn. For wheel scale errors e_l, e_r and
+/// wheelbase b, c = (e_r - e_l) / b and s takes (e_l + e_r) / 2 and the wheelbase's error: the
+/// model is exact to first order for any differential drive (initial_sigma_heading_drift).
 ///
 /// Every range of one run shares one scale error: the electronics turn time of flight into
 /// range with an assumed speed of sound, 0.17 % off per degree C of air temperature. A raw
@@ -41,7 +47,7 @@ namespace sonarslam::slam
 /// certain of a map that is too small or too large. Features (TBF points, line fits) are
 /// taken as the detectors give them: k does not enter them.
 ///
-/// MRPT's CKalmanFilterCapable<5, 2, 2, 3> has one compile-time landmark size and one
+/// MRPT's CKalmanFilterCapable<6, 2, 2, 3> has one compile-time landmark size and one
 /// observation-noise matrix per iteration, while every feature comes with its own covariance.
 /// Each step therefore runs two iterations of the base class:
 ///  1. prediction from the odometry increment, with no observations;
@@ -63,13 +69,14 @@ namespace sonarslam::slam
 /// readings, a 1-dof range each (models::observeRange): our own sequential scalar EKF update
 /// on the same state and covariance (updateWithReadings), the base class having a fixed
 /// observation size of 2.
-class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<5, 2, 2, 3>
+class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
 {
  public:
-  /// Vehicle part of the state: x, y, theta, turn scale error.
-  static constexpr std::size_t kVehicleSize = 5;
+  /// Vehicle part of the state: x, y, theta, turn scale error, range scale error, heading drift.
+  static constexpr std::size_t kVehicleSize = 6;
   static constexpr std::size_t kTurnScaleError = 3;   ///< Index of s in the state.
   static constexpr std::size_t kRangeScaleError = 4;  ///< Index of k in the state.
+  static constexpr std::size_t kHeadingDrift = 5;     ///< Index of c in the state.
 
   EkfSlamFilter(const SlamOptions& options, const OdometryNoiseModel& odometryNoise);
 
@@ -103,6 +110,10 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<5, 2, 2, 3>
   double rangeScaleError() const;
   double rangeScaleErrorSigma() const;
   double turnScaleErrorSigma() const;
+  /// The odometry's heading drift c [rad/m] the filter learned (a forward increment dx turns
+  /// the robot by c dx besides its reported turn), and its standard deviation.
+  double headingDrift() const;
+  double headingDriftSigma() const;
   Eigen::Matrix3d robotCovariance() const;
   std::size_t landmarkCount() const { return landmarks_.size(); }
   /// How many steps' associations came from an accepted local-map match since start().

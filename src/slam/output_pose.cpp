@@ -22,7 +22,7 @@ const OutputPoseStep& OutputPose::last() const
 }
 
 const OutputPoseStep& OutputPose::step(const Pose2& increment, double dt, const Pose2& estimate,
-                                       double turnScaleError)
+                                       double turnScaleError, double headingDrift)
 {
   if (!last_) throw std::logic_error("OutputPose::step before start()");
   if (settings_.correction == OutputCorrection::Immediate)
@@ -31,10 +31,11 @@ const OutputPoseStep& OutputPose::step(const Pose2& increment, double dt, const 
     return *last_;
   }
   // Dead reckoning; with useTurnScale as the filter predicts: the turn scaled by its estimated
-  // error.
-  const double turnScale = settings_.useTurnScale ? 1.0 + turnScaleError : 1.0;
-  const Pose2 predicted =
-      compose(last_->pose, Pose2(increment.x, increment.y, increment.phi * turnScale));
+  // error, plus the estimated heading drift of the forward travel.
+  const double turn = settings_.useTurnScale
+                          ? increment.phi * (1.0 + turnScaleError) + increment.x * headingDrift
+                          : increment.phi;
+  const Pose2 predicted = compose(last_->pose, Pose2(increment.x, increment.y, turn));
   const double gapX = estimate.x - predicted.x, gapY = estimate.y - predicted.y;
   const double gap = std::hypot(gapX, gapY);
   const double gapPhi = angleDifference(estimate.phi, predicted.phi);
@@ -45,12 +46,12 @@ const OutputPoseStep& OutputPose::step(const Pose2& increment, double dt, const 
     return *last_;
   }
   const double travel = std::hypot(increment.x, increment.y);
-  const double turn = std::abs(increment.phi);
+  const double turned = std::abs(increment.phi);
   const double seconds = std::max(0.0, dt);
   const double maxShift =
       settings_.maxCorrectionMPerM * travel + settings_.maxCorrectionMPerS * seconds;
   const double maxTurn =
-      degToRad(settings_.maxCorrectionDegPerM * travel + settings_.maxCorrectionDegPerRad * turn +
+      degToRad(settings_.maxCorrectionDegPerM * travel + settings_.maxCorrectionDegPerRad * turned +
                settings_.maxCorrectionDegPerS * seconds);
   // Along the gap, never past the estimate.
   const double share = gap > maxShift ? maxShift / gap : 1.0;

@@ -68,8 +68,9 @@ const StepReport& SlamRun::process(const detect::StepFeatures& features)
   if (finalMerges_) throw std::logic_error("SlamRun::process after finish");
   Eigen::Vector3d increment = Eigen::Vector3d::Zero();
   const bool first = !previousOdometry_;
-  // The turn-scale estimate the prediction of this step uses (before its update).
+  // The odometry calibration the prediction of this step uses (before its update).
   const double turnScaleError = first ? 0.0 : filter_->turnScaleError();
+  const double headingDrift = first ? 0.0 : filter_->headingDrift();
   if (first)
   {
     filter_->start(features.odometry);
@@ -86,7 +87,7 @@ const StepReport& SlamRun::process(const detect::StepFeatures& features)
   lastReport_.output =
       first ? output_.start(estimate)
             : output_.step(Pose2(increment[0], increment[1], increment[2]),
-                           features.time - previousTime_, estimate, turnScaleError);
+                           features.time - previousTime_, estimate, turnScaleError, headingDrift);
   previousTime_ = features.time;
 
   sink_->record({features.step, features.time, estimate, filter_->robotCovariance()},
@@ -108,6 +109,10 @@ std::vector<results::Landmark> SlamRun::map() const { return filter_->landmarks(
 double SlamRun::turnScaleError() const { return filter_->turnScaleError(); }
 
 double SlamRun::turnScaleErrorSigma() const { return filter_->turnScaleErrorSigma(); }
+
+double SlamRun::headingDrift() const { return filter_->headingDrift(); }
+
+double SlamRun::headingDriftSigma() const { return filter_->headingDriftSigma(); }
 
 double SlamRun::rangeScaleError() const { return filter_->rangeScaleError(); }
 

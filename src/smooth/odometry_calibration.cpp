@@ -6,6 +6,8 @@
 #include <ceres/gradient_problem_solver.h>
 #include <ceres/manifold.h>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -18,7 +20,9 @@ namespace
 struct IncrementError
 {
   double distance = 0, turn = 0;          ///< Of the odometry increment.
-  double ex = 0, ey = 0, eTheta = 0;      ///< Reference minus odometry (eTheta before the turn scale).
+  double forward = 0;                     ///< Its forward component (robot frame x).
+  /// Reference minus odometry (eTheta before the turn scale and the heading drift).
+  double ex = 0, ey = 0, eTheta = 0;
 };
 
 /// The model's two sigmas of one increment, for doubles and Ceres Jets alike.
@@ -34,7 +38,7 @@ void incrementSigmas(const IncrementError& e, const T& a, const T& b, const T& c
 }
 
 /// Parameters of the fit: the five sigmas in log space (so they stay positive), in the order
-/// of slam::OdometryNoiseModel, and the turn scale error.
+/// of slam::OdometryNoiseModel, the turn scale error and the heading drift per metre.
 enum Parameter
 {
   kLogXyPerM,
@@ -43,6 +47,7 @@ enum Parameter
   kLogXyMin,
   kLogThetaMin,
   kTurnScale,
+  kHeadingDrift,
   kParameters
 };
 
@@ -63,7 +68,7 @@ struct NegativeLogLikelihood
     {
       T sigmaXy, sigmaTheta;
       incrementSigmas(e, a, b, c, xyMin, thetaMin, sigmaXy, sigmaTheta);
-      const T eTheta = e.eTheta - p[kTurnScale] * e.turn;
+      const T eTheta = e.eTheta - p[kTurnScale] * e.turn - p[kHeadingDrift] * e.forward;
       // Two position components of sigma_xy and one heading component of sigma_theta.
       sum += T(2.0) * log(sigmaXy) + T(e.ex * e.ex + e.ey * e.ey) / (T(2.0) * sigmaXy * sigmaXy) +
              log(sigmaTheta) + eTheta * eTheta / (T(2.0) * sigmaTheta * sigmaTheta);
@@ -74,7 +79,8 @@ struct NegativeLogLikelihood
 };
 
 double meanNormalisedError(const std::vector<IncrementError>& errors,
-                           const slam::OdometryNoiseModel& model, double turnScaleError)
+                           const slam::OdometryNoiseModel& model, double turnScaleError,
+                           double headingDrift)
 {
   double sum = 0;
   for (const auto& e : errors)
@@ -82,7 +88,7 @@ double meanNormalisedError(const std::vector<IncrementError>& errors,
     double sigmaXy, sigmaTheta;
     incrementSigmas(e, model.sigmaXyPerM, model.sigmaThetaPerRad, model.sigmaThetaPerM,
                     model.sigmaXyMin, model.sigmaThetaMin, sigmaXy, sigmaTheta);
-    const double eTheta = e.eTheta - turnScaleError * e.turn;
+    const double eTheta = e.eTheta - turnScaleError * e.turn - headingDrift * e.forward;
     sum += (e.ex * e.ex + e.ey * e.ey) / (sigmaXy * sigmaXy) +
            eTheta * eTheta / (sigmaTheta * sigmaTheta);
   }
@@ -116,6 +122,7 @@ OdometryCalibration calibrateOdometryNoise(const std::vector<Pose2>& odometry,
     IncrementError e;
     e.distance = std::hypot(measured.x, measured.y);
     e.turn = measured.phi;
+    e.forward = measured.x;
     e.ex = actual.x - measured.x;
     e.ey = actual.y - measured.y;
     e.eTheta = wrapToPi(actual.phi - measured.phi);
@@ -147,20 +154,25 @@ OdometryCalibration calibrateOdometryNoise(const std::vector<Pose2>& odometry,
 
   // The likelihood is not convex: started from the prior with a zero turn scale, the solver can
   // explain a large turn scale error as turn noise instead (pioneer_office seed 8: -0.95 and
-  // sigma_theta_per_rad 0.22). Start from the weighted least-squares turn scale under the
-  // prior's sigmas, which the heading errors of the turns determine nearly alone.
-  double weightedTurnError = 0, weightedTurnSquared = 0;
+  // sigma_theta_per_rad 0.22). Start from the weighted least-squares turn scale and heading
+  // drift under the prior's sigmas, which the heading errors of the turns and of the forward
+  // travel determine nearly alone (the drift alone when the log turned too little).
+  Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d weighted = Eigen::Vector2d::Zero();
   for (const auto& e : errors)
   {
     const double sigma = prior.sigmaTheta(e.distance, e.turn);
-    weightedTurnError += e.turn * e.eTheta / (sigma * sigma);
-    weightedTurnSquared += e.turn * e.turn / (sigma * sigma);
+    const Eigen::Vector2d row(out.turnsEstimated ? e.turn : 0.0, e.forward);
+    normal += row * row.transpose() / (sigma * sigma);
+    weighted += row * e.eTheta / (sigma * sigma);
   }
-  const double initialTurnScale =
-      out.turnsEstimated && weightedTurnSquared > 0 ? weightedTurnError / weightedTurnSquared : 0.0;
+  if (!out.turnsEstimated) normal(0, 0) = 1.0;  // s held at 0
+  if (normal(1, 1) <= 0) normal(1, 1) = 1.0;     // no forward travel: no drift to see
+  const Eigen::Vector2d initial = normal.ldlt().solve(weighted);
   double parameters[kParameters] = {logOf(prior.sigmaXyPerM),  logOf(prior.sigmaThetaPerRad),
                                     logOf(prior.sigmaThetaPerM), logOf(prior.sigmaXyMin),
-                                    logOf(prior.sigmaThetaMin), initialTurnScale};
+                                    logOf(prior.sigmaThetaMin), initial.x(),
+                                    initial.y()};
   auto* function = new ceres::AutoDiffFirstOrderFunction<NegativeLogLikelihood, kParameters>(
       new NegativeLogLikelihood{&errors});
   // Without enough turning the turn terms stay as given (the prior's sigma, no scale error).
@@ -190,8 +202,10 @@ OdometryCalibration calibrateOdometryNoise(const std::vector<Pose2>& odometry,
   out.model.sigmaXyMin = std::exp(parameters[kLogXyMin]);
   out.model.sigmaThetaMin = std::exp(parameters[kLogThetaMin]);
   out.turnScaleError = parameters[kTurnScale];
-  out.normalisedErrorPrior = meanNormalisedError(errors, prior, 0.0);
-  out.normalisedErrorFitted = meanNormalisedError(errors, out.model, out.turnScaleError);
+  out.headingDrift = parameters[kHeadingDrift];
+  out.normalisedErrorPrior = meanNormalisedError(errors, prior, 0.0, 0.0);
+  out.normalisedErrorFitted =
+      meanNormalisedError(errors, out.model, out.turnScaleError, out.headingDrift);
   return out;
 }
 

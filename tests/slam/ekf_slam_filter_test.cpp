@@ -419,6 +419,69 @@ TEST(SlamEkfFilter, EstimatesTheScaleErrorOfTheOdometrysTurns)
   EXPECT_LT(std::abs(angleDifference(filter.robotPose().phi, trueHeading)), degToRad(0.5));
 }
 
+TEST(SlamEkfFilter, EstimatesTheOdometrysHeadingDriftPerMetreAndKeepsItInTheDark)
+{
+  // A robot drives 10 m "straight" between two rows of poles (y = +-2, one every metre), its
+  // odometry reporting 0.1 m forward and no turn every step, while unequal wheels truly turn
+  // it by c = 0.003 rad per metre (the true heading after x metres is c x). The filter models
+  // a forward increment dx as turning the robot by c dx, so c must converge to 0.003. Then the
+  // robot drives 5 m more seeing nothing: with c learned the dead-reckoned heading stays
+  // right, with c held at 0 (sigma 1e-9) the curve of those 5 m, 0.015 rad = 0.86 degrees,
+  // is missed on top of whatever the poles left.
+  const double trueDrift = 0.003;
+  std::vector<Eigen::Vector2d> poles;
+  for (int i = 0; i <= 12; ++i)
+    for (const double y : {-2.0, 2.0}) poles.emplace_back(double(i), y);
+  for (const double sigma : {0.01, 1e-9})
+  {
+    SlamOptions options;
+    options.initialSigmaHeadingDrift = sigma;
+    options.pointUpdates = PointUpdates::Features;  // a feature stream, no readings
+    options.pointCorrelationTravelM = 0;  // exact features here, no TBF window behind them
+    options.maxPointUpdatesPerStep = 8;
+    options.useLines = false;
+    EkfSlamFilter filter(options, OdometryNoiseModel{});
+    filter.start(Pose2(0, 0, 0));
+    Eigen::Vector2d position(0, 0);
+    double heading = 0;
+    for (std::size_t step = 0; step <= 150; ++step)
+    {
+      if (step > 0)
+      {
+        position += 0.1 * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+        heading += trueDrift * 0.1;
+      }
+      detect::StepFeatures f;
+      f.step = step;
+      f.time = 0.1 * double(step);
+      if (step <= 100)
+        for (const auto& p : poles)
+        {
+          const Eigen::Vector2d inRobot = Eigen::Rotation2Dd(-heading) * (p - position);
+          if (inRobot.norm() > 3.0) continue;
+          detect::PointFeature feature;
+          feature.position = {inRobot.x(), inRobot.y()};
+          feature.covariance = 1e-4 * Eigen::Matrix2d::Identity();
+          f.points.push_back(feature);
+        }
+      filter.processStep(f, Eigen::Vector3d(step == 0 ? 0.0 : 0.1, 0, 0));
+    }
+    const double headingError = std::abs(angleDifference(filter.robotPose().phi, heading));
+    if (sigma > 1e-6)
+    {
+      EXPECT_NEAR(filter.headingDrift(), trueDrift, 3 * filter.headingDriftSigma());
+      EXPECT_NEAR(filter.headingDrift(), trueDrift, 3e-4);
+      EXPECT_LT(filter.headingDriftSigma(), 0.2 * sigma);  // learnt, not left at the prior
+      EXPECT_LT(headingError, degToRad(0.1));
+    }
+    else
+    {
+      EXPECT_NEAR(filter.headingDrift(), 0.0, 1e-8);
+      EXPECT_GT(headingError, degToRad(0.5));
+    }
+  }
+}
+
 TEST(SlamEkfFilter, AWallSeenAfterTheEstimateDriftedStartsNoSecondLine)
 {
   // The robot drives along the wall y = -1 seeing it every step; then its odometry claims a
@@ -690,7 +753,7 @@ TEST(SlamEkfFilter, DuplicateMergeLeavesTheLandmarksAfterTheAbsorbedOneAsTheyWer
   ASSERT_EQ(filter.mergeDuplicatesNow().size(), 1u);
   const auto map = filter.landmarks();
   ASSERT_EQ(map.size(), 3u);
-  EXPECT_EQ(filter.stateVector().size(), 5 + 2 * 3);  // the vehicle's 5 and 2 per landmark
+  EXPECT_EQ(filter.stateVector().size(), 6 + 2 * 3);  // the vehicle's 6 and 2 per landmark
   EXPECT_EQ(map[1].type, results::LandmarkType::Line);
   EXPECT_NEAR(map[1].params.x(), 3.0, 1e-12);
   EXPECT_NEAR(map[1].params.y(), 0.5, 1e-12);
@@ -811,14 +874,15 @@ TEST(SlamEkfFilter, TheFinalMergePassJoinsAcrossTheDoorTheRunningMergeLeftApart)
   }
 }
 
-TEST(SlamEkfFilter, DuplicateMergeDownToFifteenStateEntriesKeepsTheStateAndCovarianceInStep)
+TEST(SlamEkfFilter, DuplicateMergeDownToMrptsInPlaceVectorSizeKeepsTheStateAndCovarianceInStep)
 {
   // The pioneer_corridor failure (window_size 26: "the covariance does not match the state
-  // size" at step 629): a merge shrinking the state from 17 entries (the vehicle's 5 and 6
-  // landmarks) to 15, the last landmark a wall. The old normalisation, run before the
+  // size" at step 629): a merge shrinking the state from 17 entries (the vehicle's 5 then and
+  // 6 landmarks) to 15, the last landmark a wall. The old normalisation, run before the
   // landmark list dropped the absorbed one, wrapped the wall's "angle" at entry 16, past the
   // end of the 15 entries; MRPT's CVectorDynamic stores up to 16 entries in place, followed by
-  // its size, which the wrap set to 0. (Found with the vehicle's 4 entries, 18 -> 16.)
+  // its size, which the wrap set to 0. (Found with the vehicle's 4 entries, 18 -> 16; with
+  // today's 6, 18 -> 16 again: the wall's angle one past the end of the in-place storage.)
   // Landmarks: the compatible pair A, B of the tests above, three points far apart (squared
   // distances >= 50 at sigma 0.05: never merged) and a wall.
   SlamOptions options;
@@ -831,14 +895,14 @@ TEST(SlamEkfFilter, DuplicateMergeDownToFifteenStateEntriesKeepsTheStateAndCovar
                  pointLandmark(5.5, 0, 0.05), pointLandmark(0, -3, 0.05),
                  lineLandmark(4, 1.0, 0.05)},
                 false);
-  ASSERT_EQ(filter.stateVector().size(), 17);
+  ASSERT_EQ(filter.stateVector().size(), 18);
   detect::StepFeatures nothingSeen;
   StepReport report;
   ASSERT_NO_THROW(report = filter.processStep(nothingSeen, Eigen::Vector3d::Zero()));
   ASSERT_EQ(report.merges.size(), 1u);
   EXPECT_EQ(report.merges[0].absorbedId, 1);
-  ASSERT_EQ(filter.stateVector().size(), 15);
-  EXPECT_EQ(filter.stateCovariance().rows(), 15);
+  ASSERT_EQ(filter.stateVector().size(), 16);
+  EXPECT_EQ(filter.stateCovariance().rows(), 16);
   const auto map = filter.landmarks();
   ASSERT_EQ(map.size(), 5u);
   EXPECT_EQ(map[4].type, results::LandmarkType::Line);

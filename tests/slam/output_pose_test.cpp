@@ -260,6 +260,30 @@ TEST(SlamOutputPose, DeadReckonsWithTheFiltersTurnScale)
   }
 }
 
+TEST(SlamOutputPose, DeadReckonsWithTheFiltersHeadingDrift)
+{
+  // A straight drive of 0.2 m a step reported with no turn, the filter's heading drift 0.002
+  // rad/m: with use_turn_scale each step turns the output by 0.2 x 0.002 = 0.0004 rad (the
+  // turn scale, 0.01 here, scales the reported turn of 0 and adds nothing), following the
+  // EKF's pose exactly; without, the heading stays 0 (10 steps: 0.004 rad of gap).
+  OutputPoseSettings s = noRates();
+  s.useTurnScale = true;
+  OutputPose output(s);
+  OutputPose raw(noRates());
+  raw.start(Pose2(0, 0, 0));
+  output.start(Pose2(0, 0, 0));
+  Pose2 truth(0, 0, 0);
+  for (int k = 1; k <= 10; ++k)
+  {
+    truth = compose(truth, Pose2(0.2, 0, 0.0004));
+    const Pose2 out = output.step(Pose2(0.2, 0, 0), 0.1, truth, 0.01, 0.002).pose;
+    EXPECT_NEAR(distance(out, truth), 0.0, 1e-12) << k;
+    EXPECT_NEAR(angleDifference(out.phi, truth.phi), 0.0, 1e-12) << k;
+    const Pose2 reported = raw.step(Pose2(0.2, 0, 0), 0.1, truth, 0.01, 0.002).pose;
+    EXPECT_NEAR(angleDifference(truth.phi, reported.phi), 0.0004 * k, 1e-12) << k;
+  }
+}
+
 TEST(SlamOutputPose, AStepBeforeTheStartIsALogicError)
 {
   OutputPose output;

@@ -15,14 +15,15 @@ namespace
 {
 /// A reference path of straight runs and turns in place (as the simulated robots drive), and
 /// odometry whose increments err by the model's sigmas and read every turn `turnScale` too
-/// large: the reference turns by dtheta (1 + turnScaleError) where the odometry says dtheta.
+/// large: the reference turns by dtheta (1 + turnScaleError) where the odometry says dtheta,
+/// and by headingDrift x d more over a forward increment d (unequal wheel radii).
 struct NoisyOdometry
 {
   std::vector<Pose2> reference, odometry;
 };
 
 NoisyOdometry simulate(const slam::OdometryNoiseModel& model, double turnScaleError,
-                       std::size_t steps, unsigned seed)
+                       std::size_t steps, unsigned seed, double headingDrift = 0.0)
 {
   std::mt19937 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -44,7 +45,8 @@ NoisyOdometry simulate(const slam::OdometryNoiseModel& model, double turnScaleEr
     const Pose2 read(distance, 0, turn);
     const Pose2 actual(distance + (standing ? 0 : sigmaXy * normal(rng)),
                        standing ? 0 : sigmaXy * normal(rng),
-                       turn * (1 + turnScaleError) + (standing ? 0 : sigmaTheta * normal(rng)));
+                       turn * (1 + turnScaleError) + headingDrift * distance +
+                           (standing ? 0 : sigmaTheta * normal(rng)));
     odometry = compose(odometry, read);
     reference = compose(reference, actual);
     out.odometry.push_back(odometry);
@@ -82,6 +84,27 @@ TEST(OdometryCalibration, RecoversTheModelAndTurnScaleTheOdometryWasMadeWith)
   // 1/8 of the steps stand still and are left out.
   EXPECT_EQ(fit.increments, 35000u);
   EXPECT_NEAR(fit.distanceM, 20000 * 0.04, 1e-6);
+}
+
+TEST(OdometryCalibration, RecoversTheHeadingDriftOfUnequalWheels)
+{
+  // The reference curves by 0.005 rad per metre the odometry reads as straight (and every
+  // turn 1.2 % too small). 20 000 straight steps of 4 cm with heading sigma 0.03 x 0.04 =
+  // 1.2e-3 rad: the drift's standard error is 1.2e-3 / (sqrt(20 000) x 0.04) = 2.1e-4 rad/m,
+  // and the bound 1e-3 is nearly five of them. The turn scale and the sigmas are recovered as
+  // without the drift (the test above).
+  const auto model = truthModel();
+  const auto data = simulate(model, -0.012, 40000, 11, 0.005);
+  const auto fit = calibrateOdometryNoise(data.odometry, data.reference, slam::OdometryNoiseModel{});
+  EXPECT_NEAR(fit.headingDrift, 0.005, 1e-3);
+  EXPECT_NEAR(fit.turnScaleError, -0.012, 1e-3);
+  EXPECT_NEAR(fit.model.sigmaThetaPerM, model.sigmaThetaPerM, 0.05 * model.sigmaThetaPerM);
+  // Without drift in the odometry the fit finds none.
+  const auto straight = simulate(model, -0.012, 40000, 11);
+  EXPECT_NEAR(calibrateOdometryNoise(straight.odometry, straight.reference,
+                                     slam::OdometryNoiseModel{})
+                  .headingDrift,
+              0.0, 1e-3);
 }
 
 TEST(OdometryCalibration, TheFittedModelExplainsTheErrorsWithThreeDegreesOfFreedom)

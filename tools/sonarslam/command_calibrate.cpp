@@ -113,8 +113,10 @@ std::string iniSection(const slam::OdometryNoiseModel& model, const smooth::Odom
   text << "; sonarslam calibrate --rawlog " << args.rawlog << " --reference " << args.reference
        << "\n; " << fit.increments << " increments, " << fit.distanceM << " m, "
        << fit.turnedRad * 180 / M_PI << " deg turned; turn scale error " << fit.turnScaleError
-       << " (the EKF estimates it: [slam] initial_sigma_turn_scale)\n; normalised increment "
-          "error (3 when consistent): prior "
+       << " (the EKF estimates it: [slam] initial_sigma_turn_scale); heading drift "
+       << fit.headingDrift
+       << " rad/m (the EKF estimates it when [slam] initial_sigma_heading_drift is about its size "
+          "or more)\n; normalised increment error (3 when consistent): prior "
        << fit.normalisedErrorPrior << ", fitted " << fit.normalisedErrorFitted << "\n"
        << ini.getContent();
   return text.str();
@@ -157,9 +159,11 @@ void calibrate(const CalibrateArguments& args)
   std::printf("%-20s %12.2e %12.2e\n", "sigma_xy_min", prior.sigmaXyMin, fit.model.sigmaXyMin);
   std::printf("%-20s %12.2e %12.2e\n", "sigma_theta_min", prior.sigmaThetaMin,
               fit.model.sigmaThetaMin);
-  std::printf("turn scale error %.4f (%.2f %% of every turn); normalised increment error, 3 when "
-              "consistent: prior %.2f, fitted %.2f\n",
-              fit.turnScaleError, 100 * fit.turnScaleError, fit.normalisedErrorPrior,
+  std::printf("turn scale error %.4f (%.2f %% of every turn); heading drift %.5f rad/m (%.2f "
+              "deg per 10 m); normalised increment error, 3 when consistent: prior %.2f, fitted "
+              "%.2f\n",
+              fit.turnScaleError, 100 * fit.turnScaleError, fit.headingDrift,
+              fit.headingDrift * 10 * 180 / M_PI, fit.normalisedErrorPrior,
               fit.normalisedErrorFitted);
   const std::string section = iniSection(fit.model, fit, args);
   if (args.out.empty())
@@ -174,7 +178,8 @@ void calibrate(const CalibrateArguments& args)
 const CommandRegistration registration{"calibrate", [](CLI::App& program) {
   auto* command = program.add_subcommand(
       "calibrate",
-      "Estimate the [odometry_noise] sigmas and the turn scale error of a robot's odometry from "
+      "Estimate the [odometry_noise] sigmas, the turn scale error and the heading drift of a "
+      "robot's odometry from "
       "one of its logs, against the log's ground truth or a reference trajectory");
   auto args = std::make_shared<CalibrateArguments>();
   command->add_option("--rawlog", args->rawlog, "Input rawlog")->required()->check(CLI::ExistingFile);

@@ -6,8 +6,8 @@
 /// closure: 39 mm and 1.1 degrees at once on home_like), and a robot navigating on it sees the
 /// jump. The output pose is what an autopilot's output predictor (PX4 EKF2) or a robot's
 /// smoothed "map -> odom" correction gives: it is propagated with every odometry increment
-/// (with use_turn_scale, the turn corrected by the filter's turn-scale estimate, as the filter
-/// predicts) and then moved towards the EKF's pose by at most
+/// (with use_turn_scale, the turn corrected by the filter's turn-scale and heading-drift
+/// estimates, as the filter predicts) and then moved towards the EKF's pose by at most
 ///
 ///     position: max_correction_m_per_m   x metres travelled + max_correction_m_per_s x seconds
 ///     heading:  max_correction_deg_per_m x metres travelled
@@ -45,7 +45,8 @@ inline constexpr EnumNames<OutputCorrection, 2> kOutputCorrectionNames{
 struct OutputPoseSettings
 {
   OutputCorrection correction = OutputCorrection::BoundedRate;
-  /// Dead-reckon with the filter's turn-scale estimate (the turn times 1 + s), not the raw turn.
+  /// Dead-reckon with the filter's odometry calibration (the turn times 1 + s plus the heading
+  /// drift c times the forward travel), not the raw turn.
   bool useTurnScale = false;
   double maxCorrectionMPerM = 0.0005;   ///< Position correction per metre travelled.
   double maxCorrectionMPerS = 0.0001;   ///< Position correction per second (a standing robot).
@@ -75,12 +76,13 @@ class OutputPose
   const OutputPoseStep& start(const Pose2& estimate);
 
   /// A later step: propagates the output by `increment` (with useTurnScale, its turn multiplied
-  /// by 1 + `turnScaleError`, the filter's estimate of the odometry's turn-scale error; otherwise
-  /// `turnScaleError` is not used) and moves it
+  /// by 1 + `turnScaleError` plus `headingDrift` times its forward travel, the filter's
+  /// estimates of the odometry's turn-scale error and heading drift per metre; otherwise
+  /// neither is used) and moves it
   /// towards `estimate` by at most the bounds for the increment's travel, its turn and `dt`
   /// seconds (a negative dt counts as 0). Throws std::logic_error before start().
   const OutputPoseStep& step(const Pose2& increment, double dt, const Pose2& estimate,
-                             double turnScaleError = 0.0);
+                             double turnScaleError = 0.0, double headingDrift = 0.0);
 
   /// The output after the last step; std::logic_error before start().
   const OutputPoseStep& last() const;

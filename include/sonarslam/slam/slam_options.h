@@ -314,6 +314,11 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// initial_sigma_turn_scale: prior standard deviation of the odometry's turn scale error,
   /// which the filter estimates (a wheelbase calibrated to better than about 1 %).
   double initialSigmaTurnScale = 0.01;
+  /// initial_sigma_heading_drift: prior standard deviation [rad/m] of the odometry's heading
+  /// drift per metre driven, which the filter estimates: unequal wheel radii make a straight
+  /// drive a slow curve ((e_right - e_left) / wheelbase for wheel scale errors e). 1e-9 (the
+  /// least, the default) holds it at 0; config/pioneer_p3dx.ini estimates it (0.003).
+  double initialSigmaHeadingDrift = 1e-9;
   /// initial_sigma_range_scale: prior standard deviation of the sonar's range scale error
   /// (a reading of geometric range d reads d (1 + k); 0.17 % per degree C between the air and
   /// the speed of sound the electronics assume). Only raw readings measure it; 1e-9 (the least) holds it at 0.

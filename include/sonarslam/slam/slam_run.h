@@ -97,6 +97,10 @@ class SlamRun
   /// The odometry turn-scale error the filter estimates, and its standard deviation.
   double turnScaleError() const;
   double turnScaleErrorSigma() const;
+  /// The odometry heading drift [rad/m] the filter estimates (a forward increment dx turns the
+  /// robot by c dx besides its reported turn), and its standard deviation.
+  double headingDrift() const;
+  double headingDriftSigma() const;
   /// The sonar range scale error the filter estimates from raw readings (a reading of
   /// geometric range d reads d (1 + k)), and its standard deviation.
   double rangeScaleError() const;

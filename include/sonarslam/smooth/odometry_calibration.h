@@ -23,6 +23,10 @@ struct OdometryCalibration
   /// dtheta (1 + turnScaleError) where the odometry says dtheta (the sign convention of the
   /// EKF's turn scale state, which estimates it online from 0).
   double turnScaleError = 0;
+  /// The odometry's heading drift per metre [rad/m]: the reference turns by c dx more than the
+  /// odometry says over a forward increment dx (unequal wheel radii; the EKF's heading drift
+  /// state, [slam] initial_sigma_heading_drift).
+  double headingDrift = 0;
   /// False when the log turned too little (less than pi/2 in all) to estimate the turn terms:
   /// sigma_theta_per_rad is then the prior's and turnScaleError 0.
   bool turnsEstimated = true;
@@ -32,7 +36,8 @@ struct OdometryCalibration
   double distanceM = 0;        ///< Path length of the odometry.
   double turnedRad = 0;        ///< Sum of |dtheta| of the odometry.
   /// Mean over the increments of e' S^-1 e (3 dof: 3 when the model fits the errors), with the
-  /// prior model and with the fitted one, e the increment error after the turn scale.
+  /// prior model and with the fitted one, e the increment error after the turn scale and the
+  /// heading drift.
   double normalisedErrorPrior = 0;
   double normalisedErrorFitted = 0;
 };
