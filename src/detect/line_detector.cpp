@@ -173,6 +173,7 @@ std::vector<LineFeature> LineDetector::detect(const SonarScan& scan) const
   for (const SimilarTriplet& triplet : similarTriplets(scan, options_.similarity))
   {
     if (!triplet.middleIsShortest()) continue;
+    if (!scan.listed.empty() && !scan.listed.at(triplet.sensors.middle)) continue;
     if (auto line = lineFromTriplet(*scan.ring, triplet)) lines.push_back(*line);
   }
   return lines;

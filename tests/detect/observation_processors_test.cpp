@@ -216,3 +216,42 @@ TEST(DetectObservationProcessors, PerPingObservationsGiveTheTbfProcessorTheListe
   }
   EXPECT_GT(features, 0u);  // the pole, heard by the sonars turning past it
 }
+
+TEST(DetectObservationProcessors, PerPingObservationsGiveALineOnlyWhenTheirMiddleSonarPinged)
+{
+  // A robot standing 1.5 m from the wall y = 1.5 (to its left): the whole 16-ring first, one
+  // line (the triplet around the sonar facing the wall, at 90 degrees). Then a driver
+  // publishing each ping on its own lists one sonar per observation, a full cycle of 16. The
+  // values of the other 15 are earlier pings, whose line was given when they were new: the
+  // processor gives the wall again only at the observation listing the 90-degree sonar, two
+  // lines in all. Read as whole rings (every value taken as new), the stale triplet would give
+  // the same line at all 17 observations.
+  const auto ring = synthetic::uniformRing();
+  std::size_t facing = 0;
+  for (std::size_t i = 0; i < ring->size(); ++i)
+    if (std::abs(angleDifference(ring->sensor(i).onRobot.phi, degToRad(90.0))) < 1e-9) facing = i;
+  ASSERT_NEAR(ring->sensor(facing).onRobot.phi, degToRad(90.0), 1e-9);
+  const SonarScan pinged = synthetic::wallEchoScan(ring, Pose2(0, 0, 0), 1.5, degToRad(90.0));
+  LineObservationProcessor processor{LineDetectorOptions{}};
+  const auto first = processor.process(observationOf(pinged, 1000.0));
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_EQ(first[0].middleSensor, facing);
+  std::size_t lines = first.size();
+  for (std::size_t k = 0; k < ring->size(); ++k)
+  {
+    SonarScan scan = pinged;
+    scan.listed.assign(ring->size(), false);
+    scan.listed[k] = true;
+    const auto obs = observationOf(scan, 1000.1 + 0.1 * double(k));
+    ASSERT_EQ(obs.sensedData.size(), 1u);
+    const auto got = processor.process(obs);
+    EXPECT_EQ(got.size(), k == facing ? 1u : 0u) << "observation listing sonar " << k;
+    if (k == facing && got.size() == 1)
+    {
+      EXPECT_NEAR(got[0].rho, 1.5, 1e-5);
+      EXPECT_NEAR(got[0].alpha, degToRad(90.0), 1e-5);
+    }
+    lines += got.size();
+  }
+  EXPECT_EQ(lines, 2u);
+}

@@ -124,7 +124,11 @@ class LineDetector
  public:
   explicit LineDetector(const LineDetectorOptions& options);
 
-  /// The line features of `scan` (a ring that fired at once), in the robot frame.
+  /// The line features of `scan` (a ring that fired at once), in the robot frame. A scan that
+  /// lists part of its ring (SonarScan::listed: a driver publishing each ping) gives a line
+  /// only from a triplet whose middle sonar it lists, as the timed detect() below takes only
+  /// a fresh middle reading: the unlisted values are earlier pings, whose lines were given
+  /// when they were new.
   std::vector<LineFeature> detect(const SonarScan& scan) const;
 
   /// The line features of a step of a timed ring: each triplet's readings are placed where
