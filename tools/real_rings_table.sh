@@ -16,12 +16,10 @@ source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
 p3dx="$repo/config/pioneer_p3dx.ini"
 sed 's/^repeated_readings = drop$/repeated_readings = keep/' "$p3dx" > "$work/keep.ini"
 sed 's/^firing = sequential$/firing = simultaneous/' "$p3dx" > "$work/simultaneous.ini"
-# config/pioneer_p3dx.ini before session 9: walls updated by line features, pieces paired
-# within 1 m of their extent.
-sed -e 's/^line_updates = readings$/line_updates = features/' \
-    -e 's/^line_extent_gap_m = 1.5$/line_extent_gap_m = 1.0/' "$p3dx" > "$work/features.ini"
+# config/pioneer_p3dx.ini before session 11: the odometry's heading drift per metre held at 0.
+sed -e 's/^initial_sigma_heading_drift = 0.003$/initial_sigma_heading_drift = 1e-9/' "$p3dx" > "$work/nodrift.ini"
 grep -q '^repeated_readings = keep$' "$work/keep.ini" && grep -q '^firing = simultaneous$' "$work/simultaneous.ini" &&
-  grep -q '^line_updates = features$' "$work/features.ini" && grep -q '^line_extent_gap_m = 1.0$' "$work/features.ini" ||
+  grep -q '^initial_sigma_heading_drift = 1e-9$' "$work/nodrift.ini" ||
   { echo "real_rings_table.sh: config/pioneer_p3dx.ini lost its [input], [ring_timing] or [slam] line" >&2; exit 2; }
 # pioneer_office without repeats: the same pings, each published once (the same run: the
 # sequential schedule and the same noise draws).
@@ -136,9 +134,9 @@ seeds_row "no repeats (each ping published once; tuning seeds)" "$p3dx" fresh 1 
 seeds_row "no repeats (each ping published once)" "$p3dx" fresh 11 20
 seeds_row "every sonar at every publish (3x the pings), pioneer_p3dx simultaneous" "$work/simultaneous.ini" everysonar 11 20
 # Seeds 21-60 were simulated in session 9 to compare the two ways of updating walls (41-60
-# looked at only after 1-40), since ten seeds of this log decide little; the file's walls are
-# updated by readings since, and the last rows are its line features before.
+# looked at only after 1-40), since ten seeds of this log decide little. The last rows hold
+# the heading drift at 0, as before session 11.
 seeds_row "pioneer_p3dx (further seeds)" "$p3dx" office 21 60
-seeds_row "line features, gap 1 m (before session 9; tuning seeds)" "$work/features.ini" office 1 10
-seeds_row "line features, gap 1 m (before session 9)" "$work/features.ini" office 11 20
-seeds_row "line features, gap 1 m (before session 9; further seeds)" "$work/features.ini" office 21 60
+seeds_row "heading drift held at 0 (before session 11; tuning seeds)" "$work/nodrift.ini" office 1 10
+seeds_row "heading drift held at 0 (before session 11)" "$work/nodrift.ini" office 11 20
+seeds_row "heading drift held at 0 (before session 11; further seeds)" "$work/nodrift.ini" office 21 60
