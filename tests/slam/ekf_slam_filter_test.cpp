@@ -379,6 +379,22 @@ TEST(SlamEkfFilter, LineUpdatesWithinTheCorrelationTravelCountAsOneSighting)
               1e-12);
 }
 
+namespace
+{
+/// Options for a stream of exact point features (no readings, no lines, no TBF window behind
+/// them, so no correlation inflation), at most `maxPointUpdates` a step: the calibration
+/// states' tests below.
+SlamOptions exactPointFeatures(int maxPointUpdates)
+{
+  SlamOptions options;
+  options.pointUpdates = PointUpdates::Features;
+  options.pointCorrelationTravelM = 0;
+  options.maxPointUpdatesPerStep = maxPointUpdates;
+  options.useLines = false;
+  return options;
+}
+}  // namespace
+
 TEST(SlamEkfFilter, EstimatesTheScaleErrorOfTheOdometrysTurns)
 {
   // A robot turning on the spot among four poles 2 m away; its odometry reports every true
@@ -386,12 +402,8 @@ TEST(SlamEkfFilter, EstimatesTheScaleErrorOfTheOdometrysTurns)
   // filter models true turn = reported x (1 + s), so s must converge to 1/1.05 - 1 = -0.0476,
   // well inside its prior (sigma 0.1 here), and the heading stay right after 20 rad of turning
   // (uncorrected, the scale error alone would be 1 rad off).
-  SlamOptions options;
+  SlamOptions options = exactPointFeatures(4);
   options.initialSigmaTurnScale = 0.1;
-  options.pointUpdates = PointUpdates::Features;  // a feature stream, no readings
-  options.pointCorrelationTravelM = 0;  // exact features here, no TBF window behind them
-  options.maxPointUpdatesPerStep = 4;
-  options.useLines = false;
   EkfSlamFilter filter(options, OdometryNoiseModel{});
   filter.start(Pose2(0, 0, 0));
   const std::vector<Eigen::Vector2d> poles{{2, 0}, {0, 2}, {-2, 0}, {0, -2}};
@@ -434,12 +446,8 @@ TEST(SlamEkfFilter, EstimatesTheOdometrysHeadingDriftPerMetreAndKeepsItInTheDark
     for (const double y : {-2.0, 2.0}) poles.emplace_back(double(i), y);
   for (const double sigma : {0.01, 1e-9})
   {
-    SlamOptions options;
+    SlamOptions options = exactPointFeatures(8);
     options.initialSigmaHeadingDrift = sigma;
-    options.pointUpdates = PointUpdates::Features;  // a feature stream, no readings
-    options.pointCorrelationTravelM = 0;  // exact features here, no TBF window behind them
-    options.maxPointUpdatesPerStep = 8;
-    options.useLines = false;
     EkfSlamFilter filter(options, OdometryNoiseModel{});
     filter.start(Pose2(0, 0, 0));
     Eigen::Vector2d position(0, 0);

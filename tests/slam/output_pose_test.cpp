@@ -47,7 +47,7 @@ TEST(SlamOutputPose, AStepCorrectionIsAbsorbedOverItsSizeOverTheRateMetres)
     EXPECT_NEAR(out.pose.x, 0.01 * k, 1e-12) << k;  // the gap is sideways: x is the odometry's
     const double expectedGap = std::max(0.0, jump - 1e-4 * k);
     EXPECT_NEAR(ekf.y - out.pose.y, expectedGap, 1e-12) << "step " << k;
-    if (k == 100) EXPECT_NEAR(ekf.y - out.pose.y, 0.04, 1e-12);
+    if (k == 100) { EXPECT_NEAR(ekf.y - out.pose.y, 0.04, 1e-12); }
   }
   EXPECT_EQ(output.resets(), 0u);
 }
@@ -236,12 +236,16 @@ TEST(SlamOutputPose, ImmediateIsTheEkfPose)
   EXPECT_FALSE(out.reset);
 }
 
-TEST(SlamOutputPose, DeadReckonsWithTheFiltersTurnScale)
+namespace
 {
-  // With no correction rates the output is pure dead reckoning: with use_turn_scale a reported
-  // turn of 0.1 rad with a turn-scale error of -0.005 turns it by 0.0995 rad, and the EKF's
-  // pose (here the truth, 0.0995 rad a step) is followed exactly; without, the turn is the
-  // reported one (0.1 rad a step: 10 steps leave 0.005 rad of gap).
+/// Ten steps of `reported` increments while the EKF's pose (here the truth) moves by `actual`:
+/// with use_turn_scale and the filter's `turnScaleError` and `headingDrift` the dead-reckoned
+/// output must follow the truth exactly; without, its heading falls behind by `gapPerStep` a
+/// step. No correction rates: the output is pure dead reckoning.
+void expectDeadReckoningWithTheFiltersCalibration(const Pose2& reported, const Pose2& actual,
+                                                 double turnScaleError, double headingDrift,
+                                                 double gapPerStep)
+{
   OutputPoseSettings s = noRates();
   s.useTurnScale = true;
   OutputPose output(s);
@@ -251,37 +255,32 @@ TEST(SlamOutputPose, DeadReckonsWithTheFiltersTurnScale)
   Pose2 truth(0, 0, 0);
   for (int k = 1; k <= 10; ++k)
   {
-    truth = compose(truth, Pose2(0.05, 0, 0.0995));
-    const Pose2 out = output.step(Pose2(0.05, 0, 0.1), 0.1, truth, -0.005).pose;
+    truth = compose(truth, actual);
+    const Pose2 out = output.step(reported, 0.1, truth, turnScaleError, headingDrift).pose;
     EXPECT_NEAR(distance(out, truth), 0.0, 1e-12) << k;
     EXPECT_NEAR(angleDifference(out.phi, truth.phi), 0.0, 1e-12) << k;
-    const Pose2 reported = raw.step(Pose2(0.05, 0, 0.1), 0.1, truth, -0.005).pose;
-    EXPECT_NEAR(angleDifference(reported.phi, truth.phi), 0.0005 * k, 1e-12) << k;
+    const Pose2 rawPose = raw.step(reported, 0.1, truth, turnScaleError, headingDrift).pose;
+    EXPECT_NEAR(angleDifference(rawPose.phi, truth.phi), gapPerStep * k, 1e-12) << k;
   }
+}
+}  // namespace
+
+TEST(SlamOutputPose, DeadReckonsWithTheFiltersTurnScale)
+{
+  // A reported turn of 0.1 rad with a turn-scale error of -0.005 turns the output by 0.0995
+  // rad; without use_turn_scale the turn is the reported one, 0.0005 rad a step too much.
+  expectDeadReckoningWithTheFiltersCalibration(Pose2(0.05, 0, 0.1), Pose2(0.05, 0, 0.0995), -0.005,
+                                               0.0, 0.0005);
 }
 
 TEST(SlamOutputPose, DeadReckonsWithTheFiltersHeadingDrift)
 {
   // A straight drive of 0.2 m a step reported with no turn, the filter's heading drift 0.002
-  // rad/m: with use_turn_scale each step turns the output by 0.2 x 0.002 = 0.0004 rad (the
-  // turn scale, 0.01 here, scales the reported turn of 0 and adds nothing), following the
-  // EKF's pose exactly; without, the heading stays 0 (10 steps: 0.004 rad of gap).
-  OutputPoseSettings s = noRates();
-  s.useTurnScale = true;
-  OutputPose output(s);
-  OutputPose raw(noRates());
-  raw.start(Pose2(0, 0, 0));
-  output.start(Pose2(0, 0, 0));
-  Pose2 truth(0, 0, 0);
-  for (int k = 1; k <= 10; ++k)
-  {
-    truth = compose(truth, Pose2(0.2, 0, 0.0004));
-    const Pose2 out = output.step(Pose2(0.2, 0, 0), 0.1, truth, 0.01, 0.002).pose;
-    EXPECT_NEAR(distance(out, truth), 0.0, 1e-12) << k;
-    EXPECT_NEAR(angleDifference(out.phi, truth.phi), 0.0, 1e-12) << k;
-    const Pose2 reported = raw.step(Pose2(0.2, 0, 0), 0.1, truth, 0.01, 0.002).pose;
-    EXPECT_NEAR(angleDifference(truth.phi, reported.phi), 0.0004 * k, 1e-12) << k;
-  }
+  // rad/m: each step turns the output by 0.2 x 0.002 = 0.0004 rad (the turn scale, 0.01 here,
+  // scales the reported turn of 0 and adds nothing); without, the heading stays 0, 0.0004 rad a
+  // step short.
+  expectDeadReckoningWithTheFiltersCalibration(Pose2(0.2, 0, 0), Pose2(0.2, 0, 0.0004), 0.01,
+                                               0.002, -0.0004);
 }
 
 TEST(SlamOutputPose, AStepBeforeTheStartIsALogicError)
