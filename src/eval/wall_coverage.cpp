@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -75,6 +77,45 @@ std::vector<std::pair<double, double>> drivenAlong(const FaceFrame& f, const std
       merged.push_back(p);
   return merged;
 }
+/// The stretches of every face: (face index, from, to) along the face, by face then along it.
+struct StretchSpan
+{
+  std::size_t face;
+  double s0, s1;
+};
+std::vector<StretchSpan> drivenStretches(const std::vector<FaceFrame>& frames, const std::vector<Pose2>& path,
+                                         const WallCoverageOptions& o)
+{
+  std::vector<StretchSpan> out;
+  for (std::size_t i = 0; i < frames.size(); ++i)
+  {
+    if (!(frames[i].length > 0)) continue;
+    for (const auto& [s0, s1] : drivenAlong(frames[i], path, o))
+      if (s1 - s0 >= o.minLength) out.push_back({i, s0, s1});
+  }
+  return out;
+}
+
+WallStretch stretchOf(const FaceFrame& f, const StretchSpan& span)
+{
+  WallStretch stretch;
+  stretch.face = span.face;
+  stretch.from = f.at(span.s0);
+  stretch.to = f.at(span.s1);
+  stretch.length = span.s1 - span.s0;
+  return stretch;
+}
+
+void count(WallCoverage& out, const WallStretch& stretch)
+{
+  out.length += stretch.length;
+  if (stretch.mapped)
+  {
+    ++out.mapped;
+    out.mappedLength += stretch.length;
+  }
+  out.stretches.push_back(stretch);
+}
 }  // namespace
 
 WallCoverage wallCoverage(const std::vector<TrueFace>& faces, const std::vector<Pose2>& truePath,
@@ -83,48 +124,109 @@ WallCoverage wallCoverage(const std::vector<TrueFace>& faces, const std::vector<
   checkOptions(options);
   WallCoverage out;
   const double angleGate = degToRad(options.angleGateDeg);
-  for (std::size_t i = 0; i < faces.size(); ++i)
+  std::vector<FaceFrame> frames;
+  for (const TrueFace& face : faces) frames.emplace_back(face);
+  for (const StretchSpan& span : drivenStretches(frames, truePath, options))
   {
-    const FaceFrame f(faces[i]);
-    if (!(f.length > 0)) continue;
+    const FaceFrame& f = frames[span.face];
     const double faceNormalAngle = std::atan2(f.ny, f.nx);
-    for (const auto& [s0, s1] : drivenAlong(f, truePath, options))
+    const double s0 = span.s0, s1 = span.s1;
+    WallStretch stretch = stretchOf(f, span);
+    const Point2 mid = f.at(0.5 * (s0 + s1));
+    for (std::size_t j = 0; j < mapLines.size(); ++j)
     {
-      if (s1 - s0 < options.minLength) continue;
-      WallStretch stretch;
-      stretch.face = i;
-      stretch.from = f.at(s0);
-      stretch.to = f.at(s1);
-      stretch.length = s1 - s0;
-      const Point2 mid = f.at(0.5 * (s0 + s1));
-      for (std::size_t j = 0; j < mapLines.size(); ++j)
+      const MapLine& line = mapLines[j];
+      // Modulo the normal's sign: compare the line directions over pi.
+      const double dAngle = std::abs(angleDifference(line.alpha, faceNormalAngle));
+      if (std::min(dAngle, kPi - dAngle) > angleGate) continue;
+      const double offset = mid.x * std::cos(line.alpha) + mid.y * std::sin(line.alpha) - line.rho;
+      if (std::abs(offset) > options.offsetGate) continue;
+      double e0 = f.along(line.extentFrom.x, line.extentFrom.y);
+      double e1 = f.along(line.extentTo.x, line.extentTo.y);
+      if (e0 > e1) std::swap(e0, e1);
+      const double overlap = std::max(0.0, std::min(e1, s1) - std::max(e0, s0)) / stretch.length;
+      if (stretch.mapLine < 0 || overlap > stretch.overlapFraction)
       {
-        const MapLine& line = mapLines[j];
-        // Modulo the normal's sign: compare the line directions over pi.
-        const double dAngle = std::abs(angleDifference(line.alpha, faceNormalAngle));
-        if (std::min(dAngle, kPi - dAngle) > angleGate) continue;
-        const double offset = mid.x * std::cos(line.alpha) + mid.y * std::sin(line.alpha) - line.rho;
-        if (std::abs(offset) > options.offsetGate) continue;
-        double e0 = f.along(line.extentFrom.x, line.extentFrom.y);
-        double e1 = f.along(line.extentTo.x, line.extentTo.y);
-        if (e0 > e1) std::swap(e0, e1);
-        const double overlap = std::max(0.0, std::min(e1, s1) - std::max(e0, s0)) / stretch.length;
-        if (stretch.mapLine < 0 || overlap > stretch.overlapFraction)
-        {
-          stretch.mapLine = int(j);
-          stretch.mapLineId = line.id;
-          stretch.overlapFraction = overlap;
-        }
+        stretch.mapLine = int(j);
+        stretch.mapLineId = line.id;
+        stretch.overlapFraction = overlap;
       }
-      stretch.mapped = stretch.mapLine >= 0 && stretch.overlapFraction >= options.minOverlapFraction;
-      out.length += stretch.length;
-      if (stretch.mapped)
-      {
-        ++out.mapped;
-        out.mappedLength += stretch.length;
-      }
-      out.stretches.push_back(stretch);
     }
+    stretch.mapped = stretch.mapLine >= 0 && stretch.overlapFraction >= options.minOverlapFraction;
+    count(out, stretch);
+  }
+  if (!out.stretches.empty()) out.mappedFraction = double(out.mapped) / double(out.stretches.size());
+  return out;
+}
+
+WallCoverage wallCoverageByReadings(const std::vector<TrueFace>& faces, const std::vector<Pose2>& truePath,
+                                    const std::vector<TrueFrameReading>& readings,
+                                    const ReadingCoverageOptions& options)
+{
+  checkOptions(options.stretches);
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  if (!positive(options.wallLobeDeg) || options.wallLobeDeg >= 90 || !positive(options.rangeGateSigmas))
+    throw std::invalid_argument(
+        "wallCoverageByReadings: the wall lobe must lie in (0, 90) degrees and the range gate be "
+        "positive and finite");
+  std::vector<FaceFrame> frames;
+  for (const TrueFace& face : faces) frames.emplace_back(face);
+  const double lobe = degToRad(options.wallLobeDeg);
+  // Each reading's face (the nearest echo that passes the gates) and its foot along it.
+  struct Echo
+  {
+    int landmarkId;
+    std::size_t face;
+    double along;
+  };
+  std::vector<Echo> echoes;
+  for (const TrueFrameReading& r : readings)
+  {
+    if (!std::isfinite(r.range) || !positive(r.sigma)) continue;
+    std::optional<Echo> best;
+    double bestDistance = 0;
+    for (std::size_t i = 0; i < frames.size(); ++i)
+    {
+      const FaceFrame& f = frames[i];
+      if (!(f.length > 0)) continue;
+      const double d = f.normal(r.transducer.x, r.transducer.y);
+      const double s = f.along(r.transducer.x, r.transducer.y);
+      if (!(d > 0) || s < 0 || s > f.length) continue;
+      // The beam travels against the face's normal to reach it.
+      if (std::abs(angleDifference(std::atan2(-f.ny, -f.nx), r.axis)) > lobe) continue;
+      if (std::abs(r.range - d) > options.rangeGateSigmas * r.sigma) continue;
+      if (!best || d < bestDistance)
+      {
+        best = Echo{r.landmarkId, i, s};
+        bestDistance = d;
+      }
+    }
+    if (best) echoes.push_back(*best);
+  }
+  WallCoverage out;
+  for (const StretchSpan& span : drivenStretches(frames, truePath, options.stretches))
+  {
+    WallStretch stretch = stretchOf(frames[span.face], span);
+    // Per landmark, the feet of its echoes on this stretch: their span.
+    std::map<int, std::pair<double, double>> feet;
+    for (const Echo& e : echoes)
+    {
+      if (e.face != span.face || e.along < span.s0 || e.along > span.s1) continue;
+      auto [it, added] = feet.try_emplace(e.landmarkId, e.along, e.along);
+      it->second.first = std::min(it->second.first, e.along);
+      it->second.second = std::max(it->second.second, e.along);
+    }
+    for (const auto& [id, interval] : feet)
+    {
+      const double fraction = (interval.second - interval.first) / stretch.length;
+      if (stretch.mapLineId < 0 || fraction > stretch.overlapFraction)
+      {
+        stretch.mapLineId = id;
+        stretch.overlapFraction = fraction;
+      }
+    }
+    stretch.mapped = stretch.mapLineId >= 0 && stretch.overlapFraction >= options.stretches.minOverlapFraction;
+    count(out, stretch);
   }
   if (!out.stretches.empty()) out.mappedFraction = double(out.mapped) / double(out.stretches.size());
   return out;

@@ -12,6 +12,7 @@
 #include "pipeline/config_json.h"
 #include <sonarslam/pipeline/stages.h>
 #include <sonarslam/results/map_json.h>
+#include <sonarslam/results/readings_csv.h>
 #include <sonarslam/slam/record_files.h>
 #include <sonarslam/results/slam_csv.h>
 #include <sonarslam/results/tum.h>
@@ -25,6 +26,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <set>
 #include <sstream>
 
 namespace sonarslam::pipeline
@@ -81,15 +83,40 @@ eval::WallCoverage wallCoverage(const std::vector<eval::TrueFace>& faces, const 
   return eval::wallCoverage(faces, truth, mapLinesInWorld(toWorld, map));
 }
 
-/// The wall coverage in two frames. `mapped` anchors the first odometry pose (where the filter
+/// The wall coverage in two frames and by readings. `mapped` anchors the first odometry pose (where the filter
 /// starts) onto the first true pose (the identity on simulated logs, whose odometry starts at
 /// the true start): what a robot navigating in the map frame has, drift included, so a wall
 /// mapped 0.3 m off after a 2-degree heading error does not count. `aligned` moves the map by the
 /// ATE's alignment of the EKF trajectory onto the truth (eval::alignPositions, evo's `--align`):
 /// the map's global placement, which no sonar observation fixes, is taken out as it is for the
-/// ATE, and what is left asks whether each wall became a line landmark at all.
+/// ATE, and what is left asks whether each wall became a line landmark at all. `by_readings`
+/// asks that with the truth instead of a frame: the landmark whose own readings, placed at the
+/// true poses, are the stretch's echoes (eval::wallCoverageByReadings; on pioneer_office every
+/// stretch the anchored count missed on seeds 1-10 had such a landmark, 0.15-0.36 m off by the
+/// pose error).
+/// The line readings of readings.csv (relabelled by merges.csv) of the landmarks in `map`, each
+/// transducer placed at the true pose of its step.
+std::vector<eval::TrueFrameReading> lineReadingsAtTruth(const std::string& dir, const std::vector<Pose2>& truth,
+                                                        const std::vector<results::Landmark>& map)
+{
+  std::vector<results::ReadingUpdate> rows = results::readReadingsCsv(dir + "readings.csv");
+  results::applyMerges(rows, results::readMergesCsv(dir + "merges.csv"));
+  std::set<int> lines;
+  for (const auto& l : map)
+    if (l.type == results::LandmarkType::Line) lines.insert(l.id);
+  std::vector<eval::TrueFrameReading> out;
+  for (const auto& r : rows)
+  {
+    if (r.type != results::LandmarkType::Line || !lines.count(r.landmarkId) || r.step >= truth.size()) continue;
+    const Pose2 t = compose(truth[r.step], r.transducer);
+    out.push_back({r.landmarkId, Point2(t.x, t.y), t.phi, r.range, r.sigma});
+  }
+  return out;
+}
+
 nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& truth, const Pose2& odometryStart,
-                         const std::vector<Pose2>& ekf, const std::vector<results::Landmark>& map)
+                         const std::vector<Pose2>& ekf, const std::vector<results::Landmark>& map,
+                         const std::vector<eval::TrueFrameReading>& lineReadings)
 {
   std::vector<eval::TrueFace> faces;
   for (const auto& wall : world.walls()) faces.push_back({wall.from, wall.to});
@@ -108,6 +135,9 @@ nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& trut
   const eval::WallCoverage aligned = wallCoverage(faces, truth, alignment, map);
   const eval::LineExtentAgreement alignedExtents =
       eval::lineExtentAgreement(faces, mapLinesInWorld(alignment, map));
+  // Which landmark each stretch is, from its own readings placed at the true poses (no map
+  // frame: eval::wallCoverageByReadings). Empty with line_updates = features (no line readings).
+  const eval::WallCoverage byReadings = eval::wallCoverageByReadings(faces, truth, lineReadings);
   return {{"stretches", anchored.stretches.size()},
           {"mapped", anchored.mapped},
           {"mapped_fraction", anchored.mappedFraction},
@@ -119,6 +149,12 @@ nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& trut
             {"mapped_fraction", aligned.mappedFraction},
             {"mapped_length_m", cm(aligned.mappedLength)},
             {"unmapped", unmapped(aligned)}}},
+          {"by_readings",
+           {{"mapped", byReadings.mapped},
+            {"mapped_fraction", byReadings.mappedFraction},
+            {"mapped_length_m", cm(byReadings.mappedLength)},
+            {"line_readings", lineReadings.size()},
+            {"unmapped", unmapped(byReadings)}}},
           {"line_extents",
            {{"lines", extents.lines},
             {"extent_m", cm(extents.extentLength)},
@@ -321,7 +357,8 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
       try
       {
         const sim::Scenario scenario = sim::Scenario::fromText(*input.summary.scenarioText, rawlogPath);
-        metrics["walls"] = wallsJson(scenario.world(), truth, odometry.front(), ekf, outcome.map);
+        metrics["walls"] = wallsJson(scenario.world(), truth, odometry.front(), ekf, outcome.map,
+                                     lineReadingsAtTruth(dir, truth, outcome.map));
       }
       catch (const sim::ScenarioError& e)
       {

@@ -240,3 +240,101 @@ TEST(EvalLineExtentAgreement, CountsTheExtentPastTheFaceAndFacesMappedTwice)
   bad.offsetGate = 0;
   EXPECT_THROW(lineExtentAgreement(faces, lines, bad), std::invalid_argument);
 }
+
+namespace
+{
+/// A right-hand side sonar's readings of kWall from the robot driving along y = 1 (heading 0,
+/// the beam's axis -90 degrees): transducers at (x, 1) for x from x0 to x1 every 0.5 m, each
+/// reading `range` with sigma 1 cm, of landmark `id`.
+std::vector<TrueFrameReading> sideReadings(int id, double x0, double x1, double range, double axis = -kPi / 2)
+{
+  std::vector<TrueFrameReading> out;
+  for (double x = x0; x <= x1 + 1e-9; x += 0.5) out.push_back({id, Point2(x, 1), axis, range, 0.01});
+  return out;
+}
+}  // namespace
+
+// The goal as stated ("a line landmark"), checked with the truth: the landmark whose
+// readings, placed at the true poses, are echoes of the stretch. The wall was mapped while the
+// robot believed itself 0.3 m farther from it, so its map line lies 0.3 m off the face in the
+// map frame: wallCoverage's 0.15 m offset gate refuses it, but its readings (1 m from the
+// true transducers to the face, 1.00 +- 0.01 read) are the face's, their feet x = 1..6 span
+// 5 m of the 8 m stretch [1, 9] (0.625 >= 0.5).
+TEST(WallCoverageByReadings, AWallMappedOffByThePoseErrorIsStillItsLandmark)
+{
+  const std::vector<TrueFrameReading> readings = sideReadings(7, 1, 6, 1.0);
+  EXPECT_FALSE(wallCoverage({kWall}, alongTheWall(), {lineOnTheWall(0.3)}).stretches[0].mapped);
+  const WallCoverage c = wallCoverageByReadings({kWall}, alongTheWall(), readings);
+  ASSERT_EQ(c.stretches.size(), 1u);
+  EXPECT_TRUE(c.stretches[0].mapped);
+  EXPECT_EQ(c.stretches[0].mapLineId, 7);
+  EXPECT_EQ(c.stretches[0].mapLine, -1);
+  EXPECT_NEAR(c.stretches[0].overlapFraction, 5.0 / 8, 1e-9);
+  EXPECT_EQ(c.mapped, 1u);
+  EXPECT_NEAR(c.mappedLength, 8.0, 1e-9);
+}
+
+// The feet of one landmark must span half the stretch: x = 1..4.5 is 3.5 / 8 (not mapped);
+// two landmarks that together cover it do not add up (the wall is two landmarks, neither
+// covers half), the longer one is reported.
+TEST(WallCoverageByReadings, OneLandmarksFeetMustSpanHalfTheStretch)
+{
+  WallCoverage c = wallCoverageByReadings({kWall}, alongTheWall(), sideReadings(3, 1, 4.5, 1.0));
+  EXPECT_FALSE(c.stretches[0].mapped);
+  EXPECT_NEAR(c.stretches[0].overlapFraction, 3.5 / 8, 1e-9);
+  auto two = sideReadings(3, 1, 4.5, 1.0);
+  for (const auto& r : sideReadings(4, 5, 8, 1.0)) two.push_back(r);  // 3 / 8
+  c = wallCoverageByReadings({kWall}, alongTheWall(), two);
+  EXPECT_FALSE(c.stretches[0].mapped);
+  EXPECT_EQ(c.stretches[0].mapLineId, 3);
+  // x = 1..5: 4 / 8, exactly half.
+  EXPECT_TRUE(wallCoverageByReadings({kWall}, alongTheWall(), sideReadings(3, 1, 5, 1.0)).stretches[0].mapped);
+}
+
+// What is not an echo of the face: a range 2.6 sigma off the 1 m (1.026 against the gate's
+// 2.5758 x 0.01), a beam turned away from the wall (axis +90 degrees), a beam 30 degrees off the
+// normal (beyond the 27.5 degree lobe), and a reading from behind the face (y = -1). 25.7 mm off
+// is still an echo.
+TEST(WallCoverageByReadings, OnlyEchoesOfTheFaceCount)
+{
+  const auto mapped = [](const std::vector<TrueFrameReading>& r) {
+    return wallCoverageByReadings({kWall}, alongTheWall(), r).stretches[0].mapped;
+  };
+  EXPECT_FALSE(mapped(sideReadings(1, 1, 9, 1.026)));
+  EXPECT_TRUE(mapped(sideReadings(1, 1, 9, 1.0257)));
+  EXPECT_TRUE(mapped(sideReadings(1, 1, 9, 0.9743)));
+  EXPECT_FALSE(mapped(sideReadings(1, 1, 9, 1.0, kPi / 2)));
+  EXPECT_FALSE(mapped(sideReadings(1, 1, 9, 1.0, -kPi / 2 + degToRad(30))));
+  EXPECT_TRUE(mapped(sideReadings(1, 1, 9, 1.0, -kPi / 2 + degToRad(25))));
+  auto behind = sideReadings(1, 1, 9, 1.0, kPi / 2);
+  for (auto& r : behind) r.transducer.y = -1;
+  EXPECT_FALSE(mapped(behind));
+}
+
+// A reading is the echo of the face its range fits: with a second wall 0.5 m in front of kWall
+// (y = 0.5, facing +y, x = 0..10) takes readings of 0.5 m; readings of 1 m stay kWall's.
+TEST(WallCoverageByReadings, EachReadingIsTheEchoOfTheFaceItsRangeFits)
+{
+  const TrueFace front{Point2(0, 0.5), Point2(10, 0.5)};
+  const std::vector<Pose2> path = drive(1, 9, 1);
+  WallCoverage c = wallCoverageByReadings({kWall, front}, path, sideReadings(5, 1, 9, 0.5));
+  ASSERT_EQ(c.stretches.size(), 2u);
+  EXPECT_FALSE(c.stretches[0].mapped);  // kWall
+  EXPECT_TRUE(c.stretches[1].mapped);   // front
+  c = wallCoverageByReadings({kWall, front}, path, sideReadings(5, 1, 9, 1.0));
+  EXPECT_TRUE(c.stretches[0].mapped);
+  EXPECT_FALSE(c.stretches[1].mapped);
+}
+
+TEST(WallCoverageByReadings, RejectsBadOptions)
+{
+  ReadingCoverageOptions o;
+  o.wallLobeDeg = 90;
+  EXPECT_THROW(wallCoverageByReadings({kWall}, alongTheWall(), {}, o), std::invalid_argument);
+  o = {};
+  o.rangeGateSigmas = 0;
+  EXPECT_THROW(wallCoverageByReadings({kWall}, alongTheWall(), {}, o), std::invalid_argument);
+  o = {};
+  o.stretches.minOverlapFraction = 0;
+  EXPECT_THROW(wallCoverageByReadings({kWall}, alongTheWall(), {}, o), std::invalid_argument);
+}

@@ -156,6 +156,11 @@ TEST_F(SlamCommand, WallCoverageIsGivenAnchoredAndAligned)
   EXPECT_EQ(walls["mapped"].get<std::size_t>() + walls["unmapped"].size(), stretches);
   EXPECT_EQ(walls["aligned"]["mapped"].get<std::size_t>() + walls["aligned"]["unmapped"].size(), stretches);
   EXPECT_EQ(walls["aligned"]["unmapped"], walls["unmapped"]);
+  // And a third time by the landmarks' own readings placed at the true poses (default.ini
+  // updates walls with readings, so there are some).
+  EXPECT_EQ(walls["by_readings"]["mapped"].get<std::size_t>() + walls["by_readings"]["unmapped"].size(),
+            stretches);
+  EXPECT_GT(walls["by_readings"]["line_readings"].get<std::size_t>(), 0u);
   // The line extents' agreement counts every map line, and its extent length is the sum of the
   // map's extents (lengths do not change with the frame), to the metrics' 1 cm rounding; the
   // part on no true face is a part of it.

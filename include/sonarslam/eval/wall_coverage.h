@@ -94,6 +94,48 @@ struct WallCoverage
 WallCoverage wallCoverage(const std::vector<TrueFace>& faces, const std::vector<Pose2>& truePath,
                           const std::vector<MapLine>& mapLines, const WallCoverageOptions& options = {});
 
+/// One range reading that updated line landmark `landmarkId` in the EKF (a readings.csv row,
+/// after the merges), its transducer placed at the TRUE pose of its step.
+struct TrueFrameReading
+{
+  int landmarkId = -1;
+  Point2 transducer;  ///< Position, true world frame.
+  double axis = 0;    ///< Beam axis (rad), true world frame.
+  double range = 0;   ///< m, as measured.
+  double sigma = 0;   ///< m, the range's standard deviation in the update (readings.csv's).
+};
+
+/// Gates of wallCoverageByReadings: the stretches are WallCoverageOptions' (minLength,
+/// maxDistance, maxHeadingDeg; its minOverlapFraction is the coverage asked for; its line gates
+/// are not used).
+struct ReadingCoverageOptions
+{
+  WallCoverageOptions stretches;
+  /// A wall is heard specularly when its normal through the transducer lies within this of the
+  /// beam's axis: [line_detector] wall_lobe_deg's default (the simulator's wall lobe).
+  double wallLobeDeg = 27.5;
+  /// A reading is an echo of a face when its range is within this many of its own standard
+  /// deviations of the perpendicular distance: 2.5758, the two-sided 99 % normal quantile, the
+  /// filter's own 1-dof gate (reading_chi2_probability = 0.99).
+  double rangeGateSigmas = 2.5758293035489;
+};
+
+/// Issue 8's goal read as its words say, "every stretch is a line landmark", and measured
+/// against the truth instead of in a map frame: a stretch is *mapped* when one line landmark's
+/// own readings, each placed at the true pose of its step, are echoes of the stretch's face whose
+/// feet span at least `stretches.minOverlapFraction` of the stretch. A reading is an echo of the
+/// face (the first one: nearest in range) when the transducer is on the face's reflecting
+/// side, the foot of its perpendicular lies on the face, the face's normal lies within
+/// `wallLobeDeg` of the beam's axis and the range is within `rangeGateSigmas` sigma of the
+/// perpendicular distance. The map's frame (and so the pose error at the time the wall was
+/// mapped, which wallCoverage's offset gate counts against it) plays no part: this asks which
+/// wall each landmark is, the ATE how well it is placed. In the result mapLine is -1,
+/// mapLineId the best landmark's id (-1 when no landmark heard the stretch) and overlapFraction
+/// the span of its feet. Throws std::invalid_argument for non-positive or non-finite options.
+WallCoverage wallCoverageByReadings(const std::vector<TrueFace>& faces, const std::vector<Pose2>& truePath,
+                                    const std::vector<TrueFrameReading>& readings,
+                                    const ReadingCoverageOptions& options = {});
+
 /// How far the map lines' seen extents agree with the true faces (issue 12 item 6: an extent
 /// should reach only as far as the wall was observed). A point of a map line's extent is *on a
 /// face* when some true face runs within `angleGateDeg` of the line (modulo the normal's sign),
