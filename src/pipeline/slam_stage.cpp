@@ -3,6 +3,7 @@
 
 #include "config_file.h"
 
+#include <sonarslam/core/angle.h>
 #include <sonarslam/core/atomic_file.h>
 #include <sonarslam/core/option_reader.h>
 #include <sonarslam/eval/consistency.h>
@@ -138,6 +139,30 @@ nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& trut
   // Which landmark each stretch is, from its own readings placed at the true poses (no map
   // frame: eval::wallCoverageByReadings). Empty with line_updates = features (no line readings).
   const eval::WallCoverage byReadings = eval::wallCoverageByReadings(faces, truth, lineReadings);
+  // The stretches the anchored count misses although a landmark's readings are theirs: where
+  // that landmark lies in the anchored frame, off the face's line at the stretch's midpoint
+  // (the pose error when it was mapped) and turned from it. Both lists hold the same stretches
+  // in the same order (one definition, the same path).
+  nlohmann::json offTheFace = nlohmann::json::array();
+  const std::vector<eval::MapLine> anchoredLines = mapLinesInWorld(anchor, map);
+  for (std::size_t k = 0; k < anchored.stretches.size() && k < byReadings.stretches.size(); ++k)
+  {
+    const eval::WallStretch& a = anchored.stretches[k];
+    const eval::WallStretch& r = byReadings.stretches[k];
+    if (a.mapped || !r.mapped) continue;
+    for (const eval::MapLine& line : anchoredLines)
+    {
+      if (line.id != r.mapLineId) continue;
+      const Point2 mid((a.from.x + a.to.x) / 2, (a.from.y + a.to.y) / 2);
+      const double faceNormal = std::atan2(a.to.x - a.from.x, -(a.to.y - a.from.y));
+      const double turn = std::abs(angleDifference(line.alpha, faceNormal));
+      offTheFace.push_back(
+          {{"stretch", {cm(a.from.x), cm(a.from.y), cm(a.to.x), cm(a.to.y)}},
+           {"landmark", line.id},
+           {"offset_m", cm(mid.x * std::cos(line.alpha) + mid.y * std::sin(line.alpha) - line.rho)},
+           {"angle_deg", std::round(radToDeg(std::min(turn, kPi - turn)) * 100) / 100}});
+    }
+  }
   return {{"stretches", anchored.stretches.size()},
           {"mapped", anchored.mapped},
           {"mapped_fraction", anchored.mappedFraction},
@@ -154,7 +179,8 @@ nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& trut
             {"mapped_fraction", byReadings.mappedFraction},
             {"mapped_length_m", cm(byReadings.mappedLength)},
             {"line_readings", lineReadings.size()},
-            {"unmapped", unmapped(byReadings)}}},
+            {"unmapped", unmapped(byReadings)},
+            {"anchored_misses_off_the_face", offTheFace}}},
           {"line_extents",
            {{"lines", extents.lines},
             {"extent_m", cm(extents.extentLength)},
