@@ -84,17 +84,6 @@ eval::WallCoverage wallCoverage(const std::vector<eval::TrueFace>& faces, const 
   return eval::wallCoverage(faces, truth, mapLinesInWorld(toWorld, map));
 }
 
-/// The wall coverage in two frames and by readings. `mapped` anchors the first odometry pose (where the filter
-/// starts) onto the first true pose (the identity on simulated logs, whose odometry starts at
-/// the true start): what a robot navigating in the map frame has, drift included, so a wall
-/// mapped 0.3 m off after a 2-degree heading error does not count. `aligned` moves the map by the
-/// ATE's alignment of the EKF trajectory onto the truth (eval::alignPositions, evo's `--align`):
-/// the map's global placement, which no sonar observation fixes, is taken out as it is for the
-/// ATE, and what is left asks whether each wall became a line landmark at all. `by_readings`
-/// asks that with the truth instead of a frame: the landmark whose own readings, placed at the
-/// true poses, are the stretch's echoes (eval::wallCoverageByReadings; on pioneer_office every
-/// stretch the anchored count missed on seeds 1-10 had such a landmark, 0.15-0.36 m off by the
-/// pose error).
 /// The line readings of readings.csv (relabelled by merges.csv) of the landmarks in `map`, each
 /// transducer placed at the true pose of its step.
 std::vector<eval::TrueFrameReading> lineReadingsAtTruth(const std::string& dir, const std::vector<Pose2>& truth,
@@ -115,6 +104,18 @@ std::vector<eval::TrueFrameReading> lineReadingsAtTruth(const std::string& dir, 
   return out;
 }
 
+/// The wall coverage in two frames and by readings. `mapped` anchors the first odometry pose
+/// (where the filter starts) onto the first true pose (the identity on simulated logs, whose
+/// odometry starts at the true start): what a robot navigating in the map frame has, drift
+/// included, so a wall mapped 0.3 m off after a 2-degree heading error does not count. `aligned`
+/// moves the map by the ATE's alignment of the EKF trajectory onto the truth
+/// (eval::alignPositions, evo's `--align`): the map's global placement, which no sonar
+/// observation fixes, is taken out as it is for the ATE, and what is left asks whether each wall
+/// became a line landmark at all. `by_readings` asks that with the truth instead of a frame: the
+/// landmark whose own readings, placed at the true poses, are the stretch's echoes
+/// (eval::wallCoverageByReadings; `sonarslam slam` with config/pioneer_p3dx.ini on
+/// pioneer_office seeds 1-10: 33 of the 35 stretches the anchored count misses have such a
+/// landmark, 0.15-0.36 m off the face by the pose error when it was mapped).
 nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& truth, const Pose2& odometryStart,
                          const std::vector<Pose2>& ekf, const std::vector<results::Landmark>& map,
                          const std::vector<eval::TrueFrameReading>& lineReadings)
