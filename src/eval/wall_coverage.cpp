@@ -225,7 +225,8 @@ WallCoverage wallCoverageByReadings(const std::vector<TrueFace>& faces, const st
         stretch.overlapFraction = fraction;
       }
     }
-    stretch.mapped = stretch.mapLineId >= 0 && stretch.overlapFraction >= options.stretches.minOverlapFraction;
+    stretch.mapped =
+        stretch.mapLineId >= 0 && stretch.overlapFraction >= options.stretches.minOverlapFraction;
     count(out, stretch);
   }
   if (!out.stretches.empty()) out.mappedFraction = double(out.mapped) / double(out.stretches.size());

@@ -86,7 +86,8 @@ eval::WallCoverage wallCoverage(const std::vector<eval::TrueFace>& faces, const 
 
 /// The line readings of readings.csv (relabelled by merges.csv) of the landmarks in `map`, each
 /// transducer placed at the true pose of its step.
-std::vector<eval::TrueFrameReading> lineReadingsAtTruth(const std::string& dir, const std::vector<Pose2>& truth,
+std::vector<eval::TrueFrameReading> lineReadingsAtTruth(const std::string& dir,
+                                                        const std::vector<Pose2>& truth,
                                                         const std::vector<results::Landmark>& map)
 {
   std::vector<results::ReadingUpdate> rows = results::readReadingsCsv(dir + "readings.csv");
@@ -97,7 +98,8 @@ std::vector<eval::TrueFrameReading> lineReadingsAtTruth(const std::string& dir, 
   std::vector<eval::TrueFrameReading> out;
   for (const auto& r : rows)
   {
-    if (r.type != results::LandmarkType::Line || !lines.count(r.landmarkId) || r.step >= truth.size()) continue;
+    if (r.type != results::LandmarkType::Line || !lines.count(r.landmarkId) || r.step >= truth.size())
+      continue;
     const Pose2 t = compose(truth[r.step], r.transducer);
     out.push_back({r.landmarkId, Point2(t.x, t.y), t.phi, r.range, r.sigma});
   }

@@ -288,7 +288,8 @@ TEST(WallCoverageByReadings, OneLandmarksFeetMustSpanHalfTheStretch)
   EXPECT_FALSE(c.stretches[0].mapped);
   EXPECT_EQ(c.stretches[0].mapLineId, 3);
   // x = 1..5: 4 / 8, exactly half.
-  EXPECT_TRUE(wallCoverageByReadings({kWall}, alongTheWall(), sideReadings(3, 1, 5, 1.0)).stretches[0].mapped);
+  c = wallCoverageByReadings({kWall}, alongTheWall(), sideReadings(3, 1, 5, 1.0));
+  EXPECT_TRUE(c.stretches[0].mapped);
 }
 
 // What is not an echo of the face: a range 2.6 sigma off the 1 m (1.026 against the gate's
