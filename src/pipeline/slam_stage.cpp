@@ -140,7 +140,8 @@ nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& trut
   const eval::LineExtentAgreement alignedExtents =
       eval::lineExtentAgreement(faces, mapLinesInWorld(alignment, map));
   // Which landmark each stretch is, from its own readings placed at the true poses (no map
-  // frame: eval::wallCoverageByReadings). Empty with line_updates = features (no line readings).
+  // frame: eval::wallCoverageByReadings). Not measured with line_updates = features (no line
+  // readings).
   const eval::WallCoverage byReadings = eval::wallCoverageByReadings(faces, truth, lineReadings);
   // The stretches the anchored count misses although a landmark's readings are theirs: where
   // that landmark lies in the anchored frame, off the face's line at the stretch's midpoint
@@ -177,13 +178,15 @@ nlohmann::json wallsJson(const sim::World& world, const std::vector<Pose2>& trut
             {"mapped_fraction", aligned.mappedFraction},
             {"mapped_length_m", cm(aligned.mappedLength)},
             {"unmapped", unmapped(aligned)}}},
-          {"by_readings",
-           {{"mapped", byReadings.mapped},
-            {"mapped_fraction", byReadings.mappedFraction},
-            {"mapped_length_m", cm(byReadings.mappedLength)},
-            {"line_readings", lineReadings.size()},
-            {"unmapped", unmapped(byReadings)},
-            {"anchored_misses_off_the_face", offTheFace}}},
+          // Null when no reading updated a wall (line_updates = features): not measured.
+          {"by_readings", lineReadings.empty()
+                              ? nlohmann::json(nullptr)
+                              : nlohmann::json{{"mapped", byReadings.mapped},
+                                               {"mapped_fraction", byReadings.mappedFraction},
+                                               {"mapped_length_m", cm(byReadings.mappedLength)},
+                                               {"line_readings", lineReadings.size()},
+                                               {"unmapped", unmapped(byReadings)},
+                                               {"anchored_misses_off_the_face", offTheFace}}},
           {"line_extents",
            {{"lines", extents.lines},
             {"extent_m", cm(extents.extentLength)},
