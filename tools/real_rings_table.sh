@@ -17,9 +17,12 @@ p3dx="$repo/config/pioneer_p3dx.ini"
 sed 's/^repeated_readings = drop$/repeated_readings = keep/' "$p3dx" > "$work/keep.ini"
 sed 's/^firing = sequential$/firing = simultaneous/' "$p3dx" > "$work/simultaneous.ini"
 # config/pioneer_p3dx.ini before session 11: the odometry's heading drift per metre held at 0.
-sed -e 's/^initial_sigma_heading_drift = 0.003$/initial_sigma_heading_drift = 1e-9/' "$p3dx" > "$work/nodrift.ini"
+# and walls carried 1.5 m across doors.
+sed -e 's/^initial_sigma_heading_drift = 0.003$/initial_sigma_heading_drift = 1e-9/' \
+    -e 's/^line_extent_gap_m = 2.0$/line_extent_gap_m = 1.5/' "$p3dx" > "$work/nodrift.ini"
 grep -q '^repeated_readings = keep$' "$work/keep.ini" && grep -q '^firing = simultaneous$' "$work/simultaneous.ini" &&
-  grep -q '^initial_sigma_heading_drift = 1e-9$' "$work/nodrift.ini" ||
+  grep -q '^initial_sigma_heading_drift = 1e-9$' "$work/nodrift.ini" &&
+  grep -q '^line_extent_gap_m = 1.5$' "$work/nodrift.ini" ||
   { echo "real_rings_table.sh: config/pioneer_p3dx.ini lost its [input], [ring_timing] or [slam] line" >&2; exit 2; }
 # pioneer_office without repeats: the same pings, each published once (the same run: the
 # sequential schedule and the same noise draws).
@@ -108,11 +111,14 @@ seeds_row() {  # seeds_row LABEL CONFIG RAWLOG_PREFIX FIRST LAST
     folders+=("$work/seeds-$prefix-$(basename "$config" .ini)-$seed/metrics.json")
   done
   m() { cat "${folders[@]}" | median "$1" | jq -r ". * 1000 | round / 1000"; }
-  local worst
+  local worst all
   worst=$(cat "${folders[@]}" | jq -s 'map(.ate_rmse_m.ekf / .ate_rmse_m.odometry) | max * 100 | round / 100')
+  # Seeds on which every stretch is one line landmark by its own readings (walls.by_readings).
+  all=$(cat "${folders[@]}" | jq -s 'map(select(.walls.by_readings.mapped == .walls.stretches)) | length')
   echo "| $label | $4-$5 | $(m .ate_rmse_m.odometry) | $(m .ate_rmse_m.ekf) | $(m .ate_rmse_m.mrpt_stock)" \
        "| $(m .ate_rmse_m.smoother) | $(m .ate_rmse_m.smoother_oracle)" \
-       "| $(m '.ate_rmse_m.ekf / .ate_rmse_m.odometry') | $worst | $(m .walls.mapped) / $(m .walls.aligned.mapped) of 20 |"
+       "| $(m '.ate_rmse_m.ekf / .ate_rmse_m.odometry') | $worst | $(m .walls.mapped) / $(m .walls.aligned.mapped) of 20" \
+       "| $(m .walls.by_readings.mapped) of 20; all 20 on $all of $(( $5 - $4 + 1 )) |"
 }
 for seed in $(seq 1 60); do
   "$sonarslam" simulate --scenario "$repo/datasets/scenarios/pioneer_office.ini" --seed "$seed" \
@@ -125,8 +131,8 @@ for seed in $(seq 1 60); do
     --out "$work/everysonar$seed.rawlog" >&2
 done
 echo
-echo "| pioneer_office, medians over seeds | seeds | odometry ATE [m] | EKF ATE [m] | stock ATE [m] | smoother ATE [m] | oracle ATE [m] | EKF / odometry | worst EKF / odometry | walls mapped (anchored / aligned) |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "| pioneer_office, medians over seeds | seeds | odometry ATE [m] | EKF ATE [m] | stock ATE [m] | smoother ATE [m] | oracle ATE [m] | EKF / odometry | worst EKF / odometry | walls mapped (anchored / aligned) | walls mapped by their readings |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
 seeds_row "pioneer_p3dx (tuning seeds)" "$p3dx" office 1 10
 seeds_row "pioneer_p3dx" "$p3dx" office 11 20
 seeds_row "pioneer_p3dx, repeats kept" "$work/keep.ini" office 11 20
@@ -135,8 +141,8 @@ seeds_row "no repeats (each ping published once)" "$p3dx" fresh 11 20
 seeds_row "every sonar at every publish (3x the pings), pioneer_p3dx simultaneous" "$work/simultaneous.ini" everysonar 11 20
 # Seeds 21-60 were simulated in session 9 to compare the two ways of updating walls (41-60
 # looked at only after 1-40), since ten seeds of this log decide little. The last rows hold
-# the heading drift at 0, as before session 11.
+# the heading drift at 0 and the extent gap at 1.5 m, as before session 11.
 seeds_row "pioneer_p3dx (further seeds)" "$p3dx" office 21 60
-seeds_row "heading drift held at 0 (before session 11; tuning seeds)" "$work/nodrift.ini" office 1 10
-seeds_row "heading drift held at 0 (before session 11)" "$work/nodrift.ini" office 11 20
-seeds_row "heading drift held at 0 (before session 11; further seeds)" "$work/nodrift.ini" office 21 60
+seeds_row "before session 11: heading drift held at 0, gap 1.5 m (tuning seeds)" "$work/nodrift.ini" office 1 10
+seeds_row "before session 11: heading drift held at 0, gap 1.5 m" "$work/nodrift.ini" office 11 20
+seeds_row "before session 11: heading drift held at 0, gap 1.5 m (further seeds)" "$work/nodrift.ini" office 21 60
