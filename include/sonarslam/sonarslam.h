@@ -91,6 +91,22 @@ struct FilterError : Error
 };
 
 /// Sonar feature-based EKF-SLAM (TBF points and ring lines) fed with MRPT observations.
+/// What the filter has learnt of the robot's sensors, each with its standard deviation
+/// (SonarSlam::calibration): the odometry's turn scale error s (a reported turn dtheta is taken
+/// as dtheta (1 + s)), its heading drift c per metre driven (unequal wheel radii: a forward
+/// increment dx turns the robot by c dx), and the sonar's range scale error k (a raw reading of
+/// geometric range d reads d (1 + k): the speed of sound the electronics assume against the
+/// air's). Each starts at 0 with its [slam] initial_sigma_*; one held at 1e-9 stays there, and k
+/// moves only when raw readings update landmarks. These are metrics.json's turn_scale_error,
+/// heading_drift_rad_per_m and range_scale_error; a robot can log them to recalibrate its
+/// odometry (`sonarslam calibrate` fits the first two against a reference).
+struct Calibration
+{
+  double turnScaleError = 0, turnScaleErrorSigma = 0;
+  double headingDriftRadPerM = 0, headingDriftSigma = 0;
+  double rangeScaleError = 0, rangeScaleErrorSigma = 0;
+};
+
 class SonarSlam
 {
  public:
@@ -147,6 +163,9 @@ class SonarSlam
   std::size_t outputPoseResets() const;
   /// The number of steps (sonar ring observations) processed.
   std::size_t steps() const;
+  /// The filter's odometry and range calibration after the last step (see Calibration); the
+  /// priors before the first.
+  Calibration calibration() const;
   /// The map: points (x, y) and lines (rho, alpha) with covariances, line extents.
   std::vector<Landmark> landmarks() const;
   /// The map and the robot as MRPT opengl objects, for a robot's GUI: a 95 % ellipse per point

@@ -341,6 +341,19 @@ std::size_t SonarSlam::outputPoseResets() const { return impl_->run.outputPose()
 
 std::size_t SonarSlam::steps() const { return impl_->run.counts().steps; }
 
+Calibration SonarSlam::calibration() const
+{
+  const slam::SlamRun& run = impl_->run;
+  Calibration c;
+  c.turnScaleError = run.turnScaleError();
+  c.turnScaleErrorSigma = run.turnScaleErrorSigma();
+  c.headingDriftRadPerM = run.headingDrift();
+  c.headingDriftSigma = run.headingDriftSigma();
+  c.rangeScaleError = run.rangeScaleError();
+  c.rangeScaleErrorSigma = run.rangeScaleErrorSigma();
+  return c;
+}
+
 std::vector<Landmark> SonarSlam::landmarks() const
 {
   // Before the first step the filter has not started: the map is the one loaded, if any.

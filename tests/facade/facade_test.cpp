@@ -18,6 +18,8 @@
 #include <sonarslam/results/tum.h>
 #include <sonarslam/sonarslam.h>
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -147,6 +149,40 @@ TEST(Facade, GivesTheTrajectoryOfTheSlamCommand)
   // And the same map: map.json byte for byte.
   slam.saveMap(dir + "/map.json");
   EXPECT_EQ(readText(dir + "/map.json"), readText(slamCommandFolder() + "/map.json"));
+}
+
+TEST(Facade, GivesTheCalibrationTheSlamCommandReports)
+{
+  // poles with the heading drift estimated too: the facade's calibration() after the last step
+  // is what `sonarslam slam` writes to metrics.json for the same log and configuration (the same
+  // filter), and before the first step each state's prior: 0 with its initial sigma.
+  const std::string ini = "[slam]\ninitial_sigma_heading_drift = 0.003\n";
+  const std::string dir = tempDir("calibration");
+  std::ofstream(dir + "/drift.ini") << ini;
+  const std::string command = std::string(SONARSLAM_BINARY_DIR) + "/bin/sonarslam slam --rawlog " +
+                              kPoles + " --config " + dir + "/drift.ini --out " + dir +
+                              "/slam > " + dir + "/log.txt 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << readText(dir + "/log.txt");
+  mrpt::config::CConfigFileMemory config;
+  config.setContent(ini);
+  SonarSlam slam(config);
+  const Calibration prior = slam.calibration();
+  EXPECT_EQ(prior.turnScaleError, 0.0);
+  EXPECT_DOUBLE_EQ(prior.turnScaleErrorSigma, 0.01);  // the defaults' initial sigmas
+  EXPECT_DOUBLE_EQ(prior.headingDriftSigma, 0.003);
+  EXPECT_DOUBLE_EQ(prior.rangeScaleErrorSigma, 0.005);
+  ASSERT_EQ(feed(slam, entries(kPoles)).rejected, 0u);
+  const Calibration c = slam.calibration();
+  const auto metrics = nlohmann::json::parse(readText(dir + "/slam/metrics.json"));
+  EXPECT_DOUBLE_EQ(c.turnScaleError, metrics["turn_scale_error"]["estimate"].get<double>());
+  EXPECT_DOUBLE_EQ(c.turnScaleErrorSigma, metrics["turn_scale_error"]["sigma"].get<double>());
+  EXPECT_DOUBLE_EQ(c.headingDriftRadPerM, metrics["heading_drift_rad_per_m"]["estimate"].get<double>());
+  EXPECT_DOUBLE_EQ(c.headingDriftSigma, metrics["heading_drift_rad_per_m"]["sigma"].get<double>());
+  EXPECT_DOUBLE_EQ(c.rangeScaleError, metrics["range_scale_error"]["estimate"].get<double>());
+  EXPECT_DOUBLE_EQ(c.rangeScaleErrorSigma, metrics["range_scale_error"]["sigma"].get<double>());
+  // Learnt, not the priors: poles' walls and poles measure the turns and the drift.
+  EXPECT_LT(c.turnScaleErrorSigma, 0.5 * prior.turnScaleErrorSigma);
+  EXPECT_LT(c.headingDriftSigma, 0.5 * prior.headingDriftSigma);
 }
 
 TEST(Facade, FinishRunsTheFinalMergePassOfTheSlamCommand)
