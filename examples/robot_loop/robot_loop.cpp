@@ -96,6 +96,12 @@ int main(int argc, char** argv)
     const std::size_t merges = slam.finish();  // the merge pass after the last step
     std::cerr << "robot_loop: " << slam.steps() << " steps, " << slam.landmarks().size()
               << " landmarks (" << merges << " merged after the last step)\n";
+    // What the filter learnt of the odometry: worth logging, and feeding back into its
+    // calibration once it is sure of it.
+    const sonarslam::Calibration c = slam.calibration();
+    std::cerr << "robot_loop: odometry turn scale error " << c.turnScaleError << " +- "
+              << c.turnScaleErrorSigma << ", heading drift " << c.headingDriftRadPerM << " +- "
+              << c.headingDriftSigma << " rad/m\n";
     if (argc == 4) slam.saveMap(argv[3]);
   }
   catch (const sonarslam::Error& e)
