@@ -22,9 +22,10 @@
 
 namespace sonarslam::slam
 {
-/// The EKF: state (x, y, theta) of the robot, the scale error s of the odometry's turns,
-/// the scale error k of the sonar's ranges and the odometry's heading drift c per metre, then two parameters per landmark, points as world (x, y) and lines as world (rho, alpha),
-/// told apart by a per-landmark type table.
+/// The EKF: state (x, y, theta) of the robot, the scale error s of the odometry's turns, the
+/// scale error k of the sonar's ranges and the odometry's heading drift c per metre, then two
+/// parameters per landmark, points as world (x, y) and lines as world (rho, alpha), told apart
+/// by a per-landmark type table.
 ///
 /// The odometry's heading error is mostly systematic: a wheelbase that is not the nominal one
 /// scales every turn (0.5 % in the simulated home_like, about 1.8 degrees a lap). White
