@@ -26,16 +26,28 @@ mrpt::obs::CObservationRange observationOf(const SonarScan& scan, double time)
   obs.timestamp = mrpt::Clock::fromDouble(time);
   return obs;
 }
+
+/// The TBF point processor and the detector it adapts, both with stable intersections off so
+/// that a short run finds features at most steps.
+struct TbfProcessorAndDetector
+{
+  TbfOptions tbf = [] {
+    TbfOptions o;
+    o.stableIntersections = false;
+    return o;
+  }();
+  TbfObservationProcessor processor{tbf, WallRejectionOptions{}};
+  TbfPointDetector direct{tbf, WallRejectionOptions{}};
+};
 }  // namespace
 
 TEST(DetectObservationProcessors, PointProcessorMatchesTheDetectorAndConvertsToBearingRange)
 {
   const auto ring = synthetic::uniformRing();
   const Point2 reflector{2.0, 1.0};
-  TbfOptions tbf;
-  tbf.stableIntersections = false;  // so that this short run finds features at most steps
-  TbfObservationProcessor processor{tbf, WallRejectionOptions{}};
-  TbfPointDetector direct{tbf, WallRejectionOptions{}};
+  TbfProcessorAndDetector tbf;
+  auto& processor = tbf.processor;
+  auto& direct = tbf.direct;
   int compared = 0;
   for (int k = 0; k < 20; ++k)
   {
@@ -182,10 +194,9 @@ TEST(DetectObservationProcessors, PerPingObservationsGiveTheTbfProcessorTheListe
   // window would hold arcs of sonars that never pinged again.
   const auto ring = synthetic::uniformRing();
   const Point2 reflector{1.2, 0.4};
-  TbfOptions tbf;
-  tbf.stableIntersections = false;  // so that this short run finds features at most steps
-  TbfObservationProcessor processor{tbf, WallRejectionOptions{}};
-  TbfPointDetector direct{tbf, WallRejectionOptions{}};
+  TbfProcessorAndDetector tbf;
+  auto& processor = tbf.processor;
+  auto& direct = tbf.direct;
   std::vector<std::optional<double>> values(ring->size());
   std::size_t features = 0;
   for (int k = 0; k < 48; ++k)

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <utility>
 #include <iostream>
 #include <iterator>
 
@@ -64,6 +65,19 @@ closed = true
 )";
 
 bool bitwiseEqual(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+/// One seed's runs of a scenario `text` and of its variant with `from` replaced by `to` (a
+/// change of firing or publishing, never of the path: the same number of steps).
+std::pair<std::vector<Step>, std::vector<Step>> runsOfVariant(const std::string& text,
+                                                              const std::string& from,
+                                                              const std::string& to,
+                                                              std::uint64_t seed)
+{
+  auto runs = std::make_pair(simulate(Scenario::fromText(text, "base.ini"), seed),
+                             simulate(Scenario::fromText(replaced(text, from, to), "variant.ini"), seed));
+  EXPECT_EQ(runs.first.size(), runs.second.size());
+  return runs;
+}
 
 
 }  // namespace
@@ -193,11 +207,7 @@ TEST(SimSequentialFiring, SimultaneousFiringIsTheBehaviourWithoutTheSection)
 TEST(SimSequentialFiring, OdometryDoesNotDependOnTheFiring)
 {
   // Separate random streams: firing sequentially changes the sonar's draws, not the odometry's.
-  const auto sequential = Scenario::fromText(kSquareRing, "a.ini");
-  const auto simultaneous =
-      Scenario::fromText(replaced(kSquareRing, "firing = sequential", "firing = simultaneous"),
-                         "b.ini");
-  const auto a = simulate(sequential, 9), b = simulate(simultaneous, 9);
+  const auto [a, b] = runsOfVariant(kSquareRing, "firing = sequential", "firing = simultaneous", 9);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i)
   {
@@ -494,11 +504,8 @@ TEST(SimFreshPublish, AStepWithoutAPingListsNoSensorAndKeepsItsOdometry)
   // One ping every 0.15 s against a publish every 0.1 s: a third of the publishes come after
   // no ping at all. They are still steps (same count, same odometry), listing no sensor.
   const std::string slow = replaced(kSquareRing, "ping_period_s = 0.04", "ping_period_s = 0.15");
-  const auto latest = Scenario::fromText(slow, "latest.ini");
-  const auto fresh =
-      Scenario::fromText(replaced(slow, "firing = sequential", "firing = sequential\npublish = fresh"),
-                         "fresh.ini");
-  const auto a = simulate(latest, 4), b = simulate(fresh, 4);
+  const auto [a, b] =
+      runsOfVariant(slow, "firing = sequential", "firing = sequential\npublish = fresh", 4);
   ASSERT_EQ(a.size(), b.size());
   std::size_t empty = 0;
   for (std::size_t i = 1; i < b.size(); ++i)
