@@ -46,17 +46,15 @@ TEST(DetectObservationProcessors, PointProcessorMatchesTheDetectorAndConvertsToB
   const auto ring = synthetic::uniformRing();
   const Point2 reflector{2.0, 1.0};
   TbfProcessorAndDetector tbf;
-  auto& processor = tbf.processor;
-  auto& direct = tbf.direct;
   int compared = 0;
   for (int k = 0; k < 20; ++k)
   {
     const Pose2 robot(0.05 * k, 0.0, degToRad(3.0 * k));
     const SonarScan scan = synthetic::pointEchoScan(ring, robot, reflector);
     const auto obs = observationOf(scan, 1000.0 + 0.1 * k);
-    const auto expected = direct.process(robot, scan, k);
+    const auto expected = tbf.direct.process(robot, scan, k);
     const auto bearingRange =
-        processor.processToBearingRange(obs, mrpt::poses::CPose2D(robot.x, robot.y, robot.phi));
+        tbf.processor.processToBearingRange(obs, mrpt::poses::CPose2D(robot.x, robot.y, robot.phi));
     ASSERT_EQ(bearingRange->sensedData.size(), expected.size());
     EXPECT_EQ(bearingRange->sensorLabel, "SONAR");
     EXPECT_EQ(bearingRange->timestamp, obs.timestamp);
@@ -195,8 +193,6 @@ TEST(DetectObservationProcessors, PerPingObservationsGiveTheTbfProcessorTheListe
   const auto ring = synthetic::uniformRing();
   const Point2 reflector{1.2, 0.4};
   TbfProcessorAndDetector tbf;
-  auto& processor = tbf.processor;
-  auto& direct = tbf.direct;
   std::vector<std::optional<double>> values(ring->size());
   std::size_t features = 0;
   for (int k = 0; k < 48; ++k)
@@ -215,8 +211,8 @@ TEST(DetectObservationProcessors, PerPingObservationsGiveTheTbfProcessorTheListe
     scan.ranges = values;
     const auto obs = observationOf(scan, 1000.0 + 0.1 * k);
     ASSERT_EQ(obs.sensedData.size(), k == 0 ? 16u : 4u);
-    const auto got = processor.process(obs, robot);
-    const auto expected = direct.process(robot, scan, std::size_t(k));
+    const auto got = tbf.processor.process(obs, robot);
+    const auto expected = tbf.direct.process(robot, scan, std::size_t(k));
     ASSERT_EQ(got.size(), expected.size()) << k;
     for (std::size_t i = 0; i < got.size(); ++i)
     {
