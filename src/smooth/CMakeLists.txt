@@ -7,5 +7,6 @@ sonarslam_add_stage(smooth
     line_geometry.cpp whitening.cpp smoother_options.cpp
     smoother.cpp
     oracle_association.cpp run_input.cpp slam_folder.cpp odometry_calibration.cpp
+    residual_calibration.cpp
   LINK sonarslam::core sonarslam::io sonarslam::sim sonarslam::eval sonarslam::results sonarslam::slam Eigen3::Eigen mrpt::config nlohmann_json::nlohmann_json
   PRIVATE_LINK Ceres::ceres)

@@ -64,6 +64,44 @@ class OdometryResidual
   Eigen::Matrix3d sqrtInformation_;
 };
 
+/// OdometryResidual with the odometry's systematic errors, the EKF's vehicle states: its turns
+/// are (1 + s) times too small and it turns by c dx less than the robot over a forward increment
+/// dx (the turn scale error s, [slam] initial_sigma_turn_scale; the heading drift c per metre,
+/// initial_sigma_heading_drift), so the robot's heading increment is dtheta (1 + s) + c dx.
+/// Parameter blocks: pose a (3), pose b (3), s (1), c (1).
+class BiasedOdometryResidual
+{
+ public:
+  BiasedOdometryResidual(const Eigen::Vector3d& increment, const Eigen::Matrix3d& sqrtInformation)
+      : increment_(increment), sqrtInformation_(sqrtInformation)
+  {
+  }
+
+  template <typename T>
+  bool operator()(const T* a, const T* b, const T* turnScale, const T* headingDrift, T* residual) const
+  {
+    T predicted[3];
+    relativePose(a, b, predicted);
+    const T turn = T(increment_[2]) * (T(1.0) + turnScale[0]) + headingDrift[0] * T(increment_[0]);
+    const Eigen::Matrix<T, 3, 1> error(predicted[0] - T(increment_[0]), predicted[1] - T(increment_[1]),
+                                       wrapAngle(predicted[2] - turn));
+    Eigen::Map<Eigen::Matrix<T, 3, 1>> whitened(residual);
+    whitened = sqrtInformation_.cast<T>() * error;
+    return true;
+  }
+
+  static ceres::CostFunction* create(const Eigen::Vector3d& increment,
+                                     const Eigen::Matrix3d& sqrtInformation)
+  {
+    return new ceres::AutoDiffCostFunction<BiasedOdometryResidual, 3, 3, 3, 1, 1>(
+        new BiasedOdometryResidual(increment, sqrtInformation));
+  }
+
+ private:
+  Eigen::Vector3d increment_;
+  Eigen::Matrix3d sqrtInformation_;
+};
+
 /// A landmark measured in the robot frame: the residual is models::measurementError of the
 /// shared measurement model (core/measurement_models.h, the EKF's model too) and the
 /// measurement. `Model` is models::observePoint or models::observeLine as a functor; blocks:

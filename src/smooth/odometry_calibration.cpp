@@ -1,14 +1,15 @@
 #include <sonarslam/core/angle.h>
 #include <sonarslam/smooth/odometry_calibration.h>
+#include <sonarslam/smooth/smoother.h>
+
+#include "likelihood_fit.h"
 
 #include <ceres/autodiff_first_order_function.h>
-#include <ceres/gradient_problem.h>
-#include <ceres/gradient_problem_solver.h>
-#include <ceres/manifold.h>
 
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -23,6 +24,9 @@ struct IncrementError
   double forward = 0;                     ///< Its forward component (robot frame x).
   /// Reference minus odometry (eTheta before the turn scale and the heading drift).
   double ex = 0, ey = 0, eTheta = 0;
+  /// Redundancy numbers of the three components (SmootherResiduals): a component of variance
+  /// sigma^2 has an error of expected square sigma^2 r; 1 against an exact reference (the truth).
+  double rx = 1, ry = 1, rTheta = 1;
 };
 
 /// The model's two sigmas of one increment, for doubles and Ceres Jets alike.
@@ -51,6 +55,10 @@ enum Parameter
   kParameters
 };
 
+/// A sigma estimated from fewer effective degrees of freedom is kept at the prior's (from 20,
+/// a sigma's relative standard error is 1 / sqrt(2 x 20) = 16 % or less).
+constexpr double kMinDegreesOfFreedom = 20;
+
 /// Negative log-likelihood of the increment errors (constants dropped).
 struct NegativeLogLikelihood
 {
@@ -69,9 +77,14 @@ struct NegativeLogLikelihood
       T sigmaXy, sigmaTheta;
       incrementSigmas(e, a, b, c, xyMin, thetaMin, sigmaXy, sigmaTheta);
       const T eTheta = e.eTheta - p[kTurnScale] * e.turn - p[kHeadingDrift] * e.forward;
-      // Two position components of sigma_xy and one heading component of sigma_theta.
-      sum += T(2.0) * log(sigmaXy) + T(e.ex * e.ex + e.ey * e.ey) / (T(2.0) * sigmaXy * sigmaXy) +
-             log(sigmaTheta) + eTheta * eTheta / (T(2.0) * sigmaTheta * sigmaTheta);
+      // Two position components of sigma_xy and one heading component of sigma_theta, each
+      // r log sigma + e^2 / (2 sigma^2): the negative log-likelihood of independent errors
+      // against the truth (r = 1); against the smoother, whose residuals have expected squares
+      // sigma^2 r, its stationary point is where the sum of e^2 / sigma^2 equals the sum of the
+      // redundancies (the estimating equations of variance component estimation, stable where
+      // the fit absorbed nearly all of a component: such components weigh r ~ 0 on both sides).
+      sum += T(e.rx + e.ry) * log(sigmaXy) + T(e.ex * e.ex + e.ey * e.ey) / (T(2.0) * sigmaXy * sigmaXy) +
+             T(e.rTheta) * log(sigmaTheta) + eTheta * eTheta / (T(2.0) * sigmaTheta * sigmaTheta);
     }
     cost[0] = sum;
     return true;
@@ -82,21 +95,51 @@ double meanNormalisedError(const std::vector<IncrementError>& errors,
                            const slam::OdometryNoiseModel& model, double turnScaleError,
                            double headingDrift)
 {
-  double sum = 0;
+  double sum = 0, redundancy = 0;
   for (const auto& e : errors)
   {
     double sigmaXy, sigmaTheta;
     incrementSigmas(e, model.sigmaXyPerM, model.sigmaThetaPerRad, model.sigmaThetaPerM,
                     model.sigmaXyMin, model.sigmaThetaMin, sigmaXy, sigmaTheta);
     const double eTheta = e.eTheta - turnScaleError * e.turn - headingDrift * e.forward;
-    sum += (e.ex * e.ex + e.ey * e.ey) / (sigmaXy * sigmaXy) +
-           eTheta * eTheta / (sigmaTheta * sigmaTheta);
+    sum += (e.ex * e.ex + e.ey * e.ey) / (sigmaXy * sigmaXy) + eTheta * eTheta / (sigmaTheta * sigmaTheta);
+    redundancy += e.rx + e.ry + e.rTheta;
   }
-  return sum / static_cast<double>(errors.size());
+  // Per increment of 3 components: 3 when the model fits (the sum of the redundancies is what
+  // the squares add up to).
+  return redundancy > 0 ? 3.0 * sum / redundancy : 0.0;
+}
+
+/// The effective degrees of freedom the errors give each of the five sigmas at `model` (in
+/// the order of Parameter): over the components a sigma sets, their redundancies, shared by
+/// the two terms of sigma_theta = b |dtheta| + c d in proportion to their parts. Against the
+/// truth, the number of components it sets; against the smoother, what the fit left of them.
+std::array<double, 5> degreesOfFreedom(const std::vector<IncrementError>& errors,
+                                       const slam::OdometryNoiseModel& model)
+{
+  std::array<double, 5> dof{};
+  for (const auto& e : errors)
+  {
+    const double xy = model.sigmaXyPerM * e.distance;
+    dof[xy >= model.sigmaXyMin ? kLogXyPerM : kLogXyMin] += e.rx + e.ry;
+    const double perRad = model.sigmaThetaPerRad * std::abs(e.turn), perM = model.sigmaThetaPerM * e.distance;
+    if (perRad + perM >= model.sigmaThetaMin && perRad + perM > 0)
+    {
+      dof[kLogThetaPerRad] += e.rTheta * perRad / (perRad + perM);
+      dof[kLogThetaPerM] += e.rTheta * perM / (perRad + perM);
+    }
+    else
+      dof[kLogThetaMin] += e.rTheta;
+  }
+  return dof;
 }
 
 /// log of a prior sigma, kept finite for a zero prior.
 double logOf(double sigma) { return std::log(std::max(sigma, 1e-9)); }
+
+/// Fits the model to increment errors (either source); `out` has the totals already.
+void fit(const std::vector<IncrementError>& errors, const slam::OdometryNoiseModel& prior,
+         OdometryCalibration& out);
 
 }  // namespace
 
@@ -137,6 +180,50 @@ OdometryCalibration calibrateOdometryNoise(const std::vector<Pose2>& odometry,
       continue;
     errors.push_back(e);
   }
+  fit(errors, prior, out);
+  return out;
+}
+
+OdometryCalibration calibrateOdometryNoiseFromResiduals(const std::vector<Pose2>& odometry,
+                                                        const std::vector<IncrementResidual>& residuals,
+                                                        const slam::OdometryNoiseModel& prior)
+{
+  if (odometry.size() < 21)
+    throw CalibrationError("only " + std::to_string(odometry.size()) +
+                           " steps: at least 21 are needed to estimate the odometry noise");
+  OdometryCalibration out;
+  std::vector<IncrementError> errors;
+  errors.reserve(residuals.size());
+  for (const IncrementResidual& r : residuals)
+  {
+    if (r.step == 0 || r.step >= odometry.size())
+      throw CalibrationError("a residual of step " + std::to_string(r.step) + " of a run of " +
+                             std::to_string(odometry.size()) + " steps");
+    const Pose2 measured = between(odometry[r.step - 1], odometry[r.step]);
+    IncrementError e;
+    e.distance = std::hypot(measured.x, measured.y);
+    e.turn = measured.phi;
+    e.forward = measured.x;
+    e.ex = r.error.x(), e.ey = r.error.y(), e.eTheta = r.error.z();
+    e.rx = r.redundancy.x(), e.ry = r.redundancy.y(), e.rTheta = r.redundancy.z();
+    if (!std::isfinite(e.ex + e.ey + e.eTheta + e.rx + e.ry + e.rTheta + e.distance + e.turn))
+      throw CalibrationError("step " + std::to_string(r.step) + ": a residual is not finite");
+    out.distanceM += e.distance;
+    out.turnedRad += std::abs(e.turn);
+    // A robot standing still: the smoother holds it there (the floors' tiny sigmas), and its
+    // residuals would pull the floors to zero.
+    if (e.distance < 1e-6 && std::abs(e.turn) < 1e-6) continue;
+    errors.push_back(e);
+  }
+  fit(errors, prior, out);
+  return out;
+}
+
+namespace
+{
+void fit(const std::vector<IncrementError>& errors, const slam::OdometryNoiseModel& prior,
+         OdometryCalibration& out)
+{
   if (errors.size() < 20)
     throw CalibrationError("only " + std::to_string(errors.size()) +
                            " increments with motion: at least 20 are needed");
@@ -175,38 +262,37 @@ OdometryCalibration calibrateOdometryNoise(const std::vector<Pose2>& odometry,
                                     initial.y()};
   auto* function = new ceres::AutoDiffFirstOrderFunction<NegativeLogLikelihood, kParameters>(
       new NegativeLogLikelihood{&errors});
-  // Without enough turning the turn terms stay as given (the prior's sigma, no scale error).
-  ceres::GradientProblem problem =
-      out.turnsEstimated
-          ? ceres::GradientProblem(function)
-          : ceres::GradientProblem(function,
-                                   new ceres::SubsetManifold(
-                                       kParameters, std::vector<int>{kLogThetaPerRad, kTurnScale}));
-  ceres::GradientProblemSolver::Options options;
-  // The negative log-likelihood is a sum over every increment (-1e5 and below on a long log):
-  // Ceres' default relative tolerances stop far from the optimum.
-  options.max_num_iterations = 5000;
-  options.function_tolerance = 1e-14;
-  options.gradient_tolerance = 1e-14;
-  options.parameter_tolerance = 1e-12;
-  options.logging_type = ceres::SILENT;
-  ceres::GradientProblemSolver::Summary summary;
-  ceres::Solve(options, problem, parameters, &summary);
-  if (!summary.IsSolutionUsable() || !std::isfinite(summary.final_cost))
-    throw CalibrationError("the fit did not converge: " + summary.message);
+  // Without enough turning the turn terms stay as given (the prior's sigma, no scale error);
+  // a sigma the errors say too little about stays the prior's (against the smoother, one whose
+  // components the fit absorbed: fitted anyway, it drifts to 0 over the rounds, the fit
+  // trusting the odometry more as it shrinks).
+  std::vector<int> held;
+  if (!out.turnsEstimated) held = {kLogThetaPerRad, kTurnScale};
+  out.degreesOfFreedom = degreesOfFreedom(errors, prior);
+  for (int k = 0; k < 5; ++k)
+  {
+    out.estimated[k] = out.degreesOfFreedom[k] >= kMinDegreesOfFreedom &&
+                       !(k == kLogThetaPerRad && !out.turnsEstimated);
+    if (!out.estimated[k] && !(k == kLogThetaPerRad && !out.turnsEstimated)) held.push_back(k);
+  }
+  detail::minimiseNegativeLogLikelihood(function, parameters, kParameters, held, "odometry noise");
 
+  // A sigma held is the prior's exactly (not exp(log) of it).
+  const auto sigma = [&](int k, double priorValue) {
+    return out.estimated[k] ? std::exp(parameters[k]) : priorValue;
+  };
   out.model = prior;
-  out.model.sigmaXyPerM = std::exp(parameters[kLogXyPerM]);
-  out.model.sigmaThetaPerRad = std::exp(parameters[kLogThetaPerRad]);
-  out.model.sigmaThetaPerM = std::exp(parameters[kLogThetaPerM]);
-  out.model.sigmaXyMin = std::exp(parameters[kLogXyMin]);
-  out.model.sigmaThetaMin = std::exp(parameters[kLogThetaMin]);
+  out.model.sigmaXyPerM = sigma(kLogXyPerM, prior.sigmaXyPerM);
+  out.model.sigmaThetaPerRad = sigma(kLogThetaPerRad, prior.sigmaThetaPerRad);
+  out.model.sigmaThetaPerM = sigma(kLogThetaPerM, prior.sigmaThetaPerM);
+  out.model.sigmaXyMin = sigma(kLogXyMin, prior.sigmaXyMin);
+  out.model.sigmaThetaMin = sigma(kLogThetaMin, prior.sigmaThetaMin);
   out.turnScaleError = parameters[kTurnScale];
   out.headingDrift = parameters[kHeadingDrift];
   out.normalisedErrorPrior = meanNormalisedError(errors, prior, 0.0, 0.0);
   out.normalisedErrorFitted =
       meanNormalisedError(errors, out.model, out.turnScaleError, out.headingDrift);
-  return out;
 }
+}  // namespace
 
 }  // namespace sonarslam::smooth

@@ -77,6 +77,8 @@ void writeEffectiveOptions(const std::string& slamDir, const SmoothFolderOptions
   options.odometryNoise.saveToConfigFile(ini, "odometry_noise");
   ini.write("slam", "cylinder_view_lag_m", options.smoother.cylinderViewLagM);
   ini.write("slam", "initial_sigma_range_scale", options.smoother.rangeScalePriorStd);
+  ini.write("slam", "initial_sigma_turn_scale", options.smoother.turnScalePriorStd);
+  ini.write("slam", "initial_sigma_heading_drift", options.smoother.headingDriftPriorStd);
   std::string text;
   ini.getContent(text);
   writeTextFileAtomically((fs::path(slamDir) / "smoother_config.ini").string(),
@@ -199,6 +201,8 @@ SmoothFolderOptions loadSmoothFolderOptions(const std::string& configPath, const
     filter.loadFromConfigFile(ini, "slam");
     options.smoother.cylinderViewLagM = filter.cylinderViewLagM;
     options.smoother.rangeScalePriorStd = filter.initialSigmaRangeScale;
+    options.smoother.turnScalePriorStd = filter.initialSigmaTurnScale;
+    options.smoother.headingDriftPriorStd = filter.initialSigmaHeadingDrift;
   }
   catch (const ConfigError& e)
   {
@@ -240,6 +244,16 @@ EkfOutput readEkfOutput(const std::string& slamDir)
   }
 }
 
+SmootherInput smootherInputOf(const io::Run& run, const EkfOutput& ekf,
+                              const SmoothFolderOptions& options, std::size_t* featuresReplaced)
+{
+  SmootherInput input = smootherInput(run, ekf, options);
+  // The measurements the EKF used: a landmark's readings in place of its features.
+  const std::size_t replaced = useReadingsInPlaceOfFeatures(input);
+  if (featuresReplaced) *featuresReplaced = replaced;
+  return input;
+}
+
 FolderSmoothing smoothEkfOutput(const io::Run& run, const std::string& rawlogName,
                                 const EkfOutput& ekf, const std::string& outDir,
                                 const SmoothFolderOptions& options, OracleMode oracleMode,
@@ -248,9 +262,8 @@ FolderSmoothing smoothEkfOutput(const io::Run& run, const std::string& rawlogNam
   FolderSmoothing folder;
   folder.truth = truePoses(run);
   checkOracleIsPossible(run, rawlogName, folder.truth, oracleMode);
-  SmootherInput input = smootherInput(run, ekf, options);
-  // The measurements the EKF used: a landmark's readings in place of its features.
-  const std::size_t replaced = useReadingsInPlaceOfFeatures(input);
+  std::size_t replaced = 0;
+  const SmootherInput input = smootherInputOf(run, ekf, options, &replaced);
   folder.smoother = solve(input, options.smoother);
   writeResult(run, outDir, folder.smoother, "smoother.tum", "smoothed_map.json");
   writeEffectiveOptions(outDir, options);

@@ -137,6 +137,14 @@ class SmoothingProblem
   std::size_t readingFactors() const { return readingFactors_; }
   /// The range scale error k's block, when readings use it.
   double* rangeScaleBlock() { return readingFactors_ > 0 ? rangeScale_ : nullptr; }
+  /// The odometry's turn scale error s and heading drift c, when estimated (else 0).
+  double turnScale() const { return *turnScale_; }
+  double headingDrift() const { return *headingDrift_; }
+  /// The odometry factor of step i + 1 and the reading factor of input row i.
+  const std::vector<ceres::ResidualBlockId>& odometryBlocks() const { return odometryBlocks_; }
+  const std::vector<ceres::ResidualBlockId>& readingBlocks() const { return readingBlocks_; }
+  /// The sigmas that whiten odometry factor i (its covariance is diagonal).
+  Eigen::Vector3d odometrySigmas(std::size_t i) const { return odometrySigmas_[i]; }
 
   Pose2 pose(std::size_t i) const { return {poses_[i][0], poses_[i][1], wrapToPi(poses_[i][2])}; }
   double* poseBlock(std::size_t i) { return poses_[i]; }
@@ -159,7 +167,7 @@ class SmoothingProblem
     // sparse solve by the blocks' addresses, so they must follow the blocks' indices (a
     // result that depended on where the heap put two vectors would differ between runs in
     // one process).
-    storage_.assign(3 * input_.initialPoses.size() + 3 * input_.landmarks.size() + 1, 0.0);
+    storage_.assign(3 * input_.initialPoses.size() + 3 * input_.landmarks.size() + 3, 0.0);
     double* next = storage_.data();
     for (const auto& p : input_.initialPoses)
     {
@@ -169,7 +177,9 @@ class SmoothingProblem
     }
     for (std::size_t i = 0; i < input_.landmarks.size(); ++i, next += 2) landmarks_.push_back(next);
     for (std::size_t i = 0; i < input_.landmarks.size(); ++i, next += 1) radii_.push_back(next);
-    rangeScale_ = next;  // k starts at 0, its prior's mean
+    rangeScale_ = next++;  // k starts at 0, its prior's mean
+    turnScale_ = next++;   // s and c likewise
+    headingDrift_ = next;
     ceres::Manifold* manifold = detail::newPoseManifold();  // shared; the problem owns it
     for (double* block : poses_) problem_->AddParameterBlock(block, 3, manifold);
     // Gauge: the first pose is where the run starts; everything else is relative to it.
@@ -183,11 +193,29 @@ class SmoothingProblem
       const Pose2 increment = between(input_.odometry[i - 1], input_.odometry[i]);
       const Eigen::Matrix3d covariance =
           input_.odometryNoise.incrementCovariance(increment.x, increment.y, increment.phi);
-      problem_->AddResidualBlock(
-          detail::OdometryResidual::create({increment.x, increment.y, increment.phi},
-                                           squareRootInformation<3>(covariance)),
-          nullptr, poses_[i - 1], poses_[i]);
+      const Eigen::Vector3d measured(increment.x, increment.y, increment.phi);
+      const Eigen::Matrix3d sqrtInformation = squareRootInformation<3>(covariance);
+      odometryBlocks_.push_back(
+          options_.estimateOdometryBias
+              ? problem_->AddResidualBlock(
+                    detail::BiasedOdometryResidual::create(measured, sqrtInformation), nullptr,
+                    poses_[i - 1], poses_[i], turnScale_, headingDrift_)
+              : problem_->AddResidualBlock(detail::OdometryResidual::create(measured, sqrtInformation),
+                                           nullptr, poses_[i - 1], poses_[i]));
+      odometrySigmas_.push_back(covariance.diagonal().cwiseSqrt());
       ++odometryFactors_;
+    }
+    if (!options_.estimateOdometryBias || odometryBlocks_.empty()) return;
+    // s and c under the filter's priors; a prior of 1e-6 or less holds the term at 0.
+    for (const auto& [block, sigma] : {std::pair{turnScale_, options_.turnScalePriorStd},
+                                       std::pair{headingDrift_, options_.headingDriftPriorStd}})
+    {
+      if (!(sigma > 0 && std::isfinite(sigma)))
+        throw std::invalid_argument("smoother: the odometry bias priors' sigmas must be positive");
+      if (sigma <= 1e-6)
+        problem_->SetParameterBlockConstant(block);
+      else
+        problem_->AddResidualBlock(detail::RadiusPriorResidual::create(sigma), nullptr, block);
     }
   }
 
@@ -280,12 +308,13 @@ class SmoothingProblem
         throw std::invalid_argument(where + "range, sigma or transducer position not finite and positive");
       const Eigen::Vector2d mount(r.transducer.x, r.transducer.y);
       if (r.type == results::LandmarkType::Point)
-        problem_->AddResidualBlock(detail::PointReadingResidual::create(mount, r.range, r.sigma),
-                                   loss_.get(), poses_[r.step], landmarks_[index], radii_[index],
-                                   rangeScale_);
+        readingBlocks_.push_back(problem_->AddResidualBlock(
+            detail::PointReadingResidual::create(mount, r.range, r.sigma), loss_.get(),
+            poses_[r.step], landmarks_[index], radii_[index], rangeScale_));
       else
-        problem_->AddResidualBlock(detail::WallReadingResidual::create(mount, r.range, r.sigma),
-                                   loss_.get(), poses_[r.step], landmarks_[index], rangeScale_);
+        readingBlocks_.push_back(problem_->AddResidualBlock(
+            detail::WallReadingResidual::create(mount, r.range, r.sigma), loss_.get(),
+            poses_[r.step], landmarks_[index], rangeScale_));
       if (readingFactors_++ == 0)
       {
         // k, shared by every reading, under the filter's prior N(0, sigma^2).
@@ -330,8 +359,12 @@ class SmoothingProblem
   std::vector<double*> poses_;     ///< Into storage_.
   std::vector<double*> landmarks_;
   std::vector<double*> radii_;  ///< Into storage_: one per landmark (points' cylinder radius).
-  double* rangeScale_ = nullptr;  ///< Into storage_, last: the range scale error k.
+  double* rangeScale_ = nullptr;  ///< Into storage_, after the radii: the range scale error k.
+  double* turnScale_ = nullptr;   ///< Into storage_, last two: the odometry's s and c.
+  double* headingDrift_ = nullptr;
   ceres::Manifold* lineManifold_ = nullptr;  ///< Shared by the line blocks; the problem owns it.
+  std::vector<ceres::ResidualBlockId> odometryBlocks_, readingBlocks_;
+  std::vector<Eigen::Vector3d> odometrySigmas_;
   std::map<int, std::size_t> indexOfId_;
   std::vector<int> observationCount_;
   std::size_t odometryFactors_ = 0, pointFactors_ = 0, lineFactors_ = 0, readingFactors_ = 0;
@@ -413,6 +446,105 @@ bool recoverCovariances(SmoothingProblem& smoothing, const SmootherInput& input,
   }
   return true;
 }
+
+/// The redundancy numbers 1 - diag(J_b C J_b') of one residual block b (whitened, its loss
+/// applied as in the solve), C the covariance of the free blocks it touches.
+Eigen::VectorXd redundancy(const ceres::Problem& problem, ceres::ResidualBlockId block,
+                           const ceres::Covariance& covariance)
+{
+  std::vector<double*> parameters;
+  problem.GetParameterBlocksForResidualBlock(block, &parameters);
+  const int rows = problem.GetCostFunctionForResidualBlock(block)->num_residuals();
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jacobians;
+  std::vector<double*> pointers;
+  for (double* p : parameters)
+  {
+    const bool constant = problem.IsParameterBlockConstant(p);
+    jacobians.emplace_back(rows, constant ? 0 : problem.ParameterBlockTangentSize(p));
+    pointers.push_back(constant ? nullptr : jacobians.back().data());
+  }
+  Eigen::VectorXd residual(rows);
+  double cost = 0;
+  if (!problem.EvaluateResidualBlock(block, true, &cost, residual.data(), pointers.data()))
+    throw std::runtime_error("smoother: a factor could not be evaluated at the solution");
+  Eigen::MatrixXd hat = Eigen::MatrixXd::Zero(rows, rows);
+  for (std::size_t i = 0; i < parameters.size(); ++i)
+  {
+    if (!pointers[i]) continue;
+    for (std::size_t j = 0; j < parameters.size(); ++j)
+    {
+      if (!pointers[j]) continue;
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> c(jacobians[i].cols(),
+                                                                             jacobians[j].cols());
+      covariance.GetCovarianceBlockInTangentSpace(parameters[i], parameters[j], c.data());
+      hat += jacobians[i] * c * jacobians[j].transpose();
+    }
+  }
+  return (Eigen::VectorXd::Ones(rows) - hat.diagonal()).cwiseMax(0.0).cwiseMin(1.0);
+}
+
+/// The whitened residual of one block (its loss off).
+Eigen::VectorXd whitenedResidual(const ceres::Problem& problem, ceres::ResidualBlockId block)
+{
+  const int rows = problem.GetCostFunctionForResidualBlock(block)->num_residuals();
+  Eigen::VectorXd residual(rows);
+  double cost = 0;
+  if (!problem.EvaluateResidualBlock(block, false, &cost, residual.data(), nullptr))
+    throw std::runtime_error("smoother: a factor could not be evaluated at the solution");
+  return residual;
+}
+
+/// The odometry and reading residuals with their redundancies (SmootherResiduals), radii held.
+SmootherResiduals residualsWithRedundancy(SmoothingProblem& smoothing, const SmootherInput& input,
+                                          const SmootherOptions& options)
+{
+  ceres::Problem& problem = smoothing.problem();
+  smoothing.holdRadii();
+  std::vector<ceres::ResidualBlockId> blocks = smoothing.odometryBlocks();
+  blocks.insert(blocks.end(), smoothing.readingBlocks().begin(), smoothing.readingBlocks().end());
+  // Every pair of free blocks a factor touches, once (Ceres takes (a, b) for (b, a) too).
+  std::set<std::pair<const double*, const double*>> pairs;
+  for (ceres::ResidualBlockId block : blocks)
+  {
+    std::vector<double*> parameters;
+    problem.GetParameterBlocksForResidualBlock(block, &parameters);
+    for (std::size_t i = 0; i < parameters.size(); ++i)
+      for (std::size_t j = i; j < parameters.size(); ++j)
+        if (!problem.IsParameterBlockConstant(parameters[i]) &&
+            !problem.IsParameterBlockConstant(parameters[j]))
+          pairs.insert(std::minmax<const double*>(parameters[i], parameters[j]));
+  }
+  ceres::Covariance::Options covarianceOptions;
+  covarianceOptions.num_threads = options.threads;
+  covarianceOptions.algorithm_type = ceres::SPARSE_QR;
+  ceres::Covariance covariance(covarianceOptions);
+  if (!covariance.Compute(std::vector<std::pair<const double*, const double*>>(pairs.begin(), pairs.end()),
+                          &problem))
+    throw std::runtime_error(
+        "smoother: the residuals' redundancies need the covariance of the solution, and its "
+        "Jacobian is rank deficient (some pose or landmark is not determined by the data)");
+
+  SmootherResiduals out;
+  for (std::size_t i = 0; i < smoothing.odometryBlocks().size(); ++i)
+  {
+    const ceres::ResidualBlockId block = smoothing.odometryBlocks()[i];
+    IncrementResidual r;
+    r.step = i + 1;
+    r.error = whitenedResidual(problem, block).cwiseProduct(smoothing.odometrySigmas(i));
+    r.redundancy = redundancy(problem, block, covariance);
+    out.increments.push_back(r);
+  }
+  for (std::size_t row = 0; row < smoothing.readingBlocks().size(); ++row)
+  {
+    const ceres::ResidualBlockId block = smoothing.readingBlocks()[row];
+    ReadingResidual r;
+    r.row = row;
+    r.error = whitenedResidual(problem, block)[0] * input.readings[row].sigma;
+    r.redundancy = redundancy(problem, block, covariance)[0];
+    out.readings.push_back(r);
+  }
+  return out;
+}
 }  // namespace
 
 std::size_t useReadingsInPlaceOfFeatures(SmootherInput& input)
@@ -427,7 +559,8 @@ std::size_t useReadingsInPlaceOfFeatures(SmootherInput& input)
   return before - input.associations.size();
 }
 
-SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& options)
+SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& options,
+                         SmootherResiduals* residuals)
 {
   const auto start = std::chrono::steady_clock::now();
   validate(input);
@@ -442,6 +575,11 @@ SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& opti
   result.lineFactors = smoothing.lineFactors();
   result.readingFactors = smoothing.readingFactors();
   if (const double* k = smoothing.rangeScaleBlock()) result.rangeScaleError = *k;
+  if (options.estimateOdometryBias)
+  {
+    result.turnScaleError = smoothing.turnScale();
+    result.headingDrift = smoothing.headingDrift();
+  }
   for (std::size_t i = 0; i < input.initialPoses.size(); ++i) result.poses.push_back(smoothing.pose(i));
   for (std::size_t i = 0; i < input.landmarks.size(); ++i)
   {
@@ -459,6 +597,7 @@ SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& opti
   const auto covarianceStart = std::chrono::steady_clock::now();
   if (summary.IsSolutionUsable() && !recoverCovariances(smoothing, input, options, result))
     result.summary.report += " (covariance recovery failed: rank-deficient Jacobian)";
+  if (residuals) *residuals = residualsWithRedundancy(smoothing, input, options);
   result.summary.covarianceSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - covarianceStart).count();
   result.summary.seconds =

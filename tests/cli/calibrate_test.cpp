@@ -6,7 +6,11 @@
 #include <gtest/gtest.h>
 #include <mrpt/config/CConfigFile.h>
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 using namespace sonarslam::test_support;
 
@@ -81,4 +85,69 @@ TEST(CliCalibrate, AReferenceOfAnotherLogOrNoTruthIsAClearError)
   EXPECT_EQ(noTruth.exitCode, 2) << noTruth.output;
   EXPECT_NE(noTruth.output.find("has no ground truth"), std::string::npos) << noTruth.output;
   EXPECT_NE(noTruth.output.find("--reference"), std::string::npos) << noTruth.output;
+}
+
+TEST(CliCalibrate, ALogWithoutTruthIsCalibratedOnTheSmoothersResiduals)
+{
+  // --reference smoother uses no ground truth: the smoother over `sonarslam slam`'s output,
+  // its residuals weighed by their redundancy. poles' wheelbase is 0.45 % longer than the
+  // odometry assumes: turn scale error 1 / 1.0045 - 1 = -0.0045 (the truth fit: -0.0042). Its
+  // sonar reads with sigma hypot(0.002, 0.005 d) (the scenario's range_noise_floor and
+  // _fraction): 5.4 mm at 1 m, 10.2 mm at 2 m, which the filter's a + b d model must give
+  // within 15 % (the prior, 0.002 + 0.005 d, gives 7 and 12 mm). The odometry increments of
+  // 1.4 cm are far below what the sonar resolves: most odometry sigmas have too few degrees of
+  // freedom left and are kept, said so.
+  const auto dir = freshFolder("calibrate_smoother");
+  const auto poles = sourcePath("datasets/poles.rawlog");
+  ASSERT_EQ(runSonarslam("slam --rawlog " + poles + " --out " + dir + "/run").exitCode, 0);
+  const auto run = runSonarslam("calibrate --rawlog " + poles + " --reference smoother --slam " +
+                                dir + "/run --out " + dir + "/noise.ini");
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  EXPECT_NE(run.output.find("converged"), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find("NOT converged"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("(kept: "), std::string::npos) << run.output;
+  const std::size_t at = run.output.find("turn scale error ");
+  ASSERT_NE(at, std::string::npos) << run.output;
+  EXPECT_NEAR(std::stod(run.output.substr(at + 17)), -0.0045, 0.001) << run.output;
+
+  // The reading noise is in the file commented out (the EKF measured overconfident with it):
+  // uncommented, the file is a config the filter takes.
+  std::ifstream file(dir + "/noise.ini");
+  std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const auto value = [&](const std::string& key) {
+    const std::size_t at = text.find("; " + key + " = ");
+    return at == std::string::npos ? -1.0 : std::stod(text.substr(at + key.size() + 5));
+  };
+  const double a = value("range_std_m"), b = value("range_std_fraction");
+  for (const double d : {1.0, 2.0})
+    EXPECT_NEAR(a + b * d, std::hypot(0.002, 0.005 * d), 0.15 * std::hypot(0.002, 0.005 * d))
+        << "at " << d << " m: " << run.output;
+  std::string uncommented;
+  for (std::size_t at = 0; at < text.size();)
+  {
+    std::size_t end = text.find('\n', at);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(at, end - at);
+    if (line.rfind("; [", 0) == 0 || line.rfind("; range_std", 0) == 0) line = line.substr(2);
+    uncommented += line + "\n";
+    at = end + 1;
+  }
+  { std::ofstream(dir + "/uncommented.ini") << uncommented; }
+  mrpt::config::CConfigFile ini(dir + "/uncommented.ini");
+  EXPECT_EQ(ini.read_double("line_detector", "range_std_m", -1.0, true), a);
+  EXPECT_EQ(ini.read_double("motion_lines", "range_std_fraction", -1.0, true), b);
+  const auto again = runSonarslam("slam --rawlog " + poles + " --config " + dir +
+                                  "/uncommented.ini --out " + dir + "/uncommented");
+  EXPECT_EQ(again.exitCode, 0) << again.output;
+  const auto slam = runSonarslam("slam --rawlog " + poles + " --config " + dir + "/noise.ini --out " +
+                                 dir + "/again");
+  EXPECT_EQ(slam.exitCode, 0) << slam.output;
+
+  // Without the slam output to smooth, or with it for another reference: the user is told.
+  const auto noSlam = runSonarslam("calibrate --rawlog " + poles + " --reference smoother");
+  EXPECT_EQ(noSlam.exitCode, 2) << noSlam.output;
+  EXPECT_NE(noSlam.output.find("needs --slam DIR"), std::string::npos) << noSlam.output;
+  const auto stray = runSonarslam("calibrate --rawlog " + poles + " --slam " + dir + "/run");
+  EXPECT_EQ(stray.exitCode, 2) << stray.output;
+  EXPECT_NE(stray.output.find("--slam is for --reference smoother"), std::string::npos) << stray.output;
 }

@@ -84,6 +84,26 @@ TEST(SmoothFactors, OdometryResidualWrapsTheHeadingDifference)
   EXPECT_NEAR(evaluate<3>(*f, {a, b}).norm(), 0.0, 1e-12);
 }
 
+// The odometry reads 1 m forward and a turn of 40 deg; with a turn scale error s = 0.1 and a
+// heading drift c = 0.02 rad/m the robot turned 40 (1.1) deg + 0.02 rad = 44 deg + 1.146 deg.
+// From a = (0, 0, 0) to b = (1, 0, that): the residual is zero; with s = c = 0 it is the
+// plain factor's (5.146 deg of heading error, whitened by 1 / 0.1).
+TEST(SmoothFactors, BiasedOdometryResidualTurnsByTheScaledTurnAndTheDrift)
+{
+  const Eigen::Matrix3d covariance = Eigen::Vector3d(0.01, 0.01, 0.01).asDiagonal();
+  const Eigen::Vector3d increment(1.0, 0.0, degToRad(40));
+  const std::unique_ptr<ceres::CostFunction> biased(
+      BiasedOdometryResidual::create(increment, squareRootInformation<3>(covariance)));
+  const std::unique_ptr<ceres::CostFunction> plain(
+      OdometryResidual::create(increment, squareRootInformation<3>(covariance)));
+  const double turned = degToRad(40) * 1.1 + 0.02;
+  const double a[] = {0, 0, 0}, b[] = {1, 0, turned}, s[] = {0.1}, c[] = {0.02}, zero[] = {0.0};
+  EXPECT_NEAR(evaluate<3>(*biased, {a, b, s, c}).norm(), 0.0, 1e-12);
+  const Eigen::Vector3d unbiased = evaluate<3>(*biased, {a, b, zero, zero});
+  EXPECT_NEAR(unbiased.z(), (turned - degToRad(40)) / 0.1, 1e-12);
+  EXPECT_NEAR((unbiased - evaluate<3>(*plain, {a, b})).norm(), 0.0, 1e-12);
+}
+
 // Robot at (1, 2) facing +y (90 deg); landmark at (1, 4) is 2 m straight ahead: (2, 0) in the
 // robot frame. Measured (1.9, 0.1): raw residual (0.1, -0.1).
 TEST(SmoothFactors, PointResidualIsTheWhitenedRobotFrameError)

@@ -1,24 +1,39 @@
 // sonarslam calibrate --rawlog FILE [--reference truth | --reference FILE.tum] [--config FILE]
 //                     [--out FILE.ini]
+// sonarslam calibrate --rawlog FILE --reference smoother --slam DIR [--config FILE] [--out FILE.ini]
 //
 // Calibration instead of tuning: estimates the [odometry_noise] sigmas (and reports the turn
-// scale error) of the robot that recorded FILE, from its odometry against a reference
-// trajectory of the same steps: the log's ground truth (a simulated log, or one with a
-// CObservationRobotPose from motion capture), or a TUM trajectory measured independently of
-// the odometry (motion capture, a laser scan matcher). Not the smoother's trajectory of the
-// same log: it is fitted to this odometry, and its increments differ from it by far less than
-// the odometry errs (measured on home_like: sigma_theta_per_m 0.003 from smoother.tum against
-// 0.014 from the truth). Writes the [odometry_noise] section to --out (atomically), else
-// prints it; the table on stdout compares the prior (--config's section, else the defaults)
+// scale error and the heading drift) of the robot that recorded FILE, from its odometry
+// against a reference trajectory of the same steps:
+//   truth     the log's ground truth (a simulated log, or one with a CObservationRobotPose from
+//             motion capture);
+//   FILE.tum  a trajectory measured independently of the odometry (motion capture, a laser
+//             scan matcher);
+//   smoother  a log without either (a real robot's): the smoother's solution over DIR, the
+//             output of `sonarslam slam` (or `run`) on FILE. Its increments are fitted to this
+//             odometry and absorb part of its error (on home_like sigma_theta_per_m 0.003 from
+//             the smoother's increments taken as the truth, 0.014 from the truth), so each
+//             residual is weighed by its redundancy number (variance component estimation,
+//             smooth/residual_calibration.h), and smoothing and fitting are iterated until the
+//             fit stops moving. The readings' range noise ([line_detector] range_std_m,
+//             range_std_fraction; [slam] point_range_std_m) is fitted the same way from the
+//             readings that updated landmarks (readings.csv).
+// Writes the fitted sections to --out (atomically), else prints them; the table on stdout
+// compares the prior (--config's sections, else DIR/config.ini with --slam, else the defaults)
 // and the fit.
 
 #include "command.h"
 
 #include <sonarslam/core/atomic_file.h>
+#include <sonarslam/detect/line_detector.h>
 #include <sonarslam/io/rawlog_reader.h>
+#include <sonarslam/pipeline/stages.h>
 #include <sonarslam/results/tum.h>
 #include <sonarslam/slam/odometry_noise_options.h>
+#include <sonarslam/slam/slam_options.h>
 #include <sonarslam/smooth/odometry_calibration.h>
+#include <sonarslam/smooth/residual_calibration.h>
+#include <sonarslam/smooth/slam_folder.h>
 
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileMemory.h>
@@ -28,6 +43,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace sonarslam::cli
@@ -36,9 +52,43 @@ namespace
 {
 struct CalibrateArguments
 {
-  std::string rawlog, reference = "truth", config, out;
+  std::string rawlog, reference = "truth", config, out, slamDir;
   bool allowTruncated = false;
+  /// The INI the priors come from: --config, else the slam run's effective one, else none.
+  std::string priorConfig() const
+  {
+    if (!config.empty() || slamDir.empty()) return config;
+    const std::string effective = (std::filesystem::path(slamDir) / "config.ini").string();
+    return std::filesystem::exists(effective) ? effective : std::string();
+  }
 };
+
+/// The range noise the run's readings were weighed with: [line_detector] range_std_m and
+/// range_std_fraction, [slam] wall_range_std_m and point_range_std_m.
+smooth::RangeNoiseModel rangePrior(const std::string& path)
+{
+  smooth::RangeNoiseModel model;
+  detect::LineDetectorOptions line;
+  slam::SlamOptions slam;
+  if (!path.empty())
+  {
+    try
+    {
+      mrpt::config::CConfigFile file(path);
+      line.loadFromConfigFile(file, "line_detector");
+      slam.loadFromConfigFile(file, "slam");
+    }
+    catch (const ConfigError& e)
+    {
+      throw UsageError(std::string("calibrate: ") + e.what());
+    }
+  }
+  model.stdM = line.rangeStd;
+  model.stdFraction = line.rangeStdFraction;
+  model.wallExtraM = slam.wallRangeStdM;
+  model.pointExtraM = slam.pointRangeStdM;
+  return model;
+}
 
 slam::OdometryNoiseModel priorModel(const std::string& path)
 {
@@ -101,30 +151,125 @@ std::vector<Pose2> referencePoses(const CalibrateArguments& args, const std::vec
   return poses;
 }
 
+/// The reading noise the smoother's residuals give, as INI lines commented out: it is the
+/// sonar's own (on the simulated logs it matches the simulator's noise), but the EKF, weighing
+/// each reading with it, measured overconfident (README "A log without ground truth"): the user
+/// adopts it knowingly.
+std::string rangeSections(const smooth::RangeCalibration& range)
+{
+  std::ostringstream text;
+  text.precision(6);
+  text << "\n; The sonar's reading noise from the smoother's residuals: sigma = range_std_m +\n"
+          "; range_std_fraction x range. Commented out: weighing every reading with the sonar's\n"
+          "; own noise made the EKF overconfident on pioneer_office (robot NEES median of seeds\n"
+          "; 3-10 5.5 -> 11.4, seed 9 4.7 -> 103, ATE unchanged; README \"A log without ground\n"
+          "; truth\"). Keep your config's values unless the EKF's NEES stays in its bounds with\n"
+          "; these.\n";
+  for (const char* section : {"line_detector", "motion_lines"})
+    text << "; [" << section << "]\n; range_std_m = " << range.model.stdM
+         << "\n; range_std_fraction = " << range.model.stdFraction << "\n";
+  if (range.pointReadings > 0)
+    text << "; [slam]\n; point_range_std_m = " << range.model.pointExtraM << "\n";
+  return text.str();
+}
+
 std::string iniSection(const slam::OdometryNoiseModel& model, const smooth::OdometryCalibration& fit,
+                       const std::optional<smooth::RangeCalibration>& range,
                        const CalibrateArguments& args)
 {
   mrpt::config::CConfigFileMemory ini;
   slam::OdometryNoiseOptions options;
   options.model = model;
   options.saveToConfigFile(ini, "odometry_noise");
+
   std::ostringstream text;
   text.precision(3);
   text << "; sonarslam calibrate --rawlog " << args.rawlog << " --reference " << args.reference
-       << "\n; " << fit.increments << " increments, " << fit.distanceM << " m, "
+       << (args.slamDir.empty() ? "" : " --slam " + args.slamDir) << "\n; " << fit.increments << " increments, " << fit.distanceM << " m, "
        << fit.turnedRad * 180 / M_PI << " deg turned; turn scale error " << fit.turnScaleError
        << " (the EKF estimates it: [slam] initial_sigma_turn_scale); heading drift "
        << fit.headingDrift
        << " rad/m (the EKF estimates it when [slam] initial_sigma_heading_drift is about its size "
           "or more)\n; normalised increment error (3 when consistent): prior "
-       << fit.normalisedErrorPrior << ", fitted " << fit.normalisedErrorFitted << "\n"
-       << ini.getContent();
+       << fit.normalisedErrorPrior << ", fitted " << fit.normalisedErrorFitted << "\n";
+  if (range)
+    text << "; " << range->wallReadings << " wall and " << range->pointReadings
+         << " point readings (" << range->outliers
+         << " outliers left out); normalised reading error (1 when consistent): prior "
+         << range->normalisedErrorPrior << ", fitted " << range->normalisedErrorFitted << "\n";
+  text << ini.getContent();
+  if (range) text << rangeSections(*range);
   return text.str();
+}
+
+/// The fit against the smoother's solution over the slam folder (a log without ground truth).
+smooth::SmootherCalibration calibrateOnSmoother(const CalibrateArguments& args, const io::Run& run,
+                                                const slam::OdometryNoiseModel& prior)
+{
+  try
+  {
+    smooth::SmoothFolderOptions options = pipeline::loadSmoothOptions(args.priorConfig(), args.slamDir);
+    options.odometryNoise.model = prior;
+    const smooth::EkfOutput ekf = smooth::readEkfOutput(args.slamDir);
+    smooth::SmootherInput input = smooth::smootherInputOf(run, ekf, options);
+    std::cerr << "calibrate: smoothing " << input.initialPoses.size() << " poses, "
+              << input.landmarks.size() << " landmarks and " << input.readings.size()
+              << " readings until the noise fit settles\n";
+    return smooth::calibrateFromSmoother(
+        std::move(input), options.smoother, rangePrior(args.priorConfig()), 8,
+        [](const smooth::SmootherCalibration& round) {
+          const slam::OdometryNoiseModel& m = round.odometry.model;
+          std::cerr << "calibrate: solve " << round.rounds << ": sigma_xy_per_m " << m.sigmaXyPerM
+                    << ", sigma_theta_per_rad " << m.sigmaThetaPerRad << ", sigma_theta_per_m "
+                    << m.sigmaThetaPerM;
+          if (round.range)
+            std::cerr << ", range sigma " << round.range->model.stdM << " + "
+                      << round.range->model.stdFraction << " d";
+          std::cerr << " (largest change " << std::lround(100 * round.lastChange) << " %)\n";
+        });
+  }
+  catch (const smooth::SlamFolderError& e)
+  {
+    throw UsageError("calibrate: " + args.slamDir + ": " + e.what());
+  }
+  catch (const smooth::CalibrationError& e)
+  {
+    throw UsageError("calibrate: " + args.rawlog + " with " + args.slamDir + ": " + e.what());
+  }
+  catch (const pipeline::InputError& e)
+  {
+    throw UsageError(std::string("calibrate: ") + e.what());
+  }
+  catch (const std::runtime_error& e)
+  {
+    throw UsageError("calibrate: " + args.slamDir + ": " + e.what());
+  }
+}
+
+void printRange(const smooth::RangeNoiseModel& prior, const smooth::RangeCalibration& fit)
+{
+  std::printf("%-20s %12s %12s\n", "[line_detector]", "prior", "fitted");
+  std::printf("%-20s %12.5f %12.5f%s\n", "range_std_m", prior.stdM, fit.model.stdM,
+              fit.wallReadings ? "" : "  (kept: no wall readings)");
+  std::printf("%-20s %12.5f %12.5f\n", "range_std_fraction", prior.stdFraction, fit.model.stdFraction);
+  std::printf("%-20s %12.5f %12.5f%s\n", "[slam] point_range_std_m", prior.pointExtraM,
+              fit.model.pointExtraM, fit.pointReadings ? "" : "  (kept: no point readings)");
+  std::printf("%zu wall and %zu point readings, %zu outliers left out; normalised reading error, "
+              "1 when consistent: prior %.2f, fitted %.2f\n",
+              fit.wallReadings, fit.pointReadings, fit.outliers, fit.normalisedErrorPrior,
+              fit.normalisedErrorFitted);
 }
 
 void calibrate(const CalibrateArguments& args)
 {
-  const slam::OdometryNoiseModel prior = priorModel(args.config);
+  const bool onSmoother = args.reference == "smoother";
+  if (onSmoother && args.slamDir.empty())
+    throw UsageError("calibrate: --reference smoother needs --slam DIR, the output of `sonarslam "
+                     "slam --rawlog " + args.rawlog + "` (or of `sonarslam run`)");
+  if (!onSmoother && !args.slamDir.empty())
+    throw UsageError("calibrate: --slam is for --reference smoother (the reference is " +
+                     args.reference + ")");
+  const slam::OdometryNoiseModel prior = priorModel(args.priorConfig());
   io::RawlogReadOptions readOptions;
   readOptions.allowTruncated = args.allowTruncated;
   io::Run run;
@@ -138,41 +283,65 @@ void calibrate(const CalibrateArguments& args)
   }
   std::vector<Pose2> odometry;
   for (const auto& step : run.steps) odometry.push_back(step.odometry);
-  const std::vector<Pose2> reference = referencePoses(args, run.steps);
 
   smooth::OdometryCalibration fit;
-  try
+  std::optional<smooth::RangeCalibration> range;
+  if (onSmoother)
   {
-    fit = smooth::calibrateOdometryNoise(odometry, reference, prior);
+    const smooth::SmootherCalibration found = calibrateOnSmoother(args, run, prior);
+    fit = found.odometry;
+    range = found.range;
+    std::printf("%d smoother solves, %s (largest change of a sigma in the last: %.1f %%)\n",
+                found.rounds, found.converged ? "converged" : "NOT converged", 100 * found.lastChange);
   }
-  catch (const smooth::CalibrationError& e)
+  else
   {
-    throw UsageError("calibrate: " + args.rawlog + ": " + e.what());
+    const std::vector<Pose2> reference = referencePoses(args, run.steps);
+    try
+    {
+      fit = smooth::calibrateOdometryNoise(odometry, reference, prior);
+    }
+    catch (const smooth::CalibrationError& e)
+    {
+      throw UsageError("calibrate: " + args.rawlog + ": " + e.what());
+    }
   }
 
+  // A sigma the log said too little about is the prior's (OdometryCalibration::estimated).
+  const auto note = [&](int k) {
+    if (fit.estimated[k]) return std::string();
+    if (k == 1 && !fit.turnsEstimated) return std::string("  (kept: too little turning)");
+    char text[96];
+    std::snprintf(text, sizeof text, "  (kept: %.1f effective degrees of freedom, 20 needed)",
+                  fit.degreesOfFreedom[k]);
+    return std::string(text);
+  };
   std::printf("%-20s %12s %12s\n", "[odometry_noise]", "prior", "fitted");
-  std::printf("%-20s %12.5f %12.5f\n", "sigma_xy_per_m", prior.sigmaXyPerM, fit.model.sigmaXyPerM);
+  std::printf("%-20s %12.5f %12.5f%s\n", "sigma_xy_per_m", prior.sigmaXyPerM, fit.model.sigmaXyPerM,
+              note(0).c_str());
   std::printf("%-20s %12.5f %12.5f%s\n", "sigma_theta_per_rad", prior.sigmaThetaPerRad,
-              fit.model.sigmaThetaPerRad, fit.turnsEstimated ? "" : "  (kept: too little turning)");
-  std::printf("%-20s %12.5f %12.5f\n", "sigma_theta_per_m", prior.sigmaThetaPerM,
-              fit.model.sigmaThetaPerM);
-  std::printf("%-20s %12.2e %12.2e\n", "sigma_xy_min", prior.sigmaXyMin, fit.model.sigmaXyMin);
-  std::printf("%-20s %12.2e %12.2e\n", "sigma_theta_min", prior.sigmaThetaMin,
-              fit.model.sigmaThetaMin);
+              fit.model.sigmaThetaPerRad, note(1).c_str());
+  std::printf("%-20s %12.5f %12.5f%s\n", "sigma_theta_per_m", prior.sigmaThetaPerM,
+              fit.model.sigmaThetaPerM, note(2).c_str());
+  std::printf("%-20s %12.2e %12.2e%s\n", "sigma_xy_min", prior.sigmaXyMin, fit.model.sigmaXyMin,
+              note(3).c_str());
+  std::printf("%-20s %12.2e %12.2e%s\n", "sigma_theta_min", prior.sigmaThetaMin,
+              fit.model.sigmaThetaMin, note(4).c_str());
   std::printf("turn scale error %.4f (%.2f %% of every turn); heading drift %.5f rad/m (%.2f "
               "deg per 10 m); normalised increment error, 3 when consistent: prior %.2f, fitted "
               "%.2f\n",
               fit.turnScaleError, 100 * fit.turnScaleError, fit.headingDrift,
               fit.headingDrift * 10 * 180 / M_PI, fit.normalisedErrorPrior,
               fit.normalisedErrorFitted);
-  const std::string section = iniSection(fit.model, fit, args);
+  if (range) printRange(rangePrior(args.priorConfig()), *range);
+  const std::string section = iniSection(fit.model, fit, range, args);
   if (args.out.empty())
   {
     std::cout << "\n" << section;
     return;
   }
   writeTextFileAtomically(args.out, section);
-  std::cout << "wrote " << args.out << " (add its [odometry_noise] section to your --config)\n";
+  std::cout << "wrote " << args.out << " (add its sections' keys to your --config)\n";
 }
 
 const CommandRegistration registration{"calibrate", [](CLI::App& program) {
@@ -184,13 +353,20 @@ const CommandRegistration registration{"calibrate", [](CLI::App& program) {
   auto args = std::make_shared<CalibrateArguments>();
   command->add_option("--rawlog", args->rawlog, "Input rawlog")->required()->check(CLI::ExistingFile);
   command->add_option("--reference", args->reference,
-                      "`truth` (the log's ground truth, the default) or a TUM trajectory of the "
+                      "`truth` (the log's ground truth, the default), a TUM trajectory of the "
                       "log's steps measured independently of the odometry (motion capture, a "
-                      "laser scan matcher; not sonarslam's smoother.tum, which is fitted to it)");
+                      "laser scan matcher; not sonarslam's smoother.tum, which is fitted to it), "
+                      "or `smoother` (a log without either: the smoother over --slam DIR, its "
+                      "residuals corrected for what it absorbs; also fits the range noise)");
+  command->add_option("--slam", args->slamDir,
+                      "With --reference smoother: the output folder of `sonarslam slam` (or "
+                      "`run`) on --rawlog")
+      ->check(CLI::ExistingDirectory);
   command->add_option("--config", args->config,
-                      "INI whose [odometry_noise] is the prior (floors kept, table's first column)")
+                      "INI whose [odometry_noise] (and reading noise) is the prior (floors kept, "
+                      "table's first column); default with --slam: DIR/config.ini")
       ->check(CLI::ExistingFile);
-  command->add_option("--out", args->out, "Write the fitted [odometry_noise] section here");
+  command->add_option("--out", args->out, "Write the fitted INI sections here");
   command->add_flag("--allow-truncated", args->allowTruncated,
                     "Use a truncated rawlog up to its break instead of failing");
   command->callback([=] { calibrate(*args); });

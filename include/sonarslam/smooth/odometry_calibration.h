@@ -2,17 +2,21 @@
 /// Calibration instead of tuning: the `[odometry_noise]` sigmas and the turn scale error of a
 /// robot's odometry, estimated from one of its logs against a reference trajectory of the same
 /// steps (the ground truth of a simulated or motion-captured log, or the smoother's estimate on
-/// a real log without truth).
+/// a real log without truth, corrected for what the smoother absorbs:
+/// calibrateOdometryNoiseFromResiduals).
 
 #include <sonarslam/core/pose.h>
 #include <sonarslam/slam/odometry_noise.h>
 
+#include <array>
 #include <cstddef>
 #include <stdexcept>
 #include <vector>
 
 namespace sonarslam::smooth
 {
+struct IncrementResidual;  // smoother.h
+
 /// What calibrateOdometryNoise found.
 struct OdometryCalibration
 {
@@ -30,6 +34,12 @@ struct OdometryCalibration
   /// False when the log turned too little (less than pi/2 in all) to estimate the turn terms:
   /// sigma_theta_per_rad is then the prior's and turnScaleError 0.
   bool turnsEstimated = true;
+  /// Per sigma of the model (sigma_xy_per_m, sigma_theta_per_rad, sigma_theta_per_m,
+  /// sigma_xy_min, sigma_theta_min): the effective degrees of freedom the errors gave it (the
+  /// components it sets; against the smoother, the redundancy the fit left them), and whether
+  /// it was estimated: below 20, or a turn term with too little turning, it is the prior's.
+  std::array<double, 5> degreesOfFreedom{};
+  std::array<bool, 5> estimated{true, true, true, true, true};
   /// Odometry increments used: the steps minus one, less those of a robot standing still
   /// (no motion read, no error made: they say nothing about the noise).
   std::size_t increments = 0;
@@ -37,7 +47,8 @@ struct OdometryCalibration
   double turnedRad = 0;        ///< Sum of |dtheta| of the odometry.
   /// Mean over the increments of e' S^-1 e (3 dof: 3 when the model fits the errors), with the
   /// prior model and with the fitted one, e the increment error after the turn scale and the
-  /// heading drift.
+  /// heading drift; from the smoother's residuals, 3 x their sum over the sum of their
+  /// redundancies.
   double normalisedErrorPrior = 0;
   double normalisedErrorFitted = 0;
 };
@@ -58,5 +69,20 @@ struct CalibrationError : std::runtime_error
 OdometryCalibration calibrateOdometryNoise(const std::vector<Pose2>& odometry,
                                            const std::vector<Pose2>& reference,
                                            const slam::OdometryNoiseModel& prior);
+
+/// The same fit on a log without ground truth, from the smoother's residuals of its odometry
+/// factors (smoothRun with SmootherResiduals; `odometry[k]` the odometry pose of step k). The
+/// smoother's increments are fitted to the odometry and absorb a share h of each component's
+/// error, so a residual of a component of variance sigma^2 has expected square sigma^2 (1 - h):
+/// the fit solves the estimating equations of variance component estimation (the squares
+/// e^2 / sigma^2 add up to the redundancies 1 - h, per parameter of the model), in which a
+/// component the fit absorbed nearly whole weighs nearly nothing. The
+/// smoother has no turn scale or heading drift: their systematic errors stay in the residuals,
+/// in part (where the map holds the poses) or less (where the odometry alone carries them).
+/// The model it was solved with should be the prior: iterate smoothing and fitting until the
+/// fit stops moving (residual_calibration.h: calibrateFromSmoother). Throws CalibrationError as calibrateOdometryNoise.
+OdometryCalibration calibrateOdometryNoiseFromResiduals(const std::vector<Pose2>& odometry,
+                                                        const std::vector<IncrementResidual>& residuals,
+                                                        const slam::OdometryNoiseModel& prior);
 
 }  // namespace sonarslam::smooth

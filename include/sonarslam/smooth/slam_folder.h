@@ -81,6 +81,14 @@ struct EkfOutput
 /// naming a missing or malformed file.
 EkfOutput readEkfOutput(const std::string& slamDir);
 
+/// The problem smoothEkfOutput solves: the run's odometry, the EKF's estimate as the start,
+/// its map, associations and readings, with a landmark's readings in place of its features
+/// (useReadingsInPlaceOfFeatures; how many associations that dropped in `featuresReplaced`).
+/// Throws SlamFolderError for files that do not belong to the run.
+SmootherInput smootherInputOf(const io::Run& run, const EkfOutput& ekf,
+                              const SmoothFolderOptions& options,
+                              std::size_t* featuresReplaced = nullptr);
+
 /// Smooths with the EKF's associations and readings (smooth::useReadingsInPlaceOfFeatures
 /// chooses which features stay) from the EKF's estimate, and writes `outDir`/
 /// {smoother.tum, smoothed_map.json, smoother_config.ini}; with the oracle also

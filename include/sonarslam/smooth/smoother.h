@@ -60,7 +60,40 @@ struct SmootherResult
   /// d (1 + k)), when there are readings, and its standard deviation when the covariances
   /// were recovered.
   std::optional<double> rangeScaleError, rangeScaleErrorSigma;
+  /// The odometry's turn scale error s and heading drift c per metre
+  /// (detail::BiasedOdometryResidual), with SmootherOptions::estimateOdometryBias.
+  std::optional<double> turnScaleError, headingDrift;
   std::size_t unobservedLandmarks = 0;  ///< Landmarks without observations, left unchanged.
+};
+
+/// What the solution leaves of one odometry increment (the factor between the poses of steps
+/// `step` - 1 and `step`): the smoothed increment minus the measured one, in the frame of the
+/// earlier pose (angle wrapped), and per component its redundancy number 1 - h, with h the
+/// diagonal entry of the whitened problem's hat matrix J (J'J)^-1 J' (the share of that
+/// component's error the fit absorbs into the estimate). A component of variance sigma^2 leaves a
+/// residual of expected square sigma^2 (1 - h): the correction a noise estimate from the
+/// residuals of a log without ground truth needs (variance component estimation).
+struct IncrementResidual
+{
+  std::size_t step = 0;
+  Eigen::Vector3d error = Eigen::Vector3d::Zero();
+  Eigen::Vector3d redundancy = Eigen::Vector3d::Ones();
+};
+
+/// What the solution leaves of one raw reading (`SmootherInput::readings[row]`): the predicted
+/// range (k applied) minus the measured one, metres, and its redundancy number (as above).
+struct ReadingResidual
+{
+  std::size_t row = 0;
+  double error = 0;
+  double redundancy = 1;
+};
+
+/// The residuals of every odometry factor and every reading factor of a solve.
+struct SmootherResiduals
+{
+  std::vector<IncrementResidual> increments;  ///< One per step after the first.
+  std::vector<ReadingResidual> readings;      ///< One per row of SmootherInput::readings.
 };
 
 /// The measurements the EKF used, so that the smoother does not count a reading twice: a
@@ -77,6 +110,11 @@ std::size_t useReadingsInPlaceOfFeatures(SmootherInput& input);
 /// lines have their angles on a wrapping manifold; the first pose is held fixed (the gauge).
 /// Throws std::invalid_argument for inconsistent input (sizes, unknown landmark ids, type
 /// mismatches, step indices out of range, covariances not positive definite).
-SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& options);
+/// With `residuals`, also fills it at the solution (the redundancies from the covariance of the
+/// blocks each factor touches, radii held at their values; costs a covariance recovery over
+/// every pose). Throws std::runtime_error when the redundancies cannot be computed
+/// (rank-deficient Jacobian).
+SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& options,
+                         SmootherResiduals* residuals = nullptr);
 
 }  // namespace sonarslam::smooth

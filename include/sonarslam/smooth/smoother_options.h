@@ -72,6 +72,17 @@ struct SmootherOptions : public mrpt::config::CLoadableOptions
   /// filter's, one value for both estimators. Not a [smoother] key: loadSmoothFolderOptions sets
   /// it from [slam] initial_sigma_range_scale.
   double rangeScalePriorStd = 0.005;
+  /// estimate_odometry_bias: also estimate the odometry's turn scale error s and heading drift
+  /// c per metre, the filter's vehicle states (detail::BiasedOdometryResidual), under the
+  /// filter's priors below (a prior sigma of 1e-6 or less holds its term at 0, as the filter
+  /// does); off, the odometry factors take the increments as read. `sonarslam calibrate
+  /// --reference smoother` turns it on: the systematic errors must not stay in the residuals
+  /// it fits the noise to.
+  bool estimateOdometryBias = false;
+  /// Not [smoother] keys: loadSmoothFolderOptions sets them from [slam]
+  /// initial_sigma_turn_scale and initial_sigma_heading_drift.
+  double turnScalePriorStd = 0.01;
+  double headingDriftPriorStd = 1e-9;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
                           const std::string& section) override;
