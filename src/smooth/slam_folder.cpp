@@ -158,6 +158,8 @@ nlohmann::json solverMetrics(const SmootherResult& result)
                             {"reading_factors", result.readingFactors}};
   if (result.rangeScaleError) summary["range_scale_error"] = *result.rangeScaleError;
   if (result.rangeScaleErrorSigma) summary["range_scale_error_sigma"] = *result.rangeScaleErrorSigma;
+  if (result.turnScaleError) summary["turn_scale_error"] = *result.turnScaleError;
+  if (result.headingDrift) summary["heading_drift_rad_per_m"] = *result.headingDrift;
   if (result.finalPoseCovariance)
   {
     const Eigen::Matrix3d& c = *result.finalPoseCovariance;

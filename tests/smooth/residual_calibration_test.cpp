@@ -128,6 +128,7 @@ SmootherOptions plainLeastSquares()
   SmootherOptions options;
   options.loss = RobustLoss::None;  // the noise is Gaussian: nothing to be robust against
   options.landmarkCovariance = false;
+  options.estimateOdometryBias = false;  // the odometry as read (calibrateFromSmoother turns it on)
   return options;
 }
 

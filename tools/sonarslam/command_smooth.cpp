@@ -15,7 +15,9 @@
 //         with the true associations. --oracle makes the oracle mandatory (an error when the
 //         log cannot support it), --no-oracle skips it.
 // Adds to DIR/metrics.json: smoother.{initial_cost, final_cost, iterations, seconds, converged,
-//         *_factors, final_pose_covariance}, smoother_oracle.{the same, association_errors,
+//         *_factors, final_pose_covariance, with readings range_scale_error, with
+//         [smoother] estimate_odometry_bias turn_scale_error and heading_drift_rad_per_m},
+//         smoother_oracle.{the same, association_errors,
 //         duplicated_landmarks, unmatched_observations, landmarks} and, with truth,
 //         final_pose_error.{smoother,smoother_oracle}.{x_mm,y_mm,theta_deg},
 //         ate_rmse_m.{...} (after SE(2) alignment), rpe_per_m.{...} and rpe_rot_deg_per_m.{...}

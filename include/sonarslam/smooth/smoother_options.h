@@ -75,10 +75,11 @@ struct SmootherOptions : public mrpt::config::CLoadableOptions
   /// estimate_odometry_bias: also estimate the odometry's turn scale error s and heading drift
   /// c per metre, the filter's vehicle states (detail::BiasedOdometryResidual), under the
   /// filter's priors below (a prior sigma of 1e-6 or less holds its term at 0, as the filter
-  /// does); off, the odometry factors take the increments as read. `sonarslam calibrate
-  /// --reference smoother` turns it on: the systematic errors must not stay in the residuals
-  /// it fits the noise to.
-  bool estimateOdometryBias = false;
+  /// does): the optimum over the filter's own model. Off, the odometry factors take the
+  /// increments as read (config/pioneer_p3dx.ini: measured worse there with the EKF's
+  /// associations). `sonarslam calibrate --reference smoother` always turns it on: the
+  /// systematic errors must not stay in the residuals it fits the noise to.
+  bool estimateOdometryBias = true;
   /// Not [smoother] keys: loadSmoothFolderOptions sets them from [slam]
   /// initial_sigma_turn_scale and initial_sigma_heading_drift.
   double turnScalePriorStd = 0.01;
