@@ -34,6 +34,7 @@ enum Parameter
   kParameters
 };
 
+/// The model's variance of a reading (RangeNoiseModel), for doubles and Ceres Jets alike.
 template <typename T>
 T variance(const RangeError& e, const T& a, const T& b, const T& wallExtra, const T& pointExtra)
 {
@@ -130,9 +131,10 @@ double relativeChange(const RangeNoiseModel& a, const RangeNoiseModel& b)
 
 double RangeNoiseModel::sigma(double range, results::LandmarkType type) const
 {
-  const double base = stdM + stdFraction * range;
-  const double extra = type == results::LandmarkType::Line ? wallExtraM : pointExtraM;
-  return std::sqrt(base * base + extra * extra);
+  RangeError reading;
+  reading.range = range;
+  reading.wall = type == results::LandmarkType::Line;
+  return std::sqrt(variance(reading, stdM, stdFraction, wallExtraM, pointExtraM));
 }
 
 RangeCalibration calibrateRangeNoise(const std::vector<results::ReadingUpdate>& readings,
