@@ -45,7 +45,12 @@ TEST(ObservationConversion, RoundTripKeepsRangesAndNoEcho)
   mrpt::obs::CObservationRange atMax;
   scanToObservation(scan, atMax, ring->maxRange());
   for (const auto& m : atMax.sensedData)
-    if (m.sensorID != 10) EXPECT_FLOAT_EQ(m.sensedDistance, 5.0f);
+  {
+    if (m.sensorID != 10)
+    {
+      EXPECT_FLOAT_EQ(m.sensedDistance, 5.0f);
+    }
+  }
   const SonarScan again = scanFromObservation(atMax, ringFromObservation(atMax));
   EXPECT_EQ(again.echoCount(), 1u);
 }
