@@ -185,13 +185,22 @@ std::string iniSection(const slam::OdometryNoiseModel& model, const smooth::Odom
   std::ostringstream text;
   text.precision(3);
   text << "; sonarslam calibrate --rawlog " << args.rawlog << " --reference " << args.reference
-       << (args.slamDir.empty() ? "" : " --slam " + args.slamDir) << "\n; " << fit.increments << " increments, " << fit.distanceM << " m, "
-       << fit.turnedRad * 180 / M_PI << " deg turned; turn scale error " << fit.turnScaleError
+       << (args.slamDir.empty() ? "" : " --slam " + args.slamDir) << "\n; " << fit.increments
+       << " increments, " << fit.distanceM << " m, " << fit.turnedRad * 180 / M_PI << " deg turned; turn scale error " << fit.turnScaleError
        << " (the EKF estimates it: [slam] initial_sigma_turn_scale); heading drift "
        << fit.headingDrift
        << " rad/m (the EKF estimates it when [slam] initial_sigma_heading_drift is about its size "
           "or more)\n; normalised increment error (3 when consistent): prior "
        << fit.normalisedErrorPrior << ", fitted " << fit.normalisedErrorFitted << "\n";
+  static const char* const kSigmaKeys[5] = {"sigma_xy_per_m", "sigma_theta_per_rad",
+                                             "sigma_theta_per_m", "sigma_xy_min", "sigma_theta_min"};
+  std::string kept;
+  for (int k = 0; k < 5; ++k)
+    if (!fit.estimated[k]) kept += std::string(kept.empty() ? "" : ", ") + kSigmaKeys[k];
+  if (!kept.empty())
+    text << "; kept at the prior's (the log says too little of them: fewer than 20 effective "
+            "degrees of freedom, or too little turning): "
+         << kept << "\n";
   if (range)
     text << "; " << range->wallReadings << " wall and " << range->pointReadings
          << " point readings (" << range->outliers
