@@ -803,6 +803,23 @@ Segment EkfSlamFilter::wallFootprint(std::size_t index, const detect::RangeReadi
   return Segment{foot + lo * tangent, foot + hi * tangent};
 }
 
+bool EkfSlamFilter::normalInCone(std::size_t index, const detect::RangeReading& r) const
+{
+  const Eigen::Vector3d robot = robotState();
+  const Vector2 s = models::transducerPosition<double>(robot, Vector2(r.transducer.x, r.transducer.y));
+  const Vector2 towards = wallFoot(index, r) - s;
+  return std::abs(angleDifference(std::atan2(towards.y(), towards.x()), robot.z() + r.transducer.phi)) <=
+         0.5 * r.aperture;
+}
+
+Vector2 EkfSlamFilter::wallFoot(std::size_t index, const detect::RangeReading& r) const
+{
+  const Vector2 s = models::transducerPosition<double>(robotState(), Vector2(r.transducer.x, r.transducer.y));
+  const Vector2 line = landmarkState(index);
+  const Vector2 normal(std::cos(line.y()), std::sin(line.y()));
+  return s + (line.x() - s.dot(normal)) * normal;
+}
+
 bool EkfSlamFilter::followsRefusedBeam(std::size_t index, std::size_t sensor, const Segment& footprint,
                                        bool refused)
 {
@@ -825,6 +842,32 @@ bool EkfSlamFilter::followsRefusedBeam(std::size_t index, std::size_t sensor, co
   }
   if (refused) beams.emplace_back(sensor, footprint);
   return follows;
+}
+
+bool EkfSlamFilter::nearOpening(std::size_t index, const Segment& footprint, const Vector2& foot) const
+{
+  const Vector2 line = landmarkState(index);
+  // Only a reading that would carry the wall on past its seen extent.
+  if (gapAlongLine(landmarks_[index].extent, Segment{foot, foot}, line) <= 0) return false;
+  for (const Segment& opening : landmarks_[index].openings)
+    if (gapAlongLine(opening, footprint, line) < options_.wallOpeningMarginM) return true;
+  return false;
+}
+
+void EkfSlamFilter::addOpening(std::size_t index, const Segment& footprint)
+{
+  const Vector2 line = landmarkState(index);
+  Segment joined = projectedOntoLine(footprint, line);
+  auto& openings = landmarks_[index].openings;
+  for (auto it = openings.begin(); it != openings.end();)
+    if (gapAlongLine(*it, joined, line) <= 0)
+    {
+      joined = grownExtent(joined, *it, line);
+      it = openings.erase(it);
+    }
+    else
+      ++it;
+  openings.push_back(joined);
 }
 
 void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
@@ -855,8 +898,23 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     const auto p = pairReading(k, r, mapped, &refusedWall);
     bool afterRefusal = false;
     if (p && landmarks_[p->landmark].type == results::LandmarkType::Line)
-      afterRefusal = followsRefusedBeam(p->landmark, r.sensor, wallFootprint(p->landmark, r), false);
-    if (refusedWall) followsRefusedBeam(*refusedWall, r.sensor, wallFootprint(*refusedWall, r), true);
+    {
+      const Segment footprint = wallFootprint(p->landmark, r);
+      afterRefusal = followsRefusedBeam(p->landmark, r.sensor, footprint, false);
+      // Near an opening the first echo may be its edge or jamb (SlamOptions::wallOpeningDepthM).
+      if (options_.wallOpeningDepthM > 0 && nearOpening(p->landmark, footprint, wallFoot(p->landmark, r)))
+        afterRefusal = true;
+    }
+    if (refusedWall)
+    {
+      const Segment footprint = wallFootprint(*refusedWall, r);
+      followsRefusedBeam(*refusedWall, r.sensor, footprint, true);
+      // Long, with the wall's normal inside the cone (where a face there is heard for sure):
+      // the echo came from behind the face, so the face is not there across this beam.
+      if (options_.wallOpeningDepthM > 0 && normalInCone(*refusedWall, r) &&
+          r.range - predictReading(*refusedWall, r).h >= options_.wallOpeningDepthM)
+        addOpening(*refusedWall, footprint);
+    }
     if (p && !afterRefusal) pairs.push_back(*p);
   }
   // Jointly compatible: the stacked innovations against their joint covariance (readings of
@@ -1420,6 +1478,7 @@ void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
   const LandmarkInfo& gone = landmarks_[absorbed];
   survivor.observations += gone.observations;
   if (isLine) survivor.extent = grownExtent(survivor.extent, gone.extent, landmarkState(into));
+  if (isLine) survivor.openings.insert(survivor.openings.end(), gone.openings.begin(), gone.openings.end());
   std::vector<std::size_t> steps;
   std::merge(survivor.seenSteps.begin(), survivor.seenSteps.end(), gone.seenSteps.begin(),
              gone.seenSteps.end(), std::back_inserter(steps));

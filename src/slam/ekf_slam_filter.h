@@ -191,6 +191,10 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
     /// wall its latest reading's beam covered, when that reading failed the gate against the
     /// wall; cleared by the transducer's next reading of the wall (see updateWithReadings).
     std::vector<std::pair<std::size_t, Segment>> refusedBeams;
+    /// Walls with line_updates = readings: the footprints of the readings that were long by
+    /// wall_opening_depth_m or more (their echo came from behind the face: an opening, see
+    /// SlamOptions::wallOpeningDepthM), world frame, overlapping ones joined.
+    std::vector<Segment> openings;
     /// With point_updates = readings: the readings that updated it, which the radius is
     /// fitted to besides the sightings (refitRadiusToRanges, chooseReadingsRadius).
     std::vector<CylinderRange> ranges;
@@ -278,6 +282,17 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// beam overlapping this one (along the wall), and keeps this one's footprint when it
   /// failed the gate itself (`refused`) (LandmarkInfo::refusedBeams).
   bool followsRefusedBeam(std::size_t index, std::size_t sensor, const Segment& footprint, bool refused);
+  /// Wall openings (SlamOptions::wallOpeningDepthM): whether a reading of wall `index` with
+  /// beam `footprint` and normal foot `foot` is held, its foot beyond the wall's seen extent
+  /// and its footprint within wall_opening_margin_m of an opening (along the wall); and
+  /// (addOpening) the recording of a long reading's footprint as an opening, joined with
+  /// those it overlaps.
+  bool nearOpening(std::size_t index, const Segment& footprint, const Vector2& foot) const;
+  /// The foot of the normal from `reading`'s transducer onto wall `index` (current estimate).
+  Vector2 wallFoot(std::size_t index, const detect::RangeReading& reading) const;
+  /// Whether the normal from `reading`'s transducer onto wall `index` lies inside its cone.
+  bool normalInCone(std::size_t index, const detect::RangeReading& reading) const;
+  void addOpening(std::size_t index, const Segment& footprint);
   /// Pairs the step's readings that no updated wall used (`wallSensor`, by ring index) with
   /// the landmarks mapped before this step, keeps a jointly compatible set and updates
   /// the filter with each, one scalar update at a time.

@@ -31,6 +31,8 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   cylinderViewLagM = in.real("cylinder_view_lag_m", cylinderViewLagM, 0.0, 10.0);
   pointRangeStdM = in.real("point_range_std_m", pointRangeStdM, 0.0, 10.0);
   wallRangeStdM = in.real("wall_range_std_m", wallRangeStdM, 0.0, 10.0);
+  wallOpeningDepthM = in.real("wall_opening_depth_m", wallOpeningDepthM, 0.0, 10.0);
+  wallOpeningMarginM = in.real("wall_opening_margin_m", wallOpeningMarginM, 0.0, 10.0);
   pointCovarianceScale = in.real("point_covariance_scale", pointCovarianceScale, 1e-6, 1e6);
   lineCovarianceScale = in.real("line_covariance_scale", lineCovarianceScale, 1e-6, 1e6);
   pointUpdateIntervalSteps = in.integer("point_update_interval_steps", pointUpdateIntervalSteps, 1, 100000);
@@ -107,6 +109,8 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "cylinder_view_lag_m", cylinderViewLagM);
   target.write(section, "point_range_std_m", pointRangeStdM);
   target.write(section, "wall_range_std_m", wallRangeStdM);
+  target.write(section, "wall_opening_depth_m", wallOpeningDepthM);
+  target.write(section, "wall_opening_margin_m", wallOpeningMarginM);
   target.write(section, "point_covariance_scale", pointCovarianceScale);
   target.write(section, "line_covariance_scale", lineCovarianceScale);
   target.write(section, "point_update_interval_steps", pointUpdateIntervalSteps);

@@ -1330,8 +1330,12 @@ TEST(SlamEkfFilter, AWallReadingAfterARefusedOneOfTheSameStretchDoesNotUpdate)
   // (about 1 cm sigma) and each turned the heading by up to 0.5 degrees. So the transducer's
   // next reading after a refused one is not trusted where its beam covers the same stretch.
   // The wall x = 2 ahead, the beam 30 degrees wide: its footprint on the wall is
-  // y = +-2 tan(15 deg) = +-0.54 m.
-  EkfSlamFilter filter(wallReadingOptions(), OdometryNoiseModel{});
+  // y = +-2 tan(15 deg) = +-0.54 m. The openings a long refusal marks (wall_opening_depth_m, off
+  // by default) are the next test's: off here too, so that the last reading below is the
+  // refused-beam rule's alone.
+  SlamOptions options = wallReadingOptions();
+  options.wallOpeningDepthM = 0;
+  EkfSlamFilter filter(options, OdometryNoiseModel{});
   filter.start(Pose2(0, 0, 0));
   filter.addMap({wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, 1.0))}, false);
   const auto step = [&](std::size_t k, const detect::RangeReading& r) {
@@ -1361,6 +1365,50 @@ TEST(SlamEkfFilter, AWallReadingAfterARefusedOneOfTheSameStretchDoesNotUpdate)
   detect::RangeReading along = forwardReading(2.0);
   along.transducer = Pose2(0, 1.2, 0);
   EXPECT_EQ(step(5, along), 1u);
+}
+
+TEST(SlamEkfFilter, AWallReadingBeyondItsExtentNearASeenOpeningDoesNotUpdate)
+{
+  // A framed door (pioneer_office): the wall x = 2 ahead of a forward sonar, seen for y in
+  // [-1, 0]; a door recess 0.12 m deep beyond it, then a jamb 2 cm proud of the face. The beam
+  // is 10 degrees wide, its footprint on the wall y +- 2 tan(5 deg) = y +- 0.175 m; the robot is
+  // known exactly and steps along +y.
+  const auto run = [](double openingDepth) {
+    SlamOptions options = wallReadingOptions();
+    options.wallOpeningDepthM = openingDepth;
+    options.wallOpeningMarginM = 0.15;
+    OdometryNoiseModel still;
+    still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
+    EkfSlamFilter filter(options, still);
+    filter.start(Pose2(0, 0, 0));
+    filter.addMap({wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, 0.0))}, false);
+    std::vector<std::size_t> updates;
+    double y = 0;
+    for (const auto& [at, range] : std::vector<std::pair<double, double>>{
+             {0.0, 2.0}, {0.4, 2.12}, {0.5, 1.98}, {0.6, 1.98}, {0.95, 2.0}})
+    {
+      detect::RangeReading r = forwardReading(range);
+      r.aperture = degToRad(10.0);
+      r.wallLobe = degToRad(20.0);
+      detect::StepFeatures f;
+      f.step = updates.size();
+      f.readings.push_back(r);
+      updates.push_back(filter.processStep(f, Eigen::Vector3d(0, at - y, 0)).lineUpdates);
+      y = at;
+    }
+    return updates;
+  };
+  // y = 0: the face, inside the seen extent: updates. y = 0.4: 0.12 m long (the recess),
+  // refused by the gate and long by more than wall_opening_depth_m (0.06) with the wall's
+  // normal inside the cone: its footprint [0.225, 0.575] is an opening. y = 0.5: 2 cm short
+  // (the jamb), refused as the transducer's next reading after a refused one over the same
+  // stretch. y = 0.6: 2 cm short again, within the gate (without the rule it updates), but its
+  // foot lies beyond the seen extent (which ends at y = 0) and its footprint [0.425, 0.775]
+  // overlaps the opening: not the face, refused. y = 0.95: the face beyond the door, its
+  // footprint [0.775, 1.125] 0.2 m clear of the opening (more than the 0.15 m margin): updates.
+  EXPECT_EQ(run(0.06), (std::vector<std::size_t>{1, 0, 0, 0, 1}));
+  // Without the rule (wall_opening_depth_m = 0) the jamb's second reading updates the wall.
+  EXPECT_EQ(run(0.0), (std::vector<std::size_t>{1, 0, 0, 1, 1}));
 }
 
 TEST(SlamEkfFilter, WithWallReadingsALineFeatureIsRecordedWithoutUpdating)

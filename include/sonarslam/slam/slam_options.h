@@ -142,6 +142,23 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// wall_range_std_m: added in quadrature to a reading's own sigma for a wall (what the
   /// straight-wall model leaves out: an uneven surface).
   double wallRangeStdM = 0.0;
+  /// wall_opening_depth_m / wall_opening_margin_m (line_updates = readings): openings in a
+  /// mapped wall. A reading of the wall that fails the gate, long by at least
+  /// wall_opening_depth_m, with the wall's normal inside the beam's cone (a face there would be
+  /// heard for sure, unlike at the wall lobe's edge), came from behind the face (a door recess,
+  /// an open door, past the wall's end): its beam's footprint on the wall is an opening. A
+  /// later reading whose foot lies beyond the wall's seen extent and whose footprint comes
+  /// within wall_opening_margin_m of an opening does not update the wall: its first echo may
+  /// be the opening's far edge or jamb, not the face. pioneer_office's framed doors have jambs
+  /// 6 cm wide 4 cm proud of the wall; the edges are heard across the footprint, so after the
+  /// recess the far jamb gave readings 1.4-4 cm short that passed the gate (about 1 cm sigma),
+  /// moved the robot 2-3 cm and turned the heading about 0.5 degrees, after which both walls'
+  /// readings failed the gate for the rest of the stretch (north corridor, where both walls
+  /// have a door at the same place; seed 5 steps 1239-1249). Readings inside the seen extent
+  /// are not held (a wall seen again on a later lap). wall_opening_depth_m = 0 (the default)
+  /// turns it off; config/pioneer_p3dx.ini sets 0.06 (the figures are in both INI files).
+  double wallOpeningDepthM = 0.0;
+  double wallOpeningMarginM = 0.15;
   /// point_model = cylinder | point (PointModel). With cylinder, each point landmark's radius
   /// is the least-squares fit of (centre, r) to its paired sightings (the world surface point
   /// and the robot position of each), used once the sightings' view directions span
