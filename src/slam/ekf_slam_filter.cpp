@@ -1458,6 +1458,9 @@ void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
   x -= K * d;
   P -= K * PHt.transpose();
   P = 0.5 * (P + P.transpose()).eval();
+  // The merged line, for its extent below: read before the removal shifts the offsets (of
+  // `into` too, were it after `absorbed`).
+  const Vector2 mergedLandmark = x.segment<2>(ia);
   // Remove the absorbed landmark's two rows and columns.
   const Eigen::Index n = P.rows(), tail = n - ib - 2;
   Eigen::MatrixXd kept(n - 2, n - 2);
@@ -1477,7 +1480,7 @@ void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
   LandmarkInfo& survivor = landmarks_[into];
   const LandmarkInfo& gone = landmarks_[absorbed];
   survivor.observations += gone.observations;
-  if (isLine) survivor.extent = grownExtent(survivor.extent, gone.extent, landmarkState(into));
+  if (isLine) survivor.extent = grownExtent(survivor.extent, gone.extent, mergedLandmark);
   if (isLine) survivor.openings.insert(survivor.openings.end(), gone.openings.begin(), gone.openings.end());
   std::vector<std::size_t> steps;
   std::merge(survivor.seenSteps.begin(), survivor.seenSteps.end(), gone.seenSteps.begin(),
