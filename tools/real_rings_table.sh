@@ -16,13 +16,11 @@ source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
 p3dx="$repo/config/pioneer_p3dx.ini"
 sed 's/^repeated_readings = drop$/repeated_readings = keep/' "$p3dx" > "$work/keep.ini"
 sed 's/^firing = sequential$/firing = simultaneous/' "$p3dx" > "$work/simultaneous.ini"
-# config/pioneer_p3dx.ini before session 11: the odometry's heading drift per metre held at 0.
-# and walls carried 1.5 m across doors.
-sed -e 's/^initial_sigma_heading_drift = 0.003$/initial_sigma_heading_drift = 1e-9/' \
-    -e 's/^line_extent_gap_m = 2.0$/line_extent_gap_m = 1.5/' "$p3dx" > "$work/nodrift.ini"
+# config/pioneer_p3dx.ini before session 12: no wall openings (readings past a seen door
+# recess update the wall).
+sed -e 's/^wall_opening_depth_m = 0.06$/wall_opening_depth_m = 0/' "$p3dx" > "$work/noopenings.ini"
 grep -q '^repeated_readings = keep$' "$work/keep.ini" && grep -q '^firing = simultaneous$' "$work/simultaneous.ini" &&
-  grep -q '^initial_sigma_heading_drift = 1e-9$' "$work/nodrift.ini" &&
-  grep -q '^line_extent_gap_m = 1.5$' "$work/nodrift.ini" ||
+  grep -q '^wall_opening_depth_m = 0$' "$work/noopenings.ini" ||
   { echo "real_rings_table.sh: config/pioneer_p3dx.ini lost its [input], [ring_timing] or [slam] line" >&2; exit 2; }
 # pioneer_office without repeats: the same pings, each published once (the same run: the
 # sequential schedule and the same noise draws).
@@ -140,9 +138,9 @@ seeds_row "no repeats (each ping published once; tuning seeds)" "$p3dx" fresh 1 
 seeds_row "no repeats (each ping published once)" "$p3dx" fresh 11 20
 seeds_row "every sonar at every publish (3x the pings), pioneer_p3dx simultaneous" "$work/simultaneous.ini" everysonar 11 20
 # Seeds 21-60 were simulated in session 9 to compare the two ways of updating walls (41-60
-# looked at only after 1-40), since ten seeds of this log decide little. The last rows hold
-# the heading drift at 0 and the extent gap at 1.5 m, as before session 11.
+# looked at only after 1-40), since ten seeds of this log decide little. The last rows turn
+# the wall openings off, as before session 12.
 seeds_row "pioneer_p3dx (further seeds)" "$p3dx" office 21 60
-seeds_row "before session 11: heading drift held at 0, gap 1.5 m (tuning seeds)" "$work/nodrift.ini" office 1 10
-seeds_row "before session 11: heading drift held at 0, gap 1.5 m" "$work/nodrift.ini" office 11 20
-seeds_row "before session 11: heading drift held at 0, gap 1.5 m (further seeds)" "$work/nodrift.ini" office 21 60
+seeds_row "before session 12: no wall openings (tuning seeds)" "$work/noopenings.ini" office 1 10
+seeds_row "before session 12: no wall openings" "$work/noopenings.ini" office 11 20
+seeds_row "before session 12: no wall openings (further seeds)" "$work/noopenings.ini" office 21 60
