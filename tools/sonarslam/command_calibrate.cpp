@@ -357,8 +357,9 @@ const CommandRegistration registration{"calibrate", [](CLI::App& program) {
   auto* command = program.add_subcommand(
       "calibrate",
       "Estimate the [odometry_noise] sigmas, the turn scale error and the heading drift of a "
-      "robot's odometry from "
-      "one of its logs, against the log's ground truth or a reference trajectory");
+      "robot's odometry from one of its logs, against the log's ground truth, a reference "
+      "trajectory, or (a log without either) the smoother's residuals, which also give the "
+      "sonar's reading noise");
   auto args = std::make_shared<CalibrateArguments>();
   command->add_option("--rawlog", args->rawlog, "Input rawlog")->required()->check(CLI::ExistingFile);
   command->add_option("--reference", args->reference,
