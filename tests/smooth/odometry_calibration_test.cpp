@@ -55,16 +55,9 @@ NoisyOdometry simulate(const slam::OdometryNoiseModel& model, double turnScaleEr
   return out;
 }
 
-slam::OdometryNoiseModel truthModel()
-{
-  slam::OdometryNoiseModel model;
-  model.sigmaXyPerM = 0.008;
-  model.sigmaThetaPerRad = 0.02;
-  model.sigmaThetaPerM = 0.03;
-  model.sigmaXyMin = 2e-4;
-  model.sigmaThetaMin = 3e-4;
-  return model;
-}
+/// The simulated odometry's noise, in the order of slam::OdometryNoiseModel: sigma_xy_per_m,
+/// sigma_theta_per_rad, sigma_theta_per_m, sigma_xy_min, sigma_theta_min.
+slam::OdometryNoiseModel truthModel() { return {0.008, 0.02, 0.03, 2e-4, 3e-4}; }
 
 TEST(OdometryCalibration, RecoversTheModelAndTurnScaleTheOdometryWasMadeWith)
 {

@@ -112,16 +112,9 @@ SmootherInput roomRun(const slam::OdometryNoiseModel& odometry, double rangeSigm
   return input;
 }
 
-slam::OdometryNoiseModel robotModel()
-{
-  slam::OdometryNoiseModel model;
-  model.sigmaXyPerM = 0.03;
-  model.sigmaThetaPerRad = 0.05;
-  model.sigmaThetaPerM = 0.02;
-  model.sigmaXyMin = 1e-4;
-  model.sigmaThetaMin = 1e-4;
-  return model;
-}
+/// The test robot's odometry noise, in the order of slam::OdometryNoiseModel: sigma_xy_per_m,
+/// sigma_theta_per_rad, sigma_theta_per_m, sigma_xy_min, sigma_theta_min.
+slam::OdometryNoiseModel robotModel() { return {0.03, 0.05, 0.02, 1e-4, 1e-4}; }
 
 SmootherOptions plainLeastSquares()
 {
