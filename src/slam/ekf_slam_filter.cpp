@@ -385,12 +385,76 @@ std::vector<results::Landmark> EkfSlamFilter::landmarks() const
   return out;
 }
 
+Eigen::Matrix<double, 5, 3> EkfSlamFilter::unobservableDirections(std::size_t index) const
+{
+  // Columns: the whole map (robot and landmarks) moved by 1 m in x, in y, turned by 1 rad about
+  // the origin. A point p turns by J p (J the 90-degree rotation); a line (rho, alpha) moves
+  // its rho by n(alpha) . t for a translation t and turns its alpha.
+  Eigen::Matrix<double, 5, 3> N = Eigen::Matrix<double, 5, 3>::Zero();
+  N(0, 0) = N(1, 1) = N(2, 2) = 1.0;
+  N(0, 2) = -predictedRobot_.y();
+  N(1, 2) = predictedRobot_.x();
+  const LandmarkInfo& info = landmarks_.at(index);
+  // At the first estimate, constant over the run as the landmark's block of N must be for
+  // N_{k+1} = F_k N_k (the landmark does not move): anchored at the current estimate for a
+  // landmark's first 10 or 30 updates instead, pioneer_office's NEES median went 3.3 -> 8-9.
+  const Vector2& first = info.firstEstimate;
+  if (info.type == results::LandmarkType::Line)
+  {
+    N(3, 0) = std::cos(first.y());
+    N(3, 1) = std::sin(first.y());
+    N(4, 2) = 1.0;
+  }
+  else
+  {
+    N(3, 0) = N(4, 1) = 1.0;
+    N(3, 2) = -first.y();
+    N(4, 2) = first.x();
+  }
+  return N;
+}
+
+namespace
+{
+/// H* = H - H N (N^T N)^-1 N^T: the nearest H (Frobenius) with H* N = 0 (Huang et al. 2010),
+/// H = [byRobot byLandmark], one row per measurement component.
+template <int Rows>
+void projectOutOf(const Eigen::Matrix<double, 5, 3>& N, Eigen::Matrix<double, Rows, 3>& byRobot,
+                  Eigen::Matrix<double, Rows, 2>& byLandmark)
+{
+  Eigen::Matrix<double, Rows, 5> H;
+  H << byRobot, byLandmark;
+  H -= (H * N) * (N.transpose() * N).ldlt().solve(N.transpose());
+  byRobot = H.template leftCols<3>();
+  byLandmark = H.template rightCols<2>();
+}
+}  // namespace
+
+void EkfSlamFilter::constrainToObservable(std::size_t index, Matrix2x3& byRobot, Matrix2& byLandmark) const
+{
+  projectOutOf<2>(unobservableDirections(index), byRobot, byLandmark);
+}
+
+void EkfSlamFilter::constrainToObservable(std::size_t index, Eigen::RowVector3d& byRobot,
+                                          Eigen::RowVector2d& byLandmark) const
+{
+  projectOutOf<1>(unobservableDirections(index), byRobot, byLandmark);
+}
+
 PredictedMeasurement EkfSlamFilter::predictRaw(std::size_t index) const
 {
   const LandmarkInfo& info = landmarks_.at(index);
   const bool isPoint = info.type == results::LandmarkType::Point;
   const Eigen::Vector3d robot = robotState();
   const Vector2 landmark = landmarkState(index);
+  if (options_.jacobians == JacobianPoint::ObservabilityConstrained)
+  {
+    PredictedMeasurement p = isPoint && info.radius > 0
+                                 ? predictCylinderPoint(robot, landmark, info.radius, cylinderViewOffset())
+                                 : (isPoint ? predictPoint(robot, landmark) : predictLine(robot, landmark));
+    constrainToObservable(index, p.dhByRobot, p.dhByLandmark);
+    return p;
+  }
   if (isPoint && info.radius > 0)  // a cylinder (point_model = cylinder, its radius fitted)
     return options_.jacobians == JacobianPoint::Current
                ? predictCylinderPoint(robot, landmark, info.radius, cylinderViewOffset())
@@ -661,6 +725,8 @@ PredictedRange EkfSlamFilter::predictReading(std::size_t index, const detect::Ra
                                          landmarks_[index].firstEstimate)
               : predictRange(robotState(), landmarkState(index), mount, radius);
   }
+  if (options_.jacobians == JacobianPoint::ObservabilityConstrained)
+    constrainToObservable(index, p.dhByRobot, p.dhByLandmark);
   // What the sonar reads of the geometric range d: d (1 + k).
   const double scale = 1.0 + m_xkk[kRangeScaleError];
   p.dhByRangeScale = p.h;
@@ -725,6 +791,8 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
     const double S = rangeCovariance(P, h, offset, h, offset, kRangeScaleError) + variance + matchWidening(j, h);
     const double nu = r.range - h.h;
     const double distance = nu * nu / S;
+    // Too unsure of this surface to tell which one the echo came from (max_pairing_sigma_m).
+    if (options_.maxPairingSigmaM > 0 && !(std::sqrt(S) <= options_.maxPairingSigmaM)) updatable = false;
     compatible += updatable && distance < gate;
     if (h.h < nearestRange)
     {
@@ -1003,7 +1071,10 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     // estimate's Jacobians: first estimates keep every wall's Jacobian at one alpha, so its
     // readings' levers stay those of that linearisation and gain no such information (office
     // seeds 1-10 with the transport under first estimates: NEES median 8.8 -> 39). Features
-    // (line_updates = features) keep the plain update.
+    // (line_updates = features) keep the plain update. Nor with observability-constrained
+    // Jacobians, whose walls are tied to their first estimates in N: with the transport,
+    // pioneer_office seeds 1-20 (max_pairing_sigma_m = 0.2) went 0.132 -> 0.289 m, NEES median
+    // 3.3 -> 9.6.
     for (std::size_t j = 0; turnWallsAboutThemselves && j < landmarks_.size(); ++j)
     {
       if (landmarks_[j].type != results::LandmarkType::Line) continue;
@@ -1114,6 +1185,14 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     if (!everyPairing && isPoint && points >= std::size_t(options_.maxPointUpdatesPerStep)) continue;
     if (!everyPairing && !isPoint && lines >= std::size_t(options_.maxLineUpdatesPerStep)) continue;
     const std::size_t j = *result.pairing[i];
+    // The step's own association of a sighting this uncertain updates nothing (a local-map
+    // match, everyPairing, recognised it together with others): max_pairing_sigma_m.
+    if (!everyPairing && options_.maxPairingSigmaM > 0)
+    {
+      const Matrix2 S = problem.innovationCovariance(i, j);
+      const double largest = isPoint ? Eigen::SelfAdjointEigenSolver<Matrix2>(S).eigenvalues().maxCoeff() : S(0, 0);
+      if (!(std::sqrt(largest) <= options_.maxPairingSigmaM)) continue;
+    }
     const auto& last = landmarks_[problem.predictions()[j].landmark].lastUpdateStep;
     if (isPoint && last && step_ < *last + std::size_t(options_.pointUpdateIntervalSteps)) continue;
     (isPoint ? points : lines)++;
@@ -1540,7 +1619,7 @@ void EkfSlamFilter::OnTransitionJacobian(KFMatrix_VxV& F) const
   // increment R(theta) u turned by 90 degrees.
   F(0, 2) = -s * u[0] - c * u[1];
   F(1, 2) = c * u[0] - s * u[1];
-  if (options_.jacobians == JacobianPoint::FirstEstimates)
+  if (options_.jacobians != JacobianPoint::Current)
   {
     // First estimates: J (p_{k+1|k} - p_{k|k-1}), both predictions (Huang et al. 2008),
     // i.e. the above plus the correction the last update made to the position.
@@ -1660,7 +1739,7 @@ void EkfSlamFilter::OnInverseObservationModel(const KFArray_OBS& z, KFArray_FEAT
   yn.asEigen() = l.y;
   dyn_dxv.setZero();
   dyn_dxv.asEigen().block<2, 3>(0, 0) = l.dgByRobot;
-  if (options_.jacobians == JacobianPoint::FirstEstimates)
+  if (options_.jacobians != JacobianPoint::Current)
   {
     // The new landmark's dependence on the robot at the robot position's first estimate (this
     // step's prediction; the update has moved it since): the Jacobian of the same inverse model

@@ -244,6 +244,14 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   Eigen::Vector3d robotState() const;
   Vector2 landmarkState(std::size_t index) const;
   PredictedMeasurement predictRaw(std::size_t index) const;
+  /// jacobians = observability_constrained: the rows of the unobservable directions (a global
+  /// translation in x, in y, a rotation about the origin) for the robot at this step's
+  /// prediction (3 x 3) and for landmark `index` at its first estimate (2 x 3).
+  Eigen::Matrix<double, 5, 3> unobservableDirections(std::size_t index) const;
+  /// Changes the Jacobians by robot and by landmark `index` as little as possible (the least
+  /// squares change of their entries) so that they vanish on the unobservable directions.
+  void constrainToObservable(std::size_t index, Matrix2x3& byRobot, Matrix2& byLandmark) const;
+  void constrainToObservable(std::size_t index, Eigen::RowVector3d& byRobot, Eigen::RowVector2d& byLandmark) const;
   std::vector<Measurement> measurementsOf(const detect::StepFeatures& features,
                                           std::vector<Segment>& robotFrameSegments) const;
   Segment toWorld(const Segment& robotFrame) const;

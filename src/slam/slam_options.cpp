@@ -43,6 +43,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   individualChi2Probability =
       in.real("individual_chi2_probability", individualChi2Probability, 0.5, 0.999999);
   readingChi2Probability = in.real("reading_chi2_probability", readingChi2Probability, 0.5, 0.999999);
+  maxPairingSigmaM = in.real("max_pairing_sigma_m", maxPairingSigmaM, 0.0, 1000.0);
   jointChi2Probability = in.real("joint_chi2_probability", jointChi2Probability, 0.5, 0.999999);
   newLandmarkChi2Probability =
       in.real("new_landmark_chi2_probability", newLandmarkChi2Probability, 0.5, 0.999999);
@@ -118,6 +119,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "line_correlation_travel_m", lineCorrelationTravelM);
   target.write(section, "individual_chi2_probability", individualChi2Probability);
   target.write(section, "reading_chi2_probability", readingChi2Probability);
+  target.write(section, "max_pairing_sigma_m", maxPairingSigmaM);
   target.write(section, "joint_chi2_probability", jointChi2Probability);
   target.write(section, "new_landmark_chi2_probability", newLandmarkChi2Probability);
   target.write(section, "line_extent_gap_m", lineExtentGapM);

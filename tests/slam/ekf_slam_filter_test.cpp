@@ -608,8 +608,9 @@ TEST(SlamEkfFilter, ALineExtentIsTheUnionOfItsSightingsAndRepeatsDoNotGrowIt)
 // 1 / (N^T P^-1 N) = sigma_theta0^2). The standard EKF linearises at estimates that change
 // between steps, its linearised system loses those directions and the sigmas fall below the
 // start's (spurious information, the known EKF-SLAM inconsistency); first-estimates Jacobians
-// keep them (Huang, Mourikis and Roumeliotis 2008).
-TEST(SlamEkfFilter, FirstEstimatesJacobiansGainNoInformationAboutTheUnobservableStart)
+// keep them (Huang, Mourikis and Roumeliotis 2008), and so do the observability-constrained
+// ones (Huang et al. 2010: the current estimate's Jacobians, projected so that they vanish on N).
+TEST(SlamEkfFilter, ConsistentJacobiansGainNoInformationAboutTheUnobservableStart)
 {
   const std::vector<SyntheticStep> steps = driveLoops(roomWorld(), 2, SyntheticNoise{}, 5);
   const auto smallestSigmas = [&](JacobianPoint jacobians) {
@@ -627,12 +628,16 @@ TEST(SlamEkfFilter, FirstEstimatesJacobiansGainNoInformationAboutTheUnobservable
     EXPECT_GT(run.filter().landmarkCount(), 5u);
     return smallest;
   };
-  const Eigen::Vector3d fej = smallestSigmas(JacobianPoint::FirstEstimates);
-  const Eigen::Vector3d standard = smallestSigmas(JacobianPoint::Current);
-  EXPECT_GE(fej.x(), 0.2 * (1 - 1e-6));
-  EXPECT_GE(fej.y(), 0.2 * (1 - 1e-6));
-  EXPECT_GE(fej.z(), degToRad(5.0) * (1 - 1e-6));
+  for (const JacobianPoint consistent : {JacobianPoint::FirstEstimates, JacobianPoint::ObservabilityConstrained})
+  {
+    const Eigen::Vector3d sigmas = smallestSigmas(consistent);
+    const std::string name(toString(consistent, kJacobianPointNames));
+    EXPECT_GE(sigmas.x(), 0.2 * (1 - 1e-6)) << name;
+    EXPECT_GE(sigmas.y(), 0.2 * (1 - 1e-6)) << name;
+    EXPECT_GE(sigmas.z(), degToRad(5.0) * (1 - 1e-6)) << name;
+  }
   // The standard EKF does gain that spurious information.
+  const Eigen::Vector3d standard = smallestSigmas(JacobianPoint::Current);
   EXPECT_LT(standard.z(), degToRad(5.0) * 0.99) << standard.transpose();
 }
 
@@ -1409,6 +1414,37 @@ TEST(SlamEkfFilter, AWallReadingBeyondItsExtentNearASeenOpeningDoesNotUpdate)
   EXPECT_EQ(run(0.06), (std::vector<std::size_t>{1, 0, 0, 0, 1}));
   // Without the rule (wall_opening_depth_m = 0) the jamb's second reading updates the wall.
   EXPECT_EQ(run(0.0), (std::vector<std::size_t>{1, 0, 0, 1, 1}));
+}
+
+TEST(SlamEkfFilter, ASightingTooUncertainToPlaceUpdatesNothing)
+{
+  // A mapped wall x = 2 (sigma 1 cm) and a point landmark at (1, 0.5) (sigma 1 cm); the robot at
+  // the origin facing the wall, with a start sigma of 5 cm or of 0.5 m in x and y. One step:
+  // a forward reading of the wall (2.0 m, sigma 1 cm), and a point feature of the landmark
+  // (sigma 1 cm). The reading's predicted sigma is about sqrt(sigma_x^2 + 1e-4 + 1e-4): 0.052
+  // or 0.5 m; the point's about sigma_xy as well. max_pairing_sigma_m = 0.2 (0 = off) leaves
+  // the 5 cm robot's sightings alone and refuses the 0.5 m robot's: both would be gated in, as
+  // both fit exactly.
+  const auto updates = [](double startSigma, double maxPairingSigma) {
+    SlamOptions options = wallReadingOptions();
+    options.initialSigmaXyM = startSigma;
+    options.maxPairingSigmaM = maxPairingSigma;
+    options.localMatch = false;
+    EkfSlamFilter filter(options, OdometryNoiseModel{});
+    filter.start(Pose2(0, 0, 0));
+    filter.addMap({wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, 1.0)), pointLandmark(1.0, 0.5, 0.01)},
+                  false);
+    detect::StepFeatures f;
+    f.readings.push_back(forwardReading(2.0));
+    f.points.push_back(pointSeen(Eigen::Vector2d(1.0, 0.5), Pose2(0, 0, 0), 0.01));
+    const StepReport report = filter.processStep(f, Eigen::Vector3d::Zero());
+    return std::make_pair(report.lineUpdates, report.pointUpdates);
+  };
+  using Counts = std::pair<std::size_t, std::size_t>;
+  EXPECT_EQ(updates(0.05, 0.0), Counts(1, 1));
+  EXPECT_EQ(updates(0.05, 0.2), Counts(1, 1));
+  EXPECT_EQ(updates(0.5, 0.0), Counts(1, 1));
+  EXPECT_EQ(updates(0.5, 0.2), Counts(0, 0));
 }
 
 TEST(SlamEkfFilter, WithWallReadingsALineFeatureIsRecordedWithoutUpdating)

@@ -21,12 +21,22 @@ enum class JacobianPoint
   /// at the robot poses' first estimates (their predictions), so that the linearised system
   /// keeps the unobservable directions of the true one (global position and heading) and the
   /// filter gains no information about them.
-  FirstEstimates
+  FirstEstimates,
+  /// The observability-constrained EKF (Huang, Mourikis and Roumeliotis 2010): the motion
+  /// model as with first estimates; each measurement's Jacobians at the current estimate, then
+  /// changed as little as possible (least squares over the entries of the robot and that
+  /// landmark) so that they see no global translation or rotation of the map whose robot is at
+  /// this step's prediction and whose landmarks are at their first estimates. Unlike first
+  /// estimates it does not linearise at a landmark's first estimate, which on a long corridor
+  /// may lie decimetres off (pioneer_office: a wall mapped 0.15-0.36 m off).
+  ObservabilityConstrained
 };
 
 /// `[slam] jacobians`.
-inline constexpr EnumNames<JacobianPoint, 2> kJacobianPointNames{
-    {{"current", JacobianPoint::Current}, {"first_estimates", JacobianPoint::FirstEstimates}}};
+inline constexpr EnumNames<JacobianPoint, 3> kJacobianPointNames{{{"current", JacobianPoint::Current},
+                                                                  {"first_estimates", JacobianPoint::FirstEstimates},
+                                                                  {"observability_constrained",
+                                                                   JacobianPoint::ObservabilityConstrained}}};
 
 /// How an observation updates the state (`[slam] update_method`).
 enum class UpdateMethod
@@ -225,6 +235,14 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// every recorded reading innovation inside 2 sigma, while the features' gates at 0.99 make
   /// the features' association worse (config/default.ini has the figures).
   double readingChi2Probability = 0.95;
+  /// max_pairing_sigma_m: a sighting whose predicted innovation sigma exceeds this (metres; a
+  /// reading's range, a point feature's largest axis, a line feature's rho) updates nothing
+  /// unless the local-map match (local_match) accepted it with others. Where the filter is this
+  /// unsure of a surface, one echo, or one point seen where a mapped one might be, says little
+  /// about which surface it came from; a wrong one closes a loop metres off. 0 = off. Needed
+  /// by a filter whose covariance grows honestly (jacobians = observability_constrained):
+  /// pioneer_office seeds 1-20 with it off, 7 of the 20 runs diverged at their loop closure.
+  double maxPairingSigmaM = 0.0;
   /// joint_chi2_probability: a set of k pairings is jointly compatible when its joint squared
   /// Mahalanobis distance is below the quantile of this probability with 2k dof.
   double jointChi2Probability = 0.95;
@@ -354,7 +372,8 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   UpdateMethod updateMethod = UpdateMethod::Sequential;
 
   /// jacobians: where the observation and motion models are linearised, "current" (the
-  /// standard EKF) or "first_estimates" (FEJ-EKF, see JacobianPoint). Measured in README
+  /// standard EKF), "first_estimates" (FEJ-EKF) or "observability_constrained" (OC-EKF, see
+  /// JacobianPoint). Measured in README
   /// "Consistency: first-estimates Jacobians".
   JacobianPoint jacobians = JacobianPoint::FirstEstimates;
 

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The README's table for the observability-constrained EKF on the Pioneer (config/pioneer_p3dx.ini
+# as committed against its four-line variant: [slam] jacobians = observability_constrained,
+# max_pairing_sigma_m = 0.2, local_match_min_pairings = 2, [line_detector]
+# reject_unresolved_normal = true). `sonarslam slam` per seed; medians (and worst) of the EKF's
+# ATE, of the per-seed ratio to the odometry's ATE and of the robot-pose NEES mean, the seeds
+# whose 20 corridor wall stretches are all mapped by readings (pioneer_office), and the
+# Monte-Carlo NEES. Markdown on stdout, progress on stderr.
+#
+#   tools/observability_table.sh [BUILD_DIR] [FIRST_SEED] [LAST_SEED] [SCENARIO]
+#   (defaults: build, 1, 10, pioneer_office)
+#
+# RAWLOG_CACHE=DIR keeps (and reuses) the simulated logs there (as SCENARIO-SEED.rawlog).
+set -euo pipefail
+
+source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
+first="${2:-1}"
+last="${3:-10}"
+scenario="${4:-pioneer_office}"
+(( first >= 1 && last >= first )) || { echo "$script_name: bad seed range" >&2; exit 2; }
+cache="${RAWLOG_CACHE:-$work}"
+mkdir -p "$cache"
+
+p3dx="$repo/config/pioneer_p3dx.ini"
+oc="$work/observability_constrained.ini"
+sed -e 's/^jacobians = current$/jacobians = observability_constrained\nmax_pairing_sigma_m = 0.2/' \
+    -e 's/^local_match_gates_wall_readings = true$/&\nlocal_match_min_pairings = 2/' \
+    -e 's/^reject_unresolved_normal = false$/reject_unresolved_normal = true/' "$p3dx" > "$oc"
+for line in 'jacobians = observability_constrained' 'max_pairing_sigma_m = 0.2' \
+            'local_match_min_pairings = 2' 'reject_unresolved_normal = true'; do
+  grep -qx "$line" "$oc" ||
+    { echo "$script_name: config/pioneer_p3dx.ini no longer has the line the variant changes into '$line'" >&2; exit 2; }
+done
+
+echo "| $scenario, seeds $first-$last | EKF ATE [m] median / worst | EKF / odometry ATE, median | robot NEES mean, median / worst | seeds with every stretch by readings | Monte-Carlo NEES mean (95 % band), share of steps inside |"
+echo "| --- | --- | --- | --- | --- | --- |"
+for config in "$p3dx" "$oc"; do
+  label=$([[ $config == "$p3dx" ]] && echo "config/pioneer_p3dx.ini" || echo "the four lines (observability-constrained)")
+  metrics=() nees=()
+  for seed in $(seq "$first" "$last"); do
+    echo "$script_name: $(basename "$config" .ini) seed $seed" >&2
+    rawlog="$cache/$scenario-$seed.rawlog"
+    [[ -f "$rawlog" ]] || "$sonarslam" simulate --scenario "$repo/datasets/scenarios/$scenario.ini" \
+      --seed "$seed" --out "$rawlog" > /dev/null
+    dir="$work/$(basename "$config" .ini)-$seed"
+    "$sonarslam" slam --rawlog "$rawlog" --config "$config" --out "$dir" > /dev/null
+    metrics+=("$dir/metrics.json")
+    nees+=("$dir/nees.csv")
+  done
+  full=$(jq -s '[.[] | select(.walls.by_readings != null and (.walls.by_readings.unmapped | length) == 0)] | length' "${metrics[@]}")
+  walls=$(jq -s '[.[] | select(.walls.by_readings != null)] | length' "${metrics[@]}")
+  mc=$(monte_carlo_nees x "${nees[@]}" | sed -n 's/.*mean \([0-9.]*\), inside its 95% interval \(\[[^]]*\]\) on \([0-9.]*\) of the steps/\1 \2, \3/p')
+  printf "| %s | %s | %s | %s | %s | %s |\n" "$label" \
+    "$(median_worst '.ate_rmse_m.ekf' 1000 "${metrics[@]}")" \
+    "$(median_worst '.ate_rmse_m.ekf / .ate_rmse_m.odometry' 100 "${metrics[@]}" | cut -d' ' -f1)" \
+    "$(median_worst '.nees.mean' 10 "${metrics[@]}")" \
+    "$([[ $walls -gt 0 ]] && echo "$full of $walls" || echo -)" "$mc"
+done
