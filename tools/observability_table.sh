@@ -14,12 +14,8 @@
 set -euo pipefail
 
 source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
-first="${2:-1}"
-last="${3:-10}"
+seeds_and_cache "${2:-}" "${3:-}"
 scenario="${4:-pioneer_office}"
-(( first >= 1 && last >= first )) || { echo "$script_name: bad seed range" >&2; exit 2; }
-cache="${RAWLOG_CACHE:-$work}"
-mkdir -p "$cache"
 
 p3dx="$repo/config/pioneer_p3dx.ini"
 oc="$work/observability_constrained.ini"

@@ -11,11 +11,7 @@
 set -euo pipefail
 
 source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
-first="${2:-1}"
-last="${3:-10}"
-(( first >= 1 && last >= first )) || { echo "$script_name: bad seed range" >&2; exit 2; }
-cache="${RAWLOG_CACHE:-$work}"
-mkdir -p "$cache"
+seeds_and_cache "${2:-}" "${3:-}"
 
 # variant CONFIG VALUE OUT: CONFIG with [smoother] estimate_odometry_bias = VALUE.
 variant() {

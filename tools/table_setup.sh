@@ -42,3 +42,13 @@ median_worst() {
   jq -rs "[.[] | $key] | sort | ((.[(length-1)/2|floor] + .[length/2|floor]) / 2 * $scale | round / $scale | tostring)
           + \" / \" + (max * $scale | round / $scale | tostring)" "$@"
 }
+
+# seeds_and_cache FIRST LAST: sets first and last (defaults 1 and 10; a bad range exits) and
+# cache, where the simulated logs go (RAWLOG_CACHE, else the temporary folder).
+seeds_and_cache() {
+  first="${1:-1}"
+  last="${2:-10}"
+  (( first >= 1 && last >= first )) || { echo "$script_name: bad seed range" >&2; exit 2; }
+  cache="${RAWLOG_CACHE:-$work}"
+  mkdir -p "$cache"
+}

@@ -12,11 +12,7 @@
 set -euo pipefail
 
 source "$(dirname "${BASH_SOURCE[0]}")/table_setup.sh"
-first="${2:-1}"
-last="${3:-10}"
-(( first >= 1 && last >= first )) || { echo "untuned_table.sh: bad seed range" >&2; exit 2; }
-cache="${RAWLOG_CACHE:-$work}"
-mkdir -p "$cache"
+seeds_and_cache "${2:-}" "${3:-}"
 scenario="$repo/datasets/scenarios/office.ini"
 calibration_seed=101
 
