@@ -4,8 +4,9 @@
 # max_pairing_sigma_m = 0.2, local_match_min_pairings = 2, [line_detector]
 # reject_unresolved_normal = true). `sonarslam slam` per seed; medians (and worst) of the EKF's
 # ATE, of the per-seed ratio to the odometry's ATE and of the robot-pose NEES mean, the seeds
-# whose 20 corridor wall stretches are all mapped by readings (pioneer_office), and the
-# Monte-Carlo NEES. Markdown on stdout, progress on stderr.
+# whose 20 corridor wall stretches are all mapped by readings (pioneer_office), the Monte-Carlo
+# NEES, the EKF's and the output pose's RPE per metre against the odometry's (medians of the
+# per-seed ratios) and the output pose's resets (summed). Markdown on stdout, progress on stderr.
 #
 #   tools/observability_table.sh [BUILD_DIR] [FIRST_SEED] [LAST_SEED] [SCENARIO]
 #   (defaults: build, 1, 10, pioneer_office)
@@ -28,8 +29,8 @@ for line in 'jacobians = observability_constrained' 'max_pairing_sigma_m = 0.2' 
     { echo "$script_name: config/pioneer_p3dx.ini no longer has the line the variant changes into '$line'" >&2; exit 2; }
 done
 
-echo "| $scenario, seeds $first-$last | EKF ATE [m] median / worst | EKF / odometry ATE, median | robot NEES mean, median / worst | seeds with every stretch by readings | Monte-Carlo NEES mean (95 % band), share of steps inside |"
-echo "| --- | --- | --- | --- | --- | --- |"
+echo "| $scenario, seeds $first-$last | EKF ATE [m] median / worst | EKF / odometry ATE, median | robot NEES mean, median / worst | seeds with every stretch by readings | Monte-Carlo NEES mean (95 % band), share of steps inside | RPE / odometry's: EKF, output pose (resets) |"
+echo "| --- | --- | --- | --- | --- | --- | --- |"
 for config in "$p3dx" "$oc"; do
   label=$([[ $config == "$p3dx" ]] && echo "config/pioneer_p3dx.ini" || echo "the four lines (observability-constrained)")
   metrics=() nees=()
@@ -46,9 +47,12 @@ for config in "$p3dx" "$oc"; do
   full=$(jq -s '[.[] | select(.walls.by_readings != null and (.walls.by_readings.unmapped | length) == 0)] | length' "${metrics[@]}")
   walls=$(jq -s '[.[] | select(.walls.by_readings != null)] | length' "${metrics[@]}")
   mc=$(monte_carlo_nees x "${nees[@]}" | sed -n 's/.*mean \([0-9.]*\), inside its 95% interval \(\[[^]]*\]\) on \([0-9.]*\) of the steps/\1 \2, \3/p')
-  printf "| %s | %s | %s | %s | %s | %s |\n" "$label" \
+  resets=$(jq -s '[.[] | .output_pose.resets] | add' "${metrics[@]}")
+  printf "| %s | %s | %s | %s | %s | %s | %s, %s (%s) |\n" "$label" \
     "$(median_worst '.ate_rmse_m.ekf' 1000 "${metrics[@]}")" \
     "$(median_worst '.ate_rmse_m.ekf / .ate_rmse_m.odometry' 100 "${metrics[@]}" | cut -d' ' -f1)" \
     "$(median_worst '.nees.mean' 10 "${metrics[@]}")" \
-    "$([[ $walls -gt 0 ]] && echo "$full of $walls" || echo -)" "$mc"
+    "$([[ $walls -gt 0 ]] && echo "$full of $walls" || echo -)" "$mc" \
+    "$(median_worst '.rpe_per_m.ekf / .rpe_per_m.odometry' 100 "${metrics[@]}" | cut -d' ' -f1)" \
+    "$(median_worst '.rpe_per_m.output / .rpe_per_m.odometry' 100 "${metrics[@]}" | cut -d' ' -f1)" "$resets"
 done
