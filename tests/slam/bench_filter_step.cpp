@@ -135,6 +135,11 @@ void BM_EkfStepSequentialReadings(benchmark::State& state)
   ekfStep(state, UpdateMethod::Sequential, JacobianPoint::Current, true);
 }
 
+void BM_EkfStepSequentialReadingsObservabilityConstrained(benchmark::State& state)
+{
+  ekfStep(state, UpdateMethod::Sequential, JacobianPoint::ObservabilityConstrained, true);
+}
+
 void BM_MrptStockStep(benchmark::State& state)
 {
   const auto points = spiral(int(state.range(0)));
@@ -151,6 +156,7 @@ void BM_MrptStockStep(benchmark::State& state)
 
 BENCHMARK(BM_EkfStepSequential)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EkfStepSequentialFirstEstimates)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EkfStepSequentialReadingsObservabilityConstrained)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EkfStepSequentialReadings)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_EkfStepJoint)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MrptStockStep)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Arg(500)->Unit(benchmark::kMillisecond);
