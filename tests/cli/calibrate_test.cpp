@@ -143,6 +143,23 @@ TEST(CliCalibrate, ALogWithoutTruthIsCalibratedOnTheSmoothersResiduals)
                                  dir + "/again");
   EXPECT_EQ(slam.exitCode, 0) << slam.output;
 
+  // A config whose filter is observability-constrained stays consistent with the sonar's own
+  // noise: the same fit is written uncommented.
+  {
+    std::ifstream in(sourcePath("config/default.ini"));
+    std::string config((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string key = "\njacobians = first_estimates\n";
+    ASSERT_NE(config.find(key), std::string::npos);
+    config.replace(config.find(key), key.size(), "\njacobians = observability_constrained\n");
+    std::ofstream(dir + "/oc.ini") << config;
+  }
+  const auto oc = runSonarslam("calibrate --rawlog " + poles + " --reference smoother --config " + dir +
+                               "/oc.ini --slam " + dir + "/run --out " + dir + "/noise_oc.ini");
+  ASSERT_EQ(oc.exitCode, 0) << oc.output;
+  mrpt::config::CConfigFile written(dir + "/noise_oc.ini");
+  EXPECT_EQ(written.read_double("line_detector", "range_std_m", -1.0, true), a);
+  EXPECT_EQ(written.read_double("motion_lines", "range_std_fraction", -1.0, true), b);
+
   // Without the slam output to smooth, or with it for another reference: the user is told.
   const auto noSlam = runSonarslam("calibrate --rawlog " + poles + " --reference smoother");
   EXPECT_EQ(noSlam.exitCode, 2) << noSlam.output;

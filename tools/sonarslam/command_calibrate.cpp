@@ -151,25 +151,47 @@ std::vector<Pose2> referencePoses(const CalibrateArguments& args, const std::vec
   return poses;
 }
 
-/// The reading noise the smoother's residuals give, as INI lines commented out: it is the
-/// sonar's own (on the simulated logs it matches the simulator's noise), but the EKF, weighing
-/// each reading with it, measured overconfident (README "A log without ground truth"): the user
-/// adopts it knowingly.
-std::string rangeSections(const smooth::RangeCalibration& range)
+/// Whether the prior config's filter linearises with observability-constrained Jacobians
+/// ([slam] jacobians), the one measured consistent with the sonar's own reading noise.
+bool observabilityConstrained(const std::string& path)
+{
+  slam::SlamOptions slam;
+  if (!path.empty())
+  {
+    mrpt::config::CConfigFile file(path);
+    slam.loadFromConfigFile(file, "slam");  // rangePrior has read it already: no error here
+  }
+  return slam.jacobians == slam::JacobianPoint::ObservabilityConstrained;
+}
+
+/// The reading noise the smoother's residuals give, as INI lines: it is the sonar's own (on the
+/// simulated logs it matches the simulator's noise). The EKF at the current estimate, weighing
+/// each reading with it, measured overconfident (README "A log without ground truth"), so the
+/// lines are commented out unless the prior config's filter is observability-constrained, which
+/// stays consistent with it (README "Consistency: the observability-constrained EKF").
+std::string rangeSections(const smooth::RangeCalibration& range, bool consistentFilter)
 {
   std::ostringstream text;
   text.precision(6);
   text << "\n; The sonar's reading noise from the smoother's residuals: sigma = range_std_m +\n"
-          "; range_std_fraction x range. Commented out: weighing every reading with the sonar's\n"
-          "; own noise made the EKF overconfident on pioneer_office (robot NEES median of seeds\n"
-          "; 3-10 5.5 -> 11.4, seed 9 4.7 -> 103, ATE unchanged; README \"A log without ground\n"
-          "; truth\"). Keep your config's values unless the EKF's NEES stays in its bounds with\n"
-          "; these.\n";
+          "; range_std_fraction x range.";
+  if (consistentFilter)
+    text << " Your config's filter is observability-constrained ([slam] jacobians), which\n"
+            "; stays consistent with it (pioneer_office seeds 3-20 calibrated on seed 1: robot NEES\n"
+            "; median 2.8; README \"Consistency: the observability-constrained EKF\").\n";
+  else
+    text << " Commented out: with it (and the odometry fit) the EKF at the\n"
+            "; current estimate was overconfident on pioneer_office (seeds 3-20 calibrated on seed\n"
+            "; 1: robot NEES median 6.6 -> 10.6, ATE 0.116 -> 0.118 m; README \"A log without ground\n"
+            "; truth\"). With [slam] jacobians = observability_constrained (and the rules\n"
+            "; config/pioneer_p3dx.ini lists with it) it stayed consistent (NEES 2.8): use it there,\n"
+            "; or where the EKF's NEES stays in its bounds with it.\n";
+  const std::string c = consistentFilter ? "" : "; ";
   for (const char* section : {"line_detector", "motion_lines"})
-    text << "; [" << section << "]\n; range_std_m = " << range.model.stdM
-         << "\n; range_std_fraction = " << range.model.stdFraction << "\n";
+    text << c << "[" << section << "]\n" << c << "range_std_m = " << range.model.stdM << "\n"
+         << c << "range_std_fraction = " << range.model.stdFraction << "\n";
   if (range.pointReadings > 0)
-    text << "; [slam]\n; point_range_std_m = " << range.model.pointExtraM << "\n";
+    text << c << "[slam]\n" << c << "point_range_std_m = " << range.model.pointExtraM << "\n";
   return text.str();
 }
 
@@ -207,7 +229,7 @@ std::string iniSection(const slam::OdometryNoiseModel& model, const smooth::Odom
          << " outliers left out); normalised reading error (1 when consistent): prior "
          << range->normalisedErrorPrior << ", fitted " << range->normalisedErrorFitted << "\n";
   text << ini.getContent();
-  if (range) text << rangeSections(*range);
+  if (range) text << rangeSections(*range, observabilityConstrained(args.priorConfig()));
   return text.str();
 }
 
