@@ -666,6 +666,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   // With point_updates = readings the sightings' fit is one of two the radius is chosen from
   // (chooseReadingsRadius).
   if (!frozen_ && cylinders()) updateRadii(problem, result, ownMeasurements);
+  if (!frozen_) squareWalls(report);
   ++stepsProcessed_;
   if (!frozen_ && options_.mergeDuplicates &&
       stepsProcessed_ % std::size_t(options_.mergeCheckEverySteps) == 0)
@@ -1043,54 +1044,15 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
                        r.range / scale, (pair.variance - pair.radiusVariance) / (scale * scale));
       if (std::find(refit.begin(), refit.end(), pair.landmark) == refit.end()) refit.push_back(pair.landmark);
     }
-    // The walls' directions before this update, for the transport of their covariance below.
-    const bool turnWallsAboutThemselves = options_.jacobians == JacobianPoint::Current;
-    std::vector<double> alphaBefore(landmarks_.size(), 0.0);
-    for (std::size_t j = 0; turnWallsAboutThemselves && j < landmarks_.size(); ++j)
-      if (landmarks_[j].type == results::LandmarkType::Line) alphaBefore[j] = m_xkk[landmarkOffset(j) + 1];
+    // The walls' directions before this update, for their turn about themselves below.
+    const std::vector<double> alphaBefore = lineDirections();
     // x += K nu with K = a / S; P -= K S K^T = c c^T with c = a / sqrt(S): element (i, j)
     // subtracts c_i c_j, the same product as (j, i), so P stays exactly symmetric (for this
     // optimal gain the update equals Joseph's form (I - K H) P (I - K H)^T + K R K^T).
     for (Eigen::Index i = 0; i < n; ++i) m_xkk[std::size_t(i)] += a[i] * (nu / S);
     const Eigen::VectorXd c = a / std::sqrt(S);
     P.noalias() -= c * c.transpose();
-    // A wall's error is a turn about a point of the wall (its seen extent's middle A), not
-    // about the world origin. In (rho, alpha) the lines through A lie on the curve
-    // rho = A . n(alpha), so a Gaussian in (rho, alpha) knows the wall well near A only for the
-    // alpha it was computed at: when an update turns the estimate by d alpha, the point that
-    // (rho, alpha)'s covariance pins moves along the wall by about rho d alpha (1 degree of a
-    // wall 10 m from the origin: 17 cm), and readings taken at A then look like readings from
-    // that far away, a lever that tells alpha. From a turn in place the readings' only true
-    // lever is the ring's radius, so the walls became sure of a wrong direction and the robot
-    // heading followed (office seed 1: alpha 2.0 +- 0.48 degrees off where a least-squares fit
-    // of the same readings gives 0.8 +- 0.54). Kept in the chart (d, alpha) with
-    // rho = A . n(alpha) + d, an update is a turn about A: rho follows it exactly and the
-    // covariance is carried by the change of chart, a shear that adds A . (t(alpha1) -
-    // t(alpha0)) times alpha's row and column to rho's (t = dn / dalpha). The estimate and
-    // covariance then do not depend on where the world's origin is. Only with the current
-    // estimate's Jacobians: first estimates keep every wall's Jacobian at one alpha, so its
-    // readings' levers stay those of that linearisation and gain no such information (office
-    // seeds 1-10 with the transport under first estimates: NEES median 8.8 -> 39). Features
-    // (line_updates = features) keep the plain update. Nor with observability-constrained
-    // Jacobians, whose walls are tied to their first estimates in N: with the transport,
-    // pioneer_office seeds 1-20 (max_pairing_sigma_m = 0.2) went 0.132 -> 0.289 m, NEES median
-    // 3.3 -> 9.6.
-    for (std::size_t j = 0; turnWallsAboutThemselves && j < landmarks_.size(); ++j)
-    {
-      if (landmarks_[j].type != results::LandmarkType::Line) continue;
-      const auto o = Eigen::Index(landmarkOffset(j));
-      const double a0 = alphaBefore[j], a1 = m_xkk[std::size_t(o + 1)];
-      if (a1 == a0) continue;
-      const Vector2 A = 0.5 * (landmarks_[j].extent.a + landmarks_[j].extent.b);
-      const Vector2 n0(std::cos(a0), std::sin(a0)), n1(std::cos(a1), std::sin(a1));
-      const Vector2 t0(-n0.y(), n0.x()), t1(-n1.y(), n1.x());
-      // The linear update moved rho by dd + (A . t0) d alpha; the turn about A moves it by
-      // dd + A . (n1 - n0).
-      m_xkk[std::size_t(o)] += A.dot(n1 - n0) - A.dot(t0) * (a1 - a0);
-      const double shear = A.dot(t1 - t0);
-      P.row(o) += shear * P.row(o + 1);
-      P.col(o) += shear * P.col(o + 1);
-    }
+    turnWallsAboutThemselves(alphaBefore);
     OnNormalizeStateVector();
     LandmarkInfo& info = landmarks_[pair.landmark];
     ++info.observations;
@@ -1120,6 +1082,103 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
   // every landmark updated by readings no MRPT update runs, so do the same here.
   if (!pairs.empty()) P.triangularView<Eigen::StrictlyLower>() = P.transpose();
   for (std::size_t j : refit) refitRadiusToRanges(j);
+}
+
+std::vector<double> EkfSlamFilter::lineDirections() const
+{
+  std::vector<double> alpha(landmarks_.size(), 0.0);
+  for (std::size_t j = 0; j < landmarks_.size(); ++j)
+    if (landmarks_[j].type == results::LandmarkType::Line) alpha[j] = m_xkk[landmarkOffset(j) + 1];
+  return alpha;
+}
+
+// A wall's error is a turn about a point of the wall (its seen extent's middle A), not
+// about the world origin. In (rho, alpha) the lines through A lie on the curve
+// rho = A . n(alpha), so a Gaussian in (rho, alpha) knows the wall well near A only for the
+// alpha it was computed at: when an update turns the estimate by d alpha, the point that
+// (rho, alpha)'s covariance pins moves along the wall by about rho d alpha (1 degree of a
+// wall 10 m from the origin: 17 cm), and readings taken at A then look like readings from
+// that far away, a lever that tells alpha. From a turn in place the readings' only true
+// lever is the ring's radius, so the walls became sure of a wrong direction and the robot
+// heading followed (office seed 1: alpha 2.0 +- 0.48 degrees off where a least-squares fit
+// of the same readings gives 0.8 +- 0.54). Kept in the chart (d, alpha) with
+// rho = A . n(alpha) + d, an update is a turn about A: rho follows it exactly and the
+// covariance is carried by the change of chart, a shear that adds A . (t(alpha1) -
+// t(alpha0)) times alpha's row and column to rho's (t = dn / dalpha). The estimate and
+// covariance then do not depend on where the world's origin is. Only with the current
+// estimate's Jacobians: first estimates keep every wall's Jacobian at one alpha, so its
+// readings' levers stay those of that linearisation and gain no such information (office
+// seeds 1-10 with the transport under first estimates: NEES median 8.8 -> 39). Features
+// (line_updates = features) keep the plain update. Nor with observability-constrained
+// Jacobians, whose walls are tied to their first estimates in N: with the transport,
+// pioneer_office seeds 1-20 (max_pairing_sigma_m = 0.2) went 0.132 -> 0.289 m, NEES median
+// 3.3 -> 9.6.
+void EkfSlamFilter::turnWallsAboutThemselves(const std::vector<double>& alphaBefore)
+{
+  if (options_.jacobians != JacobianPoint::Current) return;
+  auto P = m_pkk.asEigen();
+  for (std::size_t j = 0; j < landmarks_.size(); ++j)
+  {
+    if (landmarks_[j].type != results::LandmarkType::Line) continue;
+    const auto o = Eigen::Index(landmarkOffset(j));
+    const double a0 = alphaBefore[j], a1 = m_xkk[std::size_t(o + 1)];
+    if (a1 == a0) continue;
+    const Vector2 A = 0.5 * (landmarks_[j].extent.a + landmarks_[j].extent.b);
+    const Vector2 n0(std::cos(a0), std::sin(a0)), n1(std::cos(a1), std::sin(a1));
+    const Vector2 t0(-n0.y(), n0.x()), t1(-n1.y(), n1.x());
+    // The linear update moved rho by dd + (A . t0) d alpha; the turn about A moves it by
+    // dd + A . (n1 - n0).
+    m_xkk[std::size_t(o)] += A.dot(n1 - n0) - A.dot(t0) * (a1 - a0);
+    const double shear = A.dot(t1 - t0);
+    P.row(o) += shear * P.row(o + 1);
+    P.col(o) += shear * P.col(o + 1);
+  }
+}
+
+void EkfSlamFilter::squareWalls(StepReport& report)
+{
+  // Walls meeting at right angles (SlamOptions::rightAngleSigmaDeg): the constraint
+  // wrap(alpha_j - alpha_ref) to the nearest multiple of 90 degrees = 0, a scalar measurement
+  // of the two walls' directions only (H = +1 at alpha_j, -1 at alpha_ref), applied once per
+  // wall. It involves no robot state, so it says nothing about the unobservable global
+  // rotation and keeps any Jacobian scheme's consistency.
+  if (!(options_.rightAngleSigmaDeg > 0)) return;
+  const double minLength = options_.rightAngleMinLengthM;
+  const auto length = [&](std::size_t j) { return (landmarks_[j].extent.b - landmarks_[j].extent.a).norm(); };
+  std::optional<std::size_t> reference;
+  for (std::size_t j = 0; j < landmarks_.size(); ++j)
+    if (landmarks_[j].type == results::LandmarkType::Line && (landmarks_[j].squared || length(j) >= minLength))
+    {
+      reference = j;
+      break;
+    }
+  if (!reference) return;
+  landmarks_[*reference].squared = true;
+  const double quarter = 0.5 * kPi, sigma = degToRad(options_.rightAngleSigmaDeg),
+               tolerance = degToRad(options_.rightAngleToleranceDeg);
+  auto P = m_pkk.asEigen();
+  const auto r = Eigen::Index(landmarkOffset(*reference) + 1);
+  for (std::size_t j = 0; j < landmarks_.size(); ++j)
+  {
+    if (landmarks_[j].type != results::LandmarkType::Line || landmarks_[j].squared || length(j) < minLength) continue;
+    const auto i = Eigen::Index(landmarkOffset(j) + 1);
+    const double d = m_xkk[std::size_t(i)] - m_xkk[std::size_t(r)];
+    const double off = d - quarter * std::round(d / quarter);  // h: how far from square
+    if (std::abs(off) > tolerance) continue;
+    const Eigen::VectorXd a = P.col(i) - P.col(r);
+    const double S = a[i] - a[r] + sigma * sigma;
+    if (!(S > 0) || off * off / S > chiSquareQuantile(0.99, 1)) continue;
+    const std::vector<double> alphaBefore = lineDirections();
+    const double nu = -off;
+    for (Eigen::Index k = 0; k < a.size(); ++k) m_xkk[std::size_t(k)] += a[k] * (nu / S);
+    const Eigen::VectorXd c = a / std::sqrt(S);
+    P.noalias() -= c * c.transpose();
+    turnWallsAboutThemselves(alphaBefore);
+    OnNormalizeStateVector();
+    P.triangularView<Eigen::StrictlyLower>() = P.transpose();
+    landmarks_[j].squared = true;
+    ++report.rightAngles;
+  }
 }
 
 void EkfSlamFilter::forbidDistantWallPieces(AssociationProblem& problem,
@@ -1561,6 +1620,7 @@ void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
   survivor.observations += gone.observations;
   if (isLine) survivor.extent = grownExtent(survivor.extent, gone.extent, mergedLandmark);
   if (isLine) survivor.openings.insert(survivor.openings.end(), gone.openings.begin(), gone.openings.end());
+  survivor.squared = survivor.squared || gone.squared;
   std::vector<std::size_t> steps;
   std::merge(survivor.seenSteps.begin(), survivor.seenSteps.end(), gone.seenSteps.begin(),
              gone.seenSteps.end(), std::back_inserter(steps));

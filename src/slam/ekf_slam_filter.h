@@ -195,6 +195,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
     /// wall_opening_depth_m or more (their echo came from behind the face: an opening, see
     /// SlamOptions::wallOpeningDepthM), world frame, overlapping ones joined.
     std::vector<Segment> openings;
+    /// Whether the right-angle constraint tied this wall to the reference wall (or it is the
+    /// reference): it is applied once.
+    bool squared = false;
     /// With point_updates = readings: the readings that updated it, which the radius is
     /// fitted to besides the sightings (refitRadiusToRanges, chooseReadingsRadius).
     std::vector<CylinderRange> ranges;
@@ -275,6 +278,14 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// The predicted range of `reading` off landmark `index` (a point or a wall), with the Jacobians at the
   /// configured linearisation point (SlamOptions::jacobians).
   PredictedRange predictReading(std::size_t index, const detect::RangeReading& reading) const;
+  /// Every landmark's alpha (0 for points), before an update, for turnWallsAboutThemselves.
+  std::vector<double> lineDirections() const;
+  /// After an update that turned walls (their alpha from `alphaBefore`): each turned about the
+  /// middle of its seen extent, with jacobians = current (see the definition).
+  void turnWallsAboutThemselves(const std::vector<double>& alphaBefore);
+  /// [slam] right_angle_sigma_deg: each wall, once its seen extent is long enough, gets the
+  /// constraint that it meets the map's first such wall at a multiple of 90 degrees.
+  void squareWalls(StepReport& report);
   /// The landmark `reading` hits, if it pairs with one (see SlamOptions::pointUpdates and
   /// lineUpdates); only landmarks below `mapped` (those mapped before this step) are candidates.
   /// When the echo is an updatable wall's but fails the gate against it, `gateRefusedWall`

@@ -44,6 +44,9 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
       in.real("individual_chi2_probability", individualChi2Probability, 0.5, 0.999999);
   readingChi2Probability = in.real("reading_chi2_probability", readingChi2Probability, 0.5, 0.999999);
   maxPairingSigmaM = in.real("max_pairing_sigma_m", maxPairingSigmaM, 0.0, 1000.0);
+  rightAngleSigmaDeg = in.real("right_angle_sigma_deg", rightAngleSigmaDeg, 0.0, 45.0);
+  rightAngleToleranceDeg = in.real("right_angle_tolerance_deg", rightAngleToleranceDeg, 0.0, 45.0);
+  rightAngleMinLengthM = in.real("right_angle_min_length_m", rightAngleMinLengthM, 0.0, 1000.0);
   jointChi2Probability = in.real("joint_chi2_probability", jointChi2Probability, 0.5, 0.999999);
   newLandmarkChi2Probability =
       in.real("new_landmark_chi2_probability", newLandmarkChi2Probability, 0.5, 0.999999);
@@ -120,6 +123,9 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "individual_chi2_probability", individualChi2Probability);
   target.write(section, "reading_chi2_probability", readingChi2Probability);
   target.write(section, "max_pairing_sigma_m", maxPairingSigmaM);
+  target.write(section, "right_angle_sigma_deg", rightAngleSigmaDeg);
+  target.write(section, "right_angle_tolerance_deg", rightAngleToleranceDeg);
+  target.write(section, "right_angle_min_length_m", rightAngleMinLengthM);
   target.write(section, "joint_chi2_probability", jointChi2Probability);
   target.write(section, "new_landmark_chi2_probability", newLandmarkChi2Probability);
   target.write(section, "line_extent_gap_m", lineExtentGapM);

@@ -1447,6 +1447,46 @@ TEST(SlamEkfFilter, ASightingTooUncertainToPlaceUpdatesNothing)
   EXPECT_EQ(updates(0.5, 0.2), Counts(0, 0));
 }
 
+TEST(SlamEkfFilter, WallsNearlySquareAreConstrainedOnceToMeetAtRightAngles)
+{
+  // The reference wall y = 0 (alpha 90 degrees, the map's first wall 4 m long, alpha sigma
+  // 0.1 degree) and three more, each 3 m long unless said, alpha sigma 2 degrees, no
+  // cross-covariance: x = 3 at alpha 1 degree (1 degree off square), x = 5 at alpha 10 degrees
+  // (beyond right_angle_tolerance_deg 3: left alone), and x = 7 at alpha 1 degree but 1 m long
+  // (below right_angle_min_length_m 2: left alone). right_angle_sigma_deg 0.2: the scalar
+  // update of off = alpha_j - alpha_ref - k 90 leaves off * sigma^2 / S with
+  // S = 2^2 + 0.1^2 + 0.2^2 = 4.05 deg^2, 0.04 / 4.05 degrees, and moves the reference by
+  // off * 0.1^2 / S. A second step changes nothing: each wall is constrained once.
+  SlamOptions options;
+  options.rightAngleSigmaDeg = 0.2;
+  options.rightAngleToleranceDeg = 3.0;
+  options.rightAngleMinLengthM = 2.0;
+  EkfSlamFilter filter(options, OdometryNoiseModel{});
+  filter.start(Pose2(0, 0, 0));
+  const auto wall = [](double rho, double alphaDeg, double sigmaDeg, double y0, double y1, bool horizontal) {
+    const double alpha = degToRad(alphaDeg);
+    const Point2 a = horizontal ? Point2(y0, 0.0) : Point2(rho, y0), b = horizontal ? Point2(y1, 0.0) : Point2(rho, y1);
+    results::Landmark l = wallLandmark(rho, alpha, a, b);
+    l.covariance = Eigen::Vector2d(1e-4, std::pow(degToRad(sigmaDeg), 2)).asDiagonal();
+    return l;
+  };
+  filter.addMap({wall(0.0, 90.0, 0.1, 0.0, 4.0, true), wall(3.0, 1.0, 2.0, 0.0, 3.0, false),
+                 wall(5.0, 10.0, 2.0, 0.0, 3.0, false), wall(7.0, 1.0, 2.0, 0.0, 1.0, false)},
+                false);
+  const auto alphaDeg = [&](std::size_t j) { return radToDeg(filter.landmarks().at(j).params.y()); };
+  const StepReport first = filter.processStep(detect::StepFeatures{}, Eigen::Vector3d::Zero());
+  EXPECT_EQ(first.rightAngles, 1u);
+  const double S = 4.0 + 0.01 + 0.04;
+  EXPECT_NEAR(alphaDeg(1) - (alphaDeg(0) - 90.0), 1.0 * 0.04 / S, 1e-6);
+  EXPECT_NEAR(alphaDeg(0), 90.0 + 1.0 * 0.01 / S, 1e-6);
+  EXPECT_NEAR(alphaDeg(2), 10.0, 1e-9);
+  EXPECT_NEAR(alphaDeg(3), 1.0, 1e-9);
+  const double after = alphaDeg(1);
+  const StepReport second = filter.processStep(detect::StepFeatures{}, Eigen::Vector3d::Zero());
+  EXPECT_EQ(second.rightAngles, 0u);
+  EXPECT_NEAR(alphaDeg(1), after, 1e-12);
+}
+
 TEST(SlamEkfFilter, WithWallReadingsALineFeatureIsRecordedWithoutUpdating)
 {
   // A mapped wall y = 2 and a line feature of it, exact. With line_updates = readings the

@@ -243,6 +243,18 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// by a filter whose covariance grows honestly (jacobians = observability_constrained):
   /// pioneer_office seeds 1-20 with it off, 7 of the 20 runs diverged at their loop closure.
   double maxPairingSigmaM = 0.0;
+  /// right_angle_sigma_deg: a structural prior for buildings whose walls meet at right angles
+  /// (corridors, offices). Each wall landmark, once its seen extent reaches
+  /// right_angle_min_length_m, is constrained once to meet the map's first such wall (the
+  /// reference) at a multiple of 90 degrees, a measurement of alpha - alpha_ref - k 90 deg = 0
+  /// with this sigma, when its estimate is within right_angle_tolerance_deg of square and
+  /// passes the 99 % chi-square gate (both walls' covariance plus sigma^2). A wall farther off
+  /// square is left alone. It ties the corridors of a loop across the Pioneer's turns in place,
+  /// where no landmark seen before a turn fixes the heading after it. 0 = off. A wall of a map
+  /// given with --map (not frozen) counts as not yet constrained: map.json does not record it.
+  double rightAngleSigmaDeg = 0.0;
+  double rightAngleToleranceDeg = 3.0;
+  double rightAngleMinLengthM = 2.0;
   /// joint_chi2_probability: a set of k pairings is jointly compatible when its joint squared
   /// Mahalanobis distance is below the quantile of this probability with 2k dof.
   double jointChi2Probability = 0.95;

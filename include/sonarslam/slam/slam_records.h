@@ -28,6 +28,8 @@ struct StepReport
   std::size_t pointsPaired = 0, linesPaired = 0;         ///< Jointly compatible with the map.
   std::size_t pointUpdates = 0, lineUpdates = 0;         ///< Used to update.
   std::size_t pointsInitialised = 0, linesInitialised = 0;
+  /// Walls tied to the reference wall at a right angle in this step (right_angle_sigma_deg).
+  std::size_t rightAngles = 0;
   /// The navigation output pose after this step (slam::OutputPose; SlamRun sets it).
   OutputPoseStep output;
 };
