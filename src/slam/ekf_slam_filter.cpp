@@ -970,6 +970,16 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     {
       const Segment footprint = wallFootprint(p->landmark, r);
       afterRefusal = followsRefusedBeam(p->landmark, r.sensor, footprint, false);
+      // Carrying the wall on past its seen extent, recognised by this step's accepted local
+      // match: a drifted pose, not a missing face, is what refused the last reading
+      // (SlamOptions::localMatchLiftsRefusalHold).
+      if (afterRefusal && options_.localMatchLiftsRefusalHold &&
+          std::find(matchedWalls_.begin(), matchedWalls_.end(), p->landmark) != matchedWalls_.end())
+      {
+        const Vector2 foot = wallFoot(p->landmark, r);
+        const LandmarkInfo& wall = landmarks_[p->landmark];
+        if (gapAlongLine(wall.extent, Segment{foot, foot}, landmarkState(p->landmark)) > 0) afterRefusal = false;
+      }
       // Near an opening the first echo may be its edge or jamb (SlamOptions::wallOpeningDepthM).
       if (options_.wallOpeningDepthM > 0 && nearOpening(p->landmark, footprint, wallFoot(p->landmark, r)))
         afterRefusal = true;

@@ -68,6 +68,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   localMatchSigmaThetaDeg = in.real("local_match_sigma_theta_deg", localMatchSigmaThetaDeg, 0.0, 90.0);
   localMatchMinPairings = in.integer("local_match_min_pairings", localMatchMinPairings, 1, 100);
   localMatchGatesWallReadings = in.flag("local_match_gates_wall_readings", localMatchGatesWallReadings);
+  localMatchLiftsRefusalHold = in.flag("local_match_lifts_refusal_hold", localMatchLiftsRefusalHold);
   localMatchUnambiguousPairings =
       in.integer("local_match_unambiguous_pairings", localMatchUnambiguousPairings, 1, 100);
   localMatchMaxMeasurements =
@@ -145,6 +146,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "local_match_sigma_theta_deg", localMatchSigmaThetaDeg);
   target.write(section, "local_match_min_pairings", localMatchMinPairings);
   target.write(section, "local_match_gates_wall_readings", localMatchGatesWallReadings);
+  target.write(section, "local_match_lifts_refusal_hold", localMatchLiftsRefusalHold);
   target.write(section, "local_match_unambiguous_pairings", localMatchUnambiguousPairings);
   target.write(section, "local_match_max_measurements", localMatchMaxMeasurements);
   target.write(section, "local_match_max_nodes", localMatchMaxNodes);

@@ -1487,6 +1487,58 @@ TEST(SlamEkfFilter, WallsNearlySquareAreConstrainedOnceToMeetAtRightAngles)
   EXPECT_NEAR(alphaDeg(1), after, 1e-12);
 }
 
+TEST(SlamEkfFilter, AWallReadingAfterARefusedOneIsTakenWhenALocalMatchRecognisesTheWall)
+{
+  // The wall x = 2 ahead, mapped (rho, alpha) = (2, 0) with 1 cm sigma and seen for y in [-1, -0.2]
+  // (the reading's foot (2, 0) lies 0.2 m beyond: read there for the first time); the robot known
+  // exactly at the origin (no odometry noise) but in truth 6 cm nearer: its forward sonar reads
+  // 1.94. The reading's innovation -0.06 against sqrt(1e-4 + 1e-4) = 1.41 cm gives d^2 = 18 > 6.63
+  // (the 99 % 1-dof gate): refused. Next step the same reading comes with a line feature of the wall
+  // at rho 1.94 (1 cm sigma): against the step's gate d^2 = 18 > 9.21 (2 dof), unpaired; the local
+  // match (a return: local_match_revisit_travel_m = 0) widens the robot's covariance by 0.3 m and 5
+  // degrees, pairs it with the wall (its only landmark) and, with local_match_gates_wall_readings,
+  // gates the wall's readings the same way: 0.06^2 / (2e-4 + 0.3^2) = 0.04. The reading is the
+  // transducer's next after a refused one over the same footprint, so without
+  // local_match_lifts_refusal_hold it is held; with it the recognition takes it, but only beyond the
+  // seen extent.
+  const auto run = [](bool lift, bool withFeature, double seenTo = -0.2) {
+    SlamOptions options = wallReadingOptions();
+    options.wallOpeningDepthM = 0;
+    options.localMatch = true;
+    options.localMatchRevisitTravelM = 0;
+    options.localMatchGatesWallReadings = true;
+    options.localMatchLiftsRefusalHold = lift;
+    options.mergeDuplicates = false;
+    OdometryNoiseModel still;
+    still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
+    EkfSlamFilter filter(options, still);
+    filter.start(Pose2(0, 0, 0));
+    filter.addMap({wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, seenTo))}, false);
+    std::vector<std::size_t> updates;
+    for (std::size_t k = 0; k < 2; ++k)
+    {
+      detect::StepFeatures f;
+      f.step = k;
+      f.readings = {forwardReading(1.94)};
+      if (k == 1 && withFeature) f.lines = {wallFeature(1.94, 0.0, detect::LineOrigin::Motion)};
+      updates.push_back(filter.processStep(f, Eigen::Vector3d::Zero()).lineUpdates);
+    }
+    return std::pair{updates, filter.localMatches()};
+  };
+  const auto [held, heldMatches] = run(false, true);
+  EXPECT_EQ(held, (std::vector<std::size_t>{0, 0}));
+  EXPECT_EQ(heldMatches, 1u);
+  const auto [taken, takenMatches] = run(true, true);
+  EXPECT_EQ(taken, (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(takenMatches, 1u);
+  // Without a match the reading fails the unwidened gate, the rule or not.
+  EXPECT_EQ(run(true, false).first, (std::vector<std::size_t>{0, 0}));
+  // The wall seen for y in [-1, 1], the foot inside: the hold stays, match or not.
+  const auto [inside, insideMatches] = run(true, true, 1.0);
+  EXPECT_EQ(inside, (std::vector<std::size_t>{0, 0}));
+  EXPECT_EQ(insideMatches, 1u);
+}
+
 TEST(SlamEkfFilter, WithWallReadingsALineFeatureIsRecordedWithoutUpdating)
 {
   // A mapped wall y = 2 and a line feature of it, exact. With line_updates = readings the

@@ -326,6 +326,22 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// widened as the match was accepted under; the update uses the filter's own covariance.
   /// Without it the readings that carry the recognition fail the unwidened gate.
   bool localMatchGatesWallReadings = false;
+  /// local_match_lifts_refusal_hold (with local_match_gates_wall_readings): a wall reading
+  /// that follows a refused one of the same transducer over the same stretch is held (the
+  /// wall there may not be the mapped plane, see wall_opening_depth_m), except when its foot
+  /// lies beyond the wall's seen extent (the robot driving along the wall, reading it there for
+  /// the first time) on a step whose accepted local-map match recognised the wall: then the
+  /// refusal says the pose had drifted beyond the unwidened gate, not that the wall is not
+  /// there (inside the seen extent the hold stays: lifted there too, pioneer_office seeds
+  /// 21-60's EKF ATE median went 0.1490 -> 0.1495 m, 8 seeds 0.9-5.1 mm worse, against 3
+  /// seeds changing by more than 0.5 mm with the extent's condition). Without it a robot
+  /// whose pose drifts past both corridor walls' gates never takes them again: every reading
+  /// the match's widened gate lets through follows a refused one (pioneer_office's west
+  /// corridor across the block's framed door, the outer wall's recess just before it: seed 50
+  /// from step 1597, both walls 3-8 cm off for the rest of the corridor). Openings still hold
+  /// their readings. Off by default (inert without local_match_gates_wall_readings);
+  /// config/pioneer_p3dx.ini sets it (figures there).
+  bool localMatchLiftsRefusalHold = false;
   /// local_match_unambiguous_pairings: a match with fewer pairings is accepted only when each
   /// paired measurement is individually compatible (widened gate) with one landmark only.
   int localMatchUnambiguousPairings = 3;
