@@ -204,6 +204,32 @@ class RadiusPriorResidual
   double sigma_;
 };
 
+/// Two walls meeting at a right angle (the filter's [slam] right_angle_sigma_deg prior): the
+/// direction of wall a minus wall b's, less `quarterTurns` quarter turns, is 0 with `sigma`
+/// (rad). Residual wrap(alpha_a - alpha_b - quarterTurns pi / 2) / sigma. Blocks: line a (2),
+/// line b (2).
+class RightAngleResidual
+{
+ public:
+  RightAngleResidual(int quarterTurns, double sigma) : quarterTurns_(quarterTurns), sigma_(sigma) {}
+
+  template <typename T>
+  bool operator()(const T* a, const T* b, T* residual) const
+  {
+    residual[0] = wrapAngle(a[1] - b[1] - T(0.5 * kPi * quarterTurns_)) / T(sigma_);
+    return true;
+  }
+
+  static ceres::CostFunction* create(int quarterTurns, double sigma)
+  {
+    return new ceres::AutoDiffCostFunction<RightAngleResidual, 1, 2, 2>(new RightAngleResidual(quarterTurns, sigma));
+  }
+
+ private:
+  int quarterTurns_;
+  double sigma_;
+};
+
 /// A raw reading of a wall (models::observeWallRange, the EKF's model): the transducer's
 /// perpendicular range to the line from `mount` (its position at firing time in the frame of
 /// the step's pose), read as d (1 + k) with k the run's range scale error, as the EKF applies

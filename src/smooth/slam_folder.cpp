@@ -79,6 +79,9 @@ void writeEffectiveOptions(const std::string& slamDir, const SmoothFolderOptions
   ini.write("slam", "initial_sigma_range_scale", options.smoother.rangeScalePriorStd);
   ini.write("slam", "initial_sigma_turn_scale", options.smoother.turnScalePriorStd);
   ini.write("slam", "initial_sigma_heading_drift", options.smoother.headingDriftPriorStd);
+  ini.write("slam", "right_angle_sigma_deg", options.smoother.rightAngleSigmaDeg);
+  ini.write("slam", "right_angle_tolerance_deg", options.smoother.rightAngleToleranceDeg);
+  ini.write("slam", "right_angle_min_length_m", options.smoother.rightAngleMinLengthM);
   std::string text;
   ini.getContent(text);
   writeTextFileAtomically((fs::path(slamDir) / "smoother_config.ini").string(),
@@ -155,7 +158,8 @@ nlohmann::json solverMetrics(const SmootherResult& result)
                             {"odometry_factors", result.odometryFactors},
                             {"point_factors", result.pointFactors},
                             {"line_factors", result.lineFactors},
-                            {"reading_factors", result.readingFactors}};
+                            {"reading_factors", result.readingFactors},
+                            {"right_angle_factors", result.rightAngleFactors}};
   if (result.rangeScaleError) summary["range_scale_error"] = *result.rangeScaleError;
   if (result.rangeScaleErrorSigma) summary["range_scale_error_sigma"] = *result.rangeScaleErrorSigma;
   if (result.turnScaleError) summary["turn_scale_error"] = *result.turnScaleError;
@@ -205,6 +209,9 @@ SmoothFolderOptions loadSmoothFolderOptions(const std::string& configPath, const
     options.smoother.rangeScalePriorStd = filter.initialSigmaRangeScale;
     options.smoother.turnScalePriorStd = filter.initialSigmaTurnScale;
     options.smoother.headingDriftPriorStd = filter.initialSigmaHeadingDrift;
+    options.smoother.rightAngleSigmaDeg = filter.rightAngleSigmaDeg;
+    options.smoother.rightAngleToleranceDeg = filter.rightAngleToleranceDeg;
+    options.smoother.rightAngleMinLengthM = filter.rightAngleMinLengthM;
   }
   catch (const ConfigError& e)
   {

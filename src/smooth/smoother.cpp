@@ -128,6 +128,7 @@ class SmoothingProblem
     indexLandmarks();
     addObservationFactors();
     addReadingFactors();
+    addRightAngleFactors();
   }
 
   ceres::Problem& problem() { return *problem_; }
@@ -135,6 +136,7 @@ class SmoothingProblem
   std::size_t pointFactors() const { return pointFactors_; }
   std::size_t lineFactors() const { return lineFactors_; }
   std::size_t readingFactors() const { return readingFactors_; }
+  std::size_t rightAngleFactors() const { return rightAngleFactors_; }
   /// The range scale error k's block, when readings use it.
   double* rangeScaleBlock() { return readingFactors_ > 0 ? rangeScale_ : nullptr; }
   /// The odometry's turn scale error s and heading drift c, when estimated (else 0).
@@ -327,6 +329,36 @@ class SmoothingProblem
     }
   }
 
+  /// The filter's prior that walls meet at right angles (SmootherOptions::rightAngleSigmaDeg),
+  /// on the map the smoother starts from: the first observed wall whose seen extent reaches the
+  /// minimum length is the reference, and each other such wall within the tolerance of square to
+  /// it is tied to it at that multiple of 90 degrees.
+  void addRightAngleFactors()
+  {
+    if (!(options_.rightAngleSigmaDeg > 0)) return;
+    const auto longEnough = [&](std::size_t i) {
+      const results::Landmark& l = input_.landmarks[i];
+      if (l.type != results::LandmarkType::Line || !observed(i) || !l.extent) return false;
+      const auto& [a, b] = *l.extent;
+      return std::hypot(b.x - a.x, b.y - a.y) >= options_.rightAngleMinLengthM;
+    };
+    std::optional<std::size_t> reference;
+    for (std::size_t i = 0; i < input_.landmarks.size() && !reference; ++i)
+      if (longEnough(i)) reference = i;
+    if (!reference) return;
+    const double quarter = 0.5 * kPi, sigma = degToRad(options_.rightAngleSigmaDeg);
+    for (std::size_t i = 0; i < input_.landmarks.size(); ++i)
+    {
+      if (i == *reference || !longEnough(i)) continue;
+      const double d = landmarks_[i][1] - landmarks_[*reference][1];
+      const double turns = std::round(d / quarter);
+      if (std::abs(d - quarter * turns) > degToRad(options_.rightAngleToleranceDeg)) continue;
+      problem_->AddResidualBlock(detail::RightAngleResidual::create(int(turns), sigma), nullptr, landmarks_[i],
+                                 landmarks_[*reference]);
+      ++rightAngleFactors_;
+    }
+  }
+
   /// Counts an observation of landmark `index`; at the first, sets up its blocks: a line's
   /// wrapping manifold, a cylinder's radius prior (or the radius held at the map's).
   void countObservation(std::size_t index)
@@ -367,7 +399,7 @@ class SmoothingProblem
   std::vector<Eigen::Vector3d> odometrySigmas_;
   std::map<int, std::size_t> indexOfId_;
   std::vector<int> observationCount_;
-  std::size_t odometryFactors_ = 0, pointFactors_ = 0, lineFactors_ = 0, readingFactors_ = 0;
+  std::size_t odometryFactors_ = 0, pointFactors_ = 0, lineFactors_ = 0, readingFactors_ = 0, rightAngleFactors_ = 0;
 };
 
 ceres::Solver::Options solverOptions(const SmootherOptions& options)
@@ -574,6 +606,7 @@ SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& opti
   result.pointFactors = smoothing.pointFactors();
   result.lineFactors = smoothing.lineFactors();
   result.readingFactors = smoothing.readingFactors();
+  result.rightAngleFactors = smoothing.rightAngleFactors();
   if (const double* k = smoothing.rangeScaleBlock()) result.rangeScaleError = *k;
   if (options.estimateOdometryBias)
   {

@@ -1,5 +1,6 @@
 #include "hand_made_world.h"
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 #include <sonarslam/core/measurement_models.h>
 #include <sonarslam/smooth/smoother.h>
@@ -412,4 +413,59 @@ TEST(SmoothSmoother, InconsistentReadingsAreAClearError)
   input.readings[0].type = results::LandmarkType::Point;
   input.readings[0].step = 2;
   EXPECT_NE(message().find("step beyond the 2 poses"), std::string::npos) << message();
+}
+
+TEST(SmoothSmoother, WallsAreTiedAtRightAnglesAsTheFilterTiesThem)
+{
+  // One pose at the origin (the gauge, held) sees two walls, each once: x = 2 (rho 2, alpha 0,
+  // alpha sigma 0.1 degree) and y = 3 read 1 degree off square (rho 3, alpha 91 degrees, sigma
+  // 2 degrees), both seen over 4 m. With [slam] right_angle_sigma_deg = 0.2 the smoother adds
+  // (alpha_b - alpha_a - 90 deg) / 0.2 deg, and least squares over the two directions (rho
+  // decouples at the origin), in degrees with weights wa = 1 / 0.1^2, wb = 1 / 2^2, wc = 1 / 0.2^2:
+  //   (wa + wc) a - wc b = -90 wc,  -wc a + (wb + wc) b = 91 wb + 90 wc.
+  // A third wall 10 degrees off square (beyond the 3-degree tolerance) and a fourth 1 m long
+  // get no factor.
+  const auto line = [](int id, double rho, double alphaDeg, double length) {
+    results::Landmark l;
+    l.id = id;
+    l.type = results::LandmarkType::Line;
+    l.params = {rho, degToRad(alphaDeg)};
+    const Eigen::Vector2d n(std::cos(degToRad(alphaDeg)), std::sin(degToRad(alphaDeg))), t(-n.y(), n.x());
+    const Eigen::Vector2d a = rho * n - 0.5 * length * t, b = rho * n + 0.5 * length * t;
+    l.extent = std::array<Point2, 2>{Point2(a.x(), a.y()), Point2(b.x(), b.y())};
+    return l;
+  };
+  const auto seen = [](int id, double rho, double alphaDeg, double sigmaDeg) {
+    results::Association s;
+    s.step = 0;
+    s.landmarkId = id;
+    s.type = results::LandmarkType::Line;
+    s.measurement = {rho, degToRad(alphaDeg)};
+    s.covariance = Eigen::Vector2d(1e-4, std::pow(degToRad(sigmaDeg), 2)).asDiagonal();
+    return s;
+  };
+  SmootherInput input;
+  input.odometry = {{0, 0, 0}};
+  input.initialPoses = {{0, 0, 0}};
+  input.landmarks = {line(1, 2.0, 0.0, 4.0), line(2, 3.0, 91.0, 4.0), line(3, 5.0, 100.0, 4.0),
+                     line(4, 6.0, 1.0, 1.0)};
+  input.associations = {seen(1, 2.0, 0.0, 0.1), seen(2, 3.0, 91.0, 2.0), seen(3, 5.0, 100.0, 2.0),
+                        seen(4, 6.0, 1.0, 2.0)};
+  SmootherOptions options = plainLeastSquares();
+  options.rightAngleSigmaDeg = 0.2;
+  const SmootherResult result = smoothRun(input, options);
+  EXPECT_EQ(result.rightAngleFactors, 1u);
+  const double wa = 1 / 0.01, wb = 1 / 4.0, wc = 1 / 0.04;
+  Eigen::Matrix2d A;
+  A << wa + wc, -wc, -wc, wb + wc;
+  const Eigen::Vector2d expected = A.ldlt().solve(Eigen::Vector2d(-90 * wc, 91 * wb + 90 * wc));
+  EXPECT_NEAR(radToDeg(result.landmarks[0].params[1]), expected[0], 1e-6);
+  EXPECT_NEAR(radToDeg(result.landmarks[1].params[1]), expected[1], 1e-6);
+  EXPECT_NEAR(radToDeg(result.landmarks[2].params[1]), 100.0, 1e-6);
+  EXPECT_NEAR(radToDeg(result.landmarks[3].params[1]), 1.0, 1e-6);
+  // Off, the walls keep their sightings' directions.
+  options.rightAngleSigmaDeg = 0;
+  const SmootherResult off = smoothRun(input, options);
+  EXPECT_EQ(off.rightAngleFactors, 0u);
+  EXPECT_NEAR(radToDeg(off.landmarks[1].params[1]), 91.0, 1e-6);
 }

@@ -56,6 +56,7 @@ struct SmootherResult
   std::optional<Eigen::Matrix3d> finalPoseCovariance;
   std::size_t odometryFactors = 0, pointFactors = 0, lineFactors = 0;
   std::size_t readingFactors = 0;  ///< Range factors of raw readings (walls and points).
+  std::size_t rightAngleFactors = 0;  ///< Walls tied at right angles (rightAngleSigmaDeg).
   /// The range scale error k the readings measure (a reading of geometric range d reads
   /// d (1 + k)), when there are readings, and its standard deviation when the covariances
   /// were recovered.

@@ -84,6 +84,14 @@ struct SmootherOptions : public mrpt::config::CLoadableOptions
   /// initial_sigma_turn_scale and initial_sigma_heading_drift.
   double turnScalePriorStd = 0.01;
   double headingDriftPriorStd = 1e-9;
+  /// Not [smoother] keys: [slam] right_angle_sigma_deg, right_angle_tolerance_deg and
+  /// right_angle_min_length_m, the filter's prior that walls meet at right angles. The smoother
+  /// applies it to the map it starts from: each wall whose seen extent reaches the length and
+  /// whose direction lies within the tolerance of square to the first such wall gets a factor
+  /// tying the two at that multiple of 90 degrees (0 = off).
+  double rightAngleSigmaDeg = 0.0;
+  double rightAngleToleranceDeg = 3.0;
+  double rightAngleMinLengthM = 2.0;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
                           const std::string& section) override;
