@@ -1096,6 +1096,8 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
 
 std::vector<double> EkfSlamFilter::lineDirections() const
 {
+  // Only the turn about the walls' middles needs them (jacobians = current).
+  if (options_.jacobians != JacobianPoint::Current) return {};
   std::vector<double> alpha(landmarks_.size(), 0.0);
   for (std::size_t j = 0; j < landmarks_.size(); ++j)
     if (landmarks_[j].type == results::LandmarkType::Line) alpha[j] = m_xkk[landmarkOffset(j) + 1];

@@ -278,7 +278,8 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// The predicted range of `reading` off landmark `index` (a point or a wall), with the Jacobians at the
   /// configured linearisation point (SlamOptions::jacobians).
   PredictedRange predictReading(std::size_t index, const detect::RangeReading& reading) const;
-  /// Every landmark's alpha (0 for points), before an update, for turnWallsAboutThemselves.
+  /// Every landmark's alpha (0 for points), before an update, for turnWallsAboutThemselves
+  /// (empty unless jacobians = current, the only scheme that turns them).
   std::vector<double> lineDirections() const;
   /// After an update that turned walls (their alpha from `alphaBefore`): each turned about the
   /// middle of its seen extent, with jacobians = current (see the definition).
