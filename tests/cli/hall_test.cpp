@@ -21,6 +21,10 @@ TEST(CliHall, EkfSurvivesTheDriftOfALargeHall)
   // The bounds: the goal of 0.3 x odometry's ATE (measured 0.22 x); 3 x the smoother's
   // with true associations (the goal is 2 x: met by the median over seeds 11-20, 1.8 x, not
   // on this seed, 2.4 x); at most 8 duplicated landmarks (the goal is none; main had 21).
+  // The robot-pose NEES mean (3 dof) below 40: with the point features at their detector
+  // covariance it was 166 on this log (a pillar's feature faces a viewpoint 1.2 m back and, as
+  // a point, errs by its radius alike over a pass), with [slam] point_covariance_scale = 16
+  // 13.1 (EKF ATE 0.224 -> 0.177 m). Bound: three times the measured mean.
   const auto out = freshFolder("hall") + "/run";
   const auto result = runSonarslam("run " + sourcePath("datasets/hall.rawlog") + " --config " +
                                    sourcePath("config/pioneer_p3dx.ini") + " --out " + out);
@@ -37,6 +41,7 @@ TEST(CliHall, EkfSurvivesTheDriftOfALargeHall)
   EXPECT_LT(ekf, 0.3 * odometry);
   EXPECT_LT(ekf, 3.0 * oracle);
   EXPECT_LE(duplicates, 8);
+  EXPECT_LT(metrics["nees"]["mean"].get<double>(), 40.0);
 }
 
 TEST(CliHall, CylinderRadiiFittedPerPassSurviveTheDrift)
