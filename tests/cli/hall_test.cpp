@@ -18,13 +18,14 @@ TEST(CliHall, EkfSurvivesTheDriftOfALargeHall)
   // duplicate merge (local_match = false, merge_duplicates = false) the EKF is no better than
   // the odometry (ATE 1.78 m, 21 duplicated landmarks); with them (the defaults) it measured
   // 0.43 m, the smoother with the true associations 0.18 m, 4 duplicates.
-  // The bounds: the goal of 0.3 x odometry's ATE (measured 0.22 x); 3 x the smoother's
-  // with true associations (the goal is 2 x: met by the median over seeds 11-20, 1.8 x, not
-  // on this seed, 2.4 x); at most 8 duplicated landmarks (the goal is none; main had 21).
-  // The robot-pose NEES mean (3 dof) below 40: with the point features at their detector
-  // covariance it was 166 on this log (a pillar's feature faces a viewpoint 1.2 m back and, as
-  // a point, errs by its radius alike over a pass), with [slam] point_covariance_scale = 16
-  // 13.1 (EKF ATE 0.224 -> 0.177 m). Bound: three times the measured mean.
+  // The bounds: the goal of 0.3 x odometry's ATE (measured 0.07 x); the goal's 2 x the
+  // smoother's with true associations (measured 1.01 x; the median over seeds 11-20 is above
+  // 2 x, README "Large spaces"); at most 2 duplicated landmarks (measured 0; the goal is none;
+  // main had 21). The robot-pose NEES mean (3 dof) below 40: with the point features at their
+  // detector covariance, as points, it was 166 on this log (a pillar's feature faces a
+  // viewpoint 1.2 m back and, as a point, errs by its radius alike over a pass); with
+  // config/pioneer_p3dx.ini's point weight (x16), cylinders seen from 1 m back and walls carried
+  // 3 m past their extent it is 10.3 (EKF ATE 0.224 -> 0.142 m).
   const auto out = freshFolder("hall") + "/run";
   const auto result = runSonarslam("run " + sourcePath("datasets/hall.rawlog") + " --config " +
                                    sourcePath("config/pioneer_p3dx.ini") + " --out " + out);
@@ -39,31 +40,33 @@ TEST(CliHall, EkfSurvivesTheDriftOfALargeHall)
   RecordProperty("duplicated_landmarks", duplicates);
   EXPECT_GT(odometry, 1.0);  // the scenario drifts as designed (else the bounds prove nothing)
   EXPECT_LT(ekf, 0.3 * odometry);
-  EXPECT_LT(ekf, 3.0 * oracle);
-  EXPECT_LE(duplicates, 8);
+  EXPECT_LT(ekf, 2.0 * oracle);
+  EXPECT_LE(duplicates, 2);
   EXPECT_LT(metrics["nees"]["mean"].get<double>(), 40.0);
 }
 
 TEST(CliHall, CylinderRadiiFittedPerPassSurviveTheDrift)
 {
-  // The same log with cylinder landmarks ([slam] point_model = cylinder, the smoother's radii
-  // estimated). A pillar's sightings are placed with the pose estimates of their time; between
-  // two passes the robot drifts by decimetres, so a radius fitted to every sighting takes the
-  // drift for radius: with cylinder_fit_travel_m = 0 the fitted radii reach 0.43 m for pillars
-  // of 0.1 m and the EKF ends at 1.24 m ATE (0.64 x odometry's). Fitted to the sightings of the
-  // last 5 m of travel (one pass, the default) the largest radius is 0.12 m and the ATE 0.29 m.
+  // The same log with the smoother's radii estimated too (config/pioneer_p3dx.ini holds them at
+  // the filter's). A pillar's sightings are placed with the pose estimates of their time;
+  // between two passes the robot drifts by decimetres, so a radius fitted to every sighting
+  // takes the drift for radius: with cylinder_fit_travel_m = 0 the fitted radii reached 0.43 m
+  // for pillars of 0.1 m and the EKF ended at 1.24 m ATE (0.64 x odometry's). Fitted to the
+  // sightings of the last 5 m of travel (one pass, the default) the largest radius is 0.13 m.
   // Bounds: the 0.3 x odometry's ATE, and no radius above 0.2 m (twice the pillars').
   const std::string dir = freshFolder("hall_cylinders");
   const std::string config = dir + "/cylinders.ini";
   {
     std::ifstream pioneer(sourcePath("config/pioneer_p3dx.ini"));
     std::ofstream out(config);
+    int edited = 0;
     for (std::string line; std::getline(pioneer, line);)
     {
-      if (line == "point_model = point") line = "point_model = cylinder";
-      if (line == "radius_prior_std_m = 0") line = "radius_prior_std_m = 0.1";
+      edited += line == "point_model = cylinder";  // the filter's cylinders, as committed
+      if (line == "radius_prior_std_m = 0") line = "radius_prior_std_m = 0.1", ++edited;
       out << line << '\n';
     }
+    ASSERT_EQ(edited, 2) << "config/pioneer_p3dx.ini no longer has the lines this test edits";
   }
   const auto result = runSonarslam("run " + sourcePath("datasets/hall.rawlog") + " --config " + config +
                                    " --out " + dir + "/run");
