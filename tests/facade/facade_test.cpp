@@ -203,7 +203,7 @@ TEST(Facade, FinishRunsTheFinalMergePassOfTheSlamCommand)
     for (std::string line; std::getline(pioneer, line);)
     {
       if (line == "line_updates = readings") line = "line_updates = features", ++replaced;
-      if (line == "line_extent_gap_m = 2.0") line = "line_extent_gap_m = 1.0", ++replaced;
+      if (line == "line_extent_gap_m = 3.0") line = "line_extent_gap_m = 1.0", ++replaced;
       copy << line << '\n';
     }
     ASSERT_EQ(replaced, 2) << "config/pioneer_p3dx.ini changed its [slam] lines";
