@@ -430,6 +430,7 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
                              {"line_updates", counts.lineUpdates},
                              {"points_initialised", counts.pointsInitialised},
                              {"lines_initialised", counts.linesInitialised},
+                             {"new_wall_pieces_joined", counts.newWallPiecesJoined},
                              {"points_detected", counts.pointsOffered},
                              {"lines_detected", counts.linesOffered},
                              {"points_paired", counts.pointsPaired},

@@ -1396,6 +1396,24 @@ void EkfSlamFilter::handleUnpaired(const AssociationProblem& problem, const Jcbb
     const auto confirmed =
         tentative_.observe(m.type, world.y, worldSegment, step_, m.sightings, m.covariance);
     if (!confirmed) continue;
+    // Two pieces of one wall confirmed in one step (a triplet line and a motion line, each
+    // confirming its own tentative candidate) start one landmark: two would be a duplicate
+    // the merge never joins (landmarks seen in the same step are not merged). The second
+    // grows the first's extent.
+    if (!isPoint && options_.joinNewWallPieces)
+    {
+      const Segment extent = grownExtent(confirmed->extent, worldSegment, confirmed->params);
+      auto same = std::find_if(newLandmarks_.begin(), newLandmarks_.end(), [&](const PendingLandmark& n) {
+        return n.measurement.type == results::LandmarkType::Line &&
+               onWall(lineFromMeasurement(robotState(), n.measurement.z).y, n.extent, world.y, extent);
+      });
+      if (same != newLandmarks_.end())
+      {
+        same->extent = grownExtent(same->extent, extent, lineFromMeasurement(robotState(), same->measurement.z).y);
+        ++report.newWallPiecesJoined;
+        continue;
+      }
+    }
     PendingLandmark p;
     p.measurement = m;
     p.extent = isPoint ? Segment{} : grownExtent(confirmed->extent, worldSegment, confirmed->params);
@@ -1405,29 +1423,30 @@ void EkfSlamFilter::handleUnpaired(const AssociationProblem& problem, const Jcbb
   }
 }
 
+bool EkfSlamFilter::onWall(const Vector2& wall, const Segment& wallExtent, const Vector2& line,
+                           const Segment& segment) const
+{
+  // Two faces of a room do not lie on top of each other: a wall piece that overlaps a line's
+  // seen extent (or leaves at most line_extent_gap_m), runs within the retrace angle of it and
+  // whose middle lies within the retrace offset of it is that wall. Compared where the piece is
+  // seen (not by rho, the offset at the map origin, which a small angle error moves far), and
+  // modulo the normal's sign.
+  const double angle = std::abs(angleDifference(wall.y(), line.y()));
+  const bool parallel = std::min(angle, kPi - angle) < degToRad(options_.retraceLineAlphaGateDeg);
+  const Eigen::Vector2d middle = 0.5 * (segment.a + segment.b);
+  const double offset = std::abs(middle.x() * std::cos(wall.y()) + middle.y() * std::sin(wall.y()) - wall.x());
+  return parallel && offset < options_.retraceLineRhoGateM &&
+         gapAlongLine(wallExtent, segment, wall) <= options_.lineExtentGapM;
+}
+
 std::optional<std::size_t> EkfSlamFilter::retracedMapLine(const Vector2& line,
                                                           const Segment& segment) const
 {
-  // Two faces of a room do not lie on top of each other: a wall piece that overlaps a map
-  // line's seen extent, runs within the retrace angle of it and whose middle lies within the
-  // retrace offset of it is that wall, seen when the filter's estimate had drifted past the
-  // association gate. Compared where the piece is seen (not by rho, the offset at the map
-  // origin, which a small angle error moves far), and modulo the normal's sign.
-  const double rhoGate = options_.retraceLineRhoGateM;
-  const double alphaGate = degToRad(options_.retraceLineAlphaGateDeg);
-  const Eigen::Vector2d middle = 0.5 * (segment.a + segment.b);
+  // A piece on a map line, seen when the filter's estimate had drifted past the association gate.
   for (std::size_t j = 0; j < landmarks_.size(); ++j)
-  {
-    if (landmarks_[j].type != results::LandmarkType::Line) continue;
-    const Vector2 mapped = landmarkState(j);
-    const double angle = std::abs(angleDifference(mapped.y(), line.y()));
-    const bool parallel = std::min(angle, kPi - angle) < alphaGate;
-    const double offset =
-        std::abs(middle.x() * std::cos(mapped.y()) + middle.y() * std::sin(mapped.y()) - mapped.x());
-    if (parallel && offset < rhoGate &&
-        gapAlongLine(landmarks_[j].extent, segment, mapped) <= options_.lineExtentGapM)
+    if (landmarks_[j].type == results::LandmarkType::Line &&
+        onWall(landmarkState(j), landmarks_[j].extent, line, segment))
       return j;
-  }
   return std::nullopt;
 }
 

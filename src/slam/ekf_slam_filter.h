@@ -328,6 +328,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
                       std::size_t ownMeasurements);
   /// The map line an unpaired wall piece retraces (see retrace_line_rho_gate_m), if any.
   std::optional<std::size_t> retracedMapLine(const Vector2& worldLine, const Segment& worldSegment) const;
+  /// True when the piece `segment` on world line `line` lies on the wall `wall` seen over
+  /// `wallExtent` (the retrace gates and line_extent_gap_m).
+  bool onWall(const Vector2& wall, const Segment& wallExtent, const Vector2& line, const Segment& segment) const;
   void finishStep(StepReport& report);
   void growPairedLineExtents(const AssociationProblem& problem, const JcbbResult& result,
                              const std::vector<Segment>& segments);

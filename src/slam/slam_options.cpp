@@ -60,6 +60,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   retraceLineRhoGateM = in.real("retrace_line_rho_gate_m", retraceLineRhoGateM, 0.0, 10.0);
   retraceLineAlphaGateDeg = in.real("retrace_line_alpha_gate_deg", retraceLineAlphaGateDeg, 0.0, 90.0);
   retraceAmbiguousLines = in.flag("retrace_ambiguous_lines", retraceAmbiguousLines);
+  joinNewWallPieces = in.flag("join_new_wall_pieces", joinNewWallPieces);
   localMatch = in.flag("local_match", localMatch);
   localMatchRadiusM = in.real("local_match_radius_m", localMatchRadiusM, 0.0, 1000.0);
   localMatchTriggerSigmaM = in.real("local_match_trigger_sigma_m", localMatchTriggerSigmaM, 0.0, 1000.0);
@@ -138,6 +139,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "retrace_line_rho_gate_m", retraceLineRhoGateM);
   target.write(section, "retrace_line_alpha_gate_deg", retraceLineAlphaGateDeg);
   target.write(section, "retrace_ambiguous_lines", retraceAmbiguousLines);
+  target.write(section, "join_new_wall_pieces", joinNewWallPieces);
   target.write(section, "local_match", localMatch);
   target.write(section, "local_match_radius_m", localMatchRadiusM);
   target.write(section, "local_match_trigger_sigma_m", localMatchTriggerSigmaM);

@@ -97,6 +97,7 @@ const StepReport& SlamRun::process(const detect::StepFeatures& features)
   counts_.lineUpdates += lastReport_.lineUpdates;
   counts_.pointsInitialised += lastReport_.pointsInitialised;
   counts_.linesInitialised += lastReport_.linesInitialised;
+  counts_.newWallPiecesJoined += lastReport_.newWallPiecesJoined;
   counts_.pointsOffered += lastReport_.pointsOffered;
   counts_.linesOffered += lastReport_.linesOffered;
   counts_.pointsPaired += lastReport_.pointsPaired;

@@ -1726,3 +1726,57 @@ TEST(SlamEkfFilter, EveryWallReadingUpdateIsRecordedAsTheFilterUsedIt)
   }
   EXPECT_EQ(records, 3u);
 }
+
+TEST(SlamEkfFilter, TwoPiecesOfOneWallConfirmedInOneStepStartOneLandmark)
+{
+  // One step, an empty map, every sighting confirming at once (confirmations = 1): the wall
+  // y = -1 below the robot is seen as two pieces, x from -1 to -0.2 and from 0.2 to 1 (robot
+  // frame = world frame at the start; a triplet line and a motion line of one wall), and the
+  // parallel wall y = +1.5 above it as a third. The two pieces lie on one line, 0.4 m apart
+  // along it (within line_extent_gap_m) and 0 m off it (within the 0.25 m retrace offset):
+  // with join_new_wall_pieces they start one landmark whose extent is their union, x from -1
+  // to 1; the wall above, 2.5 m off, stays its own. Without it the two pieces are two
+  // landmarks from the same step, which the duplicate merge never joins.
+  auto piece = [](double rho, double alpha, double x0, double x1, double y) {
+    detect::LineFeature l;
+    l.rho = rho;
+    l.alpha = alpha;
+    l.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+    l.endpointA = {x0, y};
+    l.endpointB = {x1, y};
+    return l;
+  };
+  detect::StepFeatures f;
+  f.lines = {piece(1.0, -kPi / 2, -1.0, -0.2, -1.0), piece(1.0, -kPi / 2, 0.2, 1.0, -1.0),
+             piece(1.5, kPi / 2, -0.5, 0.5, 1.5)};
+  for (const bool join : {true, false})
+  {
+    SlamOptions options = featureStreamOptions();
+    options.usePoints = false;
+    options.confirmations = 1;
+    options.joinNewWallPieces = join;
+    EkfSlamFilter filter(options, OdometryNoiseModel{});
+    filter.start(Pose2(0, 0, 0));
+    const StepReport report = filter.processStep(f, Eigen::Vector3d::Zero());
+    EXPECT_EQ(report.linesInitialised, join ? 2u : 3u) << "join " << join;
+    EXPECT_EQ(report.newWallPiecesJoined, join ? 1u : 0u) << "join " << join;
+    std::vector<std::array<double, 3>> below;  // (y, x min, x max) of the lines below
+    std::size_t lines = 0;
+    for (const auto& l : filter.landmarks())
+    {
+      if (l.type != results::LandmarkType::Line || !l.extent) continue;
+      ++lines;
+      const auto& e = *l.extent;
+      if (e[0].y < 0)
+        below.push_back({e[0].y, std::min(e[0].x, e[1].x), std::max(e[0].x, e[1].x)});
+    }
+    EXPECT_EQ(lines, join ? 2u : 3u) << "join " << join;
+    ASSERT_EQ(below.size(), join ? 1u : 2u) << "join " << join;
+    if (join)
+    {
+      EXPECT_NEAR(below[0][0], -1.0, 1e-6);
+      EXPECT_NEAR(below[0][1], -1.0, 1e-6);
+      EXPECT_NEAR(below[0][2], 1.0, 1e-6);
+    }
+  }
+}

@@ -299,6 +299,12 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// piece of the same wall, beyond line_extent_gap_m of it, starts a duplicate (pioneer_office:
   /// a corridor wall mapped as 2-5 lines; README "Real sonar rings").
   bool retraceAmbiguousLines = false;
+  /// join_new_wall_pieces: two unpaired wall pieces of one step that confirm on the same wall
+  /// (the retrace gates and line_extent_gap_m between them: a triplet line and a motion line,
+  /// each confirming its own tentative candidate) start one landmark, the second growing its
+  /// extent. Without it they start two, which the duplicate merge never joins (landmarks seen
+  /// in the same step are kept apart).
+  bool joinNewWallPieces = true;
 
   /// local_match: before unpaired measurements may start landmarks, match the step's
   /// measurements together with the tentative candidates of the last steps (the local map,

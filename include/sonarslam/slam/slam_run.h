@@ -21,6 +21,7 @@ struct SlamCounts
   std::size_t steps = 0;
   std::size_t pointUpdates = 0, lineUpdates = 0;
   std::size_t pointsInitialised = 0, linesInitialised = 0;
+  std::size_t newWallPiecesJoined = 0;  ///< StepReport::newWallPiecesJoined summed.
   std::size_t pointsOffered = 0, linesOffered = 0;
   std::size_t pointsPaired = 0, linesPaired = 0;
 };
