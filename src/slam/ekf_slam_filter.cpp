@@ -939,6 +939,34 @@ void EkfSlamFilter::addOpening(std::size_t index, const Segment& footprint)
   openings.push_back(joined);
 }
 
+void EkfSlamFilter::recordLostWallReading(std::size_t index, const detect::RangeReading& r)
+{
+  // The gate with the robot's covariance widened as the local match widens it (processStep):
+  // a reading that fails even this one is another surface's (a wall read through one not yet
+  // mapped, a person), not the sign of a drifted pose.
+  const PredictedRange h = predictReading(index, r);
+  const std::size_t offset = landmarkOffset(index);
+  const double sxy = options_.localMatchSigmaXyM, sth = degToRad(options_.localMatchSigmaThetaDeg);
+  const double S = rangeCovariance(m_pkk.asEigen(), h, offset, h, offset, kRangeScaleError) +
+                   r.rangeStd * r.rangeStd + options_.wallRangeStdM * options_.wallRangeStdM +
+                   (h.dhByRobot[0] * h.dhByRobot[0] + h.dhByRobot[1] * h.dhByRobot[1]) * sxy * sxy +
+                   h.dhByRobot[2] * h.dhByRobot[2] * sth * sth;
+  const double nu = r.range - h.h;
+  if (!(nu * nu / S < chiSquareQuantile(options_.readingChi2Probability, 1))) return;
+  LandmarkInfo& wall = landmarks_[index];
+  const double gap = 0.5 * options_.localMatchLostWallTravelM;
+  if (!wall.lostSinceTravel || travel_ - wall.lostLastTravel > gap) wall.lostSinceTravel = travel_;
+  wall.lostLastTravel = travel_;
+}
+
+bool EkfSlamFilter::wallLost(std::size_t index) const
+{
+  const LandmarkInfo& wall = landmarks_[index];
+  const double travel = options_.localMatchLostWallTravelM;
+  return travel > 0 && wall.lostSinceTravel && wall.lostLastTravel - *wall.lostSinceTravel >= travel &&
+         travel_ - wall.lostLastTravel <= 0.5 * travel;
+}
+
 void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
                                        const std::vector<bool>& wallSensor, std::size_t mapped,
                                        StepReport& report)
@@ -986,6 +1014,7 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     }
     if (refusedWall)
     {
+      if (options_.localMatchLostWallTravelM > 0) recordLostWallReading(*refusedWall, r);
       const Segment footprint = wallFootprint(*refusedWall, r);
       followsRefusedBeam(*refusedWall, r.sensor, footprint, true);
       // Long, with the wall's normal inside the cone (where a face there is heard for sure):
@@ -1065,6 +1094,7 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     turnWallsAboutThemselves(alphaBefore);
     OnNormalizeStateVector();
     LandmarkInfo& info = landmarks_[pair.landmark];
+    info.lostSinceTravel.reset();  // its readings are taken again
     ++info.observations;
     if (info.seenSteps.empty() || info.seenSteps.back() != step_) info.seenSteps.push_back(step_);
     info.lastSeenTravel = travel_;
@@ -1532,6 +1562,11 @@ bool EkfSlamFilter::localMatchWanted(const AssociationProblem& problem, const Jc
   // A return: a landmark of the local group that was last seen long (in travel) ago.
   for (std::size_t j : localGroup())
     if (travel_ - landmarks_[j].lastSeenTravel >= options_.localMatchRevisitTravelM) return true;
+  // A wall beside the robot whose readings the drifted pose no longer passes
+  // (SlamOptions::localMatchLostWallTravelM).
+  if (lineReadings() && options_.localMatchLostWallTravelM > 0)
+    for (std::size_t j : localGroup())
+      if (landmarks_[j].type == results::LandmarkType::Line && wallLost(j)) return true;
   return false;
 }
 

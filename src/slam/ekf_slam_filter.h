@@ -195,6 +195,12 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
     /// wall_opening_depth_m or more (their echo came from behind the face: an opening, see
     /// SlamOptions::wallOpeningDepthM), world frame, overlapping ones joined.
     std::vector<Segment> openings;
+    /// Walls with line_updates = readings (SlamOptions::localMatchLostWallTravelM): the travel_
+    /// of the first and the last of the readings since its last reading update that failed the
+    /// gate but fitted the match's widened covariance, none more than half that travel after
+    /// the one before (no first: none).
+    std::optional<double> lostSinceTravel;
+    double lostLastTravel = 0;
     /// Whether the right-angle constraint tied this wall to the reference wall (or it is the
     /// reference): it is applied once.
     bool squared = false;
@@ -313,6 +319,11 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// Whether the normal from `reading`'s transducer onto wall `index` lies inside its cone.
   bool normalInCone(std::size_t index, const detect::RangeReading& reading) const;
   void addOpening(std::size_t index, const Segment& footprint);
+  /// Lost walls (SlamOptions::localMatchLostWallTravelM): records a reading of wall `index` that
+  /// failed the gate when it fits the match's widened covariance; and (wallLost) whether those
+  /// readings say the wall has lost the robot.
+  void recordLostWallReading(std::size_t index, const detect::RangeReading& reading);
+  bool wallLost(std::size_t index) const;
   /// Pairs the step's readings that no updated wall used (`wallSensor`, by ring index) with
   /// the landmarks mapped before this step, keeps a jointly compatible set and updates
   /// the filter with each, one scalar update at a time.

@@ -70,6 +70,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   localMatchMinPairings = in.integer("local_match_min_pairings", localMatchMinPairings, 1, 100);
   localMatchGatesWallReadings = in.flag("local_match_gates_wall_readings", localMatchGatesWallReadings);
   localMatchLiftsRefusalHold = in.flag("local_match_lifts_refusal_hold", localMatchLiftsRefusalHold);
+  localMatchLostWallTravelM = in.real("local_match_lost_wall_travel_m", localMatchLostWallTravelM, 0.0, 1e6);
   localMatchUnambiguousPairings =
       in.integer("local_match_unambiguous_pairings", localMatchUnambiguousPairings, 1, 100);
   localMatchMaxMeasurements =
@@ -149,6 +150,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "local_match_min_pairings", localMatchMinPairings);
   target.write(section, "local_match_gates_wall_readings", localMatchGatesWallReadings);
   target.write(section, "local_match_lifts_refusal_hold", localMatchLiftsRefusalHold);
+  target.write(section, "local_match_lost_wall_travel_m", localMatchLostWallTravelM);
   target.write(section, "local_match_unambiguous_pairings", localMatchUnambiguousPairings);
   target.write(section, "local_match_max_measurements", localMatchMaxMeasurements);
   target.write(section, "local_match_max_nodes", localMatchMaxNodes);

@@ -1539,6 +1539,80 @@ TEST(SlamEkfFilter, AWallReadingAfterARefusedOneIsTakenWhenALocalMatchRecognises
   EXPECT_EQ(insideMatches, 1u);
 }
 
+TEST(SlamEkfFilter, AWallWhoseReadingsADriftedPoseRefusesTriggersTheLocalMatch)
+{
+  // The wall y = 1, mapped (rho, alpha) = (1, 90 degrees), rho sigma 1 cm, alpha sigma 0.0057
+  // degrees (1e-4 rad), seen for x in [-1, 10]. The robot starts at the origin heading along +x,
+  // known exactly (no odometry noise), and steps 0.25 m along +x per step. Its left sonar (at the
+  // robot's centre, axis +90 degrees, 10 degrees wide: its footprint on the wall x +- 0.09 m, so
+  // consecutive readings do not overlap) reads 0.94: the robot is in truth 6 cm nearer the wall.
+  // The innovation -0.06 against S = 1e-4 (reading) + 1e-4 (rho) + 0.005^2 (range scale)
+  // = 2.25e-4 gives d^2 = 16 > 3.84 (the 95 % 1-dof gate): every reading is refused. With the
+  // match's widening (0.3 m on x and y, dh/dy = -1) S = 0.09023 and d^2 = 0.04: the refusals
+  // fit a drifted pose. local_match_lost_wall_travel_m = 1: the refusals at travel 0, 0.25, ...
+  // span 1 m after step 4 (travel 1.0), so at step 5 (travel 1.25, the last refusal 0.25 m ago,
+  // within half of 1 m) the wall has lost the robot. A motion line of the wall (rho 0.94 in the
+  // robot frame, 1 cm sigma) comes at steps 4 and 5: against the step's 2-dof gate d^2 = 16 >
+  // 5.99, unpaired. No return (local_match_revisit_travel_m 10 m) and no large sigma trigger
+  // the match, so without the rule nothing does. At step 4 the refusals span 0.75 m: no match;
+  // at step 5 the match pairs the line, and the wall's reading, gated with the widening, updates.
+  struct Run
+  {
+    std::vector<std::size_t> updates;
+    std::size_t matches = 0;
+  };
+  const auto run = [](double lostTravel, double range, std::size_t readingSteps, std::vector<std::size_t> lineSteps) {
+    SlamOptions options = wallReadingOptions();
+    options.wallOpeningDepthM = 0;
+    options.localMatch = true;
+    options.localMatchGatesWallReadings = true;
+    options.localMatchLiftsRefusalHold = true;
+    options.localMatchLostWallTravelM = lostTravel;
+    options.mergeDuplicates = false;
+    OdometryNoiseModel still;
+    still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
+    EkfSlamFilter filter(options, still);
+    filter.start(Pose2(0, 0, 0));
+    results::Landmark wall = wallLandmark(1.0, kPi / 2, Point2(-1.0, 1.0), Point2(10.0, 1.0));
+    wall.covariance = Eigen::Vector2d(1e-4, 1e-8).asDiagonal();
+    filter.addMap({wall}, false);
+    Run out;
+    const std::size_t steps = std::max(readingSteps, lineSteps.back() + 1);
+    for (std::size_t k = 0; k < steps; ++k)
+    {
+      detect::StepFeatures f;
+      f.step = k;
+      if (k < readingSteps)
+      {
+        detect::RangeReading r = forwardReading(range);
+        r.transducer = Pose2(0, 0, kPi / 2);
+        r.aperture = degToRad(10.0);
+        f.readings = {r};
+      }
+      if (std::find(lineSteps.begin(), lineSteps.end(), k) != lineSteps.end())
+        f.lines = {wallFeature(0.94, kPi / 2, detect::LineOrigin::Motion)};
+      out.updates.push_back(filter.processStep(f, Eigen::Vector3d(k == 0 ? 0.0 : 0.25, 0, 0)).lineUpdates);
+    }
+    out.matches = filter.localMatches();
+    return out;
+  };
+  const Run lost = run(1.0, 0.94, 6, {4, 5});
+  EXPECT_EQ(lost.updates, (std::vector<std::size_t>{0, 0, 0, 0, 0, 1}));
+  EXPECT_EQ(lost.matches, 1u);
+  // Without the rule the refusals go on and no match is tried.
+  const Run off = run(0.0, 0.94, 6, {4, 5});
+  EXPECT_EQ(off.updates, (std::vector<std::size_t>(6, 0)));
+  EXPECT_EQ(off.matches, 0u);
+  // Readings 0.85 m short (another surface, a wall read through one not yet mapped): d^2 =
+  // 0.7225 / 0.09023 = 8.0 fails even the widened gate, so they do not say the pose drifted.
+  EXPECT_EQ(run(1.0, 0.15, 6, {4, 5}).matches, 0u);
+  // A wall left behind: refused at travel 0-1.0 (steps 0-4), then no more readings; at step 7
+  // (travel 1.75) the last refusal lies 0.75 m back, more than half of 1 m: not lost.
+  EXPECT_EQ(run(1.0, 0.94, 5, {7}).matches, 0u);
+  // The same with the line at step 6 (0.5 m back): still lost, the match is tried and accepted.
+  EXPECT_EQ(run(1.0, 0.94, 5, {6}).matches, 1u);
+}
+
 TEST(SlamEkfFilter, WithWallReadingsALineFeatureIsRecordedWithoutUpdating)
 {
   // A mapped wall y = 2 and a line feature of it, exact. With line_updates = readings the

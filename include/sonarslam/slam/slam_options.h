@@ -348,6 +348,21 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// their readings. Off by default (inert without local_match_gates_wall_readings);
   /// config/pioneer_p3dx.ini sets it (figures there).
   bool localMatchLiftsRefusalHold = false;
+  /// local_match_lost_wall_travel_m (line_updates = readings; 0 = off): the local match is also
+  /// tried when a wall of the local group has lost the robot. Its readings failed the 1-dof
+  /// gate but each fitted the robot's covariance widened as a match widens it, over at least
+  /// this much travel; no two of those readings were more than half of it apart, the last was
+  /// at most half of it ago, and none of the wall's readings updated it since the first. The
+  /// robot is still driving along the wall and its pose has drifted past the gate. No return
+  /// (local_match_revisit_travel_m) or position sigma (local_match_trigger_sigma_m) shows that.
+  /// With local_match_gates_wall_readings the match's recognition lets the wall's readings back
+  /// in. A wall read through a wall not yet mapped fails even the widened gate, and a wall left
+  /// behind stops being read, so neither counts. pioneer_office's north corridor (seeds 21, 38):
+  /// both walls have a door at the same place. Past it, the readings of both walls failed the
+  /// gate for the rest of the stretch (innovations of 3-10 cm against about 1 cm sigma: 1.4-1.8
+  /// degrees of heading error from the odometry across the doors' 1.2 m without updates). Figures
+  /// in config/pioneer_p3dx.ini.
+  double localMatchLostWallTravelM = 0.0;
   /// local_match_unambiguous_pairings: a match with fewer pairings is accepted only when each
   /// paired measurement is individually compatible (widened gate) with one landmark only.
   int localMatchUnambiguousPairings = 3;
