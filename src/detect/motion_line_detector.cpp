@@ -26,6 +26,7 @@ void MotionLineOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& 
   residualChi2Probability =
       in.real("residual_chi2_probability", residualChi2Probability, 0.5, 1.0);
   skipTripletReadings = in.flag("skip_triplet_readings", skipTripletReadings);
+  dropOffLobeStart = in.flag("drop_off_lobe_start", dropOffLobeStart);
   allSensors = in.choice("sensors", allSensors ? "all" : "auto", {"auto", "all"}) == "all";
   in.rejectUnknownKeys();
 }
@@ -45,6 +46,7 @@ void MotionLineOptions::saveToConfigFile(mrpt::config::CConfigFileBase& config,
   config.write(section, "max_alpha_std_deg", radToDeg(maxAlphaStd));
   config.write(section, "residual_chi2_probability", residualChi2Probability);
   config.write(section, "skip_triplet_readings", skipTripletReadings);
+  config.write(section, "drop_off_lobe_start", dropOffLobeStart);
   config.write(section, "sensors", std::string(allSensors ? "all" : "auto"));
 }
 
@@ -61,25 +63,51 @@ double travel(const SonarReading& a, const SonarReading& b)
 }
 }  // namespace
 
-std::optional<LineFeature> MotionLineDetector::fitRun(const Pose2& odometry,
-                                                      const std::vector<SonarReading>& run) const
+bool MotionLineDetector::fittable(const std::vector<SonarReading>& run) const
 {
-  // Fit in the robot frame of the step: the robot is on the transducers' side of the wall,
-  // as the tangent fit's (rho >= 0) convention needs.
-  std::vector<Point2> centres;
-  std::vector<Pose2> transducers;
-  std::vector<double> radii, sigmas;
-  const SonarReading& newest = run.back();
+  return run.size() >= static_cast<std::size_t>(options_.minReadings) &&
+         travel(run.front(), run.back()) >= options_.minTravel;
+}
+
+std::size_t MotionLineDetector::offLobeStart(const Pose2& odometry, const std::vector<SonarReading>& run) const
+{
+  const RunGeometry g = geometryOf(odometry, run);
+  const auto fitted = fitLineTangentToCircles(g.centres, g.radii, g.sigmas, g.transducers.back().phi);
+  std::size_t off = 0;
+  if (fitted)
+    while (off < g.transducers.size() && std::abs(angleDifference(fitted->alpha, g.transducers[off].phi)) > wallLobe_)
+      ++off;
+  return off;
+}
+
+MotionLineDetector::RunGeometry MotionLineDetector::geometryOf(const Pose2& odometry,
+                                                               const std::vector<SonarReading>& run) const
+{
+  // In the robot frame of the step: the robot is on the transducers' side of the wall, as the
+  // tangent fit's (rho >= 0) convention needs.
+  RunGeometry g;
   for (const SonarReading& reading : run)
   {
     const Pose2 local = between(odometry, reading.transducer);
-    transducers.push_back(local);
-    centres.push_back({local.x, local.y});
-    radii.push_back(reading.range);
+    g.transducers.push_back(local);
+    g.centres.push_back({local.x, local.y});
+    g.radii.push_back(reading.range);
     const double range = options_.rangeStd + options_.rangeStdFraction * reading.range;
-    const double odometry = options_.odometryStdPerM * travel(reading, newest);
-    sigmas.push_back(std::sqrt(range * range + odometry * odometry));
+    const double odometry = options_.odometryStdPerM * travel(reading, run.back());
+    g.sigmas.push_back(std::sqrt(range * range + odometry * odometry));
   }
+  return g;
+}
+
+std::optional<LineFeature> MotionLineDetector::fitRun(const Pose2& odometry,
+                                                      const std::vector<SonarReading>& run) const
+{
+  const RunGeometry g = geometryOf(odometry, run);
+  const std::vector<Pose2>& transducers = g.transducers;
+  const std::vector<double>& radii = g.radii;
+  const std::vector<double>& sigmas = g.sigmas;
+  const std::vector<Point2>& centres = g.centres;
+  const SonarReading& newest = run.back();
   const auto fitted = fitLineTangentToCircles(centres, radii, sigmas, transducers.back().phi);
   if (!fitted || !(std::sqrt(fitted->covariance(1, 1)) <= options_.maxAlphaStd)) return std::nullopt;
   if (options_.residualChi2Probability < 1.0 && fitted->residualDof >= 1)
@@ -176,10 +204,16 @@ std::vector<LineFeature> MotionLineDetector::process(const Pose2& odometry,
     }
     while (run.size() > 1 && travel(run.front(), run.back()) > options_.maxTravel)
       run.erase(run.begin());
-    if (run.size() < static_cast<std::size_t>(options_.minReadings) ||
-        travel(run.front(), run.back()) < options_.minTravel)
-      continue;
-    if (auto line = fitRun(odometry, run))
+    if (!fittable(run)) continue;
+    auto line = fitRun(odometry, run);
+    // After a turn in place onto a wall the run starts with readings heard while turning.
+    for (std::size_t off = 0; options_.dropOffLobeStart && !line && (off = offLobeStart(odometry, run)) > 0;)
+    {
+      run.erase(run.begin(), run.begin() + long(off));
+      if (!fittable(run)) break;
+      line = fitRun(odometry, run);
+    }
+    if (line)
     {
       lines.push_back(*line);
       run.clear();  // each reading in one line; the surface is still known to be a wall

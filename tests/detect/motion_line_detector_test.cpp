@@ -120,3 +120,50 @@ TEST(DetectMotionLines, ARangeJumpStartsANewRun)
   for (int k = 0; k < 11; ++k) EXPECT_TRUE(found[k].empty()) << "step " << k;
   EXPECT_EQ(found[11].size(), 1u);
 }
+
+TEST(DetectMotionLines, ReadingsHeardWhileTurningOntoTheWallAreDroppedFromTheRun)
+{
+  // The robot ends a turn in place at (0, 0) heading -30 degrees, then drives +x along the
+  // wall y = 1 in 0.1 m steps. Its left sonar (0.2 m left, facing +90) reads the wall's
+  // perpendicular range each step: 1 - 0.2 cos 30 = 0.827 m from (0.1, 0.173) while turned
+  // (its beam 30 degrees off the wall's normal, outside the 27.5-degree lobe: no specular
+  // echo of that wall could come from it), then 0.8 m from x = 0, 0.1, ... Every range circle
+  // is tangent to y = 1, but the first reading fails the lobe test, so the run fits no line.
+  // With drop_off_lobe_start the run drops it once it is long enough to fit (0.6 m of travel
+  // from the first reading, at x = 0.7, step 8) and the 8 readings from x = 0 to 0.7 make the
+  // line rho = 1, alpha = 90 degrees in the robot frame of (0.7, 0, 0). Without it nothing
+  // fits until the turned reading ages out, more than 1.5 m (max_travel_m) from the newest
+  // reading: at x = 1.6 (1.50024 m from it), step 17.
+  for (const bool drop : {true, false})
+  {
+    MotionLineOptions options;
+    options.dropOffLobeStart = drop;
+    MotionLineDetector detector(options, degToRad(27.5));
+    int firstStep = -1;
+    LineFeature first;
+    for (int k = 0; k <= 20 && firstStep < 0; ++k)
+    {
+      const Pose2 robot = k == 0 ? Pose2(0, 0, degToRad(-30.0)) : Pose2(0.1 * (k - 1), 0, 0);
+      SonarReading reading;
+      reading.sensor = 0;
+      reading.robot = robot;
+      reading.transducer = compose(robot, Pose2(0, 0.2, kPi / 2));
+      reading.range = 1.0 - reading.transducer.y;
+      reading.step = std::size_t(k);
+      StepReadings step;
+      step.echoes = {reading};
+      step.fresh = {true};
+      step.latest = {reading};
+      const auto lines = detector.process(robot, step, {false});
+      if (!lines.empty()) firstStep = k, first = lines.front();
+    }
+    EXPECT_EQ(firstStep, drop ? 8 : 17) << "drop " << drop;
+    if (drop)
+    {
+      EXPECT_EQ(first.readings, 8u);
+      EXPECT_NEAR(first.rho, 1.0, 1e-9);
+      EXPECT_NEAR(first.alpha, kPi / 2, 1e-9);
+      EXPECT_NEAR(first.endpointA.x, -0.7, 1e-9);
+    }
+  }
+}

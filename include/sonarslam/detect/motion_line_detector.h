@@ -60,6 +60,12 @@ struct MotionLineOptions : public mrpt::config::CLoadableOptions
   /// skip_triplet_readings: readings that are part of a triplet line of the same step are not
   /// used again here (the triplet detector has that wall; one reading, one measurement).
   bool skipTripletReadings = true;
+  /// drop_off_lobe_start: a run that fits no line but whose oldest readings lie outside the
+  /// wall lobe of the line all its readings fit (their beams could not have heard that wall:
+  /// the robot was still turning onto it) drops those readings and is fitted again, until it
+  /// fits or grows too short. Without it such a run fits nothing until the turn's readings age
+  /// out after max_travel_m.
+  bool dropOffLobeStart = false;
   /// sensors = auto | all: auto uses only the sonars that belong to no triplet the line
   /// detector can use (the Pioneer's +-90 degree sonars; none of a 16-ring, where three
   /// adjacent beams hear every wall and a second line from the same readings would count them
@@ -111,6 +117,20 @@ class MotionLineDetector
  private:
   std::optional<LineFeature> fitRun(const Pose2& odometry,
                                     const std::vector<SonarReading>& run) const;
+  /// The run's oldest readings, counted up to the first inside it, whose beams lie outside
+  /// the wall lobe of the line tangent to all the run's range circles (0 when none fits).
+  std::size_t offLobeStart(const Pose2& odometry, const std::vector<SonarReading>& run) const;
+  /// The run is long enough to fit (min_readings, min_travel_m).
+  bool fittable(const std::vector<SonarReading>& run) const;
+  /// The run's readings in the robot frame of the step: transducer poses, range circles and
+  /// each reading's sigma (range noise and odometry over its travel to the newest reading).
+  struct RunGeometry
+  {
+    std::vector<Pose2> transducers;
+    std::vector<Point2> centres;
+    std::vector<double> radii, sigmas;
+  };
+  RunGeometry geometryOf(const Pose2& odometry, const std::vector<SonarReading>& run) const;
 
   MotionLineOptions options_;
   ChiSquareQuantiles residualQuantiles_;  ///< At options_.residualChi2Probability.
