@@ -1222,6 +1222,27 @@ SlamOptions wallReadingOptions()
   return o;
 }
 
+/// Walls updated by readings, gated by a local match's widened covariance once it recognises
+/// them, the hold after a refused reading lifted by it; no openings, no merges.
+SlamOptions localMatchWallReadingOptions()
+{
+  SlamOptions o = wallReadingOptions();
+  o.wallOpeningDepthM = 0;
+  o.localMatch = true;
+  o.localMatchGatesWallReadings = true;
+  o.localMatchLiftsRefusalHold = true;
+  o.mergeDuplicates = false;
+  return o;
+}
+
+/// Odometry without noise: every sigma 0.
+OdometryNoiseModel exactOdometry()
+{
+  OdometryNoiseModel m;
+  m.sigmaXyPerM = m.sigmaXyMin = m.sigmaThetaPerRad = m.sigmaThetaPerM = m.sigmaThetaMin = 0;
+  return m;
+}
+
 detect::LineFeature wallFeature(double rho, double alpha, detect::LineOrigin origin)
 {
   detect::LineFeature line;
@@ -1502,16 +1523,10 @@ TEST(SlamEkfFilter, AWallReadingAfterARefusedOneIsTakenWhenALocalMatchRecognises
   // local_match_lifts_refusal_hold it is held; with it the recognition takes it, but only beyond the
   // seen extent.
   const auto run = [](bool lift, bool withFeature, double seenTo = -0.2) {
-    SlamOptions options = wallReadingOptions();
-    options.wallOpeningDepthM = 0;
-    options.localMatch = true;
+    SlamOptions options = localMatchWallReadingOptions();
     options.localMatchRevisitTravelM = 0;
-    options.localMatchGatesWallReadings = true;
     options.localMatchLiftsRefusalHold = lift;
-    options.mergeDuplicates = false;
-    OdometryNoiseModel still;
-    still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
-    EkfSlamFilter filter(options, still);
+    EkfSlamFilter filter(options, exactOdometry());
     filter.start(Pose2(0, 0, 0));
     filter.addMap({wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, seenTo))}, false);
     std::vector<std::size_t> updates;
@@ -1562,16 +1577,9 @@ TEST(SlamEkfFilter, AWallWhoseReadingsADriftedPoseRefusesTriggersTheLocalMatch)
     std::size_t matches = 0;
   };
   const auto run = [](double lostTravel, double range, std::size_t readingSteps, std::vector<std::size_t> lineSteps) {
-    SlamOptions options = wallReadingOptions();
-    options.wallOpeningDepthM = 0;
-    options.localMatch = true;
-    options.localMatchGatesWallReadings = true;
-    options.localMatchLiftsRefusalHold = true;
+    SlamOptions options = localMatchWallReadingOptions();
     options.localMatchLostWallTravelM = lostTravel;
-    options.mergeDuplicates = false;
-    OdometryNoiseModel still;
-    still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
-    EkfSlamFilter filter(options, still);
+    EkfSlamFilter filter(options, exactOdometry());
     filter.start(Pose2(0, 0, 0));
     results::Landmark wall = wallLandmark(1.0, kPi / 2, Point2(-1.0, 1.0), Point2(10.0, 1.0));
     wall.covariance = Eigen::Vector2d(1e-4, 1e-8).asDiagonal();
