@@ -48,11 +48,18 @@ const OutputPoseStep& OutputPose::step(const Pose2& increment, double dt, const 
   const double travel = std::hypot(increment.x, increment.y);
   const double turned = std::abs(increment.phi);
   const double seconds = std::max(0.0, dt);
-  const double maxShift =
-      settings_.maxCorrectionMPerM * travel + settings_.maxCorrectionMPerS * seconds;
+  // The part of a gap beyond its dead band decays over the absorption's travel.
+  const auto absorbedShare = [travel](double absorbTravel)
+  { return absorbTravel > 0.0 ? travel / absorbTravel : 0.0; };
+  const double maxShift = settings_.maxCorrectionMPerM * travel +
+                          settings_.maxCorrectionMPerS * seconds +
+                          absorbedShare(settings_.absorbTravelM) *
+                              std::max(0.0, gap - settings_.absorbDeadbandM);
   const double maxTurn =
       degToRad(settings_.maxCorrectionDegPerM * travel + settings_.maxCorrectionDegPerRad * turned +
-               settings_.maxCorrectionDegPerS * seconds);
+               settings_.maxCorrectionDegPerS * seconds) +
+      absorbedShare(settings_.absorbHeadingTravelM) *
+          std::max(0.0, std::abs(gapPhi) - degToRad(settings_.absorbDeadbandDeg));
   // Along the gap, never past the estimate.
   const double share = gap > maxShift ? maxShift / gap : 1.0;
   Pose2 out(predicted.x + share * gapX, predicted.y + share * gapY,

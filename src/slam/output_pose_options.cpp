@@ -17,6 +17,10 @@ void OutputPoseOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& 
   s.maxCorrectionDegPerRad =
       in.real("max_correction_deg_per_rad", s.maxCorrectionDegPerRad, 0.0, 360.0);
   s.maxCorrectionDegPerS = in.real("max_correction_deg_per_s", s.maxCorrectionDegPerS, 0.0, 360.0);
+  s.absorbTravelM = in.real("absorb_travel_m", s.absorbTravelM, 0.0, 1e6);
+  s.absorbDeadbandM = in.real("absorb_deadband_m", s.absorbDeadbandM, 0.0, 1e6);
+  s.absorbHeadingTravelM = in.real("absorb_heading_travel_m", s.absorbHeadingTravelM, 0.0, 1e6);
+  s.absorbDeadbandDeg = in.real("absorb_deadband_deg", s.absorbDeadbandDeg, 0.0, 180.0);
   s.resetM = in.real("reset_m", s.resetM, 0.0, 1e6);
   s.resetDeg = in.real("reset_deg", s.resetDeg, 0.0, 180.0);
   in.rejectUnknownKeys();
@@ -33,6 +37,10 @@ void OutputPoseOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "max_correction_deg_per_m", s.maxCorrectionDegPerM);
   target.write(section, "max_correction_deg_per_rad", s.maxCorrectionDegPerRad);
   target.write(section, "max_correction_deg_per_s", s.maxCorrectionDegPerS);
+  target.write(section, "absorb_travel_m", s.absorbTravelM);
+  target.write(section, "absorb_deadband_m", s.absorbDeadbandM);
+  target.write(section, "absorb_heading_travel_m", s.absorbHeadingTravelM);
+  target.write(section, "absorb_deadband_deg", s.absorbDeadbandDeg);
   target.write(section, "reset_m", s.resetM);
   target.write(section, "reset_deg", s.resetDeg);
 }

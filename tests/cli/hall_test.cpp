@@ -43,6 +43,14 @@ TEST(CliHall, EkfSurvivesTheDriftOfALargeHall)
   EXPECT_LT(ekf, 2.0 * oracle);
   EXPECT_LE(duplicates, 2);
   EXPECT_LT(metrics["nees"]["mean"].get<double>(), 40.0);
+  // The navigation output pose takes the EKF's decimetre corrections in without a jump:
+  // config/pioneer_p3dx.ini absorbs the gap beyond 2 cm over 50 m of travel and resets only at
+  // 1 m. Measured: no reset, RPE per metre 1.22 x the odometry's (with the fixed rates of
+  // session 14 alone: 2 resets at 0.5 m and 8.2 x, each 0.5 m jump in one of some 170 one-metre
+  // segments adding 0.038 m/m to their RMSE). Bound 1.5 x: well below what one reset costs.
+  EXPECT_EQ(metrics["output_pose"]["resets"].get<int>(), 0);
+  EXPECT_LT(metrics["rpe_per_m"]["output"].get<double>(),
+            1.5 * metrics["rpe_per_m"]["odometry"].get<double>());
 }
 
 TEST(CliHall, CylinderRadiiFittedPerPassSurviveTheDrift)

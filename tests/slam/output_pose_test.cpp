@@ -20,6 +20,7 @@ OutputPoseSettings noRates()
   s.correction = OutputCorrection::BoundedRate;
   s.maxCorrectionMPerM = s.maxCorrectionMPerS = 0;
   s.maxCorrectionDegPerM = s.maxCorrectionDegPerRad = s.maxCorrectionDegPerS = 0;
+  s.absorbTravelM = s.absorbHeadingTravelM = 0;
   s.resetM = 1e3;
   s.resetDeg = 180;
   return s;
@@ -189,6 +190,63 @@ TEST(SlamOutputPose, ConvergesToTheEkfPoseOnceTheCorrectionsStop)
   EXPECT_LT(distance(output.last().pose, ekf), 1e-9);
   EXPECT_LT(std::abs(angleDifference(output.last().pose.phi, ekf.phi)), 1e-12);
   EXPECT_EQ(output.resets(), 0u);
+}
+
+TEST(SlamOutputPose, AGapBeyondTheDeadBandDecaysOverTheAbsorptionTravel)
+{
+  // Driving straight in 1 cm steps, the EKF's pose jumps 0.3 m sideways. With no fixed rate, a
+  // 0.1 m dead band and 10 m of absorption travel, each step closes 0.01 / 10 of the excess
+  // over the dead band: after k steps the gap is 0.1 + 0.2 x 0.999^k (after 10 m 0.1 + 0.2 x
+  // 0.36770 = 0.17354), and it never goes below the dead band.
+  OutputPoseSettings s = noRates();
+  s.absorbTravelM = 10.0;
+  s.absorbDeadbandM = 0.1;
+  s.resetM = 0.5;
+  OutputPose output(s);
+  output.start(Pose2(0, 0, 0));
+  for (int k = 1; k <= 3000; ++k)
+  {
+    const Pose2 ekf(0.01 * k, 0.3, 0);
+    const OutputPoseStep& out = output.step(Pose2(0.01, 0, 0), 0.1, ekf);
+    EXPECT_NEAR(ekf.y - out.pose.y, 0.1 + 0.2 * std::pow(0.999, k), 1e-12) << "step " << k;
+    EXPECT_NEAR(out.pose.x, 0.01 * k, 1e-9);  // sums of 1 cm steps
+    if (k == 1000) { EXPECT_NEAR(ekf.y - out.pose.y, 0.17354, 1e-5); }
+  }
+  EXPECT_GT(output.last().pose.y, 0.3 - 0.1 - 0.2 * std::pow(0.999, 3000) - 1e-12);
+  // The EKF then drifts away sideways by 0.1 mm per 1 cm step (1 cm/m, a filter pulling the
+  // pose back over metres of drift): the gap settles where the decay takes the drift in,
+  // excess x 0.01 / 10 = 1e-4 per step, 0.1 + 0.1 = 0.2 m, below the 0.5 m reset, which any
+  // fixed rate below 1 cm/m would reach.
+  double drift = 0.3;
+  for (int k = 3001; k <= 9000; ++k)
+  {
+    drift += 1e-4;
+    const Pose2 ekf(0.01 * k, drift, 0);
+    EXPECT_FALSE(output.step(Pose2(0.01, 0, 0), 0.1, ekf).reset) << k;
+  }
+  EXPECT_NEAR(drift - output.last().pose.y, 0.2, 1e-3);
+  EXPECT_EQ(output.resets(), 0u);
+}
+
+TEST(SlamOutputPose, AHeadingGapBeyondItsDeadBandDecaysOverTheHeadingAbsorptionTravel)
+{
+  // A 5-degree heading jump, dead band 1 degree, 2 m of heading absorption, 1 cm steps: the
+  // excess shrinks by 0.01 / 2 a step, 4 x 0.995^k degrees; the position absorption is off.
+  OutputPoseSettings s = noRates();
+  s.absorbHeadingTravelM = 2.0;
+  s.absorbDeadbandDeg = 1.0;
+  OutputPose output(s);
+  output.start(Pose2(0, 0, 0));
+  Pose2 odometry(0, 0, 0);
+  for (int k = 1; k <= 1000; ++k)
+  {
+    odometry = compose(odometry, Pose2(0.01, 0, 0));
+    Pose2 ekf = odometry;
+    ekf.phi = degToRad(5.0);
+    const double gapDeg =
+        radToDeg(angleDifference(ekf.phi, output.step(Pose2(0.01, 0, 0), 0.1, ekf).pose.phi));
+    EXPECT_NEAR(gapDeg, 1.0 + 4.0 * std::pow(0.995, k), 1e-9) << "step " << k;
+  }
 }
 
 TEST(SlamOutputPose, AGapAtAThresholdResetsOntoTheEkfPoseAndIsCounted)

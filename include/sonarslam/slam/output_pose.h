@@ -13,6 +13,12 @@
 ///     heading:  max_correction_deg_per_m x metres travelled
 ///             + max_correction_deg_per_rad x radians turned + max_correction_deg_per_s x seconds
 ///
+/// plus the part of the position gap beyond absorb_deadband_m times the metres travelled over
+/// absorb_travel_m, and the part of the heading gap beyond absorb_deadband_deg times the metres
+/// travelled over absorb_heading_travel_m (each 0: off): a gap of decimetres or degrees (a loop
+/// closure after metre-scale drift) decays over that much travel instead of growing to a reset,
+/// while the EKF's centimetre noise stays under the dead bands, followed at the fixed rates.
+///
 /// per step, along the gap (the position in a straight line, the heading the shorter way
 /// round), never past the EKF's pose. A gap of at least reset_m or reset_deg (a relocalisation,
 /// a loop closure of metres) is not crept towards over kilometres: the output jumps onto the
@@ -53,6 +59,13 @@ struct OutputPoseSettings
   double maxCorrectionDegPerM = 0.2;    ///< Heading correction per metre travelled.
   double maxCorrectionDegPerRad = 0.0;  ///< Heading correction per radian turned.
   double maxCorrectionDegPerS = 0.01;   ///< Heading correction per second.
+  /// The position gap beyond absorbDeadbandM is absorbed over this much travel (0: off): a
+  /// correction of excess x travel / absorbTravelM per step, on top of the fixed rates.
+  double absorbTravelM = 0.0;
+  double absorbDeadbandM = 0.02;        ///< Position gap the absorption leaves to the rates.
+  /// Likewise the heading gap beyond absorbDeadbandDeg (0: off).
+  double absorbHeadingTravelM = 0.0;
+  double absorbDeadbandDeg = 1.0;       ///< Heading gap the absorption leaves (degrees).
   double resetM = 0.5;                  ///< A position gap this large resets the output.
   double resetDeg = 10.0;               ///< So does a heading gap this large (degrees).
 };
