@@ -1296,13 +1296,23 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     }
     const auto& last = landmarks_[problem.predictions()[j].landmark].lastUpdateStep;
     if (isPoint && last && step_ < *last + std::size_t(options_.pointUpdateIntervalSteps)) continue;
-    (isPoint ? points : lines)++;
+    // point_update_travel_m: a sighting before the landmark's robot has travelled that far
+    // since its last update is the smoother's only (weighed as point_correlation_travel_m
+    // says); an update after it is one independent measurement at its own covariance.
+    const bool spaced = isPoint && options_.pointUpdateTravelM > 0;
+    const auto& lastTravel = landmarks_[problem.predictions()[j].landmark].lastUpdateTravel;
+    const bool betweenUpdates =
+        spaced && lastTravel && travel_ - *lastTravel < options_.pointUpdateTravelM;
+    if (!betweenUpdates) (isPoint ? points : lines)++;
     PendingUpdate u;
     u.landmark = problem.predictions()[j].landmark;
     u.measurement = m;
+    u.betweenUpdates = betweenUpdates;
     if (isPoint)
     {
-      u.addedCovariance = (correlationFactor(landmarks_[u.landmark]) - 1.0) * m.covariance;
+      const double factor =
+          spaced && !betweenUpdates ? 1.0 : correlationFactor(landmarks_[u.landmark]);
+      u.addedCovariance = (factor - 1.0) * m.covariance;
       // The update's noise includes the radius's (problem's S already does); the smoother,
       // which estimates the radius itself, is given the covariance without it.
       u.measurement.covariance += u.addedCovariance + problem.predictions()[j].modelCovariance;
@@ -1320,9 +1330,10 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     u.innovation = problem.innovation(i, j);
     const Matrix2 S = problem.innovationCovariance(i, j) + u.addedCovariance;
     u.bound2Sigma = Vector2(2 * std::sqrt(S(0, 0)), 2 * std::sqrt(S(1, 1)));
-    if (isPoint ? pointReadings() : lineReadings())
+    if (betweenUpdates || (isPoint ? pointReadings() : lineReadings()))
     {
-      recordedOnly_.push_back(u);  // the readings update the landmark (updateWithReadings)
+      // The readings update the landmark (updateWithReadings), or it is between updates.
+      recordedOnly_.push_back(u);
       if (everyPairing && !isPoint && options_.localMatchGatesWallReadings) matchedWalls_.push_back(u.landmark);
       continue;
     }
@@ -1498,6 +1509,7 @@ void EkfSlamFilter::finishStep(StepReport& report)
     LandmarkInfo& info = landmarks_[u.landmark];
     ++info.observations;
     info.lastUpdateStep = step_;
+    info.lastUpdateTravel = travel_;
     recordUpdateTravel(info);
     report.innovations.push_back({step_, time_, info.id, info.type, u.innovation, u.bound2Sigma});
     report.associations.push_back(
@@ -1508,7 +1520,11 @@ void EkfSlamFilter::finishStep(StepReport& report)
     // As the features mode's update would have been, without the update itself.
     // A motion line that updated nothing does not count in a wall's correlation travel.
     LandmarkInfo& info = landmarks_[u.landmark];
-    info.lastUpdateStep = step_;
+    if (!u.betweenUpdates)
+    {
+      info.lastUpdateStep = step_;
+      info.lastUpdateTravel = travel_;
+    }
     if (info.type == results::LandmarkType::Point) recordUpdateTravel(info);
     report.associations.push_back({step_, time_, info.id, info.type, u.measurement.z, smootherCovariance(u), false});
   }
@@ -1693,7 +1709,10 @@ void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
   survivor.seenSteps = std::move(steps);
   survivor.lastSeenTravel = std::max(survivor.lastSeenTravel, gone.lastSeenTravel);
   if (gone.lastUpdateStep && (!survivor.lastUpdateStep || *gone.lastUpdateStep > *survivor.lastUpdateStep))
+  {
     survivor.lastUpdateStep = gone.lastUpdateStep;
+    survivor.lastUpdateTravel = gone.lastUpdateTravel;
+  }
   for (double t : gone.recentUpdateTravel) survivor.recentUpdateTravel.push_back(t);
   survivor.views.insert(survivor.views.end(), gone.views.begin(), gone.views.end());
   survivor.viewVarianceSum += gone.viewVarianceSum;

@@ -174,6 +174,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
     std::vector<std::size_t> seenSteps;
     double lastSeenTravel = 0;  ///< travel_ when it was last paired or initialised.
     std::optional<std::size_t> lastUpdateStep;
+    std::optional<double> lastUpdateTravel;  ///< travel_ at lastUpdateStep.
     /// The robot's travel at each update within the last correlationTravel(type) metres.
     std::deque<double> recentUpdateTravel;
     /// The parameters the landmark entered the map with: its linearisation point with
@@ -235,6 +236,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
     Vector2 linearisedPrediction = Vector2::Zero();  ///< h at association time (unwrapping).
     Vector2 innovation = Vector2::Zero();            ///< z - h before the update.
     Vector2 bound2Sigma = Vector2::Zero();           ///< 2 sqrt(S_kk) before the update.
+    /// A point sighting within point_update_travel_m of its landmark's last update: recorded
+    /// for the smoother only, and not the landmark's last update.
+    bool betweenUpdates = false;
   };
   /// A confirmed candidate entering the map in this step's update.
   struct PendingLandmark

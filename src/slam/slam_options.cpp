@@ -36,6 +36,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   pointCovarianceScale = in.real("point_covariance_scale", pointCovarianceScale, 1e-6, 1e6);
   lineCovarianceScale = in.real("line_covariance_scale", lineCovarianceScale, 1e-6, 1e6);
   pointUpdateIntervalSteps = in.integer("point_update_interval_steps", pointUpdateIntervalSteps, 1, 100000);
+  pointUpdateTravelM = in.real("point_update_travel_m", pointUpdateTravelM, 0.0, 1e3);
   pointCorrelationTravelM =
       in.real("point_correlation_travel_m", pointCorrelationTravelM, 0.0, 100.0);
   lineCorrelationTravelM = in.real("line_correlation_travel_m", lineCorrelationTravelM, 0.0, 100.0);
@@ -121,6 +122,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "point_covariance_scale", pointCovarianceScale);
   target.write(section, "line_covariance_scale", lineCovarianceScale);
   target.write(section, "point_update_interval_steps", pointUpdateIntervalSteps);
+  target.write(section, "point_update_travel_m", pointUpdateTravelM);
   target.write(section, "point_correlation_travel_m", pointCorrelationTravelM);
   target.write(section, "line_correlation_travel_m", lineCorrelationTravelM);
   target.write(section, "individual_chi2_probability", individualChi2Probability);

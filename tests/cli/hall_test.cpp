@@ -25,7 +25,8 @@ TEST(CliHall, EkfSurvivesTheDriftOfALargeHall)
   // detector covariance, as points, it was 166 on this log (a pillar's feature faces a
   // viewpoint 1.2 m back and, as a point, errs by its radius alike over a pass); with
   // config/pioneer_p3dx.ini's point weight (x16), cylinders seen from 1 m back and walls carried
-  // 3 m past their extent it is 10.3 (EKF ATE 0.224 -> 0.142 m).
+  // 3 m past their extent it is 10.3 (EKF ATE 0.224 -> 0.142 m); with each pillar updated at
+  // most once per 2 m window (point_update_travel_m) 8.1, EKF 0.119 m (0.84 x the oracle's).
   const auto out = freshFolder("hall") + "/run";
   const auto result = runSonarslam("run " + sourcePath("datasets/hall.rawlog") + " --config " +
                                    sourcePath("config/pioneer_p3dx.ini") + " --out " + out);

@@ -335,6 +335,79 @@ TEST(SlamEkfFilter, PointUpdatesWithinTheCorrelationTravelCountAsOneSighting)
   }
 }
 
+TEST(SlamEkfFilter, PointUpdateTravelSpacesEachPointsUpdatesByTheRobotsTravel)
+{
+  // The robot drives 0.1 m a step towards the pole at (2, 1), seeing it every step, then
+  // stands still for five steps. Three sightings confirm it (the third, step 2, initialises
+  // it); with point_update_travel_m = 0.35 the filter updates it at step 3 and then only once
+  // the robot has driven 0.35 m or more since: steps 7 (0.4 m) and 11, and never while
+  // standing (no travel, the same window arcs). Without the limit every later step updates
+  // it: 3..16. Either way every sighting is recorded for the smoother (associations), the
+  // ones between updates weighed as point_correlation_travel_m says (off here: R), while an
+  // update uses R whatever that inflation.
+  const Eigen::Matrix2d R = (Eigen::Matrix2d() << 4e-4, 1e-4, 1e-4, 2e-4).finished();
+  for (const double updateTravel : {0.35, 0.0})
+  {
+    SlamOptions options;
+    options.pointUpdates = PointUpdates::Features;
+    options.pointCorrelationTravelM = 0.0;
+    options.pointUpdateTravelM = updateTravel;
+    options.useLines = false;
+    EkfSlamFilter filter(options, OdometryNoiseModel{});
+    filter.start(Pose2(0, 0, 0));
+    std::vector<std::size_t> updateSteps, recordedSteps;
+    for (std::size_t step = 0; step <= 16; ++step)
+    {
+      const bool driving = step >= 1 && step <= 11;
+      const double x = 0.1 * double(std::min<std::size_t>(step, 11));
+      const StepReport report = filter.processStep(
+          poleSeenFrom(step, x, R), driving ? Eigen::Vector3d(0.1, 0, 0) : Eigen::Vector3d::Zero());
+      for (const auto& i : report.innovations)
+        if (i.type == results::LandmarkType::Point) updateSteps.push_back(i.step);
+      for (const auto& a : report.associations)
+        if (a.type == results::LandmarkType::Point && !a.initialised)
+        {
+          recordedSteps.push_back(a.step);
+          EXPECT_NEAR((a.covariance - R).norm(), 0.0, 1e-15) << "step " << a.step;
+        }
+    }
+    std::vector<std::size_t> everyStep;
+    for (std::size_t k = 3; k <= 16; ++k) everyStep.push_back(k);
+    const std::vector<std::size_t> spaced{3, 7, 11};
+    EXPECT_EQ(updateSteps, updateTravel > 0 ? spaced : everyStep) << "point_update_travel_m " << updateTravel;
+    EXPECT_EQ(recordedSteps, everyStep) << "point_update_travel_m " << updateTravel;
+  }
+  // With the inflation on (1 m) the filter's spaced updates still use R: the sightings
+  // between them count in the smoother's weights, not in the filter's.
+  SlamOptions options;
+  options.pointUpdates = PointUpdates::Features;
+  options.pointCorrelationTravelM = 1.0;
+  options.pointUpdateTravelM = 0.35;
+  options.useLines = false;
+  EkfSlamFilter filter(options, OdometryNoiseModel{});
+  filter.start(Pose2(0, 0, 0));
+  std::vector<std::pair<std::size_t, Eigen::Matrix2d>> recorded;
+  std::vector<std::size_t> updateSteps;
+  for (std::size_t step = 0; step <= 11; ++step)
+  {
+    const StepReport report = filter.processStep(
+        poleSeenFrom(step, 0.1 * double(step), R), step >= 1 ? Eigen::Vector3d(0.1, 0, 0) : Eigen::Vector3d::Zero());
+    for (const auto& i : report.innovations)
+      if (i.type == results::LandmarkType::Point) updateSteps.push_back(i.step);
+    for (const auto& a : report.associations)
+      if (a.type == results::LandmarkType::Point && !a.initialised) recorded.emplace_back(a.step, a.covariance);
+  }
+  EXPECT_EQ(updateSteps, (std::vector<std::size_t>{3, 7, 11}));
+  ASSERT_EQ(recorded.size(), 9u);  // steps 3..11
+  // Step 3 (the first, an update): R. Step 4, between updates: one sighting 0.1 m back within
+  // 1 m, 2 R; step 7 (an update): R although six lie within 1 m; step 8: 0.1..0.5 m back, five
+  // sightings (steps 3..7), 6 R.
+  EXPECT_NEAR((recorded[0].second - R).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((recorded[1].second - 2.0 * R).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((recorded[4].second - R).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((recorded[5].second - 6.0 * R).norm(), 0.0, 1e-15);
+}
+
 TEST(SlamEkfFilter, LineUpdatesWithinTheCorrelationTravelCountAsOneSighting)
 {
   // The same mechanism for lines (line_correlation_travel_m): a robot driving 0.15 m a step

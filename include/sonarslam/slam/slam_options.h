@@ -207,6 +207,15 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// counting the same arcs again and again makes it overconfident (1 = every step).
   int pointUpdateIntervalSteps = 1;
 
+  /// point_update_travel_m: a point landmark updates the filter at most once in this much
+  /// robot travel (0 = no limit). Features this far apart share no sliding-window arcs (the
+  /// window spans window_size x min_displacement_m of travel), so each update is one
+  /// independent measurement at its own covariance, where point_correlation_travel_m weighs
+  /// down every feature of a correlated run instead; a robot turning in place or standing
+  /// adds no travel and so no update of the same arcs. The sightings between updates are
+  /// recorded for the smoother (associations.csv), weighed by point_correlation_travel_m.
+  double pointUpdateTravelM = 0.0;
+
   /// point_correlation_travel_m: the errors of one landmark's TBF features are correlated
   /// over this much robot travel. They share arcs of the sliding window (it spans window_size
   /// x min_displacement_m = 0.5 m by default), and a pole answers from its surface point facing
