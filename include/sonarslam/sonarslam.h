@@ -155,9 +155,11 @@ class SonarSlam
   /// The navigation output pose in the map frame after the last step (the origin before the
   /// first): the pose to steer by. It follows every odometry increment and takes the EKF's
   /// corrections in at the bounded rates of [output_pose] (so a loop closure moves it by at
-  /// most max_correction_m_per_m per metre driven, not by centimetres at once); a gap of at
-  /// least reset_m / reset_deg makes it jump onto currentPose(), and outputPoseResets() counts
-  /// those jumps. With [output_pose] correction = immediate it is currentPose()'s mean.
+  /// most max_correction_m_per_m per metre driven, not by centimetres at once), or with
+  /// absorb_travel_m / absorb_heading_travel_m as gaps decaying over that travel beyond their
+  /// dead bands; a gap of at least reset_m / reset_deg makes it jump onto currentPose(), and
+  /// outputPoseResets() counts those jumps. With [output_pose] correction = immediate it is
+  /// currentPose()'s mean.
   mrpt::poses::CPose2D outputPose() const;
   /// How often outputPose() jumped onto the EKF's pose (a gap at a reset threshold).
   std::size_t outputPoseResets() const;

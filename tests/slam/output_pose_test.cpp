@@ -212,7 +212,7 @@ TEST(SlamOutputPose, AGapBeyondTheDeadBandDecaysOverTheAbsorptionTravel)
     EXPECT_NEAR(out.pose.x, 0.01 * k, 1e-9);  // sums of 1 cm steps
     if (k == 1000) { EXPECT_NEAR(ekf.y - out.pose.y, 0.17354, 1e-5); }
   }
-  EXPECT_GT(output.last().pose.y, 0.3 - 0.1 - 0.2 * std::pow(0.999, 3000) - 1e-12);
+  EXPECT_GE(0.3 - output.last().pose.y, 0.1);  // the dead band stays: no fixed rate closes it
   // The EKF then drifts away sideways by 0.1 mm per 1 cm step (1 cm/m, a filter pulling the
   // pose back over metres of drift): the gap settles where the decay takes the drift in,
   // excess x 0.01 / 10 = 1e-4 per step, 0.1 + 0.1 = 0.2 m, below the 0.5 m reset, which any
