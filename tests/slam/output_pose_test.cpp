@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 using namespace sonarslam;
 using namespace sonarslam::slam;
@@ -27,6 +28,27 @@ OutputPoseSettings noRates()
 }
 
 double distance(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+/// Drives straight in 1 cm steps of 0.1 s from the origin while the EKF's pose is the
+/// odometry's with its heading at `ekfHeadingDeg`: the output's heading gap (degrees) after
+/// each of `steps` steps.
+std::vector<double> headingGapsDrivingStraight(const OutputPoseSettings& s, double ekfHeadingDeg,
+                                               int steps)
+{
+  OutputPose output(s);
+  output.start(Pose2(0, 0, 0));
+  Pose2 odometry(0, 0, 0);
+  std::vector<double> gaps;
+  for (int k = 1; k <= steps; ++k)
+  {
+    odometry = compose(odometry, Pose2(0.01, 0, 0));
+    Pose2 ekf = odometry;
+    ekf.phi = degToRad(ekfHeadingDeg);
+    gaps.push_back(
+        radToDeg(angleDifference(ekf.phi, output.step(Pose2(0.01, 0, 0), 0.1, ekf).pose.phi)));
+  }
+  return gaps;
+}
 }  // namespace
 
 TEST(SlamOutputPose, AStepCorrectionIsAbsorbedOverItsSizeOverTheRateMetres)
@@ -60,18 +82,9 @@ TEST(SlamOutputPose, AHeadingStepIsAbsorbedPerMetreAndPerRadianTurned)
   {
     OutputPoseSettings s = noRates();
     s.maxCorrectionDegPerM = 1.0;
-    OutputPose output(s);
-    output.start(Pose2(0, 0, 0));
-    Pose2 odometry(0, 0, 0);
+    const std::vector<double> gaps = headingGapsDrivingStraight(s, 2.0, 250);
     for (int k = 1; k <= 250; ++k)
-    {
-      odometry = compose(odometry, Pose2(0.01, 0, 0));
-      Pose2 ekf = odometry;
-      ekf.phi = degToRad(2.0);
-      const double gapDeg =
-          radToDeg(angleDifference(ekf.phi, output.step(Pose2(0.01, 0, 0), 0.1, ekf).pose.phi));
-      EXPECT_NEAR(gapDeg, std::max(0.0, 2.0 - 0.01 * k), 1e-9) << "step " << k;
-    }
+      EXPECT_NEAR(gaps[k - 1], std::max(0.0, 2.0 - 0.01 * k), 1e-9) << "step " << k;
   }
   // Turning in place (0.01 rad a step): 0.5 degrees at 1 degree per radian are closed after
   // 0.5 rad of turning, 50 steps; the position does not move (no position rate, no travel).
@@ -235,18 +248,9 @@ TEST(SlamOutputPose, AHeadingGapBeyondItsDeadBandDecaysOverTheHeadingAbsorptionT
   OutputPoseSettings s = noRates();
   s.absorbHeadingTravelM = 2.0;
   s.absorbDeadbandDeg = 1.0;
-  OutputPose output(s);
-  output.start(Pose2(0, 0, 0));
-  Pose2 odometry(0, 0, 0);
+  const std::vector<double> gaps = headingGapsDrivingStraight(s, 5.0, 1000);
   for (int k = 1; k <= 1000; ++k)
-  {
-    odometry = compose(odometry, Pose2(0.01, 0, 0));
-    Pose2 ekf = odometry;
-    ekf.phi = degToRad(5.0);
-    const double gapDeg =
-        radToDeg(angleDifference(ekf.phi, output.step(Pose2(0.01, 0, 0), 0.1, ekf).pose.phi));
-    EXPECT_NEAR(gapDeg, 1.0 + 4.0 * std::pow(0.995, k), 1e-9) << "step " << k;
-  }
+    EXPECT_NEAR(gaps[k - 1], 1.0 + 4.0 * std::pow(0.995, k), 1e-9) << "step " << k;
 }
 
 TEST(SlamOutputPose, AGapAtAThresholdResetsOntoTheEkfPoseAndIsCounted)
