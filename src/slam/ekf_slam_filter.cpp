@@ -1283,9 +1283,19 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     (void)uncertainty;
     const Measurement& m = problem.measurements()[i];
     const bool isPoint = m.type == results::LandmarkType::Point;
-    if (!everyPairing && isPoint && points >= std::size_t(options_.maxPointUpdatesPerStep)) continue;
-    if (!everyPairing && !isPoint && lines >= std::size_t(options_.maxLineUpdatesPerStep)) continue;
     const std::size_t j = *result.pairing[i];
+    // point_update_travel_m: a point sighting before the robot has travelled that far since
+    // its landmark's last update is recorded for the smoother only (weighed as
+    // point_correlation_travel_m says), outside the per-step limit, which counts the filter's
+    // updates; an update after it is one independent measurement at its own covariance.
+    const bool spaced = isPoint && options_.pointUpdateTravelM > 0;
+    const auto& lastTravel = landmarks_[problem.predictions()[j].landmark].lastUpdateTravel;
+    const bool betweenUpdates =
+        spaced && lastTravel && travel_ - *lastTravel < options_.pointUpdateTravelM;
+    if (!everyPairing && isPoint && !betweenUpdates &&
+        points >= std::size_t(options_.maxPointUpdatesPerStep))
+      continue;
+    if (!everyPairing && !isPoint && lines >= std::size_t(options_.maxLineUpdatesPerStep)) continue;
     // The step's own association of a sighting this uncertain updates nothing (a local-map
     // match, everyPairing, recognised it together with others): max_pairing_sigma_m.
     if (!everyPairing && options_.maxPairingSigmaM > 0)
@@ -1296,13 +1306,6 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     }
     const auto& last = landmarks_[problem.predictions()[j].landmark].lastUpdateStep;
     if (isPoint && last && step_ < *last + std::size_t(options_.pointUpdateIntervalSteps)) continue;
-    // point_update_travel_m: a sighting before the landmark's robot has travelled that far
-    // since its last update is the smoother's only (weighed as point_correlation_travel_m
-    // says); an update after it is one independent measurement at its own covariance.
-    const bool spaced = isPoint && options_.pointUpdateTravelM > 0;
-    const auto& lastTravel = landmarks_[problem.predictions()[j].landmark].lastUpdateTravel;
-    const bool betweenUpdates =
-        spaced && lastTravel && travel_ - *lastTravel < options_.pointUpdateTravelM;
     if (!betweenUpdates) (isPoint ? points : lines)++;
     PendingUpdate u;
     u.landmark = problem.predictions()[j].landmark;

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 #include <memory>
 
 using namespace sonarslam;
@@ -406,6 +407,47 @@ TEST(SlamEkfFilter, PointUpdateTravelSpacesEachPointsUpdatesByTheRobotsTravel)
   EXPECT_NEAR((recorded[1].second - 2.0 * R).norm(), 0.0, 1e-15);
   EXPECT_NEAR((recorded[4].second - R).norm(), 0.0, 1e-15);
   EXPECT_NEAR((recorded[5].second - 6.0 * R).norm(), 0.0, 1e-15);
+}
+
+TEST(SlamEkfFilter, PointSightingsBetweenUpdatesAreRecordedOutsideThePerStepLimit)
+{
+  // Two poles, at (2, 1) and (2, -1), seen every step while the robot drives 0.1 m a step;
+  // one point update per step (the default limit), point_update_travel_m = 0.35. Both enter
+  // the map at step 2; from step 4 on each step records a sighting of both for the smoother
+  // (the limit counts the filter's updates, not those recordings), while the filter updates
+  // at most one point per step and each pole at most once per 0.35 m.
+  const Eigen::Matrix2d R = (Eigen::Matrix2d() << 4e-4, 1e-4, 1e-4, 2e-4).finished();
+  SlamOptions options;
+  options.pointUpdates = PointUpdates::Features;
+  options.pointUpdateTravelM = 0.35;
+  options.useLines = false;
+  ASSERT_EQ(options.maxPointUpdatesPerStep, 1);
+  EkfSlamFilter filter(options, OdometryNoiseModel{});
+  filter.start(Pose2(0, 0, 0));
+  std::map<int, std::vector<std::size_t>> updates;  // landmark id -> update steps
+  for (std::size_t step = 0; step <= 12; ++step)
+  {
+    const double x = 0.1 * double(step);
+    detect::StepFeatures f = poleSeenFrom(step, x, R);
+    detect::PointFeature other;
+    other.position = {2.0 - x, -1.0};
+    other.covariance = R;
+    f.points.push_back(other);
+    const StepReport report =
+        filter.processStep(f, step >= 1 ? Eigen::Vector3d(0.1, 0, 0) : Eigen::Vector3d::Zero());
+    std::set<int> recorded;
+    for (const auto& a : report.associations)
+      if (a.type == results::LandmarkType::Point && !a.initialised) recorded.insert(a.landmarkId);
+    std::size_t pointUpdates = 0;
+    for (const auto& i : report.innovations)
+      if (i.type == results::LandmarkType::Point) ++pointUpdates, updates[i.landmarkId].push_back(i.step);
+    EXPECT_LE(pointUpdates, 1u) << "step " << step;
+    if (step >= 4) { EXPECT_EQ(recorded.size(), 2u) << "step " << step; }
+  }
+  ASSERT_EQ(updates.size(), 2u);
+  for (const auto& [id, steps] : updates)
+    for (std::size_t k = 1; k < steps.size(); ++k)
+      EXPECT_GE(0.1 * double(steps[k] - steps[k - 1]), 0.35 - 1e-9) << "landmark " << id;
 }
 
 TEST(SlamEkfFilter, LineUpdatesWithinTheCorrelationTravelCountAsOneSighting)
