@@ -29,14 +29,21 @@ OutputPoseSettings noRates()
 
 double distance(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
+/// An output pose with these settings, started on the EKF's pose at the origin.
+OutputPose startedAtOrigin(const OutputPoseSettings& s)
+{
+  OutputPose output(s);
+  output.start(Pose2(0, 0, 0));
+  return output;
+}
+
 /// Drives straight in 1 cm steps of 0.1 s from the origin while the EKF's pose is the
 /// odometry's with its heading at `ekfHeadingDeg`: the output's heading gap (degrees) after
 /// each of `steps` steps.
 std::vector<double> headingGapsDrivingStraight(const OutputPoseSettings& s, double ekfHeadingDeg,
                                                int steps)
 {
-  OutputPose output(s);
-  output.start(Pose2(0, 0, 0));
+  OutputPose output = startedAtOrigin(s);
   Pose2 odometry(0, 0, 0);
   std::vector<double> gaps;
   for (int k = 1; k <= steps; ++k)
@@ -59,8 +66,7 @@ TEST(SlamOutputPose, AStepCorrectionIsAbsorbedOverItsSizeOverTheRateMetres)
   // 0.05 / 0.01 = 5 m = 500 steps, and then it is the EKF's pose.
   OutputPoseSettings s = noRates();
   s.maxCorrectionMPerM = 0.01;
-  OutputPose output(s);
-  output.start(Pose2(0, 0, 0));
+  OutputPose output = startedAtOrigin(s);
   const double jump = 0.05;
   for (int k = 1; k <= 600; ++k)
   {
@@ -113,8 +119,7 @@ TEST(SlamOutputPose, AStandingRobotConvergesAtThePerSecondRates)
   OutputPoseSettings s = noRates();
   s.maxCorrectionMPerS = 0.001;
   s.maxCorrectionDegPerS = 0.01;
-  OutputPose output(s);
-  output.start(Pose2(0, 0, 0));
+  OutputPose output = startedAtOrigin(s);
   const Pose2 ekf(0.006, -0.008, degToRad(0.2));  // a 1 cm gap
   for (int k = 1; k <= 250; ++k)
   {
@@ -215,8 +220,7 @@ TEST(SlamOutputPose, AGapBeyondTheDeadBandDecaysOverTheAbsorptionTravel)
   s.absorbTravelM = 10.0;
   s.absorbDeadbandM = 0.1;
   s.resetM = 0.5;
-  OutputPose output(s);
-  output.start(Pose2(0, 0, 0));
+  OutputPose output = startedAtOrigin(s);
   for (int k = 1; k <= 3000; ++k)
   {
     const Pose2 ekf(0.01 * k, 0.3, 0);
@@ -259,8 +263,7 @@ TEST(SlamOutputPose, AGapAtAThresholdResetsOntoTheEkfPoseAndIsCounted)
   s.maxCorrectionMPerM = 0.001;
   s.resetM = 0.5;
   s.resetDeg = 10;
-  OutputPose output(s);
-  output.start(Pose2(0, 0, 0));
+  OutputPose output = startedAtOrigin(s);
   // 0.49 m: crept towards (1 cm of travel moves it 1e-5 m).
   OutputPoseStep out = output.step(Pose2(0.01, 0, 0), 0.1, Pose2(0.01, 0.49, 0));
   EXPECT_FALSE(out.reset);
@@ -288,8 +291,7 @@ TEST(SlamOutputPose, ImmediateIsTheEkfPose)
 {
   OutputPoseSettings s;
   s.correction = OutputCorrection::Immediate;
-  OutputPose output(s);
-  output.start(Pose2(0, 0, 0));
+  OutputPose output = startedAtOrigin(s);
   const Pose2 ekf(0.3, -0.2, 0.1);
   const OutputPoseStep& out = output.step(Pose2(0.01, 0, 0), 0.1, ekf);
   EXPECT_EQ(out.pose.x, ekf.x);
