@@ -516,6 +516,21 @@ std::vector<Measurement> EkfSlamFilter::measurementsOf(const detect::StepFeature
   return out;
 }
 
+bool EkfSlamFilter::sightedBy(const TentativeLandmark& candidate, const std::vector<Measurement>& measurements,
+                              const std::vector<Segment>& segments, std::size_t count) const
+{
+  const Eigen::Vector3d robot = robotState();
+  for (std::size_t i = 0; i < std::min(count, measurements.size()); ++i)
+  {
+    const Measurement& m = measurements[i];
+    if (m.type != candidate.type) continue;
+    const bool isPoint = m.type == results::LandmarkType::Point;
+    const InitialisedLandmark world = isPoint ? pointFromMeasurement(robot, m.z) : lineFromMeasurement(robot, m.z);
+    if (tentative_.matches(candidate, m.type, world.y, isPoint ? Segment{} : toWorld(segments[i]))) return true;
+  }
+  return false;
+}
+
 StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
                                       const Eigen::Vector3d& increment)
 {
@@ -554,7 +569,9 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   JcbbResult localResult;
   std::vector<std::size_t> localCandidates;  ///< tentative index of measurement stepMeasurements + k
   bool localAccepted = false;
-  if (!frozen_ && options_.localMatch && localMatchWanted(*stepProblem, stepResult))
+  const LocalMatchTrigger trigger =
+      !frozen_ && options_.localMatch ? localMatchWanted(*stepProblem, stepResult) : LocalMatchTrigger::None;
+  if (trigger != LocalMatchTrigger::None)
   {
     std::vector<Measurement> local(measurements.begin(),
                                    measurements.begin() +
@@ -567,6 +584,11 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
     {
       const TentativeLandmark& c = candidates[k];
       if (c.lastSeenStep == step_) continue;  // this step's own sighting is already a measurement
+      // So is a candidate that one of the step's own measurements sights again (it would
+      // confirm it): the two are one object, and offered twice they could pair with two
+      // neighbours of a lattice (table legs 0.7 m apart) shifted together, a pairing the joint
+      // test cannot refuse.
+      if (sightedBy(c, measurements, segments, stepMeasurements)) continue;
       const bool isPoint = c.type == results::LandmarkType::Point;
       const Vector2 z = isPoint ? predictPoint(r, c.params).h : predictLine(r, c.params).h;
       local.push_back({c.type, z, c.measurementCovariance, 1});
@@ -606,7 +628,14 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
         unambiguous = compatible == 1;
       }
     }
-    if (unambiguous && localResult.pairings >= std::size_t(options_.localMatchMinPairings) &&
+    // Tried for a return, the widened gate stands for the drift since a landmark was last
+    // seen: a match must recognise such a landmark. A sighting of a landmark seen lately that
+    // the step's gate refused is off, not drifted (office seed 3, step 801: a sighting of the
+    // column, 12 cm from its prediction, forced in alone, took the robot's error from 11 to
+    // 29 mm over the next steps).
+    const bool returnSeen = trigger != LocalMatchTrigger::Return || !options_.localMatchRequiresReturn ||
+                            recognisesReturn(stepResult, localResult, group);
+    if (unambiguous && returnSeen && localResult.pairings >= std::size_t(options_.localMatchMinPairings) &&
         localResult.pairings > stepResult.pairings)
     {
       localAccepted = true;
@@ -1570,22 +1599,37 @@ std::vector<std::size_t> EkfSlamFilter::localGroup() const
   return group;
 }
 
-bool EkfSlamFilter::localMatchWanted(const AssociationProblem& problem, const JcbbResult& result) const
+EkfSlamFilter::LocalMatchTrigger EkfSlamFilter::localMatchWanted(const AssociationProblem& problem,
+                                                                 const JcbbResult& result) const
 {
   // Something must be left to recognise: an unpaired measurement of this step.
   const bool unpaired = std::any_of(result.pairing.begin(), result.pairing.end(),
                                     [](const auto& p) { return !p.has_value(); });
-  if (!unpaired || problem.predictions().empty()) return false;
+  if (!unpaired || problem.predictions().empty()) return LocalMatchTrigger::None;
   const Eigen::Matrix3d P = robotCovariance();
-  if (std::sqrt(P(0, 0) + P(1, 1)) > options_.localMatchTriggerSigmaM) return true;
-  // A return: a landmark of the local group that was last seen long (in travel) ago.
-  for (std::size_t j : localGroup())
-    if (travel_ - landmarks_[j].lastSeenTravel >= options_.localMatchRevisitTravelM) return true;
+  if (std::sqrt(P(0, 0) + P(1, 1)) > options_.localMatchTriggerSigmaM) return LocalMatchTrigger::Sigma;
   // A wall beside the robot whose readings the drifted pose no longer passes
   // (SlamOptions::localMatchLostWallTravelM).
   if (lineReadings() && options_.localMatchLostWallTravelM > 0)
     for (std::size_t j : localGroup())
-      if (landmarks_[j].type == results::LandmarkType::Line && wallLost(j)) return true;
+      if (landmarks_[j].type == results::LandmarkType::Line && wallLost(j)) return LocalMatchTrigger::LostWall;
+  // A return: a landmark of the local group that was last seen long (in travel) ago.
+  for (std::size_t j : localGroup())
+    if (travel_ - landmarks_[j].lastSeenTravel >= options_.localMatchRevisitTravelM) return LocalMatchTrigger::Return;
+  return LocalMatchTrigger::None;
+}
+
+bool EkfSlamFilter::recognisesReturn(const JcbbResult& stepResult, const JcbbResult& localResult,
+                                     const std::vector<LandmarkPrediction>& group) const
+{
+  for (std::size_t i = 0; i < localResult.pairing.size(); ++i)
+  {
+    if (!localResult.pairing[i]) continue;
+    const std::size_t j = group[*localResult.pairing[i]].landmark;
+    // The step's own problem predicts every landmark, in order: its index is the landmark's.
+    const bool stepPairedIt = i < stepResult.pairing.size() && stepResult.pairing[i] && *stepResult.pairing[i] == j;
+    if (!stepPairedIt && travel_ - landmarks_[j].lastSeenTravel >= options_.localMatchRevisitTravelM) return true;
+  }
   return false;
 }
 

@@ -268,6 +268,10 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   std::vector<Measurement> measurementsOf(const detect::StepFeatures& features,
                                           std::vector<Segment>& robotFrameSegments) const;
   Segment toWorld(const Segment& robotFrame) const;
+  /// Whether one of the first `count` measurements (robot frame, their segments) is another
+  /// sighting of the tentative `candidate` by the tentative list's own test.
+  bool sightedBy(const TentativeLandmark& candidate, const std::vector<Measurement>& measurements,
+                 const std::vector<Segment>& segments, std::size_t count) const;
   void forbidDistantWallPieces(AssociationProblem& problem, const std::vector<Segment>& segments) const;
   /// Chooses the updates among the pairings: at most the configured number of points and lines
   /// or, with `everyPairing` (an accepted local-map match), all of them.
@@ -353,7 +357,21 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// check and this step's share of the full one (DivergenceGuard).
   void checkHealth(bool stepDone);
   /// Whether the local-map match should run this step (see SlamOptions::localMatch).
-  bool localMatchWanted(const AssociationProblem& problem, const JcbbResult& result) const;
+  /// Why the local-map match is tried in a step: not at all, the robot's position sigma, a
+  /// wall that lost the robot, or a return to a landmark of the local group.
+  enum class LocalMatchTrigger
+  {
+    None,
+    Sigma,
+    LostWall,
+    Return
+  };
+  LocalMatchTrigger localMatchWanted(const AssociationProblem& problem, const JcbbResult& result) const;
+  /// local_match_requires_return: whether an accepted match's pairings recognise a return, a
+  /// landmark last seen local_match_revisit_travel_m ago or more that the step's own
+  /// association did not pair with the same measurement.
+  bool recognisesReturn(const JcbbResult& stepResult, const JcbbResult& localResult,
+                        const std::vector<LandmarkPrediction>& group) const;
   /// The landmarks (indices) within local_match_radius_m of the robot.
   std::vector<std::size_t> localGroup() const;
   /// Marks the landmarks paired in this step as seen.

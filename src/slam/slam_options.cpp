@@ -69,6 +69,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   localMatchSigmaXyM = in.real("local_match_sigma_xy_m", localMatchSigmaXyM, 0.0, 100.0);
   localMatchSigmaThetaDeg = in.real("local_match_sigma_theta_deg", localMatchSigmaThetaDeg, 0.0, 90.0);
   localMatchMinPairings = in.integer("local_match_min_pairings", localMatchMinPairings, 1, 100);
+  localMatchRequiresReturn = in.flag("local_match_requires_return", localMatchRequiresReturn);
   localMatchGatesWallReadings = in.flag("local_match_gates_wall_readings", localMatchGatesWallReadings);
   localMatchLiftsRefusalHold = in.flag("local_match_lifts_refusal_hold", localMatchLiftsRefusalHold);
   localMatchLostWallTravelM = in.real("local_match_lost_wall_travel_m", localMatchLostWallTravelM, 0.0, 1e6);
@@ -150,6 +151,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "local_match_sigma_xy_m", localMatchSigmaXyM);
   target.write(section, "local_match_sigma_theta_deg", localMatchSigmaThetaDeg);
   target.write(section, "local_match_min_pairings", localMatchMinPairings);
+  target.write(section, "local_match_requires_return", localMatchRequiresReturn);
   target.write(section, "local_match_gates_wall_readings", localMatchGatesWallReadings);
   target.write(section, "local_match_lifts_refusal_hold", localMatchLiftsRefusalHold);
   target.write(section, "local_match_lost_wall_travel_m", localMatchLostWallTravelM);

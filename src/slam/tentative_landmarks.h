@@ -83,9 +83,13 @@ class TentativeLandmarks
 
   const std::vector<TentativeLandmark>& candidates() const { return candidates_; }
 
- private:
+  /// Whether a sighting (world-frame parameters, and the world segment for a line) is another
+  /// sighting of `candidate`, the test observe() applies: within the point gate, or the line
+  /// gates and the extent gap.
   bool matches(const TentativeLandmark& candidate, results::LandmarkType type,
                const Eigen::Vector2d& params, const Segment& extent) const;
+
+ private:
 
   TentativeGates gates_;
   std::vector<TentativeLandmark> candidates_;

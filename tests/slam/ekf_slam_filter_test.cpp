@@ -1099,6 +1099,99 @@ TEST(SlamEkfFilter, LocalMapMatchRecognisesADriftedReturn)
   EXPECT_LT(with.headingErrorDeg, 3.0);
 }
 
+TEST(SlamEkfFilter, LocalMapMatchDoesNotOfferATentativeCandidateTheStepSightsAgain)
+{
+  // A saved map (sigma 0.01 m each): A mapped twice, A1 (2, 1) and A2 (2, 1.02), and B
+  // (2.7, 1), 0.7 m further along x (two legs of a table, one of them a duplicate). The robot
+  // stands at the origin (sigma 1 mm) and sights B 0.12 m short, twice: (2.58, 1) in step 0,
+  // (2.58, 1.02) in step 1 (sigma 0.01). The step's gate refuses both against B (0.12 m is
+  // 8 sigmas of 0.014). Step 0's widened local match (0.3 m) finds A1, A2 and B compatible
+  // with its lone sighting, ambiguous: refused, and the sighting is a tentative candidate
+  // (3.7 sigmas, the new-landmark gate, from every landmark). In step 1 the candidate and
+  // the step's sighting are one object 2 cm apart. Offered as two measurements they pair
+  // with A1 and A2 under one shift of the robot by (-0.58, 0): two pairings, at the
+  // unambiguous count (set to 2 here), accepted, and both updates pull A1 and A2 (sigma 0.01
+  // against the robot's 0.001) towards the sightings, 0.58 m away: by about half of it.
+  // The step's sighting sights the candidate again (within the tentative point gate), so the
+  // candidate stays out: the lone sighting is ambiguous as in step 0, no match, nothing moves.
+  SlamOptions options;
+  options.useLines = false;
+  options.pointModel = PointModel::Point;
+  options.pointUpdates = PointUpdates::Features;
+  options.localMatchRevisitTravelM = 0;  // every step with an unpaired sighting tries the match
+  options.localMatchUnambiguousPairings = 2;
+  options.localMatchMinPairings = 1;
+  options.mergeDuplicates = false;
+  options.confirmations = 3;
+  EkfSlamFilter filter(options, OdometryNoiseModel{});
+  filter.start(Pose2(0, 0, 0));
+  filter.addMap({pointLandmark(2, 1, 0.01), pointLandmark(2, 1.02, 0.01), pointLandmark(2.7, 1, 0.01)}, false);
+  for (std::size_t step = 0; step < 2; ++step)
+  {
+    detect::StepFeatures f;
+    f.step = step;
+    f.time = 0.1 * double(step);
+    f.points = {pointSeen({2.58, step == 0 ? 1.0 : 1.02}, Pose2(0, 0, 0), 0.01)};
+    const StepReport report = filter.processStep(f, Eigen::Vector3d::Zero());
+    EXPECT_EQ(report.pointsPaired, 0u) << "step " << step;
+  }
+  EXPECT_EQ(filter.localMatches(), 0u);
+  EXPECT_EQ(filter.tentativeLandmarks().candidates().size(), 1u);
+  const auto map = filter.landmarks();
+  ASSERT_EQ(map.size(), 3u);
+  EXPECT_NEAR(map[0].params.x(), 2.0, 1e-9);
+  EXPECT_NEAR(map[1].params.x(), 2.0, 1e-9);
+  EXPECT_NEAR(map[2].params.x(), 2.7, 1e-9);
+  EXPECT_LT(positionError(filter.robotPose(), Pose2(0, 0, 0)), 1e-9);
+}
+
+TEST(SlamEkfFilter, LocalMapMatchForAReturnMustRecogniseALandmarkSeenLongAgo)
+{
+  // A saved map (sigma 0.01 m): C (2, 1) beside the path and D (-2, -2), never seen. The
+  // robot drives 0.1 m a step along x (exact odometry) for six steps, sighting C exactly:
+  // paired each step, last seen a moment ago. D was last seen (never: at travel 0) 0.6 m
+  // of travel ago, past local_match_revisit_travel_m = 0.5: a return, so the step after, in
+  // which C is sighted 0.12 m off (8 sigmas of the step's 0.014, refused), tries the match.
+  // Widened by 0.3 m, the lone sighting pairs with C alone (D is 4.6 m away): unambiguous,
+  // one pairing, more than the step's none. The pairing recognises no return (C was seen in
+  // the step before), so with local_match_requires_return it is refused: C and the robot stay
+  // where they were; without the rule it is accepted and the 0.12 m innovation pulls C forward
+  // and the robot back (together by about 4.5 mm: both are known to millimetres after six
+  // updates).
+  const auto run = [](bool requiresReturn) {
+    SlamOptions options;
+    options.useLines = false;
+    options.pointModel = PointModel::Point;
+    options.pointUpdates = PointUpdates::Features;
+    options.localMatchRevisitTravelM = 0.5;
+    options.localMatchRequiresReturn = requiresReturn;
+    options.mergeDuplicates = false;
+    EkfSlamFilter filter(options, OdometryNoiseModel{});
+    filter.start(Pose2(0, 0, 0));
+    filter.addMap({pointLandmark(2, 1, 0.01), pointLandmark(-2, -2, 0.01)}, false);
+    Pose2 truth(0, 0, 0);
+    for (std::size_t step = 0; step <= 6; ++step)
+    {
+      if (step > 0) truth.x += 0.1;
+      detect::StepFeatures f;
+      f.step = step;
+      f.time = 0.1 * double(step);
+      f.points = {pointSeen({step < 6 ? 2.0 : 2.12, 1.0}, truth, 0.01)};
+      const StepReport report = filter.processStep(f, step > 0 ? Eigen::Vector3d(0.1, 0, 0) : Eigen::Vector3d::Zero());
+      if (step < 6) EXPECT_EQ(report.pointsPaired, 1u) << "step " << step;
+    }
+    // The 0.12 m innovation splits between C and the robot (moved back along x).
+    const double pulled = (filter.landmarks()[0].params.x() - 2.0) + (truth.x - filter.robotPose().x);
+    return std::pair{pulled, filter.localMatches()};
+  };
+  const auto [withRule, matchesWithRule] = run(true);
+  const auto [withoutRule, matchesWithoutRule] = run(false);
+  EXPECT_EQ(matchesWithRule, 0u);
+  EXPECT_NEAR(withRule, 0.0, 1e-9);
+  EXPECT_EQ(matchesWithoutRule, 1u);
+  EXPECT_GT(withoutRule, 0.002);  // the gain's share of 0.12 m: C and the robot are known to mm
+}
+
 // ---- Point landmarks updated with raw range readings (point_updates = readings) -------------
 
 namespace

@@ -335,6 +335,13 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   double localMatchSigmaXyM = 0.3;
   double localMatchSigmaThetaDeg = 5.0;
   int localMatchMinPairings = 1;
+  /// local_match_requires_return: a match tried for a return (not for the position sigma or a
+  /// lost wall) is accepted only when it pairs, other than the step's own association did, a
+  /// landmark last seen local_match_revisit_travel_m of travel ago or more: the drift the
+  /// widened gate stands for is the drift since then. Without it any unpaired sighting near a
+  /// landmark seen a moment ago could be forced in by the widened gate whenever some other
+  /// landmark of the group is an old one (in a room, nearly always).
+  bool localMatchRequiresReturn = true;
   /// local_match_gates_wall_readings: with line_updates = readings a line pairing of an
   /// accepted match updates nothing itself (the wall's readings do), so the step's readings of
   /// a wall the match recognised are gated (1 dof and jointly) with the robot's covariance
