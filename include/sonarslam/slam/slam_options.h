@@ -261,7 +261,8 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// square is left alone. It ties the corridors of a loop across the Pioneer's turns in place,
   /// where no landmark seen before a turn fixes the heading after it. 0 = off. A wall of a map
   /// given with --map (not frozen) counts as not yet constrained: map.json does not record it.
-  double rightAngleSigmaDeg = 0.0;
+  /// 0.2 in both configuration files (config/default.ini has the figures).
+  double rightAngleSigmaDeg = 0.2;
   double rightAngleToleranceDeg = 3.0;
   double rightAngleMinLengthM = 2.0;
   /// joint_chi2_probability: a set of k pairings is jointly compatible when its joint squared
