@@ -842,7 +842,11 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
       const Vector2 towards = signedDistance >= 0 ? normal : Vector2(-normal);
       if (std::abs(angleDifference(std::atan2(towards.y(), towards.x()), axis)) > lobe) continue;
       const Vector2 foot = s + signedDistance * normal;
-      if (gapAlongLine(landmarks_[j].extent, Segment{foot, foot}, line) > options_.lineExtentGapM) continue;
+      // reading_extent_gap_m: a reading's foot beyond the heard extent by more is another wall's
+      // (or none mapped yet); line features pair across line_extent_gap_m and grow the extent.
+      if (gapAlongLine(landmarks_[j].extent, Segment{foot, foot}, line) >
+          options_.readingExtentGapM.value_or(options_.lineExtentGapM))
+        continue;
       if (lineReadings())
         consider(j, options_.wallRangeStdM, true);
       else if (std::abs(signedDistance) < nearestRange)

@@ -52,6 +52,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   newLandmarkChi2Probability =
       in.real("new_landmark_chi2_probability", newLandmarkChi2Probability, 0.5, 0.999999);
   lineExtentGapM = in.real("line_extent_gap_m", lineExtentGapM, 0.0, 100.0);
+  readingExtentGapM = in.realOrAuto("reading_extent_gap_m", readingExtentGapM, 0.0, 100.0);
   confirmations = in.integerOrAuto("confirmations", confirmations, 1, 1000);
   tentativeMaxAgeSteps = in.integerOrAuto("tentative_max_age_steps", tentativeMaxAgeSteps, 1, 100000);
   tentativePointGateM = in.real("tentative_point_gate_m", tentativePointGateM, 0.0, 10.0);
@@ -135,6 +136,10 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "joint_chi2_probability", jointChi2Probability);
   target.write(section, "new_landmark_chi2_probability", newLandmarkChi2Probability);
   target.write(section, "line_extent_gap_m", lineExtentGapM);
+  if (readingExtentGapM)
+    target.write(section, "reading_extent_gap_m", *readingExtentGapM);
+  else
+    target.write(section, "reading_extent_gap_m", std::string("auto"));
   target.write(section, "confirmations", integerOrAutoText(confirmations));
   target.write(section, "tentative_max_age_steps", integerOrAutoText(tentativeMaxAgeSteps));
   target.write(section, "tentative_point_gate_m", tentativePointGateM);

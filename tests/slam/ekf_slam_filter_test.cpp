@@ -650,6 +650,7 @@ TEST(SlamEkfFilter, AnAmbiguousWallPieceGrowsTheLineItRetracesSoNoDuplicateStart
   {
     SlamOptions options = featureStreamOptions();
     options.retraceAmbiguousLines = retraceAmbiguous;
+    options.lineExtentGapM = 1.0;  // the gap of the arithmetic above
     options.usePoints = false;
     options.localMatch = false;  // the step's own association only
     // Each sighting with its own 1 cm (the gate arithmetic above): inflated by the updates of

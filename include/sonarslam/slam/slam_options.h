@@ -277,8 +277,15 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// where its wall was heard (the detectors' segments are the readings' feet), so a wall seen
   /// in pieces, between poles or door openings, leaves gaps: 1 m keeps such pieces one line
   /// (poles seeds 1-10: EKF ATE median 14.6 -> 10.6 mm against 0.5 m, 9 -> 7 lines; README
-  /// "Line extents").
-  double lineExtentGapM = 1.0;
+  /// "Line extents"); 2 m carries a wall across furniture standing in front of it
+  /// (config/default.ini has the figures).
+  double lineExtentGapM = 2.0;
+  /// reading_extent_gap_m (line_updates = readings): a wall reading belongs to a map line only
+  /// when its foot on the line lies within this of the line's heard extent; no value (`auto`)
+  /// takes line_extent_gap_m. Farther beyond, the reading is as likely another surface's (a
+  /// corner's other wall, a wall not mapped yet), and the wall then competes for it with the
+  /// landmark it belongs to.
+  std::optional<double> readingExtentGapM = 1.0;
 
   /// confirmations: observations (the first included) a tentative landmark needs before it
   /// enters the map; auto (the default): autoConfirmations() of the run's mean fresh-echo
