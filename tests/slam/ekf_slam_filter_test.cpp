@@ -1100,6 +1100,21 @@ TEST(SlamEkfFilter, LocalMapMatchRecognisesADriftedReturn)
   EXPECT_LT(with.headingErrorDeg, 3.0);
 }
 
+namespace
+{
+/// The local-match tests' filter over a saved map of points: the paper's points (no radius),
+/// fed by point features only, no duplicate merge.
+SlamOptions savedPointMapOptions()
+{
+  SlamOptions options;
+  options.useLines = false;
+  options.pointModel = PointModel::Point;
+  options.pointUpdates = PointUpdates::Features;
+  options.mergeDuplicates = false;
+  return options;
+}
+}  // namespace
+
 TEST(SlamEkfFilter, LocalMapMatchDoesNotOfferATentativeCandidateTheStepSightsAgain)
 {
   // A saved map (sigma 0.01 m each): A mapped twice, A1 (2, 1) and A2 (2, 1.02), and B
@@ -1115,14 +1130,10 @@ TEST(SlamEkfFilter, LocalMapMatchDoesNotOfferATentativeCandidateTheStepSightsAga
   // against the robot's 0.001) towards the sightings, 0.58 m away: by about half of it.
   // The step's sighting sights the candidate again (within the tentative point gate), so the
   // candidate stays out: the lone sighting is ambiguous as in step 0, no match, nothing moves.
-  SlamOptions options;
-  options.useLines = false;
-  options.pointModel = PointModel::Point;
-  options.pointUpdates = PointUpdates::Features;
+  SlamOptions options = savedPointMapOptions();
   options.localMatchRevisitTravelM = 0;  // every step with an unpaired sighting tries the match
   options.localMatchUnambiguousPairings = 2;
   options.localMatchMinPairings = 1;
-  options.mergeDuplicates = false;
   options.confirmations = 3;
   EkfSlamFilter filter(options, OdometryNoiseModel{});
   filter.start(Pose2(0, 0, 0));
@@ -1160,13 +1171,9 @@ TEST(SlamEkfFilter, LocalMapMatchForAReturnMustRecogniseALandmarkSeenLongAgo)
   // and the robot back (together by about 4.5 mm: both are known to millimetres after six
   // updates).
   const auto run = [](bool requiresReturn) {
-    SlamOptions options;
-    options.useLines = false;
-    options.pointModel = PointModel::Point;
-    options.pointUpdates = PointUpdates::Features;
+    SlamOptions options = savedPointMapOptions();
     options.localMatchRevisitTravelM = 0.5;
     options.localMatchRequiresReturn = requiresReturn;
-    options.mergeDuplicates = false;
     EkfSlamFilter filter(options, OdometryNoiseModel{});
     filter.start(Pose2(0, 0, 0));
     filter.addMap({pointLandmark(2, 1, 0.01), pointLandmark(-2, -2, 0.01)}, false);
