@@ -696,6 +696,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   // (chooseReadingsRadius).
   if (!frozen_ && cylinders()) updateRadii(problem, result, ownMeasurements);
   if (!frozen_) squareWalls(report);
+  if (!frozen_) slabWalls(report);
   ++stepsProcessed_;
   if (!frozen_ && options_.mergeDuplicates &&
       stepsProcessed_ % std::size_t(options_.mergeCheckEverySteps) == 0)
@@ -836,6 +837,10 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
   {
     if (landmarks_[j].type == results::LandmarkType::Line)
     {
+      // A beam from behind the face does not hear it (office seed 9: readings from south of
+      // a desk of something beyond it, paired with the desk's north face, turned the face by
+      // 3.5 degrees and the robot's heading with it).
+      if (lineReadings() && !onSeenSide(j, s)) continue;
       const Vector2 line = landmarkState(j);
       const Vector2 normal(std::cos(line.y()), std::sin(line.y()));
       const double signedDistance = line.x() - s.dot(normal);  // from s along the normal
@@ -877,6 +882,16 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
     *gateRefusedWall = nearest->landmark;
   if (!nearest || !nearestUpdatable || !(nearest->distance < gate) || compatible > 1) return std::nullopt;
   return nearest;
+}
+
+bool EkfSlamFilter::onSeenSide(std::size_t index, const Vector2& position) const
+{
+  const Vector2& facing = landmarks_[index].facing;
+  if (facing.isZero()) return true;
+  const Vector2 line = landmarkState(index);
+  const Vector2 normal(std::cos(line.y()), std::sin(line.y()));
+  // The signed distance from the wall along its normal, and the seen side's sign of it.
+  return (position.dot(normal) - line.x()) * normal.dot(facing) > 0;
 }
 
 Segment EkfSlamFilter::wallFootprint(std::size_t index, const detect::RangeReading& r) const
@@ -1256,6 +1271,120 @@ void EkfSlamFilter::squareWalls(StepReport& report)
   }
 }
 
+double EkfSlamFilter::slabThickness(const Vector2& lineJ, const Vector2& middleJ, const Vector2& lineK,
+                                    const Vector2& facingK) const
+{
+  const Vector2 nJ(std::cos(lineJ.y()), std::sin(lineJ.y())), nK(std::cos(lineK.y()), std::sin(lineK.y()));
+  const Vector2 p = middleJ - (middleJ.dot(nJ) - lineJ.x()) * nJ;  // on wall j
+  return -(p.dot(nK) - lineK.x()) * (nK.dot(facingK) >= 0 ? 1.0 : -1.0);
+}
+
+void EkfSlamFilter::slabWalls(StepReport& report)
+{
+  // A slab's two faces (SlamOptions::slabMaxThicknessM), two scalar measurements of the two
+  // walls' parameters only, applied once per pair of faces: the faces are parallel,
+  // wrap(alpha_j - alpha_k) to the nearest multiple of 180 degrees = 0 (sigma
+  // right_angle_sigma_deg, unless the right-angle prior already tied both), and wall j lies
+  // slab_thickness_m behind wall k, its thickness t(rho_j, alpha_j, rho_k, alpha_k) measured at
+  // the middle of j's seen extent (the Jacobian by central differences).
+  if (!(options_.slabMaxThicknessM > 0)) return;
+  const double minLength = options_.rightAngleMinLengthM;
+  const double tolerance = degToRad(options_.rightAngleToleranceDeg);
+  const auto length = [&](std::size_t j) { return (landmarks_[j].extent.b - landmarks_[j].extent.a).norm(); };
+  auto P = m_pkk.asEigen();
+  const auto alphaIndex = [](std::size_t j) { return Eigen::Index(landmarkOffset(j) + 1); };
+  // The lines' angle apart from parallel, and its variance.
+  const auto parallelOff = [&](std::size_t j, std::size_t k) {
+    const double d = angleDifference(m_xkk[std::size_t(alphaIndex(j))], m_xkk[std::size_t(alphaIndex(k))]);
+    return d - kPi * std::round(d / kPi);
+  };
+  const auto parallelVariance = [&](std::size_t j, std::size_t k) {
+    const Eigen::Index aj = alphaIndex(j), ak = alphaIndex(k);
+    return P(aj, aj) + P(ak, ak) - 2 * P(aj, ak);
+  };
+  // The thickness of j behind k, its Jacobian's product a = P H^T and H P H^T.
+  struct Thickness
+  {
+    double value = 0, S = 0;
+    Eigen::VectorXd a;
+  };
+  const auto thicknessOf = [&](std::size_t j, std::size_t k) {
+    const Vector2 middle = 0.5 * (landmarks_[j].extent.a + landmarks_[j].extent.b);
+    const Vector2 facingK = landmarks_[k].facing;
+    const auto oj = Eigen::Index(landmarkOffset(j)), ok = Eigen::Index(landmarkOffset(k));
+    const Eigen::Index index[4] = {oj, oj + 1, ok, ok + 1};
+    const auto t = [&](const Eigen::Vector4d& x) { return slabThickness(x.head<2>(), middle, x.tail<2>(), facingK); };
+    Eigen::Vector4d x;
+    for (int i = 0; i < 4; ++i) x[i] = m_xkk[std::size_t(index[i])];
+    Thickness result;
+    result.value = t(x);
+    result.a = Eigen::VectorXd::Zero(P.rows());
+    Eigen::Vector4d H;
+    for (int i = 0; i < 4; ++i)
+    {
+      const double step = 1e-6;
+      Eigen::Vector4d up = x, down = x;
+      up[i] += step;
+      down[i] -= step;
+      H[i] = (t(up) - t(down)) / (2 * step);
+      result.a += P.col(index[i]) * H[i];
+    }
+    for (int i = 0; i < 4; ++i) result.S += H[i] * result.a[index[i]];
+    return result;
+  };
+  // x += a nu / S, P -= a a^T / S when nu^2 / S passes the 99 % gate.
+  const auto update = [&](const Eigen::VectorXd& a, double S, double nu) {
+    if (!(S > 0) || nu * nu / S > chiSquareQuantile(0.99, 1)) return false;
+    const std::vector<double> alphaBefore = lineDirections();
+    for (Eigen::Index i = 0; i < a.size(); ++i) m_xkk[std::size_t(i)] += a[i] * (nu / S);
+    const Eigen::VectorXd c = a / std::sqrt(S);
+    P.noalias() -= c * c.transpose();
+    turnWallsAboutThemselves(alphaBefore);
+    OnNormalizeStateVector();
+    P.triangularView<Eigen::StrictlyLower>() = P.transpose();
+    return true;
+  };
+  for (std::size_t j = 0; j < landmarks_.size(); ++j)
+  {
+    const LandmarkInfo& wj = landmarks_[j];
+    if (wj.type != results::LandmarkType::Line || wj.slabbed || wj.facing.isZero() || length(j) < minLength)
+      continue;
+    // The nearest face behind j: facing the other way, overlapping it along the line, within
+    // the tolerance of parallel, j behind it by at most slab_max_thickness_m, each give or
+    // take 3 sigma of the walls' estimates.
+    std::optional<std::size_t> partner;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < landmarks_.size(); ++k)
+    {
+      const LandmarkInfo& wk = landmarks_[k];
+      if (k == j || wk.type != results::LandmarkType::Line || wk.slabbed || wk.facing.isZero() ||
+          !(wj.facing.dot(wk.facing) < 0) || gapAlongLine(wk.extent, wj.extent, landmarkState(k)) > 0 ||
+          std::abs(parallelOff(j, k)) > tolerance + 3.0 * std::sqrt(std::max(parallelVariance(j, k), 0.0)))
+        continue;
+      const Thickness t = thicknessOf(j, k);
+      const double spread = 3.0 * std::sqrt(std::max(t.S, 0.0));
+      if (t.value > -spread && t.value <= options_.slabMaxThicknessM + spread && t.value < nearest)
+      {
+        nearest = t.value;
+        partner = k;
+      }
+    }
+    if (!partner) continue;
+    const std::size_t k = *partner;
+    if (options_.rightAngleSigmaDeg > 0 && !(landmarks_[j].squared && landmarks_[k].squared))
+    {
+      Eigen::VectorXd a = P.col(alphaIndex(j)) - P.col(alphaIndex(k));
+      const double sigma = degToRad(options_.rightAngleSigmaDeg);
+      update(a, parallelVariance(j, k) + sigma * sigma, -parallelOff(j, k));
+    }
+    const Thickness t = thicknessOf(j, k);
+    const double sigma = options_.slabThicknessStdM;
+    if (!update(t.a, t.S + sigma * sigma, options_.slabThicknessM - t.value)) continue;
+    landmarks_[j].slabbed = landmarks_[k].slabbed = true;
+    ++report.slabs;
+  }
+}
+
 void EkfSlamFilter::forbidDistantWallPieces(AssociationProblem& problem,
                                             const std::vector<Segment>& segments) const
 {
@@ -1268,8 +1397,10 @@ void EkfSlamFilter::forbidDistantWallPieces(AssociationProblem& problem,
     for (std::size_t k = 0; k < problem.predictions().size(); ++k)
     {
       const std::size_t j = problem.predictions()[k].landmark;
+      // Nor with a face seen from its other side (a robot sees a wall from its own side).
       if (landmarks_[j].type == results::LandmarkType::Line &&
-          gapAlongLine(landmarks_[j].extent, observed, landmarkState(j)) > options_.lineExtentGapM)
+          (gapAlongLine(landmarks_[j].extent, observed, landmarkState(j)) > options_.lineExtentGapM ||
+           !onSeenSide(j, robotState().head<2>())))
         problem.forbid(i, k);
     }
   }
@@ -1457,9 +1588,9 @@ void EkfSlamFilter::handleUnpaired(const AssociationProblem& problem, const Jcbb
     const bool isPoint = m.type == results::LandmarkType::Point;
     // An ambiguous wall piece still goes to the retrace test with retrace_ambiguous_lines: it
     // starts nothing either way, but when it lies on a map line it shows more of that wall.
-    if (ambiguous && (isPoint || !options_.retraceAmbiguousLines)) continue;
     const InitialisedLandmark world = isPoint ? pointFromMeasurement(robotState(), m.z)
                                               : lineFromMeasurement(robotState(), m.z);
+    if (ambiguous && (isPoint || !options_.retraceAmbiguousLines)) continue;
     const Segment worldSegment = isPoint ? Segment{} : toWorld(segments[i]);
     if (!isPoint)
       if (const auto wall = retracedMapLine(world.y, worldSegment))
@@ -1521,7 +1652,7 @@ std::optional<std::size_t> EkfSlamFilter::retracedMapLine(const Vector2& line,
 {
   // A piece on a map line, seen when the filter's estimate had drifted past the association gate.
   for (std::size_t j = 0; j < landmarks_.size(); ++j)
-    if (landmarks_[j].type == results::LandmarkType::Line &&
+    if (landmarks_[j].type == results::LandmarkType::Line && onSeenSide(j, robotState().head<2>()) &&
         onWall(landmarkState(j), landmarks_[j].extent, line, segment))
       return j;
   return std::nullopt;
@@ -1667,6 +1798,8 @@ std::optional<double> EkfSlamFilter::mergeDistance(std::size_t a, std::size_t b,
   // Cheap rejection first: walls far apart along their line (points: the distance bound below).
   if (isLine && gapAlongLine(la.extent, lb.extent, landmarkState(a)) > lineGapM)
     return std::nullopt;
+  // The two faces of one slab (a thin partition's) are two walls.
+  if (isLine && la.facing.dot(lb.facing) < 0) return std::nullopt;
   const auto [d, Hb] = mergeConstraint(a, b);
   const auto ia = Eigen::Index(landmarkOffset(a)), ib = Eigen::Index(landmarkOffset(b));
   const auto P = m_pkk.asEigen();
@@ -1754,6 +1887,7 @@ void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
   if (isLine) survivor.extent = grownExtent(survivor.extent, gone.extent, mergedLandmark);
   if (isLine) survivor.openings.insert(survivor.openings.end(), gone.openings.begin(), gone.openings.end());
   survivor.squared = survivor.squared || gone.squared;
+  survivor.slabbed = survivor.slabbed || gone.slabbed;
   std::vector<std::size_t> steps;
   std::merge(survivor.seenSteps.begin(), survivor.seenSteps.end(), gone.seenSteps.begin(),
              gone.seenSteps.end(), std::back_inserter(steps));
@@ -1972,6 +2106,12 @@ void EkfSlamFilter::OnNewLandmarkAddedToMap(size_t observationIndex, size_t land
   info.firstEstimate = n.measurement.type == results::LandmarkType::Point
                            ? pointFromMeasurement(robotState(), n.measurement.z).y
                            : lineFromMeasurement(robotState(), n.measurement.z).y;
+  if (info.type == results::LandmarkType::Line)
+  {
+    // The robot is on the side of the wall it sees.
+    const Vector2 normal(std::cos(info.firstEstimate.y()), std::sin(info.firstEstimate.y()));
+    info.facing = robotState().head<2>().dot(normal) >= info.firstEstimate.x() ? normal : Vector2(-normal);
+  }
   landmarks_.push_back(info);
   if (n.measurement.type == results::LandmarkType::Point && cylinders())
   {

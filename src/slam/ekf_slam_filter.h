@@ -165,6 +165,10 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   {
     results::LandmarkType type = results::LandmarkType::Point;
     Segment extent;  ///< Lines only, world frame.
+    /// Lines only, world frame: the unit normal pointing to the side the wall was first seen
+    /// from (a face is heard from its own side only: a desk's north face is not what a beam
+    /// from south of the desk hears). Zero when unknown (a saved map's wall): either side.
+    Vector2 facing = Vector2::Zero();
     int observations = 0;
     /// The id in records and map.json: the order of creation, kept when an older landmark
     /// leaves the state in a merge (so ids are indices until the first merge).
@@ -205,6 +209,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
     /// Whether the right-angle constraint tied this wall to the reference wall (or it is the
     /// reference): it is applied once.
     bool squared = false;
+    /// Whether the slab constraint tied this wall to its slab's other face (either of the
+    /// two): it is applied once.
+    bool slabbed = false;
     /// With point_updates = readings: the readings that updated it, which the radius is
     /// fitted to besides the sightings (refitRadiusToRanges, chooseReadingsRadius).
     std::vector<CylinderRange> ranges;
@@ -301,6 +308,13 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// [slam] right_angle_sigma_deg: each wall, once its seen extent is long enough, gets the
   /// constraint that it meets the map's first such wall at a multiple of 90 degrees.
   void squareWalls(StepReport& report);
+  /// [slam] slab_max_thickness_m: each wall, once its seen extent is long enough, gets the
+  /// constraint that it lies slab_thickness_m behind the other face of its slab.
+  void slabWalls(StepReport& report);
+  /// How far the middle of wall `j`'s seen extent, taken onto the line `lineJ`, lies behind
+  /// the line `lineK` (whose seen side is `facingK`): a slab's thickness, for slabWalls.
+  double slabThickness(const Vector2& lineJ, const Vector2& middleJ, const Vector2& lineK,
+                       const Vector2& facingK) const;
   /// The landmark `reading` hits, if it pairs with one (see SlamOptions::pointUpdates and
   /// lineUpdates); only landmarks below `mapped` (those mapped before this step) are candidates.
   /// When the echo is an updatable wall's but fails the gate against it, `gateRefusedWall`
@@ -308,6 +322,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   std::optional<ReadingPairing> pairReading(std::size_t readingIndex, const detect::RangeReading& reading,
                                             std::size_t mapped,
                                             std::optional<std::size_t>* gateRefusedWall = nullptr) const;
+  /// Whether `position` (world) lies on the side wall `index` was seen from
+  /// (LandmarkInfo::facing; true when that is unknown).
+  bool onSeenSide(std::size_t index, const Vector2& position) const;
   /// The stretch of wall `index` inside the cone of `reading`'s beam, with the foot of the
   /// transducer's normal (a wall-lobe echo comes from outside the cone), at the current estimate.
   Segment wallFootprint(std::size_t index, const detect::RangeReading& reading) const;

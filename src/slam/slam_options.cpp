@@ -48,6 +48,9 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   rightAngleSigmaDeg = in.real("right_angle_sigma_deg", rightAngleSigmaDeg, 0.0, 45.0);
   rightAngleToleranceDeg = in.real("right_angle_tolerance_deg", rightAngleToleranceDeg, 0.0, 45.0);
   rightAngleMinLengthM = in.real("right_angle_min_length_m", rightAngleMinLengthM, 0.0, 1000.0);
+  slabMaxThicknessM = in.real("slab_max_thickness_m", slabMaxThicknessM, 0.0, 10.0);
+  slabThicknessM = in.real("slab_thickness_m", slabThicknessM, 0.0, 10.0);
+  slabThicknessStdM = in.real("slab_thickness_std_m", slabThicknessStdM, 1e-4, 10.0);
   jointChi2Probability = in.real("joint_chi2_probability", jointChi2Probability, 0.5, 0.999999);
   newLandmarkChi2Probability =
       in.real("new_landmark_chi2_probability", newLandmarkChi2Probability, 0.5, 0.999999);
@@ -133,6 +136,9 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "right_angle_sigma_deg", rightAngleSigmaDeg);
   target.write(section, "right_angle_tolerance_deg", rightAngleToleranceDeg);
   target.write(section, "right_angle_min_length_m", rightAngleMinLengthM);
+  target.write(section, "slab_max_thickness_m", slabMaxThicknessM);
+  target.write(section, "slab_thickness_m", slabThicknessM);
+  target.write(section, "slab_thickness_std_m", slabThicknessStdM);
   target.write(section, "joint_chi2_probability", jointChi2Probability);
   target.write(section, "new_landmark_chi2_probability", newLandmarkChi2Probability);
   target.write(section, "line_extent_gap_m", lineExtentGapM);

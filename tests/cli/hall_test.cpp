@@ -27,6 +27,9 @@ TEST(CliHall, EkfSurvivesTheDriftOfALargeHall)
   // config/pioneer_p3dx.ini's point weight (x16), cylinders seen from 1 m back and walls carried
   // 3 m past their extent it is 10.3 (EKF ATE 0.224 -> 0.142 m); with each pillar updated at
   // most once per 2 m window (point_update_travel_m) 8.1, EKF 0.119 m (0.84 x the oracle's).
+  // Session 17, walls heard from their own side and the partition's faces tied as a slab:
+  // NEES 5.5, EKF 0.113 m, smoother 0.069 m, oracle 0.061 m (1.85 x). The oracle gained most:
+  // with the partition's two faces two walls, its true associations fit a true map.
   const auto out = freshFolder("hall") + "/run";
   const auto result = runSonarslam("run " + sourcePath("datasets/hall.rawlog") + " --config " +
                                    sourcePath("config/pioneer_p3dx.ini") + " --out " + out);

@@ -2078,3 +2078,112 @@ TEST(SlamEkfFilter, TwoPiecesOfOneWallConfirmedInOneStepStartOneLandmark)
     }
   }
 }
+
+TEST(SlamEkfFilter, AWallIsHeardOnlyFromTheSideItWasSeenFrom)
+{
+  // The face x = 1 of a slab, started by a line feature from the origin (robot frame = world
+  // frame, confirmations = 1): seen from x < 1. The robot then moves 2 m on, to x = 2, beyond
+  // the slab (odometry exact). A rear sonar's range 1 and a line feature of the plane x = 1
+  // behind it both fit the face's line exactly, but a beam does not hear a face through its
+  // slab (office seed 9: readings from south of a desk, paired with its north face, turned
+  // the face by 3.5 degrees and the robot's heading with it). So the reading updates nothing
+  // and the feature pairs with nothing: it starts a wall of its own, the slab's far face,
+  // which the duplicate merge does not join to the near one. From the seen side the same
+  // range updates the face (the control).
+  auto face = [](double rho, double alpha, double x) {
+    detect::LineFeature l;
+    l.rho = rho;
+    l.alpha = alpha;
+    l.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+    l.endpointA = {x, -0.3};
+    l.endpointB = {x, 0.3};
+    return l;
+  };
+  SlamOptions options = wallReadingOptions();
+  options.usePoints = false;
+  options.confirmations = 1;
+  const auto started = [&] {
+    auto filter = std::make_unique<EkfSlamFilter>(options, exactOdometry());
+    filter->start(Pose2(0, 0, 0));
+    detect::StepFeatures f;
+    f.step = 0;
+    f.lines = {face(1.0, 0.0, 1.0)};
+    EXPECT_EQ(filter->processStep(f, Eigen::Vector3d::Zero()).linesInitialised, 1u);
+    return filter;
+  };
+  detect::RangeReading reading = forwardReading(1.0);
+  reading.wallLobe = degToRad(20.0);
+  {
+    auto filter = started();
+    detect::StepFeatures f;
+    f.step = 1;
+    f.readings = {reading};
+    EXPECT_EQ(filter->processStep(f, Eigen::Vector3d::Zero()).lineUpdates, 1u);
+  }
+  auto filter = started();
+  detect::StepFeatures behind;
+  behind.step = 1;
+  reading.transducer = Pose2(0, 0, kPi);
+  behind.readings = {reading};
+  EXPECT_EQ(filter->processStep(behind, Eigen::Vector3d(2.0, 0.0, 0.0)).lineUpdates, 0u);
+  detect::StepFeatures seenBehind;
+  seenBehind.step = 2;
+  seenBehind.lines = {face(1.0, kPi, -1.0)};
+  const StepReport report = filter->processStep(seenBehind, Eigen::Vector3d::Zero());
+  EXPECT_EQ(report.lineUpdates, 0u);
+  EXPECT_EQ(report.linesInitialised, 1u);
+  for (const auto& a : report.associations) EXPECT_NE(a.landmarkId, 0);
+  EXPECT_EQ(filter->landmarks().size(), 2u);
+}
+
+TEST(SlamEkfFilter, TheTwoFacesOfASlabAreTiedByItsThickness)
+{
+  // A partition 0.3 m thick: its face x = 1, 3 m long, started from the origin, and its face
+  // x = 1.3, started 2 m on from behind it (robot and odometry exact, each face's feature of
+  // covariance diag(1e-4, 1e-4) in (rho, alpha)). A face is heard from its own side only, so
+  // they are two walls (SlamEkfFilter.AWallIsHeardOnlyFromTheSideItWasSeenFrom). With
+  // slab_max_thickness_m = 0.4 the second, once started, is tied to the first by the prior
+  // thickness 0.2 +- 0.1 m: a scalar update of t = x_B - x_A (measured at y = 0, where the
+  // walls' directions do not move it), prior variance 1e-4 + 1e-4, so it moves by
+  // 2e-4 / (2e-4 + 0.01) x (0.2 - 0.3) = -0.00196 m. A desk 0.7 m deep (beyond 0.4 m and 3
+  // sigma) is two walls untied; with the prior off the faces stay 0.3 m apart.
+  auto face = [](double rho, double alpha, double x) {
+    detect::LineFeature l;
+    l.rho = rho;
+    l.alpha = alpha;
+    l.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+    l.endpointA = {x, -1.5};
+    l.endpointB = {x, 1.5};
+    return l;
+  };
+  const auto run = [&](double maxThickness, double depth, std::size_t& slabs) {
+    SlamOptions options = wallReadingOptions();
+    options.usePoints = false;
+    options.confirmations = 1;
+    options.slabMaxThicknessM = maxThickness;
+    options.initialSigmaXyM = 1e-7;
+    options.initialSigmaThetaDeg = 1e-7;
+    EkfSlamFilter filter(options, exactOdometry());
+    filter.start(Pose2(0, 0, 0));
+    detect::StepFeatures first;
+    first.step = 0;
+    first.lines = {face(1.0, 0.0, 1.0)};
+    slabs = filter.processStep(first, Eigen::Vector3d::Zero()).slabs;
+    detect::StepFeatures second;
+    second.step = 1;
+    second.lines = {face(1.0 - depth, kPi, depth - 1.0)};
+    slabs += filter.processStep(second, Eigen::Vector3d(2.0, 0.0, 0.0)).slabs;
+    EXPECT_EQ(filter.landmarks().size(), 2u);
+    // Where each wall crosses y = 0.
+    std::vector<double> x;
+    for (const auto& l : filter.landmarks()) x.push_back(l.params.x() / std::cos(l.params.y()));
+    return std::abs(x.at(1) - x.at(0));
+  };
+  std::size_t slabs = 0;
+  EXPECT_NEAR(run(0.4, 0.3, slabs), 0.3 - 0.1 * 2e-4 / (2e-4 + 0.01), 2e-5);
+  EXPECT_EQ(slabs, 1u);
+  EXPECT_NEAR(run(0.0, 0.3, slabs), 0.3, 1e-6);
+  EXPECT_EQ(slabs, 0u);
+  EXPECT_NEAR(run(0.4, 0.7, slabs), 0.7, 1e-6);
+  EXPECT_EQ(slabs, 0u);
+}

@@ -265,6 +265,18 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   double rightAngleSigmaDeg = 0.2;
   double rightAngleToleranceDeg = 3.0;
   double rightAngleMinLengthM = 2.0;
+  /// slab_max_thickness_m: a structural prior for walls heard from both sides (a partition).
+  /// A face is heard from its own side only (LandmarkInfo::facing), so a slab's two faces are
+  /// two walls, and the second, started where only the first is known, inherits the robot's
+  /// error then. Each wall landmark, once its seen extent reaches right_angle_min_length_m, is
+  /// constrained once to lie slab_thickness_m (sigma slab_thickness_std_m) behind a wall that
+  /// faces the other way, overlaps it along the line, runs within right_angle_tolerance_deg of
+  /// antiparallel and lies behind it by at most this (the nearest such), when the measurement
+  /// passes the 99 % chi-square gate. Furniture deeper than this (desks) is left alone. It
+  /// involves no robot state. 0 = off.
+  double slabMaxThicknessM = 0.4;
+  double slabThicknessM = 0.2;
+  double slabThicknessStdM = 0.1;
   /// joint_chi2_probability: a set of k pairings is jointly compatible when its joint squared
   /// Mahalanobis distance is below the quantile of this probability with 2k dof.
   double jointChi2Probability = 0.95;

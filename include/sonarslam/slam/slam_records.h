@@ -30,6 +30,8 @@ struct StepReport
   std::size_t pointsInitialised = 0, linesInitialised = 0;
   /// Walls tied to the reference wall at a right angle in this step (right_angle_sigma_deg).
   std::size_t rightAngles = 0;
+  /// Walls tied to the other face of their slab in this step (slab_max_thickness_m).
+  std::size_t slabs = 0;
   /// Wall pieces of this step joined to another new wall of the step (join_new_wall_pieces).
   std::size_t newWallPiecesJoined = 0;
   /// The navigation output pose after this step (slam::OutputPose; SlamRun sets it).
