@@ -84,6 +84,14 @@ class EntryReader
         fail("'observations' is not a non-negative integer");
       landmark.observations = observations.get<int>();
     }
+    // Lines may carry the side they were seen from; maps without it take either side.
+    if (entry_.contains("facing"))
+    {
+      if (landmark.type != LandmarkType::Line) fail("'facing' on a point (only lines have one)");
+      const Eigen::Vector2d facing = pair(entry_.at("facing"), "facing");
+      if (!(std::abs(facing.norm() - 1.0) < 1e-3)) fail("'facing' is not a unit vector");
+      landmark.facing = Point2{facing.x() / facing.norm(), facing.y() / facing.norm()};
+    }
     // Points may carry a radius (cylinder landmarks); maps without one have radius 0.
     if (entry_.contains("radius"))
     {
@@ -196,6 +204,8 @@ void writeMapJson(const std::string& path, const std::vector<Landmark>& landmark
       const auto& [a, b] = *landmark.extent;
       entry["extent"] = {{a.x, a.y}, {b.x, b.y}};
     }
+    if (landmark.type == LandmarkType::Line && landmark.facing)
+      entry["facing"] = {landmark.facing->x, landmark.facing->y};
     entry["observations"] = landmark.observations;
     if (landmark.type == LandmarkType::Point) entry["radius"] = landmark.radius;
     entries.push_back(std::move(entry));

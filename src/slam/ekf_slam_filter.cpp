@@ -99,6 +99,8 @@ void EkfSlamFilter::addMap(const std::vector<results::Landmark>& map, bool froze
       info.extent = Segment{Eigen::Vector2d((*l.extent)[0].x, (*l.extent)[0].y),
                             Eigen::Vector2d((*l.extent)[1].x, (*l.extent)[1].y)};
     info.observations = l.observations;
+    if (l.type == results::LandmarkType::Line && l.facing)
+      info.facing = Vector2(l.facing->x, l.facing->y).normalized();
     info.firstEstimate = landmarkState(first + k);
     // A saved radius is a fitted one: used as it is (no sightings of this run yet to refit).
     if (l.type == results::LandmarkType::Point && cylinders())
@@ -380,6 +382,8 @@ std::vector<results::Landmark> EkfSlamFilter::landmarks() const
     }
     r.observations = landmarks_[i].observations;
     if (r.type == results::LandmarkType::Point) r.radius = landmarks_[i].radius;
+    if (r.type == results::LandmarkType::Line && !landmarks_[i].facing.isZero())
+      r.facing = Point2(landmarks_[i].facing.x(), landmarks_[i].facing.y());
     out.push_back(r);
   }
   return out;

@@ -167,7 +167,8 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
     Segment extent;  ///< Lines only, world frame.
     /// Lines only, world frame: the unit normal pointing to the side the wall was first seen
     /// from (a face is heard from its own side only: a desk's north face is not what a beam
-    /// from south of the desk hears). Zero when unknown (a saved map's wall): either side.
+    /// from south of the desk hears). Zero when unknown (a saved map's wall without one):
+    /// either side.
     Vector2 facing = Vector2::Zero();
     int observations = 0;
     /// The id in records and map.json: the order of creation, kept when an older landmark

@@ -99,6 +99,32 @@ TEST(ResultsCodecs, MapJsonCarriesPointRadiiAndOldMapsHaveNone)
   EXPECT_NE(errorOf([&] { readMapJson(path); }).find("landmarks[0]: 'radius' on a line"), std::string::npos);
 }
 
+TEST(ResultsCodecs, MapJsonCarriesTheSideAWallWasSeenFrom)
+{
+  // A wall's facing (the unit normal towards the side it was heard from) goes out and comes
+  // back; a line without it (every map before session 17) has none, so either side; one on a
+  // point or of length other than 1 is an error naming the entry.
+  Landmark wall;
+  wall.type = LandmarkType::Line;
+  wall.params = {2, 0};
+  wall.covariance << 1e-4, 0, 0, 1e-4;
+  wall.facing = Point2{-1, 0};
+  const auto path = test_support::temporaryPath("facing_map.json");
+  writeMapJson(path, {wall});
+  ASSERT_TRUE(readMapJson(path).at(0).facing.has_value()) << contents(path);
+  EXPECT_EQ(readMapJson(path).at(0).facing->x, -1.0);
+  EXPECT_EQ(readMapJson(path).at(0).facing->y, 0.0);
+  const std::string head = R"({"format":"sonarslam-map","version":1,"landmarks":[)";
+  std::ofstream(path) << head + R"({"id":0,"type":"line","params":[1,2],"covariance":[[1,0],[0,1]]}]})";
+  EXPECT_FALSE(readMapJson(path).at(0).facing.has_value());
+  std::ofstream(path) << head +
+                             R"({"id":0,"type":"line","params":[1,2],"covariance":[[1,0],[0,1]],"facing":[2,0]}]})";
+  EXPECT_NE(errorOf([&] { readMapJson(path); }).find("landmarks[0]: 'facing' is not a unit vector"), std::string::npos);
+  std::ofstream(path) << head +
+                             R"({"id":0,"type":"point","params":[1,2],"covariance":[[1,0],[0,1]],"facing":[1,0]}]})";
+  EXPECT_NE(errorOf([&] { readMapJson(path); }).find("landmarks[0]: 'facing' on a point"), std::string::npos);
+}
+
 TEST(ResultsCodecs, MapJsonStartsWithItsFormatAndVersion)
 {
   const auto path = test_support::temporaryPath("versioned_map.json");

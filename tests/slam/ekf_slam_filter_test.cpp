@@ -2134,6 +2134,19 @@ TEST(SlamEkfFilter, AWallIsHeardOnlyFromTheSideItWasSeenFrom)
   EXPECT_EQ(report.linesInitialised, 1u);
   for (const auto& a : report.associations) EXPECT_NE(a.landmarkId, 0);
   EXPECT_EQ(filter->landmarks().size(), 2u);
+  // The side is the map's (map.json "facing"): a filter given the face as a saved map refuses
+  // the reading from behind too, and takes it when the map does not say (a map from before).
+  results::Landmark saved = started()->landmarks().at(0);
+  ASSERT_TRUE(saved.facing.has_value());
+  EXPECT_NEAR(saved.facing->x, -1.0, 1e-9);
+  for (const bool withSide : {true, false})
+  {
+    if (!withSide) saved.facing.reset();
+    EkfSlamFilter reloaded(options, exactOdometry());
+    reloaded.start(Pose2(2, 0, 0));
+    reloaded.addMap({saved}, false);
+    EXPECT_EQ(reloaded.processStep(behind, Eigen::Vector3d::Zero()).lineUpdates, withSide ? 0u : 1u);
+  }
 }
 
 TEST(SlamEkfFilter, TheTwoFacesOfASlabAreTiedByItsThickness)

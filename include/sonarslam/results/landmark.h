@@ -39,6 +39,9 @@ struct Landmark
   /// is, 0 for a corner, an edge or a thin pole ([slam] point_model). map.json's optional
   /// "radius" (0 when absent).
   double radius = 0;
+  /// Lines only: the unit normal pointing to the side the wall was seen from (a face is heard
+  /// from its own side only). map.json's optional "facing"; absent: either side.
+  std::optional<Point2> facing;
 };
 
 }  // namespace sonarslam::results
