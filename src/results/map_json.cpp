@@ -90,7 +90,7 @@ class EntryReader
       if (landmark.type != LandmarkType::Line) fail("'facing' on a point (only lines have one)");
       const Eigen::Vector2d facing = pair(entry_.at("facing"), "facing");
       if (!(std::abs(facing.norm() - 1.0) < 1e-3)) fail("'facing' is not a unit vector");
-      landmark.facing = Point2{facing.x() / facing.norm(), facing.y() / facing.norm()};
+      landmark.facing = Point2{facing.x(), facing.y()};  // as written: a reader gives back what was saved
     }
     // Points may carry a radius (cylinder landmarks); maps without one have radius 0.
     if (entry_.contains("radius"))

@@ -43,8 +43,9 @@ EkfSlamFilter::EkfSlamFilter(const SlamOptions& options, const OdometryNoiseMode
 void EkfSlamFilter::start(const Pose2& pose)
 {
   m_xkk.resize(kVehicleSize);
-  m_xkk[0] = pose.x;
-  m_xkk[1] = pose.y;
+  origin_ = Vector2(pose.x, pose.y);
+  m_xkk[0] = 0.0;
+  m_xkk[1] = 0.0;
   m_xkk[2] = wrapToPi(pose.phi);
   m_xkk[kTurnScaleError] = 0.0;  // the odometry's turns taken as calibrated, until seen otherwise
   m_xkk[kRangeScaleError] = 0.0;  // the ranges likewise
@@ -89,7 +90,7 @@ void EkfSlamFilter::addMap(const std::vector<results::Landmark>& map, bool froze
   for (std::size_t k = 0; k < map.size(); ++k)
   {
     const std::size_t offset = landmarkOffset(first + k);
-    const results::Landmark& l = map[k];
+    const results::Landmark l = shifted(map[k], false);  // into the filter's frame
     m_xkk[offset] = l.params.x();
     m_xkk[offset + 1] = l.type == results::LandmarkType::Line ? wrapToPi(l.params.y()) : l.params.y();
     m_pkk.asEigen().block<2, 2>(offset, offset) = 0.5 * (l.covariance + l.covariance.transpose());
@@ -100,7 +101,7 @@ void EkfSlamFilter::addMap(const std::vector<results::Landmark>& map, bool froze
                             Eigen::Vector2d((*l.extent)[1].x, (*l.extent)[1].y)};
     info.observations = l.observations;
     if (l.type == results::LandmarkType::Line && l.facing)
-      info.facing = Vector2(l.facing->x, l.facing->y).normalized();
+      info.facing = Vector2(l.facing->x, l.facing->y);  // only its side is used
     info.firstEstimate = landmarkState(first + k);
     // A saved radius is a fitted one: used as it is (no sightings of this run yet to refit).
     if (l.type == results::LandmarkType::Point && cylinders())
@@ -113,7 +114,7 @@ void EkfSlamFilter::addMap(const std::vector<results::Landmark>& map, bool froze
     landmarks_.push_back(info);
   }
   frozen_ = frozen;
-  frozenMap_ = frozen ? landmarks() : std::vector<results::Landmark>{};
+  frozenMap_ = frozen ? filterFrameLandmarks() : std::vector<results::Landmark>{};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -354,7 +355,7 @@ double EkfSlamFilter::rangeScaleErrorSigma() const
   return std::sqrt(m_pkk(kRangeScaleError, kRangeScaleError));
 }
 
-Pose2 EkfSlamFilter::robotPose() const { return Pose2(m_xkk[0], m_xkk[1], m_xkk[2]); }
+Pose2 EkfSlamFilter::robotPose() const { return Pose2(m_xkk[0] + origin_.x(), m_xkk[1] + origin_.y(), m_xkk[2]); }
 
 Eigen::Matrix3d EkfSlamFilter::robotCovariance() const
 {
@@ -366,6 +367,34 @@ Eigen::VectorXd EkfSlamFilter::stateVector() const { return m_xkk.asEigen(); }
 StateCovarianceRef EkfSlamFilter::stateCovariance() const { return m_pkk.asEigen(); }
 
 std::vector<results::Landmark> EkfSlamFilter::landmarks() const
+{
+  std::vector<results::Landmark> out = filterFrameLandmarks();
+  for (results::Landmark& l : out) l = shifted(std::move(l), true);
+  return out;
+}
+
+results::Landmark EkfSlamFilter::shifted(results::Landmark l, bool toWorld) const
+{
+  const Vector2 o = toWorld ? origin_ : Vector2(-origin_);
+  if (l.type == results::LandmarkType::Point)
+    l.params += o;
+  else
+  {
+    // n(alpha) . x = rho in one frame is n . (x - o) = rho - n . o in the other: rho moves by
+    // n . o, and d rho / d alpha = n'(alpha) . o carries the covariance along.
+    const double alpha = l.params.y();
+    const Vector2 n(std::cos(alpha), std::sin(alpha)), dn(-std::sin(alpha), std::cos(alpha));
+    l.params.x() += n.dot(o);
+    Matrix2 J = Matrix2::Identity();
+    J(0, 1) = dn.dot(o);
+    l.covariance = J * l.covariance * J.transpose();
+  }
+  if (l.extent)
+    for (Point2& end : *l.extent) end = Point2(end.x + o.x(), end.y + o.y());
+  return l;
+}
+
+std::vector<results::Landmark> EkfSlamFilter::filterFrameLandmarks() const
 {
   std::vector<results::Landmark> out;
   for (std::size_t i = 0; i < landmarks_.size(); ++i)

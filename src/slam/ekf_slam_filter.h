@@ -461,7 +461,19 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   int nextId_ = 0;  ///< The id of the next landmark created.
   std::size_t localMatches_ = 0;  ///< Accepted local-map matches since start().
   bool frozen_ = false;
-  std::vector<results::Landmark> frozenMap_;  ///< The map as loaded, when frozen.
+  std::vector<results::Landmark> frozenMap_;  ///< The map as loaded, when frozen (filter frame).
+  /// The filter's frame is the world's moved to the robot's start position: the state holds
+  /// x - origin_ for every position (robotPose, landmarks and addMap convert). A wall's
+  /// (rho, alpha) is written about the frame's origin, so with first-estimates Jacobians its
+  /// linearisation error grows with the distance from there: home_like moved 20 m from its
+  /// log's origin broke (seeds 1-10, EKF ATE 2-5 mm -> 4-285 mm, robot NEES mean 3.3 -> 1315).
+  /// From the start the lever arms are the robot's own travel, as for a log whose odometry
+  /// starts at zero.
+  Vector2 origin_ = Vector2::Zero();
+  /// The landmarks in the filter's frame (landmarks() gives them in the world's).
+  std::vector<results::Landmark> filterFrameLandmarks() const;
+  /// A landmark from the filter's frame into the world's (`toWorld`) or back.
+  results::Landmark shifted(results::Landmark landmark, bool toWorld) const;
 
   // State of the step being processed.
   Phase phase_ = Phase::Predict;

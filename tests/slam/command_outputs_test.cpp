@@ -261,19 +261,18 @@ TEST(SlamCommandOutputPose, OnHomeLikeItKeepsTheOdometrysRpeAndFollowsTheEkf)
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string defaults = read(fs::path(SONARSLAM_SOURCE_DIR) / "config" / "default.ini");
-  // Walls by line features at the current estimate, as before session 8: with default.ini's
-  // wall readings and first-estimates Jacobians this log's EKF RPE is 0.0037, below the
-  // odometry's 0.0043, and there are no jumps to bound either.
+  // Walls by line features, as before session 8: with default.ini's wall readings this log's
+  // EKF RPE is 0.0037, below the odometry's 0.0043, and there are no jumps to bound either.
+  // Session 17 (the filter's frame at the start position) took the features' jumps at the
+  // current estimate away too (EKF RPE 0.0036 against the odometry's 0.0036); at first
+  // estimates they stay (0.0081, the output 0.0032).
   std::string independentLines = std::regex_replace(
       defaults, std::regex("\nline_correlation_travel_m = [0-9.]+\n"), "\nline_correlation_travel_m = 0\n");
   independentLines = std::regex_replace(independentLines, std::regex("\nline_updates = readings\n"),
                                         "\nline_updates = features\n");
-  independentLines = std::regex_replace(independentLines, std::regex("\njacobians = first_estimates\n"),
-                                        "\njacobians = current\n");
   ASSERT_EQ(std::count(independentLines.begin(), independentLines.end(), '\n'),
             std::count(defaults.begin(), defaults.end(), '\n'));
   ASSERT_NE(independentLines.find("\nline_updates = features\n"), std::string::npos);
-  ASSERT_NE(independentLines.find("\njacobians = current\n"), std::string::npos);
   ASSERT_NE(independentLines.find("\nline_correlation_travel_m = 0\n"), std::string::npos);
   std::ofstream(dir / "independent_lines.ini") << independentLines;
   ASSERT_EQ(run("slam --rawlog " + std::string(SONARSLAM_SOURCE_DIR) + "/datasets/home_like.rawlog --config " +

@@ -1919,7 +1919,9 @@ TEST(SlamEkfFilter, WallReadingsGiveTheSameWallWhereverTheWorldsOriginIs)
   // the posterior must be too: alpha and its variance equal, rho equal after the same change
   // of frame. (Before the walls' errors were taken as turns about the seen wall, the frame
   // 20 m away gained alpha information that the readings do not hold: the ring's 0.2 m is
-  // their only lever.)
+  // their only lever.) With first-estimates Jacobians too, since the filter's frame starts at
+  // the robot (EkfSlamFilter::origin_): before, their wall, linearised at its first alpha about
+  // an origin 20 m away, was not the same (home_like moved 20 m broke, ATE 2-5 -> 4-285 mm).
   const double sigma = 0.008, sigmaAlpha = 0.08;
   OdometryNoiseModel still;
   still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
@@ -1928,9 +1930,9 @@ TEST(SlamEkfFilter, WallReadingsGiveTheSameWallWhereverTheWorldsOriginIs)
     Eigen::Vector2d wall;
     Eigen::Matrix2d covariance;
   };
-  const auto run = [&](const Eigen::Vector2d& T) {
+  const auto run = [&](const Eigen::Vector2d& T, JacobianPoint jacobians) {
     SlamOptions options = wallReadingOptions();
-    options.jacobians = JacobianPoint::Current;  // the transport is for the current estimate's
+    options.jacobians = jacobians;
     options.initialSigmaXyM = 1e-7;
     options.initialSigmaThetaDeg = 1e-7;
     options.initialSigmaTurnScale = 1e-7;
@@ -1974,15 +1976,20 @@ TEST(SlamEkfFilter, WallReadingsGiveTheSameWallWhereverTheWorldsOriginIs)
     return Result{Eigen::Vector2d(l.params.x() - T.dot(Eigen::Vector2d(std::cos(alpha), std::sin(alpha))), alpha),
                   back * l.covariance * back.transpose()};
   };
-  const Result near = run(Eigen::Vector2d::Zero()), far = run(Eigen::Vector2d(20.0, 20.0));
-  EXPECT_NEAR(far.wall.x(), near.wall.x(), 1e-7);
-  EXPECT_NEAR(far.wall.y(), near.wall.y(), 1e-8);
-  EXPECT_NEAR(std::sqrt(far.covariance(1, 1)), std::sqrt(near.covariance(1, 1)), 1e-6 * sigmaAlpha);
-  EXPECT_NEAR(far.covariance(0, 0), near.covariance(0, 0), 1e-6 * near.covariance(0, 0));
-  // Twelve readings 0.08 m apart at most along the wall: alpha stays uncertain (no better
-  // than a 1.5-degree sigma), while the wall at the robot's foot is known to a few millimetres.
-  EXPECT_GT(std::sqrt(near.covariance(1, 1)), degToRad(1.5));
-  EXPECT_LT(std::sqrt(near.covariance(0, 0)), 0.005);
+  for (const JacobianPoint jacobians : {JacobianPoint::Current, JacobianPoint::FirstEstimates})
+  {
+    SCOPED_TRACE(jacobians == JacobianPoint::Current ? "current" : "first estimates");
+    const Result near = run(Eigen::Vector2d::Zero(), jacobians), far = run(Eigen::Vector2d(20.0, 20.0), jacobians);
+    EXPECT_NEAR(far.wall.x(), near.wall.x(), 1e-7);
+    EXPECT_NEAR(far.wall.y(), near.wall.y(), 1e-8);
+    EXPECT_NEAR(std::sqrt(far.covariance(1, 1)), std::sqrt(near.covariance(1, 1)), 1e-6 * sigmaAlpha);
+    EXPECT_NEAR(far.covariance(0, 0), near.covariance(0, 0), 1e-6 * near.covariance(0, 0));
+    // Twelve readings 0.08 m apart at most along the wall: alpha stays uncertain (no better
+    // than a 1.5-degree sigma), while the wall at the robot's foot is known to a few
+    // millimetres.
+    EXPECT_GT(std::sqrt(near.covariance(1, 1)), degToRad(1.5));
+    EXPECT_LT(std::sqrt(near.covariance(0, 0)), 0.005);
+  }
 }
 
 TEST(SlamEkfFilter, EveryWallReadingUpdateIsRecordedAsTheFilterUsedIt)
