@@ -2086,6 +2086,22 @@ TEST(SlamEkfFilter, TwoPiecesOfOneWallConfirmedInOneStepStartOneLandmark)
   }
 }
 
+namespace
+{
+/// A line feature of the wall x = `x` (robot frame), from y = -halfLength to +halfLength, written
+/// (rho, alpha), of covariance diag(1e-4, 1e-4).
+detect::LineFeature faceAt(double rho, double alpha, double x, double halfLength)
+{
+  detect::LineFeature l;
+  l.rho = rho;
+  l.alpha = alpha;
+  l.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+  l.endpointA = {x, -halfLength};
+  l.endpointB = {x, halfLength};
+  return l;
+}
+}  // namespace
+
 TEST(SlamEkfFilter, AWallIsHeardOnlyFromTheSideItWasSeenFrom)
 {
   // The face x = 1 of a slab, started by a line feature from the origin (robot frame = world
@@ -2097,15 +2113,7 @@ TEST(SlamEkfFilter, AWallIsHeardOnlyFromTheSideItWasSeenFrom)
   // and the feature pairs with nothing: it starts a wall of its own, the slab's far face,
   // which the duplicate merge does not join to the near one. From the seen side the same
   // range updates the face (the control).
-  auto face = [](double rho, double alpha, double x) {
-    detect::LineFeature l;
-    l.rho = rho;
-    l.alpha = alpha;
-    l.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
-    l.endpointA = {x, -0.3};
-    l.endpointB = {x, 0.3};
-    return l;
-  };
+  const auto face = [](double rho, double alpha, double x) { return faceAt(rho, alpha, x, 0.3); };
   SlamOptions options = wallReadingOptions();
   options.usePoints = false;
   options.confirmations = 1;
@@ -2167,15 +2175,7 @@ TEST(SlamEkfFilter, TheTwoFacesOfASlabAreTiedByItsThickness)
   // walls' directions do not move it), prior variance 1e-4 + 1e-4, so it moves by
   // 2e-4 / (2e-4 + 0.01) x (0.2 - 0.3) = -0.00196 m. A desk 0.7 m deep (beyond 0.4 m and 3
   // sigma) is two walls untied; with the prior off the faces stay 0.3 m apart.
-  auto face = [](double rho, double alpha, double x) {
-    detect::LineFeature l;
-    l.rho = rho;
-    l.alpha = alpha;
-    l.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
-    l.endpointA = {x, -1.5};
-    l.endpointB = {x, 1.5};
-    return l;
-  };
+  const auto face = [](double rho, double alpha, double x) { return faceAt(rho, alpha, x, 1.5); };
   const auto run = [&](double maxThickness, double depth, std::size_t& slabs) {
     SlamOptions options = wallReadingOptions();
     options.usePoints = false;
