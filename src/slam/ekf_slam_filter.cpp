@@ -1289,19 +1289,24 @@ void EkfSlamFilter::squareWalls(StepReport& report)
     const double off = d - quarter * std::round(d / quarter);  // h: how far from square
     if (std::abs(off) > tolerance) continue;
     const Eigen::VectorXd a = P.col(i) - P.col(r);
-    const double S = a[i] - a[r] + sigma * sigma;
-    if (!(S > 0) || off * off / S > chiSquareQuantile(0.99, 1)) continue;
-    const std::vector<double> alphaBefore = lineDirections();
-    const double nu = -off;
-    for (Eigen::Index k = 0; k < a.size(); ++k) m_xkk[std::size_t(k)] += a[k] * (nu / S);
-    const Eigen::VectorXd c = a / std::sqrt(S);
-    P.noalias() -= c * c.transpose();
-    turnWallsAboutThemselves(alphaBefore);
-    OnNormalizeStateVector();
-    P.triangularView<Eigen::StrictlyLower>() = P.transpose();
+    if (!wallPriorUpdate(a, a[i] - a[r] + sigma * sigma, -off)) continue;
     landmarks_[j].squared = true;
     ++report.rightAngles;
   }
+}
+
+bool EkfSlamFilter::wallPriorUpdate(const Eigen::VectorXd& a, double S, double nu)
+{
+  if (!(S > 0) || nu * nu / S > chiSquareQuantile(0.99, 1)) return false;
+  auto P = m_pkk.asEigen();
+  const std::vector<double> alphaBefore = lineDirections();
+  for (Eigen::Index i = 0; i < a.size(); ++i) m_xkk[std::size_t(i)] += a[i] * (nu / S);
+  const Eigen::VectorXd c = a / std::sqrt(S);
+  P.noalias() -= c * c.transpose();
+  turnWallsAboutThemselves(alphaBefore);
+  OnNormalizeStateVector();
+  P.triangularView<Eigen::StrictlyLower>() = P.transpose();
+  return true;
 }
 
 double EkfSlamFilter::slabThickness(const Vector2& lineJ, const Vector2& middleJ, const Vector2& lineK,
@@ -1365,18 +1370,6 @@ void EkfSlamFilter::slabWalls(StepReport& report)
     for (int i = 0; i < 4; ++i) result.S += H[i] * result.a[index[i]];
     return result;
   };
-  // x += a nu / S, P -= a a^T / S when nu^2 / S passes the 99 % gate.
-  const auto update = [&](const Eigen::VectorXd& a, double S, double nu) {
-    if (!(S > 0) || nu * nu / S > chiSquareQuantile(0.99, 1)) return false;
-    const std::vector<double> alphaBefore = lineDirections();
-    for (Eigen::Index i = 0; i < a.size(); ++i) m_xkk[std::size_t(i)] += a[i] * (nu / S);
-    const Eigen::VectorXd c = a / std::sqrt(S);
-    P.noalias() -= c * c.transpose();
-    turnWallsAboutThemselves(alphaBefore);
-    OnNormalizeStateVector();
-    P.triangularView<Eigen::StrictlyLower>() = P.transpose();
-    return true;
-  };
   for (std::size_t j = 0; j < landmarks_.size(); ++j)
   {
     const LandmarkInfo& wj = landmarks_[j];
@@ -1408,11 +1401,11 @@ void EkfSlamFilter::slabWalls(StepReport& report)
     {
       Eigen::VectorXd a = P.col(alphaIndex(j)) - P.col(alphaIndex(k));
       const double sigma = degToRad(options_.rightAngleSigmaDeg);
-      update(a, parallelVariance(j, k) + sigma * sigma, -parallelOff(j, k));
+      wallPriorUpdate(a, parallelVariance(j, k) + sigma * sigma, -parallelOff(j, k));
     }
     const Thickness t = thicknessOf(j, k);
     const double sigma = options_.slabThicknessStdM;
-    if (!update(t.a, t.S + sigma * sigma, options_.slabThicknessM - t.value)) continue;
+    if (!wallPriorUpdate(t.a, t.S + sigma * sigma, options_.slabThicknessM - t.value)) continue;
     landmarks_[j].slabbed = landmarks_[k].slabbed = true;
     ++report.slabs;
   }

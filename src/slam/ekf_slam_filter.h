@@ -309,6 +309,11 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// [slam] right_angle_sigma_deg: each wall, once its seen extent is long enough, gets the
   /// constraint that it meets the map's first such wall at a multiple of 90 degrees.
   void squareWalls(StepReport& report);
+  /// A scalar measurement of the walls' parameters alone, a structural prior (right angles,
+  /// slabs): with a = P H^T, S = H P H^T + sigma^2 and innovation nu, x += a nu / S and
+  /// P -= a a^T / S when nu^2 / S passes the 99 % chi-square gate (then true), the walls
+  /// turned about themselves after (jacobians = current).
+  bool wallPriorUpdate(const Eigen::VectorXd& a, double S, double nu);
   /// [slam] slab_max_thickness_m: each wall, once its seen extent is long enough, gets the
   /// constraint that it lies slab_thickness_m behind the other face of its slab.
   void slabWalls(StepReport& report);
