@@ -40,6 +40,21 @@ std::string errorOf(Call call)
   }
   return "no error";
 }
+
+/// Writes a version-1 map.json of one landmark of `type` at (1, 2), unit covariance, with the
+/// JSON members `extra` (",\"radius\":0.1", say) after its required ones.
+void writeOneLandmarkMap(const std::string& path, const std::string& type, const std::string& extra = "")
+{
+  std::ofstream(path) << R"({"format":"sonarslam-map","version":1,"landmarks":[{"id":0,"type":")" + type +
+                             R"(","params":[1,2],"covariance":[[1,0],[0,1]])" + extra + "}]}";
+}
+
+/// The error reading such a map gives ("no error" when it reads).
+std::string errorOfOneLandmarkMap(const std::string& path, const std::string& type, const std::string& extra)
+{
+  writeOneLandmarkMap(path, type, extra);
+  return errorOf([&] { readMapJson(path); });
+}
 }  // namespace
 
 TEST(ResultsCodecs, MapJsonRoundTripKeepsEveryField)
@@ -88,15 +103,12 @@ TEST(ResultsCodecs, MapJsonCarriesPointRadiiAndOldMapsHaveNone)
   writeMapJson(path, {column});
   EXPECT_NE(contents(path).find("\"radius\": 0.1875"), std::string::npos) << contents(path);
   EXPECT_EQ(readMapJson(path).at(0).radius, 0.1875);
-  const std::string head = R"({"format":"sonarslam-map","version":1,"landmarks":[)";
-  std::ofstream(path) << head + R"({"id":0,"type":"point","params":[1,2],"covariance":[[1,0],[0,1]]}]})";
+  writeOneLandmarkMap(path, "point");
   EXPECT_EQ(readMapJson(path).at(0).radius, 0.0);
-  std::ofstream(path) << head +
-                             R"({"id":0,"type":"point","params":[1,2],"covariance":[[1,0],[0,1]],"radius":-0.1}]})";
-  EXPECT_NE(errorOf([&] { readMapJson(path); }).find("landmarks[0]: 'radius' is negative"), std::string::npos);
-  std::ofstream(path) << head +
-                             R"({"id":0,"type":"line","params":[1,2],"covariance":[[1,0],[0,1]],"radius":0.1}]})";
-  EXPECT_NE(errorOf([&] { readMapJson(path); }).find("landmarks[0]: 'radius' on a line"), std::string::npos);
+  EXPECT_NE(errorOfOneLandmarkMap(path, "point", R"(,"radius":-0.1)").find("landmarks[0]: 'radius' is negative"),
+            std::string::npos);
+  EXPECT_NE(errorOfOneLandmarkMap(path, "line", R"(,"radius":0.1)").find("landmarks[0]: 'radius' on a line"),
+            std::string::npos);
 }
 
 TEST(ResultsCodecs, MapJsonCarriesTheSideAWallWasSeenFrom)
@@ -114,15 +126,12 @@ TEST(ResultsCodecs, MapJsonCarriesTheSideAWallWasSeenFrom)
   ASSERT_TRUE(readMapJson(path).at(0).facing.has_value()) << contents(path);
   EXPECT_EQ(readMapJson(path).at(0).facing->x, -1.0);
   EXPECT_EQ(readMapJson(path).at(0).facing->y, 0.0);
-  const std::string head = R"({"format":"sonarslam-map","version":1,"landmarks":[)";
-  std::ofstream(path) << head + R"({"id":0,"type":"line","params":[1,2],"covariance":[[1,0],[0,1]]}]})";
+  writeOneLandmarkMap(path, "line");
   EXPECT_FALSE(readMapJson(path).at(0).facing.has_value());
-  std::ofstream(path) << head +
-                             R"({"id":0,"type":"line","params":[1,2],"covariance":[[1,0],[0,1]],"facing":[2,0]}]})";
-  EXPECT_NE(errorOf([&] { readMapJson(path); }).find("landmarks[0]: 'facing' is not a unit vector"), std::string::npos);
-  std::ofstream(path) << head +
-                             R"({"id":0,"type":"point","params":[1,2],"covariance":[[1,0],[0,1]],"facing":[1,0]}]})";
-  EXPECT_NE(errorOf([&] { readMapJson(path); }).find("landmarks[0]: 'facing' on a point"), std::string::npos);
+  EXPECT_NE(errorOfOneLandmarkMap(path, "line", R"(,"facing":[2,0])").find("landmarks[0]: 'facing' is not a unit vector"),
+            std::string::npos);
+  EXPECT_NE(errorOfOneLandmarkMap(path, "point", R"(,"facing":[1,0])").find("landmarks[0]: 'facing' on a point"),
+            std::string::npos);
 }
 
 TEST(ResultsCodecs, MapJsonStartsWithItsFormatAndVersion)
