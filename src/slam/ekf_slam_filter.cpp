@@ -18,6 +18,24 @@ namespace
 {
 Eigen::Vector2d toVector(const Point2& p) { return {p.x, p.y}; }
 
+/// The wall (rho, alpha) of the state entries `y` written about the anchor `a`
+/// (LandmarkInfo::anchor): n(alpha) . x = y_rho + n(alpha) . a.
+Vector2 unanchored(const Vector2& y, const Vector2& a)
+{
+  return {y.x() + std::cos(y.y()) * a.x() + std::sin(y.y()) * a.y(), y.y()};
+}
+
+/// The state entries of the wall `line` written about the anchor `a` (unanchored's inverse).
+Vector2 anchoredAt(const Vector2& line, const Vector2& a) { return unanchored(line, -a); }
+
+/// d unanchored(y, a) / dy at direction alpha: rho gains n'(alpha) . a per radian.
+Matrix2 anchorJacobianAt(double alpha, const Vector2& a)
+{
+  Matrix2 J = Matrix2::Identity();
+  J(0, 1) = -std::sin(alpha) * a.x() + std::cos(alpha) * a.y();
+  return J;
+}
+
 /// A feature covariance must be a finite symmetric positive definite 2x2 matrix.
 void requireCovariance(const Eigen::Matrix2d& c, const std::string& what)
 {
@@ -91,18 +109,26 @@ void EkfSlamFilter::addMap(const std::vector<results::Landmark>& map, bool froze
   {
     const std::size_t offset = landmarkOffset(first + k);
     const results::Landmark l = shifted(map[k], false);  // into the filter's frame
-    m_xkk[offset] = l.params.x();
-    m_xkk[offset + 1] = l.type == results::LandmarkType::Line ? wrapToPi(l.params.y()) : l.params.y();
-    m_pkk.asEigen().block<2, 2>(offset, offset) = 0.5 * (l.covariance + l.covariance.transpose());
+    const bool isLine = l.type == results::LandmarkType::Line;
     LandmarkInfo info;
     info.type = l.type;
     if (l.extent)
       info.extent = Segment{Eigen::Vector2d((*l.extent)[0].x, (*l.extent)[0].y),
                             Eigen::Vector2d((*l.extent)[1].x, (*l.extent)[1].y)};
+    // A saved wall is written about the middle of its seen extent, where it was heard.
+    if (isLine && l.extent && options_.wallAnchor == WallAnchor::FirstSighting)
+      info.anchor = 0.5 * (info.extent.a + info.extent.b);
+    const Vector2 y = isLine ? anchoredAt(Vector2(l.params.x(), wrapToPi(l.params.y())), info.anchor) : l.params;
+    const Matrix2 toState = anchorJacobianAt(y.y(), -info.anchor);
+    m_xkk[offset] = y.x();
+    m_xkk[offset + 1] = y.y();
+    m_pkk.asEigen().block<2, 2>(offset, offset) =
+        isLine ? Matrix2(toState * (0.5 * (l.covariance + l.covariance.transpose())) * toState.transpose())
+               : Matrix2(0.5 * (l.covariance + l.covariance.transpose()));
     info.observations = l.observations;
     if (l.type == results::LandmarkType::Line && l.facing)
       info.facing = Vector2(l.facing->x, l.facing->y);  // only its side is used
-    info.firstEstimate = landmarkState(first + k);
+    info.firstEstimate = y;
     // A saved radius is a fitted one: used as it is (no sightings of this run yet to refit).
     if (l.type == results::LandmarkType::Point && cylinders())
     {
@@ -320,6 +346,16 @@ void EkfSlamFilter::restoreFrozenMap()
   for (std::size_t j = 0; j < frozenMap_.size(); ++j)
   {
     const auto offset = Eigen::Index(landmarkOffset(j));
+    if (frozenMap_[j].type == results::LandmarkType::Line)
+    {
+      const Vector2& a = landmarks_[j].anchor;
+      const Vector2 y = anchoredAt(frozenMap_[j].params, a);
+      const Matrix2 toState = anchorJacobianAt(y.y(), -a);
+      m_xkk[offset] = y.x();
+      m_xkk[offset + 1] = y.y();
+      P.block<2, 2>(offset, offset) = toState * frozenMap_[j].covariance * toState.transpose();
+      continue;
+    }
     m_xkk[offset] = frozenMap_[j].params.x();
     m_xkk[offset + 1] = frozenMap_[j].params.y();
     P.block<2, 2>(offset, offset) = frozenMap_[j].covariance;
@@ -328,10 +364,27 @@ void EkfSlamFilter::restoreFrozenMap()
 
 Eigen::Vector3d EkfSlamFilter::robotState() const { return {m_xkk[0], m_xkk[1], m_xkk[2]}; }
 
-Vector2 EkfSlamFilter::landmarkState(std::size_t index) const
+Vector2 EkfSlamFilter::anchoredState(std::size_t index) const
 {
   const std::size_t offset = landmarkOffset(index);
   return {m_xkk[offset], m_xkk[offset + 1]};
+}
+
+Vector2 EkfSlamFilter::landmarkState(std::size_t index) const
+{
+  const Vector2 y = anchoredState(index);
+  return landmarks_[index].type == results::LandmarkType::Line ? unanchored(y, landmarks_[index].anchor) : y;
+}
+
+Matrix2 EkfSlamFilter::anchorJacobian(std::size_t index, double alpha) const
+{
+  return landmarks_[index].type == results::LandmarkType::Line ? anchorJacobianAt(alpha, landmarks_[index].anchor)
+                                                               : Matrix2(Matrix2::Identity());
+}
+
+Vector2 EkfSlamFilter::newWallAnchor() const
+{
+  return options_.wallAnchor == WallAnchor::FirstSighting ? Vector2(robotState().head<2>()) : Vector2::Zero();
 }
 
 double EkfSlamFilter::turnScaleError() const { return m_xkk[kTurnScaleError]; }
@@ -403,7 +456,8 @@ std::vector<results::Landmark> EkfSlamFilter::filterFrameLandmarks() const
     r.id = landmarks_[i].id;
     r.type = landmarks_[i].type;
     r.params = landmarkState(i);
-    r.covariance = m_pkk.asEigen().block<2, 2>(landmarkOffset(i), landmarkOffset(i));
+    const Matrix2 J = anchorJacobian(i, r.params.y());
+    r.covariance = J * m_pkk.asEigen().block<2, 2>(landmarkOffset(i), landmarkOffset(i)) * J.transpose();
     if (r.type == results::LandmarkType::Line)
     {
       const Segment seen = projectedOntoLine(landmarks_[i].extent, r.params);
@@ -434,8 +488,10 @@ Eigen::Matrix<double, 5, 3> EkfSlamFilter::unobservableDirections(std::size_t in
   const Vector2& first = info.firstEstimate;
   if (info.type == results::LandmarkType::Line)
   {
+    // Written about the anchor a, rho - n(alpha) . a loses n'(alpha) . a per radian of turn.
     N(3, 0) = std::cos(first.y());
     N(3, 1) = std::sin(first.y());
+    N(3, 2) = std::sin(first.y()) * info.anchor.x() - std::cos(first.y()) * info.anchor.y();
     N(4, 2) = 1.0;
   }
   else
@@ -485,6 +541,7 @@ PredictedMeasurement EkfSlamFilter::predictRaw(std::size_t index) const
     PredictedMeasurement p = isPoint && info.radius > 0
                                  ? predictCylinderPoint(robot, landmark, info.radius, cylinderViewOffset())
                                  : (isPoint ? predictPoint(robot, landmark) : predictLine(robot, landmark));
+    if (!isPoint) p.dhByLandmark *= anchorJacobian(index, landmark.y());  // by the state's entries
     constrainToObservable(index, p.dhByRobot, p.dhByLandmark);
     return p;
   }
@@ -493,13 +550,23 @@ PredictedMeasurement EkfSlamFilter::predictRaw(std::size_t index) const
                ? predictCylinderPoint(robot, landmark, info.radius, cylinderViewOffset())
                : predictCylinderPointLinearisedAt(robot, landmark, info.radius, cylinderViewOffset(), robot,
                                                   info.firstEstimate);
+  if (isPoint)
+    return options_.jacobians == JacobianPoint::Current
+               ? predictPoint(robot, landmark)
+               : predictPointLinearisedAt(robot, landmark, robot, info.firstEstimate);
   if (options_.jacobians == JacobianPoint::Current)
-    return isPoint ? predictPoint(robot, landmark) : predictLine(robot, landmark);
+  {
+    PredictedMeasurement p = predictLine(robot, landmark);
+    p.dhByLandmark *= anchorJacobian(index, landmark.y());
+    return p;
+  }
   // First-estimates Jacobians: the landmark at its first estimate; the robot at its current
   // estimate, which is its first (the prediction x_{k|k-1}) whenever the filter linearises: the
   // association and the base class's Jacobians both come before this step's update.
-  return isPoint ? predictPointLinearisedAt(robot, landmark, robot, info.firstEstimate)
-                 : predictLineLinearisedAt(robot, landmark, robot, info.firstEstimate);
+  const Vector2 first = unanchored(info.firstEstimate, info.anchor);
+  PredictedMeasurement p = predictLineLinearisedAt(robot, landmark, robot, first);
+  p.dhByLandmark *= anchorJacobian(index, first.y());
+  return p;
 }
 
 PredictedMeasurement EkfSlamFilter::predictLandmark(std::size_t index) const
@@ -778,9 +845,14 @@ PredictedRange EkfSlamFilter::predictReading(std::size_t index, const detect::Ra
   const bool first = options_.jacobians == JacobianPoint::FirstEstimates;
   PredictedRange p;
   if (landmarks_[index].type == results::LandmarkType::Line)
-    p = first ? predictWallRangeLinearisedAt(robotState(), landmarkState(index), mount, predictedRobot_,
-                                             landmarks_[index].firstEstimate)
-              : predictWallRange(robotState(), landmarkState(index), mount);
+  {
+    // In the filter frame, then by the state's entries (the wall about its anchor).
+    const Vector2 line = landmarkState(index);
+    const Vector2 linearisation = first ? unanchored(landmarks_[index].firstEstimate, landmarks_[index].anchor) : line;
+    p = first ? predictWallRangeLinearisedAt(robotState(), line, mount, predictedRobot_, linearisation)
+              : predictWallRange(robotState(), line, mount);
+    p.dhByLandmark *= anchorJacobian(index, linearisation.y());
+  }
   else
   {
     const double radius = landmarks_[index].radius;  // 0 unless point_model = cylinder fitted one
@@ -1246,7 +1318,8 @@ void EkfSlamFilter::turnWallsAboutThemselves(const std::vector<double>& alphaBef
     const auto o = Eigen::Index(landmarkOffset(j));
     const double a0 = alphaBefore[j], a1 = m_xkk[std::size_t(o + 1)];
     if (a1 == a0) continue;
-    const Vector2 A = 0.5 * (landmarks_[j].extent.a + landmarks_[j].extent.b);
+    // The middle, from the anchor the state writes the wall about.
+    const Vector2 A = 0.5 * (landmarks_[j].extent.a + landmarks_[j].extent.b) - landmarks_[j].anchor;
     const Vector2 n0(std::cos(a0), std::sin(a0)), n1(std::cos(a1), std::sin(a1));
     const Vector2 t0(-n0.y(), n0.x()), t1(-n1.y(), n1.x());
     // The linear update moved rho by dd + (A . t0) d alpha; the turn about A moves it by
@@ -1351,7 +1424,10 @@ void EkfSlamFilter::slabWalls(StepReport& report)
     const Vector2 facingK = landmarks_[k].facing;
     const auto oj = Eigen::Index(landmarkOffset(j)), ok = Eigen::Index(landmarkOffset(k));
     const Eigen::Index index[4] = {oj, oj + 1, ok, ok + 1};
-    const auto t = [&](const Eigen::Vector4d& x) { return slabThickness(x.head<2>(), middle, x.tail<2>(), facingK); };
+    const Vector2 &anchorJ = landmarks_[j].anchor, &anchorK = landmarks_[k].anchor;
+    const auto t = [&](const Eigen::Vector4d& x) {
+      return slabThickness(unanchored(x.head<2>(), anchorJ), middle, unanchored(x.tail<2>(), anchorK), facingK);
+    };
     Eigen::Vector4d x;
     for (int i = 0; i < 4; ++i) x[i] = m_xkk[std::size_t(index[i])];
     Thickness result;
@@ -1652,6 +1728,7 @@ void EkfSlamFilter::handleUnpaired(const AssociationProblem& problem, const Jcbb
     p.measurement = m;
     p.extent = isPoint ? Segment{} : grownExtent(confirmed->extent, worldSegment, confirmed->params);
     p.observations = 1;
+    if (!isPoint) p.anchor = newWallAnchor();
     newLandmarks_.push_back(p);
     (isPoint ? report.pointsInitialised : report.linesInitialised)++;
   }
@@ -1805,15 +1882,16 @@ void EkfSlamFilter::markSeen(const AssociationProblem& problem, const JcbbResult
     }
 }
 
-std::pair<Vector2, Matrix2> EkfSlamFilter::mergeConstraint(std::size_t a, std::size_t b) const
+EkfSlamFilter::MergeConstraint EkfSlamFilter::mergeConstraint(std::size_t a, std::size_t b) const
 {
   const Vector2 ya = landmarkState(a), yb = landmarkState(b);
-  if (landmarks_[a].type == results::LandmarkType::Point) return {ya - yb, -Matrix2::Identity()};
+  if (landmarks_[a].type == results::LandmarkType::Point) return {ya - yb, Matrix2::Identity(), -Matrix2::Identity()};
   // b in a's writing: g = ya - (-rho_b, alpha_b + pi) when their normals point apart.
   const Vector2 aligned = inWritingOf(yb, ya);
   const Vector2 d(ya.x() - aligned.x(), angleDifference(ya.y(), aligned.y()));
-  if (!writtenOpposite(yb, ya)) return {d, -Matrix2::Identity()};
-  return {d, Eigen::Vector2d(1.0, -1.0).asDiagonal()};
+  const Matrix2 byB = writtenOpposite(yb, ya) ? Matrix2(Eigen::Vector2d(1.0, -1.0).asDiagonal())
+                                              : Matrix2(-Matrix2::Identity());
+  return {d, anchorJacobian(a, ya.y()), byB * anchorJacobian(b, yb.y())};
 }
 
 std::optional<double> EkfSlamFilter::mergeDistance(std::size_t a, std::size_t b, double lineGapM) const
@@ -1826,11 +1904,11 @@ std::optional<double> EkfSlamFilter::mergeDistance(std::size_t a, std::size_t b,
     return std::nullopt;
   // The two faces of one slab (a thin partition's) are two walls.
   if (isLine && la.facing.dot(lb.facing) < 0) return std::nullopt;
-  const auto [d, Hb] = mergeConstraint(a, b);
+  const auto [d, Ha, Hb] = mergeConstraint(a, b);
   const auto ia = Eigen::Index(landmarkOffset(a)), ib = Eigen::Index(landmarkOffset(b));
   const auto P = m_pkk.asEigen();
-  const Matrix2 S = P.block<2, 2>(ia, ia) + Hb * P.block<2, 2>(ib, ib) * Hb.transpose() +
-                    P.block<2, 2>(ia, ib) * Hb.transpose() + Hb * P.block<2, 2>(ib, ia);
+  const Matrix2 S = Ha * P.block<2, 2>(ia, ia) * Ha.transpose() + Hb * P.block<2, 2>(ib, ib) * Hb.transpose() +
+                    Ha * P.block<2, 2>(ia, ib) * Hb.transpose() + Hb * P.block<2, 2>(ib, ia) * Ha.transpose();
   const double gate = chiSquareQuantile(options_.mergeChi2Probability, 2);
   // d^T S^-1 d >= |d|^2 / trace(S): most pairs fail this bound without a factorisation.
   if (d.squaredNorm() >= gate * S.trace()) return std::nullopt;
@@ -1874,23 +1952,24 @@ std::vector<results::LandmarkMerge> EkfSlamFilter::mergeDuplicates(double lineGa
 
 void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
 {
-  // The constraint y_into - y_absorbed = 0 as an observation without noise: H = [.. I .. -I ..],
+  // The constraint g(y_into, y_absorbed) = 0 as an observation without noise: H = [.. Ha .. Hb ..],
   // K = P H^T S^-1, x -= K d, P -= K H P. Afterwards the two are one and the same random
   // variable, so removing the absorbed one's rows and columns loses nothing.
   const bool isLine = landmarks_[into].type == results::LandmarkType::Line;
   const auto ia = Eigen::Index(landmarkOffset(into)), ib = Eigen::Index(landmarkOffset(absorbed));
-  const auto [d, Hb] = mergeConstraint(into, absorbed);
+  const auto [d, Ha, Hb] = mergeConstraint(into, absorbed);
   Eigen::MatrixXd P = m_pkk.asEigen();
   Eigen::VectorXd x = m_xkk.asEigen();
-  const Eigen::MatrixXd PHt = P.middleCols<2>(ia) + P.middleCols<2>(ib) * Hb.transpose();  // P H^T, n x 2
-  const Matrix2 S = PHt.middleRows<2>(ia) + Hb * PHt.middleRows<2>(ib);
+  const Eigen::MatrixXd PHt = P.middleCols<2>(ia) * Ha.transpose() + P.middleCols<2>(ib) * Hb.transpose();  // P H^T
+  const Matrix2 S = Ha * PHt.middleRows<2>(ia) + Hb * PHt.middleRows<2>(ib);
   const Eigen::MatrixXd K = PHt * S.inverse();
   x -= K * d;
   P -= K * PHt.transpose();
   P = 0.5 * (P + P.transpose()).eval();
   // The merged line, for its extent below: read before the removal shifts the offsets (of
   // `into` too, were it after `absorbed`).
-  const Vector2 mergedLandmark = x.segment<2>(ia);
+  const Vector2 mergedLandmark =
+      isLine ? unanchored(x.segment<2>(ia), landmarks_[into].anchor) : Vector2(x.segment<2>(ia));
   // Remove the absorbed landmark's two rows and columns.
   const Eigen::Index n = P.rows(), tail = n - ib - 2;
   Eigen::MatrixXd kept(n - 2, n - 2);
@@ -2092,9 +2171,14 @@ void EkfSlamFilter::OnInverseObservationModel(const KFArray_OBS& z, KFArray_FEAT
   const InitialisedLandmark l = n.measurement.type == results::LandmarkType::Point
                                     ? pointFromMeasurement(robotState(), n.measurement.z)
                                     : lineFromMeasurement(robotState(), n.measurement.z);
-  yn.asEigen() = l.y;
+  // A wall enters the state written about its anchor (a constant): y = (rho - n . a, alpha),
+  // whose Jacobians are the filter frame's times d y / d(rho, alpha).
+  const Matrix2 toState = n.measurement.type == results::LandmarkType::Point
+                              ? Matrix2(Matrix2::Identity())
+                              : anchorJacobianAt(l.y.y(), -n.anchor);
+  yn.asEigen() = n.measurement.type == results::LandmarkType::Point ? l.y : anchoredAt(l.y, n.anchor);
   dyn_dxv.setZero();
-  dyn_dxv.asEigen().block<2, 3>(0, 0) = l.dgByRobot;
+  dyn_dxv.asEigen().block<2, 3>(0, 0) = toState * l.dgByRobot;
   if (options_.jacobians != JacobianPoint::Current)
   {
     // The new landmark's dependence on the robot at the robot position's first estimate (this
@@ -2106,12 +2190,13 @@ void EkfSlamFilter::OnInverseObservationModel(const KFArray_OBS& z, KFArray_FEAT
     firstRobot.head<2>() = predictedRobot_.head<2>();
     const bool isPoint = n.measurement.type == results::LandmarkType::Point;
     const Vector2 z = isPoint ? predictPoint(firstRobot, l.y).h : predictLine(firstRobot, l.y).h;
-    dyn_dxv.asEigen().block<2, 3>(0, 0) = isPoint ? pointFromMeasurement(firstRobot, z).dgByRobot
-                                                  : lineFromMeasurement(firstRobot, z).dgByRobot;
+    dyn_dxv.asEigen().block<2, 3>(0, 0) = toState * (isPoint ? pointFromMeasurement(firstRobot, z).dgByRobot
+                                                             : lineFromMeasurement(firstRobot, z).dgByRobot);
   }
-  dyn_dhn.asEigen() = l.dgByMeasurement;
+  const Matrix2 byMeasurement = toState * l.dgByMeasurement;
+  dyn_dhn.asEigen() = byMeasurement;
   // This observation's own covariance, not the identity the whitened updates use.
-  dyn_dhn_R_dyn_dhnT.asEigen() = l.dgByMeasurement * n.measurement.covariance * l.dgByMeasurement.transpose();
+  dyn_dhn_R_dyn_dhnT.asEigen() = byMeasurement * n.measurement.covariance * byMeasurement.transpose();
   useJacobian = false;
 }
 
@@ -2137,6 +2222,8 @@ void EkfSlamFilter::OnNewLandmarkAddedToMap(size_t observationIndex, size_t land
     // The robot is on the side of the wall it sees.
     const Vector2 normal(std::cos(info.firstEstimate.y()), std::sin(info.firstEstimate.y()));
     info.facing = robotState().head<2>().dot(normal) >= info.firstEstimate.x() ? normal : Vector2(-normal);
+    info.anchor = n.anchor;
+    info.firstEstimate = anchoredAt(info.firstEstimate, n.anchor);
   }
   landmarks_.push_back(info);
   if (n.measurement.type == results::LandmarkType::Point && cylinders())

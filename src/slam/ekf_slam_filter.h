@@ -182,9 +182,13 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
     std::optional<double> lastUpdateTravel;  ///< travel_ at lastUpdateStep.
     /// The robot's travel at each update within the last correlationTravel(type) metres.
     std::deque<double> recentUpdateTravel;
-    /// The parameters the landmark entered the map with: its linearisation point with
-    /// jacobians = first_estimates.
+    /// The parameters the landmark entered the map with, as the state holds them (about
+    /// `anchor`): its linearisation point with jacobians = first_estimates.
     Vector2 firstEstimate = Vector2::Zero();
+    /// Lines only, filter frame: the constant point the state writes the wall about
+    /// ([slam] wall_anchor): the state holds (rho - n(alpha) . anchor, alpha) for the wall
+    /// (rho, alpha) of the filter's frame. Zero for points and with wall_anchor = start.
+    Vector2 anchor = Vector2::Zero();
     /// Points with point_model = cylinder: the radius (0 until a fit is trusted) and its
     /// standard deviation, and the sightings it is fitted to (SlamOptions::pointModel).
     double radius = 0;
@@ -254,6 +258,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
     Measurement measurement;
     Segment extent;  ///< World frame, lines.
     int observations = 0;
+    Vector2 anchor = Vector2::Zero();  ///< LandmarkInfo::anchor, chosen at confirmation.
   };
   enum class Phase
   {
@@ -263,6 +268,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
 
   static std::size_t landmarkOffset(std::size_t index) { return kVehicleSize + 2 * index; }
   Eigen::Vector3d robotState() const;
+  /// Landmark `index` in the filter frame: a point (x, y), a wall (rho, alpha).
   Vector2 landmarkState(std::size_t index) const;
   PredictedMeasurement predictRaw(std::size_t index) const;
   /// jacobians = observability_constrained: the rows of the unobservable directions (a global
@@ -403,9 +409,15 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// within `lineGapM` along the line; returns the merges.
   std::vector<results::LandmarkMerge> mergeDuplicates(double lineGapM);
   /// The merge constraint g(y_a, y_b) = 0 of "a and b are one landmark": its value d and its
-  /// Jacobian H_b with respect to y_b (the one with respect to y_a is I). Lines are compared
-  /// in a's writing (inWritingOf): b's (rho, alpha) or (-rho, alpha + pi).
-  std::pair<Vector2, Matrix2> mergeConstraint(std::size_t a, std::size_t b) const;
+  /// Jacobians with respect to the state's entries of a and of b (for points I and -I). Lines
+  /// are compared in the filter frame in a's writing (inWritingOf): b's (rho, alpha) or
+  /// (-rho, alpha + pi).
+  struct MergeConstraint
+  {
+    Vector2 d;
+    Matrix2 Ha, Hb;
+  };
+  MergeConstraint mergeConstraint(std::size_t a, std::size_t b) const;
   /// Whether landmarks a and b pass the merge test, and their squared distance if so.
   std::optional<double> mergeDistance(std::size_t a, std::size_t b, double lineGapM) const;
   /// Applies "landmark `absorbed` equals landmark `into`" and removes `absorbed` from the state.
@@ -475,6 +487,13 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// From the start the lever arms are the robot's own travel, as for a log whose odometry
   /// starts at zero.
   Vector2 origin_ = Vector2::Zero();
+  /// The state's entries of landmark `index`: landmarkState's, a wall written about its anchor.
+  Vector2 anchoredState(std::size_t index) const;
+  /// Where a wall confirmed now is written about (LandmarkInfo::anchor).
+  Vector2 newWallAnchor() const;
+  /// d(filter-frame landmark) / d(state entries) of landmark `index` at direction `alpha`
+  /// (the identity for points and unanchored walls).
+  Matrix2 anchorJacobian(std::size_t index, double alpha) const;
   /// The landmarks in the filter's frame (landmarks() gives them in the world's).
   std::vector<results::Landmark> filterFrameLandmarks() const;
   /// A landmark from the filter's frame into the world's (`toWorld`) or back.

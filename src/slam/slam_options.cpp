@@ -98,6 +98,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
       in.integer("full_health_check_every_steps", fullHealthCheckEverySteps, 1, 1000000);
   updateMethod = in.choice("update_method", updateMethod, kUpdateMethodNames);
   jacobians = in.choice("jacobians", jacobians, kJacobianPointNames);
+  wallAnchor = in.choice("wall_anchor", wallAnchor, kWallAnchorNames);
   in.rejectUnknownKeys();
   if (newLandmarkChi2Probability < individualChi2Probability)
     throw ConfigError(in.where("new_landmark_chi2_probability") +
@@ -183,6 +184,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "full_health_check_every_steps", fullHealthCheckEverySteps);
   target.write(section, "update_method", toString(updateMethod, kUpdateMethodNames));
   target.write(section, "jacobians", toString(jacobians, kJacobianPointNames));
+  target.write(section, "wall_anchor", toString(wallAnchor, kWallAnchorNames));
 }
 
 }  // namespace sonarslam::slam

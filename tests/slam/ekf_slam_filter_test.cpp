@@ -2207,3 +2207,146 @@ TEST(SlamEkfFilter, TheTwoFacesOfASlabAreTiedByItsThickness)
   EXPECT_NEAR(run(0.4, 0.7, slabs), 0.7, 1e-6);
   EXPECT_EQ(slabs, 0u);
 }
+
+TEST(SlamEkfFilter, AWallWrittenAboutItsAnchorIsTheSameGaussian)
+{
+  // wall_anchor changes how the state writes a wall, not what the filter knows: the state
+  // holds y = (rho - n(alpha) . a, alpha), a linear change of chart at a given alpha (the
+  // anchor a is a constant). The robot drives (3, 1) with the default odometry noise and
+  // turns 0.2 rad, then a line feature starts the wall x = 1 ahead of it (confirmations = 1),
+  // anchored at start (a = 0) or at that sighting (a = the robot's position, rho's lever
+  // 3 m). The new wall's world Gaussian must be the same in both; so must the robot after a
+  // reading of the wall updates both: with H' = H A and P' = A^-1 P A^-T for the chart's
+  // Jacobian A, H' P' H'^T = H P H^T and the robot's gain P_rl' H_l'^T = P_rl H_l^T. Alpha's
+  // update is the same too (A^-1's second row is (0, 1)); rho's differs only at second order
+  // (A depends on alpha), a turn of a milliradian over the 3 m lever: below 1e-5 m. With
+  // current and first-estimates Jacobians; the observability constraint's least-squares
+  // change of H depends on the chart, so it is left out.
+  const auto face = [](double rho, double alpha, double x) { return faceAt(rho, alpha, x, 0.5); };
+  struct Result
+  {
+    results::Landmark started, updated;
+    Pose2 robot;
+    Eigen::Matrix3d robotCovariance;
+  };
+  const auto run = [&](WallAnchor anchor, JacobianPoint jacobians) {
+    SlamOptions options = wallReadingOptions();
+    options.usePoints = false;
+    options.confirmations = 1;
+    options.wallAnchor = anchor;
+    options.jacobians = jacobians;
+    EkfSlamFilter filter(options, OdometryNoiseModel());
+    filter.start(Pose2(0, 0, 0));
+    detect::StepFeatures f;
+    f.step = 0;
+    f.lines = {face(1.0, 0.0, 1.0)};
+    EXPECT_EQ(filter.processStep(f, Eigen::Vector3d(3.0, 1.0, 0.2)).linesInitialised, 1u);
+    Result r;
+    r.started = filter.landmarks().at(0);
+    detect::RangeReading reading = forwardReading(0.995, 0.005);
+    reading.wallLobe = degToRad(20.0);
+    detect::StepFeatures g;
+    g.step = 1;
+    g.readings = {reading};
+    EXPECT_EQ(filter.processStep(g, Eigen::Vector3d(0.0, 0.0, 0.01)).lineUpdates, 1u);
+    r.updated = filter.landmarks().at(0);
+    r.robot = filter.robotPose();
+    r.robotCovariance = filter.robotCovariance();
+    return r;
+  };
+  for (const JacobianPoint jacobians : {JacobianPoint::Current, JacobianPoint::FirstEstimates})
+  {
+    SCOPED_TRACE(jacobians == JacobianPoint::Current ? "current" : "first estimates");
+    const Result start = run(WallAnchor::Start, jacobians), sighting = run(WallAnchor::FirstSighting, jacobians);
+    EXPECT_NEAR(sighting.started.params.x(), start.started.params.x(), 1e-12);
+    EXPECT_NEAR(sighting.started.params.y(), start.started.params.y(), 1e-12);
+    EXPECT_LT((sighting.started.covariance - start.started.covariance).norm(), 1e-12 * start.started.covariance.norm());
+    EXPECT_NEAR(sighting.robot.x, start.robot.x, 1e-12);
+    EXPECT_NEAR(sighting.robot.y, start.robot.y, 1e-12);
+    EXPECT_NEAR(sighting.robot.phi, start.robot.phi, 1e-12);
+    EXPECT_LT((sighting.robotCovariance - start.robotCovariance).norm(), 1e-9 * start.robotCovariance.norm());
+    EXPECT_NEAR(sighting.updated.params.y(), start.updated.params.y(), 1e-12);
+    EXPECT_NEAR(sighting.updated.params.x(), start.updated.params.x(), 1e-5);
+    // The reading did update: the wall's rho moved and its variance fell.
+    EXPECT_GT(std::abs(start.updated.params.x() - start.started.params.x()), 1e-4);
+    EXPECT_LT(start.updated.covariance(0, 0), start.started.covariance(0, 0));
+  }
+}
+
+TEST(SlamEkfFilter, AWallIsLinearisedAboutWhereItWasHeardNotWhereTheRobotStarted)
+{
+  // SlamEkfFilter.WallReadingsGiveTheSameWallWhereverTheWorldsOriginIs, with the robot 20 m
+  // from its start when it hears the wall (a long drive in: the filter's frame, which starts
+  // at the robot, no longer helps). The robot drives (20, 20) exactly, then a saved wall
+  // x = 22 (seen over y = 19.7-20.3) is loaded and read while the robot turns in place; the
+  // control starts at (20, 20). With first-estimates Jacobians a reading's Jacobian by alpha
+  // is taken at the wall's first alpha, and its error grows with the distance along the
+  // wall's normal from where the wall is written about to the transducer: written about the
+  // start, that is 22 m, and the wall's posterior is not the control's; written about where
+  // it was heard (wall_anchor = first_sighting; a saved wall's extent middle), the geometry
+  // is the control's, and so is the posterior.
+  const double sigma = 0.008, sigmaAlpha = 0.08;
+  const auto run = [&](const Eigen::Vector2d& start, WallAnchor anchor, std::size_t& updates) {
+    updates = 0;
+    SlamOptions options = wallReadingOptions();
+    options.jacobians = JacobianPoint::FirstEstimates;
+    options.wallAnchor = anchor;
+    options.initialSigmaXyM = 1e-7;
+    options.initialSigmaThetaDeg = 1e-7;
+    options.initialSigmaTurnScale = 1e-7;
+    options.initialSigmaRangeScale = 1e-9;
+    EkfSlamFilter filter(options, exactOdometry());
+    filter.start(Pose2(start.x(), start.y(), 0));
+    const Eigen::Vector2d drive = Eigen::Vector2d(20.0, 20.0) - start;
+    if (drive.norm() > 0)
+    {
+      detect::StepFeatures f;
+      f.step = 0;
+      filter.processStep(f, Eigen::Vector3d(drive.x(), drive.y(), 0.0));
+    }
+    results::Landmark wall = wallLandmark(22.0, 0.0, Point2(22.0, 19.7), Point2(22.0, 20.3));
+    // Known at the robot's foot (22, 20) to 1 cm, its direction to 4.6 degrees:
+    // d rho / d alpha there is 20 (the foot's y).
+    Eigen::Matrix2d J;
+    J << 1, 20.0, 0, 1;
+    wall.covariance = J * Eigen::Vector2d(0.01 * 0.01, sigmaAlpha * sigmaAlpha).asDiagonal() * J.transpose();
+    filter.addMap({wall}, false);
+    const double noise[] = {0.011, -0.007, 0.004, -0.012, 0.009, 0.002, -0.005, 0.013, -0.010, 0.006, -0.003, 0.008};
+    int drawn = 0;
+    double heading = 0;
+    for (int k = 0; k < 4; ++k)
+    {
+      const double turn = k == 0 ? 0.0 : degToRad(-3.0);
+      heading += turn;
+      detect::StepFeatures f;
+      f.step = std::size_t(k + 1);
+      for (int s = 0; s < 3; ++s)
+      {
+        const double phi = degToRad(22.5 * (s - 1));
+        detect::RangeReading r = forwardReading(2.0 - 0.2 * std::cos(heading + phi) + noise[drawn++], sigma);
+        r.sensor = std::size_t(s);
+        r.transducer = Pose2(0.2 * std::cos(phi), 0.2 * std::sin(phi), phi);
+        r.wallLobe = degToRad(40.0);
+        f.readings.push_back(r);
+      }
+      updates += filter.processStep(f, Eigen::Vector3d(0, 0, turn)).lineUpdates;
+    }
+    return filter.landmarks().at(0);
+  };
+  const Eigen::Vector2d near(20.0, 20.0), far(0.0, 0.0);
+  std::size_t controlUpdates = 0, heardUpdates = 0, startedUpdates = 0;
+  const results::Landmark control = run(near, WallAnchor::FirstSighting, controlUpdates);
+  const results::Landmark heard = run(far, WallAnchor::FirstSighting, heardUpdates);
+  EXPECT_EQ(controlUpdates, 12u);
+  EXPECT_EQ(heardUpdates, 12u);
+  EXPECT_NEAR(heard.params.x(), control.params.x(), 1e-6);
+  EXPECT_NEAR(heard.params.y(), control.params.y(), 1e-8);
+  EXPECT_NEAR(std::sqrt(heard.covariance(1, 1)), std::sqrt(control.covariance(1, 1)), 1e-6 * sigmaAlpha);
+  // The control is the filter of the test above: the same room, in its frame.
+  EXPECT_GT(std::sqrt(control.covariance(1, 1)), degToRad(1.5));
+  // Written about the start, the first step's readings turn the wall, and its Jacobian, still
+  // at the first alpha over the 22 m lever, no longer predicts the next steps' readings: they
+  // fail their gate.
+  run(far, WallAnchor::Start, startedUpdates);
+  EXPECT_LT(startedUpdates, 12u);
+}

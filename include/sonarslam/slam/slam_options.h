@@ -38,6 +38,25 @@ inline constexpr EnumNames<JacobianPoint, 3> kJacobianPointNames{{{"current", Ja
                                                                   {"observability_constrained",
                                                                    JacobianPoint::ObservabilityConstrained}}};
 
+/// Where a wall's (rho, alpha) is written about in the EKF's state (`[slam] wall_anchor`).
+enum class WallAnchor
+{
+  /// The filter frame's origin, the robot's start position: the state holds the wall's
+  /// (rho, alpha) itself.
+  Start,
+  /// The robot's position when the wall entered the map: the state holds (rho - n(alpha) . a,
+  /// alpha) for that constant anchor a. A first-estimates Jacobian of a wall reading errs by
+  /// about the wall's turn since its first estimate times the distance from the anchor to the
+  /// transducer along the wall's normal: from the start position that is the wall's distance
+  /// from the start (tens of metres in a hall), from the first sighting about the change of
+  /// range since then.
+  FirstSighting
+};
+
+/// `[slam] wall_anchor`.
+inline constexpr EnumNames<WallAnchor, 2> kWallAnchorNames{
+    {{"start", WallAnchor::Start}, {"first_sighting", WallAnchor::FirstSighting}}};
+
 /// How an observation updates the state (`[slam] update_method`).
 enum class UpdateMethod
 {
@@ -461,6 +480,10 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// JacobianPoint). Measured in README
   /// "Consistency: first-estimates Jacobians".
   JacobianPoint jacobians = JacobianPoint::FirstEstimates;
+
+  /// wall_anchor: the point a wall's (rho, alpha) is written about in the state (see
+  /// WallAnchor); maps, records and the smoother see world (rho, alpha) either way.
+  WallAnchor wallAnchor = WallAnchor::FirstSighting;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
                           const std::string& section) override;
