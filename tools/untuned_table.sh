@@ -2,7 +2,8 @@
 # The README's table for the scenario nobody tunes on (datasets/scenarios/office.ini; issue 12's
 # consistency goal): the EKF with config/default.ini as it is, with the [odometry_noise] section
 # that `sonarslam calibrate` fits on another log of the same scenario (seed 101, against its
-# ground truth), and with first-estimates Jacobians ([slam] jacobians = first_estimates). Per seed: robot-pose NEES mean (3 dof), EKF ATE and RPE, odometry's; then
+# ground truth), and with its walls written about the start position ([slam] wall_anchor = start).
+# Per seed: robot-pose NEES mean (3 dof), EKF ATE and RPE, odometry's; then
 # the Monte-Carlo NEES of each configuration. Markdown on stdout, progress on stderr.
 #
 #   tools/untuned_table.sh [BUILD_DIR] [FIRST_SEED] [LAST_SEED]   (defaults: build, 1, 10)
@@ -31,9 +32,10 @@ cat "$work/noise.ini" >> "$work/calibrated.ini"
 grep -q '^sigma_xy_per_m' "$work/calibrated.ini" ||
   { echo "untuned_table.sh: calibrate wrote no [odometry_noise] section" >&2; exit 1; }
 cp "$repo/config/default.ini" "$work/default.ini"
-awk '/^jacobians *=/ { next } { print } /^\[slam\]$/ { print "jacobians = first_estimates" }' \
-  "$repo/config/default.ini" > "$work/first_estimates.ini"
-configs=(default calibrated first_estimates)
+# Walls written about the start position, as before session 18 ([slam] wall_anchor).
+awk '/^wall_anchor *=/ { next } { print } /^\[slam\]$/ { print "wall_anchor = start" }' \
+  "$repo/config/default.ini" > "$work/walls_about_start.ini"
+configs=(default calibrated walls_about_start)
 
 for seed in $(seq "$first" "$last"); do
   for config in "${configs[@]}"; do
@@ -51,7 +53,7 @@ echo "**office (never tuned on), seeds $first-$last**: robot-pose NEES mean (3 d
 echo
 header="| seed |"; rule="|---|"
 for key in NEES "ATE [m]" "RPE [m/m]"; do
-  for config in "${configs[@]}"; do header+=" $key, ${config/_/ } |"; rule+="---|"; done
+  for config in "${configs[@]}"; do header+=" $key, ${config//_/ } |"; rule+="---|"; done
 done
 echo "$header odometry ATE [m] | odometry RPE [m/m] |"
 echo "$rule---|---|"

@@ -2346,7 +2346,7 @@ TEST(SlamEkfFilter, AWallIsLinearisedAboutWhereItWasHeardNotWhereTheRobotStarted
   EXPECT_GT(std::sqrt(control.covariance(1, 1)), degToRad(1.5));
   // Written about the start, the first step's readings turn the wall, and its Jacobian, still
   // at the first alpha over the 22 m lever, no longer predicts the next steps' readings: they
-  // fail their gate.
+  // fail their gate: only the first step's three update it.
   run(far, WallAnchor::Start, startedUpdates);
-  EXPECT_LT(startedUpdates, 12u);
+  EXPECT_EQ(startedUpdates, 3u);
 }
