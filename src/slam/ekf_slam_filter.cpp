@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 namespace sonarslam::slam
 {
@@ -34,6 +35,15 @@ Matrix2 anchorJacobianAt(double alpha, const Vector2& a)
   Matrix2 J = Matrix2::Identity();
   J(0, 1) = -std::sin(alpha) * a.x() + std::cos(alpha) * a.y();
   return J;
+}
+
+/// A wall `line` of the filter frame with covariance `covariance` as the state holds it,
+/// written about `anchor`: the mean and the covariance carried by the change of chart.
+std::pair<Vector2, Matrix2> wallIntoState(const Vector2& line, const Matrix2& covariance, const Vector2& anchor)
+{
+  const Vector2 y = anchoredAt(line, anchor);
+  const Matrix2 toState = anchorJacobianAt(y.y(), -anchor);
+  return {y, toState * covariance * toState.transpose()};
 }
 
 /// A feature covariance must be a finite symmetric positive definite 2x2 matrix.
@@ -118,13 +128,13 @@ void EkfSlamFilter::addMap(const std::vector<results::Landmark>& map, bool froze
     // A saved wall is written about the middle of its seen extent, where it was heard.
     if (isLine && l.extent && options_.wallAnchor == WallAnchor::FirstSighting)
       info.anchor = 0.5 * (info.extent.a + info.extent.b);
-    const Vector2 y = isLine ? anchoredAt(Vector2(l.params.x(), wrapToPi(l.params.y())), info.anchor) : l.params;
-    const Matrix2 toState = anchorJacobianAt(y.y(), -info.anchor);
+    Vector2 y = l.params;
+    Matrix2 covariance = 0.5 * (l.covariance + l.covariance.transpose());
+    if (isLine)
+      std::tie(y, covariance) = wallIntoState(Vector2(l.params.x(), wrapToPi(l.params.y())), covariance, info.anchor);
     m_xkk[offset] = y.x();
     m_xkk[offset + 1] = y.y();
-    m_pkk.asEigen().block<2, 2>(offset, offset) =
-        isLine ? Matrix2(toState * (0.5 * (l.covariance + l.covariance.transpose())) * toState.transpose())
-               : Matrix2(0.5 * (l.covariance + l.covariance.transpose()));
+    m_pkk.asEigen().block<2, 2>(offset, offset) = covariance;
     info.observations = l.observations;
     if (l.type == results::LandmarkType::Line && l.facing)
       info.facing = Vector2(l.facing->x, l.facing->y);  // only its side is used
@@ -346,19 +356,13 @@ void EkfSlamFilter::restoreFrozenMap()
   for (std::size_t j = 0; j < frozenMap_.size(); ++j)
   {
     const auto offset = Eigen::Index(landmarkOffset(j));
+    Vector2 y = frozenMap_[j].params;
+    Matrix2 covariance = frozenMap_[j].covariance;
     if (frozenMap_[j].type == results::LandmarkType::Line)
-    {
-      const Vector2& a = landmarks_[j].anchor;
-      const Vector2 y = anchoredAt(frozenMap_[j].params, a);
-      const Matrix2 toState = anchorJacobianAt(y.y(), -a);
-      m_xkk[offset] = y.x();
-      m_xkk[offset + 1] = y.y();
-      P.block<2, 2>(offset, offset) = toState * frozenMap_[j].covariance * toState.transpose();
-      continue;
-    }
-    m_xkk[offset] = frozenMap_[j].params.x();
-    m_xkk[offset + 1] = frozenMap_[j].params.y();
-    P.block<2, 2>(offset, offset) = frozenMap_[j].covariance;
+      std::tie(y, covariance) = wallIntoState(y, covariance, landmarks_[j].anchor);
+    m_xkk[offset] = y.x();
+    m_xkk[offset + 1] = y.y();
+    P.block<2, 2>(offset, offset) = covariance;
   }
 }
 
