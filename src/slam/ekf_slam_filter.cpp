@@ -1225,11 +1225,14 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     const auto k = Eigen::Index(kRangeScaleError);
     const Eigen::VectorXd a = P.leftCols<3>() * h.dhByRobot.transpose() + P.col(k) * h.dhByRangeScale +
                               P.middleCols<2>(offset) * h.dhByLandmark.transpose();
-    const double S = h.dhByRobot.dot(a.head<3>()) + h.dhByRangeScale * a[k] +
-                     h.dhByLandmark.dot(a.segment<2>(offset)) + pair.variance;
+    double S = h.dhByRobot.dot(a.head<3>()) + h.dhByRangeScale * a[k] +
+               h.dhByLandmark.dot(a.segment<2>(offset)) + pair.variance;
     if (!(S > 0) || !std::isfinite(S))
       throw DivergenceError(where + ": a range reading's innovation variance is not positive");
     const double nu = r.range - h.h;
+    // Huber's weight (reading_huber_sigmas): beyond k sigma the reading counts for less.
+    if (const double huber = options_.readingHuberSigmas; huber > 0 && std::abs(nu) > huber * std::sqrt(S))
+      S *= std::abs(nu) / (huber * std::sqrt(S));
     // A cylinder's radius is fitted to the readings that update it: where the transducer was
     // (before this update moves the robot) and the geometric range read.
     if (!frozen_ && cylinders() && landmarks_[pair.landmark].type == results::LandmarkType::Point)

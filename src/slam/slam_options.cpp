@@ -44,6 +44,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   individualChi2Probability =
       in.real("individual_chi2_probability", individualChi2Probability, 0.5, 0.999999);
   readingChi2Probability = in.real("reading_chi2_probability", readingChi2Probability, 0.5, 0.999999);
+  readingHuberSigmas = in.real("reading_huber_sigmas", readingHuberSigmas, 0.0, 100.0);
   maxPairingSigmaM = in.real("max_pairing_sigma_m", maxPairingSigmaM, 0.0, 1000.0);
   rightAngleSigmaDeg = in.real("right_angle_sigma_deg", rightAngleSigmaDeg, 0.0, 45.0);
   rightAngleToleranceDeg = in.real("right_angle_tolerance_deg", rightAngleToleranceDeg, 0.0, 45.0);
@@ -133,6 +134,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "line_correlation_travel_m", lineCorrelationTravelM);
   target.write(section, "individual_chi2_probability", individualChi2Probability);
   target.write(section, "reading_chi2_probability", readingChi2Probability);
+  target.write(section, "reading_huber_sigmas", readingHuberSigmas);
   target.write(section, "max_pairing_sigma_m", maxPairingSigmaM);
   target.write(section, "right_angle_sigma_deg", rightAngleSigmaDeg);
   target.write(section, "right_angle_tolerance_deg", rightAngleToleranceDeg);

@@ -2350,3 +2350,41 @@ TEST(SlamEkfFilter, AWallIsLinearisedAboutWhereItWasHeardNotWhereTheRobotStarted
   run(far, WallAnchor::Start, startedUpdates);
   EXPECT_EQ(startedUpdates, 3u);
 }
+
+TEST(SlamEkfFilter, AReadingFarOffItsPredictionCountsForLessUnderHubersWeight)
+{
+  // A saved wall x = 2 known to 1 cm in rho, the robot at the origin known exactly, a forward
+  // reading of sigma 1 cm and no model noise: S = 1e-4 + 1e-4, sqrt(S) = 0.01414 m. The
+  // reading lies 3 sqrt(S) beyond the prediction (2.04243 m; the 99.9 % gate lets it in).
+  // Plain, rho moves by P / S nu = nu / 2 = 0.02121 m. With reading_huber_sigmas = 1.5 its S
+  // is scaled by |nu| / (1.5 sqrt(S)) = 2, so rho moves half as far, 0.01061 m; with k = 4,
+  // beyond |nu|, not at all differently. The wall's rho variance falls by P^2 / S'.
+  const double sigma = 0.01, nu = 3.0 * std::sqrt(2e-4);
+  const auto run = [&](double huber) {
+    SlamOptions options = wallReadingOptions();
+    options.readingHuberSigmas = huber;
+    options.readingChi2Probability = 0.999;
+    options.wallRangeStdM = 0;
+    options.initialSigmaXyM = 1e-9;
+    options.initialSigmaThetaDeg = 1e-9;
+    options.initialSigmaRangeScale = 1e-9;
+    EkfSlamFilter filter(options, exactOdometry());
+    filter.start(Pose2(0, 0, 0));
+    results::Landmark wall = wallLandmark(2.0, 0.0, Point2(2.0, -0.3), Point2(2.0, 0.3));
+    wall.covariance = Eigen::Vector2d(1e-4, 1e-4).asDiagonal();
+    filter.addMap({wall}, false);
+    detect::RangeReading r = forwardReading(2.0 + nu, sigma);
+    r.wallLobe = degToRad(20.0);
+    detect::StepFeatures f;
+    f.step = 0;
+    f.readings = {r};
+    EXPECT_EQ(filter.processStep(f, Eigen::Vector3d::Zero()).lineUpdates, 1u);
+    return filter.landmarks().at(0);
+  };
+  const results::Landmark plain = run(0), weighed = run(1.5), beyond = run(4.0);
+  EXPECT_NEAR(plain.params.x() - 2.0, nu / 2, 1e-6);
+  EXPECT_NEAR(weighed.params.x() - 2.0, nu / 4, 1e-6);
+  EXPECT_NEAR(beyond.params.x(), plain.params.x(), 1e-12);
+  EXPECT_NEAR(plain.covariance(0, 0), 1e-4 - 1e-8 / 2e-4, 1e-9);
+  EXPECT_NEAR(weighed.covariance(0, 0), 1e-4 - 1e-8 / 4e-4, 1e-9);
+}

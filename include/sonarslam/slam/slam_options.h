@@ -263,6 +263,13 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// every recorded reading innovation inside 2 sigma, while the features' gates at 0.99 make
   /// the features' association worse (config/default.ini has the figures).
   double readingChi2Probability = 0.95;
+  /// reading_huber_sigmas: a paired reading whose innovation exceeds this many of its
+  /// predicted sigmas updates with its innovation variance S scaled by |nu| / (k sqrt(S))
+  /// (Huber's weight, as one iteration of reweighted least squares), so that a spurious echo
+  /// that passes the gate (a simulated ghost, crosstalk, a person) moves the state by at most
+  /// k sigma's worth. 0 = off. Measured in README "Walls written about where they were heard"
+  /// (session 18: the hall's ghost echoes under a consistent filter).
+  double readingHuberSigmas = 1.0;
   /// max_pairing_sigma_m: a sighting whose predicted innovation sigma exceeds this (metres; a
   /// reading's range, a point feature's largest axis, a line feature's rho) updates nothing
   /// unless the local-map match (local_match) accepted it with others. Where the filter is this
