@@ -1908,6 +1908,40 @@ TEST(SlamEkfFilter, WallReadingsAtDifferentRangesEstimateTheRangeScale)
   EXPECT_NEAR(filter.rangeScaleError(), trueScale, 0.001);
 }
 
+namespace
+{
+/// Four steps in front of a wall 2 m ahead, the robot turning in place 3 degrees a step after
+/// the first: three sonars of a 0.2 m ring (at -22.5, 0 and 22.5 degrees, each 0.2 m out along
+/// its axis) read it every step, with the same twelve noise draws of sigma `sigma` in every
+/// run. Steps are numbered from `firstStep`; returns each step's wall-reading updates.
+std::vector<std::size_t> readWallWhileTurningInPlace(EkfSlamFilter& filter, std::size_t firstStep, double sigma)
+{
+  const double noise[] = {0.011, -0.007, 0.004, -0.012, 0.009, 0.002, -0.005, 0.013, -0.010, 0.006, -0.003, 0.008};
+  int drawn = 0;
+  double heading = 0;
+  std::vector<std::size_t> updates;
+  for (int k = 0; k < 4; ++k)
+  {
+    const double turn = k == 0 ? 0.0 : degToRad(-3.0);
+    heading += turn;
+    detect::StepFeatures f;
+    f.step = firstStep + std::size_t(k);
+    for (int s = 0; s < 3; ++s)
+    {
+      const double phi = degToRad(22.5 * (s - 1));
+      // The transducer is 0.2 m out along its axis: its distance to the wall 2 m ahead.
+      detect::RangeReading r = forwardReading(2.0 - 0.2 * std::cos(heading + phi) + noise[drawn++], sigma);
+      r.sensor = std::size_t(s);
+      r.transducer = Pose2(0.2 * std::cos(phi), 0.2 * std::sin(phi), phi);
+      r.wallLobe = degToRad(40.0);
+      f.readings.push_back(r);
+    }
+    updates.push_back(filter.processStep(f, Eigen::Vector3d(0, 0, turn)).lineUpdates);
+  }
+  return updates;
+}
+}  // namespace
+
 TEST(SlamEkfFilter, WallReadingsGiveTheSameWallWhereverTheWorldsOriginIs)
 {
   // One room, written in two world frames: origin at the robot (the wall x = 2, rho = 2) and
@@ -1946,28 +1980,8 @@ TEST(SlamEkfFilter, WallReadingsGiveTheSameWallWhereverTheWorldsOriginIs)
     J << 1, T.y(), 0, 1;
     wall.covariance = J * Eigen::Vector2d(0.01 * 0.01, sigmaAlpha * sigmaAlpha).asDiagonal() * J.transpose();
     filter.addMap({wall}, false);
-    const double noise[] = {0.011, -0.007, 0.004, -0.012, 0.009, 0.002, -0.005, 0.013, -0.010, 0.006, -0.003, 0.008};
-    int drawn = 0;
-    double heading = 0;
-    for (int k = 0; k < 4; ++k)
-    {
-      const double turn = k == 0 ? 0.0 : degToRad(-3.0);
-      heading += turn;
-      detect::StepFeatures f;
-      f.step = std::size_t(k);
-      for (int s = 0; s < 3; ++s)
-      {
-        const double phi = degToRad(22.5 * (s - 1));
-        // The transducer is 0.2 m out along its axis: its distance to the wall 2 m ahead.
-        detect::RangeReading r = forwardReading(2.0 - 0.2 * std::cos(heading + phi) + noise[drawn++], sigma);
-        r.sensor = std::size_t(s);
-        r.transducer = Pose2(0.2 * std::cos(phi), 0.2 * std::sin(phi), phi);
-        r.wallLobe = degToRad(40.0);
-        f.readings.push_back(r);
-      }
-      const StepReport report = filter.processStep(f, Eigen::Vector3d(0, 0, turn));
-      EXPECT_EQ(report.lineUpdates, 3u) << "step " << k;
-    }
+    const std::vector<std::size_t> updates = readWallWhileTurningInPlace(filter, 0, sigma);
+    for (std::size_t k = 0; k < updates.size(); ++k) EXPECT_EQ(updates[k], 3u) << "step " << k;
     const results::Landmark l = filter.landmarks().at(0);  // a copy: landmarks() returns by value
     // Back to the first frame: rho = rho' - T . n(alpha), d rho / d rho' = 1, d rho / d alpha = -T . t(alpha).
     const double alpha = l.params.y();
@@ -2311,26 +2325,7 @@ TEST(SlamEkfFilter, AWallIsLinearisedAboutWhereItWasHeardNotWhereTheRobotStarted
     J << 1, 20.0, 0, 1;
     wall.covariance = J * Eigen::Vector2d(0.01 * 0.01, sigmaAlpha * sigmaAlpha).asDiagonal() * J.transpose();
     filter.addMap({wall}, false);
-    const double noise[] = {0.011, -0.007, 0.004, -0.012, 0.009, 0.002, -0.005, 0.013, -0.010, 0.006, -0.003, 0.008};
-    int drawn = 0;
-    double heading = 0;
-    for (int k = 0; k < 4; ++k)
-    {
-      const double turn = k == 0 ? 0.0 : degToRad(-3.0);
-      heading += turn;
-      detect::StepFeatures f;
-      f.step = std::size_t(k + 1);
-      for (int s = 0; s < 3; ++s)
-      {
-        const double phi = degToRad(22.5 * (s - 1));
-        detect::RangeReading r = forwardReading(2.0 - 0.2 * std::cos(heading + phi) + noise[drawn++], sigma);
-        r.sensor = std::size_t(s);
-        r.transducer = Pose2(0.2 * std::cos(phi), 0.2 * std::sin(phi), phi);
-        r.wallLobe = degToRad(40.0);
-        f.readings.push_back(r);
-      }
-      updates += filter.processStep(f, Eigen::Vector3d(0, 0, turn)).lineUpdates;
-    }
+    for (const std::size_t u : readWallWhileTurningInPlace(filter, 1, sigma)) updates += u;
     return filter.landmarks().at(0);
   };
   const Eigen::Vector2d near(20.0, 20.0), far(0.0, 0.0);
