@@ -91,6 +91,7 @@ void EkfSlamFilter::start(const Pose2& pose)
   tentative_ = TentativeLandmarks(TentativeGates(options_));
   stepsProcessed_ = 0;
   localMatches_ = 0;
+  lostWallGrowths_ = 0;
   guard_.reset();
   travel_ = 0;
   predictedRobot_ = robotState();
@@ -761,6 +762,7 @@ StepReport EkfSlamFilter::processStep(const detect::StepFeatures& features,
   newLandmarkRecords_.clear();
   nextNewLandmark_ = 0;
   chooseUpdates(problem, result, report, localAccepted);
+  if (!localAccepted && !frozen_) growCovarianceForLostWalls();
   markSeen(problem, result);
   if (localAccepted)
   {
@@ -1116,6 +1118,25 @@ void EkfSlamFilter::recordLostWallReading(std::size_t index, const detect::Range
   wall.lostLastTravel = travel_;
 }
 
+void EkfSlamFilter::growCovarianceForLostWalls()
+{
+  // SlamOptions::lostWallsSigmaXyM: walls that lost the robot together show its drift.
+  if (!lineReadings() || !(options_.localMatchLostWallTravelM > 0) ||
+      !(options_.lostWallsSigmaXyM > 0 || options_.lostWallsSigmaThetaDeg > 0))
+    return;
+  std::vector<std::size_t> lost;
+  for (std::size_t j : localGroup())
+    if (landmarks_[j].type == results::LandmarkType::Line && wallLost(j)) lost.push_back(j);
+  if (lost.empty() || lost.size() < std::size_t(options_.localMatchMinPairings)) return;
+  auto P = m_pkk.asEigen();
+  const double sxy = options_.lostWallsSigmaXyM, sth = degToRad(options_.lostWallsSigmaThetaDeg);
+  P(0, 0) += sxy * sxy;
+  P(1, 1) += sxy * sxy;
+  P(2, 2) += sth * sth;
+  for (std::size_t j : lost) landmarks_[j].lostSinceTravel.reset();
+  ++lostWallGrowths_;
+}
+
 bool EkfSlamFilter::wallLost(std::size_t index) const
 {
   const LandmarkInfo& wall = landmarks_[index];
@@ -1369,15 +1390,15 @@ void EkfSlamFilter::squareWalls(StepReport& report)
     const double off = d - quarter * std::round(d / quarter);  // h: how far from square
     if (std::abs(off) > tolerance) continue;
     const Eigen::VectorXd a = P.col(i) - P.col(r);
-    if (!wallPriorUpdate(a, a[i] - a[r] + sigma * sigma, -off)) continue;
+    if (!wallPriorUpdate(a, a[i] - a[r] + sigma * sigma, -off, options_.rightAngleChi2Probability)) continue;
     landmarks_[j].squared = true;
     ++report.rightAngles;
   }
 }
 
-bool EkfSlamFilter::wallPriorUpdate(const Eigen::VectorXd& a, double S, double nu)
+bool EkfSlamFilter::wallPriorUpdate(const Eigen::VectorXd& a, double S, double nu, double gateProbability)
 {
-  if (!(S > 0) || nu * nu / S > chiSquareQuantile(0.99, 1)) return false;
+  if (!(S > 0) || (gateProbability < 1 && nu * nu / S > chiSquareQuantile(gateProbability, 1))) return false;
   auto P = m_pkk.asEigen();
   const std::vector<double> alphaBefore = lineDirections();
   for (Eigen::Index i = 0; i < a.size(); ++i) m_xkk[std::size_t(i)] += a[i] * (nu / S);
@@ -1484,11 +1505,11 @@ void EkfSlamFilter::slabWalls(StepReport& report)
     {
       Eigen::VectorXd a = P.col(alphaIndex(j)) - P.col(alphaIndex(k));
       const double sigma = degToRad(options_.rightAngleSigmaDeg);
-      wallPriorUpdate(a, parallelVariance(j, k) + sigma * sigma, -parallelOff(j, k));
+      wallPriorUpdate(a, parallelVariance(j, k) + sigma * sigma, -parallelOff(j, k), options_.rightAngleChi2Probability);
     }
     const Thickness t = thicknessOf(j, k);
     const double sigma = options_.slabThicknessStdM;
-    if (!wallPriorUpdate(t.a, t.S + sigma * sigma, options_.slabThicknessM - t.value)) continue;
+    if (!wallPriorUpdate(t.a, t.S + sigma * sigma, options_.slabThicknessM - t.value, 0.99)) continue;
     landmarks_[j].slabbed = landmarks_[k].slabbed = true;
     ++report.slabs;
   }

@@ -119,6 +119,8 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   std::size_t landmarkCount() const { return landmarks_.size(); }
   /// How many steps' associations came from an accepted local-map match since start().
   std::size_t localMatches() const { return localMatches_; }
+  /// How many times walls that lost the robot together grew its covariance since start().
+  std::size_t lostWallGrowths() const { return lostWallGrowths_; }
   std::vector<results::Landmark> landmarks() const;
   const TentativeLandmarks& tentativeLandmarks() const { return tentative_; }
 
@@ -317,9 +319,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   void squareWalls(StepReport& report);
   /// A scalar measurement of the walls' parameters alone, a structural prior (right angles,
   /// slabs): with a = P H^T, S = H P H^T + sigma^2 and innovation nu, x += a nu / S and
-  /// P -= a a^T / S when nu^2 / S passes the 99 % chi-square gate (then true), the walls
-  /// turned about themselves after (jacobians = current).
-  bool wallPriorUpdate(const Eigen::VectorXd& a, double S, double nu);
+  /// P -= a a^T / S when nu^2 / S passes the 1-dof chi-square gate at `gateProbability` (1 = no
+  /// gate; then true), the walls turned about themselves after (jacobians = current).
+  bool wallPriorUpdate(const Eigen::VectorXd& a, double S, double nu, double gateProbability);
   /// [slam] slab_max_thickness_m: each wall, once its seen extent is long enough, gets the
   /// constraint that it lies slab_thickness_m behind the other face of its slab.
   void slabWalls(StepReport& report);
@@ -361,6 +363,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// readings say the wall has lost the robot.
   void recordLostWallReading(std::size_t index, const detect::RangeReading& reading);
   bool wallLost(std::size_t index) const;
+  /// SlamOptions::lostWallsSigmaXyM: grows the robot's covariance when enough walls of the
+  /// local group have lost it at once, and counts it (lostWallGrowths()).
+  void growCovarianceForLostWalls();
   /// Pairs the step's readings that no updated wall used (`wallSensor`, by ring index) with
   /// the landmarks mapped before this step, keeps a jointly compatible set and updates
   /// the filter with each, one scalar update at a time.
@@ -477,6 +482,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   std::vector<LandmarkInfo> landmarks_;
   int nextId_ = 0;  ///< The id of the next landmark created.
   std::size_t localMatches_ = 0;  ///< Accepted local-map matches since start().
+  std::size_t lostWallGrowths_ = 0;  ///< growCovarianceForLostWalls() growths since start().
   bool frozen_ = false;
   std::vector<results::Landmark> frozenMap_;  ///< The map as loaded, when frozen (filter frame).
   /// The filter's frame is the world's moved to the robot's start position: the state holds

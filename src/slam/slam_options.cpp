@@ -49,6 +49,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   rightAngleSigmaDeg = in.real("right_angle_sigma_deg", rightAngleSigmaDeg, 0.0, 45.0);
   rightAngleToleranceDeg = in.real("right_angle_tolerance_deg", rightAngleToleranceDeg, 0.0, 45.0);
   rightAngleMinLengthM = in.real("right_angle_min_length_m", rightAngleMinLengthM, 0.0, 1000.0);
+  rightAngleChi2Probability = in.real("right_angle_chi2_probability", rightAngleChi2Probability, 0.5, 1.0);
   slabMaxThicknessM = in.real("slab_max_thickness_m", slabMaxThicknessM, 0.0, 10.0);
   slabThicknessM = in.real("slab_thickness_m", slabThicknessM, 0.0, 10.0);
   slabThicknessStdM = in.real("slab_thickness_std_m", slabThicknessStdM, 1e-4, 10.0);
@@ -78,6 +79,8 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   localMatchGatesWallReadings = in.flag("local_match_gates_wall_readings", localMatchGatesWallReadings);
   localMatchLiftsRefusalHold = in.flag("local_match_lifts_refusal_hold", localMatchLiftsRefusalHold);
   localMatchLostWallTravelM = in.real("local_match_lost_wall_travel_m", localMatchLostWallTravelM, 0.0, 1e6);
+  lostWallsSigmaXyM = in.real("lost_walls_sigma_xy_m", lostWallsSigmaXyM, 0.0, 100.0);
+  lostWallsSigmaThetaDeg = in.real("lost_walls_sigma_theta_deg", lostWallsSigmaThetaDeg, 0.0, 90.0);
   localMatchUnambiguousPairings =
       in.integer("local_match_unambiguous_pairings", localMatchUnambiguousPairings, 1, 100);
   localMatchMaxMeasurements =
@@ -139,6 +142,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "right_angle_sigma_deg", rightAngleSigmaDeg);
   target.write(section, "right_angle_tolerance_deg", rightAngleToleranceDeg);
   target.write(section, "right_angle_min_length_m", rightAngleMinLengthM);
+  target.write(section, "right_angle_chi2_probability", rightAngleChi2Probability);
   target.write(section, "slab_max_thickness_m", slabMaxThicknessM);
   target.write(section, "slab_thickness_m", slabThicknessM);
   target.write(section, "slab_thickness_std_m", slabThicknessStdM);
@@ -169,6 +173,8 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "local_match_gates_wall_readings", localMatchGatesWallReadings);
   target.write(section, "local_match_lifts_refusal_hold", localMatchLiftsRefusalHold);
   target.write(section, "local_match_lost_wall_travel_m", localMatchLostWallTravelM);
+  target.write(section, "lost_walls_sigma_xy_m", lostWallsSigmaXyM);
+  target.write(section, "lost_walls_sigma_theta_deg", lostWallsSigmaThetaDeg);
   target.write(section, "local_match_unambiguous_pairings", localMatchUnambiguousPairings);
   target.write(section, "local_match_max_measurements", localMatchMaxMeasurements);
   target.write(section, "local_match_max_nodes", localMatchMaxNodes);

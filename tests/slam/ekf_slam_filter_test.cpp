@@ -1837,6 +1837,110 @@ TEST(SlamEkfFilter, AWallWhoseReadingsADriftedPoseRefusesTriggersTheLocalMatch)
   EXPECT_EQ(run(1.0, 0.94, 5, {6}).matches, 1u);
 }
 
+TEST(SlamEkfFilter, TwoWallsThatLostTheRobotTogetherGrowItsCovarianceAndTakeTheirReadingsAgain)
+{
+  // A corridor: the walls y = 1 and y = -1, mapped (rho, alpha) = (1, +-90 degrees), rho sigma
+  // 1 cm, alpha sigma 1e-4 rad, seen for x in [-1, 10]. The robot starts at the origin heading
+  // along +x, known exactly (no odometry noise), and steps 0.25 m along +x per step; in truth it
+  // is 6 cm nearer the left wall, so its left sonar (axis +90 degrees) reads 0.94 and its right
+  // one (-90 degrees) 1.06. Each reading's innovation, +-0.06 against S = 1e-4 (reading) + 1e-4
+  // (rho) + 0.005^2 (range scale) = 2.25e-4, gives d^2 = 16 > 3.84: refused, and each fits the
+  // match's widened gate (d^2 = 0.04), so at step 5 (travel 1.25 m, the refusals spanning 1 m)
+  // both walls have lost the robot (as in AWallWhoseReadingsADriftedPoseRefusesTriggersTheLocalMatch).
+  // No feature comes, so no local match can recognise them. With lost_walls_sigma_xy_m = 0.075
+  // (local_match_min_pairings 2: two walls) the robot's x and y variances grow by 0.075^2 before
+  // the step's readings: the left one's S = 0.005625 + 2.25e-4, d^2 = 0.62, and both update.
+  // They measure y with opposite signs (dh/dy = -1 and +1), so the shared range scale cancels
+  // in their difference and y = 0.06 p / (p + (2e-4 + 2e-4) / 4) = 0.0590 for p = 0.075^2;
+  // the walls, no longer lost, take the readings of the steps after through their own gate.
+  struct Run
+  {
+    std::vector<std::size_t> updates;
+    double y = 0;
+    std::size_t growths = 0;
+  };
+  const auto run = [](double sigmaXy, bool bothSonars, int minPairings) {
+    SlamOptions options = localMatchWallReadingOptions();
+    options.localMatchLostWallTravelM = 1.0;
+    options.localMatchMinPairings = minPairings;
+    options.lostWallsSigmaXyM = sigmaXy;
+    options.lostWallsSigmaThetaDeg = sigmaXy > 0 ? 1.25 : 0.0;
+    EkfSlamFilter filter(options, exactOdometry());
+    filter.start(Pose2(0, 0, 0));
+    results::Landmark left = wallLandmark(1.0, kPi / 2, Point2(-1.0, 1.0), Point2(10.0, 1.0));
+    results::Landmark right = wallLandmark(1.0, -kPi / 2, Point2(-1.0, -1.0), Point2(10.0, -1.0));
+    left.covariance = right.covariance = Eigen::Vector2d(1e-4, 1e-8).asDiagonal();
+    filter.addMap({left, right}, false);
+    Run out;
+    for (std::size_t k = 0; k < 8; ++k)
+    {
+      detect::StepFeatures f;
+      f.step = k;
+      for (const double side : {1.0, -1.0})
+      {
+        if (side < 0 && !bothSonars) continue;
+        detect::RangeReading r = forwardReading(side > 0 ? 0.94 : 1.06);
+        r.sensor = side > 0 ? 0 : 1;
+        r.transducer = Pose2(0, 0, side * kPi / 2);
+        r.aperture = degToRad(10.0);
+        f.readings.push_back(r);
+      }
+      out.updates.push_back(filter.processStep(f, Eigen::Vector3d(k == 0 ? 0.0 : 0.25, 0, 0)).lineUpdates);
+      if (k == 5) out.y = filter.robotPose().y;
+    }
+    out.growths = filter.lostWallGrowths();
+    return out;
+  };
+  const Run grown = run(0.075, true, 2);
+  EXPECT_EQ(grown.updates, (std::vector<std::size_t>{0, 0, 0, 0, 0, 2, 2, 2}));
+  EXPECT_NEAR(grown.y, 0.0590, 0.0015);
+  EXPECT_EQ(grown.growths, 1u);
+  // Off: the refusals go on for the whole stretch.
+  const Run off = run(0.0, true, 2);
+  EXPECT_EQ(off.updates, (std::vector<std::size_t>(8, 0)));
+  EXPECT_EQ(off.growths, 0u);
+  // One wall lost is fewer than local_match_min_pairings 2: nothing grows.
+  EXPECT_EQ(run(0.075, false, 2).growths, 0u);
+  // With local_match_min_pairings 1 one lost wall is enough.
+  EXPECT_EQ(run(0.075, false, 1).growths, 1u);
+}
+
+TEST(SlamEkfFilter, TheRightAnglePriorsGateIsRightAngleChi2Probability)
+{
+  // The reference wall y = 0 (alpha 90 degrees, 4 m long, sigma 0.1 degree) and the wall x = 3
+  // at alpha 2 degrees (3 m long, sigma 0.7 degrees), within right_angle_tolerance_deg 3 of
+  // square: S = 0.7^2 + 0.1^2 + 0.2^2 = 0.54 deg^2, d^2 = 4 / 0.54 = 7.41, above the 99 % 1-dof
+  // gate 6.63 and below the 99.9 % one 10.83. Refused at 0.99 (the wall keeps its 2 degrees);
+  // at 0.999, and with no gate (1), the scalar update leaves off * sigma^2 / S:
+  // alpha_j - (alpha_ref - 90) = 2 * 0.04 / 0.54 = 0.148 degrees.
+  const auto offSquare = [](double probability) {
+    SlamOptions options;
+    options.rightAngleSigmaDeg = 0.2;
+    options.rightAngleToleranceDeg = 3.0;
+    options.rightAngleMinLengthM = 2.0;
+    options.rightAngleChi2Probability = probability;
+    EkfSlamFilter filter(options, OdometryNoiseModel{});
+    filter.start(Pose2(0, 0, 0));
+    results::Landmark reference = wallLandmark(0.0, kPi / 2, Point2(0.0, 0.0), Point2(4.0, 0.0));
+    reference.covariance = Eigen::Vector2d(1e-4, std::pow(degToRad(0.1), 2)).asDiagonal();
+    results::Landmark wall = wallLandmark(3.0, degToRad(2.0), Point2(3.0, 0.0), Point2(3.0, 3.0));
+    wall.covariance = Eigen::Vector2d(1e-4, std::pow(degToRad(0.7), 2)).asDiagonal();
+    filter.addMap({reference, wall}, false);
+    const StepReport report = filter.processStep(detect::StepFeatures{}, Eigen::Vector3d::Zero());
+    const auto alphaDeg = [&](std::size_t j) { return radToDeg(filter.landmarks().at(j).params.y()); };
+    return std::pair{report.rightAngles, alphaDeg(1) - (alphaDeg(0) - 90.0)};
+  };
+  const auto [refused, refusedOff] = offSquare(0.99);
+  EXPECT_EQ(refused, 0u);
+  EXPECT_NEAR(refusedOff, 2.0, 1e-9);
+  for (const double probability : {0.999, 1.0})
+  {
+    const auto [taken, takenOff] = offSquare(probability);
+    EXPECT_EQ(taken, 1u);
+    EXPECT_NEAR(takenOff, 2.0 * 0.04 / 0.54, 1e-6);
+  }
+}
+
 TEST(SlamEkfFilter, WithWallReadingsALineFeatureIsRecordedWithoutUpdating)
 {
   // A mapped wall y = 2 and a line feature of it, exact. With line_updates = readings the

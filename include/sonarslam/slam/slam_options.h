@@ -283,14 +283,23 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// right_angle_min_length_m, is constrained once to meet the map's first such wall (the
   /// reference) at a multiple of 90 degrees, a measurement of alpha - alpha_ref - k 90 deg = 0
   /// with this sigma, when its estimate is within right_angle_tolerance_deg of square and
-  /// passes the 99 % chi-square gate (both walls' covariance plus sigma^2). A wall farther off
-  /// square is left alone. It ties the corridors of a loop across the Pioneer's turns in place,
+  /// passes the right_angle_chi2_probability gate (both walls' covariance plus sigma^2). A wall
+  /// farther off square is left alone. It ties the corridors of a loop across the Pioneer's turns in place,
   /// where no landmark seen before a turn fixes the heading after it. 0 = off. A wall of a map
   /// given with --map (not frozen) counts as not yet constrained: map.json does not record it.
   /// 0.2 in both configuration files (config/default.ini has the figures).
   double rightAngleSigmaDeg = 0.2;
   double rightAngleToleranceDeg = 3.0;
   double rightAngleMinLengthM = 2.0;
+  /// right_angle_chi2_probability: the 1-dof gate of the right-angle prior and of a slab's
+  /// parallel faces (1 = no gate: the tolerance alone decides). The tolerance says which walls
+  /// are square; the gate refuses a square wall whose direction the filter is surer of than it
+  /// should be (a wall started while the robot's heading was off by more than its sigma), and
+  /// refused, the wall keeps that error and the robot with it. At 0.99, pioneer_office seed 56:
+  /// the north corridor's two walls 1.9 degrees off square at 0.70 degrees sigma (2.6-2.7
+  /// sigma, the gate 2.58) were refused from step 1060 on, the robot's heading stayed 2 degrees
+  /// off and the run ended 0.27 m off (0.025 m at 0.999). Figures in config/default.ini.
+  double rightAngleChi2Probability = 0.999;
   /// slab_max_thickness_m: a structural prior for walls heard from both sides (a partition).
   /// A face is heard from its own side only (LandmarkInfo::facing), so a slab's two faces are
   /// two walls, and the second, started where only the first is known, inherits the robot's
@@ -425,6 +434,19 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// degrees of heading error from the odometry across the doors' 1.2 m without updates). Figures
   /// in config/pioneer_p3dx.ini.
   double localMatchLostWallTravelM = 0.0;
+  /// lost_walls_sigma_xy_m, lost_walls_sigma_theta_deg (with local_match_lost_wall_travel_m;
+  /// 0 = off): when at least local_match_min_pairings walls of the local group have lost the
+  /// robot at once (both walls of a corridor), the drift their readings show is the robot's,
+  /// and its covariance grows by these sigmas (x and y, heading) before the step's readings are
+  /// gated, as process noise the odometry model did not have. The walls' readings then pass
+  /// their own gate and correct the pose; the walls are no longer lost, so the growth comes at
+  /// most once per local_match_lost_wall_travel_m of travel. The local match the lost walls also
+  /// trigger needs line or point features to pair, which the walls beside a robot in a corridor
+  /// rarely give (pioneer_office seed 93, from step 740: both walls refused for 6 m of travel,
+  /// the heading 4 degrees off at 1.1 degrees sigma, the run 0.52 m off; with 0.075 m and 1.25
+  /// degrees 0.039 m). Figures in config/pioneer_p3dx.ini.
+  double lostWallsSigmaXyM = 0.0;
+  double lostWallsSigmaThetaDeg = 0.0;
   /// local_match_unambiguous_pairings: a match with fewer pairings is accepted only when each
   /// paired measurement is individually compatible (widened gate) with one landmark only.
   int localMatchUnambiguousPairings = 3;
