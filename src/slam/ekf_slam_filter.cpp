@@ -930,11 +930,16 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
     const std::size_t offset = landmarkOffset(j);
     const double radiusVariance = radiusRangeVariance(j, s);
     const double variance = readingVariance + modelStd * modelStd + radiusVariance;
-    const double S = rangeCovariance(P, h, offset, h, offset, kRangeScaleError) + variance + matchWidening(j, h);
+    const double widening = matchWidening(j, h);
+    const double S = rangeCovariance(P, h, offset, h, offset, kRangeScaleError) + variance + widening;
     const double nu = r.range - h.h;
     const double distance = nu * nu / S;
-    // Too unsure of this surface to tell which one the echo came from (max_pairing_sigma_m).
-    if (options_.maxPairingSigmaM > 0 && !(std::sqrt(S) <= options_.maxPairingSigmaM)) updatable = false;
+    // Too unsure of this surface to tell which one the echo came from (max_pairing_sigma_m),
+    // unless this step's accepted local-map match recognised the wall together with others
+    // (the widening is then the match's, local_match_gates_wall_readings), as a feature the
+    // match pairs is exempt in chooseUpdates.
+    if (options_.maxPairingSigmaM > 0 && widening == 0 && !(std::sqrt(S) <= options_.maxPairingSigmaM))
+      updatable = false;
     compatible += updatable && distance < gate;
     if (h.h < nearestRange)
     {

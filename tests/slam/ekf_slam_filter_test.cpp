@@ -1186,7 +1186,10 @@ TEST(SlamEkfFilter, LocalMapMatchForAReturnMustRecogniseALandmarkSeenLongAgo)
       f.time = 0.1 * double(step);
       f.points = {pointSeen({step < 6 ? 2.0 : 2.12, 1.0}, truth, 0.01)};
       const StepReport report = filter.processStep(f, step > 0 ? Eigen::Vector3d(0.1, 0, 0) : Eigen::Vector3d::Zero());
-      if (step < 6) EXPECT_EQ(report.pointsPaired, 1u) << "step " << step;
+      if (step < 6)
+      {
+        EXPECT_EQ(report.pointsPaired, 1u) << "step " << step;
+      }
     }
     // The 0.12 m innovation splits between C and the robot (moved back along x).
     const double pulled = (filter.landmarks()[0].params.x() - 2.0) + (truth.x - filter.robotPose().x);
@@ -1737,11 +1740,13 @@ TEST(SlamEkfFilter, AWallReadingAfterARefusedOneIsTakenWhenALocalMatchRecognises
   // gates the wall's readings the same way: 0.06^2 / (2e-4 + 0.3^2) = 0.04. The reading is the
   // transducer's next after a refused one over the same footprint, so without
   // local_match_lifts_refusal_hold it is held; with it the recognition takes it, but only beyond the
-  // seen extent.
-  const auto run = [](bool lift, bool withFeature, double seenTo = -0.2) {
+  // seen extent. max_pairing_sigma_m 0.2 leaves the recognised reading alone although its widened
+  // sigma is sqrt(2e-4 + 0.09) = 0.3003 m: the match recognised the wall (the rule's exception).
+  const auto run = [](bool lift, bool withFeature, double seenTo = -0.2, double maxPairingSigma = 0.0) {
     SlamOptions options = localMatchWallReadingOptions();
     options.localMatchRevisitTravelM = 0;
     options.localMatchLiftsRefusalHold = lift;
+    options.maxPairingSigmaM = maxPairingSigma;
     EkfSlamFilter filter(options, exactOdometry());
     filter.start(Pose2(0, 0, 0));
     filter.addMap({wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, seenTo))}, false);
@@ -1762,6 +1767,7 @@ TEST(SlamEkfFilter, AWallReadingAfterARefusedOneIsTakenWhenALocalMatchRecognises
   const auto [taken, takenMatches] = run(true, true);
   EXPECT_EQ(taken, (std::vector<std::size_t>{0, 1}));
   EXPECT_EQ(takenMatches, 1u);
+  EXPECT_EQ(run(true, true, -0.2, 0.2).first, (std::vector<std::size_t>{0, 1}));
   // Without a match the reading fails the unwidened gate, the rule or not.
   EXPECT_EQ(run(true, false).first, (std::vector<std::size_t>{0, 0}));
   // The wall seen for y in [-1, 1], the foot inside: the hold stays, match or not.
