@@ -34,11 +34,15 @@ class Progress
  public:
   explicit Progress(bool quiet) : show_(!quiet && ::isatty(STDERR_FILENO)) {}
 
-  void stage(std::size_t done, const char* name) const
+  void stage(std::size_t done, const char* name) const { part(done, 0.0, name); }
+
+  /// Within stage `done` + 1, a share of its work done.
+  void part(std::size_t done, double share, const char* name) const
   {
     if (!show_) return;
-    std::fprintf(stderr, "\r%s %zu/%zu %-8s %6.1f s ", mrpt::system::progress(double(done) / kStages, 30).c_str(),
-                 done, kStages, name, seconds());
+    std::fprintf(stderr, "\r%s %zu/%zu %-8s %6.1f s ",
+                 mrpt::system::progress((double(done) + share) / kStages, 30).c_str(), done, kStages, name,
+                 seconds());
     if (done == kStages) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   }
@@ -148,7 +152,8 @@ RunSummary run(const RunRequest& request)
   summary.metrics = slam.metrics;
   const smooth::FolderSmoothing smoothing =
       smoothStage(input, request.rawlogPath, ekf, request.outDir, smoothOptions,
-                  smooth::OracleMode::WhenPossible, summary.metrics);
+                  smooth::OracleMode::WhenPossible, summary.metrics,
+                  [&progress](std::size_t solved, std::size_t all) { progress.part(2, double(solved) / all, "causal"); });
   results::writeMetricsJson(request.outDir + "/metrics.json", summary.metrics);
 
   progress.stage(3, "report");

@@ -463,11 +463,12 @@ smooth::SmoothFolderOptions loadSmoothOptions(const std::string& configPath, con
 smooth::FolderSmoothing smoothStage(const io::Run& run, const std::string& rawlogPath,
                                     const smooth::EkfOutput& ekf, const std::string& outDir,
                                     const smooth::SmoothFolderOptions& options,
-                                    smooth::OracleMode oracleMode, results::Metrics& metrics)
+                                    smooth::OracleMode oracleMode, results::Metrics& metrics,
+                                    const std::function<void(std::size_t, std::size_t)>& progress)
 {
   try
   {
-    return smooth::smoothEkfOutput(run, rawlogPath, ekf, outDir, options, oracleMode, metrics);
+    return smooth::smoothEkfOutput(run, rawlogPath, ekf, outDir, options, oracleMode, metrics, progress);
   }
   catch (const smooth::SlamFolderError& e)
   {

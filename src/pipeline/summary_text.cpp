@@ -52,6 +52,7 @@ std::string summaryText(const results::Metrics& metrics)
                  number(metrics, {"rpe_per_m", estimate}, "%.4f").c_str());
   }
   if (!header) text += "\nno ground truth in the log: no error figures\n";
+  text += causalOptimumText(metrics);
   text += line("\nlandmarks: %s points, %s lines; feature innovations inside 2 sigma: %s (and %s reading "
                "updates, gated inside it); %s ms per step\n",
                number(metrics, {"landmarks", "points"}, "%.0f").c_str(),
@@ -73,6 +74,27 @@ std::string summaryText(const results::Metrics& metrics)
             "leave [slam] confirmations, tentative_max_age_steps and [tbf] window_size at auto "
             "(see config/pioneer_p3dx.ini) and see `sonarslam info` for the log's repeated "
             "values.\n";
+  return text;
+}
+
+std::string causalOptimumText(const results::Metrics& metrics)
+{
+  const auto ekf = metrics.number({"causal_optimum", "ate_rmse_m", "ekf"});
+  const auto causal = metrics.number({"causal_optimum", "ate_rmse_m", "smoother_causal"});
+  const auto smoother = metrics.number({"causal_optimum", "ate_rmse_m", "smoother"});
+  if (!ekf || !causal || !smoother) return "";
+  std::string text = line(
+      "\ncausal optimum (the smoother on the measurements up to each of %s steps, every %s): ATE there "
+      "EKF %.4f m, causal optimum %.4f m, smoother %.4f m; EKF / causal optimum %s, causal optimum / "
+      "smoother %.2f\n",
+      number(metrics, {"causal_optimum", "samples"}, "%.0f").c_str(),
+      number(metrics, {"causal_optimum", "every_steps"}, "%.0f").c_str(), *ekf, *causal, *smoother,
+      number(metrics, {"causal_optimum", "ekf_over", "smoother_causal"}, "%.2f").c_str(),
+      *smoother > 0 ? *causal / *smoother : 0.0);
+  const auto oracle = metrics.number({"causal_optimum", "ate_rmse_m", "smoother_oracle_causal"});
+  if (oracle)
+    text += line("causal optimum with the true associations: %.4f m; EKF / it %s\n", *oracle,
+                 number(metrics, {"causal_optimum", "ekf_over", "smoother_oracle_causal"}, "%.2f").c_str());
   return text;
 }
 

@@ -174,6 +174,47 @@ nlohmann::json solverMetrics(const SmootherResult& result)
   return summary;
 }
 
+/// One pose per sampled step of a causal optimum, stamped with the step's time.
+void writeSampled(const io::Run& run, const std::string& slamDir, const CausalOptimum& causal,
+                  const std::string& name)
+{
+  std::vector<results::StampedPose> trajectory;
+  for (std::size_t i = 0; i < causal.steps.size(); ++i)
+    trajectory.push_back({run.steps.at(causal.steps[i]).time, causal.poses[i]});
+  results::writeTum((fs::path(slamDir) / name).string(), trajectory);
+}
+
+/// The causal optimum's entry of metrics.json: what was solved and, with truth, the ATE over
+/// the sampled steps of every estimate there (the EKF's poses at those steps, `ekf`).
+nlohmann::json causalMetrics(const FolderSmoothing& folder, const std::vector<Pose2>& ekf)
+{
+  const CausalOptimum& causal = *folder.causal;
+  nlohmann::json entry = {{"every_steps", causal.everySteps},
+                          {"samples", causal.steps.size()},
+                          {"seconds", causal.seconds + (folder.causalOracle ? folder.causalOracle->seconds : 0.0)},
+                          {"converged", causal.converged}};
+  if (folder.causalOracle) entry["oracle_converged"] = folder.causalOracle->converged;
+  if (!folder.truth) return entry;
+  const auto sampled = [&](const std::vector<Pose2>& poses) {
+    std::vector<Pose2> out;
+    for (const std::size_t k : causal.steps) out.push_back(poses.at(k));
+    return out;
+  };
+  const std::vector<Pose2> truth = sampled(*folder.truth);
+  const auto ate = [&](const std::vector<Pose2>& poses) { return eval::absoluteTrajectoryRmse(poses, truth); };
+  nlohmann::json figures = {{"ekf", ate(sampled(ekf))},
+                            {"smoother", ate(sampled(folder.smoother.poses))},
+                            {"smoother_causal", ate(causal.poses)}};
+  if (folder.oracle) figures["smoother_oracle"] = ate(sampled(folder.oracle->result.poses));
+  if (folder.causalOracle) figures["smoother_oracle_causal"] = ate(folder.causalOracle->poses);
+  entry["ate_rmse_m"] = figures;
+  nlohmann::json ratios;
+  for (const auto& [name, value] : figures.items())
+    if (name != "ekf" && value.get<double>() > 0) ratios[name] = figures["ekf"].get<double>() / value.get<double>();
+  entry["ekf_over"] = ratios;
+  return entry;
+}
+
 nlohmann::json oracleMetrics(const OracleRun& oracle)
 {
   nlohmann::json entry = solverMetrics(oracle.result);
@@ -266,7 +307,8 @@ SmootherInput smootherInputOf(const io::Run& run, const EkfOutput& ekf,
 FolderSmoothing smoothEkfOutput(const io::Run& run, const std::string& rawlogName,
                                 const EkfOutput& ekf, const std::string& outDir,
                                 const SmoothFolderOptions& options, OracleMode oracleMode,
-                                results::Metrics& metrics)
+                                results::Metrics& metrics,
+                                const std::function<void(std::size_t, std::size_t)>& progress)
 {
   FolderSmoothing folder;
   folder.truth = truePoses(run);
@@ -284,6 +326,31 @@ FolderSmoothing smoothEkfOutput(const io::Run& run, const std::string& rawlogNam
   {
     writeResult(run, outDir, folder.oracle->result, "smoother_oracle.tum", "smoothed_map_oracle.json");
     solver["smoother_oracle"] = oracleMetrics(*folder.oracle);
+  }
+  if (options.smoother.causalEverySteps > 0)
+  {
+    const auto every = std::size_t(options.smoother.causalEverySteps);
+    // Both problems' prefixes count towards one progress: the oracle's when it runs.
+    const std::size_t n = input.initialPoses.size();
+    const std::size_t samples = n >= 2 ? (n - 2) / every + 1 : 1;
+    const std::size_t total = folder.oracle ? 2 * samples : samples;
+    const auto tell = [&](std::size_t offset) {
+      return [&progress, offset, total](std::size_t done, std::size_t) {
+        if (progress) progress(offset + done, total);
+      };
+    };
+    folder.causal = smoothCausally(input, options.smoother, every, tell(0));
+    writeSampled(run, outDir, *folder.causal, "smoother_causal.tum");
+    if (folder.oracle)
+    {
+      SmootherInput oracleInput = input;
+      oracleInput.associations = folder.oracle->associations.associations;
+      oracleInput.landmarks = folder.oracle->associations.landmarks;
+      oracleInput.readings = folder.oracle->readings.readings;
+      folder.causalOracle = smoothCausally(oracleInput, options.smoother, every, tell(samples));
+      writeSampled(run, outDir, *folder.causalOracle, "smoother_oracle_causal.tum");
+    }
+    solver["causal_optimum"] = causalMetrics(folder, input.initialPoses);
   }
   metrics.merge(solver);
   if (folder.truth)

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <set>
@@ -628,7 +629,8 @@ SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& opti
   result.summary.converged = summary.termination_type == ceres::CONVERGENCE;
   result.summary.report = summary.BriefReport();
   const auto covarianceStart = std::chrono::steady_clock::now();
-  if (summary.IsSolutionUsable() && !recoverCovariances(smoothing, input, options, result))
+  if (options.recoverCovariances && summary.IsSolutionUsable() &&
+      !recoverCovariances(smoothing, input, options, result))
     result.summary.report += " (covariance recovery failed: rank-deficient Jacobian)";
   if (residuals) *residuals = residualsWithRedundancy(smoothing, input, options);
   result.summary.covarianceSeconds =
@@ -636,6 +638,49 @@ SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& opti
   result.summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+SmootherInput prefixOf(const SmootherInput& input, std::size_t lastStep)
+{
+  if (lastStep >= input.initialPoses.size() || lastStep >= input.odometry.size())
+    throw std::invalid_argument("smoother: step " + std::to_string(lastStep) + " is beyond the run's " +
+                                std::to_string(input.initialPoses.size()) + " steps");
+  SmootherInput prefix;
+  prefix.odometry.assign(input.odometry.begin(), input.odometry.begin() + std::ptrdiff_t(lastStep + 1));
+  prefix.initialPoses.assign(input.initialPoses.begin(),
+                             input.initialPoses.begin() + std::ptrdiff_t(lastStep + 1));
+  prefix.landmarks = input.landmarks;
+  std::copy_if(input.associations.begin(), input.associations.end(), std::back_inserter(prefix.associations),
+               [lastStep](const results::Association& a) { return a.step <= lastStep; });
+  std::copy_if(input.readings.begin(), input.readings.end(), std::back_inserter(prefix.readings),
+               [lastStep](const results::ReadingUpdate& r) { return r.step <= lastStep; });
+  prefix.odometryNoise = input.odometryNoise;
+  return prefix;
+}
+
+CausalOptimum smoothCausally(const SmootherInput& input, const SmootherOptions& options,
+                             std::size_t everySteps,
+                             const std::function<void(std::size_t, std::size_t)>& progress)
+{
+  if (everySteps == 0) throw std::invalid_argument("smoother: the causal optimum needs a step interval above 0");
+  validate(input);
+  const auto start = std::chrono::steady_clock::now();
+  CausalOptimum causal;
+  causal.everySteps = everySteps;
+  const std::size_t last = input.initialPoses.size() - 1;
+  for (std::size_t k = everySteps; k < last; k += everySteps) causal.steps.push_back(k);
+  causal.steps.push_back(last);
+  SmootherOptions prefixOptions = options;
+  prefixOptions.recoverCovariances = false;
+  for (std::size_t i = 0; i < causal.steps.size(); ++i)
+  {
+    const SmootherResult result = smoothRun(prefixOf(input, causal.steps[i]), prefixOptions);
+    causal.poses.push_back(result.poses.back());
+    causal.converged += result.summary.converged;
+    if (progress) progress(i + 1, causal.steps.size());
+  }
+  causal.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return causal;
 }
 
 }  // namespace sonarslam::smooth

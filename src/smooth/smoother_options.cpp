@@ -19,6 +19,7 @@ void SmootherOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& so
   landmarkCovariance = in.flag("landmark_covariance", landmarkCovariance);
   radiusPriorStdM = in.real("radius_prior_std_m", radiusPriorStdM, 0.0, 10.0);
   estimateOdometryBias = in.flag("estimate_odometry_bias", estimateOdometryBias);
+  causalEverySteps = in.integer("causal_every_steps", causalEverySteps, 0, 100000000);
   if (in.present("cylinder_view_lag_m"))
     throw ConfigError(in.where("cylinder_view_lag_m") +
                       ": the smoother uses the filter's model, set [slam] cylinder_view_lag_m");
@@ -39,6 +40,7 @@ void SmootherOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "landmark_covariance", landmarkCovariance);
   target.write(section, "radius_prior_std_m", radiusPriorStdM);
   target.write(section, "estimate_odometry_bias", estimateOdometryBias);
+  target.write(section, "causal_every_steps", causalEverySteps);
 }
 
 }  // namespace sonarslam::smooth

@@ -29,9 +29,10 @@ TEST(SmoothOptions, DefaultsEqualTheDefaultIni)
   EXPECT_EQ(file.linearSolver, code.linearSolver);
   EXPECT_EQ(file.threads, code.threads);
   EXPECT_EQ(file.landmarkCovariance, code.landmarkCovariance);
+  EXPECT_EQ(file.causalEverySteps, code.causalEverySteps);
   for (const char* key : {"loss", "loss_scale", "max_iterations", "function_tolerance",
                           "gradient_tolerance", "parameter_tolerance", "linear_solver", "threads",
-                          "landmark_covariance"})
+                          "landmark_covariance", "causal_every_steps"})
     EXPECT_TRUE(ini.keyExists("smoother", key)) << key;
 
   const OracleOptions oracleCode;
@@ -58,6 +59,9 @@ TEST(SmoothOptions, UnknownKeysAndOutOfRangeValuesAreErrors)
   EXPECT_THROW(options.loadFromConfigFile(
                    mrpt::config::CConfigFileMemory("[smoother]\nmax_iterations = 0\n"), "smoother"),
                ConfigError);
+  EXPECT_THROW(options.loadFromConfigFile(
+                   mrpt::config::CConfigFileMemory("[smoother]\ncausal_every_steps = -1\n"), "smoother"),
+               ConfigError);
   options.loadFromConfigFile(
       mrpt::config::CConfigFileMemory("[smoother]\nloss = cauchy\nloss_scale = 3\n"), "smoother");
   EXPECT_EQ(options.loss, RobustLoss::Cauchy);
@@ -71,6 +75,7 @@ TEST(SmoothOptions, SavedOptionsLoadBackEqual)
   options.maxIterations = 42;
   options.linearSolver = LinearSolver::DenseSchur;
   options.landmarkCovariance = false;
+  options.causalEverySteps = 25;
   mrpt::config::CConfigFileMemory ini;
   options.saveToConfigFile(ini, "smoother");
   SmootherOptions back;
@@ -79,6 +84,7 @@ TEST(SmoothOptions, SavedOptionsLoadBackEqual)
   EXPECT_EQ(back.maxIterations, 42);
   EXPECT_EQ(back.linearSolver, LinearSolver::DenseSchur);
   EXPECT_FALSE(back.landmarkCovariance);
+  EXPECT_EQ(back.causalEverySteps, 25);
 }
 
 // The cylinder view lag is one model of the TBF feature: the smoother takes the filter's

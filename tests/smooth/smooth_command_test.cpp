@@ -194,6 +194,54 @@ TEST(SmoothCommand, WritesTrajectoryMapAndMetricsAndRunsTheOracleOnASimulatedLog
   EXPECT_TRUE(metrics["final_pose_error"]["smoother"]["theta_deg"].is_number());
 }
 
+TEST(SmoothCommand, TheCausalOptimumSolvesEachPrefixAndScoresItOnTheSampledSteps)
+{
+  // [smoother] causal_every_steps = 5 on the 21-step loop: prefixes ending at steps 5, 10, 15
+  // and 20. The last prefix is the whole run, so its pose is smoother.tum's last. The oracle's
+  // prefixes have exact data with the true associations: the truth at every sample, as the
+  // oracle's whole solve is (the test above).
+  const SlamFolder folder("causal");
+  const fs::path config = folder.dir / "causal.ini";
+  std::ofstream(config) << "[smoother]\ncausal_every_steps = 5\n";
+  const CommandResult run = runSonarslam(folder.arguments() + " --config " + config.string());
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  EXPECT_NE(run.output.find("causal optimum: 4 prefixes solved every 5 steps"), std::string::npos) << run.output;
+
+  const auto causal = results::readTum((folder.dir / "smoother_causal.tum").string());
+  const auto smoothed = results::readTum((folder.dir / "smoother.tum").string());
+  ASSERT_EQ(causal.size(), 4u);
+  for (std::size_t i = 0; i < causal.size(); ++i)
+    EXPECT_DOUBLE_EQ(causal[i].time, smoothed[5 * (i + 1)].time) << i;
+  EXPECT_NEAR(causal.back().pose.x, smoothed.back().pose.x, 1e-5);
+  EXPECT_NEAR(causal.back().pose.y, smoothed.back().pose.y, 1e-5);
+  EXPECT_NEAR(causal.back().pose.phi, smoothed.back().pose.phi, 1e-6);
+  const auto oracle = results::readTum((folder.dir / "smoother_oracle_causal.tum").string());
+  ASSERT_EQ(oracle.size(), 4u);
+  for (std::size_t i = 0; i < oracle.size(); ++i)
+  {
+    EXPECT_NEAR(oracle[i].pose.x, folder.truth[5 * (i + 1)].x, 1e-4) << i;
+    EXPECT_NEAR(oracle[i].pose.y, folder.truth[5 * (i + 1)].y, 1e-4) << i;
+  }
+
+  const nlohmann::json metrics = readJson(folder.dir / "metrics.json");
+  const nlohmann::json& entry = metrics.at("causal_optimum");
+  EXPECT_EQ(entry["every_steps"].get<int>(), 5);
+  EXPECT_EQ(entry["samples"].get<int>(), 4);
+  EXPECT_EQ(entry["converged"].get<int>(), 4);
+  EXPECT_LT(entry["ate_rmse_m"]["smoother_oracle_causal"].get<double>(), 1e-4);
+  // ekf.tum drifts by 1 cm a step along x: the EKF's ATE over the samples is its own, and each
+  // ratio is the EKF's over that estimate's.
+  const double ekf = entry["ate_rmse_m"]["ekf"].get<double>();
+  EXPECT_GT(ekf, 0.01);
+  EXPECT_NEAR(entry["ekf_over"]["smoother_causal"].get<double>(),
+              ekf / entry["ate_rmse_m"]["smoother_causal"].get<double>(), 1e-12);
+  // Off by default: no causal files or entry.
+  const SlamFolder plain("causal_off");
+  ASSERT_EQ(runSonarslam(plain.arguments()).exitCode, 0);
+  EXPECT_FALSE(fs::exists(plain.dir / "smoother_causal.tum"));
+  EXPECT_FALSE(readJson(plain.dir / "metrics.json").contains("causal_optimum"));
+}
+
 TEST(SmoothCommand, OracleRunsOnlyWhenTheLogSupportsItAndIsAskedFor)
 {
   const SlamFolder noScenario("no_scenario", false);

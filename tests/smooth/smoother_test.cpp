@@ -82,6 +82,72 @@ TEST(SmoothSmoother, HandComputedOptimumCostAndCovarianceOfATwoPoseProblem)
   EXPECT_EQ(result.landmarks[0].observations, 2);
 }
 
+namespace
+{
+/// Three poses on the x axis, odometry 1 m per step (sigma 0.1 m), one point landmark seen 3.0
+/// ahead from pose 0 and 0.8 ahead from pose 2, sigma 0.1 m. With a1, a2 the poses' x and b the
+/// landmark's, the whole run minimises
+///   (a1 - 1)^2 + (a2 - a1 - 1)^2 + (b - 3)^2 + (b - a2 - 0.8)^2
+///   ->  2 a1 - a2 = 0, -a1 + 2 a2 - b = 0.2, 2 b - a2 = 3.8  ->  a1 = 1.05, a2 = 2.1, b = 2.95:
+/// the sighting from pose 2 pulls pose 1 back by 5 cm. The measurements up to step 1 are the
+/// odometry to pose 1 and the sighting from pose 0, which says nothing about pose 1: a1 = 1.
+SmootherInput threePoseProblem()
+{
+  SmootherInput input = twoPoseProblem();
+  input.odometry = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
+  input.initialPoses = {{0, 0, 0}, {1.2, 0.1, 0.02}, {2.3, -0.1, 0.05}};
+  input.landmarks = {pointLandmark(7, 3.3, 0.2)};
+  input.associations = {pointObservation(0, 7, 3.0, 0.0, 0.1), pointObservation(2, 7, 0.8, 0.0, 0.1)};
+  return input;
+}
+}  // namespace
+
+TEST(SmoothSmoother, APrefixHoldsTheMeasurementsUpToItsLastStepAlone)
+{
+  SmootherInput input = threePoseProblem();
+  results::ReadingUpdate reading;
+  reading.landmarkId = 7;
+  reading.type = results::LandmarkType::Point;
+  reading.step = 2;
+  input.readings = {reading};
+  const SmootherInput prefix = prefixOf(input, 1);
+  ASSERT_EQ(prefix.odometry.size(), 2u);
+  ASSERT_EQ(prefix.initialPoses.size(), 2u);
+  EXPECT_DOUBLE_EQ(prefix.initialPoses[1].x, 1.2);
+  ASSERT_EQ(prefix.associations.size(), 1u);
+  EXPECT_EQ(prefix.associations[0].step, 0u);
+  EXPECT_TRUE(prefix.readings.empty());
+  EXPECT_EQ(prefix.landmarks.size(), 1u);
+  EXPECT_EQ(prefixOf(input, 2).associations.size(), 2u);
+  EXPECT_EQ(prefixOf(input, 2).readings.size(), 1u);
+  EXPECT_THROW(prefixOf(input, 3), std::invalid_argument);
+  EXPECT_THROW(smoothCausally(input, plainLeastSquares(), 0), std::invalid_argument);
+}
+
+TEST(SmoothSmoother, TheCausalOptimumUsesNothingOfWhatComesAfterEachStep)
+{
+  // threePoseProblem: the whole run puts pose 1 at 1.05, the measurements up to step 1 at 1.
+  const SmootherInput input = threePoseProblem();
+  const SmootherResult whole = smoothRun(input, plainLeastSquares());
+  ASSERT_TRUE(whole.summary.converged) << whole.summary.report;
+  EXPECT_NEAR(whole.poses[1].x, 1.05, 1e-7);
+  EXPECT_NEAR(whole.poses[2].x, 2.1, 1e-7);
+  std::vector<std::pair<std::size_t, std::size_t>> told;
+  const CausalOptimum causal = smoothCausally(input, plainLeastSquares(), 1,
+                                              [&](std::size_t done, std::size_t all) { told.emplace_back(done, all); });
+  ASSERT_EQ(causal.steps, (std::vector<std::size_t>{1, 2}));
+  ASSERT_EQ(causal.poses.size(), 2u);
+  EXPECT_NEAR(causal.poses[0].x, 1.0, 1e-7);
+  EXPECT_NEAR(causal.poses[0].y, 0.0, 1e-7);
+  EXPECT_NEAR(causal.poses[0].phi, 0.0, 1e-7);
+  // The last step's prefix is the whole run.
+  EXPECT_NEAR(causal.poses[1].x, 2.1, 1e-7);
+  EXPECT_EQ(causal.converged, 2u);
+  EXPECT_EQ(told, (std::vector<std::pair<std::size_t, std::size_t>>{{1, 2}, {2, 2}}));
+  // Every 5 steps of a 3-step run: the last step alone.
+  EXPECT_EQ(smoothCausally(input, plainLeastSquares(), 5).steps, (std::vector<std::size_t>{2}));
+}
+
 TEST(SmoothSmoother, GaugeKeepsTheFirstPoseWhereTheInitialEstimatePutsIt)
 {
   SmootherInput input = twoPoseProblem();

@@ -22,6 +22,10 @@
 //         final_pose_error.{smoother,smoother_oracle}.{x_mm,y_mm,theta_deg},
 //         ate_rmse_m.{...} (after SE(2) alignment), rpe_per_m.{...} and rpe_rot_deg_per_m.{...}
 //         (translational and rotational RPE RMSE over 1 m segments; results::Metrics).
+//         With [smoother] causal_every_steps N: DIR/smoother_causal.tum (and
+//         smoother_oracle_causal.tum), the pose the smoother on the measurements up to every
+//         N-th step gives that step, and causal_optimum.{every_steps, samples, seconds,
+//         converged, ate_rmse_m.{ekf, smoother, smoother_causal, ...}, ekf_over.{...}}.
 
 #include "command.h"
 
@@ -98,10 +102,15 @@ void runSmooth(const SmoothArguments& args)
   }
   printSummary("smoother", folder.smoother);
   if (folder.oracle) printOracle(*folder.oracle);
+  if (folder.causal)
+    std::cout << "causal optimum: " << folder.causal->steps.size() << " prefixes solved every "
+              << folder.causal->everySteps << " steps"
+              << (folder.causalOracle ? " (and as many with the true associations)" : "") << ", "
+              << *additions.number({"causal_optimum", "seconds"}) << " s\n";
   if (!folder.truth) return;
   std::cout << "ATE smoother " << *additions.number({"ate_rmse_m", "smoother"}) << " m";
   if (folder.oracle) std::cout << ", oracle " << *additions.number({"ate_rmse_m", "smoother_oracle"}) << " m";
-  std::cout << "\n";
+  std::cout << "\n" << pipeline::causalOptimumText(additions);
 }
 }  // namespace
 

@@ -44,4 +44,9 @@ RunSummary run(const RunRequest& request);
 /// map size, innovation consistency and time per step (and a hint when nothing was mapped).
 std::string summaryText(const results::Metrics& metrics);
 
+/// The causal optimum's lines of a summary (metrics.json's `causal_optimum`, [smoother]
+/// causal_every_steps): the ATE over its sampled steps of the EKF, the causal optimum and the
+/// smoother, and the EKF's ratio to each; empty without it or without truth.
+std::string causalOptimumText(const results::Metrics& metrics);
+
 }  // namespace sonarslam::pipeline

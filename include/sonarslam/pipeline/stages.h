@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -128,11 +129,12 @@ SlamOutcome slamStage(const io::Run& run, const std::string& rawlogPath, const s
 // ---- smooth -------------------------------------------------------------------------------
 
 /// The smoother (and oracle) of smooth::smoothEkfOutput, its errors as InputError("smooth: ...").
-/// Adds its entries to `metrics`.
+/// Adds its entries to `metrics`; `progress` is told the causal optimum's prefix solves.
 smooth::FolderSmoothing smoothStage(const io::Run& run, const std::string& rawlogPath,
                                     const smooth::EkfOutput& ekf, const std::string& outDir,
                                     const smooth::SmoothFolderOptions& options,
-                                    smooth::OracleMode oracleMode, results::Metrics& metrics);
+                                    smooth::OracleMode oracleMode, results::Metrics& metrics,
+                                    const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 /// The smoother's options (smooth::loadSmoothFolderOptions), its errors as InputError.
 smooth::SmoothFolderOptions loadSmoothOptions(const std::string& configPath, const std::string& slamDir);

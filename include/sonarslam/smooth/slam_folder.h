@@ -10,6 +10,7 @@
 #include <sonarslam/smooth/oracle_association.h>
 #include <sonarslam/smooth/smoother.h>
 
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -61,6 +62,9 @@ struct FolderSmoothing
   SmootherResult smoother;
   std::optional<OracleRun> oracle;
   std::optional<std::vector<Pose2>> truth;  ///< Every step's true pose, when the log has them.
+  /// With [smoother] causal_every_steps: the causal optimum with the EKF's associations, and
+  /// with the oracle's.
+  std::optional<CausalOptimum> causal, causalOracle;
 };
 
 /// What the smoother starts from: the EKF's trajectory (one pose per step, as ekf.tum holds
@@ -95,12 +99,18 @@ SmootherInput smootherInputOf(const io::Run& run, const EkfOutput& ekf,
 /// smoother_oracle.tum and smoothed_map_oracle.json. Adds to `metrics` the solver entries
 /// `smoother` and `smoother_oracle` (costs, iterations, seconds, factor counts, final pose
 /// covariance, the range scale error k with readings; the oracle's association audit) and, when the log has truth, the trajectory
-/// figures of both (results::Metrics::setTrajectory). `run` is the rawlog the slam run read;
+/// figures of both (results::Metrics::setTrajectory). With [smoother] causal_every_steps also
+/// the causal optimum (smoothCausally) of both problems: smoother_causal.tum (and
+/// smoother_oracle_causal.tum), one pose per sampled step, the entry `causal_optimum` (the
+/// steps, seconds, converged solves and, with truth, the ATE over the sampled steps of the EKF,
+/// the smoother, the causal optimum and the oracle's two, with the EKF's ratio to each).
+/// `progress` is told each prefix solve (done, of all). `run` is the rawlog the slam run read;
 /// `rawlogName` names it in errors. Throws SlamFolderError for bad input.
 FolderSmoothing smoothEkfOutput(const io::Run& run, const std::string& rawlogName,
                                 const EkfOutput& ekf, const std::string& outDir,
                                 const SmoothFolderOptions& options, OracleMode oracleMode,
-                                results::Metrics& metrics);
+                                results::Metrics& metrics,
+                                const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 /// readEkfOutput(slamDir), smoothEkfOutput into the same folder, and its metrics merged into
 /// `slamDir`/metrics.json: what `sonarslam smooth` does.

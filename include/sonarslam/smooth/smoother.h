@@ -10,6 +10,7 @@
 #include <sonarslam/slam/odometry_noise.h>
 
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -117,5 +118,35 @@ std::size_t useReadingsInPlaceOfFeatures(SmootherInput& input);
 /// (rank-deficient Jacobian).
 SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& options,
                          SmootherResiduals* residuals = nullptr);
+
+/// The problem of the measurements up to step `lastStep` alone: the odometry and initial poses
+/// of steps 0..lastStep, the associations and readings of those steps, every landmark (one not
+/// observed by then stays out of the solve, SmootherResult::unobservedLandmarks). Throws
+/// std::invalid_argument when `lastStep` is not a step of `input`.
+SmootherInput prefixOf(const SmootherInput& input, std::size_t lastStep);
+
+/// The causal optimum of a run: at each sampled step k, the last pose of the smoother's solution
+/// of prefixOf(input, k). That is the best estimate of the pose at k that a filter with the same
+/// measurements and associations could give, as a filter has nothing of what comes after k and
+/// the smoother over the whole run has it all. So the EKF's distance from the smoother splits
+/// into the filter's own part (the EKF against this) and causality's (this against the
+/// smoother). What the prefixes still share with the whole run: the landmarks' starting values
+/// (the EKF's final map) and the walls the right-angle factors tie (those of the final map).
+struct CausalOptimum
+{
+  std::size_t everySteps = 0;
+  std::vector<std::size_t> steps;  ///< everySteps, 2 everySteps, ... and the run's last step.
+  std::vector<Pose2> poses;        ///< The prefix solution's last pose, one per entry of steps.
+  std::size_t converged = 0;       ///< Prefix solves Ceres reported converged.
+  double seconds = 0;              ///< Wall time of all the solves.
+};
+
+/// Solves prefixOf(input, k) for each sampled step (`options` without the covariance recovery)
+/// and keeps each solution's last pose. `progress`, when given, is called after each solve with
+/// the number done and the number in all. Throws std::invalid_argument for `everySteps` 0 or
+/// inconsistent input (as smoothRun).
+CausalOptimum smoothCausally(const SmootherInput& input, const SmootherOptions& options,
+                             std::size_t everySteps,
+                             const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 }  // namespace sonarslam::smooth

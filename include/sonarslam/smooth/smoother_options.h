@@ -92,6 +92,14 @@ struct SmootherOptions : public mrpt::config::CLoadableOptions
   double rightAngleSigmaDeg = 0.0;
   double rightAngleToleranceDeg = 3.0;
   double rightAngleMinLengthM = 2.0;
+  /// causal_every_steps: also solve the problem of the measurements up to every this many
+  /// steps (and up to the last), and report the pose each prefix gives its last step: the
+  /// causal optimum (smoothCausally), the best estimate a filter with the same measurements and
+  /// associations could give at that step. 0 = off (the default): it costs one solve per sample.
+  int causalEverySteps = 0;
+  /// Not a [smoother] key: false skips the covariance recovery (the final pose's and the
+  /// landmarks'); smoothCausally's prefix solves need only the poses.
+  bool recoverCovariances = true;
 
   void loadFromConfigFile(const mrpt::config::CConfigFileBase& source,
                           const std::string& section) override;
