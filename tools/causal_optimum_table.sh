@@ -7,8 +7,8 @@
 # and the smoother with the true associations; medians over the seeds, and the medians of the
 # per-seed ratios. Markdown on stdout, progress on stderr.
 #
-#   tools/causal_optimum_table.sh [BUILD_DIR] [FIRST_SEED] [LAST_SEED] [SCENARIO] [EVERY]
-#   (defaults: build, 1, 10, home_like, 100)
+#   tools/causal_optimum_table.sh [BUILD_DIR] [FIRST_SEED] [LAST_SEED] [SCENARIO] [EVERY] [CONFIG]
+#   (defaults: build, 1, 10, home_like, 100, the scenario's configuration)
 #
 # RAWLOG_CACHE=DIR keeps (and reuses) the simulated logs there (as SCENARIO-SEED.rawlog);
 # JOBS=N runs N seeds at once (default 2). Each seed costs two solves per sample (with the EKF's
@@ -25,7 +25,8 @@ every="${5:-100}"
 
 # The scenario's configuration with the causal optimum on: default.ini has the key, an
 # overlay such as pioneer_p3dx.ini gets it in its [smoother] section (or a new one).
-base="$(config_for "$scenario")"
+base="${6:-$(config_for "$scenario")}"
+[[ -f "$base" ]] || { echo "$script_name: no configuration $base" >&2; exit 2; }
 config="$work/causal.ini"
 if grep -q '^causal_every_steps = ' "$base"; then
   sed "s/^causal_every_steps = .*/causal_every_steps = $every/" "$base" > "$config"
@@ -54,12 +55,13 @@ median() {
   jq -s "map($1) | sort | if length % 2 == 1 then .[length / 2 | floor] else (.[length / 2 - 1] + .[length / 2]) / 2 end * $2 | round / $2" "${files[@]}"
 }
 a='.causal_optimum.ate_rmse_m'
-echo "| $scenario, seeds $first-$last, every $every steps, medians | EKF ATE [mm] | causal optimum [mm] | smoother [mm] | causal, true associations [mm] | smoother, true associations [mm] | EKF / causal | causal / smoother | EKF / smoother | EKF / causal, true associations |"
+echo "| $scenario, seeds $first-$last, every $every steps, medians | EKF ATE [mm] | causal optimum [mm] | smoother [mm] | causal, true associations [mm] | smoother, true associations [mm] | EKF / causal (highest) | causal / smoother | EKF / smoother | EKF / causal, true associations |"
 echo "|---|---|---|---|---|---|---|---|---|---|"
 oracle_causal=$(jq -s "map(select($a.smoother_oracle_causal != null)) | length" "${files[@]}")
 or_dash() { if (( oracle_causal == ${#files[@]} )); then median "$1" "$2"; else echo -; fi; }
 echo "| $(basename "$base") | $(median "$a.ekf * 1000" 10) | $(median "$a.smoother_causal * 1000" 10)" \
      "| $(median "$a.smoother * 1000" 10) | $(or_dash "$a.smoother_oracle_causal * 1000" 10)" \
      "| $(or_dash "$a.smoother_oracle * 1000" 10) | $(median "$a.ekf / $a.smoother_causal" 100)" \
+     "($(jq -s "map($a.ekf / $a.smoother_causal) | max * 100 | round / 100" "${files[@]}"))" \
      "| $(median "$a.smoother_causal / $a.smoother" 100) | $(median "$a.ekf / $a.smoother" 100)" \
      "| $(or_dash "$a.ekf / $a.smoother_oracle_causal" 100) |"

@@ -151,6 +151,29 @@ Section trajectoryAccuracySection(const ResultFolder& folder)
     table.rows.push_back(row({estimatorLabel(key), cellAt(folder, "ate_rmse_m." + key),
                               cellAt(folder, "rpe_per_m." + key)}));
   section.blocks.emplace_back(table);
+  // [smoother] causal_every_steps: the same estimates, and the causal optimum, over its steps.
+  if (const auto* causal = lookup(folder.metrics, "causal_optimum.ate_rmse_m"); causal && causal->is_object())
+  {
+    Table sampled{"The causal optimum (the smoother on the measurements up to each of " +
+                      cellAt(folder, "causal_optimum.samples") + " steps, every " +
+                      cellAt(folder, "causal_optimum.every_steps") +
+                      "): the best a filter with the EKF's measurements and associations could give at "
+                      "each, against the EKF there and the smoother over the whole run. ATE over "
+                      "those steps.",
+                  {"Estimate", "ATE RMSE", "EKF / this"},
+                  {}};
+    const std::vector<std::pair<std::string, std::string>> labels{
+        {"ekf", "EKF"},
+        {"smoother_causal", "causal optimum"},
+        {"smoother", "smoother (whole run)"},
+        {"smoother_oracle_causal", "causal optimum, true associations"},
+        {"smoother_oracle", "smoother, true associations (whole run)"}};
+    for (const auto& [key, label] : labels)
+      if (causal->contains(key))
+        sampled.rows.push_back(row({label, cellAt(folder, "causal_optimum.ate_rmse_m." + key),
+                                    key == "ekf" ? "-" : cellAt(folder, "causal_optimum.ekf_over." + key)}));
+    section.blocks.emplace_back(sampled);
+  }
   return section;
 }
 

@@ -107,6 +107,29 @@ TEST(ReportWriter, HtmlAndMarkdownShowTheMetricsTheyWereGiven)
   EXPECT_TRUE(contains(readText(dir + "/report.md"), "![Landmark map](map.png)"));
 }
 
+TEST(ReportWriter, TheCausalOptimumGetsItsTableWhenTheSmootherComputedIt)
+{
+  // metrics.json's causal_optimum ([smoother] causal_every_steps 100, 46 samples): the ATE over
+  // the samples in millimetres and the EKF's ratio to each; no table without the entry.
+  const auto dir = test_support::freshReportFolder("writer_causal");
+  test_support::writeCompleteResultFolder(dir);
+  writeReport(withWorld(dir));
+  EXPECT_FALSE(contains(readText(dir + "/report.md"), "The causal optimum"));
+  std::string metrics = readText(dir + "/metrics.json");
+  metrics.insert(metrics.find('{') + 1, R"("causal_optimum":{"every_steps":100,"samples":46,
+      "ate_rmse_m":{"ekf":0.0021,"smoother_causal":0.0020,"smoother":0.0007},
+      "ekf_over":{"smoother_causal":1.05,"smoother":3}},)");
+  std::ofstream(dir + "/metrics.json") << metrics;
+  writeReport(withWorld(dir));
+  const std::string text = readText(dir + "/report.md");
+  EXPECT_TRUE(contains(text, "The causal optimum (the smoother on the measurements up to each of 46 steps, every 100)"))
+      << text;
+  for (const char* cells : {"| EKF | 2.1 mm | - |", "| causal optimum | 2.0 mm | 1.05 |",
+                            "| smoother (whole run) | 0.7 mm | 3 |"})
+    EXPECT_TRUE(contains(text, cells)) << cells;
+  EXPECT_FALSE(contains(text, "causal optimum, true associations"));
+}
+
 TEST(ReportWriter, MissingInputLeavesItsFigureOutWithANote)
 {
   const auto dir = test_support::freshReportFolder("writer_missing");
