@@ -36,6 +36,8 @@ const std::vector<MetricColumn>& metricColumns()
     c.push_back({"landmarks.points", 0});
     c.push_back({"landmarks.lines", 0});
     c.push_back({"ekf_optimum_ratio", 2});  // ATE of the EKF over the smoother's
+    // Over the causal optimum's ([smoother] causal_every_steps), on its sampled steps.
+    c.push_back({"ekf_causal_ratio", 2});
     return c;
   }();
   return columns;
@@ -156,6 +158,7 @@ std::map<std::string, std::optional<double>> readJobMetrics(const std::string& j
   const auto ekf = values["ate_rmse_m.ekf"], smoother = values["ate_rmse_m.smoother"];
   values["ekf_optimum_ratio"] =
       ekf && smoother && *smoother > 0 ? std::optional<double>(*ekf / *smoother) : std::nullopt;
+  values["ekf_causal_ratio"] = metrics.number({"causal_optimum", "ekf_over", "smoother_causal"});
   for (auto& [column, value] : values)
     if (value) value = roundTo(*value, decimalsOf(column));
   return values;

@@ -47,14 +47,19 @@ TEST(BatchAggregate, MetricsAreRoundedToWhatTheyMean)
   writeFile(dir / "metrics.json", R"({
     "ate_rmse_m": {"ekf": 2.7517e-05, "smoother": 2.0e-05},
     "final_pose_error": {"ekf": {"x_mm": 0.51003, "y_mm": 12.06, "theta_deg": 0.123456}},
-    "landmarks": {"points": 3, "lines": 7}})");
+    "landmarks": {"points": 3, "lines": 7},
+    "causal_optimum": {"ekf_over": {"smoother_causal": 1.0349}}})");
   const auto m = readJobMetrics(dir.string());
   EXPECT_EQ(*m.at("ate_rmse_m.ekf"), 0.0);             // metres to 0.1 mm
   EXPECT_EQ(*m.at("final_x_mm.ekf"), 0.5);             // millimetres to 0.1
   EXPECT_EQ(*m.at("final_theta_deg.ekf"), 0.12);       // degrees to 0.01
   EXPECT_EQ(*m.at("ekf_optimum_ratio"), 1.38);         // 2.7517 / 2.0 = 1.37585, 2 digits
   EXPECT_EQ(*m.at("landmarks.lines"), 7.0);
+  EXPECT_EQ(*m.at("ekf_causal_ratio"), 1.03);          // the EKF over the causal optimum, 2 digits
   EXPECT_FALSE(m.at("ate_rmse_m.odometry").has_value());  // not in the file: no value
+  // Without [smoother] causal_every_steps there is no causal optimum: no value.
+  writeFile(dir / "metrics.json", R"({"ate_rmse_m": {"ekf": 0.002}})");
+  EXPECT_FALSE(readJobMetrics(dir.string()).at("ekf_causal_ratio").has_value());
 }
 
 TEST(BatchAggregate, CsvHasOneRowPerJobWithEmptyCellsWithoutValue)
