@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -655,6 +656,30 @@ SmootherInput prefixOf(const SmootherInput& input, std::size_t lastStep)
   std::copy_if(input.readings.begin(), input.readings.end(), std::back_inserter(prefix.readings),
                [lastStep](const results::ReadingUpdate& r) { return r.step <= lastStep; });
   prefix.odometryNoise = input.odometryNoise;
+  // A wall's right-angle factor needs its seen extent to reach right_angle_min_length_m, and the
+  // map's extent is the whole run's: walls the filter squared late would tie a prefix's
+  // heading with what comes after it (poles seed 9: causal optimum 1.4 mm with the map's
+  // extents, 5.0 mm without the factors, the EKF 5.7 mm). A prefix's wall is seen as far as
+  // the feet of its readings up to the last step reach (none: no extent, no factor).
+  for (results::Landmark& wall : prefix.landmarks)
+  {
+    if (wall.type != results::LandmarkType::Line) continue;
+    wall.extent.reset();
+    const double c = std::cos(wall.params.y()), s = std::sin(wall.params.y());
+    double low = std::numeric_limits<double>::infinity(), high = -low;
+    for (const results::ReadingUpdate& r : prefix.readings)
+    {
+      if (r.landmarkId != wall.id || r.type != results::LandmarkType::Line) continue;
+      const Pose2 transducer = compose(prefix.initialPoses[r.step], r.transducer);
+      const double along = -transducer.x * s + transducer.y * c;  // along the wall's direction
+      low = std::min(low, along);
+      high = std::max(high, along);
+    }
+    if (!(low <= high)) continue;
+    const Point2 foot(wall.params.x() * c, wall.params.x() * s);
+    wall.extent = std::array<Point2, 2>{Point2(foot.x - low * s, foot.y + low * c),
+                                        Point2(foot.x - high * s, foot.y + high * c)};
+  }
   return prefix;
 }
 

@@ -124,6 +124,48 @@ TEST(SmoothSmoother, APrefixHoldsTheMeasurementsUpToItsLastStepAlone)
   EXPECT_THROW(smoothCausally(input, plainLeastSquares(), 0), std::invalid_argument);
 }
 
+TEST(SmoothSmoother, APrefixSeesAWallAsFarAsItsReadingsUpToItsLastStep)
+{
+  // The wall y = 1 (rho 1, alpha 90 degrees), mapped over x in [-5, 5] by the whole run, read by
+  // a left sonar at the robot's centre from the initial poses x = 0, 1.2 and 2.3: the feet of
+  // the readings are (0, 1), (1.2, 1), (2.3, 1). A prefix's wall spans the feet up to its last
+  // step (its right-angle factor needs right_angle_min_length_m of it); a wall without
+  // readings there has no extent, whatever the map says.
+  SmootherInput input = threePoseProblem();
+  results::Landmark wall;
+  wall.id = 100;
+  wall.type = results::LandmarkType::Line;
+  wall.params = {1.0, kPi / 2};
+  wall.extent = std::array<Point2, 2>{Point2(-5, 1), Point2(5, 1)};
+  results::Landmark unread = wall;
+  unread.id = 101;
+  input.landmarks = {input.landmarks[0], wall, unread};
+  for (std::size_t k = 0; k < 3; ++k)
+  {
+    results::ReadingUpdate r;
+    r.step = k;
+    r.landmarkId = 100;
+    r.type = results::LandmarkType::Line;
+    r.transducer = Pose2(0, 0, kPi / 2);
+    r.range = 1.0;
+    r.sigma = 0.01;
+    input.readings.push_back(r);
+  }
+  const auto extentOf = [&](std::size_t last, std::size_t landmark) { return prefixOf(input, last).landmarks[landmark].extent; };
+  const auto spans = [&](std::size_t last, double from, double to) {
+    const auto e = extentOf(last, 1);
+    ASSERT_TRUE(e.has_value()) << last;
+    EXPECT_NEAR(std::min((*e)[0].x, (*e)[1].x), from, 1e-12) << last;
+    EXPECT_NEAR(std::max((*e)[0].x, (*e)[1].x), to, 1e-12) << last;
+    EXPECT_NEAR((*e)[0].y, 1.0, 1e-12);
+    EXPECT_NEAR((*e)[1].y, 1.0, 1e-12);
+  };
+  spans(0, 0.0, 0.0);
+  spans(1, 0.0, 1.2);
+  spans(2, 0.0, 2.3);
+  EXPECT_FALSE(extentOf(2, 2).has_value());
+}
+
 TEST(SmoothSmoother, TheCausalOptimumUsesNothingOfWhatComesAfterEachStep)
 {
   // threePoseProblem: the whole run puts pose 1 at 1.05, the measurements up to step 1 at 1.
