@@ -209,3 +209,26 @@ TEST(Pipeline, BadRawlogIsAnInputErrorNamingTheFileAndWritesNothing)
   }
   EXPECT_FALSE(fs::exists(dir));
 }
+
+TEST(PipelineSummary, TheCausalOptimumLineGivesTheSplitOfTheEkfsDistanceFromTheSmoother)
+{
+  // causal_optimum over 46 samples every 100 steps: EKF 2.1 mm, causal optimum 2.0 mm, smoother
+  // 0.7 mm. The EKF's ratio to the causal optimum is the file's (1.05); causal / smoother is
+  // 2.0 / 0.7 = 2.857.
+  results::Metrics metrics;
+  EXPECT_EQ(pipeline::causalOptimumText(metrics), "");
+  metrics.document = nlohmann::json::parse(R"({"causal_optimum":{"every_steps":100,"samples":46,
+      "ate_rmse_m":{"ekf":0.0021,"smoother_causal":0.0020,"smoother":0.0007},
+      "ekf_over":{"smoother_causal":1.05,"smoother":3.0}}})");
+  const std::string text = pipeline::causalOptimumText(metrics);
+  EXPECT_NE(text.find("up to each of 46 steps, every 100"), std::string::npos) << text;
+  EXPECT_NE(text.find("EKF 0.0021 m, causal optimum 0.0020 m, smoother 0.0007 m"), std::string::npos) << text;
+  EXPECT_NE(text.find("EKF / causal optimum 1.05, causal optimum / smoother 2.86"), std::string::npos) << text;
+  EXPECT_EQ(text.find("true associations"), std::string::npos) << text;
+  EXPECT_NE(pipeline::summaryText(metrics).find(text), std::string::npos);
+  // With the oracle's prefixes too.
+  metrics.document["causal_optimum"]["ate_rmse_m"]["smoother_oracle_causal"] = 0.0022;
+  metrics.document["causal_optimum"]["ekf_over"]["smoother_oracle_causal"] = 0.9545;
+  EXPECT_NE(pipeline::causalOptimumText(metrics).find("with the true associations: 0.0022 m; EKF / it 0.95"),
+            std::string::npos);
+}
