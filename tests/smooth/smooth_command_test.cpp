@@ -197,7 +197,8 @@ TEST(SmoothCommand, WritesTrajectoryMapAndMetricsAndRunsTheOracleOnASimulatedLog
 TEST(SmoothCommand, TheCausalOptimumSolvesEachPrefixAndScoresItOnTheSampledSteps)
 {
   // [smoother] causal_every_steps = 5 on the 21-step loop: prefixes ending at steps 5, 10, 15
-  // and 20. The last prefix is the whole run, so its pose is smoother.tum's last. The oracle's
+  // and 20. The last prefix is the whole run (the map's walls have no extent, so no right-angle
+  // factor differs), so its pose is smoother.tum's last. The oracle's
   // prefixes have exact data with the true associations: the truth at every sample, as the
   // oracle's whole solve is (the test above).
   const SlamFolder folder("causal");

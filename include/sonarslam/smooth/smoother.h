@@ -121,7 +121,8 @@ SmootherResult smoothRun(const SmootherInput& input, const SmootherOptions& opti
 
 /// The problem of the measurements up to step `lastStep` alone: the odometry and initial poses
 /// of steps 0..lastStep, the associations and readings of those steps, every landmark (one not
-/// observed by then stays out of the solve, SmootherResult::unobservedLandmarks). Throws
+/// observed by then stays out of the solve, SmootherResult::unobservedLandmarks), each wall's
+/// extent the span of its readings' feet up to `lastStep` (none without readings). Throws
 /// std::invalid_argument when `lastStep` is not a step of `input`.
 SmootherInput prefixOf(const SmootherInput& input, std::size_t lastStep);
 
@@ -130,8 +131,9 @@ SmootherInput prefixOf(const SmootherInput& input, std::size_t lastStep);
 /// measurements and associations could give, as a filter has nothing of what comes after k and
 /// the smoother over the whole run has it all. So the EKF's distance from the smoother splits
 /// into the filter's own part (the EKF against this) and causality's (this against the
-/// smoother). What the prefixes still share with the whole run: the landmarks' starting values
-/// (the EKF's final map) and the walls the right-angle factors tie (those of the final map).
+/// smoother). The prefixes still share with the whole run the landmarks' starting values (the
+/// EKF's final map); a prefix's walls are seen as far as their readings up to its last step
+/// reach (prefixOf), so the right-angle factors tie only walls seen long enough by then.
 struct CausalOptimum
 {
   std::size_t everySteps = 0;
