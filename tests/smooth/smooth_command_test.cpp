@@ -241,6 +241,17 @@ TEST(SmoothCommand, TheCausalOptimumSolvesEachPrefixAndScoresItOnTheSampledSteps
   ASSERT_EQ(runSonarslam(plain.arguments()).exitCode, 0);
   EXPECT_FALSE(fs::exists(plain.dir / "smoother_causal.tum"));
   EXPECT_FALSE(readJson(plain.dir / "metrics.json").contains("causal_optimum"));
+  // --causal-every overrides the configuration: every 10 steps of 21, prefixes ending at 10 and
+  // 20; 0 turns it off although the file asks for it; a negative interval is a usage error.
+  const SlamFolder flag("causal_flag");
+  ASSERT_EQ(runSonarslam(flag.arguments() + " --causal-every 10").exitCode, 0);
+  EXPECT_EQ(results::readTum((flag.dir / "smoother_causal.tum").string()).size(), 2u);
+  const SlamFolder zero("causal_zero");
+  ASSERT_EQ(runSonarslam(zero.arguments() + " --config " + config.string() + " --causal-every 0").exitCode, 0);
+  EXPECT_FALSE(fs::exists(zero.dir / "smoother_causal.tum"));
+  const CommandResult negative = runSonarslam(zero.arguments() + " --causal-every -1");
+  EXPECT_NE(negative.exitCode, 0);
+  EXPECT_NE(negative.output.find("--causal-every"), std::string::npos) << negative.output;
 }
 
 TEST(SmoothCommand, OracleRunsOnlyWhenTheLogSupportsItAndIsAskedFor)

@@ -1,4 +1,5 @@
 // sonarslam smooth --rawlog FILE --slam DIR [--config FILE] [--oracle | --no-oracle]
+//                  [--causal-every N]
 //
 // The offline optimum next to the EKF's online estimate: a Ceres batch smoother over every
 // pose and landmark of the run, with the EKF's associations, started from the EKF's estimate
@@ -22,7 +23,7 @@
 //         final_pose_error.{smoother,smoother_oracle}.{x_mm,y_mm,theta_deg},
 //         ate_rmse_m.{...} (after SE(2) alignment), rpe_per_m.{...} and rpe_rot_deg_per_m.{...}
 //         (translational and rotational RPE RMSE over 1 m segments; results::Metrics).
-//         With [smoother] causal_every_steps N: DIR/smoother_causal.tum (and
+//         With [smoother] causal_every_steps N (or --causal-every N): DIR/smoother_causal.tum (and
 //         smoother_oracle_causal.tum), the pose the smoother on the measurements up to every
 //         N-th step gives that step, and causal_optimum.{every_steps, samples, seconds,
 //         converged, ate_rmse_m.{ekf, smoother, smoother_causal, ...}, ekf_over.{...}}.
@@ -34,6 +35,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 namespace sonarslam::cli
 {
@@ -46,6 +48,7 @@ struct SmoothArguments
 {
   std::string rawlog, slamDir, config;
   bool oracle = false, noOracle = false, allowTruncated = false;
+  std::optional<int> causalEvery;  ///< --causal-every: [smoother] causal_every_steps for this run.
 };
 
 void printSummary(const std::string& name, const SmootherResult& result)
@@ -78,7 +81,8 @@ void runSmooth(const SmoothArguments& args)
   results::Metrics additions;
   try
   {
-    const SmoothFolderOptions options = pipeline::loadSmoothOptions(args.config, args.slamDir);
+    SmoothFolderOptions options = pipeline::loadSmoothOptions(args.config, args.slamDir);
+    if (args.causalEvery) options.smoother.causalEverySteps = *args.causalEvery;
     const io::Run run = pipeline::readRawlog("smooth", args.rawlog, args.allowTruncated);
     EkfOutput ekf;
     try
@@ -132,6 +136,11 @@ static CommandRegistration reg{"smooth", [](CLI::App& program) {
                 "Require the oracle (true associations); it runs anyway when the log has truth "
                 "and its scenario");
   cmd->add_flag("--no-oracle", args->noOracle, "Skip the oracle");
+  cmd->add_option("--causal-every", args->causalEvery,
+                  "Also the causal optimum: solve the measurements up to every N-th step "
+                  "(smoother_causal.tum, metrics causal_optimum); overrides [smoother] "
+                  "causal_every_steps, 0 = off")
+      ->check(CLI::Range(0, 100000000));
   cmd->callback([args] { runSmooth(*args); });
 }};
 
