@@ -1915,10 +1915,33 @@ void EkfSlamFilter::markSeen(const AssociationProblem& problem, const JcbbResult
     }
 }
 
+std::pair<double, double> EkfSlamFilter::stateRadius(std::size_t index) const
+{
+  // As radiusRangeVariance reads it: the surface point seen until a fit is trusted.
+  const LandmarkInfo& info = landmarks_[index];
+  if (!cylinders() || info.type != results::LandmarkType::Point || !(info.radiusTrusted || info.savedRadius))
+    return {0.0, 0.0};
+  return {info.radius, info.radiusSigma};
+}
+
 EkfSlamFilter::MergeConstraint EkfSlamFilter::mergeConstraint(std::size_t a, std::size_t b) const
 {
   const Vector2 ya = landmarkState(a), yb = landmarkState(b);
-  if (landmarks_[a].type == results::LandmarkType::Point) return {ya - yb, Matrix2::Identity(), -Matrix2::Identity()};
+  if (landmarks_[a].type == results::LandmarkType::Point)
+  {
+    if (!cylinders()) return {ya - yb, Matrix2::Identity(), -Matrix2::Identity()};
+    const auto [ra, sa] = stateRadius(a);
+    const auto [rb, sb] = stateRadius(b);
+    // Both surface points face the views of the thinner one (seen from where it was seen).
+    const Vector2& view = (ra <= rb ? landmarks_[a] : landmarks_[b]).meanViewDirection;
+    const Vector2 u = view.norm() > 0.5 ? Vector2(view.normalized()) : Vector2::Zero();
+    // A radius's sigma counts as noise along u only for a radius it shows to be there (above
+    // two sigmas): a fit to a corner's few sightings (r = 0.01 m, sigma 0.3 m) would otherwise
+    // take two corners of a door recess 0.95 m apart for one cylinder (pioneer_corridor).
+    const auto noise = [](double r, double s) { return r > 2 * s ? s * s : 0.0; };
+    return {ya + ra * u - yb - rb * u, Matrix2::Identity(), -Matrix2::Identity(),
+            (noise(ra, sa) + noise(rb, sb)) * u * u.transpose()};
+  }
   // b in a's writing: g = ya - (-rho_b, alpha_b + pi) when their normals point apart.
   const Vector2 aligned = inWritingOf(yb, ya);
   const Vector2 d(ya.x() - aligned.x(), angleDifference(ya.y(), aligned.y()));
@@ -1937,11 +1960,11 @@ std::optional<double> EkfSlamFilter::mergeDistance(std::size_t a, std::size_t b,
     return std::nullopt;
   // The two faces of one slab (a thin partition's) are two walls.
   if (isLine && la.facing.dot(lb.facing) < 0) return std::nullopt;
-  const auto [d, Ha, Hb] = mergeConstraint(a, b);
+  const auto [d, Ha, Hb, R] = mergeConstraint(a, b);
   const auto ia = Eigen::Index(landmarkOffset(a)), ib = Eigen::Index(landmarkOffset(b));
   const auto P = m_pkk.asEigen();
   const Matrix2 S = Ha * P.block<2, 2>(ia, ia) * Ha.transpose() + Hb * P.block<2, 2>(ib, ib) * Hb.transpose() +
-                    Ha * P.block<2, 2>(ia, ib) * Hb.transpose() + Hb * P.block<2, 2>(ib, ia) * Ha.transpose();
+                    Ha * P.block<2, 2>(ia, ib) * Hb.transpose() + Hb * P.block<2, 2>(ib, ia) * Ha.transpose() + R;
   const double gate = chiSquareQuantile(options_.mergeChi2Probability, 2);
   // d^T S^-1 d >= |d|^2 / trace(S): most pairs fail this bound without a factorisation.
   if (d.squaredNorm() >= gate * S.trace()) return std::nullopt;
@@ -1976,25 +1999,30 @@ std::vector<results::LandmarkMerge> EkfSlamFilter::mergeDuplicates(double lineGa
         if (const auto d2 = mergeDistance(a, b, lineGapM); d2 && (!best || *d2 < bestDistance))
           best = {a, b}, bestDistance = *d2;
     if (!best) break;
-    // The older landmark (lower index, created first) survives.
-    merges.push_back({step_, time_, landmarks_[best->second].id, landmarks_[best->first].id});
-    mergeInto(best->first, best->second);
+    // The older landmark (lower index, created first) survives, unless the younger is a
+    // cylinder of a larger radius: the survivor's entry stays in the state, and a centre
+    // with its radius stands for a surface point, not the other way round.
+    auto [into, absorbed] = *best;
+    if (stateRadius(absorbed).first > stateRadius(into).first) std::swap(into, absorbed);
+    merges.push_back({step_, time_, landmarks_[absorbed].id, landmarks_[into].id});
+    mergeInto(into, absorbed);
   }
   return merges;
 }
 
 void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
 {
-  // The constraint g(y_into, y_absorbed) = 0 as an observation without noise: H = [.. Ha .. Hb ..],
-  // K = P H^T S^-1, x -= K d, P -= K H P. Afterwards the two are one and the same random
-  // variable, so removing the absorbed one's rows and columns loses nothing.
+  // The constraint g(y_into, y_absorbed) = 0 as an observation, without noise but for what it
+  // takes as known (R, a cylinder's radius): H = [.. Ha .. Hb ..], K = P H^T S^-1, x -= K d,
+  // P -= K H P. Afterwards the two are one and the same random variable (up to R), so removing
+  // the absorbed one's rows and columns loses nothing.
   const bool isLine = landmarks_[into].type == results::LandmarkType::Line;
   const auto ia = Eigen::Index(landmarkOffset(into)), ib = Eigen::Index(landmarkOffset(absorbed));
-  const auto [d, Ha, Hb] = mergeConstraint(into, absorbed);
+  const auto [d, Ha, Hb, R] = mergeConstraint(into, absorbed);
   Eigen::MatrixXd P = m_pkk.asEigen();
   Eigen::VectorXd x = m_xkk.asEigen();
   const Eigen::MatrixXd PHt = P.middleCols<2>(ia) * Ha.transpose() + P.middleCols<2>(ib) * Hb.transpose();  // P H^T
-  const Matrix2 S = Ha * PHt.middleRows<2>(ia) + Hb * PHt.middleRows<2>(ib);
+  const Matrix2 S = Ha * PHt.middleRows<2>(ia) + Hb * PHt.middleRows<2>(ib) + R;
   const Eigen::MatrixXd K = PHt * S.inverse();
   x -= K * d;
   P -= K * PHt.transpose();

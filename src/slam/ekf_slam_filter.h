@@ -413,16 +413,24 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// Merges duplicate landmarks (see SlamOptions::mergeDuplicates), lines whose extents lie
   /// within `lineGapM` along the line; returns the merges.
   std::vector<results::LandmarkMerge> mergeDuplicates(double lineGapM);
-  /// The merge constraint g(y_a, y_b) = 0 of "a and b are one landmark": its value d and its
-  /// Jacobians with respect to the state's entries of a and of b (for points I and -I). Lines
-  /// are compared in the filter frame in a's writing (inWritingOf): b's (rho, alpha) or
-  /// (-rho, alpha + pi).
+  /// The merge constraint g(y_a, y_b) = 0 of "a and b are one landmark": its value d, its
+  /// Jacobians with respect to the state's entries of a and of b (for points I and -I) and the
+  /// covariance R of what it takes as known (a cylinder's radius). Lines are compared in the
+  /// filter frame in a's writing (inWritingOf): b's (rho, alpha) or (-rho, alpha + pi).
+  /// Cylinders (point_model = cylinder) are compared by their surface points facing the views
+  /// of the one with the smaller radius: a state holds a centre once its radius is trusted and
+  /// the surface point seen until then, so a column mapped once from each side (office: its
+  /// centre with r = 0.17-0.26 m, and a point on the far side with r = 0) is one cylinder.
   struct MergeConstraint
   {
     Vector2 d;
     Matrix2 Ha, Hb;
+    Matrix2 R = Matrix2::Zero();
   };
   MergeConstraint mergeConstraint(std::size_t a, std::size_t b) const;
+  /// A point landmark's radius and its sigma as its state entry stands with them: (0, 0) for
+  /// the surface point seen (lines, point_model = point, a cylinder before a fit is trusted).
+  std::pair<double, double> stateRadius(std::size_t index) const;
   /// Whether landmarks a and b pass the merge test, and their squared distance if so.
   std::optional<double> mergeDistance(std::size_t a, std::size_t b, double lineGapM) const;
   /// Applies "landmark `absorbed` equals landmark `into`" and removes `absorbed` from the state.

@@ -117,6 +117,26 @@ TEST(CliRun, SparseRepeatingRingMakesLandmarksWithoutAConfig)
   EXPECT_NE(result.output.find("[slam] confirmations = auto: 2"), std::string::npos) << result.output;
 }
 
+TEST(CliRun, TwoCornersOfADoorRecessAreNotMergedAsOneCylinder)
+{
+  // The committed pioneer_corridor log (seed 3) under config/pioneer_p3dx.ini, whose duplicate
+  // merge is on. At step 349 two point landmarks stand for the corners of a door recess 0.95 m
+  // apart along the wall (x = 8 and x = 8.9); one has a trusted radius fit of 0.01 m with a
+  // sigma of 0.3 m (a few sightings of a corner). Taking that sigma as noise along the view
+  // direction put the two within the merge gate (0.95 m is about 3 of 0.3 m), and they
+  // merged. A radius's sigma counts only for a radius above two of its sigmas, so they stay
+  // two: merges.csv has its header and no merge.
+  const auto out = freshFolder("run") + "/corridor_merge";
+  const auto result = runSonarslam("slam --rawlog " + sourcePath("datasets/pioneer_corridor.rawlog") +
+                                   " --config " + sourcePath("config/pioneer_p3dx.ini") + " --out " + out);
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  std::ifstream merges(out + "/merges.csv");
+  std::string header, row;
+  ASSERT_TRUE(std::getline(merges, header));
+  EXPECT_EQ(header, "step,time,absorbed_id,into_id");
+  EXPECT_FALSE(std::getline(merges, row)) << "a merge: " << row;
+}
+
 TEST(CliRun, RingThatFiresAtOnceResolvesAutoToThePapersValues)
 {
   // poles: 16 sonars firing at once, every echo new: auto is 10 slots, 3 confirmations, 30 steps.

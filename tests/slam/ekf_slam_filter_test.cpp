@@ -826,6 +826,56 @@ TEST(SlamEkfFilter, DuplicateMergeFusesACompatiblePairAndKeepsDistinctOnes)
   EXPECT_TRUE(filter.mergeDuplicatesNow().empty());  // nothing left to merge
 }
 
+TEST(SlamEkfFilter, DuplicateMergeJoinsASurfacePointToTheCylinderItLiesOn)
+{
+  // A robot at (4, 0) facing -x sees a point at (2.2, 0) in steps 0 and 1 (exact features, 1 cm
+  // sigma): a landmark B, its radius not yet fitted, so its state is the surface point seen,
+  // seen from +x. Then a saved map adds A: a column of radius 0.2 m centred at (2, 0), 1 cm
+  // sigma (office: the column mapped from the south as a cylinder, and from the north as a
+  // point on its surface). A's surface point facing B's views is (2, 0) + 0.2 (1, 0) = B, so
+  // the merge constraint is exactly 0 and they merge. A survives, though younger: a centre with
+  // its radius stands for a surface point, not the other way round; B's exact agreement leaves
+  // A's centre where it was and makes it surer. Compared as points (point_model = point) the
+  // two are 0.2 m apart, about 15 of their sigmas: two things.
+  const auto run = [](PointModel model) {
+    SlamOptions options;
+    options.useLines = false;
+    options.localMatch = false;
+    options.mergeDuplicates = false;  // merged below, by hand, once
+    options.pointModel = model;
+    auto filter = std::make_unique<EkfSlamFilter>(options, OdometryNoiseModel{});
+    const Pose2 robot(4, 0, kPi);
+    filter->start(robot);
+    for (std::size_t step = 0; step < 5; ++step)
+    {
+      detect::StepFeatures f;
+      f.step = step;
+      f.time = 0.1 * double(step);
+      f.points = {pointSeen({2.2, 0}, robot, 0.01)};
+      filter->processStep(f, Eigen::Vector3d::Zero());
+    }
+    EXPECT_EQ(filter->landmarkCount(), 1u);
+    results::Landmark column = pointLandmark(2, 0, 0.01);
+    column.radius = 0.2;
+    filter->addMap({column}, false);
+    return filter;
+  };
+  const auto cylinders = run(PointModel::Cylinder);
+  const auto merges = cylinders->mergeDuplicatesNow();
+  ASSERT_EQ(merges.size(), 1u);
+  EXPECT_EQ(merges[0].absorbedId, 0);  // B, the surface point
+  EXPECT_EQ(merges[0].intoId, 1);      // into A, the column
+  const auto map = cylinders->landmarks();
+  ASSERT_EQ(map.size(), 1u);
+  EXPECT_EQ(map[0].id, 1);
+  EXPECT_NEAR(map[0].radius, 0.2, 1e-12);
+  EXPECT_NEAR(map[0].params.x(), 2.0, 1e-9);
+  EXPECT_NEAR(map[0].params.y(), 0.0, 1e-9);
+  EXPECT_LT(map[0].covariance(0, 0), 0.01 * 0.01);
+  EXPECT_LT(map[0].covariance(1, 1), 0.01 * 0.01);
+  EXPECT_TRUE(run(PointModel::Point)->mergeDuplicatesNow().empty());
+}
+
 namespace
 {
 /// The wall x cos(alpha) + y sin(alpha) = rho seen over 2 m around its foot point.

@@ -462,8 +462,12 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// "the two are equal" as a noise-free observation and removes the younger from the state;
   /// merges.csv records it, and its earlier associations count as the survivor's. Lines must
   /// also overlap along the line or leave a gap of at most merge_line_gap_m between their
-  /// extents (projected on the older line).
-  bool mergeDuplicates = false;
+  /// extents (projected on the older line). Cylinders (point_model = cylinder) are equal when
+  /// their surface points facing the thinner one's views are, with the radii's uncertainty as
+  /// noise, and the thicker one survives. On by default since session 21 (office, never tuned
+  /// on, had its 0.2 m column mapped twice, a centre and a surface point, on 27 of 30 seeds;
+  /// config/default.ini has the figures).
+  bool mergeDuplicates = true;
   double mergeChi2Probability = 0.99;
   int mergeCheckEverySteps = 10;
   /// merge_line_gap_m: the largest gap along the line between two line landmarks' extents that
