@@ -819,6 +819,22 @@ bool EkfSlamFilter::pointReadings() const
   return options_.usePoints && options_.pointUpdates == PointUpdates::Readings;
 }
 
+bool EkfSlamFilter::pointUpdatedByReadings(std::size_t index) const
+{
+  if (!pointReadings()) return false;
+  // The radius its state stands with: a trusted fit of this run or a saved map's.
+  const double largest = options_.pointReadingsMaxRadiusM;
+  return !(largest > 0 && stateRadius(index).first > largest);
+}
+
+double EkfSlamFilter::readingCorrelationFactor(std::size_t index) const
+{
+  const double window = options_.pointReadingCorrelationTravelM;
+  if (!(window > 0)) return 1.0;
+  const auto& recent = landmarks_[index].recentReadingTravel;
+  return 1.0 + double(std::count_if(recent.begin(), recent.end(), [&](double t) { return travel_ - t < window; }));
+}
+
 bool EkfSlamFilter::lineReadings() const
 {
   return options_.useLines && options_.lineUpdates == LineUpdates::Readings;
@@ -925,11 +941,11 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
   double nearestRange = std::numeric_limits<double>::infinity();
   bool nearestUpdatable = false;
   std::size_t compatible = 0;
-  const auto consider = [&](std::size_t j, double modelStd, bool updatable) {
+  const auto consider = [&](std::size_t j, double modelStd, bool updatable, double correlated) {
     const PredictedRange h = predictReading(j, r);
     const std::size_t offset = landmarkOffset(j);
     const double radiusVariance = radiusRangeVariance(j, s);
-    const double variance = readingVariance + modelStd * modelStd + radiusVariance;
+    const double variance = correlated * (readingVariance + modelStd * modelStd) + radiusVariance;
     const double widening = matchWidening(j, h);
     const double S = rangeCovariance(P, h, offset, h, offset, kRangeScaleError) + variance + widening;
     const double nu = r.range - h.h;
@@ -969,7 +985,7 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
           options_.readingExtentGapM.value_or(options_.lineExtentGapM))
         continue;
       if (lineReadings())
-        consider(j, options_.wallRangeStdM, true);
+        consider(j, options_.wallRangeStdM, true, 1.0);
       else if (std::abs(signedDistance) < nearestRange)
       {
         // A wall only hides the point landmarks behind it.
@@ -982,8 +998,9 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
     {
       const Vector2 d = landmarkState(j) - s;
       if (!inCone(d) || d.norm() >= r.maxRange) continue;
+      // One its features update still hides what lies behind it.
       if (pointReadings())
-        consider(j, options_.pointRangeStdM, true);
+        consider(j, options_.pointRangeStdM, pointUpdatedByReadings(j), readingCorrelationFactor(j));
       else if (const PredictedRange h = predictReading(j, r); h.h < nearestRange)
       {
         // A point landmark hides the walls behind it.
@@ -1292,6 +1309,12 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     if (info.type == results::LandmarkType::Point)
     {
       ++report.pointUpdates;
+      if (const double window = options_.pointReadingCorrelationTravelM; window > 0)
+      {
+        info.recentReadingTravel.push_back(travel_);
+        while (!info.recentReadingTravel.empty() && travel_ - info.recentReadingTravel.front() >= window)
+          info.recentReadingTravel.pop_front();
+      }
       continue;
     }
     ++report.lineUpdates;
@@ -1632,7 +1655,7 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     u.innovation = problem.innovation(i, j);
     const Matrix2 S = problem.innovationCovariance(i, j) + u.addedCovariance;
     u.bound2Sigma = Vector2(2 * std::sqrt(S(0, 0)), 2 * std::sqrt(S(1, 1)));
-    if (betweenUpdates || (isPoint ? pointReadings() : lineReadings()))
+    if (betweenUpdates || (isPoint ? pointUpdatedByReadings(u.landmark) : lineReadings()))
     {
       // The readings update the landmark (updateWithReadings), or it is between updates.
       recordedOnly_.push_back(u);
@@ -1643,7 +1666,11 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     updates_.push_back(u);
     updatePairs_.emplace_back(i, j);
   }
-  report.pointUpdates = pointReadings() ? 0 : points;
+  // The point features that update (with point_updates = readings, those of the cylinders
+  // thicker than point_readings_max_radius_m); the readings' updates are counted as they run.
+  report.pointUpdates = std::size_t(std::count_if(updates_.begin(), updates_.end(), [](const PendingUpdate& u) {
+    return u.measurement.type == results::LandmarkType::Point;
+  }));
   report.lineUpdates = lines - std::size_t(std::count_if(recordedOnly_.begin(), recordedOnly_.end(), [](const PendingUpdate& r) {
                          return r.measurement.type == results::LandmarkType::Line;
                        }));
@@ -2065,6 +2092,8 @@ void EkfSlamFilter::mergeInto(std::size_t into, std::size_t absorbed)
     survivor.lastUpdateTravel = gone.lastUpdateTravel;
   }
   for (double t : gone.recentUpdateTravel) survivor.recentUpdateTravel.push_back(t);
+  for (double t : gone.recentReadingTravel) survivor.recentReadingTravel.push_back(t);
+  std::sort(survivor.recentReadingTravel.begin(), survivor.recentReadingTravel.end());
   survivor.views.insert(survivor.views.end(), gone.views.begin(), gone.views.end());
   survivor.viewVarianceSum += gone.viewVarianceSum;
   std::sort(survivor.recentUpdateTravel.begin(), survivor.recentUpdateTravel.end());

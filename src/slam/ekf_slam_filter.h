@@ -184,6 +184,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
     std::optional<double> lastUpdateTravel;  ///< travel_ at lastUpdateStep.
     /// The robot's travel at each update within the last correlationTravel(type) metres.
     std::deque<double> recentUpdateTravel;
+    /// Points with point_updates = readings: the robot's travel at each reading update within
+    /// the last point_reading_correlation_travel_m metres.
+    std::deque<double> recentReadingTravel;
     /// The parameters the landmark entered the map with, as the state holds them (about
     /// `anchor`): its linearisation point with jacobians = first_estimates.
     Vector2 firstEstimate = Vector2::Zero();
@@ -303,6 +306,11 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// (line_updates = readings).
   bool pointReadings() const;
   bool lineReadings() const;
+  /// Whether readings update point landmark `index` (point_updates = readings, unless it is a
+  /// cylinder thicker than point_readings_max_radius_m, which its features update).
+  bool pointUpdatedByReadings(std::size_t index) const;
+  /// The factor of a reading of point landmark `index` for point_reading_correlation_travel_m.
+  double readingCorrelationFactor(std::size_t index) const;
   /// The covariance the smoother is given for an update's sighting (finishStep).
   Matrix2 smootherCovariance(const PendingUpdate& u) const;
   /// The predicted range of `reading` off landmark `index` (a point or a wall), with the Jacobians at the

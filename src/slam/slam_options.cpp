@@ -30,6 +30,9 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   cylinderRadiusPriorStdM = in.real("cylinder_radius_prior_std_m", cylinderRadiusPriorStdM, 0.0, 10.0);
   cylinderViewLagM = in.real("cylinder_view_lag_m", cylinderViewLagM, 0.0, 10.0);
   pointRangeStdM = in.real("point_range_std_m", pointRangeStdM, 0.0, 10.0);
+  pointReadingCorrelationTravelM =
+      in.real("point_reading_correlation_travel_m", pointReadingCorrelationTravelM, 0.0, 100.0);
+  pointReadingsMaxRadiusM = in.real("point_readings_max_radius_m", pointReadingsMaxRadiusM, 0.0, 10.0);
   wallRangeStdM = in.real("wall_range_std_m", wallRangeStdM, 0.0, 10.0);
   wallOpeningDepthM = in.real("wall_opening_depth_m", wallOpeningDepthM, 0.0, 10.0);
   wallOpeningMarginM = in.real("wall_opening_margin_m", wallOpeningMarginM, 0.0, 10.0);
@@ -126,6 +129,8 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "cylinder_radius_prior_std_m", cylinderRadiusPriorStdM);
   target.write(section, "cylinder_view_lag_m", cylinderViewLagM);
   target.write(section, "point_range_std_m", pointRangeStdM);
+  target.write(section, "point_reading_correlation_travel_m", pointReadingCorrelationTravelM);
+  target.write(section, "point_readings_max_radius_m", pointReadingsMaxRadiusM);
   target.write(section, "wall_range_std_m", wallRangeStdM);
   target.write(section, "wall_opening_depth_m", wallOpeningDepthM);
   target.write(section, "wall_opening_margin_m", wallOpeningMarginM);

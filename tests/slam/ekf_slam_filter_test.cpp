@@ -2506,6 +2506,91 @@ TEST(SlamEkfFilter, AWallIsLinearisedAboutWhereItWasHeardNotWhereTheRobotStarted
   EXPECT_EQ(startedUpdates, 3u);
 }
 
+TEST(SlamEkfFilter, PointReadingCorrelationTravelCountsALandmarksRecentReadingsAsOne)
+{
+  // A saved point at (2, 0), the robot at the origin known exactly, one forward reading of it
+  // a step (sigma 1 cm, exactly the predicted 2 m, so nothing moves): with
+  // point_reading_correlation_travel_m = 0.5 the k-th reading within 0.5 m of travel is
+  // taken at k times its variance, sigma 0.01 sqrt(k) (readings.csv's sigma), while the robot
+  // stands: 0.01, 0.01414, 0.01732, 0.02. After a step of 0.6 m (the point 1.4 m ahead) the
+  // earlier readings lie 0.6 m back, outside the window: 0.01 again. Off (0), every reading
+  // keeps its 0.01.
+  const auto sigmas = [](double window) {
+    SlamOptions options;
+    options.useLines = false;
+    options.localMatch = false;
+    options.mergeDuplicates = false;
+    options.pointUpdates = PointUpdates::Readings;
+    options.pointModel = PointModel::Point;
+    options.pointReadingCorrelationTravelM = window;
+    options.initialSigmaXyM = 1e-9;
+    options.initialSigmaThetaDeg = 1e-9;
+    options.initialSigmaRangeScale = 1e-9;
+    EkfSlamFilter filter(options, exactOdometry());
+    filter.start(Pose2(0, 0, 0));
+    filter.addMap({pointLandmark(2, 0, 0.01)}, false);
+    std::vector<double> out;
+    for (std::size_t step = 0; step < 5; ++step)
+    {
+      detect::StepFeatures f;
+      f.step = step;
+      f.time = 0.1 * double(step);
+      const bool moved = step == 4;
+      f.readings = {forwardReading(moved ? 1.4 : 2.0)};
+      const StepReport report = filter.processStep(f, Eigen::Vector3d(moved ? 0.6 : 0.0, 0, 0));
+      EXPECT_EQ(report.pointUpdates, 1u) << step;
+      out.push_back(report.readings.empty() ? 0.0 : report.readings[0].sigma);
+    }
+    return out;
+  };
+  const std::vector<double> on = sigmas(0.5), off = sigmas(0.0);
+  ASSERT_EQ(on.size(), 5u);
+  for (int k = 1; k <= 4; ++k) EXPECT_NEAR(on[std::size_t(k - 1)], 0.01 * std::sqrt(double(k)), 1e-12) << k;
+  EXPECT_NEAR(on[4], 0.01, 1e-12);
+  for (double s : off) EXPECT_NEAR(s, 0.01, 1e-12);
+}
+
+TEST(SlamEkfFilter, WithPointReadingsACylinderThickerThanTheLimitIsUpdatedByItsFeatures)
+{
+  // A saved 0.2 m column centred at (2, 0) (its radius a fitted one) and a 2 cm pole at
+  // (0, 2), each known to 1 cm; the robot at the origin facing +x sees both: its forward
+  // sonar reads the column's surface at 1.8 m, its left one (transducer facing +y) the pole's
+  // at 1.98 m, and TBF gives both surface points as features (1 cm). With point_updates =
+  // readings and point_readings_max_radius_m = 0.1 the column is thicker than the limit: its
+  // feature updates it (one point feature update) and its reading does not; the pole's
+  // reading updates the pole (one reading). Without the limit both readings update and no
+  // feature does.
+  const auto run = [](double limit) {
+    SlamOptions options;
+    options.useLines = false;
+    options.localMatch = false;
+    options.mergeDuplicates = false;
+    options.pointUpdates = PointUpdates::Readings;
+    options.pointReadingsMaxRadiusM = limit;
+    EkfSlamFilter filter(options, OdometryNoiseModel{});
+    filter.start(Pose2(0, 0, 0));
+    results::Landmark column = pointLandmark(2, 0, 0.01), pole = pointLandmark(0, 2, 0.01);
+    column.radius = 0.2;
+    pole.radius = 0.02;
+    filter.addMap({column, pole}, false);
+    detect::StepFeatures f;
+    f.step = 0;
+    f.points = {pointSeen({1.8, 0}, Pose2(0, 0, 0), 0.01)};
+    detect::RangeReading left = forwardReading(1.98);
+    left.sensor = 1;
+    left.transducer = Pose2(0, 0, kPi / 2);
+    f.readings = {forwardReading(1.8), left};
+    return filter.processStep(f, Eigen::Vector3d::Zero());
+  };
+  const StepReport limited = run(0.1);
+  ASSERT_EQ(limited.readings.size(), 1u);
+  EXPECT_EQ(limited.readings[0].landmarkId, 1);  // the pole's
+  EXPECT_EQ(limited.pointUpdates, 2u);           // the column's feature and the pole's reading
+  const StepReport unlimited = run(0.0);
+  EXPECT_EQ(unlimited.readings.size(), 2u);
+  EXPECT_EQ(unlimited.pointUpdates, 2u);  // both readings, no feature
+}
+
 TEST(SlamEkfFilter, AReadingFarOffItsPredictionCountsForLessUnderHubersWeight)
 {
   // A saved wall x = 2 known to 1 cm in rho, the robot at the origin known exactly, a forward

@@ -213,6 +213,21 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// point landmark: what the point model leaves out (the reflector's extent, until the radius
   /// is estimated).
   double pointRangeStdM = 0.0;
+  /// point_reading_correlation_travel_m (point_updates = readings): each point reading's
+  /// variance (its own and point_range_std_m) is multiplied by the number of that landmark's
+  /// reading updates within this much travel, this one included, as point_correlation_travel_m
+  /// does for point features. A landmark's readings from nearby viewpoints err alike beyond
+  /// their white noise (its estimate's error, the reflector's shape), which counted
+  /// independently makes the filter overconfident (poles seeds 1-10: robot NEES worst 29.7
+  /// without, 4.8 at 0.5 m). 0 = off. README "A scenario nobody tunes on: office" (session 21).
+  double pointReadingCorrelationTravelM = 0.0;
+  /// point_readings_max_radius_m (point_updates = readings): a cylinder whose trusted radius
+  /// exceeds this is updated by its point features instead of its readings (with the
+  /// features' radius noise). Its readings would take the radius fit as exact: over hundreds of
+  /// readings from one side an error of it moves the centre along the view, and seen from
+  /// another side the filter turns the robot to explain it (office's 0.2 m column: 0.75 of a
+  /// 1.85 degree heading error on seed 6). 0 = no limit.
+  double pointReadingsMaxRadiusM = 0.0;
 
   /// point_covariance_scale / line_covariance_scale: the filter uses scale x the detector's
   /// covariance of each feature, to calibrate the detectors' noise models against the
