@@ -2506,6 +2506,20 @@ TEST(SlamEkfFilter, AWallIsLinearisedAboutWhereItWasHeardNotWhereTheRobotStarted
   EXPECT_EQ(startedUpdates, 3u);
 }
 
+namespace
+{
+/// Point landmarks updated by their readings alone: no walls, no local match, no merges.
+SlamOptions pointReadingOptions()
+{
+  SlamOptions o;
+  o.useLines = false;
+  o.localMatch = false;
+  o.mergeDuplicates = false;
+  o.pointUpdates = PointUpdates::Readings;
+  return o;
+}
+}  // namespace
+
 TEST(SlamEkfFilter, PointReadingCorrelationTravelCountsALandmarksRecentReadingsAsOne)
 {
   // A saved point at (2, 0), the robot at the origin known exactly, one forward reading of it
@@ -2516,11 +2530,7 @@ TEST(SlamEkfFilter, PointReadingCorrelationTravelCountsALandmarksRecentReadingsA
   // earlier readings lie 0.6 m back, outside the window: 0.01 again. Off (0), every reading
   // keeps its 0.01.
   const auto sigmas = [](double window) {
-    SlamOptions options;
-    options.useLines = false;
-    options.localMatch = false;
-    options.mergeDuplicates = false;
-    options.pointUpdates = PointUpdates::Readings;
+    SlamOptions options = pointReadingOptions();
     options.pointModel = PointModel::Point;
     options.pointReadingCorrelationTravelM = window;
     options.initialSigmaXyM = 1e-9;
@@ -2561,11 +2571,7 @@ TEST(SlamEkfFilter, WithPointReadingsACylinderThickerThanTheLimitIsUpdatedByItsF
   // reading updates the pole (one reading). Without the limit both readings update and no
   // feature does.
   const auto run = [](double limit) {
-    SlamOptions options;
-    options.useLines = false;
-    options.localMatch = false;
-    options.mergeDuplicates = false;
-    options.pointUpdates = PointUpdates::Readings;
+    SlamOptions options = pointReadingOptions();
     options.pointReadingsMaxRadiusM = limit;
     EkfSlamFilter filter(options, OdometryNoiseModel{});
     filter.start(Pose2(0, 0, 0));
