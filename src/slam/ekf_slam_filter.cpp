@@ -97,6 +97,7 @@ void EkfSlamFilter::start(const Pose2& pose)
   predictedRobot_ = robotState();
   frozen_ = false;
   frozenMap_.clear();
+  frozenGiven_.clear();
 }
 
 void EkfSlamFilter::addMap(const std::vector<results::Landmark>& map, bool frozen)
@@ -152,6 +153,12 @@ void EkfSlamFilter::addMap(const std::vector<results::Landmark>& map, bool froze
   }
   frozen_ = frozen;
   frozenMap_ = frozen ? filterFrameLandmarks() : std::vector<results::Landmark>{};
+  frozenGiven_.clear();
+  if (frozen)
+  {
+    for (std::size_t j = 0; j < first; ++j) frozenGiven_.push_back(shifted(frozenMap_[j], true));
+    frozenGiven_.insert(frozenGiven_.end(), map.begin(), map.end());
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -428,6 +435,13 @@ std::vector<results::Landmark> EkfSlamFilter::landmarks() const
 {
   std::vector<results::Landmark> out = filterFrameLandmarks();
   for (results::Landmark& l : out) l = shifted(std::move(l), true);
+  // A frozen map is as it was given (restoreFrozenMap holds the state to it).
+  if (frozen_)
+    for (std::size_t j = 0; j < std::min(out.size(), frozenGiven_.size()); ++j)
+    {
+      out[j].params = frozenGiven_[j].params;
+      out[j].covariance = frozenGiven_[j].covariance;
+    }
   return out;
 }
 

@@ -501,6 +501,10 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   std::size_t lostWallGrowths_ = 0;  ///< growCovarianceForLostWalls() growths since start().
   bool frozen_ = false;
   std::vector<results::Landmark> frozenMap_;  ///< The map as loaded, when frozen (filter frame).
+  /// The map as given to addMap, when frozen (world frame): landmarks() reports these
+  /// parameters and covariances, bit for bit. The state's copy went into the filter's frame and
+  /// a line's anchor and back, which rounds in the last bit.
+  std::vector<results::Landmark> frozenGiven_;
   /// The filter's frame is the world's moved to the robot's start position: the state holds
   /// x - origin_ for every position (robotPose, landmarks and addMap convert). A wall's
   /// (rho, alpha) is written about the frame's origin, so with first-estimates Jacobians its

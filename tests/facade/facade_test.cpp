@@ -5,6 +5,8 @@
 // input the library's exception naming the problem with the estimate left as it was.
 
 #include <gtest/gtest.h>
+
+#include <functional>
 #include <mrpt/config/CConfigFileMemory.h>
 #include <mrpt/io/CFileGZInputStream.h>
 #include <mrpt/obs/CActionCollection.h>
@@ -577,16 +579,20 @@ TEST(Facade, AFileThatIsNoMapIsAMapFileErrorNamingIt)
   EXPECT_THROW(slam.loadMap(dir + "/absent.json", false), MapFileError);
 }
 
-TEST(Facade, ASavedMapLoadsBackAndStaysFrozenWhenLocalising)
+namespace
+{
+/// Maps poles with `make`, saves the map, loads it frozen into another of `make` and
+/// localises on the same log: the map stays as saved, bit for bit.
+void savedMapStaysFrozen(const std::function<SonarSlam()>& make)
 {
   const auto log = entries(kPoles);
-  SonarSlam mapping = defaults();
+  SonarSlam mapping = make();
   feed(mapping, log);
   const std::string path = tempDir("map") + "/map.json";
   mapping.saveMap(path);
   const std::vector<Landmark> saved = mapping.landmarks();
 
-  SonarSlam localising = defaults();
+  SonarSlam localising = make();
   localising.loadMap(path, true);
   const auto compare = [&](const std::vector<Landmark>& got, const char* when) {
     ASSERT_EQ(got.size(), saved.size()) << when;
@@ -603,6 +609,25 @@ TEST(Facade, ASavedMapLoadsBackAndStaysFrozenWhenLocalising)
   compare(localising.landmarks(), "after localising");  // frozen: nothing moved or was added
   // A map is loaded before the first step only.
   EXPECT_THROW(localising.loadMap(path, true), MapFileError);
+}
+}  // namespace
+
+TEST(Facade, ASavedMapLoadsBackAndStaysFrozenWhenLocalising) { savedMapStaysFrozen(defaults); }
+
+TEST(Facade, ASavedMapStaysFrozenWhenPointReadingsUpdate)
+{
+  // With point_updates = readings (and the thick cylinders' features) the filter's updates of
+  // the frozen landmarks are undone by restoring the state, whose lines went into the filter's
+  // frame and anchor and back: the map reported after localising differed from the saved one
+  // in the last bit (a wall's rho, a covariance entry; known since session 10). The filter now
+  // reports a frozen map as it was given.
+  savedMapStaysFrozen([] {
+    mrpt::config::CConfigFileMemory config;
+    config.write("slam", "point_updates", "readings");
+    config.write("slam", "point_reading_correlation_travel_m", 0.5);
+    config.write("slam", "point_readings_max_radius_m", 0.1);
+    return SonarSlam(config);
+  });
 }
 
 namespace
