@@ -270,10 +270,14 @@ TEST(SlamCommandOutputPose, OnHomeLikeItKeepsTheOdometrysRpeAndFollowsTheEkf)
       defaults, std::regex("\nline_correlation_travel_m = [0-9.]+\n"), "\nline_correlation_travel_m = 0\n");
   independentLines = std::regex_replace(independentLines, std::regex("\nline_updates = readings\n"),
                                         "\nline_updates = features\n");
+  // And points by their features, whatever default.ini takes.
+  independentLines = std::regex_replace(independentLines, std::regex("\npoint_updates = [a-z]+\n"),
+                                        "\npoint_updates = features\n");
   ASSERT_EQ(std::count(independentLines.begin(), independentLines.end(), '\n'),
             std::count(defaults.begin(), defaults.end(), '\n'));
   ASSERT_NE(independentLines.find("\nline_updates = features\n"), std::string::npos);
   ASSERT_NE(independentLines.find("\nline_correlation_travel_m = 0\n"), std::string::npos);
+  ASSERT_NE(independentLines.find("\npoint_updates = features\n"), std::string::npos);
   std::ofstream(dir / "independent_lines.ini") << independentLines;
   ASSERT_EQ(run("slam --rawlog " + std::string(SONARSLAM_SOURCE_DIR) + "/datasets/home_like.rawlog --config " +
                 (dir / "independent_lines.ini").string() + " --out " + (dir / "out").string()),

@@ -1451,6 +1451,7 @@ TEST(SlamEkfFilter, ReadingsAloneUpdateThePointsOfTheSyntheticLoops)
   // and the run ends as close to the truth as the feature test above asks.
   SlamOptions options;
   options.pointUpdates = PointUpdates::Readings;
+  options.pointReadingsMaxRadiusM = 0;  // every cylinder too: readings alone
   const LoopRun r = runLoops(options, 3, 7);
   std::size_t pointRows = 0;
   for (const auto& i : r.run->innovations())
@@ -1717,6 +1718,7 @@ TEST(SlamEkfFilter, ASightingTooUncertainToPlaceUpdatesNothing)
   // both fit exactly.
   const auto updates = [](double startSigma, double maxPairingSigma) {
     SlamOptions options = wallReadingOptions();
+    options.pointUpdates = PointUpdates::Features;  // the point's feature is what is refused
     options.initialSigmaXyM = startSigma;
     options.maxPairingSigmaM = maxPairingSigma;
     options.localMatch = false;
