@@ -410,6 +410,19 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
                                                  : nlohmann::json(nullptr)},
                            {"updates", files.innovationRows()},
                            {"reading_updates", files.readingRows()}};
+  // Per landmark type: the fraction of the innovations (features' components and readings)
+  // inside their bounds alone, without the counts of correlated measurements (about 0.95 for a
+  // consistent filter: Innovation::bound2SigmaAlone); and the readings' innovation / sigma as
+  // updated, 0.87 for a consistent filter (a normal truncated at the 1.96-sigma gate), far
+  // less when the count widened it. Null with none.
+  for (const auto& [name, type] : {std::pair{"points", results::LandmarkType::Point},
+                                   std::pair{"lines", results::LandmarkType::Line}})
+  {
+    metrics["innovation"]["within_2sigma_alone"][name] =
+        files.components(type) ? nlohmann::json(files.withinAlone(type)) : nlohmann::json(nullptr);
+    metrics["innovation"]["reading_rms_normalised"][name] =
+        files.readingRows(type) ? nlohmann::json(files.readingRmsNormalised(type)) : nlohmann::json(nullptr);
+  }
   std::size_t points = 0, lines = 0;
   for (const auto& l : outcome.map) (l.type == results::LandmarkType::Point ? points : lines)++;
   metrics["landmarks"] = {{"points", points}, {"lines", lines}};

@@ -53,13 +53,16 @@ std::string summaryText(const results::Metrics& metrics)
   }
   if (!header) text += "\nno ground truth in the log: no error figures\n";
   text += causalOptimumText(metrics);
-  text += line("\nlandmarks: %s points, %s lines; feature innovations inside 2 sigma: %s (and %s reading "
-               "updates, gated inside it); %s ms per step\n",
+  text += line("\nlandmarks: %s points, %s lines; %s ms per step\n",
                number(metrics, {"landmarks", "points"}, "%.0f").c_str(),
                number(metrics, {"landmarks", "lines"}, "%.0f").c_str(),
+               number(metrics, {"timing", "ms_per_step"}, "%.3f").c_str());
+  text += line("innovations: features inside 2 sigma %s, %s reading updates; each alone inside 2 sigma "
+               "points %s, lines %s (0.95 if consistent)\n",
                number(metrics, {"innovation", "within_2sigma"}, "%.3f").c_str(),
                number(metrics, {"innovation", "reading_updates"}, "%.0f").c_str(),
-               number(metrics, {"timing", "ms_per_step"}, "%.3f").c_str());
+               number(metrics, {"innovation", "within_2sigma_alone", "points"}, "%.3f").c_str(),
+               number(metrics, {"innovation", "within_2sigma_alone", "lines"}, "%.3f").c_str());
   // What the auto settings became on this log (the values config.ini and metrics.json list).
   if (metrics.document.contains("resolved")) text += resolvedText(metrics.document.at("resolved"), "auto: ");
   // A map left empty although features were found: say what usually causes it.

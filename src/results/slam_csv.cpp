@@ -105,7 +105,7 @@ std::vector<Association> readAssociationsCsv(const std::string& path)
 
 std::string innovationsHeader()
 {
-  return "step,time,landmark_id,type,nu0,nu1,bound0,bound1,components\n";
+  return "step,time,landmark_id,type,nu0,nu1,bound0,bound1,components,bound0_alone,bound1_alone\n";
 }
 
 std::string innovationRow(const Innovation& r)
@@ -113,7 +113,8 @@ std::string innovationRow(const Innovation& r)
   auto out = rowStream();
   writeUpdateKey(out, r);
   out << r.innovation.x() << ',' << r.innovation.y() << ',' << r.bound2Sigma.x() << ','
-      << r.bound2Sigma.y() << ',' << r.components << '\n';
+      << r.bound2Sigma.y() << ',' << r.components << ',' << r.bound2SigmaAlone.x() << ','
+      << r.bound2SigmaAlone.y() << '\n';
   return out.str();
 }
 
@@ -141,6 +142,14 @@ InnovationLog readInnovationsCsv(const std::string& path)
       const long long components = row.whole("components", 1);
       if (components > 2) row.fail("components", "must be 1 or 2");
       i.components = int(components);
+    }
+    // Files written before session 22 have no bounds alone: the bounds themselves.
+    i.bound2SigmaAlone = i.bound2Sigma;
+    if (table.column("bound0_alone") && table.column("bound1_alone"))
+    {
+      i.bound2SigmaAlone = {row.anyNumber("bound0_alone"), row.anyNumber("bound1_alone")};
+      if (i.bound2SigmaAlone[0] < 0) row.fail("bound0_alone", "negative bound");
+      if (i.bound2SigmaAlone[1] < 0) row.fail("bound1_alone", "negative bound");
     }
     if (i.innovation.allFinite() && i.bound2Sigma.allFinite())
       log.rows.push_back(i);

@@ -959,7 +959,8 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
     const PredictedRange h = predictReading(j, r);
     const std::size_t offset = landmarkOffset(j);
     const double radiusVariance = radiusRangeVariance(j, s);
-    const double variance = correlated * (readingVariance + modelStd * modelStd) + radiusVariance;
+    const double varianceAlone = readingVariance + modelStd * modelStd + radiusVariance;
+    const double variance = varianceAlone + (correlated - 1.0) * (readingVariance + modelStd * modelStd);
     const double widening = matchWidening(j, h);
     const double S = rangeCovariance(P, h, offset, h, offset, kRangeScaleError) + variance + widening;
     const double nu = r.range - h.h;
@@ -973,7 +974,7 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
     compatible += updatable && distance < gate;
     if (h.h < nearestRange)
     {
-      nearest = ReadingPairing{readingIndex, j, variance, radiusVariance, distance};
+      nearest = ReadingPairing{readingIndex, j, variance, radiusVariance, varianceAlone, distance};
       nearestRange = h.h;
       nearestUpdatable = updatable;
     }
@@ -1287,6 +1288,7 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     if (!(S > 0) || !std::isfinite(S))
       throw DivergenceError(where + ": a range reading's innovation variance is not positive");
     const double nu = r.range - h.h;
+    const double boundAlone = 2 * std::sqrt(S - pair.variance + pair.varianceAlone);
     // Huber's weight (reading_huber_sigmas): beyond k sigma the reading counts for less.
     if (const double huber = options_.readingHuberSigmas; huber > 0 && std::abs(nu) > huber * std::sqrt(S))
       S *= std::abs(nu) / (huber * std::sqrt(S));
@@ -1317,6 +1319,7 @@ void EkfSlamFilter::updateWithReadings(const detect::StepFeatures& features,
     info.lastSeenTravel = travel_;
     results::Innovation record{step_, time_, info.id, info.type, Vector2(nu, 0.0), Vector2(2 * std::sqrt(S), 0.0)};
     record.components = 1;
+    record.bound2SigmaAlone = Vector2(boundAlone, 0.0);
     report.innovations.push_back(record);
     // What the smoother needs to use the same measurement (readings.csv).
     report.readings.push_back({step_, time_, info.id, info.type, r.transducer, r.range, std::sqrt(pair.variance)});
@@ -1667,8 +1670,9 @@ void EkfSlamFilter::chooseUpdates(const AssociationProblem& problem, const JcbbR
     // The innovation and its bounds before the update (the problem's covariance view is not
     // valid after the update: adding landmarks reallocates the base class's matrix).
     u.innovation = problem.innovation(i, j);
-    const Matrix2 S = problem.innovationCovariance(i, j) + u.addedCovariance;
+    const Matrix2 alone = problem.innovationCovariance(i, j), S = alone + u.addedCovariance;
     u.bound2Sigma = Vector2(2 * std::sqrt(S(0, 0)), 2 * std::sqrt(S(1, 1)));
+    u.bound2SigmaAlone = Vector2(2 * std::sqrt(alone(0, 0)), 2 * std::sqrt(alone(1, 1)));
     if (betweenUpdates || (isPoint ? pointUpdatedByReadings(u.landmark) : lineReadings()))
     {
       // The readings update the landmark (updateWithReadings), or it is between updates.
@@ -1855,7 +1859,7 @@ void EkfSlamFilter::finishStep(StepReport& report)
     info.lastUpdateStep = step_;
     info.lastUpdateTravel = travel_;
     recordUpdateTravel(info);
-    report.innovations.push_back({step_, time_, info.id, info.type, u.innovation, u.bound2Sigma});
+    report.innovations.push_back({step_, time_, info.id, info.type, u.innovation, u.bound2Sigma, 2, u.bound2SigmaAlone});
     report.associations.push_back(
         {step_, time_, info.id, info.type, u.measurement.z, smootherCovariance(u), false});
   }

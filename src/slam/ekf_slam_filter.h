@@ -238,6 +238,8 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
     std::size_t landmark = 0;  ///< Landmark index.
     double variance = 0;       ///< Of the range: the reading's own and point_range_std_m or wall_range_std_m.
     double radiusVariance = 0;  ///< Of `variance`, what a cylinder's radius adds (radiusRangeVariance).
+    /// `variance` without point_reading_correlation_travel_m's count: the reading's alone.
+    double varianceAlone = 0;
     double distance = 0;       ///< Squared Mahalanobis distance (1 dof) at association.
   };
   /// An observation chosen to update landmark `landmark`, with its whitening.
@@ -253,6 +255,7 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
     Vector2 linearisedPrediction = Vector2::Zero();  ///< h at association time (unwrapping).
     Vector2 innovation = Vector2::Zero();            ///< z - h before the update.
     Vector2 bound2Sigma = Vector2::Zero();           ///< 2 sqrt(S_kk) before the update.
+    Vector2 bound2SigmaAlone = Vector2::Zero();      ///< The same without addedCovariance.
     /// A point sighting within point_update_travel_m of its landmark's last update: recorded
     /// for the smoother only, and not the landmark's last update.
     bool betweenUpdates = false;

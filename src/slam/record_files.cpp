@@ -43,12 +43,18 @@ void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& re
   for (const auto& i : report.innovations)
   {
     innovations_.line(results::innovationRow(i));
+    for (int k = 0; k < i.components; ++k)
+      insideAlone_[index(i.type)] += std::abs(i.innovation[k]) <= i.bound2SigmaAlone[k];
+    components_[index(i.type)] += std::size_t(i.components);
     // A raw reading (1 component) is only used inside the 1-dof individual gate, at most
     // 1.96 sigma with the default 95 %: inside 2 sigma by construction, so it is counted
     // apart and left out of the fraction.
     if (i.components == 1)
     {
       ++readingRows_;
+      const double z = i.bound2Sigma[0] > 0 ? 2.0 * i.innovation[0] / i.bound2Sigma[0] : 0.0;
+      readingZ2_[index(i.type)] += z * z;
+      ++readingCount_[index(i.type)];
       continue;
     }
     for (int k = 0; k < i.components; ++k)
@@ -92,6 +98,18 @@ void RecordFiles::commit()
 double RecordFiles::innovationsWithin() const
 {
   return innovationComponents_ ? double(innovationsInside_) / double(innovationComponents_) : 0.0;
+}
+
+double RecordFiles::withinAlone(results::LandmarkType type) const
+{
+  const std::size_t k = index(type);
+  return components_[k] ? double(insideAlone_[k]) / double(components_[k]) : 0.0;
+}
+
+double RecordFiles::readingRmsNormalised(results::LandmarkType type) const
+{
+  const std::size_t k = index(type);
+  return readingCount_[k] ? std::sqrt(readingZ2_[k] / double(readingCount_[k])) : 0.0;
 }
 
 }  // namespace sonarslam::slam

@@ -218,8 +218,8 @@ TEST(ResultsCodecs, AssociationsRowIsTheDocumentedLine)
 TEST(ResultsCodecs, InnovationsSetNonFiniteRowsAsideWithTheirLines)
 {
   const auto path = test_support::temporaryPath("innovations.csv");
-  std::ofstream(path) << innovationsHeader() << "0,0,1,point,0.1,-0.1,0.2,0.2,2\n"
-                      << "1,0.1,1,point,nan,0.1,0.2,0.2,2\n";
+  std::ofstream(path) << innovationsHeader() << "0,0,1,point,0.1,-0.1,0.2,0.2,2,0.1,0.1\n"
+                      << "1,0.1,1,point,nan,0.1,0.2,0.2,2,0.1,0.1\n";
   const InnovationLog log = readInnovationsCsv(path);
   ASSERT_EQ(log.rows.size(), 1u);
   EXPECT_EQ(log.rows[0].innovation.y(), -0.1);
@@ -237,15 +237,19 @@ TEST(ResultsCodecs, InnovationsKeepTheirComponentsAndOldFilesHaveTwo)
   range.landmarkId = 2;
   range.innovation = {0.01, 0.0};
   range.bound2Sigma = {0.03, 0.0};
+  range.bound2SigmaAlone = {0.01, 0.0};
   range.components = 1;
   writeInnovationsCsv(path, {range});
   const InnovationLog back = readInnovationsCsv(path);
   ASSERT_EQ(back.rows.size(), 1u);
   EXPECT_EQ(back.rows[0].components, 1);
   EXPECT_EQ(back.rows[0].innovation.x(), 0.01);
-  std::ofstream(path) << "step,time,landmark_id,type,nu0,nu1,bound0,bound1\n0,0,1,point,0.1,-0.1,0.2,0.2\n";
+  EXPECT_EQ(back.rows[0].bound2SigmaAlone, range.bound2SigmaAlone);
+  // Before the bounds alone (session 22) they are the bounds; before the components, two.
+  std::ofstream(path) << "step,time,landmark_id,type,nu0,nu1,bound0,bound1\n0,0,1,point,0.1,-0.1,0.2,0.3\n";
   EXPECT_EQ(readInnovationsCsv(path).rows.at(0).components, 2);
-  std::ofstream(path) << innovationsHeader() << "0,0,1,point,0.1,-0.1,0.2,0.2,3\n";
+  EXPECT_EQ(readInnovationsCsv(path).rows.at(0).bound2SigmaAlone, Eigen::Vector2d(0.2, 0.3));
+  std::ofstream(path) << innovationsHeader() << "0,0,1,point,0.1,-0.1,0.2,0.2,3,0.1,0.1\n";
   EXPECT_NE(errorOf([&] { readInnovationsCsv(path); }).find("column 'components'"), std::string::npos);
 }
 

@@ -2,6 +2,7 @@
 sonarslam_add_test(slam_tests
   SOURCES observation_models_test.cpp jcbb_test.cpp ekf_slam_filter_test.cpp line_extent_test.cpp
           slam_options_test.cpp divergence_guard_test.cpp output_pose_test.cpp cylinder_test.cpp
+          record_files_test.cpp
   LINK sonarslam::slam mrpt::config)
 
 # The whole chain on a short simulated run (needs the simulator and the detectors).

@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -87,7 +88,7 @@ TEST_F(SlamCommand, WritesEveryFileWithItsContractHeader)
                            "map.json", "metrics.json", "config.ini", "nees.csv"})
     EXPECT_TRUE(fs::is_regular_file(out(name))) << name;
   EXPECT_EQ(firstLine(out("associations.csv")), "step,time,landmark_id,type,z0,z1,r00,r01,r11,initialised");
-  EXPECT_EQ(firstLine(out("innovations.csv")), "step,time,landmark_id,type,nu0,nu1,bound0,bound1,components");
+  EXPECT_EQ(firstLine(out("innovations.csv")), "step,time,landmark_id,type,nu0,nu1,bound0,bound1,components,bound0_alone,bound1_alone");
   EXPECT_EQ(firstLine(out("ekf_covariance.csv")), "step,time,pxx,pxy,pxt,pyy,pyt,ptt");
 }
 
@@ -105,33 +106,60 @@ TEST_F(SlamCommand, MetricsHaveTheIssuesKeys)
   EXPECT_TRUE(m["rpe_per_m"]["output"].is_number());
   EXPECT_EQ(m["output_pose"]["correction"], "bounded_rate");
   EXPECT_TRUE(m["output_pose"]["resets"].is_number());
-  EXPECT_TRUE(m["innovation"]["within_2sigma"].is_number());
+  EXPECT_TRUE(m["innovation"].contains("within_2sigma"));  // null without feature updates (below)
   {
     // The fraction counts the features' components only: a raw reading (components = 1) is
     // used only inside its 1-dof gate (1.96 sigma), inside 2 sigma by construction, and is
-    // counted apart. Recomputed from innovations.csv.
+    // counted apart, with the root mean square of its innovation / sigma per landmark type.
+    // Recomputed from innovations.csv. default.ini updates walls and points with readings (a
+    // cylinder thicker than point_readings_max_radius_m with its features: none on this log),
+    // so the features' fraction is null, not 0.
     std::ifstream csv(out("innovations.csv"));
     std::string row;
-    std::getline(csv, row);  // header: step,time,landmark_id,type,nu0,nu1,bound0,bound1,components
-    std::size_t readings = 0, components = 0, inside = 0;
+    std::getline(csv, row);  // header: step,time,landmark_id,type,nu0,nu1,bound0,bound1,components,...
+    std::size_t components = 0, inside = 0;
+    std::map<std::string, std::pair<std::size_t, double>> readings;  // type -> count, sum z^2
+    std::map<std::string, std::pair<std::size_t, std::size_t>> alone;  // type -> components, inside
     while (std::getline(csv, row))
     {
       std::vector<std::string> f;
       std::stringstream cells(row);
       for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
-      ASSERT_EQ(f.size(), 9u) << row;
+      ASSERT_EQ(f.size(), 11u) << row;
+      for (int k = 0; k < std::stoi(f[8]); ++k)
+      {
+        // Alone, without the correlation counts, a bound is never wider than the update's.
+        EXPECT_LE(std::stod(f[9 + k]), std::stod(f[6 + k]) * (1 + 1e-12)) << row;
+        ++alone[f[3]].first;
+        alone[f[3]].second += std::abs(std::stod(f[4 + k])) <= std::stod(f[9 + k]);
+      }
       if (f[8] == "1")
       {
-        ++readings;
         EXPECT_LE(std::abs(std::stod(f[4])), std::stod(f[6])) << "a reading outside 2 sigma: " << row;
+        const double z = 2 * std::stod(f[4]) / std::stod(f[6]);
+        auto& [count, z2] = readings[f[3]];
+        ++count;
+        z2 += z * z;
         continue;
       }
       for (int k = 0; k < 2; ++k, ++components) inside += std::abs(std::stod(f[4 + k])) <= std::stod(f[6 + k]);
     }
-    EXPECT_GT(readings, 0u);  // default.ini updates walls with readings
-    EXPECT_EQ(m["innovation"]["reading_updates"].get<std::size_t>(), readings);
-    ASSERT_GT(components, 0u);
-    EXPECT_NEAR(m["innovation"]["within_2sigma"].get<double>(), double(inside) / double(components), 1e-12);
+    ASSERT_EQ(readings.size(), 2u) << "both points and walls updated by readings";
+    EXPECT_EQ(m["innovation"]["reading_updates"].get<std::size_t>(),
+              readings["point"].first + readings["line"].first);
+    for (const auto& [type, key] : {std::pair{"point", "points"}, std::pair{"line", "lines"}})
+    {
+      const auto& [count, z2] = readings[type];
+      EXPECT_NEAR(m["innovation"]["reading_rms_normalised"][key].get<double>(), std::sqrt(z2 / double(count)),
+                  1e-9)
+          << type;
+    }
+    for (const auto& [type, key] : {std::pair{"point", "points"}, std::pair{"line", "lines"}})
+      EXPECT_NEAR(m["innovation"]["within_2sigma_alone"][key].get<double>(),
+                  double(alone[type].second) / double(alone[type].first), 1e-12)
+          << type;
+    EXPECT_EQ(components, 0u);
+    EXPECT_TRUE(m["innovation"]["within_2sigma"].is_null());
   }
   for (const char* key : {"mean", "lower_bound_95", "upper_bound_95"}) EXPECT_TRUE(m["nees"][key].is_number()) << key;
   EXPECT_TRUE(m["landmarks"]["points"].is_number());

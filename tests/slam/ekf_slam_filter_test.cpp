@@ -2530,8 +2530,10 @@ TEST(SlamEkfFilter, PointReadingCorrelationTravelCountsALandmarksRecentReadingsA
   // taken at k times its variance, sigma 0.01 sqrt(k) (readings.csv's sigma), while the robot
   // stands: 0.01, 0.01414, 0.01732, 0.02. After a step of 0.6 m (the point 1.4 m ahead) the
   // earlier readings lie 0.6 m back, outside the window: 0.01 again. Off (0), every reading
-  // keeps its 0.01.
-  const auto sigmas = [](double window) {
+  // keeps its 0.01. Each innovation's bound alone (innovations.csv's bound0_alone) leaves
+  // the count out: S - S_alone = (k - 1) 0.01^2, whatever the landmark's covariance is then.
+  std::vector<double> countedVariance;  // (bound0^2 - bound0_alone^2) / 4, with the window on
+  const auto sigmas = [&countedVariance](double window) {
     SlamOptions options = pointReadingOptions();
     options.pointModel = PointModel::Point;
     options.pointReadingCorrelationTravelM = window;
@@ -2552,14 +2554,28 @@ TEST(SlamEkfFilter, PointReadingCorrelationTravelCountsALandmarksRecentReadingsA
       const StepReport report = filter.processStep(f, Eigen::Vector3d(moved ? 0.6 : 0.0, 0, 0));
       EXPECT_EQ(report.pointUpdates, 1u) << step;
       out.push_back(report.readings.empty() ? 0.0 : report.readings[0].sigma);
+      if (!report.innovations.empty())
+      {
+        const results::Innovation& i = report.innovations[0];
+        countedVariance.push_back((i.bound2Sigma[0] * i.bound2Sigma[0] -
+                                   i.bound2SigmaAlone[0] * i.bound2SigmaAlone[0]) / 4);
+      }
     }
     return out;
   };
-  const std::vector<double> on = sigmas(0.5), off = sigmas(0.0);
+  const std::vector<double> on = sigmas(0.5);
+  const std::vector<double> countedOn = countedVariance;
+  countedVariance.clear();
+  const std::vector<double> off = sigmas(0.0);
   ASSERT_EQ(on.size(), 5u);
   for (int k = 1; k <= 4; ++k) EXPECT_NEAR(on[std::size_t(k - 1)], 0.01 * std::sqrt(double(k)), 1e-12) << k;
   EXPECT_NEAR(on[4], 0.01, 1e-12);
   for (double s : off) EXPECT_NEAR(s, 0.01, 1e-12);
+  ASSERT_EQ(countedOn.size(), 5u);
+  for (int k = 1; k <= 4; ++k) EXPECT_NEAR(countedOn[std::size_t(k - 1)], (k - 1) * 1e-4, 1e-12) << k;
+  EXPECT_NEAR(countedOn[4], 0.0, 1e-12);
+  ASSERT_EQ(countedVariance.size(), 5u);
+  for (double v : countedVariance) EXPECT_NEAR(v, 0.0, 1e-12);
 }
 
 TEST(SlamEkfFilter, WithPointReadingsACylinderThickerThanTheLimitIsUpdatedByItsFeatures)

@@ -100,6 +100,14 @@ struct Innovation
   Eigen::Vector2d bound2Sigma = Eigen::Vector2d::Zero();
   /// Measured components, 2 or 1 (a range reading: the second is 0 and means nothing).
   int components = 2;
+  /// The bounds of this measurement alone: without the inflation that counts a landmark's
+  /// correlated measurements within a stretch of travel as one ([slam]
+  /// point_correlation_travel_m, line_correlation_travel_m, point_reading_correlation_travel_m)
+  /// and without Huber's weight. The count divides the information among the measurements
+  /// and so widens bound2Sigma until nearly every innovation lies inside it; each
+  /// measurement's own error is unchanged by it, so for a consistent filter about 95 % of the
+  /// innovations still lie inside these. Equal to bound2Sigma where nothing was inflated.
+  Eigen::Vector2d bound2SigmaAlone = Eigen::Vector2d::Zero();
 };
 
 }  // namespace sonarslam::results

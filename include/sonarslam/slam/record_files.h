@@ -47,6 +47,17 @@ class RecordFiles : public RecordSink
   /// As eval::fractionWithinBounds: the fraction of the features' innovation components inside
   /// their bound (readings, gated inside it, are left out).
   double innovationsWithin() const;
+  /// The root mean square of the raw readings' normalised innovations (innovation / sigma) of
+  /// one landmark type, 0 with none. Each reading passed a 1-dof gate of 1.96 sigma (the
+  /// default 95 %), so for a consistent filter this is that truncated normal's, 0.87; far below
+  /// it, the readings' predicted sigma is too large and they carry less than they could.
+  double readingRmsNormalised(results::LandmarkType type) const;
+  std::size_t readingRows(results::LandmarkType type) const { return readingCount_[index(type)]; }
+  /// The fraction of one landmark type's innovation components, the features' and the
+  /// readings', inside their bounds alone (Innovation::bound2SigmaAlone); 0 with none. About
+  /// 0.95 for a consistent filter.
+  double withinAlone(results::LandmarkType type) const;
+  std::size_t components(results::LandmarkType type) const { return components_[index(type)]; }
 
  private:
   results::RowFile ekfTum_, outputTum_, covariance_, associations_, innovations_, merges_, readings_;
@@ -62,6 +73,10 @@ class RecordFiles : public RecordSink
   std::size_t associationRows_ = 0, innovationRows_ = 0, innovationsInside_ = 0;
   std::size_t innovationComponents_ = 0;  ///< Components of the feature rows (2 each).
   std::size_t readingRows_ = 0;
+  static std::size_t index(results::LandmarkType type) { return type == results::LandmarkType::Point ? 0 : 1; }
+  double readingZ2_[2] = {0.0, 0.0};  ///< Sum of (innovation / sigma)^2, points and lines.
+  std::size_t readingCount_[2] = {0, 0};
+  std::size_t components_[2] = {0, 0}, insideAlone_[2] = {0, 0};  ///< Features' and readings'.
 };
 
 }  // namespace sonarslam::slam

@@ -157,7 +157,7 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// step are the wall's. max_point_updates_per_step and point_update_interval_steps then
   /// only shape the point-feature associations recorded for the smoother; readings are not
   /// limited per step (each is an independent measurement).
-  PointUpdates pointUpdates = PointUpdates::Features;
+  PointUpdates pointUpdates = PointUpdates::Readings;
   /// line_updates = features | readings (LineUpdates). With readings, a fresh reading
   /// updates the mapped wall it hits: the wall's normal through the transducer lies within
   /// the wall lobe of the beam's axis, the foot of that normal within line_extent_gap_m of
@@ -220,14 +220,14 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// their white noise (its estimate's error, the reflector's shape), which counted
   /// independently makes the filter overconfident (poles seeds 1-10: robot NEES worst 29.7
   /// without, 4.8 at 0.5 m). 0 = off. README "A scenario nobody tunes on: office" (session 21).
-  double pointReadingCorrelationTravelM = 0.0;
+  double pointReadingCorrelationTravelM = 0.5;
   /// point_readings_max_radius_m (point_updates = readings): a cylinder whose trusted radius
   /// exceeds this is updated by its point features instead of its readings (with the
   /// features' radius noise). Its readings would take the radius fit as exact: over hundreds of
   /// readings from one side an error of it moves the centre along the view, and seen from
   /// another side the filter turns the robot to explain it (office's 0.2 m column: 0.75 of a
   /// 1.85 degree heading error on seed 6). 0 = no limit.
-  double pointReadingsMaxRadiusM = 0.0;
+  double pointReadingsMaxRadiusM = 0.1;
 
   /// point_covariance_scale / line_covariance_scale: the filter uses scale x the detector's
   /// covariance of each feature, to calibrate the detectors' noise models against the
