@@ -959,8 +959,8 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
     const PredictedRange h = predictReading(j, r);
     const std::size_t offset = landmarkOffset(j);
     const double radiusVariance = radiusRangeVariance(j, s);
+    const double variance = correlated * (readingVariance + modelStd * modelStd) + radiusVariance;
     const double varianceAlone = readingVariance + modelStd * modelStd + radiusVariance;
-    const double variance = varianceAlone + (correlated - 1.0) * (readingVariance + modelStd * modelStd);
     const double widening = matchWidening(j, h);
     const double S = rangeCovariance(P, h, offset, h, offset, kRangeScaleError) + variance + widening;
     const double nu = r.range - h.h;
