@@ -583,13 +583,24 @@ SmootherResiduals residualsWithRedundancy(SmoothingProblem& smoothing, const Smo
 
 std::size_t useReadingsInPlaceOfFeatures(SmootherInput& input)
 {
-  std::set<int> readBy;  // the landmarks the EKF updated with raw readings
-  for (const auto& r : input.readings) readBy.insert(r.landmarkId);
+  std::map<int, std::size_t> lastReading;  // the landmarks the EKF updated with raw readings
+  for (const auto& r : input.readings)
+  {
+    auto [at, added] = lastReading.emplace(r.landmarkId, r.step);
+    if (!added) at->second = std::max(at->second, r.step);
+  }
+  const auto replaced = [&](const results::Association& a) {
+    if (a.initialised) return false;
+    const auto last = lastReading.find(a.landmarkId);
+    if (last == lastReading.end()) return false;
+    // A point landmark's features after its last reading share no echo with a reading the
+    // smoother has: the filter updated a column with them once its radius passed [slam]
+    // point_readings_max_radius_m. A wall read by readings is never handed to its features.
+    return a.type == results::LandmarkType::Line || a.step <= last->second;
+  };
   const std::size_t before = input.associations.size();
-  input.associations.erase(
-      std::remove_if(input.associations.begin(), input.associations.end(),
-                     [&](const results::Association& a) { return !a.initialised && readBy.count(a.landmarkId); }),
-      input.associations.end());
+  input.associations.erase(std::remove_if(input.associations.begin(), input.associations.end(), replaced),
+                           input.associations.end());
   return before - input.associations.size();
 }
 

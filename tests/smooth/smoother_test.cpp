@@ -466,7 +466,10 @@ TEST(SmoothSmoother, ReadingsCorrectWhatTheOdometryGetsWrong)
 
 // The EKF updated wall 100 with readings (the feature that initialised it was its only
 // update with a feature), wall 101 only with features: the smoother keeps 100's initialising
-// feature and its readings, and every feature of 101.
+// feature and its readings, and every feature of 101. Point 200 was read at steps 1 and 2 and
+// then updated with its features (a column whose radius passed point_readings_max_radius_m):
+// its features at steps 1 and 2 go, the one at step 3 stays; a wall keeps none after its
+// last reading (100's at step 2).
 TEST(SmoothSmoother, ReadingsReplaceTheFeaturesOfTheLandmarksTheyUpdated)
 {
   SmootherInput input;
@@ -479,17 +482,30 @@ TEST(SmoothSmoother, ReadingsReplaceTheFeaturesOfTheLandmarksTheyUpdated)
     a.initialised = initialised;
     return a;
   };
-  input.associations = {line(0, 100, true), line(1, 100, false), line(1, 101, true),
-                        line(2, 100, false), line(2, 101, false)};
-  results::ReadingUpdate reading;
-  reading.step = 1;
-  reading.landmarkId = 100;
-  input.readings = {reading};
-  EXPECT_EQ(useReadingsInPlaceOfFeatures(input), 2u);
-  ASSERT_EQ(input.associations.size(), 3u);
+  const auto point = [&](std::size_t step, int id, bool initialised) {
+    results::Association a = line(step, id, initialised);
+    a.type = results::LandmarkType::Point;
+    return a;
+  };
+  input.associations = {line(0, 100, true),   line(1, 100, false),  line(1, 101, true),
+                        point(0, 200, true),  point(1, 200, false), line(2, 100, false),
+                        line(2, 101, false),  point(2, 200, false), point(3, 200, false)};
+  const auto reading = [](std::size_t step, int id, results::LandmarkType type) {
+    results::ReadingUpdate r;
+    r.step = step;
+    r.landmarkId = id;
+    r.type = type;
+    return r;
+  };
+  input.readings = {reading(1, 100, results::LandmarkType::Line), reading(2, 200, results::LandmarkType::Point),
+                    reading(1, 200, results::LandmarkType::Point)};
+  EXPECT_EQ(useReadingsInPlaceOfFeatures(input), 4u);
+  ASSERT_EQ(input.associations.size(), 5u);
   EXPECT_TRUE(input.associations[0].landmarkId == 100 && input.associations[0].initialised);
   EXPECT_TRUE(input.associations[1].landmarkId == 101 && input.associations[1].initialised);
-  EXPECT_TRUE(input.associations[2].landmarkId == 101 && !input.associations[2].initialised);
+  EXPECT_TRUE(input.associations[2].landmarkId == 200 && input.associations[2].initialised);
+  EXPECT_TRUE(input.associations[3].landmarkId == 101 && !input.associations[3].initialised);
+  EXPECT_TRUE(input.associations[4].landmarkId == 200 && input.associations[4].step == 3);
 }
 
 // A reading of a landmark the map does not have, or of a line landmark as a point, is named.

@@ -102,8 +102,11 @@ struct SmootherResiduals
 /// landmark the EKF updated with raw readings (any row of `input.readings`) keeps only the
 /// associations that initialised it (Association::initialised; the EKF's update with features
 /// was skipped for it, and its line or point features share readings with each other and with
-/// the raw ones); every other landmark keeps its features. Returns how many associations were
-/// dropped.
+/// the raw ones), and a point landmark also its features after its last reading (a cylinder
+/// thicker than [slam] point_readings_max_radius_m is updated with its features from then on:
+/// without them the column scene's smoother fitted its radius to the first pass's readings,
+/// 0.139 m for 0.2); every other landmark keeps its features. Returns how many associations
+/// were dropped.
 std::size_t useReadingsInPlaceOfFeatures(SmootherInput& input);
 
 /// Builds and solves the problem: odometry factors between consecutive poses, a point or line
