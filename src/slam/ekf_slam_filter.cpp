@@ -1995,7 +1995,8 @@ EkfSlamFilter::MergeConstraint EkfSlamFilter::mergeConstraint(std::size_t a, std
   return {d, anchorJacobian(a, ya.y()), byB * anchorJacobian(b, yb.y())};
 }
 
-std::optional<double> EkfSlamFilter::mergeDistance(std::size_t a, std::size_t b, double lineGapM) const
+std::optional<double> EkfSlamFilter::mergeDistance(std::size_t a, std::size_t b, double lineGapM,
+                                                   double gate) const
 {
   const LandmarkInfo &la = landmarks_[a], &lb = landmarks_[b];
   if (la.type != lb.type) return std::nullopt;
@@ -2010,7 +2011,6 @@ std::optional<double> EkfSlamFilter::mergeDistance(std::size_t a, std::size_t b,
   const auto P = m_pkk.asEigen();
   const Matrix2 S = Ha * P.block<2, 2>(ia, ia) * Ha.transpose() + Hb * P.block<2, 2>(ib, ib) * Hb.transpose() +
                     Ha * P.block<2, 2>(ia, ib) * Hb.transpose() + Hb * P.block<2, 2>(ib, ia) * Ha.transpose() + R;
-  const double gate = chiSquareQuantile(options_.mergeChi2Probability, 2);
   // d^T S^-1 d >= |d|^2 / trace(S): most pairs fail this bound without a factorisation.
   if (d.squaredNorm() >= gate * S.trace()) return std::nullopt;
   const Eigen::LDLT<Matrix2> factor(S);
@@ -2034,6 +2034,7 @@ std::vector<results::LandmarkMerge> EkfSlamFilter::finalMerges()
 std::vector<results::LandmarkMerge> EkfSlamFilter::mergeDuplicates(double lineGapM)
 {
   std::vector<results::LandmarkMerge> merges;
+  const double gate = chiSquareQuantile(options_.mergeChi2Probability, 2);
   for (;;)
   {
     // The most compatible pair first; each merge changes the state, so test again after it.
@@ -2041,7 +2042,7 @@ std::vector<results::LandmarkMerge> EkfSlamFilter::mergeDuplicates(double lineGa
     double bestDistance = 0;
     for (std::size_t a = 0; a < landmarks_.size(); ++a)
       for (std::size_t b = a + 1; b < landmarks_.size(); ++b)
-        if (const auto d2 = mergeDistance(a, b, lineGapM); d2 && (!best || *d2 < bestDistance))
+        if (const auto d2 = mergeDistance(a, b, lineGapM, gate); d2 && (!best || *d2 < bestDistance))
           best = {a, b}, bestDistance = *d2;
     if (!best) break;
     // The older landmark (lower index, created first) survives, unless the younger is a

@@ -442,8 +442,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// A point landmark's radius and its sigma as its state entry stands with them: (0, 0) for
   /// the surface point seen (lines, point_model = point, a cylinder before a fit is trusted).
   std::pair<double, double> stateRadius(std::size_t index) const;
-  /// Whether landmarks a and b pass the merge test, and their squared distance if so.
-  std::optional<double> mergeDistance(std::size_t a, std::size_t b, double lineGapM) const;
+  /// Whether landmarks a and b pass the merge test (`gate`: merge_chi2_probability's 2-dof
+  /// quantile), and their squared distance if so.
+  std::optional<double> mergeDistance(std::size_t a, std::size_t b, double lineGapM, double gate) const;
   /// Applies "landmark `absorbed` equals landmark `into`" and removes `absorbed` from the state.
   void mergeInto(std::size_t into, std::size_t absorbed);
   /// Whether point landmarks are cylinders (point_model = cylinder).
