@@ -145,3 +145,20 @@ TEST(SlamChiSquare, QuantilesMatchTables)
   EXPECT_NEAR(chiSquareQuantile(0.975, 3), 9.348, 1e-3);
   EXPECT_THROW(chiSquareQuantile(1.0, 2), std::invalid_argument);
 }
+
+TEST(SlamChiSquare, ARememberedQuantileIsTheOneAskedFor)
+{
+  // The quantiles are remembered per (probability, dof): asked again, in another order and
+  // between others, each is the table's value still (chi2(0.99, 1) = 6.635, chi2(0.95, 1) =
+  // 3.841), never a neighbour's of the same probability or dof.
+  for (int round = 0; round < 2; ++round)
+  {
+    EXPECT_NEAR(chiSquareQuantile(0.95, 1), 3.841, 1e-3);
+    EXPECT_NEAR(chiSquareQuantile(0.95, 2), 5.991, 1e-3);
+    EXPECT_NEAR(chiSquareQuantile(0.99, 1), 6.635, 1e-3);
+    EXPECT_NEAR(chiSquareQuantile(0.95, 4), 9.488, 1e-3);
+  }
+  // More distinct gates than it keeps (256): still each one's own value.
+  for (int dof = 1; dof <= 300; ++dof) ASSERT_GT(chiSquareQuantile(0.9, dof + 1), chiSquareQuantile(0.9, dof)) << dof;
+  EXPECT_NEAR(chiSquareQuantile(0.95, 2), 5.991, 1e-3);
+}
