@@ -1,4 +1,5 @@
 #include <sonarslam/detect/feature_detector.h>
+#include <sonarslam/core/range_noise.h>
 
 #include <mrpt/config/CConfigFileBase.h>
 
@@ -63,7 +64,7 @@ StepFeatures FeatureDetector::process(const Step& step)
     RangeReading out;
     out.sensor = r.sensor;
     out.range = r.range;
-    out.rangeStd = rangeStd_ + rangeStdFraction_ * r.range;
+    out.rangeStd = rangeSigma(rangeStd_, rangeStdFraction_, r.range);
     out.transducer = between(step.odometry, r.transducer);
     out.aperture = ring.aperture();
     out.wallLobe = wallLobe_;

@@ -1,4 +1,5 @@
 #include <sonarslam/core/option_reader.h>
+#include <sonarslam/core/range_noise.h>
 #include <sonarslam/detect/line_detector.h>
 #include "detect/line_fit.h"
 
@@ -104,7 +105,7 @@ std::optional<LineFeature> LineDetector::fitTriplet(const SonarRing& ring,
     axisPoints.push_back(
         {mount.x + ranges[k] * std::cos(mount.phi), mount.y + ranges[k] * std::sin(mount.phi)});
     radii.push_back(ranges[k]);
-    sigmas.push_back(options_.rangeStd + options_.rangeStdFraction * ranges[k]);
+    sigmas.push_back(rangeSigma(options_.rangeStd, options_.rangeStdFraction, ranges[k]));
   }
   const Pose2& middle = transducers[1];
   std::optional<FittedLine> fitted;

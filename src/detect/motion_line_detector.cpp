@@ -1,4 +1,5 @@
 #include <sonarslam/core/option_reader.h>
+#include <sonarslam/core/range_noise.h>
 #include "detect/line_fit.h"
 #include <sonarslam/detect/motion_line_detector.h>
 
@@ -92,7 +93,7 @@ MotionLineDetector::RunGeometry MotionLineDetector::geometryOf(const Pose2& odom
     g.transducers.push_back(local);
     g.centres.push_back({local.x, local.y});
     g.radii.push_back(reading.range);
-    const double range = options_.rangeStd + options_.rangeStdFraction * reading.range;
+    const double range = rangeSigma(options_.rangeStd, options_.rangeStdFraction, reading.range);
     const double odometry = options_.odometryStdPerM * travel(reading, run.back());
     g.sigmas.push_back(std::sqrt(range * range + odometry * odometry));
   }
@@ -142,7 +143,7 @@ std::optional<LineFeature> MotionLineDetector::fitRun(const Pose2& odometry,
       const Pose2& t = transducers[std::size_t(k)];
       jacobian(k, 0) = 1.0;
       jacobian(k, 1) = t.x * s - t.y * c;
-      const double range = options_.rangeStd + options_.rangeStdFraction * radii[std::size_t(k)];
+      const double range = rangeSigma(options_.rangeStd, options_.rangeStdFraction, radii[std::size_t(k)]);
       rangeVariance(k) = range * range;
       lever(k) = options_.odometryStdPerM * travel(run[std::size_t(k)], newest);
       weights(k) = 1.0 / (sigmas[std::size_t(k)] * sigmas[std::size_t(k)]);

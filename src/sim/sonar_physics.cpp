@@ -1,4 +1,5 @@
 #include <sonarslam/core/angle.h>
+#include <sonarslam/core/range_noise.h>
 #include <sonarslam/sim/sonar_physics.h>
 
 #include "plane_geometry.h"
@@ -230,7 +231,7 @@ std::optional<double> SonarPhysics::echoRange(const World& world, const Pose2& s
 
   if (range)
   {
-    const double sigma = std::hypot(options_.rangeNoiseFloor, options_.rangeNoiseFraction * *range);
+    const double sigma = rangeSigma(options_.rangeNoiseFloor, options_.rangeNoiseFraction, *range);
     std::normal_distribution<double> noise(0.0, 1.0);
     *range = *range * speedOfSoundFactor() + sigma * noise(rng);
   }

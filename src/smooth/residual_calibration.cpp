@@ -1,4 +1,5 @@
 #include <sonarslam/smooth/residual_calibration.h>
+#include <sonarslam/core/range_noise.h>
 
 #include "likelihood_fit.h"
 
@@ -38,7 +39,7 @@ enum Parameter
 template <typename T>
 T variance(const RangeError& e, const T& a, const T& b, const T& wallExtra, const T& pointExtra)
 {
-  const T base = a + b * e.range;
+  const T base = rangeSigma(a, b, T(e.range));
   const T extra = e.wall ? wallExtra : pointExtra;
   return base * base + extra * extra;
 }

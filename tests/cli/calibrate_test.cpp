@@ -3,6 +3,8 @@
 
 #include "cli_runner.h"
 
+#include <sonarslam/core/range_noise.h>
+
 #include <gtest/gtest.h>
 #include <mrpt/config/CConfigFile.h>
 
@@ -92,16 +94,31 @@ TEST(CliCalibrate, ALogWithoutTruthIsCalibratedOnTheSmoothersResiduals)
   // --reference smoother uses no ground truth: the smoother over `sonarslam slam`'s output,
   // its residuals weighed by their redundancy. poles' wheelbase is 0.45 % longer than the
   // odometry assumes: turn scale error 1 / 1.0045 - 1 = -0.0045 (the truth fit: -0.0042). Its
-  // sonar reads with sigma hypot(0.002, 0.005 d) (the scenario's range_noise_floor and
-  // _fraction): 5.4 mm at 1 m, 10.2 mm at 2 m, which the filter's a + b d model must give
-  // within 15 % (the prior, 0.002 + 0.005 d, gives 7 and 12 mm). The odometry increments of
-  // 1.4 cm are far below what the sonar resolves: most odometry sigmas have too few degrees of
-  // freedom left and are kept, said so.
+  // sonar reads with sigma sqrt(0.002^2 + (0.005 d)^2) (the scenario's range_noise_floor and
+  // _fraction): 5.4 mm at 1 m, 10.2 mm at 2 m, which the fit must give within 15 %, from a
+  // prior twice as large (range_std_m 0.004, range_std_fraction 0.01: 10.8 and 20.4 mm; the
+  // defaults are the simulator's, so a fit that kept them would pass unseen). The odometry
+  // increments of 1.4 cm are far below what the sonar resolves: most odometry sigmas have too
+  // few degrees of freedom left and are kept, said so.
   const auto dir = freshFolder("calibrate_smoother");
   const auto poles = sourcePath("datasets/poles.rawlog");
   ASSERT_EQ(runSonarslam("slam --rawlog " + poles + " --out " + dir + "/run").exitCode, 0);
-  const auto run = runSonarslam("calibrate --rawlog " + poles + " --reference smoother --slam " +
-                                dir + "/run --out " + dir + "/noise.ini");
+  std::string prior;
+  {
+    std::ifstream in(sourcePath("config/default.ini"));
+    prior.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    const auto replaceAll = [&](const std::string& from, const std::string& to) {
+      std::size_t count = 0;
+      for (std::size_t at = prior.find(from); at != std::string::npos; at = prior.find(from, at + to.size()), ++count)
+        prior.replace(at, from.size(), to);
+      return count;
+    };
+    ASSERT_EQ(replaceAll("\nrange_std_m = 0.002\n", "\nrange_std_m = 0.004\n"), 2u);
+    ASSERT_EQ(replaceAll("\nrange_std_fraction = 0.005\n", "\nrange_std_fraction = 0.01\n"), 2u);
+    std::ofstream(dir + "/prior.ini") << prior;
+  }
+  const auto run = runSonarslam("calibrate --rawlog " + poles + " --reference smoother --config " + dir +
+                                "/prior.ini --slam " + dir + "/run --out " + dir + "/noise.ini");
   ASSERT_EQ(run.exitCode, 0) << run.output;
   EXPECT_NE(run.output.find("converged"), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find("NOT converged"), std::string::npos) << run.output;
@@ -120,7 +137,7 @@ TEST(CliCalibrate, ALogWithoutTruthIsCalibratedOnTheSmoothersResiduals)
   };
   const double a = value("range_std_m"), b = value("range_std_fraction");
   for (const double d : {1.0, 2.0})
-    EXPECT_NEAR(a + b * d, std::hypot(0.002, 0.005 * d), 0.15 * std::hypot(0.002, 0.005 * d))
+    EXPECT_NEAR(sonarslam::rangeSigma(a, b, d), std::hypot(0.002, 0.005 * d), 0.15 * std::hypot(0.002, 0.005 * d))
         << "at " << d << " m: " << run.output;
   std::string uncommented;
   for (std::size_t at = 0; at < text.size();)
@@ -146,8 +163,7 @@ TEST(CliCalibrate, ALogWithoutTruthIsCalibratedOnTheSmoothersResiduals)
   // A config whose filter is observability-constrained stays consistent with the sonar's own
   // noise: the same fit is written uncommented.
   {
-    std::ifstream in(sourcePath("config/default.ini"));
-    std::string config((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string config = prior;
     const std::string key = "\njacobians = first_estimates\n";
     ASSERT_NE(config.find(key), std::string::npos);
     config.replace(config.find(key), key.size(), "\njacobians = observability_constrained\n");

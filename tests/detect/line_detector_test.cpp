@@ -307,16 +307,20 @@ TEST(DetectChiSquareQuantiles, TabulatedValuesAreTheDistributionsQuantiles)
 TEST(DetectLineDetector, APioneerTripletWhoseDirectionIsNotResolvedIsNoLine)
 {
   // The Pioneer's 50 / 30 / 10 degree triplet (ids 1, 2, 3) with the 5 degree normal tolerance
-  // of config/pioneer_p3dx.ini, default range noise (2 mm + 0.5 % of the range).
+  // of config/pioneer_p3dx.ini, default range noise (2 mm and 0.5 % of the range, independent:
+  // sigma = sqrt(0.002^2 + (0.005 d)^2)).
   //  - A corner reflector (a door frame's concave corner) 2.3 m out on the 30 degree axis: each
   //    sonar reads its distance to that point, 2.30954 / 2.3 / 2.31052 m. The sides sit 9-10 mm
   //    behind the middle along the axis, so the middle is shortest, and a tangent line fits the
   //    three circles to within a millimetre: the fit's normal is the point's bearing, 30 deg.
   //  - The fit's direction variance, rho eliminated, is 1 / sum w_k (u_k - u_mean)^2, u_k the
   //    transducers' positions along the line (0.0461, -0.0065, -0.0596 m: 0.106 m across),
-  //    w_k = 1 / sigma_k^2 with sigma = 0.0135 m: alpha sigma 10.39 deg, twice the tolerance.
+  //    w_k = 1 / sigma_k^2 with sigma = sqrt(0.002^2 + 0.0115^2) = 0.01167 m: alpha sigma 8.99
+  //    deg (10.39 deg times 0.01167 / 0.0135 when the two parts were summed), past the
+  //    tolerance.
   //  - A wall 0.8 m from the middle transducer, normal 30 deg (ranges 0.80894 / 0.8 / 0.80991
-  //    m): alpha sigma 4.64 deg, inside the tolerance.
+  //    m), sigma sqrt(0.002^2 + 0.004^2) = 0.00447 m: alpha sigma 3.46 deg, inside the
+  //    tolerance.
   // Without reject_unresolved_normal both are lines; with it only the wall is.
   const auto ring = synthetic::pioneerFrontRing();
   const std::size_t left = *ring->indexOfId(1), middle = *ring->indexOfId(2),
@@ -336,16 +340,16 @@ TEST(DetectLineDetector, APioneerTripletWhoseDirectionIsNotResolvedIsNoLine)
   const auto cornerLines = LineDetector(options).detect(corner);
   ASSERT_EQ(cornerLines.size(), 1u);  // the phantom: a point reflector taken for a wall
   EXPECT_NEAR(radToDeg(cornerLines[0].alpha), 30.0, 0.1);
-  EXPECT_NEAR(radToDeg(std::sqrt(cornerLines[0].covariance(1, 1))), 10.39, 0.01);
+  EXPECT_NEAR(radToDeg(std::sqrt(cornerLines[0].covariance(1, 1))), 8.99, 0.01);
   const auto wallLines = LineDetector(options).detect(wall);
   ASSERT_EQ(wallLines.size(), 1u);
   EXPECT_NEAR(radToDeg(wallLines[0].alpha), 30.0, 1e-6);
-  EXPECT_NEAR(radToDeg(std::sqrt(wallLines[0].covariance(1, 1))), 4.64, 0.01);
+  EXPECT_NEAR(radToDeg(std::sqrt(wallLines[0].covariance(1, 1))), 3.46, 0.01);
 
   options.rejectUnresolvedNormal = true;
   EXPECT_TRUE(LineDetector(options).detect(corner).empty());
   EXPECT_EQ(LineDetector(options).detect(wall).size(), 1u);
-  // The rule compares with the tolerance in force: at 11 degrees the corner's line is back.
-  options.maxNormalDeviation = degToRad(11.0);
+  // The rule compares with the tolerance in force: at 9.5 degrees the corner's line is back.
+  options.maxNormalDeviation = degToRad(9.5);
   EXPECT_EQ(LineDetector(options).detect(corner).size(), 1u);
 }

@@ -125,6 +125,10 @@ TEST(DetectObservationProcessors, PerPingObservationsAreScansOfTheKnownRing)
     {
       EXPECT_EQ(got.readings[r].sensor, expected.readings[r].sensor) << k;
       EXPECT_NEAR(got.readings[r].range, expected.readings[r].range, 1e-5) << k;
+      // The filter weighs each reading with the sonar's noise ([line_detector] 2 mm and 0.5 %
+      // of the range, independent): sqrt(0.002^2 + (0.005 d)^2), 7.6 mm at 1.5 m.
+      const double d = expected.readings[r].range;
+      EXPECT_NEAR(expected.readings[r].rangeStd, std::sqrt(0.002 * 0.002 + 0.005 * d * 0.005 * d), 1e-12) << k;
     }
     ASSERT_EQ(got.lines.size(), expected.lines.size()) << k;
     ASSERT_EQ(got.points.size(), expected.points.size()) << k;

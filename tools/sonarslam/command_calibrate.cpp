@@ -173,8 +173,8 @@ std::string rangeSections(const smooth::RangeCalibration& range, bool consistent
 {
   std::ostringstream text;
   text.precision(6);
-  text << "\n; The sonar's reading noise from the smoother's residuals: sigma = range_std_m +\n"
-          "; range_std_fraction x range.";
+  text << "\n; The sonar's reading noise from the smoother's residuals: sigma =\n"
+          "; sqrt(range_std_m^2 + (range_std_fraction x range)^2).";
   if (consistentFilter)
     text << " Your config's filter is observability-constrained ([slam] jacobians), which\n"
             "; stays consistent with it (pioneer_office seeds 3-20 calibrated on seed 1: robot NEES\n"
@@ -254,8 +254,8 @@ smooth::SmootherCalibration calibrateOnSmoother(const CalibrateArguments& args, 
                     << ", sigma_theta_per_rad " << m.sigmaThetaPerRad << ", sigma_theta_per_m "
                     << m.sigmaThetaPerM;
           if (round.range)
-            std::cerr << ", range sigma " << round.range->model.stdM << " + "
-                      << round.range->model.stdFraction << " d";
+            std::cerr << ", range sigma sqrt(" << round.range->model.stdM << "^2 + ("
+                      << round.range->model.stdFraction << " d)^2)";
           std::cerr << " (largest change " << std::lround(100 * round.lastChange) << " %)\n";
         });
   }

@@ -63,7 +63,7 @@ class FeatureDetector
   TbfPointDetector points_;
   LineDetector lines_;
   MotionLineDetector motionLines_;
-  /// A reading's standard deviation, rangeStd_ + rangeStdFraction_ x range ([line_detector]).
+  /// A reading's standard deviation, rangeSigma(rangeStd_, rangeStdFraction_, range) ([line_detector]).
   double rangeStd_, rangeStdFraction_;
   double wallLobe_;  ///< [line_detector] wall_lobe_deg.
 };

@@ -81,8 +81,9 @@ struct LineDetectorOptions : public mrpt::config::CLoadableOptions
   /// triplet whose gap reaches the lobe (the Pioneer's 40 degree gaps at +-50 degrees) gives no
   /// line, with either setting. A tangent fit further off is range noise turning the side sonars' short baseline.
   std::optional<double> maxNormalDeviation;
-  /// range_std_m + range_std_fraction x range: a reading's standard deviation, propagated
-  /// into the line's covariance. The Polaroid module's +-1 % of reading taken as a 2-sigma
+  /// rangeSigma(range_std_m, range_std_fraction, range) = sqrt(range_std_m^2 +
+  /// (range_std_fraction x range)^2): a reading's standard deviation, propagated into the
+  /// line's covariance. The Polaroid module's +-1 % of reading taken as a 2-sigma
   /// bound, and 2 mm; the detection NEES of the tangent fit is then 1.7 on home_like (2 dof).
   double rangeStd = 0.002;          ///< range_std_m: constant part of a reading's error.
   double rangeStdFraction = 0.005;  ///< range_std_fraction: part proportional to range.

@@ -16,9 +16,9 @@
 namespace sonarslam::smooth
 {
 /// A sonar reading's noise as the filter models it: a reading of range d has the standard
-/// deviation sqrt((a + b d)^2 + e^2), with a + b d the detectors' reading error ([line_detector]
-/// range_std_m, range_std_fraction) and e what the landmark's model leaves out ([slam]
-/// wall_range_std_m for a wall, point_range_std_m for a point).
+/// deviation sqrt(a^2 + (b d)^2 + e^2), with sqrt(a^2 + (b d)^2) the detectors' reading error
+/// (rangeSigma of [line_detector] range_std_m, range_std_fraction) and e what the landmark's
+/// model leaves out ([slam] wall_range_std_m for a wall, point_range_std_m for a point).
 struct RangeNoiseModel
 {
   double stdM = 0.002;          ///< a: range_std_m.
