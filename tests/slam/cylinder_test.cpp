@@ -338,6 +338,7 @@ TEST(SlamCylinder, WithReadingUpdatesAThinPolesRadiusIsTheReadingsAndAColumnsThe
   SlamOptions options;
   options.useLines = false;
   options.pointUpdates = PointUpdates::Readings;
+  options.pointRangeStdM = 0;  // the readings weigh by their own sigma
   options.initialSigmaXyM = 1e-7;
   options.initialSigmaThetaDeg = 1e-7;
   options.initialSigmaTurnScale = 1e-7;

@@ -1276,6 +1276,7 @@ SlamOptions readingOptions()
 {
   SlamOptions o = featureStreamOptions();  // walls by their line features
   o.pointUpdates = PointUpdates::Readings;
+  o.pointRangeStdM = 0;  // a reading weighs by its own sigma alone: the figures below
   return o;
 }
 
@@ -2518,6 +2519,7 @@ SlamOptions pointReadingOptions()
   o.localMatch = false;
   o.mergeDuplicates = false;
   o.pointUpdates = PointUpdates::Readings;
+  o.pointRangeStdM = 0;  // a reading weighs by its own sigma alone: the figures below
   return o;
 }
 }  // namespace

@@ -210,9 +210,10 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// pillars of 0.1 m and EKF ATE 1.24 m with all, 0.12 m and 0.29 m with 5 m).
   double cylinderFitTravelM = 5.0;
   /// point_range_std_m: added (in quadrature) to each reading's own standard deviation for a
-  /// point landmark: what the point model leaves out (the reflector's extent, until the radius
-  /// is estimated).
-  double pointRangeStdM = 0.0;
+  /// point landmark: what the point model leaves out (a box corner is no cylinder, a chair leg
+  /// stands among others). 2 mm: what `sonarslam calibrate --reference smoother` measures on
+  /// home_like seed 1 (2.1 mm; 0 on poles' and column's lone cylinders).
+  double pointRangeStdM = 0.002;
   /// point_reading_correlation_travel_m (point_updates = readings): each point reading's
   /// variance (its own and point_range_std_m) is multiplied by the number of that landmark's
   /// reading updates within this much travel, this one included, as point_correlation_travel_m
