@@ -82,7 +82,7 @@ CylinderFit fitCylinder(const std::vector<CylinderView>& views, const Eigen::Vec
 
 CylinderFit fitCylinderToRanges(const std::vector<CylinderRange>& ranges,
                                 const Eigen::Vector2d& centreGuess, double radiusPriorSigma,
-                                double minSpan, double maxRadius)
+                                double minSpan, double maxRadius, double maxTrustedSigma)
 {
   CylinderFit fit;
   fit.centre = centreGuess;
@@ -150,7 +150,8 @@ CylinderFit fitCylinderToRanges(const std::vector<CylinderRange>& ranges,
   }
   fit.span = directionSpan(seen);
   fit.meanDirection = seen.empty() ? Eigen::Vector2d::Zero() : Eigen::Vector2d(sumU / double(seen.size()));
-  fit.trusted = ranges.size() >= 3 && fit.span >= minSpan && std::isfinite(fit.radiusSigma);
+  fit.trusted = ranges.size() >= 3 && fit.span >= minSpan && std::isfinite(fit.radiusSigma) &&
+                fit.radiusSigma <= maxTrustedSigma;
   return fit;
 }
 

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include <limits>
 #include <vector>
 
 namespace sonarslam::slam
@@ -66,13 +67,15 @@ struct CylinderRange
 /// sum_k (|c - t_k| - r - z_k)^2 / sigma_k^2 + r^2 / radiusPriorSigma^2 (Gauss-Newton from
 /// `centreGuess`, r from 0).
 /// A range tells r apart from the centre only as the directions turn (from one direction
-/// c + r u is all that is seen), so the fit is trusted as fitCylinder's: at least three
-/// readings whose directions span minSpan. r is clamped to [0, maxRadius] (the centre then
-/// refitted with r at the bound); radiusSigma is r's marginal standard deviation from the
-/// readings' variances; meanDirection the mean of (t_k - c) / |t_k - c| at the fit.
+/// c + r u is all that is seen), so the fit is trusted as fitCylinder's, at least three
+/// readings whose directions span minSpan, and when it tells the radius: radiusSigma at most
+/// maxTrustedSigma. r is clamped to [0, maxRadius] (the centre then refitted with r at the
+/// bound); radiusSigma is r's marginal standard deviation from the readings' variances;
+/// meanDirection the mean of (t_k - c) / |t_k - c| at the fit.
 CylinderFit fitCylinderToRanges(const std::vector<CylinderRange>& ranges,
                                 const Eigen::Vector2d& centreGuess, double radiusPriorSigma,
-                                double minSpan, double maxRadius);
+                                double minSpan, double maxRadius,
+                                double maxTrustedSigma = std::numeric_limits<double>::infinity());
 
 /// The smallest arc of directions (radians, [0, 2 pi)) that holds every unit vector of
 /// `directions` (0 for none or one).

@@ -273,7 +273,8 @@ void EkfSlamFilter::refitRadiusToRanges(std::size_t index)
   LandmarkInfo& info = landmarks_[index];
   if (info.ranges.empty()) return;
   info.rangesFit = fitCylinderToRanges(info.ranges, landmarkState(index), options_.cylinderRadiusPriorStdM,
-                                       degToRad(options_.cylinderMinSpanDeg), options_.cylinderMaxRadiusM);
+                                       degToRad(options_.cylinderMinSpanDeg), options_.cylinderMaxRadiusM,
+                                       options_.cylinderReadingsMaxSigmaM);
   chooseReadingsRadius(index);
 }
 

@@ -25,6 +25,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   lineUpdates = in.choice("line_updates", lineUpdates, kLineUpdatesNames);
   pointModel = in.choice("point_model", pointModel, kPointModelNames);
   cylinderMinSpanDeg = in.real("cylinder_min_span_deg", cylinderMinSpanDeg, 1.0, 360.0);
+  cylinderReadingsMaxSigmaM = in.real("cylinder_readings_max_sigma_m", cylinderReadingsMaxSigmaM, 1e-4, 10.0);
   cylinderMaxRadiusM = in.real("cylinder_max_radius_m", cylinderMaxRadiusM, 0.0, 10.0);
   cylinderFitTravelM = in.real("cylinder_fit_travel_m", cylinderFitTravelM, 0.0, 1e6);
   cylinderRadiusPriorStdM = in.real("cylinder_radius_prior_std_m", cylinderRadiusPriorStdM, 0.0, 10.0);
@@ -124,6 +125,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "line_updates", toString(lineUpdates, kLineUpdatesNames));
   target.write(section, "point_model", toString(pointModel, kPointModelNames));
   target.write(section, "cylinder_min_span_deg", cylinderMinSpanDeg);
+  target.write(section, "cylinder_readings_max_sigma_m", cylinderReadingsMaxSigmaM);
   target.write(section, "cylinder_max_radius_m", cylinderMaxRadiusM);
   target.write(section, "cylinder_fit_travel_m", cylinderFitTravelM);
   target.write(section, "cylinder_radius_prior_std_m", cylinderRadiusPriorStdM);

@@ -313,6 +313,10 @@ TEST(SlamCylinder, RangeFitRecoversTheRadiusAndCentre)
   const CylinderFit noisyFit = fitCylinderToRanges(noisy, centre, 0.1, degToRad(30), 0.5);
   ASSERT_TRUE(noisyFit.trusted);
   EXPECT_NEAR(noisyFit.radius, 0.2, 3 * noisyFit.radiusSigma);
+  // The fit tells the radius to 7.7 mm (above): trusted with a bound on its sigma above that,
+  // not with one below it, though its span is the same.
+  EXPECT_TRUE(fitCylinderToRanges(ranges, centre, 0.1, degToRad(30), 0.5, 0.008).trusted);
+  EXPECT_FALSE(fitCylinderToRanges(ranges, centre, 0.1, degToRad(30), 0.5, 0.0075).trusted);
 }
 
 TEST(SlamCylinder, RangeFitOfACornerIsZeroAndANarrowSpanIsNotTrusted)
@@ -357,6 +361,14 @@ TEST(SlamCylinder, WithReadingUpdatesAThinPolesRadiusIsTheReadingsAndAColumnsThe
   ASSERT_EQ(pole.size(), 1u);
   EXPECT_NEAR(pole[0].radius, 0.03, 0.003);
   EXPECT_NEAR((pole[0].params - centre).norm(), 0.0, 0.005);
+  // The readings' fit is used only once its radius sigma is at most
+  // cylinder_readings_max_sigma_m: below what any fit here reaches (0.1 mm; a lap of 5 mm
+  // readings tells the radius to about 1 mm), the sightings' 1 cm is the radius instead.
+  SlamOptions strict = options;
+  strict.cylinderReadingsMaxSigmaM = 1e-4;
+  const auto untrusted = circleTheColumn(strict, centre, 0.03, 1.3, 160, sensing);
+  ASSERT_EQ(untrusted.size(), 1u);
+  EXPECT_NEAR(untrusted[0].radius, 0.01, 0.005);
   // A 0.2 m column seen as 0.18 m: many sigmas thick, so its radius is the sightings' 0.18 m
   // (on the column scenario the readings' fit, placed with estimated poses, is the one that
   // errs; here the poses are exact and the readings would be right). Its centre is off by

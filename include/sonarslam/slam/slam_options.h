@@ -204,6 +204,14 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   double cylinderViewLagM = 0.15;
   double cylinderMinSpanDeg = 30.0;
   double cylinderMaxRadiusM = 0.5;
+  /// cylinder_readings_max_sigma_m (point_updates = readings): the readings' radius fit is
+  /// used once its radius's standard deviation is at most this, besides the span above. The
+  /// filter takes that radius as exact (its information is the readings' own), so a fit whose
+  /// span is reached while its sigma is still the prior's would move the centre by its radius
+  /// and mislead every reading from a new direction (office seed 2: a box corner fitted as r =
+  /// 72 +- 75 mm over 69 degrees drove the heading 1 degree off, EKF ATE 35 mm). A quarter of
+  /// the prior's: the fit holds 16 times its information.
+  double cylinderReadingsMaxSigmaM = 0.025;
   /// cylinder_fit_travel_m: the radius is fitted to the sightings of the last this many metres
   /// of travel (0: all of them, at most 64): sightings from two passes disagree by the drift
   /// between them, which a fit over both takes for radius (hall seed 11: radii up to 0.43 m for
