@@ -84,7 +84,8 @@ struct LineDetectorOptions : public mrpt::config::CLoadableOptions
   /// rangeSigma(range_std_m, range_std_fraction, range) = sqrt(range_std_m^2 +
   /// (range_std_fraction x range)^2): a reading's standard deviation, propagated into the
   /// line's covariance. The Polaroid module's +-1 % of reading taken as a 2-sigma
-  /// bound, and 2 mm; the detection NEES of the tangent fit is then 1.7 on home_like (2 dof).
+  /// bound, and 2 mm; the detection NEES of the tangent fit was 1.7 on home_like (2 dof) with the
+  /// two parts summed (before session 23).
   double rangeStd = 0.002;          ///< range_std_m: constant part of a reading's error.
   double rangeStdFraction = 0.005;  ///< range_std_fraction: part proportional to range.
   /// residual_chi2_probability: a tangent or hybrid fit whose readings disagree with the
