@@ -6,21 +6,63 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace sonarslam::slam
 {
+namespace
+{
+/// A pseudo-angle of a non-zero vector: in [-2, 2], increasing with its atan2 (its position
+/// on the diamond |x| + |y| = 1), without trigonometry.
+double pseudoAngle(const Eigen::Vector2d& d)
+{
+  const double p = d.y() / (std::abs(d.x()) + std::abs(d.y()));
+  if (d.x() >= 0) return p;
+  return d.y() >= 0 ? 2 - p : -2 - p;
+}
+
+/// The counter-clockwise turn from unit vector a to unit vector b, as a key increasing with
+/// it over [0, 2 pi): 1 - cos in [0, 2] up to a half turn, 3 + cos in (2, 4) beyond.
+double turnKey(const Eigen::Vector2d& a, const Eigen::Vector2d& b)
+{
+  const double cross = a.x() * b.y() - a.y() * b.x(), dot = a.dot(b);
+  return cross >= 0 ? 1 - dot : 3 + dot;
+}
+}  // namespace
+
 double directionSpan(const std::vector<Eigen::Vector2d>& directions)
 {
   if (directions.size() < 2) return 0.0;
-  std::vector<double> angles;
-  angles.reserve(directions.size());
-  for (const auto& d : directions) angles.push_back(std::atan2(d.y(), d.x()));
-  std::sort(angles.begin(), angles.end());
-  // The largest gap between neighbouring directions (the wrap-around one included) is what
-  // the smallest holding arc leaves out.
-  double largestGap = angles.front() + 2 * kPi - angles.back();
-  for (std::size_t k = 1; k < angles.size(); ++k) largestGap = std::max(largestGap, angles[k] - angles[k - 1]);
-  return 2 * kPi - largestGap;
+  // A radius refit takes it over every reading of the landmark at each of its updates: the
+  // directions are ordered by pseudo-angle and the gaps compared by a key, so only the largest
+  // gap costs an atan2 (n of them were a fifth of a readings step at 100 landmarks).
+  std::vector<std::pair<double, std::size_t>> order;
+  order.reserve(directions.size());
+  for (std::size_t k = 0; k < directions.size(); ++k) order.emplace_back(pseudoAngle(directions[k]), k);
+  std::sort(order.begin(), order.end());
+  // The largest gap between neighbouring directions (the wrap-around one, from the last back
+  // to the first, included) is what the smallest holding arc leaves out.
+  const Eigen::Vector2d& first = directions[order.front().second];
+  const Eigen::Vector2d& last = directions[order.back().second];
+  // Every direction the same: the wrap-around gap is the whole turn.
+  if (order.front().first == order.back().first) return 0.0;
+  const Eigen::Vector2d* from = &last;
+  const Eigen::Vector2d* to = &first;
+  double largest = turnKey(last, first);
+  for (std::size_t k = 1; k < order.size(); ++k)
+  {
+    const Eigen::Vector2d& a = directions[order[k - 1].second];
+    const Eigen::Vector2d& b = directions[order[k].second];
+    if (const double key = turnKey(a, b); key > largest)
+    {
+      largest = key;
+      from = &a;
+      to = &b;
+    }
+  }
+  double gap = std::atan2(from->x() * to->y() - from->y() * to->x(), from->dot(*to));
+  if (gap < 0) gap += 2 * kPi;
+  return 2 * kPi - gap;
 }
 
 CylinderFit fitCylinder(const std::vector<CylinderView>& views, const Eigen::Vector2d& centreGuess,

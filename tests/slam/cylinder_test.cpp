@@ -112,6 +112,34 @@ TEST(SlamCylinder, DirectionSpanIsTheSmallestHoldingArc)
   EXPECT_NEAR(directionSpan({dir(170), dir(-170)}), degToRad(20), 1e-12);
   // Four quadrants: the largest gap is 90, so the arc is 270.
   EXPECT_NEAR(directionSpan({dir(0), dir(90), dir(180), dir(270)}), degToRad(270), 1e-12);
+  // One direction thrice: no arc. Two 200 degrees apart counter-clockwise: the arc is the
+  // other way round, 160.
+  EXPECT_NEAR(directionSpan({dir(33), dir(33), dir(33)}), 0.0, 1e-12);
+  EXPECT_NEAR(directionSpan({dir(0), dir(200)}), degToRad(160), 1e-12);
+  // Against the definition, by brute force: the smallest, over each direction as the arc's
+  // start, of the counter-clockwise turn to the farthest direction.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> angle(-180.0, 180.0), spread(1.0, 360.0);
+  for (int trial = 0; trial < 300; ++trial)
+  {
+    const double centre = angle(rng), width = spread(rng);
+    std::uniform_real_distribution<double> within(centre - width / 2, centre + width / 2);
+    std::vector<Eigen::Vector2d> directions;
+    for (int k = 2 + trial % 19; k > 0; --k) directions.push_back(dir(within(rng)));
+    double smallest = 2 * kPi;
+    for (const auto& start : directions)
+    {
+      double farthest = 0;
+      for (const auto& d : directions)
+      {
+        double turn = std::atan2(start.x() * d.y() - start.y() * d.x(), start.dot(d));
+        if (turn < 0) turn += 2 * kPi;
+        farthest = std::max(farthest, turn);
+      }
+      smallest = std::min(smallest, farthest);
+    }
+    EXPECT_NEAR(directionSpan(directions), smallest, 1e-9) << trial;
+  }
 }
 
 TEST(SlamCylinder, FitRecoversTheRadiusFromViewsAroundIt)
