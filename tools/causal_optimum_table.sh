@@ -5,7 +5,10 @@
 # (config_for) and [smoother] causal_every_steps = EVERY; per seed the ATE over the sampled
 # steps of the EKF, the causal optimum, the smoother and (simulated logs) the causal optimum
 # and the smoother with the true associations; medians over the seeds, and the medians of the
-# per-seed ratios. Markdown on stdout, progress on stderr.
+# per-seed ratios. A second table: the relative pose error per metre of the odometry, the EKF,
+# the causal optimum and the smoother over the sampled steps (EVERY 1: every step), whether the
+# EKF's local motion is worse than the odometry's where no filter's need be. Markdown on
+# stdout, progress on stderr.
 #
 #   tools/causal_optimum_table.sh [BUILD_DIR] [FIRST_SEED] [LAST_SEED] [SCENARIO] [EVERY] [CONFIG]
 #   (defaults: build, 1, 10, home_like, 100, the scenario's configuration)
@@ -65,3 +68,15 @@ echo "| $(basename "$base") | $(median "$a.ekf * 1000" 10) | $(median "$a.smooth
      "($(jq -s "map($a.ekf / $a.smoother_causal) | max * 100 | round / 100" "${files[@]}"))" \
      "| $(median "$a.smoother_causal / $a.smoother" 100) | $(median "$a.ekf / $a.smoother" 100)" \
      "| $(or_dash "$a.ekf / $a.smoother_oracle_causal" 100) |"
+echo
+# The relative pose error per metre over the pairs of sampled steps 1 m apart, the odometry's
+# on the same steps: with EVERY 1 each is the run's RPE (metrics.json's rpe_per_m).
+r='.causal_optimum.rpe_per_m'
+echo "| $scenario, seeds $first-$last, every $every steps, medians | odometry RPE [mm/m] | EKF RPE [mm/m] | causal optimum RPE [mm/m] | smoother RPE [mm/m] | EKF / odometry (highest) | causal optimum / odometry (highest) | EKF / causal optimum |"
+echo "|---|---|---|---|---|---|---|---|"
+highest() { jq -s "map($1) | max * 100 | round / 100" "${files[@]}"; }
+echo "| $(basename "$base") | $(median "$r.odometry * 1000" 100) | $(median "$r.ekf * 1000" 100)" \
+     "| $(median "$r.smoother_causal * 1000" 100) | $(median "$r.smoother * 1000" 100)" \
+     "| $(median "$r.ekf / $r.odometry" 100) ($(highest "$r.ekf / $r.odometry"))" \
+     "| $(median "$r.smoother_causal / $r.odometry" 100) ($(highest "$r.smoother_causal / $r.odometry"))" \
+     "| $(median "$r.ekf / $r.smoother_causal" 100) |"

@@ -94,6 +94,10 @@ std::string causalOptimumText(const results::Metrics& metrics)
       number(metrics, {"causal_optimum", "every_steps"}, "%.0f").c_str(), *ekf, *causal, *smoother,
       number(metrics, {"causal_optimum", "ekf_over", "smoother_causal"}, "%.2f").c_str(),
       *smoother > 0 ? *causal / *smoother : 0.0);
+  const auto rpe = [&](const char* key) { return metrics.number({"causal_optimum", "rpe_per_m", key}); };
+  if (rpe("odometry") && rpe("ekf") && rpe("smoother_causal") && rpe("smoother"))
+    text += line("RPE there (drift per metre): odometry %.4f, EKF %.4f, causal optimum %.4f, smoother %.4f\n",
+                 *rpe("odometry"), *rpe("ekf"), *rpe("smoother_causal"), *rpe("smoother"));
   const auto oracle = metrics.number({"causal_optimum", "ate_rmse_m", "smoother_oracle_causal"});
   if (oracle)
     text += line("causal optimum with the true associations: %.4f m; EKF / it %s\n", *oracle,

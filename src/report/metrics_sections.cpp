@@ -159,19 +159,23 @@ Section trajectoryAccuracySection(const ResultFolder& folder)
                       cellAt(folder, "causal_optimum.every_steps") +
                       "): the best a filter with the EKF's measurements and associations could give at "
                       "each, against the EKF there and the smoother over the whole run. ATE over "
-                      "those steps.",
-                  {"Estimate", "ATE RMSE", "EKF / this"},
+                      "those steps, RPE over the pairs of them 1 m apart (every step's with every 1).",
+                  {"Estimate", "ATE RMSE", "EKF / this", "RPE (drift per metre)"},
                   {}};
+    const auto* rpe = lookup(folder.metrics, "causal_optimum.rpe_per_m");
     const std::vector<std::pair<std::string, std::string>> labels{
+        {"odometry", "odometry"},
         {"ekf", "EKF"},
         {"smoother_causal", "causal optimum"},
         {"smoother", "smoother (whole run)"},
         {"smoother_oracle_causal", "causal optimum, true associations"},
         {"smoother_oracle", "smoother, true associations (whole run)"}};
     for (const auto& [key, label] : labels)
-      if (causal->contains(key))
+      if (causal->contains(key) || (rpe && rpe->is_object() && rpe->contains(key)))
         sampled.rows.push_back(row({label, cellAt(folder, "causal_optimum.ate_rmse_m." + key),
-                                    key == "ekf" ? "-" : cellAt(folder, "causal_optimum.ekf_over." + key)}));
+                                    key == "ekf" || key == "odometry" ? "-"
+                                                                      : cellAt(folder, "causal_optimum.ekf_over." + key),
+                                    cellAt(folder, "causal_optimum.rpe_per_m." + key)}));
     section.blocks.emplace_back(sampled);
   }
   return section;

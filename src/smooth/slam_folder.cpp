@@ -186,7 +186,8 @@ void writeSampled(const io::Run& run, const std::string& slamDir, const CausalOp
 
 /// The causal optimum's entry of metrics.json: what was solved and, with truth, the ATE over
 /// the sampled steps of every estimate there (the EKF's poses at those steps, `ekf`).
-nlohmann::json causalMetrics(const FolderSmoothing& folder, const std::vector<Pose2>& ekf)
+nlohmann::json causalMetrics(const FolderSmoothing& folder, const std::vector<Pose2>& ekf,
+                             const std::vector<Pose2>& odometry)
 {
   const CausalOptimum& causal = *folder.causal;
   nlohmann::json entry = {{"every_steps", causal.everySteps},
@@ -201,17 +202,31 @@ nlohmann::json causalMetrics(const FolderSmoothing& folder, const std::vector<Po
     return out;
   };
   const std::vector<Pose2> truth = sampled(*folder.truth);
-  const auto ate = [&](const std::vector<Pose2>& poses) { return eval::absoluteTrajectoryRmse(poses, truth); };
-  nlohmann::json figures = {{"ekf", ate(sampled(ekf))},
-                            {"smoother", ate(sampled(folder.smoother.poses))},
-                            {"smoother_causal", ate(causal.poses)}};
-  if (folder.oracle) figures["smoother_oracle"] = ate(sampled(folder.oracle->result.poses));
-  if (folder.causalOracle) figures["smoother_oracle_causal"] = ate(folder.causalOracle->poses);
+  // Each estimate on the sampled steps, by one figure of the trajectory and the truth.
+  const auto figuresBy = [&](const auto& figure) {
+    nlohmann::json figures = {{"ekf", figure(sampled(ekf))},
+                              {"smoother", figure(sampled(folder.smoother.poses))},
+                              {"smoother_causal", figure(causal.poses)}};
+    if (folder.oracle) figures["smoother_oracle"] = figure(sampled(folder.oracle->result.poses));
+    if (folder.causalOracle) figures["smoother_oracle_causal"] = figure(folder.causalOracle->poses);
+    return figures;
+  };
+  const nlohmann::json figures =
+      figuresBy([&](const std::vector<Pose2>& poses) { return eval::absoluteTrajectoryRmse(poses, truth); });
   entry["ate_rmse_m"] = figures;
   nlohmann::json ratios;
   for (const auto& [name, value] : figures.items())
     if (name != "ekf" && value.get<double>() > 0) ratios[name] = figures["ekf"].get<double>() / value.get<double>();
   entry["ekf_over"] = ratios;
+  // The relative pose error per metre over the pairs of sampled steps 1 m apart (with
+  // causal_every_steps = 1 every step's, as rpe_per_m's), the odometry's too: whether the EKF's
+  // local motion is worse than the odometry's where any filter's with these measurements would
+  // be.
+  const auto rpe = [&](const std::vector<Pose2>& poses) {
+    return eval::relativePoseError(poses, truth).translationRmse;
+  };
+  entry["rpe_per_m"] = figuresBy(rpe);
+  entry["rpe_per_m"]["odometry"] = rpe(sampled(odometry));
   return entry;
 }
 
@@ -350,7 +365,7 @@ FolderSmoothing smoothEkfOutput(const io::Run& run, const std::string& rawlogNam
       folder.causalOracle = smoothCausally(oracleInput, options.smoother, every, tell(samples));
       writeSampled(run, outDir, *folder.causalOracle, "smoother_oracle_causal.tum");
     }
-    solver["causal_optimum"] = causalMetrics(folder, input.initialPoses);
+    solver["causal_optimum"] = causalMetrics(folder, input.initialPoses, input.odometry);
   }
   metrics.merge(solver);
   if (folder.truth)

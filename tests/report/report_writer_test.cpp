@@ -110,7 +110,8 @@ TEST(ReportWriter, HtmlAndMarkdownShowTheMetricsTheyWereGiven)
 TEST(ReportWriter, TheCausalOptimumGetsItsTableWhenTheSmootherComputedIt)
 {
   // metrics.json's causal_optimum ([smoother] causal_every_steps 100, 46 samples): the ATE over
-  // the samples in millimetres and the EKF's ratio to each; no table without the entry.
+  // the samples in millimetres, the EKF's ratio to each and the RPE over the samples in mm per
+  // metre (the odometry's RPE alone: it has no ATE there); no table without the entry.
   const auto dir = test_support::freshReportFolder("writer_causal");
   test_support::writeCompleteResultFolder(dir);
   writeReport(withWorld(dir));
@@ -118,14 +119,15 @@ TEST(ReportWriter, TheCausalOptimumGetsItsTableWhenTheSmootherComputedIt)
   std::string metrics = readText(dir + "/metrics.json");
   metrics.insert(metrics.find('{') + 1, R"("causal_optimum":{"every_steps":100,"samples":46,
       "ate_rmse_m":{"ekf":0.0021,"smoother_causal":0.0020,"smoother":0.0007},
-      "ekf_over":{"smoother_causal":1.05,"smoother":3}},)");
+      "ekf_over":{"smoother_causal":1.05,"smoother":3},
+      "rpe_per_m":{"odometry":0.003,"ekf":0.0046,"smoother_causal":0.0042,"smoother":0.001}},)");
   std::ofstream(dir + "/metrics.json") << metrics;
   writeReport(withWorld(dir));
   const std::string text = readText(dir + "/report.md");
   EXPECT_TRUE(contains(text, "The causal optimum (the smoother on the measurements up to each of 46 steps, every 100)"))
       << text;
-  for (const char* cells : {"| EKF | 2.1 mm | - |", "| causal optimum | 2.0 mm | 1.05 |",
-                            "| smoother (whole run) | 0.7 mm | 3 |"})
+  for (const char* cells : {"| odometry | - | - | 3.0 mm/m |", "| EKF | 2.1 mm | - | 4.6 mm/m |", "| causal optimum | 2.0 mm | 1.05 | 4.2 mm/m |",
+                            "| smoother (whole run) | 0.7 mm | 3 | 1.0 mm/m |"})
     EXPECT_TRUE(contains(text, cells)) << cells;
   EXPECT_FALSE(contains(text, "causal optimum, true associations"));
 }

@@ -236,6 +236,16 @@ TEST(SmoothCommand, TheCausalOptimumSolvesEachPrefixAndScoresItOnTheSampledSteps
   EXPECT_GT(ekf, 0.01);
   EXPECT_NEAR(entry["ekf_over"]["smoother_causal"].get<double>(),
               ekf / entry["ate_rmse_m"]["smoother_causal"].get<double>(), 1e-12);
+  // The RPE over the pairs of samples 1 m apart (steps 5-10, 10-15, 15-20, each pair 2 m of
+  // path): the oracle's prefixes are the truth, so none. ekf.tum's heading is 0.3 degrees a
+  // step off, 1.5 degrees at step 5: seen from there the 2 m to step 10 points 1.5 degrees
+  // wrong, 2 m x sin(1.5 degrees) = 5.2 cm for that pair alone (more for the later pairs, and
+  // its 1 cm a step along x adds to it).
+  EXPECT_LT(entry["rpe_per_m"]["smoother_oracle_causal"].get<double>(), 1e-4);
+  EXPECT_GT(entry["rpe_per_m"]["ekf"].get<double>(), 0.05);
+  EXPECT_TRUE(entry["rpe_per_m"]["smoother_causal"].is_number());
+  EXPECT_LT(entry["rpe_per_m"]["odometry"].get<double>(), 1e-9) << "the odometry is the truth here";
+  EXPECT_NE(run.output.find("RPE there (drift per metre): odometry 0.0000, EKF "), std::string::npos) << run.output;
   // Off by default: no causal files or entry.
   const SlamFolder plain("causal_off");
   ASSERT_EQ(runSonarslam(plain.arguments()).exitCode, 0);
