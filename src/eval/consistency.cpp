@@ -3,7 +3,10 @@
 
 #include <Eigen/Cholesky>
 #include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/normal.hpp>
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace sonarslam::eval
 {
@@ -17,6 +20,18 @@ double poseNees(const Pose2& estimate, const Eigen::Matrix3d& covariance, const 
       factor.info() != Eigen::Success)
     throw std::invalid_argument("NEES: the pose covariance is not symmetric positive definite");
   return e.dot(factor.solve(e));
+}
+
+double meanPoseNees(const std::vector<Pose2>& estimate, const std::vector<Eigen::Matrix3d>& covariance,
+                    const std::vector<Pose2>& truth)
+{
+  if (estimate.empty() || estimate.size() != covariance.size() || estimate.size() != truth.size())
+    throw std::invalid_argument("NEES: " + std::to_string(estimate.size()) + " poses, " +
+                                std::to_string(covariance.size()) + " covariances and " +
+                                std::to_string(truth.size()) + " true poses (need as many, at least one)");
+  double sum = 0;
+  for (std::size_t k = 0; k < estimate.size(); ++k) sum += poseNees(estimate[k], covariance[k], truth[k]);
+  return sum / double(estimate.size());
 }
 
 std::pair<double, double> meanChiSquareBounds95(std::size_t samples, int dof)
@@ -39,6 +54,15 @@ NeesSummary summariseNees(const std::vector<double>& nees, int dof)
   for (double v : nees) inside += (v >= s.stepLowerBound && v <= s.stepUpperBound);
   s.fractionInsideStepBounds = double(inside) / double(nees.size());
   return s;
+}
+
+double truncatedNormalRms(double probability)
+{
+  if (!(probability > 0 && probability < 1))
+    throw std::invalid_argument("truncated normal: the probability must lie in (0, 1)");
+  const boost::math::normal_distribution<double> normal;
+  const double c = boost::math::quantile(normal, 0.5 + 0.5 * probability);
+  return std::sqrt(1.0 - 2.0 * c * boost::math::pdf(normal, c) / probability);
 }
 
 double fractionWithinBounds(const std::vector<Eigen::Vector2d>& innovations,

@@ -146,6 +146,8 @@ RunSummary run(const RunRequest& request)
   ekf.map = slam.map;
   for (const auto& a : slam.records.associations) ekf.associations.push_back(results::asWrittenToCsv(a));
   ekf.readings = slam.records.readings;  // 17 digits in readings.csv: they read back exactly
+  for (const auto& p : slam.records.trajectory)
+    ekf.covariance.push_back(results::asWrittenToCsv(results::PoseCovariance{p.step, p.time, p.covariance}));
   results::applyMerges(ekf.associations, slam.records.merges);
   results::applyMerges(ekf.readings, slam.records.merges);
   RunSummary summary;

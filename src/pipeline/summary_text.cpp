@@ -53,16 +53,23 @@ std::string summaryText(const results::Metrics& metrics)
   }
   if (!header) text += "\nno ground truth in the log: no error figures\n";
   text += causalOptimumText(metrics);
+  text += optimumNeesText(metrics);
   text += line("\nlandmarks: %s points, %s lines; %s ms per step\n",
                number(metrics, {"landmarks", "points"}, "%.0f").c_str(),
                number(metrics, {"landmarks", "lines"}, "%.0f").c_str(),
                number(metrics, {"timing", "ms_per_step"}, "%.3f").c_str());
   text += line("innovations: features inside 2 sigma %s, %s reading updates; each alone inside 2 sigma "
-               "points %s, lines %s (0.95 if consistent)\n",
+               "points %s, lines %s (features: 0.95 if consistent; a gated reading is inside)\n",
                number(metrics, {"innovation", "within_2sigma"}, "%.3f").c_str(),
                number(metrics, {"innovation", "reading_updates"}, "%.0f").c_str(),
                number(metrics, {"innovation", "within_2sigma_alone", "points"}, "%.3f").c_str(),
                number(metrics, {"innovation", "within_2sigma_alone", "lines"}, "%.3f").c_str());
+  if (metrics.number({"innovation", "reading_rms_alone", "points"}) || metrics.number({"innovation", "reading_rms_alone", "lines"}))
+    text += line("readings' innovation / own sigma, rms: points %s (%s if consistent), lines %s (%s)\n",
+                 number(metrics, {"innovation", "reading_rms_alone", "points"}, "%.3f").c_str(),
+                 number(metrics, {"innovation", "reading_rms_alone_if_consistent", "points"}, "%.3f").c_str(),
+                 number(metrics, {"innovation", "reading_rms_alone", "lines"}, "%.3f").c_str(),
+                 number(metrics, {"innovation", "reading_rms_alone_if_consistent", "lines"}, "%.3f").c_str());
   // What the auto settings became on this log (the values config.ini and metrics.json list).
   if (metrics.document.contains("resolved")) text += resolvedText(metrics.document.at("resolved"), "auto: ");
   // A map left empty although features were found: say what usually causes it.
@@ -103,6 +110,23 @@ std::string causalOptimumText(const results::Metrics& metrics)
     text += line("causal optimum with the true associations: %.4f m; EKF / it %s\n", *oracle,
                  number(metrics, {"causal_optimum", "ekf_over", "smoother_oracle_causal"}, "%.2f").c_str());
   return text;
+}
+
+std::string optimumNeesText(const results::Metrics& metrics)
+{
+  const auto at = [&](const char* key) { return metrics.number({"nees", "in_ekf_covariance", key}); };
+  if (!at("ekf") || !at("smoother")) return "";
+  std::string text = line("\nNEES in the EKF's covariance (3 dof; about 3 for a consistent EKF, at most that for the "
+                          "optimum, which knows more): EKF %.2f, smoother %.2f",
+                          *at("ekf"), *at("smoother"));
+  if (at("smoother_oracle")) text += line(", smoother with the true associations %.2f", *at("smoother_oracle"));
+  const auto causal = [&](const char* key) {
+    return metrics.number({"causal_optimum", "nees_in_ekf_covariance", key});
+  };
+  if (causal("ekf") && causal("smoother_causal"))
+    text += line("; at the causal optimum's steps EKF %.2f, causal optimum %.2f", *causal("ekf"),
+                 *causal("smoother_causal"));
+  return text + "\n";
 }
 
 }  // namespace sonarslam::pipeline

@@ -2,6 +2,7 @@
 #include <mrpt/config/CConfigFileMemory.h>
 #include <sonarslam/core/atomic_file.h>
 #include <sonarslam/core/option_reader.h>
+#include <sonarslam/eval/consistency.h>
 #include <sonarslam/eval/trajectory_metrics.h>
 #include <sonarslam/results/map_json.h>
 #include <sonarslam/results/metrics.h>
@@ -184,10 +185,39 @@ void writeSampled(const io::Run& run, const std::string& slamDir, const CausalOp
   results::writeTum((fs::path(slamDir) / name).string(), trajectory);
 }
 
+/// The EKF's robot pose covariance per step (none in folders of runs before
+/// ekf_covariance.csv); throws SlamFolderError when it does not fit the run's steps.
+std::vector<Eigen::Matrix3d> ekfCovariances(const EkfOutput& ekf, std::size_t steps)
+{
+  std::vector<Eigen::Matrix3d> out;
+  if (ekf.covariance.empty()) return out;
+  if (ekf.covariance.size() != steps)
+    throw SlamFolderError("ekf_covariance.csv: " + std::to_string(ekf.covariance.size()) +
+                          " rows for the run's " + std::to_string(steps) + " steps");
+  for (const results::PoseCovariance& row : ekf.covariance) out.push_back(row.covariance);
+  return out;
+}
+
+/// The mean NEES of `poses` in the EKF's covariance (eval::meanPoseNees); a covariance that is
+/// no covariance is the file's fault.
+double neesInEkfCovariance(const std::vector<Pose2>& poses, const std::vector<Eigen::Matrix3d>& covariance,
+                           const std::vector<Pose2>& truth)
+{
+  try
+  {
+    return eval::meanPoseNees(poses, covariance, truth);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw SlamFolderError(std::string("ekf_covariance.csv: ") + e.what());
+  }
+}
+
 /// The causal optimum's entry of metrics.json: what was solved and, with truth, the ATE over
-/// the sampled steps of every estimate there (the EKF's poses at those steps, `ekf`).
+/// the sampled steps of every estimate there (the EKF's poses at those steps, `ekf`), and with
+/// the EKF's covariance (`covariance`, empty: none) their NEES in it.
 nlohmann::json causalMetrics(const FolderSmoothing& folder, const std::vector<Pose2>& ekf,
-                             const std::vector<Pose2>& odometry)
+                             const std::vector<Pose2>& odometry, const std::vector<Eigen::Matrix3d>& covariance)
 {
   const CausalOptimum& causal = *folder.causal;
   nlohmann::json entry = {{"every_steps", causal.everySteps},
@@ -227,6 +257,16 @@ nlohmann::json causalMetrics(const FolderSmoothing& folder, const std::vector<Po
   };
   entry["rpe_per_m"] = figuresBy(rpe);
   entry["rpe_per_m"]["odometry"] = rpe(sampled(odometry));
+  // Each estimate's error at the sampled steps in the EKF's covariance there: the causal
+  // optimum knows what the EKF knew, so a consistent EKF's covariance holds its error as it
+  // holds the EKF's own (NEES about 3).
+  if (!covariance.empty())
+  {
+    std::vector<Eigen::Matrix3d> at;
+    for (const std::size_t k : causal.steps) at.push_back(covariance.at(k));
+    entry["nees_in_ekf_covariance"] =
+        figuresBy([&](const std::vector<Pose2>& poses) { return neesInEkfCovariance(poses, at, truth); });
+  }
   return entry;
 }
 
@@ -293,6 +333,8 @@ EkfOutput readEkfOutput(const std::string& slamDir)
     // The raw readings that updated landmarks (absent in folders of older runs).
     const fs::path readings = fs::path(slamDir) / "readings.csv";
     if (fs::exists(readings)) out.readings = results::readReadingsCsv(readings.string());
+    const fs::path covariance = fs::path(slamDir) / "ekf_covariance.csv";
+    if (fs::exists(covariance)) out.covariance = results::readPoseCovarianceCsv(covariance.string());
     // Landmarks the EKF found to be duplicates and merged (absent in folders of older runs).
     const fs::path merges = fs::path(slamDir) / "merges.csv";
     if (fs::exists(merges))
@@ -330,6 +372,7 @@ FolderSmoothing smoothEkfOutput(const io::Run& run, const std::string& rawlogNam
   checkOracleIsPossible(run, rawlogName, folder.truth, oracleMode);
   std::size_t replaced = 0;
   const SmootherInput input = smootherInputOf(run, ekf, options, &replaced);
+  const std::vector<Eigen::Matrix3d> covariance = ekfCovariances(ekf, input.initialPoses.size());
   folder.smoother = solve(input, options.smoother);
   writeResult(run, outDir, folder.smoother, "smoother.tum", "smoothed_map.json");
   writeEffectiveOptions(outDir, options);
@@ -365,7 +408,20 @@ FolderSmoothing smoothEkfOutput(const io::Run& run, const std::string& rawlogNam
       folder.causalOracle = smoothCausally(oracleInput, options.smoother, every, tell(samples));
       writeSampled(run, outDir, *folder.causalOracle, "smoother_oracle_causal.tum");
     }
-    solver["causal_optimum"] = causalMetrics(folder, input.initialPoses, input.odometry);
+    solver["causal_optimum"] = causalMetrics(folder, input.initialPoses, input.odometry, covariance);
+  }
+  if (folder.truth && !covariance.empty())
+  {
+    // The errors of the EKF and of the offline optimum in the EKF's own covariance. The
+    // optimum knows more than the EKF did at each step, so with a consistent EKF its NEES
+    // there averages at most 3; a run whose optimum is as far out as the EKF is a run the
+    // data themselves put off (a heading error before the first landmark, say), not the filter.
+    const auto nees = [&](const std::vector<Pose2>& poses) {
+      return neesInEkfCovariance(poses, covariance, *folder.truth);
+    };
+    nlohmann::json entry = {{"ekf", nees(input.initialPoses)}, {"smoother", nees(folder.smoother.poses)}};
+    if (folder.oracle) entry["smoother_oracle"] = nees(folder.oracle->result.poses);
+    solver["nees"]["in_ekf_covariance"] = entry;
   }
   metrics.merge(solver);
   if (folder.truth)

@@ -210,6 +210,29 @@ TEST(Pipeline, BadRawlogIsAnInputErrorNamingTheFileAndWritesNothing)
   EXPECT_FALSE(fs::exists(dir));
 }
 
+TEST(PipelineSummary, TheOptimumsNeesLineComparesItsErrorWithTheEkfsInTheEkfsCovariance)
+{
+  // Nothing without the smoother's figures; then the EKF's, the smoother's and the oracle's, and
+  // the causal optimum's when it was solved, as the file has them.
+  results::Metrics metrics;
+  EXPECT_EQ(pipeline::optimumNeesText(metrics), "");
+  metrics.document = nlohmann::json::parse(R"({"nees":{"mean":6.8,"in_ekf_covariance":{"ekf":6.78,"smoother":6.004}}})");
+  std::string text = pipeline::optimumNeesText(metrics);
+  EXPECT_NE(text.find("NEES in the EKF's covariance (3 dof; about 3 for a consistent EKF, at most that for the "
+                      "optimum, which knows more): EKF 6.78, smoother 6.00\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(pipeline::summaryText(metrics).find(text), std::string::npos);
+  metrics.document["nees"]["in_ekf_covariance"]["smoother_oracle"] = 6.92;
+  metrics.document["causal_optimum"] = nlohmann::json::parse(
+      R"({"nees_in_ekf_covariance":{"ekf":5.5,"smoother_causal":5.25}})");
+  text = pipeline::optimumNeesText(metrics);
+  EXPECT_NE(text.find("smoother 6.00, smoother with the true associations 6.92; at the causal optimum's steps "
+                      "EKF 5.50, causal optimum 5.25\n"),
+            std::string::npos)
+      << text;
+}
+
 TEST(PipelineSummary, TheCausalOptimumLineGivesTheSplitOfTheEkfsDistanceFromTheSmoother)
 {
   // causal_optimum over 46 samples every 100 steps: EKF 2.1 mm, causal optimum 2.0 mm, smoother

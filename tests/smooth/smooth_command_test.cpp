@@ -126,6 +126,12 @@ struct SlamFolder
     if (withScenario) options.scenarioText = kScenario;
     io::writeRun(rawlog.string(), steps, options);
     results::writeTum((dir / "ekf.tum").string(), ekf);
+    // The EKF's pose covariance: 1 cm and 0.3 degrees sigma at every step, so its error at
+    // step i (i cm along x, 0.3 i degrees) has NEES i^2 + i^2.
+    std::vector<results::PoseCovariance> covariance;
+    for (std::size_t i = 0; i < truth.size(); ++i)
+      covariance.push_back({i, steps[i].time, Eigen::Vector3d(1e-4, 1e-4, std::pow(degToRad(0.3), 2)).asDiagonal()});
+    results::writePoseCovarianceCsv((dir / "ekf_covariance.csv").string(), covariance);
 
     std::vector<results::Association> rows = exactObservations(truth, handMadeRoom());
     std::vector<results::Landmark> map;
@@ -192,6 +198,35 @@ TEST(SmoothCommand, WritesTrajectoryMapAndMetricsAndRunsTheOracleOnASimulatedLog
   EXPECT_TRUE(metrics["ate_rmse_m"]["smoother"].is_number());
   EXPECT_TRUE(metrics["rpe_per_m"]["smoother"].is_number());
   EXPECT_TRUE(metrics["final_pose_error"]["smoother"]["theta_deg"].is_number());
+  // The errors in the EKF's covariance: the EKF's own mean of 2 i^2 over steps 0-20,
+  // 2 x 2870 / 21 = 273.33; the oracle's trajectory is the truth: 0.
+  const nlohmann::json& nees = metrics.at("nees").at("in_ekf_covariance");
+  EXPECT_NEAR(nees["ekf"].get<double>(), 2.0 * 2870 / 21, 0.01);
+  EXPECT_LT(nees["smoother_oracle"].get<double>(), 1e-4);
+  EXPECT_TRUE(nees["smoother"].is_number());
+  EXPECT_NE(run.output.find("NEES in the EKF's covariance"), std::string::npos) << run.output;
+}
+
+TEST(SmoothCommand, AnEkfCovarianceThatDoesNotFitTheRunIsAnErrorNamingTheFile)
+{
+  // One row short of the run's 21 steps; then a covariance that is not positive definite.
+  const SlamFolder folder("bad_covariance");
+  std::vector<results::PoseCovariance> rows = results::readPoseCovarianceCsv((folder.dir / "ekf_covariance.csv").string());
+  rows.pop_back();
+  results::writePoseCovarianceCsv((folder.dir / "ekf_covariance.csv").string(), rows);
+  CommandResult run = runSonarslam(folder.arguments());
+  EXPECT_NE(run.exitCode, 0);
+  EXPECT_NE(run.output.find("ekf_covariance.csv: 20 rows for the run's 21 steps"), std::string::npos) << run.output;
+
+  const SlamFolder singular("singular_covariance");
+  rows = results::readPoseCovarianceCsv((singular.dir / "ekf_covariance.csv").string());
+  rows[3].covariance(0, 1) = rows[3].covariance(1, 0) = 1.0;  // |correlation| far above 1
+  results::writePoseCovarianceCsv((singular.dir / "ekf_covariance.csv").string(), rows);
+  run = runSonarslam(singular.arguments());
+  EXPECT_NE(run.exitCode, 0);
+  EXPECT_NE(run.output.find("ekf_covariance.csv: NEES: the pose covariance is not symmetric positive definite"),
+            std::string::npos)
+      << run.output;
 }
 
 TEST(SmoothCommand, TheCausalOptimumSolvesEachPrefixAndScoresItOnTheSampledSteps)
@@ -246,6 +281,11 @@ TEST(SmoothCommand, TheCausalOptimumSolvesEachPrefixAndScoresItOnTheSampledSteps
   EXPECT_TRUE(entry["rpe_per_m"]["smoother_causal"].is_number());
   EXPECT_LT(entry["rpe_per_m"]["odometry"].get<double>(), 1e-9) << "the odometry is the truth here";
   EXPECT_NE(run.output.find("RPE there (drift per metre): odometry 0.0000, EKF "), std::string::npos) << run.output;
+  // The errors at the samples in the EKF's covariance there: the EKF's 2 i^2 at steps 5, 10, 15
+  // and 20, 2 x (25 + 100 + 225 + 400) / 4 = 375; the oracle's prefixes are the truth: 0.
+  EXPECT_NEAR(entry["nees_in_ekf_covariance"]["ekf"].get<double>(), 375.0, 0.05);
+  EXPECT_LT(entry["nees_in_ekf_covariance"]["smoother_oracle_causal"].get<double>(), 1e-4);
+  EXPECT_NE(run.output.find("; at the causal optimum's steps EKF 375.0"), std::string::npos) << run.output;
   // Off by default: no causal files or entry.
   const SlamFolder plain("causal_off");
   ASSERT_EQ(runSonarslam(plain.arguments()).exitCode, 0);

@@ -114,7 +114,7 @@ void runSmooth(const SmoothArguments& args)
   if (!folder.truth) return;
   std::cout << "ATE smoother " << *additions.number({"ate_rmse_m", "smoother"}) << " m";
   if (folder.oracle) std::cout << ", oracle " << *additions.number({"ate_rmse_m", "smoother_oracle"}) << " m";
-  std::cout << "\n" << pipeline::causalOptimumText(additions);
+  std::cout << "\n" << pipeline::causalOptimumText(additions) << pipeline::optimumNeesText(additions);
 }
 }  // namespace
 

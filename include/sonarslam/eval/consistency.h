@@ -13,6 +13,14 @@ namespace sonarslam::eval
 /// dtheta). Throws std::invalid_argument when P is not symmetric positive definite.
 double poseNees(const Pose2& estimate, const Eigen::Matrix3d& covariance, const Pose2& truth);
 
+/// The mean of poseNees over a trajectory, each pose with its own covariance: the EKF's NEES
+/// with its covariance, or another estimate's error measured in the EKF's covariance (the
+/// offline optimum's: a consistent EKF gives it at most 3 on average, since the optimum knows
+/// more). Throws std::invalid_argument when the lists differ in length or are empty, or for a
+/// covariance poseNees rejects.
+double meanPoseNees(const std::vector<Pose2>& estimate, const std::vector<Eigen::Matrix3d>& covariance,
+                    const std::vector<Pose2>& truth);
+
 /// The mean NEES of a run and the two-sided 95% interval a consistent filter's mean falls in.
 ///
 /// For N independent 3-dof NEES samples, N * mean is chi-square with 3N dof, so the interval
@@ -37,6 +45,13 @@ NeesSummary summariseNees(const std::vector<double>& nees, int dof = 3);
 
 /// The two-sided 95% interval of the mean of `samples` chi-square(dof) variables.
 std::pair<double, double> meanChiSquareBounds95(std::size_t samples, int dof);
+
+/// The root mean square of a standard normal variable conditioned on lying inside its
+/// two-sided interval of `probability` (|z| < c, P = probability): sqrt(1 - 2 c phi(c) / P).
+/// What a consistent filter's innovations over their sigma give when only those inside a gate
+/// of that probability are kept (0.871 at 0.95, 0.962 at 0.99; 1 as the probability nears 1).
+/// Throws std::invalid_argument outside (0, 1).
+double truncatedNormalRms(double probability);
 
 /// Fraction of innovation components with |nu_k| <= bound_k (bounds are 2 sigma).
 /// Throws std::invalid_argument when the lists differ in length; 0 components give 0.

@@ -49,4 +49,11 @@ std::string summaryText(const results::Metrics& metrics);
 /// smoother, and the EKF's ratio to each; empty without it or without truth.
 std::string causalOptimumText(const results::Metrics& metrics);
 
+/// The line of a summary that measures the EKF's and the offline optimum's errors in the EKF's
+/// own pose covariance (metrics.json's nees.in_ekf_covariance, with truth and
+/// ekf_covariance.csv; and the causal optimum's, when it was solved): an EKF whose NEES is high
+/// where the optimum's is as high was put off by the run's data, not by its own overconfidence.
+/// Empty without those figures.
+std::string optimumNeesText(const results::Metrics& metrics);
+
 }  // namespace sonarslam::pipeline

@@ -78,10 +78,13 @@ struct EkfOutput
   /// The raw readings that updated landmarks (readings.csv; none in folders of runs before
   /// it, or with features only).
   std::vector<results::ReadingUpdate> readings;
+  /// The EKF's robot pose covariance per step (ekf_covariance.csv; none in folders of runs
+  /// before it). With truth, the smoother's errors are also measured in it.
+  std::vector<results::PoseCovariance> covariance;
 };
 
-/// Reads `slamDir`/{ekf.tum, map.json, associations.csv} and, when present, readings.csv and
-/// merges.csv (the merges relabel the associations and readings); throws SlamFolderError
+/// Reads `slamDir`/{ekf.tum, map.json, associations.csv} and, when present, readings.csv,
+/// ekf_covariance.csv and merges.csv (the merges relabel the associations and readings); throws SlamFolderError
 /// naming a missing or malformed file.
 EkfOutput readEkfOutput(const std::string& slamDir);
 
