@@ -422,7 +422,17 @@ SlamOutcome slamStage(const io::Run& finished, const std::string& rawlogPath, co
         files.components(type) ? nlohmann::json(files.withinAlone(type)) : nlohmann::json(nullptr);
     metrics["innovation"]["reading_rms_normalised"][name] =
         files.readingRows(type) ? nlohmann::json(files.readingRmsNormalised(type)) : nlohmann::json(nullptr);
+    metrics["innovation"]["reading_rms_alone"][name] =
+        files.readingRows(type) ? nlohmann::json(files.readingRmsAlone(type)) : nlohmann::json(nullptr);
   }
+  // What a consistent filter gives there: its innovation / own sigma is normal, kept inside the
+  // 1-dof gate of the type's probability (a point reading gated on its counted variance is not
+  // truncated at its own: no such figure).
+  metrics["innovation"]["reading_rms_alone_if_consistent"] = {
+      {"points", options.slam.pointReadingGate == slam::PointReadingGate::Own
+                     ? nlohmann::json(eval::truncatedNormalRms(options.slam.pointReadingChi2Probability))
+                     : nlohmann::json(nullptr)},
+      {"lines", eval::truncatedNormalRms(options.slam.readingChi2Probability)}};
   std::size_t points = 0, lines = 0;
   for (const auto& l : outcome.map) (l.type == results::LandmarkType::Point ? points : lines)++;
   metrics["landmarks"] = {{"points", points}, {"lines", lines}};

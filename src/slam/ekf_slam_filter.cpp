@@ -943,8 +943,10 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
   const auto inCone = [&](const Vector2& direction) {
     return std::abs(angleDifference(std::atan2(direction.y(), direction.x()), axis)) <= half;
   };
-  // One range: its own 1-dof gate (reading_chi2_probability), not the features' 2-dof one.
-  const double gate = chiSquareQuantile(options_.readingChi2Probability, 1);
+  // One range: its own 1-dof gate, not the features' 2-dof one: a wall's
+  // (reading_chi2_probability) or a point landmark's (point_reading_chi2_probability).
+  const double wallGate = chiSquareQuantile(options_.readingChi2Probability, 1);
+  const double pointGate = chiSquareQuantile(options_.pointReadingChi2Probability, 1);
   const double readingVariance = r.rangeStd * r.rangeStd;
   const auto P = m_pkk.asEigen();
   // What the beam reaches: the mapped walls heard (one whose normal through the transducer
@@ -965,14 +967,18 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
     const double widening = matchWidening(j, h);
     const double S = rangeCovariance(P, h, offset, h, offset, kRangeScaleError) + variance + widening;
     const double nu = r.range - h.h;
-    const double distance = nu * nu / S;
+    // The gate's variance: the innovation's own, or the update's counted one (point_reading_gate).
+    const double gated = options_.pointReadingGate == PointReadingGate::Own ? S - variance + varianceAlone : S;
+    // In units of its gate: below 1 it passes.
+    const double distance =
+        nu * nu / gated / (landmarks_[j].type == results::LandmarkType::Point ? pointGate : wallGate);
     // Too unsure of this surface to tell which one the echo came from (max_pairing_sigma_m),
     // unless this step's accepted local-map match recognised the wall together with others
     // (the widening is then the match's, local_match_gates_wall_readings), as a feature the
     // match pairs is exempt in chooseUpdates.
     if (options_.maxPairingSigmaM > 0 && widening == 0 && !(std::sqrt(S) <= options_.maxPairingSigmaM))
       updatable = false;
-    compatible += updatable && distance < gate;
+    compatible += updatable && distance < 1.0;
     if (h.h < nearestRange)
     {
       nearest = ReadingPairing{readingIndex, j, variance, radiusVariance, varianceAlone, distance};
@@ -1026,10 +1032,10 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
       }
     }
   }
-  if (gateRefusedWall && nearest && nearestUpdatable && !(nearest->distance < gate) &&
+  if (gateRefusedWall && nearest && nearestUpdatable && !(nearest->distance < 1.0) &&
       landmarks_[nearest->landmark].type == results::LandmarkType::Line)
     *gateRefusedWall = nearest->landmark;
-  if (!nearest || !nearestUpdatable || !(nearest->distance < gate) || compatible > 1) return std::nullopt;
+  if (!nearest || !nearestUpdatable || !(nearest->distance < 1.0) || compatible > 1) return std::nullopt;
   return nearest;
 }
 

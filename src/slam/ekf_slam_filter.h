@@ -240,7 +240,9 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
     double radiusVariance = 0;  ///< Of `variance`, what a cylinder's radius adds (radiusRangeVariance).
     /// `variance` without point_reading_correlation_travel_m's count: the reading's alone.
     double varianceAlone = 0;
-    double distance = 0;       ///< Squared Mahalanobis distance (1 dof) at association.
+    /// Squared Mahalanobis distance (1 dof) at association over its gate's chi-square
+    /// quantile (a wall's or a point's): below 1 it passes.
+    double distance = 0;
   };
   /// An observation chosen to update landmark `landmark`, with its whitening.
   struct PendingUpdate

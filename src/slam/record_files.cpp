@@ -54,6 +54,8 @@ void RecordFiles::record(const results::PoseEstimate& pose, const StepReport& re
       ++readingRows_;
       const double z = i.bound2Sigma[0] > 0 ? 2.0 * i.innovation[0] / i.bound2Sigma[0] : 0.0;
       readingZ2_[index(i.type)] += z * z;
+      const double alone = i.bound2SigmaAlone[0] > 0 ? 2.0 * i.innovation[0] / i.bound2SigmaAlone[0] : 0.0;
+      readingZ2Alone_[index(i.type)] += alone * alone;
       ++readingCount_[index(i.type)];
       continue;
     }
@@ -110,6 +112,12 @@ double RecordFiles::readingRmsNormalised(results::LandmarkType type) const
 {
   const std::size_t k = index(type);
   return readingCount_[k] ? std::sqrt(readingZ2_[k] / double(readingCount_[k])) : 0.0;
+}
+
+double RecordFiles::readingRmsAlone(results::LandmarkType type) const
+{
+  const std::size_t k = index(type);
+  return readingCount_[k] ? std::sqrt(readingZ2Alone_[k] / double(readingCount_[k])) : 0.0;
 }
 
 }  // namespace sonarslam::slam

@@ -33,6 +33,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   pointRangeStdM = in.real("point_range_std_m", pointRangeStdM, 0.0, 10.0);
   pointReadingCorrelationTravelM =
       in.real("point_reading_correlation_travel_m", pointReadingCorrelationTravelM, 0.0, 100.0);
+  pointReadingGate = in.choice("point_reading_gate", pointReadingGate, kPointReadingGateNames);
   pointReadingsMaxRadiusM = in.real("point_readings_max_radius_m", pointReadingsMaxRadiusM, 0.0, 10.0);
   wallRangeStdM = in.real("wall_range_std_m", wallRangeStdM, 0.0, 10.0);
   wallOpeningDepthM = in.real("wall_opening_depth_m", wallOpeningDepthM, 0.0, 10.0);
@@ -48,6 +49,8 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   individualChi2Probability =
       in.real("individual_chi2_probability", individualChi2Probability, 0.5, 0.999999);
   readingChi2Probability = in.real("reading_chi2_probability", readingChi2Probability, 0.5, 0.999999);
+  pointReadingChi2Probability =
+      in.real("point_reading_chi2_probability", pointReadingChi2Probability, 0.5, 0.999999);
   readingHuberSigmas = in.real("reading_huber_sigmas", readingHuberSigmas, 0.0, 100.0);
   maxPairingSigmaM = in.real("max_pairing_sigma_m", maxPairingSigmaM, 0.0, 1000.0);
   rightAngleSigmaDeg = in.real("right_angle_sigma_deg", rightAngleSigmaDeg, 0.0, 45.0);
@@ -132,6 +135,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "cylinder_view_lag_m", cylinderViewLagM);
   target.write(section, "point_range_std_m", pointRangeStdM);
   target.write(section, "point_reading_correlation_travel_m", pointReadingCorrelationTravelM);
+  target.write(section, "point_reading_gate", toString(pointReadingGate, kPointReadingGateNames));
   target.write(section, "point_readings_max_radius_m", pointReadingsMaxRadiusM);
   target.write(section, "wall_range_std_m", wallRangeStdM);
   target.write(section, "wall_opening_depth_m", wallOpeningDepthM);
@@ -144,6 +148,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "line_correlation_travel_m", lineCorrelationTravelM);
   target.write(section, "individual_chi2_probability", individualChi2Probability);
   target.write(section, "reading_chi2_probability", readingChi2Probability);
+  target.write(section, "point_reading_chi2_probability", pointReadingChi2Probability);
   target.write(section, "reading_huber_sigmas", readingHuberSigmas);
   target.write(section, "max_pairing_sigma_m", maxPairingSigmaM);
   target.write(section, "right_angle_sigma_deg", rightAngleSigmaDeg);

@@ -120,6 +120,7 @@ TEST_F(SlamCommand, MetricsHaveTheIssuesKeys)
     std::size_t components = 0, inside = 0;
     std::map<std::string, std::pair<std::size_t, double>> readings;  // type -> count, sum z^2
     std::map<std::string, std::pair<std::size_t, std::size_t>> alone;  // type -> components, inside
+    std::map<std::string, double> readingsAlone;                        // type -> sum z^2 alone
     while (std::getline(csv, row))
     {
       std::vector<std::string> f;
@@ -140,6 +141,8 @@ TEST_F(SlamCommand, MetricsHaveTheIssuesKeys)
         auto& [count, z2] = readings[f[3]];
         ++count;
         z2 += z * z;
+        const double zAlone = 2 * std::stod(f[4]) / std::stod(f[9]);
+        readingsAlone[f[3]] += zAlone * zAlone;
         continue;
       }
       for (int k = 0; k < 2; ++k, ++components) inside += std::abs(std::stod(f[4 + k])) <= std::stod(f[6 + k]);
@@ -153,7 +156,14 @@ TEST_F(SlamCommand, MetricsHaveTheIssuesKeys)
       EXPECT_NEAR(m["innovation"]["reading_rms_normalised"][key].get<double>(), std::sqrt(z2 / double(count)),
                   1e-9)
           << type;
+      EXPECT_NEAR(m["innovation"]["reading_rms_alone"][key].get<double>(),
+                  std::sqrt(readingsAlone[type] / double(count)), 1e-9)
+          << type;
     }
+    // A consistent filter's, at the default gates: a normal kept inside +-1.96 sigma (points,
+    // point_reading_chi2_probability 0.95) and +-2.58 sigma (walls, reading_chi2_probability 0.99).
+    EXPECT_NEAR(m["innovation"]["reading_rms_alone_if_consistent"]["points"].get<double>(), 0.8711, 1e-4);
+    EXPECT_NEAR(m["innovation"]["reading_rms_alone_if_consistent"]["lines"].get<double>(), 0.9616, 1e-4);
     for (const auto& [type, key] : {std::pair{"point", "points"}, std::pair{"line", "lines"}})
       EXPECT_NEAR(m["innovation"]["within_2sigma_alone"][key].get<double>(),
                   double(alone[type].second) / double(alone[type].first), 1e-12)

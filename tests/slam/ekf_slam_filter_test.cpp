@@ -1321,8 +1321,11 @@ TEST(SlamEkfFilter, AReadingIsGatedByTheReadingGateNotTheFeaturesOne)
   // range scale known (priors of 1e-7 m and 1e-9): S = 0.02^2 + 0.01^2 = 5e-4 (the odometry
   // floor of a step in place adds 9e-10), sqrt(S) = 0.02236 m. A reading 2.2 sigma long
   // (d^2 = 4.84) passes the 1-dof gate at 0.99 (6.63, 2.58 sigma) and fails it at 0.95 (3.84,
-  // 1.96 sigma), whatever the features' individual_chi2_probability.
+  // 1.96 sigma), whatever the features' individual_chi2_probability. A point landmark's
+  // reading takes point_reading_chi2_probability's gate; the walls' reading_chi2_probability
+  // (here 0.99, its default) does not widen it.
   SlamOptions o = readingOptions();
+  o.readingChi2Probability = 0.99;
   o.initialSigmaXyM = 1e-7;
   o.initialSigmaThetaDeg = 1e-7;
   o.initialSigmaRangeScale = 1e-9;
@@ -1332,13 +1335,13 @@ TEST(SlamEkfFilter, AReadingIsGatedByTheReadingGateNotTheFeaturesOne)
   for (const double features : {0.5, 0.95, 0.99})
   {
     o.individualChi2Probability = features;
-    o.readingChi2Probability = 0.99;
+    o.pointReadingChi2Probability = 0.99;
     EXPECT_EQ(updatedBy(pole, off, o), std::vector<int>{0}) << features;
-    o.readingChi2Probability = 0.95;
+    o.pointReadingChi2Probability = 0.95;
     EXPECT_EQ(updatedBy(pole, off, o), std::vector<int>{}) << features;
   }
   // 1.9 sigma (d^2 = 3.61) passes both.
-  o.readingChi2Probability = 0.95;
+  o.pointReadingChi2Probability = 0.95;
   EXPECT_EQ(updatedBy(pole, {forwardReading(2.0 + 1.9 * sigmaS)}, o), std::vector<int>{0});
 }
 
@@ -2578,6 +2581,46 @@ TEST(SlamEkfFilter, PointReadingCorrelationTravelCountsALandmarksRecentReadingsA
   EXPECT_NEAR(countedOn[4], 0.0, 1e-12);
   ASSERT_EQ(countedVariance.size(), 5u);
   for (double v : countedVariance) EXPECT_NEAR(v, 0.0, 1e-12);
+}
+
+TEST(SlamEkfFilter, APointReadingIsGatedOnItsOwnVarianceNotOnTheCountedOne)
+{
+  // The test above's point at (2, 0) (sigma 1 cm), read exactly four times while the robot,
+  // known exactly, stands (counted variances 1, 2, 3, 4 x 1e-4): the point's variance along
+  // the beam is then 1 / (1e4 (1 + 1 + 1/2 + 1/3 + 1/4)) = 3.243e-5. The fifth reading's own
+  // innovation variance is 3.243e-5 + 1e-4 (sigma 11.5 mm), the counted one 3.243e-5 + 5e-4
+  // (23.1 mm). 35 mm long is 3.04 of the former and 1.52 of the latter: point_reading_gate =
+  // own refuses it at the 1.96-sigma gate (reading_chi2_probability 0.95), counted takes it;
+  // 15 mm long (1.30 sigma alone) passes both.
+  const auto fifthUpdates = [](PointReadingGate gate, double fifth) {
+    SlamOptions options = pointReadingOptions();
+    options.pointModel = PointModel::Point;
+    options.pointReadingGate = gate;
+    options.initialSigmaXyM = 1e-9;
+    options.initialSigmaThetaDeg = 1e-9;
+    options.initialSigmaRangeScale = 1e-9;
+    EkfSlamFilter filter(options, exactOdometry());
+    filter.start(Pose2(0, 0, 0));
+    filter.addMap({pointLandmark(2, 0, 0.01)}, false);
+    std::size_t updates = 0;
+    for (std::size_t step = 0; step < 5; ++step)
+    {
+      detect::StepFeatures f;
+      f.step = step;
+      f.time = 0.1 * double(step);
+      f.readings = {forwardReading(step < 4 ? 2.0 : fifth)};
+      updates = filter.processStep(f, Eigen::Vector3d::Zero()).pointUpdates;
+      if (step < 4)
+      {
+        EXPECT_EQ(updates, 1u) << step;
+      }
+    }
+    return updates;
+  };
+  EXPECT_EQ(fifthUpdates(PointReadingGate::Own, 2.035), 0u);
+  EXPECT_EQ(fifthUpdates(PointReadingGate::Counted, 2.035), 1u);
+  EXPECT_EQ(fifthUpdates(PointReadingGate::Own, 2.015), 1u);
+  EXPECT_EQ(fifthUpdates(PointReadingGate::Counted, 2.015), 1u);
 }
 
 TEST(SlamEkfFilter, WithPointReadingsACylinderThickerThanTheLimitIsUpdatedByItsFeatures)

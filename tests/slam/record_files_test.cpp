@@ -59,6 +59,9 @@ TEST(SlamRecordFiles, FeaturesCountInTheFractionAndReadingsInTheirRmsPerType)
     EXPECT_EQ(files.readingRows(LandmarkType::Point), 2u);
     EXPECT_DOUBLE_EQ(files.readingRmsNormalised(LandmarkType::Point), std::sqrt(1.25));
     EXPECT_DOUBLE_EQ(files.readingRmsNormalised(LandmarkType::Line), 0.2);
+    // With their sigma alone: points at 1 and 3 sigma, sqrt((1 + 9) / 2); the wall at 0.4.
+    EXPECT_DOUBLE_EQ(files.readingRmsAlone(LandmarkType::Point), std::sqrt(5.0));
+    EXPECT_DOUBLE_EQ(files.readingRmsAlone(LandmarkType::Line), 0.4);
     EXPECT_EQ(files.components(LandmarkType::Point), 6u);
     EXPECT_DOUBLE_EQ(files.withinAlone(LandmarkType::Point), 4.0 / 6.0);
     EXPECT_DOUBLE_EQ(files.withinAlone(LandmarkType::Line), 1.0);

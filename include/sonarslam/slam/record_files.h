@@ -52,6 +52,11 @@ class RecordFiles : public RecordSink
   /// default 95 %), so for a consistent filter this is that truncated normal's, 0.87; far below
   /// it, the readings' predicted sigma is too large and they carry less than they could.
   double readingRmsNormalised(results::LandmarkType type) const;
+  /// The same with each reading's own sigma (Innovation::bound2SigmaAlone: without the count
+  /// of the landmark's recent readings). A reading gated on its own variance at probability p
+  /// gives a consistent filter eval::truncatedNormalRms(p) here (0.871 at 0.95, 0.962 at 0.99);
+  /// below it, the readings' own sigma is too large, above it too small.
+  double readingRmsAlone(results::LandmarkType type) const;
   std::size_t readingRows(results::LandmarkType type) const { return readingCount_[index(type)]; }
   /// The fraction of one landmark type's innovation components, the features' and the
   /// readings', inside their bounds alone (Innovation::bound2SigmaAlone); 0 with none. About
@@ -75,6 +80,7 @@ class RecordFiles : public RecordSink
   std::size_t readingRows_ = 0;
   static std::size_t index(results::LandmarkType type) { return type == results::LandmarkType::Point ? 0 : 1; }
   double readingZ2_[2] = {0.0, 0.0};  ///< Sum of (innovation / sigma)^2, points and lines.
+  double readingZ2Alone_[2] = {0.0, 0.0};  ///< The same with the sigma alone.
   std::size_t readingCount_[2] = {0, 0};
   std::size_t components_[2] = {0, 0}, insideAlone_[2] = {0, 0};  ///< Features' and readings'.
 };

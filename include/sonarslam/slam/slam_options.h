@@ -118,6 +118,24 @@ enum class LineUpdates
 inline constexpr EnumNames<LineUpdates, 2> kLineUpdatesNames{
     {{"features", LineUpdates::Features}, {"readings", LineUpdates::Readings}}};
 
+/// The variance a point landmark's reading is gated on (`[slam] point_reading_gate`).
+enum class PointReadingGate
+{
+  /// Its innovation's own: H P H^T, the reading's variance, point_range_std_m's and the
+  /// radius fit's, each once. That is the spread one reading's innovation has, however many
+  /// readings of the landmark came before it: counting them (point_reading_correlation_travel_m)
+  /// weighs the update, so that readings which err alike count as one, and is no reason to
+  /// accept a reading farther from its prediction.
+  Own,
+  /// The update's: the reading's and the model's variance multiplied by that count, so the
+  /// gate widens with every reading of a pass (the rule before session 25).
+  Counted
+};
+
+/// `[slam] point_reading_gate`.
+inline constexpr EnumNames<PointReadingGate, 2> kPointReadingGateNames{
+    {{"own", PointReadingGate::Own}, {"counted", PointReadingGate::Counted}}};
+
 /// What a point landmark is (`[slam] point_model`).
 enum class PointModel
 {
@@ -230,6 +248,13 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// independently makes the filter overconfident (poles seeds 1-10: robot NEES worst 29.7
   /// without, 4.8 at 0.5 m). 0 = off. README "A scenario nobody tunes on: office" (session 21).
   double pointReadingCorrelationTravelM = 0.5;
+  /// point_reading_gate (point_updates = readings): the variance a reading's 1-dof gate
+  /// (reading_chi2_probability) takes, its innovation's own or the update's counted one
+  /// (PointReadingGate). Own: home_like points only (lines off), seeds 1-6, EKF ATE median
+  /// 9.4 -> 3.6 mm (a box corner fitted as a 0.13 m cylinder took readings up to 8 of their own
+  /// sigmas short through a gate 5-7x as wide, and turned the robot by 1 degree); config/default.ini
+  /// has the figures of every scenario.
+  PointReadingGate pointReadingGate = PointReadingGate::Own;
   /// point_readings_max_radius_m (point_updates = readings): a cylinder whose trusted radius
   /// exceeds this is updated by its point features instead of its readings (with the
   /// features' radius noise). Its readings would take the radius fit as exact: over hundreds of
@@ -278,15 +303,23 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// individual_chi2_probability: a measurement may pair with a landmark when its squared
   /// Mahalanobis distance is below the chi-square quantile of this probability (2 dof).
   double individualChi2Probability = 0.95;
-  /// reading_chi2_probability: a raw range reading (point_updates or line_updates = readings)
-  /// may pair with the landmark its beam reaches when its squared Mahalanobis distance is
-  /// below the chi-square quantile of this probability (1 dof), and a step's m paired readings
-  /// are jointly compatible below its quantile with m dof. Apart from
+  /// reading_chi2_probability: a raw range reading of a wall (line_updates = readings) may pair
+  /// with the wall its beam reaches when its squared Mahalanobis distance is below the
+  /// chi-square quantile of this probability (1 dof; a point landmark's reading by
+  /// point_reading_chi2_probability's), and a step's m paired readings are jointly compatible
+  /// below its quantile with m dof. Apart from
   /// individual_chi2_probability / joint_chi2_probability (the features' JCBB gates, 2 dof per
   /// pairing) because the two are chosen on different grounds: a gate of 2 sigma (0.95) keeps
   /// every recorded reading innovation inside 2 sigma, while the features' gates at 0.99 make
   /// the features' association worse (config/default.ini has the figures).
-  double readingChi2Probability = 0.95;
+  double readingChi2Probability = 0.99;
+  /// point_reading_chi2_probability: the same 1-dof gate for a reading of a point landmark
+  /// (point_updates = readings), apart because a cone holds more reflectors than the mapped
+  /// point (chair legs among others, a box's corners), and an echo from one beside it is nearer
+  /// its prediction than a wall's stray echo is to a wall's. Session 25 raised the walls' gate
+  /// to 0.99 (poles and column RPE, config/default.ini) and kept the points' at 0.95, which
+  /// 0.99 does not improve anywhere it was tuned.
+  double pointReadingChi2Probability = 0.95;
   /// reading_huber_sigmas: a paired reading whose innovation exceeds this many of its
   /// predicted sigmas updates with its innovation variance S scaled by |nu| / (k sqrt(S))
   /// (Huber's weight, as one iteration of reweighted least squares), so that a spurious echo
