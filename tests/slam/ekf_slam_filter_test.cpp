@@ -2525,6 +2525,17 @@ SlamOptions pointReadingOptions()
   o.pointRangeStdM = 0;  // a reading weighs by its own sigma alone: the figures below
   return o;
 }
+
+/// pointReadingOptions() for a point (r = 0) seen by a robot and a range scale known exactly.
+SlamOptions knownRobotPointOptions()
+{
+  SlamOptions o = pointReadingOptions();
+  o.pointModel = PointModel::Point;
+  o.initialSigmaXyM = 1e-9;
+  o.initialSigmaThetaDeg = 1e-9;
+  o.initialSigmaRangeScale = 1e-9;
+  return o;
+}
 }  // namespace
 
 TEST(SlamEkfFilter, PointReadingCorrelationTravelCountsALandmarksRecentReadingsAsOne)
@@ -2539,12 +2550,8 @@ TEST(SlamEkfFilter, PointReadingCorrelationTravelCountsALandmarksRecentReadingsA
   // the count out: S - S_alone = (k - 1) 0.01^2, whatever the landmark's covariance is then.
   std::vector<double> countedVariance;  // (bound0^2 - bound0_alone^2) / 4, with the window on
   const auto sigmas = [&countedVariance](double window) {
-    SlamOptions options = pointReadingOptions();
-    options.pointModel = PointModel::Point;
+    SlamOptions options = knownRobotPointOptions();
     options.pointReadingCorrelationTravelM = window;
-    options.initialSigmaXyM = 1e-9;
-    options.initialSigmaThetaDeg = 1e-9;
-    options.initialSigmaRangeScale = 1e-9;
     EkfSlamFilter filter(options, exactOdometry());
     filter.start(Pose2(0, 0, 0));
     filter.addMap({pointLandmark(2, 0, 0.01)}, false);
@@ -2590,15 +2597,11 @@ TEST(SlamEkfFilter, APointReadingIsGatedOnItsOwnVarianceNotOnTheCountedOne)
   // the beam is then 1 / (1e4 (1 + 1 + 1/2 + 1/3 + 1/4)) = 3.243e-5. The fifth reading's own
   // innovation variance is 3.243e-5 + 1e-4 (sigma 11.5 mm), the counted one 3.243e-5 + 5e-4
   // (23.1 mm). 35 mm long is 3.04 of the former and 1.52 of the latter: point_reading_gate =
-  // own refuses it at the 1.96-sigma gate (reading_chi2_probability 0.95), counted takes it;
+  // own refuses it at the 1.96-sigma gate (point_reading_chi2_probability 0.95), counted takes it;
   // 15 mm long (1.30 sigma alone) passes both.
   const auto fifthUpdates = [](PointReadingGate gate, double fifth) {
-    SlamOptions options = pointReadingOptions();
-    options.pointModel = PointModel::Point;
+    SlamOptions options = knownRobotPointOptions();
     options.pointReadingGate = gate;
-    options.initialSigmaXyM = 1e-9;
-    options.initialSigmaThetaDeg = 1e-9;
-    options.initialSigmaRangeScale = 1e-9;
     EkfSlamFilter filter(options, exactOdometry());
     filter.start(Pose2(0, 0, 0));
     filter.addMap({pointLandmark(2, 0, 0.01)}, false);
