@@ -103,15 +103,9 @@ ahead="$(jq -s '[.[] | select(((.final_pose_error.ekf.x_mm|.*.) + (.final_pose_e
                                 ((.final_pose_error.mrpt_stock.x_mm|.*.) + (.final_pose_error.mrpt_stock.y_mm|.*.)))] | length' $(all default))"
 ate_ahead="$(jq -s '[.[] | select(.ate_rmse_m.ekf < .ate_rmse_m.mrpt_stock)] | length' $(all default))"
 nees="$(stat default .nees.mean)"
-# Monte-Carlo NEES: average each step's NEES over the seeds and compare with the two-sided 95%
-# interval of a mean of `seeds` chi-square(3) values, chi2(3M)/M (Wilson-Hilferty quantiles).
-paste -d, $(for f in $(all default); do echo "$(dirname "$f")/nees.csv"; done) > "$work/nees_all.csv"
-mc_nees="$(awk -F, -v M="$seeds" '
-  function q(z, k) { return k * (1 - 2 / (9 * k) + z * sqrt(2 / (9 * k)))^3 }
-  NR > 1 { s = 0; for (i = 3; i <= NF; i += 3) s += $i; mean = s / M; total += mean; n++;
-           if (mean >= lo && mean <= hi) inside++ }
-  BEGIN { lo = q(-1.959964, 3 * M) / M; hi = q(1.959964, 3 * M) / M }
-  END { printf "%.2f,%.3f,%.3f,%.3f", total / n, inside / n, lo, hi }' "$work/nees_all.csv")"
+# Monte-Carlo NEES: each step's NEES averaged over the seeds, against the two-sided 95 %
+# interval of a mean of `seeds` chi-square(3) values (table_setup.sh).
+mc_nees="$(monte_carlo_figures $(for f in $(all default); do echo "$(dirname "$f")/nees.csv"; done))"
 IFS=, read -r mc_mean mc_inside mc_lo mc_hi <<<"$mc_nees"
 echo
 echo "| goal (issue 4) | measured | met |"

@@ -20,19 +20,26 @@ config_for() {
   esac
 }
 
-# monte_carlo_nees LABEL NEES_CSV...: the Monte-Carlo robot-pose NEES of runs of one scenario
+# monte_carlo_figures NEES_CSV...: the Monte-Carlo robot-pose NEES of runs of one scenario
 # (each step's NEES, the third column of nees.csv, averaged over the runs) against the 95 %
-# interval of a mean of that many chi-square(3) values (Wilson-Hilferty), as one line.
-monte_carlo_nees() {
-  local label=$1; shift
+# interval of a mean of that many chi-square(3) values, chi2(3M)/M (Wilson-Hilferty quantiles),
+# as "mean,share of the steps inside,lower,upper".
+monte_carlo_figures() {
   paste -d, "$@" > "$work/nees_all.csv"
-  awk -F, -v M="$#" -v label="$label" '
+  awk -F, -v M="$#" '
     function q(z, k) { return k * (1 - 2 / (9 * k) + z * sqrt(2 / (9 * k)))^3 }
     NR > 1 { s = 0; for (i = 3; i <= NF; i += 3) s += $i; mean = s / M; total += mean; n++;
              if (mean >= lo && mean <= hi) inside++ }
     BEGIN { lo = q(-1.959964, 3 * M) / M; hi = q(1.959964, 3 * M) / M }
-    END { printf "\nMonte-Carlo NEES, %s: mean %.2f, inside its 95%% interval [%.2f, %.2f] on %.3f of the steps\n",
-                 label, total / n, lo, hi, inside / n }' "$work/nees_all.csv"
+    END { printf "%.2f,%.3f,%.2f,%.2f", total / n, inside / n, lo, hi }' "$work/nees_all.csv"
+}
+
+# monte_carlo_nees LABEL NEES_CSV...: monte_carlo_figures as one line.
+monte_carlo_nees() {
+  local label=$1 mean inside lo hi; shift
+  IFS=, read -r mean inside lo hi <<<"$(monte_carlo_figures "$@")"
+  printf "\nMonte-Carlo NEES, %s: mean %s, inside its 95%% interval [%s, %s] on %s of the steps\n" \
+    "$label" "$mean" "$lo" "$hi" "$inside"
 }
 
 # median_worst KEY SCALE FILES...: "median / largest" of the JSON KEY over the files, rounded
