@@ -20,6 +20,18 @@ config_for() {
   esac
 }
 
+# calibrated_config CONFIG RAWLOG OUT: CONFIG with its [odometry_noise] section replaced by the
+# one `sonarslam calibrate` fits on RAWLOG against its ground truth (issue 12 item 8); the
+# fitted section alone is kept as OUT.noise.ini. calibrate's table goes to stderr.
+calibrated_config() {
+  local config=$1 rawlog=$2 out=$3
+  "$sonarslam" calibrate --rawlog "$rawlog" --config "$config" --out "$out.noise.ini" >&2
+  awk '/^\[/ { skip = ($0 == "[odometry_noise]") } !skip' "$config" > "$out"
+  cat "$out.noise.ini" >> "$out"
+  grep -q '^sigma_xy_per_m' "$out" ||
+    { echo "$script_name: calibrate wrote no [odometry_noise] section" >&2; exit 1; }
+}
+
 # monte_carlo_figures NEES_CSV...: the Monte-Carlo robot-pose NEES of runs of one scenario
 # (each step's NEES, the third column of nees.csv, averaged over the runs) against the 95 %
 # interval of a mean of that many chi-square(3) values, chi2(3M)/M (Wilson-Hilferty quantiles),

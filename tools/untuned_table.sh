@@ -23,14 +23,8 @@ rawlog_of() {  # rawlog_of SEED: the simulated log of that seed (made once)
   echo "$rawlog"
 }
 
-# The calibrated configuration: default.ini with its [odometry_noise] section replaced by the
-# one calibrate writes.
-"$sonarslam" calibrate --rawlog "$(rawlog_of $calibration_seed)" --config "$repo/config/default.ini" \
-  --out "$work/noise.ini" >&2
-awk '/^\[/ { skip = ($0 == "[odometry_noise]") } !skip' "$repo/config/default.ini" > "$work/calibrated.ini"
-cat "$work/noise.ini" >> "$work/calibrated.ini"
-grep -q '^sigma_xy_per_m' "$work/calibrated.ini" ||
-  { echo "untuned_table.sh: calibrate wrote no [odometry_noise] section" >&2; exit 1; }
+# The calibrated configuration: default.ini with the [odometry_noise] section calibrate fits.
+calibrated_config "$repo/config/default.ini" "$(rawlog_of $calibration_seed)" "$work/calibrated.ini"
 cp "$repo/config/default.ini" "$work/default.ini"
 # Walls written about the start position, as before session 18 ([slam] wall_anchor).
 awk '/^wall_anchor *=/ { next } { print } /^\[slam\]$/ { print "wall_anchor = start" }' \
@@ -79,5 +73,5 @@ echo
 echo "The calibrated section:"
 echo
 echo '```'
-grep -v '^;' "$work/noise.ini"
+grep -v '^;' "$work/calibrated.ini.noise.ini"
 echo '```'
