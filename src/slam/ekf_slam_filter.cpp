@@ -1003,9 +1003,17 @@ std::optional<EkfSlamFilter::ReadingPairing> EkfSlamFilter::pairReading(std::siz
       const Vector2 foot = s + signedDistance * normal;
       // reading_extent_gap_m: a reading's foot beyond the heard extent by more is another wall's
       // (or none mapped yet); line features pair across line_extent_gap_m and grow the extent.
-      if (gapAlongLine(landmarks_[j].extent, Segment{foot, foot}, line) >
-          options_.readingExtentGapM.value_or(options_.lineExtentGapM))
-        continue;
+      const double beyond = gapAlongLine(landmarks_[j].extent, Segment{foot, foot}, line);
+      if (beyond > options_.readingExtentGapM.value_or(options_.lineExtentGapM)) continue;
+      // reading_beyond_extent: beyond it, with the extent's nearer end in the beam, the echo
+      // may be the end's (a face's convex edge), long by about e^2 / 2d and inside the gate
+      // (office walls only: desk faces' ends grew their extents reading by reading).
+      if (beyond > 0 && options_.readingBeyondExtent == ReadingBeyondExtent::EndOutOfBeam)
+      {
+        const Segment& heard = landmarks_[j].extent;
+        const Vector2& end = (heard.a - foot).squaredNorm() < (heard.b - foot).squaredNorm() ? heard.a : heard.b;
+        if (inCone(end - s)) continue;
+      }
       if (lineReadings())
         consider(j, options_.wallRangeStdM, true, 1.0);
       else if (std::abs(signedDistance) < nearestRange)

@@ -65,6 +65,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
       in.real("new_landmark_chi2_probability", newLandmarkChi2Probability, 0.5, 0.999999);
   lineExtentGapM = in.real("line_extent_gap_m", lineExtentGapM, 0.0, 100.0);
   readingExtentGapM = in.realOrAuto("reading_extent_gap_m", readingExtentGapM, 0.0, 100.0);
+  readingBeyondExtent = in.choice("reading_beyond_extent", readingBeyondExtent, kReadingBeyondExtentNames);
   confirmations = in.integerOrAuto("confirmations", confirmations, 1, 1000);
   tentativeMaxAgeSteps = in.integerOrAuto("tentative_max_age_steps", tentativeMaxAgeSteps, 1, 100000);
   tentativePointGateM = in.real("tentative_point_gate_m", tentativePointGateM, 0.0, 10.0);
@@ -165,6 +166,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
     target.write(section, "reading_extent_gap_m", *readingExtentGapM);
   else
     target.write(section, "reading_extent_gap_m", std::string("auto"));
+  target.write(section, "reading_beyond_extent", toString(readingBeyondExtent, kReadingBeyondExtentNames));
   target.write(section, "confirmations", integerOrAutoText(confirmations));
   target.write(section, "tentative_max_age_steps", integerOrAutoText(tentativeMaxAgeSteps));
   target.write(section, "tentative_point_gate_m", tentativePointGateM);

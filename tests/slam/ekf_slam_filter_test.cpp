@@ -1659,11 +1659,12 @@ TEST(SlamEkfFilter, AWallReadingAfterARefusedOneOfTheSameStretchDoesNotUpdate)
   EXPECT_EQ(step(2, forwardReading(1.98)), 0u);
   // Its next reading, exact, updates (the refusal is forgotten after one reading).
   EXPECT_EQ(step(3, forwardReading(2.0)), 1u);
-  // Another refusal, then the next reading from 1.2 m along the wall (beam y in [0.66, 1.74],
-  // clear of the refused one's; the foot 0.2 m beyond the seen extent): updates.
+  // Another refusal, then the next reading from 1.6 m along the wall (beam y in [1.06, 2.14],
+  // clear of the refused one's; the foot 0.6 m beyond the seen extent, whose end (2, 1) lies
+  // 16.7 degrees off the axis, out of the beam: reading_beyond_extent lets it pair): updates.
   EXPECT_EQ(step(4, forwardReading(2.12)), 0u);
   detect::RangeReading along = forwardReading(2.0);
-  along.transducer = Pose2(0, 1.2, 0);
+  along.transducer = Pose2(0, 1.6, 0);
   EXPECT_EQ(step(5, along), 1u);
 }
 
@@ -1785,8 +1786,10 @@ TEST(SlamEkfFilter, WallsNearlySquareAreConstrainedOnceToMeetAtRightAngles)
 
 TEST(SlamEkfFilter, AWallReadingAfterARefusedOneIsTakenWhenALocalMatchRecognisesTheWall)
 {
-  // The wall x = 2 ahead, mapped (rho, alpha) = (2, 0) with 1 cm sigma and seen for y in [-1, -0.2]
-  // (the reading's foot (2, 0) lies 0.2 m beyond: read there for the first time); the robot known
+  // The wall x = 2 ahead, mapped (rho, alpha) = (2, 0) with 1 cm sigma and seen for y in [-1, -0.6]
+  // (the reading's foot (2, 0) lies 0.6 m beyond: read there for the first time; the extent's end
+  // lies 16.7 degrees off the beam's axis, out of the beam, so reading_beyond_extent lets the
+  // reading pair); the robot known
   // exactly at the origin (no odometry noise) but in truth 6 cm nearer: its forward sonar reads
   // 1.94. The reading's innovation -0.06 against sqrt(1e-4 + 1e-4) = 1.41 cm gives d^2 = 18 > 6.63
   // (the 99 % 1-dof gate): refused. Next step the same reading comes with a line feature of the wall
@@ -1798,7 +1801,7 @@ TEST(SlamEkfFilter, AWallReadingAfterARefusedOneIsTakenWhenALocalMatchRecognises
   // local_match_lifts_refusal_hold it is held; with it the recognition takes it, but only beyond the
   // seen extent. max_pairing_sigma_m 0.2 leaves the recognised reading alone although its widened
   // sigma is sqrt(2e-4 + 0.09) = 0.3003 m: the match recognised the wall (the rule's exception).
-  const auto run = [](bool lift, bool withFeature, double seenTo = -0.2, double maxPairingSigma = 0.0) {
+  const auto run = [](bool lift, bool withFeature, double seenTo = -0.6, double maxPairingSigma = 0.0) {
     SlamOptions options = localMatchWallReadingOptions();
     options.localMatchRevisitTravelM = 0;
     options.localMatchLiftsRefusalHold = lift;
@@ -1823,7 +1826,7 @@ TEST(SlamEkfFilter, AWallReadingAfterARefusedOneIsTakenWhenALocalMatchRecognises
   const auto [taken, takenMatches] = run(true, true);
   EXPECT_EQ(taken, (std::vector<std::size_t>{0, 1}));
   EXPECT_EQ(takenMatches, 1u);
-  EXPECT_EQ(run(true, true, -0.2, 0.2).first, (std::vector<std::size_t>{0, 1}));
+  EXPECT_EQ(run(true, true, -0.6, 0.2).first, (std::vector<std::size_t>{0, 1}));
   // Without a match the reading fails the unwidened gate, the rule or not.
   EXPECT_EQ(run(true, false).first, (std::vector<std::size_t>{0, 0}));
   // The wall seen for y in [-1, 1], the foot inside: the hold stays, match or not.
@@ -2341,6 +2344,54 @@ TEST(SlamEkfFilter, AWallIsHeardOnlyFromTheSideItWasSeenFrom)
     reloaded.start(Pose2(2, 0, 0));
     reloaded.addMap({saved}, false);
     EXPECT_EQ(reloaded.processStep(behind, Eigen::Vector3d::Zero()).lineUpdates, withSide ? 0u : 1u);
+  }
+}
+
+TEST(SlamEkfFilter, AReadingBeyondAWallsHeardExtentPairsOnlyWhenTheExtentsEndIsOutOfItsBeam)
+{
+  // A face x = 1 heard from the origin over y in [-0.3, 0.3] (a line feature, robot frame =
+  // world frame, confirmations = 1). The robot then moves along it, odometry exact, and a
+  // forward sonar (aperture 30 degrees, sigma 1 cm) fires at the face:
+  // - from y = 0.45 its foot (1, 0.45) lies 0.15 m beyond the heard end (1, 0.3), and that end
+  //   lies 8.5 degrees off the beam's axis, inside its 15-degree half-aperture. If the face ends
+  //   there, the echo is the end's: sqrt(1 + 0.15^2) = 1.0112 m, 11 mm long, inside the gate
+  //   (the face's rho sigma 1 cm and the reading's: innovation sigma 14 mm). Under
+  //   end_out_of_beam it pairs with nothing; within_gap takes it as the face's range.
+  // - from y = 0.65 the foot lies 0.35 m beyond, the end 19.3 degrees off the axis, outside the
+  //   beam: the echo cannot be the end's, and a range of 1 m (the face going on) pairs under
+  //   both rules and grows the extent to the foot.
+  const auto face = [](double rho, double alpha, double x) { return faceAt(rho, alpha, x, 0.3); };
+  for (const auto rule : {ReadingBeyondExtent::EndOutOfBeam, ReadingBeyondExtent::WithinGap})
+  {
+    SlamOptions options = wallReadingOptions();
+    options.usePoints = false;
+    options.confirmations = 1;
+    options.readingBeyondExtent = rule;
+    const auto updatesFrom = [&](double y, double range, double* extentEnd) {
+      EkfSlamFilter filter(options, exactOdometry());
+      filter.start(Pose2(0, 0, 0));
+      detect::StepFeatures first;
+      first.step = 0;
+      first.lines = {face(1.0, 0.0, 1.0)};
+      EXPECT_EQ(filter.processStep(first, Eigen::Vector3d::Zero()).linesInitialised, 1u);
+      detect::StepFeatures f;
+      f.step = 1;
+      detect::RangeReading reading = forwardReading(range);
+      reading.wallLobe = degToRad(20.0);
+      f.readings = {reading};
+      const std::size_t updates = filter.processStep(f, Eigen::Vector3d(0.0, y, 0.0)).lineUpdates;
+      const auto& extent = *filter.landmarks().at(0).extent;
+      *extentEnd = std::max(extent[0].y, extent[1].y);
+      return updates;
+    };
+    const bool endRule = rule == ReadingBeyondExtent::EndOutOfBeam;
+    double end = 0;
+    EXPECT_EQ(updatesFrom(0.45, std::hypot(1.0, 0.15), &end), endRule ? 0u : 1u) << endRule;
+    // (The 11 mm innovation also moves the robot and turns the line, which shifts the grown
+    // end by about 2 mm; the end held back stays at 0.3 exactly.)
+    EXPECT_NEAR(end, endRule ? 0.3 : 0.45, endRule ? 1e-9 : 5e-3) << endRule;
+    EXPECT_EQ(updatesFrom(0.65, 1.0, &end), 1u) << endRule;
+    EXPECT_NEAR(end, 0.65, 1e-6) << endRule;
   }
 }
 

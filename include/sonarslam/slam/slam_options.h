@@ -118,6 +118,23 @@ enum class LineUpdates
 inline constexpr EnumNames<LineUpdates, 2> kLineUpdatesNames{
     {{"features", LineUpdates::Features}, {"readings", LineUpdates::Readings}}};
 
+/// Which wall readings whose foot lies beyond the wall's heard extent (within
+/// reading_extent_gap_m) pair with it (`[slam] reading_beyond_extent`).
+enum class ReadingBeyondExtent
+{
+  /// Any of them (the rule before session 26).
+  WithinGap,
+  /// Only those whose beam does not hold the extent's nearer end: with the end in the beam the
+  /// echo may be the end's (a face's convex edge), which reads sqrt(d^2 + e^2) for a foot e
+  /// beyond it at distance d, always long and within the gate while e is small, and whose foot
+  /// would grow the extent further.
+  EndOutOfBeam
+};
+
+/// `[slam] reading_beyond_extent`.
+inline constexpr EnumNames<ReadingBeyondExtent, 2> kReadingBeyondExtentNames{
+    {{"within_gap", ReadingBeyondExtent::WithinGap}, {"end_out_of_beam", ReadingBeyondExtent::EndOutOfBeam}}};
+
 /// The variance a point landmark's reading is gated on (`[slam] point_reading_gate`).
 enum class PointReadingGate
 {
@@ -390,6 +407,11 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// corner's other wall, a wall not mapped yet), and the wall then competes for it with the
   /// landmark it belongs to.
   std::optional<double> readingExtentGapM = 1.0;
+  /// reading_beyond_extent (line_updates = readings): which readings with a foot beyond the
+  /// heard extent pair (ReadingBeyondExtent). EndOutOfBeam: office walls only (use_points =
+  /// false), never tuned on, EKF ATE median seeds 1-10 / 11-20 32.5 / 28.2 -> 15.1 / 12.1 mm;
+  /// config/default.ini has the rest of the figures.
+  ReadingBeyondExtent readingBeyondExtent = ReadingBeyondExtent::EndOutOfBeam;
 
   /// confirmations: observations (the first included) a tentative landmark needs before it
   /// enters the map; auto (the default): autoConfirmations() of the run's mean fresh-echo
