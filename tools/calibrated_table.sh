@@ -2,9 +2,10 @@
 # Issue 12's Monte-Carlo consistency goal with the defaults and after calibration: for each
 # scenario, `sonarslam calibrate` fits [odometry_noise] on another log of it (seed 101, against
 # its ground truth), then `sonarslam slam` runs every seed with the scenario's configuration
-# (config_for) as it is and with that section. Per scenario and configuration: the EKF ATE
-# median, the robot-pose NEES median of the runs, and the Monte-Carlo NEES (each step's NEES
-# averaged over the runs) against the 95 % band of such a mean. Markdown on stdout, progress
+# (config_for) as it is and with those sections ([odometry_noise] and [slam]'s turn scale
+# prior). Per scenario and configuration: the EKF ATE median, the median of the runs' EKF RPE
+# over their odometry's, the robot-pose NEES median of the runs, and the Monte-Carlo NEES (each
+# step's NEES averaged over the runs) against the 95 % band of such a mean. Markdown on stdout, progress
 # and calibrate's tables on stderr.
 #
 #   tools/calibrated_table.sh [BUILD_DIR] [FIRST_SEED] [LAST_SEED] [SCENARIO...]
@@ -30,12 +31,13 @@ rawlog_of() {  # rawlog_of SCENARIO SEED: the simulated log (made once)
   echo "$rawlog"
 }
 
-echo "**Robot-pose NEES with the defaults and after \`sonarslam calibrate\`** ([odometry_noise]" \
-     "fitted on seed $calibration_seed of the same scenario against its truth), seeds $first-$last:" \
-     "EKF ATE median, NEES median of the runs, Monte-Carlo NEES (share of the steps inside its band)"
+echo "**The EKF with the defaults and after \`sonarslam calibrate\`** ([odometry_noise] and the" \
+     "turn scale prior fitted on seed $calibration_seed of the same scenario against its truth)," \
+     "seeds $first-$last: EKF ATE median, RPE over the odometry's (median of the runs), robot-pose" \
+     "NEES median of the runs, Monte-Carlo NEES (share of the steps inside its band)"
 echo
-echo "| scenario | ATE [mm], default | ATE [mm], calibrated | NEES median, default | NEES median, calibrated | Monte-Carlo NEES, default | Monte-Carlo NEES, calibrated | 95 % band |"
-echo "|---|---|---|---|---|---|---|---|"
+echo "| scenario | ATE [mm], default | ATE [mm], calibrated | RPE / odometry's, default | RPE / odometry's, calibrated | NEES median, default | NEES median, calibrated | Monte-Carlo NEES, default | Monte-Carlo NEES, calibrated | 95 % band |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 declare -A mc
 for scenario in "${scenarios[@]}"; do
   [[ -f "$repo/datasets/scenarios/$scenario.ini" ]] ||
@@ -57,8 +59,9 @@ for scenario in "${scenarios[@]}"; do
     band="$lo-$hi"
   done
   ate() { median_worst ".ate_rmse_m.ekf * 1000" 10 "$work/$scenario"-*-"$1"/metrics.json | sed 's| / .*||'; }
+  rpe() { median_worst ".rpe_per_m.ekf / .rpe_per_m.odometry" 100 "$work/$scenario"-*-"$1"/metrics.json | sed 's| / .*||'; }
   nees() { median_worst .nees.mean 100 "$work/$scenario"-*-"$1"/metrics.json | sed 's| / .*||'; }
-  row+=" $(ate default) | $(ate calibrated) | $(nees default) | $(nees calibrated) |"
+  row+=" $(ate default) | $(ate calibrated) | $(rpe default) | $(rpe calibrated) | $(nees default) | $(nees calibrated) |"
   row+=" ${mc[default]} | ${mc[calibrated]} | $band |"
   echo "$row"
 done

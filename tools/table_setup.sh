@@ -20,14 +20,27 @@ config_for() {
   esac
 }
 
-# calibrated_config CONFIG RAWLOG OUT: CONFIG with its [odometry_noise] section replaced by the
-# one `sonarslam calibrate` fits on RAWLOG against its ground truth (issue 12 item 8); the
-# fitted section alone is kept as OUT.noise.ini. calibrate's table goes to stderr.
+# calibrated_config CONFIG RAWLOG OUT: CONFIG with the sections `sonarslam calibrate` fits on
+# RAWLOG against its ground truth (issue 12 item 8: [odometry_noise], and [slam]'s turn scale
+# prior) merged in: each key it writes replaces CONFIG's in the same section, or is added at
+# the section's end (a new section at the file's end). The fitted sections alone are kept as
+# OUT.noise.ini. calibrate's table goes to stderr.
 calibrated_config() {
   local config=$1 rawlog=$2 out=$3
   "$sonarslam" calibrate --rawlog "$rawlog" --config "$config" --out "$out.noise.ini" >&2
-  awk '/^\[/ { skip = ($0 == "[odometry_noise]") } !skip' "$config" > "$out"
-  cat "$out.noise.ini" >> "$out"
+  awk '
+    function key(line) { sub(/[ \t]*=.*/, "", line); return line }
+    function flush(   k) { for (k in fit) if (index(k, section SUBSEP) == 1 && !(k in done)) {
+                             print substr(k, length(section) + 2) " = " fit[k]; done[k] = 1 } }
+    FNR == NR { if ($0 ~ /^\[/) s = $0; else if ($0 ~ /^[a-z_]+[ \t]*=/) {
+                  v = $0; sub(/^[^=]*=[ \t]*/, "", v); fit[s SUBSEP key($0)] = v; sections[s] = 1 }
+                next }
+    /^\[/ { flush(); section = $0; seen[section] = 1; print; next }
+    /^[a-z_]+[ \t]*=/ && ((section SUBSEP key($0)) in fit) {
+      k = section SUBSEP key($0); print key($0) " = " fit[k]; done[k] = 1; next }
+    { print }
+    END { flush(); for (s in sections) if (!(s in seen)) { print ""; print s; section = s; flush() } }
+  ' "$out.noise.ini" "$config" > "$out"
   grep -q '^sigma_xy_per_m' "$out" ||
     { echo "$script_name: calibrate wrote no [odometry_noise] section" >&2; exit 1; }
 }

@@ -75,7 +75,7 @@ void EkfSlamFilter::start(const Pose2& pose)
   m_xkk[0] = 0.0;
   m_xkk[1] = 0.0;
   m_xkk[2] = wrapToPi(pose.phi);
-  m_xkk[kTurnScaleError] = 0.0;  // the odometry's turns taken as calibrated, until seen otherwise
+  m_xkk[kTurnScaleError] = options_.initialTurnScale;  // 0: the odometry's turns taken as calibrated
   m_xkk[kRangeScaleError] = 0.0;  // the ranges likewise
   m_xkk[kHeadingDrift] = 0.0;     // and the wheels' radii
   m_pkk.setSize(kVehicleSize, kVehicleSize);

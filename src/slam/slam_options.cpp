@@ -102,6 +102,7 @@ void SlamOptions::loadFromConfigFile(const mrpt::config::CConfigFileBase& source
   initialSigmaXyM = in.real("initial_sigma_xy_m", initialSigmaXyM, 1e-9, 100.0);
   initialSigmaThetaDeg = in.real("initial_sigma_theta_deg", initialSigmaThetaDeg, 1e-9, 180.0);
   initialSigmaTurnScale = in.real("initial_sigma_turn_scale", initialSigmaTurnScale, 1e-9, 1.0);
+  initialTurnScale = in.real("initial_turn_scale", initialTurnScale, -0.5, 0.5);
   initialSigmaHeadingDrift =
       in.real("initial_sigma_heading_drift", initialSigmaHeadingDrift, 1e-9, 1.0);
   initialSigmaRangeScale = in.real("initial_sigma_range_scale", initialSigmaRangeScale, 1e-9, 0.1);
@@ -200,6 +201,7 @@ void SlamOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
   target.write(section, "initial_sigma_xy_m", initialSigmaXyM);
   target.write(section, "initial_sigma_theta_deg", initialSigmaThetaDeg);
   target.write(section, "initial_sigma_turn_scale", initialSigmaTurnScale);
+  target.write(section, "initial_turn_scale", initialTurnScale);
   target.write(section, "initial_sigma_heading_drift", initialSigmaHeadingDrift);
   target.write(section, "initial_sigma_range_scale", initialSigmaRangeScale);
   target.write(section, "symmetry_tolerance", symmetryTolerance);

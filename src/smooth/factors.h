@@ -179,29 +179,30 @@ class CylinderObservationResidual
   Eigen::Vector2d viewOffset_;
 };
 
-/// A zero-mean Gaussian prior of standard deviation sigma on a radius (or on the range scale
-/// error k): residual r / sigma.
+/// A Gaussian prior of standard deviation sigma on a radius (or on the range scale error k, the
+/// turn scale error s, the heading drift c), zero-mean unless given: residual (r - mean) / sigma.
 /// Keeps the radius of a cylinder seen from one direction only (where r and the centre are
 /// confounded) near 0. Block: radius (1).
 class RadiusPriorResidual
 {
  public:
-  explicit RadiusPriorResidual(double sigma) : sigma_(sigma) {}
+  explicit RadiusPriorResidual(double sigma, double mean = 0.0) : sigma_(sigma), mean_(mean) {}
 
   template <typename T>
   bool operator()(const T* radius, T* residual) const
   {
-    residual[0] = radius[0] / T(sigma_);
+    residual[0] = (radius[0] - T(mean_)) / T(sigma_);
     return true;
   }
 
-  static ceres::CostFunction* create(double sigma)
+  static ceres::CostFunction* create(double sigma, double mean = 0.0)
   {
-    return new ceres::AutoDiffCostFunction<RadiusPriorResidual, 1, 1>(new RadiusPriorResidual(sigma));
+    return new ceres::AutoDiffCostFunction<RadiusPriorResidual, 1, 1>(new RadiusPriorResidual(sigma, mean));
   }
 
  private:
   double sigma_;
+  double mean_;
 };
 
 /// Two walls meeting at a right angle (the filter's [slam] right_angle_sigma_deg prior): the

@@ -289,6 +289,20 @@ void fit(const std::vector<IncrementError>& errors, const slam::OdometryNoiseMod
   out.model.sigmaThetaMin = sigma(kLogThetaMin, prior.sigmaThetaMin);
   out.turnScaleError = parameters[kTurnScale];
   out.headingDrift = parameters[kHeadingDrift];
+  if (out.turnsEstimated)
+  {
+    // The covariance of (s, c) from the heading errors, each weighed by its fitted variance
+    // and its redundancy (the share of it that is the odometry's own).
+    Eigen::Matrix2d information = Eigen::Matrix2d::Zero();
+    for (const auto& e : errors)
+    {
+      const double sigma = out.model.sigmaTheta(e.distance, e.turn);
+      const Eigen::Vector2d row(e.turn, e.forward);
+      information += e.rTheta * row * row.transpose() / (sigma * sigma);
+    }
+    if (information(1, 1) <= 0) information(1, 1) = 1.0;  // no forward travel: c says nothing
+    out.turnScaleErrorSigma = std::sqrt(information.inverse()(0, 0));
+  }
   out.normalisedErrorPrior = meanNormalisedError(errors, prior, 0.0, 0.0);
   out.normalisedErrorFitted =
       meanNormalisedError(errors, out.model, out.turnScaleError, out.headingDrift);

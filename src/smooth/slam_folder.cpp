@@ -79,6 +79,7 @@ void writeEffectiveOptions(const std::string& slamDir, const SmoothFolderOptions
   ini.write("slam", "cylinder_view_lag_m", options.smoother.cylinderViewLagM);
   ini.write("slam", "initial_sigma_range_scale", options.smoother.rangeScalePriorStd);
   ini.write("slam", "initial_sigma_turn_scale", options.smoother.turnScalePriorStd);
+  ini.write("slam", "initial_turn_scale", options.smoother.turnScalePriorMean);
   ini.write("slam", "initial_sigma_heading_drift", options.smoother.headingDriftPriorStd);
   ini.write("slam", "right_angle_sigma_deg", options.smoother.rightAngleSigmaDeg);
   ini.write("slam", "right_angle_tolerance_deg", options.smoother.rightAngleToleranceDeg);
@@ -304,6 +305,7 @@ SmoothFolderOptions loadSmoothFolderOptions(const std::string& configPath, const
     options.smoother.cylinderViewLagM = filter.cylinderViewLagM;
     options.smoother.rangeScalePriorStd = filter.initialSigmaRangeScale;
     options.smoother.turnScalePriorStd = filter.initialSigmaTurnScale;
+    options.smoother.turnScalePriorMean = filter.initialTurnScale;
     options.smoother.headingDriftPriorStd = filter.initialSigmaHeadingDrift;
     options.smoother.rightAngleSigmaDeg = filter.rightAngleSigmaDeg;
     options.smoother.rightAngleToleranceDeg = filter.rightAngleToleranceDeg;

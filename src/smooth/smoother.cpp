@@ -21,6 +21,7 @@
 #include <memory>
 #include <set>
 #include <stdexcept>
+#include <tuple>
 
 namespace sonarslam::smooth
 {
@@ -211,15 +212,17 @@ class SmoothingProblem
     }
     if (!options_.estimateOdometryBias || odometryBlocks_.empty()) return;
     // s and c under the filter's priors; a prior of 1e-6 or less holds the term at 0.
-    for (const auto& [block, sigma] : {std::pair{turnScale_, options_.turnScalePriorStd},
-                                       std::pair{headingDrift_, options_.headingDriftPriorStd}})
+    *turnScale_ = options_.turnScalePriorMean;  // s starts at its prior's mean, c at 0
+    for (const auto& [block, sigma, mean] :
+         {std::tuple{turnScale_, options_.turnScalePriorStd, options_.turnScalePriorMean},
+          std::tuple{headingDrift_, options_.headingDriftPriorStd, 0.0}})
     {
       if (!(sigma > 0 && std::isfinite(sigma)))
         throw std::invalid_argument("smoother: the odometry bias priors' sigmas must be positive");
       if (sigma <= 1e-6)
         problem_->SetParameterBlockConstant(block);
       else
-        problem_->AddResidualBlock(detail::RadiusPriorResidual::create(sigma), nullptr, block);
+        problem_->AddResidualBlock(detail::RadiusPriorResidual::create(sigma, mean), nullptr, block);
     }
   }
 

@@ -2285,6 +2285,28 @@ detect::LineFeature faceAt(double rho, double alpha, double x, double halfLength
 }
 }  // namespace
 
+TEST(SlamEkfFilter, ACalibratedTurnScaleIsTheFiltersFirstEstimate)
+{
+  // [slam] initial_turn_scale = 0.01 (what calibrate measured), sigma 0.001: with nothing
+  // sighted the filter only predicts, so a reported turn of 90 degrees is taken as 90 x 1.01 =
+  // 90.9 degrees, and s stays 0.01 +- 0.001. With the default prior (mean 0) the turn is taken
+  // as reported.
+  for (const double prior : {0.01, 0.0})
+  {
+    SlamOptions options;
+    options.initialTurnScale = prior;
+    options.initialSigmaTurnScale = 0.001;
+    EkfSlamFilter filter(options, exactOdometry());
+    filter.start(Pose2(0, 0, 0));
+    detect::StepFeatures f;
+    f.step = 1;
+    filter.processStep(f, Eigen::Vector3d(0, 0, kPi / 2));
+    EXPECT_NEAR(filter.robotPose().phi, kPi / 2 * (1 + prior), 1e-12) << prior;
+    EXPECT_NEAR(filter.turnScaleError(), prior, 1e-15) << prior;
+    EXPECT_NEAR(filter.turnScaleErrorSigma(), 0.001, 1e-15) << prior;
+  }
+}
+
 TEST(SlamEkfFilter, AWallIsHeardOnlyFromTheSideItWasSeenFrom)
 {
   // The face x = 1 of a slab, started by a line feature from the origin (robot frame = world

@@ -79,6 +79,38 @@ TEST(OdometryCalibration, RecoversTheModelAndTurnScaleTheOdometryWasMadeWith)
   EXPECT_NEAR(fit.distanceM, 20000 * 0.04, 1e-6);
 }
 
+TEST(OdometryCalibration, TheTurnScalesStandardErrorIsItsSpreadOverLogsOfTheRobot)
+{
+  // The path's turn steps (3 of every 8 increments, 3 degrees each) have heading sigma
+  // b |dtheta| (b = sigma_theta_per_rad; 1e-3 rad, above the floor) and no forward travel, its
+  // straight steps no turn: the information on s is the turn steps' dtheta^2 / (b dtheta)^2 =
+  // 1 / b^2 each, so its standard error is b / sqrt(n), n the turn steps, under the fitted b.
+  const auto model = truthModel();
+  {
+    const auto data = simulate(model, -0.012, 40000, 7);
+    const auto fit = calibrateOdometryNoise(data.odometry, data.reference, slam::OdometryNoiseModel{});
+    EXPECT_NEAR(fit.turnScaleErrorSigma, fit.model.sigmaThetaPerRad / std::sqrt(15000.0), 1e-9);
+  }
+  // And it is what the estimate spreads by: 40 logs of 4000 steps (1500 turn steps: b / 38.7
+  // = 5.2e-4). The sample standard deviation of 40 estimates is within 30 % of the true one
+  // with probability above 99 % (its relative standard error is 1 / sqrt(2 x 39) = 11 %).
+  double sum = 0, squares = 0, standardError = 0;
+  const int logs = 40;
+  for (int seed = 0; seed < logs; ++seed)
+  {
+    const auto data = simulate(model, -0.012, 4000, 100 + seed);
+    const auto fit = calibrateOdometryNoise(data.odometry, data.reference, slam::OdometryNoiseModel{});
+    sum += fit.turnScaleError;
+    squares += fit.turnScaleError * fit.turnScaleError;
+    standardError += fit.turnScaleErrorSigma / logs;
+  }
+  const double mean = sum / logs;
+  const double spread = std::sqrt((squares - logs * mean * mean) / (logs - 1));
+  EXPECT_NEAR(standardError, model.sigmaThetaPerRad / std::sqrt(1500.0), 0.05 * standardError);
+  EXPECT_NEAR(spread / standardError, 1.0, 0.3) << "spread " << spread << ", standard error " << standardError;
+  EXPECT_NEAR(mean, -0.012, 3 * standardError / std::sqrt(double(logs)));
+}
+
 TEST(OdometryCalibration, RecoversTheHeadingDriftOfUnequalWheels)
 {
   // The reference curves by 0.005 rad per metre the odometry reads as straight (and every

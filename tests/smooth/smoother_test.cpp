@@ -102,6 +102,30 @@ SmootherInput threePoseProblem()
 }
 }  // namespace
 
+TEST(SmoothSmoother, TheTurnScaleStartsFromAndIsHeldByTheFiltersPrior)
+{
+  // [slam] initial_turn_scale and initial_sigma_turn_scale are the smoother's prior on s too
+  // (one odometry model for both): two poses, a reported turn in place of 1 rad and nothing
+  // else measured, so the optimum is the prior's mean, s = 0.01, and pose 1 turned by
+  // 1 x (1 + s) = 1.01 rad, every residual 0. With the default mean 0 the turn is as reported.
+  for (const double mean : {0.01, 0.0})
+  {
+    SmootherInput input;
+    input.odometry = {{0, 0, 0}, {0, 0, 1.0}};
+    input.initialPoses = input.odometry;
+    input.odometryNoise.sigmaThetaPerRad = 0.01;
+    SmootherOptions options = plainLeastSquares();
+    options.turnScalePriorMean = mean;
+    options.turnScalePriorStd = 0.001;
+    const SmootherResult result = smoothRun(input, options);
+    ASSERT_TRUE(result.summary.converged) << result.summary.report;
+    ASSERT_TRUE(result.turnScaleError.has_value());
+    EXPECT_NEAR(*result.turnScaleError, mean, 1e-9) << mean;
+    EXPECT_NEAR(result.poses[1].phi, 1.0 + mean, 1e-9) << mean;
+    EXPECT_NEAR(result.summary.finalCost, 0.0, 1e-12) << mean;
+  }
+}
+
 TEST(SmoothSmoother, APrefixHoldsTheMeasurementsUpToItsLastStepAlone)
 {
   SmootherInput input = threePoseProblem();

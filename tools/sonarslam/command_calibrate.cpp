@@ -18,6 +18,8 @@
 //             fit stops moving. The readings' range noise ([line_detector] range_std_m,
 //             range_std_fraction; [slam] point_range_std_m) is fitted the same way from the
 //             readings that updated landmarks (readings.csv).
+// The turn scale error it measures becomes [slam] initial_turn_scale and initial_sigma_turn_scale
+// (its standard error, at least kTurnScaleSigmaFloor), the filter's and the smoother's prior.
 // Writes the fitted sections to --out (atomically), else prints them; the table on stdout
 // compares the prior (--config's sections, else DIR/config.ini with --slam, else the defaults)
 // and the fit.
@@ -38,6 +40,7 @@
 #include <mrpt/config/CConfigFile.h>
 #include <mrpt/config/CConfigFileMemory.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -164,6 +167,12 @@ bool observabilityConstrained(const std::string& path)
   return slam.jacobians == slam::JacobianPoint::ObservabilityConstrained;
 }
 
+/// The least prior sigma calibrate writes for the turn scale error ([slam] initial_sigma_turn_scale):
+/// a log pins its own robot's turn scale to a few 1e-4 (office seed 101: 1.6e-4), but another
+/// log of the robot turns on another floor, with another load. On the tuning scenes calibrated
+/// on their seed 101 (README "Calibrating the odometry noise", session 26) 0.001 is measured.
+constexpr double kTurnScaleSigmaFloor = 0.001;
+
 /// The reading noise the smoother's residuals give, as INI lines: it is the sonar's own (on the
 /// simulated logs it matches the simulator's noise). The EKF at the current estimate, weighing
 /// each reading with it, measured overconfident (README "A log without ground truth"), so the
@@ -229,7 +238,19 @@ std::string iniSection(const slam::OdometryNoiseModel& model, const smooth::Odom
          << " outliers left out); normalised reading error (1 when consistent): prior "
          << range->normalisedErrorPrior << ", fitted " << range->normalisedErrorFitted << "\n";
   text << ini.getContent();
-  if (range) text << rangeSections(*range, observabilityConstrained(args.priorConfig()));
+  const bool consistentFilter = observabilityConstrained(args.priorConfig());
+  if (range) text << rangeSections(*range, consistentFilter);
+  if (fit.turnsEstimated)
+  {
+    // The range's [slam] line, when written uncommented, opened the section already.
+    const bool slamOpen = range && range->pointReadings > 0 && consistentFilter;
+    text << "\n; The turn scale error as the filter's (and the smoother's) prior: measured on this log,\n"
+            "; it holds on another of the same robot as far as its wheelbase does (the sigma is the\n"
+            "; fit's standard error, at least "
+         << kTurnScaleSigmaFloor << ").\n"
+         << (slamOpen ? "" : "[slam]\n") << "initial_turn_scale = " << fit.turnScaleError << "\n"
+         << "initial_sigma_turn_scale = " << std::max(fit.turnScaleErrorSigma, kTurnScaleSigmaFloor) << "\n";
+  }
   return text.str();
 }
 
@@ -358,10 +379,10 @@ void calibrate(const CalibrateArguments& args)
               note(3).c_str());
   std::printf("%-20s %12.2e %12.2e%s\n", "sigma_theta_min", prior.sigmaThetaMin,
               fit.model.sigmaThetaMin, note(4).c_str());
-  std::printf("turn scale error %.4f (%.2f %% of every turn); heading drift %.5f rad/m (%.2f "
+  std::printf("turn scale error %.4f +- %.4f (%.2f %% of every turn); heading drift %.5f rad/m (%.2f "
               "deg per 10 m); normalised increment error, 3 when consistent: prior %.2f, fitted "
               "%.2f\n",
-              fit.turnScaleError, 100 * fit.turnScaleError, fit.headingDrift,
+              fit.turnScaleError, fit.turnScaleErrorSigma, 100 * fit.turnScaleError, fit.headingDrift,
               fit.headingDrift * 10 * 180 / M_PI, fit.normalisedErrorPrior,
               fit.normalisedErrorFitted);
   if (range) printRange(rangePrior(args.priorConfig()), *range);

@@ -565,6 +565,10 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// initial_sigma_turn_scale: prior standard deviation of the odometry's turn scale error,
   /// which the filter estimates (a wheelbase calibrated to better than about 1 %).
   double initialSigmaTurnScale = 0.01;
+  /// initial_turn_scale: the prior's mean of that turn scale error, the filter's first
+  /// estimate: 0 (turns taken as calibrated), or what `sonarslam calibrate` measured on another
+  /// log of the same robot, with its standard error as initial_sigma_turn_scale.
+  double initialTurnScale = 0.0;
   /// initial_sigma_heading_drift: prior standard deviation [rad/m] of the odometry's heading
   /// drift per metre driven, which the filter estimates: unequal wheel radii make a straight
   /// drive a slow curve ((e_right - e_left) / wheelbase for wheel scale errors e). 1e-9 (the

@@ -27,6 +27,9 @@ struct OdometryCalibration
   /// dtheta (1 + turnScaleError) where the odometry says dtheta (the sign convention of the
   /// EKF's turn scale state, which estimates it online from 0).
   double turnScaleError = 0;
+  /// Its standard error: the weighted least squares of the heading errors on the turns and the
+  /// forward travel under the fitted sigmas (0 when the turns were not estimated).
+  double turnScaleErrorSigma = 0;
   /// The odometry's heading drift per metre [rad/m]: the reference turns by c dx more than the
   /// odometry says over a forward increment dx (unequal wheel radii; the EKF's heading drift
   /// state, [slam] initial_sigma_heading_drift).

@@ -83,6 +83,8 @@ struct SmootherOptions : public mrpt::config::CLoadableOptions
   /// Not [smoother] keys: loadSmoothFolderOptions sets them from [slam]
   /// initial_sigma_turn_scale and initial_sigma_heading_drift.
   double turnScalePriorStd = 0.01;
+  /// [slam] initial_turn_scale: the turn scale prior's mean (and the solve's first value).
+  double turnScalePriorMean = 0.0;
   double headingDriftPriorStd = 1e-9;
   /// Not [smoother] keys: [slam] right_angle_sigma_deg, right_angle_tolerance_deg and
   /// right_angle_min_length_m, the filter's prior that walls meet at right angles. The smoother
