@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The README's table for the scenario nobody tunes on (datasets/scenarios/office.ini; issue 12's
 # consistency goal): the EKF with config/default.ini as it is, with the [odometry_noise] section
-# that `sonarslam calibrate` fits on another log of the same scenario (seed 101, against its
-# ground truth), and with its walls written about the start position ([slam] wall_anchor = start).
+# and turn scale prior that `sonarslam calibrate` fits on another log of the same scenario (seed
+# 101, against its ground truth), and with its walls written about the start position ([slam]
+# wall_anchor = start).
 # Per seed: robot-pose NEES mean (3 dof), EKF ATE and RPE, odometry's; then
 # the Monte-Carlo NEES of each configuration. Markdown on stdout, progress on stderr.
 #
@@ -23,7 +24,8 @@ rawlog_of() {  # rawlog_of SEED: the simulated log of that seed (made once)
   echo "$rawlog"
 }
 
-# The calibrated configuration: default.ini with the [odometry_noise] section calibrate fits.
+# The calibrated configuration: default.ini with the sections calibrate fits ([odometry_noise],
+# [slam]'s turn scale prior).
 calibrated_config "$repo/config/default.ini" "$(rawlog_of $calibration_seed)" "$work/calibrated.ini"
 cp "$repo/config/default.ini" "$work/default.ini"
 # Walls written about the start position, as before session 18 ([slam] wall_anchor).
@@ -43,7 +45,7 @@ r() { jq -r "$1 * $2 | round / $2" "$3"; }
 m="$work/office-$first-default/metrics.json"
 echo "**office (never tuned on), seeds $first-$last**: robot-pose NEES mean (3 dof; one run's 95 %" \
      "band $(r .nees.lower_bound_95 100 "$m")-$(r .nees.upper_bound_95 100 "$m")), EKF ATE and RPE;" \
-     "calibrated: [odometry_noise] from \`sonarslam calibrate\` on seed $calibration_seed"
+     "calibrated: [odometry_noise] and the turn scale prior from \`sonarslam calibrate\` on seed $calibration_seed"
 echo
 header="| seed |"; rule="|---|"
 for key in NEES "ATE [m]" "RPE [m/m]"; do
