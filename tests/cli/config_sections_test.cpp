@@ -25,9 +25,13 @@ TEST(CliConfigSections, EverySectionOfTheShippedConfigsIsRead)
     std::vector<std::string> sections;
     mrpt::config::CConfigFile(entry.path().string()).getAllSections(sections);
     for (const auto& section : sections)
+    {
       if (!section.empty())
+      {
         EXPECT_NE(std::find(known.begin(), known.end(), section), known.end())
             << entry.path() << " [" << section << "]";
+      }
+    }
   }
 }
 
@@ -66,6 +70,10 @@ TEST(CliConfigSections, AKeyGivenTwiceIsAnErrorBeforeAnythingIsWritten)
 TEST(CliConfigSections, TheCommittedConfigurationsGiveNoKeyTwice)
 {
   for (const auto& entry : std::filesystem::directory_iterator(sourcePath("config")))
+  {
     if (entry.path().extension() == ".ini")
+    {
       EXPECT_NO_THROW(sonarslam::rejectDuplicateKeys(entry.path().string())) << entry.path();
+    }
+  }
 }
