@@ -2402,7 +2402,7 @@ TEST(SlamEkfFilter, AReadingBeyondAWallsHeardExtentPairsOnlyWhenTheExtentsEndIsO
       reading.wallLobe = degToRad(20.0);
       f.readings = {reading};
       const std::size_t updates = filter.processStep(f, Eigen::Vector3d(0.0, y, 0.0)).lineUpdates;
-      const auto& extent = *filter.landmarks().at(0).extent;
+      const auto extent = *filter.landmarks().at(0).extent;  // landmarks() is a copy
       *extentEnd = std::max(extent[0].y, extent[1].y);
       return updates;
     };
