@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The causal optimum table (README "The causal optimum"): how far the EKF is from the best any
+# The causal optimum table (docs/offline-optimum.md, "The causal optimum"): how far the EKF is from the best any
 # filter with its measurements and associations could do, and how far that is from the
 # smoother over the whole run. `sonarslam run` per seed with the scenario's configuration
 # (config_for) and [smoother] causal_every_steps = EVERY; per seed the ATE over the sampled

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the README's online-against-offline table (issue 5): `sonarslam run` on every
+# Regenerates docs/offline-optimum.md's online-against-offline table (issue 5): `sonarslam run` on every
 # committed scenario, then the EKF against the Ceres smoother (with the EKF's associations and,
 # as the oracle, with the true ones). Prints Markdown to stdout; progress goes to stderr.
 #

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's consistency table: the EKF with jacobians = current (standard EKF) against
+# The docs/ekf-slam.md consistency table: the EKF with jacobians = current (standard EKF) against
 # jacobians = first_estimates (FEJ-EKF), per seed, on home_like (config/default.ini) and
 # pioneer_office (config/pioneer_p3dx.ini): robot-pose NEES mean (3 dof), EKF ATE and RPE, and the
 # Monte-Carlo NEES (each step's NEES averaged over the seeds, against the 95 % interval of a

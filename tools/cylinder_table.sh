@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's cylinder-landmarks table (issue 12 item 2): [slam] point_model = cylinder (the
+# The docs/ekf-slam.md cylinder-landmarks table (issue 12 item 2): [slam] point_model = cylinder (the
 # default) against point (the paper's points; the smoother's radii then held at 0,
 # [smoother] radius_prior_std_m = 0). For the column scenario (a 0.2 m column at (3, 2.5)
 # driven round twice): point landmarks within 0.4 m of the column's centre in map.json (goal

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the README's detection table: the paper's ablation (one row per config) on the
+# Regenerates docs/feature-detection.md's detection table: the paper's ablation (one row per config) on the
 # simulated `poles` and `home_like` scenarios, and
 # the line detector with the centreline and the tangent fit (and the hybrid: centreline
 # direction, tangent offset). Prints Markdown to stdout; progress goes to stderr. The Pioneer

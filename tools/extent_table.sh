@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's line-extents table (issue 12 item 6): each scenario's configuration (home_like
+# The docs/ekf-slam.md line-extents table (issue 12 item 6): each scenario's configuration (home_like
 # and poles config/default.ini, pioneer_office and hall config/pioneer_p3dx.ini) against the
 # same with the paper's segments ([line_detector] extent = beam_edges) and, for default.ini,
 # the gap those segments were tuned with (line_extent_gap_m = 0.5). Medians over seeds of

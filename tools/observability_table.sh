@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's table for the observability-constrained EKF on the Pioneer: config/pioneer_p3dx.ini
+# The docs/ekf-slam.md table for the observability-constrained EKF on the Pioneer: config/pioneer_p3dx.ini
 # as committed (since session 18 with the four lines of the observability-constrained EKF:
 # [slam] jacobians = observability_constrained, max_pairing_sigma_m = 0.2,
 # local_match_min_pairings = 2, [line_detector] reject_unresolved_normal = true) against its

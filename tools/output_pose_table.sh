@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's output-pose table (issue 12 item 5): the navigation output pose ([output_pose],
+# The docs/ekf-slam.md output-pose table (issue 12 item 5): the navigation output pose ([output_pose],
 # output.tum) against the EKF's pose and the odometry on every committed scenario, in its
 # configuration (home_like and poles config/default.ini, the Pioneer scenarios and hall
 # config/pioneer_p3dx.ini). Medians over seeds of `sonarslam slam`: RPE per metre (1 m

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the README's real-rings tables (issue 8): the simulated Pioneer logs, whose rings
+# Regenerates docs/real-rings.md's real-rings tables (issue 8): the simulated Pioneer logs, whose rings
 # fire one transducer after another and whose drivers repeat old values, through `sonarslam
 # run` with config/pioneer_p3dx.ini, with the repeats dropped (the default) and kept; the same
 # pioneer_office run simulated without repeats (`[ring_timing] publish = fresh`: the same pings,

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's table for `sonarslam calibrate --reference smoother` (a log without ground
+# The docs/calibration.md table for `sonarslam calibrate --reference smoother` (a log without ground
 # truth; issue 12 item 8): on home_like, poles and pioneer_office seeds 1 and 2, `sonarslam
 # slam` with the scenario's config, then the calibration on the smoother's residuals, beside
 # the calibration against the log's truth; then the EKF on pioneer_office seeds 3-10 with

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the README's SLAM tables as Markdown on stdout (progress on stderr):
+# Regenerates docs/ekf-slam.md's SLAM tables as Markdown on stdout (progress on stderr):
 #   Table I on home_like (default seed) beside the paper's, with ATE, RPE and MRPT's stock
 #   EKF-SLAM peer; a Monte Carlo over SEEDS noise seeds of home_like with the goals;
 #   the lines-off and points-off ablations over the same seeds; pioneer_corridor.

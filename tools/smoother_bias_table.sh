@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's table for `[smoother] estimate_odometry_bias` (the smoother estimating the
+# The docs/offline-optimum.md table for `[smoother] estimate_odometry_bias` (the smoother estimating the
 # odometry's turn scale error and heading drift, the filter's two vehicle states): per scenario,
 # `sonarslam slam` with the scenario's config, then `sonarslam smooth` on two copies of the
 # folder, with the option off and on (the rest of the config as it is). Medians of the

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's table for the scenario nobody tunes on (datasets/scenarios/office.ini; issue 12's
+# The docs/ekf-slam.md table for the scenario nobody tunes on (datasets/scenarios/office.ini; issue 12's
 # consistency goal): the EKF with config/default.ini as it is, with the [odometry_noise] section
 # and turn scale prior that `sonarslam calibrate` fits on another log of the same scenario (seed
 # 101, against its ground truth), and with its walls written about the start position ([slam]

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's updates-per-step table (issue 12 item 5): [slam] max_point_updates_per_step /
+# The docs/ekf-slam.md updates-per-step table (issue 12 item 5): [slam] max_point_updates_per_step /
 # max_line_updates_per_step at 1/1 (the paper's, the default), 2/2, 3/3 and 100/100 (every
 # pairing) in each committed scenario's configuration (home_like and poles config/default.ini,
 # the Pioneer scenarios and hall config/pioneer_p3dx.ini). Medians over seeds of `sonarslam

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's table for `[slam] line_updates` and `jacobians` (section "Wall updates: readings
+# The docs/ekf-slam.md table for `[slam] line_updates` and `jacobians` (section "Wall updates: readings
 # or line features"). Each scenario's committed configuration runs three ways:
 #   features, current          walls updated by line features at the current estimate
 #                              (config/pioneer_p3dx.ini's; default.ini's before session 8);

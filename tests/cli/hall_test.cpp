@@ -20,7 +20,7 @@ TEST(CliHall, EkfSurvivesTheDriftOfALargeHall)
   // 0.43 m, the smoother with the true associations 0.18 m, 4 duplicates.
   // The bounds: the goal of 0.3 x odometry's ATE (measured 0.07 x); the goal's 2 x the
   // smoother's with true associations (measured 1.01 x; the median over seeds 11-20 is above
-  // 2 x, README "Large spaces"); at most 2 duplicated landmarks (measured 0; the goal is none;
+  // 2 x, docs/ekf-slam.md "Large spaces"); at most 2 duplicated landmarks (measured 0; the goal is none;
   // main had 21). The robot-pose NEES mean (3 dof) below 40: with the point features at their
   // detector covariance, as points, it was 166 on this log (a pillar's feature faces a
   // viewpoint 1.2 m back and, as a point, errs by its radius alike over a pass); with

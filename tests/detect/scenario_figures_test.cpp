@@ -3,7 +3,7 @@
 // tabulates), scored against the scenario each rawlog embeds and checked against the issue's
 // goals.
 //
-// Measured at the time of writing (see the detection table in the README / report):
+// Measured at the time of writing (see the detection table in docs/feature-detection.md / the report):
 //   poles:     original 561/565 steps, precision 0.54; stable 335, 0.94; stable+window 405,
 //              0.98; default 401, 1.00, on-wall 0.000
 //   home_like: original on-wall 0.362; stable+window 0.138; default 0.002

@@ -287,7 +287,7 @@ TEST(SlamCommandOutputPose, OnHomeLikeItKeepsTheOdometrysRpeAndFollowsTheEkf)
   // (0.0044 against 0.0036 with cylinder landmarks; 0.0057 with points). The output pose takes
   // them in at 0.5 mm and 0.2 degrees per metre (config/default.ini): on this log its RPE is
   // 0.0032 and its ATE 9.5 mm against the EKF's 6.9 mm and the odometry's 74 mm (seeds 1-10,
-  // points: RPE 0.90 x the odometry's, ATE 1.5 x the EKF's, medians; README "Output pose").
+  // points: RPE 0.90 x the odometry's, ATE 1.5 x the EKF's, medians; docs/ekf-slam.md "Output pose").
   // Bounds: the output's RPE at most 5 % above the
   // odometry's; its ATE at most twice the EKF's and a quarter of the odometry's (a robot on it
   // is not lost as on odometry). With correction = immediate the output is the EKF's pose and

@@ -8,7 +8,7 @@
 //     build/bin/soak_slam [HOURS [PLOT.png]] > soak.csv      (default 10 hours, no plot)
 //
 // With PLOT.png it also draws resident memory and time per step against log time, sampled
-// every six minutes of log time (the README's figure), with the report's plotting layer.
+// every six minutes of log time (the README's figure, "Hardening"), with the report's plotting layer.
 //
 // The steps are simulated up front (they are the input, held constant during the run), so the
 // memory that grows during the run is the filter's and the records'.

@@ -170,14 +170,14 @@ bool observabilityConstrained(const std::string& path)
 /// The least prior sigma calibrate writes for the turn scale error ([slam] initial_sigma_turn_scale):
 /// a log pins its own robot's turn scale to a few 1e-4 (office seed 101: 1.6e-4), but another
 /// log of the robot turns on another floor, with another load. On the tuning scenes calibrated
-/// on their seed 101 (README "Calibrating the odometry noise", session 26) 0.001 is measured.
+/// on their seed 101 (docs/calibration.md, session 26) 0.001 is measured.
 constexpr double kTurnScaleSigmaFloor = 0.001;
 
 /// The reading noise the smoother's residuals give, as INI lines: it is the sonar's own (on the
 /// simulated logs it matches the simulator's noise). The EKF at the current estimate, weighing
-/// each reading with it, measured overconfident (README "A log without ground truth"), so the
+/// each reading with it, measured overconfident (docs/calibration.md "A log without ground truth"), so the
 /// lines are commented out unless the prior config's filter is observability-constrained, which
-/// stays consistent with it (README "Consistency: the observability-constrained EKF").
+/// stays consistent with it (docs/ekf-slam.md "Consistency: the observability-constrained EKF").
 std::string rangeSections(const smooth::RangeCalibration& range, bool consistentFilter)
 {
   std::ostringstream text;
@@ -187,11 +187,11 @@ std::string rangeSections(const smooth::RangeCalibration& range, bool consistent
   if (consistentFilter)
     text << " Your config's filter is observability-constrained ([slam] jacobians), which\n"
             "; stays consistent with it (pioneer_office seeds 3-20 calibrated on seed 1: robot NEES\n"
-            "; median 2.8; README \"Consistency: the observability-constrained EKF\").\n";
+            "; median 2.8; docs/ekf-slam.md \"Consistency: the observability-constrained EKF\").\n";
   else
     text << " Commented out: with it (and the odometry fit) the EKF at the\n"
             "; current estimate was overconfident on pioneer_office (seeds 3-20 calibrated on seed\n"
-            "; 1: robot NEES median 6.6 -> 10.6, ATE 0.116 -> 0.118 m; README \"A log without ground\n"
+            "; 1: robot NEES median 6.6 -> 10.6, ATE 0.116 -> 0.118 m; docs/calibration.md \"A log without ground\n"
             "; truth\"). With [slam] jacobians = observability_constrained (and the rules\n"
             "; config/pioneer_p3dx.ini lists with it) it stayed consistent (NEES 2.8): use it there,\n"
             "; or where the EKF's NEES stays in its bounds with it.\n";

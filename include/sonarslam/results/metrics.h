@@ -1,7 +1,7 @@
 #pragma once
 /// metrics.json: a run's figures. slam writes it, smooth adds its entries, report reads it.
 /// The entries the pipeline's callers use have typed access; the rest is the JSON document
-/// (its keys are listed in the README's metrics table).
+/// (its keys are listed in the README's metrics table, "Output files").
 
 #include <sonarslam/eval/trajectory_metrics.h>
 

@@ -263,7 +263,7 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// does for point features. A landmark's readings from nearby viewpoints err alike beyond
   /// their white noise (its estimate's error, the reflector's shape), which counted
   /// independently makes the filter overconfident (poles seeds 1-10: robot NEES worst 29.7
-  /// without, 4.8 at 0.5 m). 0 = off. README "A scenario nobody tunes on: office" (session 21).
+  /// without, 4.8 at 0.5 m). 0 = off. docs/ekf-slam.md "A scenario nobody tunes on: office" (session 21).
   double pointReadingCorrelationTravelM = 0.5;
   /// point_reading_gate (point_updates = readings): the variance a reading's 1-dof gate
   /// (reading_chi2_probability) takes, its innovation's own or the update's counted one
@@ -341,7 +341,7 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// predicted sigmas updates with its innovation variance S scaled by |nu| / (k sqrt(S))
   /// (Huber's weight, as one iteration of reweighted least squares), so that a spurious echo
   /// that passes the gate (a simulated ghost, crosstalk, a person) moves the state by at most
-  /// k sigma's worth. 0 = off. Measured in README "Walls written about where they were heard"
+  /// k sigma's worth. 0 = off. Measured in docs/ekf-slam.md "Walls written about where they were heard"
   /// (session 18: the hall's ghost echoes under a consistent filter).
   double readingHuberSigmas = 1.0;
   /// max_pairing_sigma_m: a sighting whose predicted innovation sigma exceeds this (metres; a
@@ -397,8 +397,8 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// segments overlap along the line or leave a gap of at most this. A line's extent is only
   /// where its wall was heard (the detectors' segments are the readings' feet), so a wall seen
   /// in pieces, between poles or door openings, leaves gaps: 1 m keeps such pieces one line
-  /// (poles seeds 1-10: EKF ATE median 14.6 -> 10.6 mm against 0.5 m, 9 -> 7 lines; README
-  /// "Line extents"); 2 m carries a wall across furniture standing in front of it
+  /// (poles seeds 1-10: EKF ATE median 14.6 -> 10.6 mm against 0.5 m, 9 -> 7 lines;
+  /// docs/ekf-slam.md "Line extents"); 2 m carries a wall across furniture standing in front of it
   /// (config/default.ini has the figures).
   double lineExtentGapM = 2.0;
   /// reading_extent_gap_m (line_updates = readings): a wall reading belongs to a map line only
@@ -440,7 +440,7 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
   /// start nothing): a piece that retraces a map line grows that line's extent. Without it such
   /// a piece is dropped, the line's extent stops where the last paired piece ended, and the next
   /// piece of the same wall, beyond line_extent_gap_m of it, starts a duplicate (pioneer_office:
-  /// a corridor wall mapped as 2-5 lines; README "Real sonar rings").
+  /// a corridor wall mapped as 2-5 lines; docs/real-rings.md "Real sonar rings").
   bool retraceAmbiguousLines = false;
   /// join_new_wall_pieces: two unpaired wall pieces of one step that confirm on the same wall
   /// (the retrace gates and line_extent_gap_m between them: a triplet line and a motion line,
@@ -593,8 +593,8 @@ struct SlamOptions : public mrpt::config::CLoadableOptions
 
   /// jacobians: where the observation and motion models are linearised, "current" (the
   /// standard EKF), "first_estimates" (FEJ-EKF) or "observability_constrained" (OC-EKF, see
-  /// JacobianPoint). Measured in README
-  /// "Consistency: first-estimates Jacobians".
+  /// JacobianPoint). Measured in
+  /// docs/ekf-slam.md "Consistency: first-estimates Jacobians".
   JacobianPoint jacobians = JacobianPoint::FirstEstimates;
 
   /// wall_anchor: the point a wall's (rho, alpha) is written about in the state (see
