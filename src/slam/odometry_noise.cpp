@@ -1,24 +1,30 @@
 #include <sonarslam/slam/odometry_noise.h>
 
-#include <algorithm>
 #include <cmath>
 
 namespace sonarslam::slam
 {
-double OdometryNoiseModel::sigmaXy(double distance) const
+double OdometryNoiseModel::sigmaXy(double distance, double dtheta) const
 {
-  return std::max(sigmaXyMin, sigmaXyPerM * distance);
+  double sxy, sth;
+  odometryIncrementSigmas(growth, distance, dtheta, sigmaXyPerM, sigmaXyPerRad, sigmaThetaPerRad, sigmaThetaPerM,
+                          sigmaXyMin, sigmaThetaMin, sxy, sth);
+  return sxy;
 }
 
 double OdometryNoiseModel::sigmaTheta(double distance, double dtheta) const
 {
-  return std::max(sigmaThetaMin, sigmaThetaPerRad * std::abs(dtheta) + sigmaThetaPerM * distance);
+  double sxy, sth;
+  odometryIncrementSigmas(growth, distance, dtheta, sigmaXyPerM, sigmaXyPerRad, sigmaThetaPerRad, sigmaThetaPerM,
+                          sigmaXyMin, sigmaThetaMin, sxy, sth);
+  return sth;
 }
 
 Eigen::Matrix3d OdometryNoiseModel::incrementCovariance(double dx, double dy, double dtheta) const
 {
-  const double distance = std::hypot(dx, dy);
-  const double sxy = sigmaXy(distance), sth = sigmaTheta(distance, dtheta);
+  double sxy, sth;
+  odometryIncrementSigmas(growth, std::hypot(dx, dy), dtheta, sigmaXyPerM, sigmaXyPerRad,
+                          sigmaThetaPerRad, sigmaThetaPerM, sigmaXyMin, sigmaThetaMin, sxy, sth);
   return Eigen::Vector3d(sxy * sxy, sxy * sxy, sth * sth).asDiagonal();
 }
 

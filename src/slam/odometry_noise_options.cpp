@@ -8,7 +8,9 @@ void OdometryNoiseOptions::loadFromConfigFile(const mrpt::config::CConfigFileBas
                                               const std::string& section)
 {
   OptionReader in(source, section);
+  model.growth = in.choice("growth", model.growth, kOdometryNoiseGrowthNames);
   model.sigmaXyPerM = in.real("sigma_xy_per_m", model.sigmaXyPerM, 0.0, 10.0);
+  model.sigmaXyPerRad = in.real("sigma_xy_per_rad", model.sigmaXyPerRad, 0.0, 10.0);
   model.sigmaThetaPerRad = in.real("sigma_theta_per_rad", model.sigmaThetaPerRad, 0.0, 10.0);
   model.sigmaThetaPerM = in.real("sigma_theta_per_m", model.sigmaThetaPerM, 0.0, 10.0);
   model.sigmaXyMin = in.real("sigma_xy_min", model.sigmaXyMin, 0.0, 10.0);
@@ -23,7 +25,9 @@ void OdometryNoiseOptions::loadFromConfigFile(const mrpt::config::CConfigFileBas
 void OdometryNoiseOptions::saveToConfigFile(mrpt::config::CConfigFileBase& target,
                                             const std::string& section) const
 {
+  target.write(section, "growth", toString(model.growth, kOdometryNoiseGrowthNames));
   target.write(section, "sigma_xy_per_m", model.sigmaXyPerM);
+  target.write(section, "sigma_xy_per_rad", model.sigmaXyPerRad);
   target.write(section, "sigma_theta_per_rad", model.sigmaThetaPerRad);
   target.write(section, "sigma_theta_per_m", model.sigmaThetaPerM);
   target.write(section, "sigma_xy_min", model.sigmaXyMin);

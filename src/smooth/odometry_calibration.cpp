@@ -29,23 +29,12 @@ struct IncrementError
   double rx = 1, ry = 1, rTheta = 1;
 };
 
-/// The model's two sigmas of one increment, for doubles and Ceres Jets alike.
-/// sigma_xy = max(xyMin, a d), sigma_theta = max(thetaMin, b |dtheta| + c d).
-template <typename T>
-void incrementSigmas(const IncrementError& e, const T& a, const T& b, const T& c, const T& xyMin,
-                     const T& thetaMin, T& sigmaXy, T& sigmaTheta)
-{
-  sigmaXy = a * e.distance;
-  if (sigmaXy < xyMin) sigmaXy = xyMin;
-  sigmaTheta = b * std::abs(e.turn) + c * e.distance;
-  if (sigmaTheta < thetaMin) sigmaTheta = thetaMin;
-}
-
-/// Parameters of the fit: the five sigmas in log space (so they stay positive), in the order
+/// Parameters of the fit: the six sigmas in log space (so they stay positive), in the order
 /// of slam::OdometryNoiseModel, the turn scale error and the heading drift per metre.
 enum Parameter
 {
   kLogXyPerM,
+  kLogXyPerRad,
   kLogThetaPerRad,
   kLogThetaPerM,
   kLogXyMin,
@@ -63,19 +52,22 @@ constexpr double kMinDegreesOfFreedom = 20;
 struct NegativeLogLikelihood
 {
   const std::vector<IncrementError>* errors;
+  slam::OdometryNoiseGrowth growth;
 
   template <typename T>
   bool operator()(const T* const p, T* cost) const
   {
     using std::exp;
     using std::log;
-    const T a = exp(p[kLogXyPerM]), b = exp(p[kLogThetaPerRad]), c = exp(p[kLogThetaPerM]);
+    const T a = exp(p[kLogXyPerM]), a4 = exp(p[kLogXyPerRad]);
+    const T b = exp(p[kLogThetaPerRad]), c = exp(p[kLogThetaPerM]);
     const T xyMin = exp(p[kLogXyMin]), thetaMin = exp(p[kLogThetaMin]);
     T sum(0.0);
     for (const auto& e : *errors)
     {
       T sigmaXy, sigmaTheta;
-      incrementSigmas(e, a, b, c, xyMin, thetaMin, sigmaXy, sigmaTheta);
+      slam::odometryIncrementSigmas(growth, e.distance, e.turn, a, a4, b, c, xyMin, thetaMin,
+                                    sigmaXy, sigmaTheta);
       const T eTheta = e.eTheta - p[kTurnScale] * e.turn - p[kHeadingDrift] * e.forward;
       // Two position components of sigma_xy and one heading component of sigma_theta, each
       // r log sigma + e^2 / (2 sigma^2): the negative log-likelihood of independent errors
@@ -98,9 +90,7 @@ double meanNormalisedError(const std::vector<IncrementError>& errors,
   double sum = 0, redundancy = 0;
   for (const auto& e : errors)
   {
-    double sigmaXy, sigmaTheta;
-    incrementSigmas(e, model.sigmaXyPerM, model.sigmaThetaPerRad, model.sigmaThetaPerM,
-                    model.sigmaXyMin, model.sigmaThetaMin, sigmaXy, sigmaTheta);
+    const double sigmaXy = model.sigmaXy(e.distance, e.turn), sigmaTheta = model.sigmaTheta(e.distance, e.turn);
     const double eTheta = e.eTheta - turnScaleError * e.turn - headingDrift * e.forward;
     sum += (e.ex * e.ex + e.ey * e.ey) / (sigmaXy * sigmaXy) + eTheta * eTheta / (sigmaTheta * sigmaTheta);
     redundancy += e.rx + e.ry + e.rTheta;
@@ -110,26 +100,38 @@ double meanNormalisedError(const std::vector<IncrementError>& errors,
   return redundancy > 0 ? 3.0 * sum / redundancy : 0.0;
 }
 
-/// The effective degrees of freedom the errors give each of the five sigmas at `model` (in
+/// The effective degrees of freedom the errors give each of the six sigmas at `model` (in
 /// the order of Parameter): over the components a sigma sets, their redundancies, shared by
-/// the two terms of sigma_theta = b |dtheta| + c d in proportion to their parts. Against the
-/// truth, the number of components it sets; against the smoother, what the fit left of them.
-std::array<double, 5> degreesOfFreedom(const std::vector<IncrementError>& errors,
-                                       const slam::OdometryNoiseModel& model)
+/// the two terms of a sigma in proportion to their parts (of the sigma for `linear`, of the
+/// variance for `random_walk`), or the floor's where the terms are below it. Against the truth,
+/// the number of components it sets; against the smoother, what the fit left of them. A term
+/// whose sigma is 0 gets none, and stays 0.
+std::array<double, slam::kOdometrySigmas> degreesOfFreedom(const std::vector<IncrementError>& errors,
+                                                           const slam::OdometryNoiseModel& model)
 {
-  std::array<double, 5> dof{};
-  for (const auto& e : errors)
-  {
-    const double xy = model.sigmaXyPerM * e.distance;
-    dof[xy >= model.sigmaXyMin ? kLogXyPerM : kLogXyMin] += e.rx + e.ry;
-    const double perRad = model.sigmaThetaPerRad * std::abs(e.turn), perM = model.sigmaThetaPerM * e.distance;
-    if (perRad + perM >= model.sigmaThetaMin && perRad + perM > 0)
+  const bool linear = model.growth == slam::OdometryNoiseGrowth::Linear;
+  // The parts of a sigma's two terms, and the floor they are compared with, in the form's units.
+  const auto part = [&](double sigma, double amount) {
+    return linear ? sigma * amount : sigma * sigma * amount;
+  };
+  const auto share = [&](double redundancy, double first, double second, double floor, int firstK,
+                         int secondK, int floorK, std::array<double, slam::kOdometrySigmas>& dof) {
+    if (first + second >= (linear ? floor : floor * floor) && first + second > 0)
     {
-      dof[kLogThetaPerRad] += e.rTheta * perRad / (perRad + perM);
-      dof[kLogThetaPerM] += e.rTheta * perM / (perRad + perM);
+      dof[firstK] += redundancy * first / (first + second);
+      dof[secondK] += redundancy * second / (first + second);
     }
     else
-      dof[kLogThetaMin] += e.rTheta;
+      dof[floorK] += redundancy;
+  };
+  std::array<double, slam::kOdometrySigmas> dof{};
+  for (const auto& e : errors)
+  {
+    const double turn = std::abs(e.turn);
+    share(e.rx + e.ry, part(model.sigmaXyPerM, e.distance), part(model.sigmaXyPerRad, turn),
+          model.sigmaXyMin, kLogXyPerM, kLogXyPerRad, kLogXyMin, dof);
+    share(e.rTheta, part(model.sigmaThetaPerRad, turn), part(model.sigmaThetaPerM, e.distance),
+          model.sigmaThetaMin, kLogThetaPerRad, kLogThetaPerM, kLogThetaMin, dof);
   }
   return dof;
 }
@@ -256,12 +258,13 @@ void fit(const std::vector<IncrementError>& errors, const slam::OdometryNoiseMod
   if (!out.turnsEstimated) normal(0, 0) = 1.0;  // s held at 0
   if (normal(1, 1) <= 0) normal(1, 1) = 1.0;     // no forward travel: no drift to see
   const Eigen::Vector2d initial = normal.ldlt().solve(weighted);
-  double parameters[kParameters] = {logOf(prior.sigmaXyPerM),  logOf(prior.sigmaThetaPerRad),
+  double parameters[kParameters] = {logOf(prior.sigmaXyPerM),  logOf(prior.sigmaXyPerRad),
+                                    logOf(prior.sigmaThetaPerRad),
                                     logOf(prior.sigmaThetaPerM), logOf(prior.sigmaXyMin),
                                     logOf(prior.sigmaThetaMin), initial.x(),
                                     initial.y()};
   auto* function = new ceres::AutoDiffFirstOrderFunction<NegativeLogLikelihood, kParameters>(
-      new NegativeLogLikelihood{&errors});
+      new NegativeLogLikelihood{&errors, prior.growth});
   // Without enough turning the turn terms stay as given (the prior's sigma, no scale error);
   // a sigma the errors say too little about stays the prior's (against the smoother, one whose
   // components the fit absorbed: fitted anyway, it drifts to 0 over the rounds, the fit
@@ -269,7 +272,7 @@ void fit(const std::vector<IncrementError>& errors, const slam::OdometryNoiseMod
   std::vector<int> held;
   if (!out.turnsEstimated) held = {kLogThetaPerRad, kTurnScale};
   out.degreesOfFreedom = degreesOfFreedom(errors, prior);
-  for (int k = 0; k < 5; ++k)
+  for (int k = 0; k < static_cast<int>(slam::kOdometrySigmas); ++k)
   {
     out.estimated[k] = out.degreesOfFreedom[k] >= kMinDegreesOfFreedom &&
                        !(k == kLogThetaPerRad && !out.turnsEstimated);
@@ -283,6 +286,7 @@ void fit(const std::vector<IncrementError>& errors, const slam::OdometryNoiseMod
   };
   out.model = prior;
   out.model.sigmaXyPerM = sigma(kLogXyPerM, prior.sigmaXyPerM);
+  out.model.sigmaXyPerRad = sigma(kLogXyPerRad, prior.sigmaXyPerRad);
   out.model.sigmaThetaPerRad = sigma(kLogThetaPerRad, prior.sigmaThetaPerRad);
   out.model.sigmaThetaPerM = sigma(kLogThetaPerM, prior.sigmaThetaPerM);
   out.model.sigmaXyMin = sigma(kLogXyMin, prior.sigmaXyMin);

@@ -112,10 +112,11 @@ RangeNoiseModel fitModel(const std::vector<RangeError>& errors, const RangeNoise
 /// The largest relative difference between the sigmas of two models.
 double relativeChange(const slam::OdometryNoiseModel& a, const slam::OdometryNoiseModel& b)
 {
-  const auto change = [](double x, double y) { return std::abs(x - y) / std::max(std::abs(y), 1e-12); };
-  return std::max({change(a.sigmaXyPerM, b.sigmaXyPerM), change(a.sigmaThetaPerRad, b.sigmaThetaPerRad),
-                   change(a.sigmaThetaPerM, b.sigmaThetaPerM), change(a.sigmaXyMin, b.sigmaXyMin),
-                   change(a.sigmaThetaMin, b.sigmaThetaMin)});
+  const auto x = a.sigmas(), y = b.sigmas();
+  double largest = 0;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    largest = std::max(largest, std::abs(x[k] - y[k]) / std::max(std::abs(y[k]), 1e-12));
+  return largest;
 }
 
 double relativeChange(const RangeNoiseModel& a, const RangeNoiseModel& b)

@@ -82,3 +82,67 @@ TEST(SlamOdometryNoise, ModelFollowsItsFormula)
   EXPECT_NEAR(std::sqrt(s(0, 0)), 0.00003, 1e-15);
   EXPECT_NEAR(std::sqrt(s(2, 2)), 0.0001, 1e-15);
 }
+
+TEST(SlamOdometryNoise, ARandomWalksVarianceOverAMetreDoesNotDependOnHowThePathIsCut)
+{
+  // 1 m straight in n equal increments, then 1 rad turned in place in n: the increments'
+  // variances add up to sigma_per_m^2 (sigma_theta_per_rad^2, sigma_xy_per_rad^2) for any n
+  // under random_walk, and to sigma_per_m^2 / n under linear: a linear model measured at one
+  // log rate is n times too confident at n times that rate.
+  OdometryNoiseModel walk;
+  walk.growth = OdometryNoiseGrowth::RandomWalk;
+  walk.sigmaXyPerM = 0.004, walk.sigmaXyPerRad = 0.002, walk.sigmaThetaPerRad = 0.01;
+  walk.sigmaThetaPerM = 0.02, walk.sigmaXyMin = 1e-7, walk.sigmaThetaMin = 1e-7;
+  OdometryNoiseModel linear = walk;
+  linear.growth = OdometryNoiseGrowth::Linear;
+  for (const int n : {1, 10, 100})
+  {
+    Eigen::Matrix3d walkDrive = Eigen::Matrix3d::Zero(), walkTurn = walkDrive, linearDrive = walkDrive;
+    for (int k = 0; k < n; ++k)
+    {
+      walkDrive += walk.incrementCovariance(1.0 / n, 0.0, 0.0);
+      walkTurn += walk.incrementCovariance(0.0, 0.0, 1.0 / n);
+      linearDrive += linear.incrementCovariance(1.0 / n, 0.0, 0.0);
+    }
+    EXPECT_NEAR(walkDrive(0, 0), 0.004 * 0.004, 1e-15) << n;
+    EXPECT_NEAR(walkDrive(1, 1), 0.004 * 0.004, 1e-15) << n;
+    EXPECT_NEAR(walkDrive(2, 2), 0.02 * 0.02, 1e-15) << n;
+    EXPECT_NEAR(walkTurn(0, 0), 0.002 * 0.002, 1e-15) << n;
+    EXPECT_NEAR(walkTurn(2, 2), 0.01 * 0.01, 1e-15) << n;
+    EXPECT_NEAR(linearDrive(0, 0), 0.004 * 0.004 / n, 1e-15) << n;
+  }
+  // Driving and turning at once: the variances of the two terms add, sqrt(0.02^2 x 0.25 +
+  // 0.01^2 x 0.5) = 0.0122 rad for 0.25 m turning 0.5 rad; linear adds the sigmas,
+  // 0.01 x 0.5 + 0.02 x 0.25 = 0.01.
+  EXPECT_NEAR(std::sqrt(walk.incrementCovariance(0.25, 0.0, 0.5)(2, 2)), std::sqrt(0.0001 + 0.00005), 1e-15);
+  EXPECT_NEAR(std::sqrt(linear.incrementCovariance(0.25, 0.0, 0.5)(2, 2)), 0.01, 1e-15);
+  // Below the floors, the floors.
+  walk.sigmaXyMin = 1e-3, walk.sigmaThetaMin = 2e-3;
+  const Eigen::Matrix3d still = walk.incrementCovariance(0.0, 0.0, 0.0);
+  EXPECT_NEAR(std::sqrt(still(0, 0)), 1e-3, 1e-15);
+  EXPECT_NEAR(std::sqrt(still(2, 2)), 2e-3, 1e-15);
+}
+
+TEST(SlamOdometryNoise, TheGrowthIsReadAndWrittenByItsWord)
+{
+  mrpt::config::CConfigFileMemory file(std::string("[odometry_noise]\ngrowth = random_walk\nsigma_xy_per_rad = 0.001\n"));
+  OdometryNoiseOptions o;
+  o.loadFromConfigFile(file, "odometry_noise");
+  EXPECT_EQ(o.model.growth, OdometryNoiseGrowth::RandomWalk);
+  EXPECT_EQ(o.model.sigmaXyPerRad, 0.001);
+  mrpt::config::CConfigFileMemory written;
+  o.saveToConfigFile(written, "odometry_noise");
+  EXPECT_EQ(written.read_string("odometry_noise", "growth", ""), "random_walk");
+  mrpt::config::CConfigFileMemory bad(std::string("[odometry_noise]\ngrowth = sqrt\n"));
+  try
+  {
+    o.loadFromConfigFile(bad, "odometry_noise");
+    FAIL() << "growth = sqrt accepted";
+  }
+  catch (const ConfigError& e)
+  {
+    // The error names the key and the words it takes.
+    EXPECT_NE(std::string(e.what()).find("growth"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("random_walk"), std::string::npos) << e.what();
+  }
+}

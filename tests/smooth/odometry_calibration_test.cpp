@@ -23,7 +23,8 @@ struct NoisyOdometry
 };
 
 NoisyOdometry simulate(const slam::OdometryNoiseModel& model, double turnScaleError,
-                       std::size_t steps, unsigned seed, double headingDrift = 0.0)
+                       std::size_t steps, unsigned seed, double headingDrift = 0.0,
+                       double stepScale = 1.0)
 {
   std::mt19937 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -33,14 +34,15 @@ NoisyOdometry simulate(const slam::OdometryNoiseModel& model, double turnScaleEr
   out.odometry.push_back(odometry);
   for (std::size_t k = 0; k < steps; ++k)
   {
-    // 40 steps of 4 cm, then 30 steps turning 3 degrees in place, then a short stop.
+    // 40 steps of 4 cm, then 30 steps turning 3 degrees in place, then a short stop (each
+    // step stepScale times that: a log rate 1 / stepScale times as high).
     const std::size_t phase = k % 80;
     double distance = 0, turn = 0;
     if (phase < 40)
-      distance = 0.04;
+      distance = 0.04 * stepScale;
     else if (phase < 70)
-      turn = 3.0 * M_PI / 180;
-    const double sigmaXy = model.sigmaXy(distance), sigmaTheta = model.sigmaTheta(distance, turn);
+      turn = 3.0 * M_PI / 180 * stepScale;
+    const double sigmaXy = model.sigmaXy(distance, turn), sigmaTheta = model.sigmaTheta(distance, turn);
     const bool standing = distance == 0 && turn == 0;
     const Pose2 read(distance, 0, turn);
     const Pose2 actual(distance + (standing ? 0 : sigmaXy * normal(rng)),
@@ -55,9 +57,15 @@ NoisyOdometry simulate(const slam::OdometryNoiseModel& model, double turnScaleEr
   return out;
 }
 
-/// The simulated odometry's noise, in the order of slam::OdometryNoiseModel: sigma_xy_per_m,
-/// sigma_theta_per_rad, sigma_theta_per_m, sigma_xy_min, sigma_theta_min.
-slam::OdometryNoiseModel truthModel() { return {0.008, 0.02, 0.03, 2e-4, 3e-4}; }
+/// The simulated odometry's noise (linear growth, no position noise per radian: the floor
+/// stands for it).
+slam::OdometryNoiseModel truthModel()
+{
+  slam::OdometryNoiseModel model;
+  model.sigmaXyPerM = 0.008, model.sigmaThetaPerRad = 0.02, model.sigmaThetaPerM = 0.03;
+  model.sigmaXyMin = 2e-4, model.sigmaThetaMin = 3e-4;
+  return model;
+}
 
 TEST(OdometryCalibration, RecoversTheModelAndTurnScaleTheOdometryWasMadeWith)
 {
@@ -77,6 +85,41 @@ TEST(OdometryCalibration, RecoversTheModelAndTurnScaleTheOdometryWasMadeWith)
   // 1/8 of the steps stand still and are left out.
   EXPECT_EQ(fit.increments, 35000u);
   EXPECT_NEAR(fit.distanceM, 20000 * 0.04, 1e-6);
+}
+
+TEST(OdometryCalibration, ARandomWalkFittedAtOneRateIsTheOneAtAnother)
+{
+  // Odometry whose errors are a random walk (wheel slip, as the simulator's: sigma^2 per metre
+  // and per radian, and position noise when turning in place), logged with increments of 4 cm
+  // and 3 degrees and with a quarter of that (four times the rate). Fitted as a random walk,
+  // each log gives the walk's sigmas (5 %: over five standard errors at these counts); fitted
+  // as linear, the sigma per metre of the faster log is twice the slower's (sqrt(4): the
+  // linear model's sigma is per increment), so a linear model holds at its log's rate only.
+  slam::OdometryNoiseModel walk;
+  walk.growth = slam::OdometryNoiseGrowth::RandomWalk;
+  walk.sigmaXyPerM = 0.004, walk.sigmaXyPerRad = 0.003, walk.sigmaThetaPerRad = 0.006;
+  walk.sigmaThetaPerM = 0.008, walk.sigmaXyMin = 1e-6, walk.sigmaThetaMin = 1e-6;
+  // Linear, with the same terms (no floor to take up the short increments' noise).
+  slam::OdometryNoiseModel linearPrior = walk;
+  linearPrior.growth = slam::OdometryNoiseGrowth::Linear;
+  slam::OdometryNoiseModel walkPrior = walk;
+  walkPrior.sigmaXyPerM *= 2, walkPrior.sigmaXyPerRad /= 2, walkPrior.sigmaThetaPerRad *= 2;
+  walkPrior.sigmaThetaPerM /= 2;
+  double linearPerM[2];
+  for (int k = 0; k < 2; ++k)
+  {
+    const double scale = k == 0 ? 1.0 : 0.25;
+    const auto data = simulate(walk, 0.0, 40000, 21 + k, 0.0, scale);
+    const auto fit = calibrateOdometryNoise(data.odometry, data.reference, walkPrior);
+    EXPECT_EQ(fit.model.growth, slam::OdometryNoiseGrowth::RandomWalk);
+    EXPECT_NEAR(fit.model.sigmaXyPerM, walk.sigmaXyPerM, 0.05 * walk.sigmaXyPerM) << scale;
+    EXPECT_NEAR(fit.model.sigmaXyPerRad, walk.sigmaXyPerRad, 0.05 * walk.sigmaXyPerRad) << scale;
+    EXPECT_NEAR(fit.model.sigmaThetaPerRad, walk.sigmaThetaPerRad, 0.05 * walk.sigmaThetaPerRad) << scale;
+    EXPECT_NEAR(fit.model.sigmaThetaPerM, walk.sigmaThetaPerM, 0.05 * walk.sigmaThetaPerM) << scale;
+    EXPECT_NEAR(fit.normalisedErrorFitted, 3.0, 0.03) << scale;
+    linearPerM[k] = calibrateOdometryNoise(data.odometry, data.reference, linearPrior).model.sigmaXyPerM;
+  }
+  EXPECT_NEAR(linearPerM[1] / linearPerM[0], 2.0, 0.1);
 }
 
 TEST(OdometryCalibration, TheTurnScalesStandardErrorIsItsSpreadOverLogsOfTheRobot)

@@ -49,7 +49,7 @@ SmootherInput roomRun(const slam::OdometryNoiseModel& odometry, double rangeSigm
       {
         const bool turning = k >= steps;
         const double distance = turning ? 0.0 : 0.04, turn = turning ? 3.0 * M_PI / 180 : 0.0;
-        const double sxy = odometry.sigmaXy(distance), sth = odometry.sigmaTheta(distance, turn);
+        const double sxy = odometry.sigmaXy(distance, turn), sth = odometry.sigmaTheta(distance, turn);
         truth = compose(truth, Pose2(distance + sxy * normal(rng), sxy * normal(rng),
                                      turn * (1 + turnScaleError) + sth * normal(rng)));
         read = compose(read, Pose2(distance, 0, turn));
@@ -112,9 +112,14 @@ SmootherInput roomRun(const slam::OdometryNoiseModel& odometry, double rangeSigm
   return input;
 }
 
-/// The test robot's odometry noise, in the order of slam::OdometryNoiseModel: sigma_xy_per_m,
-/// sigma_theta_per_rad, sigma_theta_per_m, sigma_xy_min, sigma_theta_min.
-slam::OdometryNoiseModel robotModel() { return {0.03, 0.05, 0.02, 1e-4, 1e-4}; }
+/// The test robot's odometry noise (linear growth).
+slam::OdometryNoiseModel robotModel()
+{
+  slam::OdometryNoiseModel model;
+  model.sigmaXyPerM = 0.03, model.sigmaThetaPerRad = 0.05, model.sigmaThetaPerM = 0.02;
+  model.sigmaXyMin = 1e-4, model.sigmaThetaMin = 1e-4;
+  return model;
+}
 
 SmootherOptions plainLeastSquares()
 {

@@ -1,5 +1,5 @@
 // sonarslam calibrate --rawlog FILE [--reference truth | --reference FILE.tum] [--config FILE]
-//                     [--out FILE.ini]
+//                     [--growth linear|random_walk] [--out FILE.ini]
 // sonarslam calibrate --rawlog FILE --reference smoother --slam DIR [--config FILE] [--out FILE.ini]
 //
 // Calibration instead of tuning: estimates the [odometry_noise] sigmas (and reports the turn
@@ -27,6 +27,7 @@
 #include "command.h"
 
 #include <sonarslam/core/atomic_file.h>
+#include <sonarslam/core/pose.h>
 #include <sonarslam/detect/line_detector.h>
 #include <sonarslam/io/rawlog_reader.h>
 #include <sonarslam/pipeline/stages.h>
@@ -56,6 +57,8 @@ namespace
 struct CalibrateArguments
 {
   std::string rawlog, reference = "truth", config, out, slamDir;
+  /// The model form to fit (`[odometry_noise] growth`); empty: the prior's.
+  std::string growth;
   bool allowTruncated = false;
   /// The INI the priors come from: --config, else the slam run's effective one, else none.
   std::string priorConfig() const
@@ -107,6 +110,57 @@ slam::OdometryNoiseModel priorModel(const std::string& path)
     throw UsageError(std::string("calibrate: ") + e.what());
   }
   return options.model;
+}
+
+/// `prior` in the form `growth`, equal to it per increment at this log's median increment: a
+/// sigma per metre of one increment d long is sigma_per_m * d under linear, sigma_per_m * sqrt(d)
+/// under random_walk (and per radian likewise, at the median turn of the increments whose heading sigma is
+/// mostly the turn's).
+/// The fit starts from it, and a sigma the log says too little about stays it.
+slam::OdometryNoiseModel inGrowth(slam::OdometryNoiseModel prior, slam::OdometryNoiseGrowth growth,
+                                  const std::vector<Pose2>& odometry)
+{
+  if (prior.growth == growth) return prior;
+  std::vector<double> distances, turns;
+  for (std::size_t k = 1; k < odometry.size(); ++k)
+  {
+    const Pose2 d = between(odometry[k - 1], odometry[k]);
+    const double distance = std::hypot(d.x, d.y), turn = std::abs(d.phi);
+    if (distance > 1e-6) distances.push_back(distance);
+    // The turns of the increments whose heading sigma is the turn's more than the distance's
+    // (not the straight drive's small heading noise).
+    const bool linear = prior.growth == slam::OdometryNoiseGrowth::Linear;
+    const double perRadPart = prior.sigmaThetaPerRad * (linear ? turn : std::sqrt(turn));
+    const double perMPart = prior.sigmaThetaPerM * (linear ? distance : std::sqrt(distance));
+    if (turn > 1e-6 && perRadPart > perMPart) turns.push_back(turn);
+  }
+  const auto median = [](std::vector<double> v) {
+    if (v.empty()) return 1.0;  // no such increments: the two forms agree at 1
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  // linear -> random_walk multiplies by sqrt(d), the other way divides.
+  const bool toWalk = growth == slam::OdometryNoiseGrowth::RandomWalk;
+  const double perM = toWalk ? std::sqrt(median(distances)) : 1.0 / std::sqrt(median(distances));
+  const double perRad = toWalk ? std::sqrt(median(turns)) : 1.0 / std::sqrt(median(turns));
+  prior.growth = growth;
+  prior.sigmaXyPerM *= perM;
+  prior.sigmaThetaPerM *= perM;
+  prior.sigmaThetaPerRad *= perRad;
+  prior.sigmaXyPerRad *= perRad;
+  if (toWalk)
+  {
+    // A linear prior without a turn's position noise let the floor stand for it: the walk
+    // starts with the floor's sigma at the median turn.
+    if (prior.sigmaXyPerRad == 0) prior.sigmaXyPerRad = prior.sigmaXyMin / std::sqrt(median(turns));
+    // The floors are a standing robot's, and a floor per increment grows with the rate: the
+    // walk's are the noise of 1 mm driven and of 1 mrad turned, below the increments of any
+    // usual rate (fitted on one log, a floor takes up the moving increments' noise, which at
+    // one rate and speed it explains as well as the walk does).
+    prior.sigmaXyMin = prior.sigmaXyPerM * std::sqrt(1e-3);
+    prior.sigmaThetaMin = prior.sigmaThetaPerRad * std::sqrt(1e-3);
+  }
+  return prior;
 }
 
 /// The reference pose of every step: the log's truth, or the TUM file's pose stamped with the
@@ -223,11 +277,9 @@ std::string iniSection(const slam::OdometryNoiseModel& model, const smooth::Odom
        << " rad/m (the EKF estimates it when [slam] initial_sigma_heading_drift is about its size "
           "or more)\n; normalised increment error (3 when consistent): prior "
        << fit.normalisedErrorPrior << ", fitted " << fit.normalisedErrorFitted << "\n";
-  static const char* const kSigmaKeys[5] = {"sigma_xy_per_m", "sigma_theta_per_rad",
-                                             "sigma_theta_per_m", "sigma_xy_min", "sigma_theta_min"};
   std::string kept;
-  for (int k = 0; k < 5; ++k)
-    if (!fit.estimated[k]) kept += std::string(kept.empty() ? "" : ", ") + kSigmaKeys[k];
+  for (std::size_t k = 0; k < slam::kOdometrySigmas; ++k)
+    if (!fit.estimated[k]) kept += std::string(kept.empty() ? "" : ", ") + slam::kOdometrySigmaKeys[k];
   if (!kept.empty())
     text << "; kept at the prior's (the log says too little of them: fewer than 20 effective "
             "degrees of freedom, or too little turning): "
@@ -321,7 +373,7 @@ void calibrate(const CalibrateArguments& args)
   if (!onSmoother && !args.slamDir.empty())
     throw UsageError("calibrate: --slam is for --reference smoother (the reference is " +
                      args.reference + ")");
-  const slam::OdometryNoiseModel prior = priorModel(args.priorConfig());
+  slam::OdometryNoiseModel prior = priorModel(args.priorConfig());
   io::RawlogReadOptions readOptions;
   readOptions.allowTruncated = args.allowTruncated;
   io::Run run;
@@ -335,6 +387,8 @@ void calibrate(const CalibrateArguments& args)
   }
   std::vector<Pose2> odometry;
   for (const auto& step : run.steps) odometry.push_back(step.odometry);
+  if (!args.growth.empty())
+    prior = inGrowth(prior, *fromString(args.growth, slam::kOdometryNoiseGrowthNames), odometry);
 
   smooth::OdometryCalibration fit;
   std::optional<smooth::RangeCalibration> range;
@@ -360,25 +414,21 @@ void calibrate(const CalibrateArguments& args)
   }
 
   // A sigma the log said too little about is the prior's (OdometryCalibration::estimated).
-  const auto note = [&](int k) {
+  const auto note = [&](std::size_t k) {
     if (fit.estimated[k]) return std::string();
-    if (k == 1 && !fit.turnsEstimated) return std::string("  (kept: too little turning)");
+    if (slam::kOdometrySigmaKeys[k] == std::string("sigma_theta_per_rad") && !fit.turnsEstimated)
+      return std::string("  (kept: too little turning)");
     char text[96];
     std::snprintf(text, sizeof text, "  (kept: %.1f effective degrees of freedom, 20 needed)",
                   fit.degreesOfFreedom[k]);
     return std::string(text);
   };
   std::printf("%-20s %12s %12s\n", "[odometry_noise]", "prior", "fitted");
-  std::printf("%-20s %12.5f %12.5f%s\n", "sigma_xy_per_m", prior.sigmaXyPerM, fit.model.sigmaXyPerM,
-              note(0).c_str());
-  std::printf("%-20s %12.5f %12.5f%s\n", "sigma_theta_per_rad", prior.sigmaThetaPerRad,
-              fit.model.sigmaThetaPerRad, note(1).c_str());
-  std::printf("%-20s %12.5f %12.5f%s\n", "sigma_theta_per_m", prior.sigmaThetaPerM,
-              fit.model.sigmaThetaPerM, note(2).c_str());
-  std::printf("%-20s %12.2e %12.2e%s\n", "sigma_xy_min", prior.sigmaXyMin, fit.model.sigmaXyMin,
-              note(3).c_str());
-  std::printf("%-20s %12.2e %12.2e%s\n", "sigma_theta_min", prior.sigmaThetaMin,
-              fit.model.sigmaThetaMin, note(4).c_str());
+  std::printf("%-20s %25s\n", "growth", toString(prior.growth, slam::kOdometryNoiseGrowthNames).c_str());
+  const auto priorSigmas = prior.sigmas(), fittedSigmas = fit.model.sigmas();
+  for (std::size_t k = 0; k < slam::kOdometrySigmas; ++k)
+    std::printf(k < 4 ? "%-20s %12.5f %12.5f%s\n" : "%-20s %12.2e %12.2e%s\n", slam::kOdometrySigmaKeys[k],
+                priorSigmas[k], fittedSigmas[k], note(k).c_str());
   std::printf("turn scale error %.4f +- %.4f (%.2f %% of every turn); heading drift %.5f rad/m (%.2f "
               "deg per 10 m); normalised increment error, 3 when consistent: prior %.2f, fitted "
               "%.2f\n",
@@ -419,6 +469,12 @@ const CommandRegistration registration{"calibrate", [](CLI::App& program) {
                       "INI whose [odometry_noise] (and reading noise) is the prior (floors kept, "
                       "table's first column); default with --slam: DIR/config.ini")
       ->check(CLI::ExistingFile);
+  command->add_option("--growth", args->growth,
+                      "The model form to fit, [odometry_noise] growth: linear (an increment's "
+                      "sigma in proportion to its length: holds at the log's rate only) or "
+                      "random_walk (its variance in proportion: holds at any rate); default: "
+                      "the prior's")
+      ->check(CLI::IsMember({"linear", "random_walk"}));
   command->add_option("--out", args->out, "Write the fitted INI sections here");
   command->add_flag("--allow-truncated", args->allowTruncated,
                     "Use a truncated rawlog up to its break instead of failing");

@@ -7,7 +7,7 @@
 
 namespace sonarslam::slam
 {
-/// Reads and writes the five keys of OdometryNoiseModel; every key must lie in [0, 10] and
+/// Reads and writes the keys of OdometryNoiseModel: its growth and six sigmas, each in [0, 10];
 /// unknown keys are an error.
 struct OdometryNoiseOptions : public mrpt::config::CLoadableOptions
 {

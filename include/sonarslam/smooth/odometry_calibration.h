@@ -37,12 +37,11 @@ struct OdometryCalibration
   /// False when the log turned too little (less than pi/2 in all) to estimate the turn terms:
   /// sigma_theta_per_rad is then the prior's and turnScaleError 0.
   bool turnsEstimated = true;
-  /// Per sigma of the model (sigma_xy_per_m, sigma_theta_per_rad, sigma_theta_per_m,
-  /// sigma_xy_min, sigma_theta_min): the effective degrees of freedom the errors gave it (the
+  /// Per sigma of the model (in the order of slam::kOdometrySigmaKeys): the effective degrees of freedom the errors gave it (the
   /// components it sets; against the smoother, the redundancy the fit left them), and whether
   /// it was estimated: below 20, or a turn term with too little turning, it is the prior's.
-  std::array<double, 5> degreesOfFreedom{};
-  std::array<bool, 5> estimated{true, true, true, true, true};
+  std::array<double, slam::kOdometrySigmas> degreesOfFreedom{};
+  std::array<bool, slam::kOdometrySigmas> estimated{true, true, true, true, true, true};
   /// Odometry increments used: the steps minus one, less those of a robot standing still
   /// (no motion read, no error made: they say nothing about the noise).
   std::size_t increments = 0;
