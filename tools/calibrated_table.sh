@@ -11,6 +11,9 @@
 #   tools/calibrated_table.sh [BUILD_DIR] [FIRST_SEED] [LAST_SEED] [SCENARIO...]
 #   (defaults: build, 1, 10, home_like poles column office)
 #
+# GROWTH=random_walk (or linear) fits that form of the odometry noise (`calibrate --growth`);
+# unset, each configuration's own.
+#
 # Every run is `sonarslam simulate --scenario datasets/scenarios/S.ini --seed N` then
 # `sonarslam slam --config C`. RAWLOG_CACHE=DIR keeps (and reuses) the simulated logs there.
 set -euo pipefail
@@ -32,7 +35,7 @@ rawlog_of() {  # rawlog_of SCENARIO SEED: the simulated log (made once)
 }
 
 echo "**The EKF with the defaults and after \`sonarslam calibrate\`** ([odometry_noise] and the" \
-     "turn scale prior fitted on seed $calibration_seed of the same scenario against its truth)," \
+     "turn scale prior fitted on seed $calibration_seed of the same scenario against its truth${GROWTH:+, growth = $GROWTH})," \
      "seeds $first-$last: EKF ATE median, RPE over the odometry's (median of the runs), robot-pose" \
      "NEES median of the runs, Monte-Carlo NEES (share of the steps inside its band)"
 echo
@@ -45,7 +48,7 @@ for scenario in "${scenarios[@]}"; do
   cp "$(config_for "$scenario")" "$work/$scenario-default.ini"
   echo "$script_name: $scenario: calibrating on seed $calibration_seed" >&2
   calibrated_config "$work/$scenario-default.ini" "$(rawlog_of "$scenario" $calibration_seed)" \
-    "$work/$scenario-calibrated.ini"
+    "$work/$scenario-calibrated.ini" "${GROWTH:-}"
   row="| $scenario |"
   for config in default calibrated; do
     for seed in $(seq "$first" "$last"); do

@@ -20,14 +20,16 @@ config_for() {
   esac
 }
 
-# calibrated_config CONFIG RAWLOG OUT: CONFIG with the sections `sonarslam calibrate` fits on
-# RAWLOG against its ground truth (issue 12 item 8: [odometry_noise], and [slam]'s turn scale
-# prior) merged in: each key it writes replaces CONFIG's in the same section, or is added at
-# the section's end (a new section at the file's end). The fitted sections alone are kept as
+# calibrated_config CONFIG RAWLOG OUT [GROWTH]: CONFIG with the sections `sonarslam calibrate`
+# fits on RAWLOG against its ground truth (issue 12 item 8: [odometry_noise], and [slam]'s turn
+# scale prior) merged in: each key it writes replaces CONFIG's in the same section, or is added
+# at the section's end (a new section at the file's end). GROWTH (linear or random_walk) is the
+# form to fit, `calibrate --growth`; default: CONFIG's. The fitted sections alone are kept as
 # OUT.noise.ini. calibrate's table goes to stderr.
 calibrated_config() {
-  local config=$1 rawlog=$2 out=$3
-  "$sonarslam" calibrate --rawlog "$rawlog" --config "$config" --out "$out.noise.ini" >&2
+  local config=$1 rawlog=$2 out=$3 growth=${4:-}
+  "$sonarslam" calibrate --rawlog "$rawlog" --config "$config" ${growth:+--growth "$growth"} \
+    --out "$out.noise.ini" >&2
   awk '
     function key(line) { sub(/[ \t]*=.*/, "", line); return line }
     function flush(   k) { for (k in fit) if (index(k, section SUBSEP) == 1 && !(k in done)) {
