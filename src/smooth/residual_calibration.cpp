@@ -156,15 +156,21 @@ RangeCalibration calibrateRangeNoise(const std::vector<results::ReadingUpdate>& 
   }
   RangeCalibration out;
   out.model = prior;
+  out.wallReadingsSeen = std::count_if(all.begin(), all.end(), [](const RangeError& e) { return e.wall; });
+  out.pointReadingsSeen = all.size() - out.wallReadingsSeen;
   // Outliers by the current model; refit on the rest until the set no longer changes.
   std::vector<RangeError> used = all;
   for (int round = 0; round < 10; ++round)
   {
     const std::size_t walls = std::count_if(used.begin(), used.end(), [](const RangeError& e) { return e.wall; });
     const std::size_t points = used.size() - walls;
-    if (used.size() < 30)
-      throw CalibrationError("only " + std::to_string(used.size()) +
-                             " readings to fit the range noise to: at least 30 are needed");
+    if (walls < 30 && points < 30)
+    {
+      // Too few of either: the prior's terms, none refused.
+      out.model = prior, out.wallReadings = out.pointReadings = 0;
+      used = all;
+      break;
+    }
     // a and b from walls only: the point term would take what they leave.
     out.model = fitModel(used, out.model, walls >= 30, points >= 30);
     out.wallReadings = walls >= 30 ? walls : 0;

@@ -230,15 +230,24 @@ TEST(SmootherCalibration, RecoversTheOdometryAndRangeNoiseOfALogWithoutTruth)
   EXPECT_LT(naive.model.sigmaXyPerM, 0.5 * truth.sigmaXyPerM);
 }
 
-TEST(SmootherCalibration, TooFewReadingsIsACalibrationError)
+TEST(SmootherCalibration, TooFewReadingsKeepThePriorsRangeNoise)
 {
-  // A log of 20 readings says too little of their noise (30 are needed).
+  // A log of 20 readings says too little of their noise (30 are needed): the prior's terms,
+  // exactly, with the count that was too small (a short real log, the Udacity one's 25 wall
+  // readings, still calibrates its odometry).
   const SmootherInput input = roomRun(robotModel(), 0.01, 7);
   SmootherResiduals residuals;
   smoothRun(input, plainLeastSquares(), &residuals);
   residuals.readings.resize(20);
-  EXPECT_THROW(calibrateRangeNoise(input.readings, residuals.readings, RangeNoiseModel{}),
-               CalibrationError);
+  RangeNoiseModel prior;
+  prior.stdM = 0.02, prior.stdFraction = 0.003, prior.pointExtraM = 0.01;
+  const RangeCalibration kept = calibrateRangeNoise(input.readings, residuals.readings, prior);
+  EXPECT_EQ(kept.model.stdM, prior.stdM);
+  EXPECT_EQ(kept.model.stdFraction, prior.stdFraction);
+  EXPECT_EQ(kept.model.pointExtraM, prior.pointExtraM);
+  EXPECT_EQ(kept.wallReadings + kept.pointReadings, 0u);
+  EXPECT_EQ(kept.wallReadingsSeen + kept.pointReadingsSeen, 20u);
+  EXPECT_EQ(kept.outliers, 0u);
   // A residual of a reading the run does not have.
   residuals.readings.back().row = input.readings.size();
   EXPECT_THROW(calibrateRangeNoise(input.readings, residuals.readings, RangeNoiseModel{}),

@@ -286,8 +286,12 @@ std::string iniSection(const slam::OdometryNoiseModel& model, const smooth::Odom
          << kept << "\n";
   if (range)
     text << "; " << range->wallReadings << " wall and " << range->pointReadings
-         << " point readings (" << range->outliers
-         << " outliers left out); normalised reading error (1 when consistent): prior "
+         << " point readings (" << range->outliers << " outliers left out"
+         << (range->wallReadings ? "" : "; range_std_m and range_std_fraction kept at the prior's: "
+                                        + std::to_string(range->wallReadingsSeen) + " wall readings, 30 needed")
+         << (range->pointReadings ? "" : "; point_range_std_m kept at the prior's: " +
+                                             std::to_string(range->pointReadingsSeen) + " point readings, 30 needed")
+         << "); normalised reading error (1 when consistent): prior "
          << range->normalisedErrorPrior << ", fitted " << range->normalisedErrorFitted << "\n";
   text << ini.getContent();
   const bool consistentFilter = observabilityConstrained(args.priorConfig());
@@ -353,11 +357,16 @@ smooth::SmootherCalibration calibrateOnSmoother(const CalibrateArguments& args, 
 void printRange(const smooth::RangeNoiseModel& prior, const smooth::RangeCalibration& fit)
 {
   std::printf("%-20s %12s %12s\n", "[line_detector]", "prior", "fitted");
-  std::printf("%-20s %12.5f %12.5f%s\n", "range_std_m", prior.stdM, fit.model.stdM,
-              fit.wallReadings ? "" : "  (kept: no wall readings)");
-  std::printf("%-20s %12.5f %12.5f\n", "range_std_fraction", prior.stdFraction, fit.model.stdFraction);
+  const auto kept = [](std::size_t used, std::size_t seen, const char* type) {
+    if (used) return std::string();
+    return "  (kept: " + std::to_string(seen) + " " + type + " readings, 30 needed)";
+  };
+  const std::string walls = kept(fit.wallReadings, fit.wallReadingsSeen, "wall");
+  std::printf("%-20s %12.5f %12.5f%s\n", "range_std_m", prior.stdM, fit.model.stdM, walls.c_str());
+  std::printf("%-20s %12.5f %12.5f%s\n", "range_std_fraction", prior.stdFraction,
+              fit.model.stdFraction, walls.c_str());
   std::printf("%-20s %12.5f %12.5f%s\n", "[slam] point_range_std_m", prior.pointExtraM,
-              fit.model.pointExtraM, fit.pointReadings ? "" : "  (kept: no point readings)");
+              fit.model.pointExtraM, kept(fit.pointReadings, fit.pointReadingsSeen, "point").c_str());
   std::printf("%zu wall and %zu point readings, %zu outliers left out; normalised reading error, "
               "1 when consistent: prior %.2f, fitted %.2f\n",
               fit.wallReadings, fit.pointReadings, fit.outliers, fit.normalisedErrorPrior,

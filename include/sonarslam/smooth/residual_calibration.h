@@ -37,7 +37,9 @@ struct RangeCalibration
   /// the least range_std_m), the point term from the point readings (kept without them), the
   /// wall term the prior's.
   RangeNoiseModel model;
-  std::size_t wallReadings = 0, pointReadings = 0;  ///< Used in the fit.
+  std::size_t wallReadings = 0, pointReadings = 0;  ///< Used in the fit (0: that term kept).
+  /// With a residual, before outliers: fewer than 30 of a type leave its terms the prior's.
+  std::size_t wallReadingsSeen = 0, pointReadingsSeen = 0;
   /// Left out: more than 4 fitted sigmas off (an echo of something else than the landmark it
   /// updated: the smoother's robust loss bounds their weight, not their residual).
   std::size_t outliers = 0;
@@ -49,8 +51,8 @@ struct RangeCalibration
 
 /// Maximum-likelihood fit of RangeNoiseModel to the smoother's reading residuals
 /// (`residuals[i].row` indexes `readings`), each of expected square sigma^2 (1 - h): the
-/// estimating equations of calibrateOdometryNoiseFromResiduals. Throws CalibrationError with
-/// fewer than 30 readings used.
+/// estimating equations of calibrateOdometryNoiseFromResiduals. A type with fewer than 30
+/// readings keeps the prior's terms (a short log's odometry can still be calibrated).
 RangeCalibration calibrateRangeNoise(const std::vector<results::ReadingUpdate>& readings,
                                      const std::vector<ReadingResidual>& residuals,
                                      const RangeNoiseModel& prior);
