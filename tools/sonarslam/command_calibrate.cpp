@@ -326,10 +326,11 @@ smooth::SmootherCalibration calibrateOnSmoother(const CalibrateArguments& args, 
     return smooth::calibrateFromSmoother(
         std::move(input), options.smoother, rangePrior(args.priorConfig()), 8,
         [](const smooth::SmootherCalibration& round) {
-          const slam::OdometryNoiseModel& m = round.odometry.model;
-          std::cerr << "calibrate: solve " << round.rounds << ": sigma_xy_per_m " << m.sigmaXyPerM
-                    << ", sigma_theta_per_rad " << m.sigmaThetaPerRad << ", sigma_theta_per_m "
-                    << m.sigmaThetaPerM;
+          // The four sigmas that grow with the motion (the floors are in the final table).
+          const auto sigmas = round.odometry.model.sigmas();
+          std::cerr << "calibrate: solve " << round.rounds << ":";
+          for (std::size_t k = 0; k < 4; ++k)
+            std::cerr << (k ? ", " : " ") << slam::kOdometrySigmaKeys[k] << " " << sigmas[k];
           if (round.range)
             std::cerr << ", range sigma sqrt(" << round.range->model.stdM << "^2 + ("
                       << round.range->model.stdFraction << " d)^2)";
