@@ -164,7 +164,7 @@ RangeCalibration calibrateRangeNoise(const std::vector<results::ReadingUpdate>& 
   {
     const std::size_t walls = std::count_if(used.begin(), used.end(), [](const RangeError& e) { return e.wall; });
     const std::size_t points = used.size() - walls;
-    if (walls < 30 && points < 30)
+    if (walls < kLeastReadingsToFit && points < kLeastReadingsToFit)
     {
       // Too few of either: the prior's terms, none refused.
       out.model = prior, out.wallReadings = out.pointReadings = 0;
@@ -172,9 +172,10 @@ RangeCalibration calibrateRangeNoise(const std::vector<results::ReadingUpdate>& 
       break;
     }
     // a and b from walls only: the point term would take what they leave.
-    out.model = fitModel(used, out.model, walls >= 30, points >= 30);
-    out.wallReadings = walls >= 30 ? walls : 0;
-    out.pointReadings = points >= 30 ? points : 0;
+    const bool fitWalls = walls >= kLeastReadingsToFit, fitPoints = points >= kLeastReadingsToFit;
+    out.model = fitModel(used, out.model, fitWalls, fitPoints);
+    out.wallReadings = fitWalls ? walls : 0;
+    out.pointReadings = fitPoints ? points : 0;
     std::vector<RangeError> kept;
     for (const RangeError& e : all)
     {

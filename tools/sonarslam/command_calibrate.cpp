@@ -112,11 +112,11 @@ slam::OdometryNoiseModel priorModel(const std::string& path)
   return options.model;
 }
 
-/// `prior` in the form `growth`, equal to it per increment at this log's median increment: a
-/// sigma per metre of one increment d long is sigma_per_m * d under linear, sigma_per_m * sqrt(d)
-/// under random_walk (and per radian likewise, at the median turn of the increments whose heading sigma is
-/// mostly the turn's).
-/// The fit starts from it, and a sigma the log says too little about stays it.
+/// `prior` in the form `growth`, equal to it per increment at this log's median increment: an
+/// increment d long has sigma sigma_per_m * d under linear, sigma_per_m * sqrt(d) under
+/// random_walk (and per radian likewise, at the median turn of the increments whose heading
+/// sigma is mostly the turn's). The fit starts from it, and a sigma the log says too little
+/// about stays it.
 slam::OdometryNoiseModel inGrowth(slam::OdometryNoiseModel prior, slam::OdometryNoiseGrowth growth,
                                   const std::vector<Pose2>& odometry)
 {
@@ -258,6 +258,17 @@ std::string rangeSections(const smooth::RangeCalibration& range, bool consistent
   return text.str();
 }
 
+/// Why a type's range noise terms were kept: "only 24 wall readings, 30 needed", or, where the
+/// outliers took the rest, "fewer than 30 of the 40 wall readings left after the outliers".
+std::string tooFew(std::size_t seen, const char* type)
+{
+  const std::string least = std::to_string(smooth::kLeastReadingsToFit);
+  if (seen < smooth::kLeastReadingsToFit)
+    return "only " + std::to_string(seen) + " " + type + " readings, " + least + " needed";
+  return "fewer than " + least + " of the " + std::to_string(seen) + " " + type +
+         " readings left after the outliers";
+}
+
 std::string iniSection(const slam::OdometryNoiseModel& model, const smooth::OdometryCalibration& fit,
                        const std::optional<smooth::RangeCalibration>& range,
                        const CalibrateArguments& args)
@@ -287,10 +298,10 @@ std::string iniSection(const slam::OdometryNoiseModel& model, const smooth::Odom
   if (range)
     text << "; " << range->wallReadings << " wall and " << range->pointReadings
          << " point readings (" << range->outliers << " outliers left out"
-         << (range->wallReadings ? "" : "; range_std_m and range_std_fraction kept at the prior's: "
-                                        + std::to_string(range->wallReadingsSeen) + " wall readings, 30 needed")
-         << (range->pointReadings ? "" : "; point_range_std_m kept at the prior's: " +
-                                             std::to_string(range->pointReadingsSeen) + " point readings, 30 needed")
+         << (range->wallReadings ? "" : "; range_std_m and range_std_fraction kept at the prior's, " +
+                                            tooFew(range->wallReadingsSeen, "wall"))
+         << (range->pointReadings ? "" : "; point_range_std_m kept at the prior's, " +
+                                             tooFew(range->pointReadingsSeen, "point"))
          << "); normalised reading error (1 when consistent): prior "
          << range->normalisedErrorPrior << ", fitted " << range->normalisedErrorFitted << "\n";
   text << ini.getContent();
@@ -359,8 +370,7 @@ void printRange(const smooth::RangeNoiseModel& prior, const smooth::RangeCalibra
 {
   std::printf("%-20s %12s %12s\n", "[line_detector]", "prior", "fitted");
   const auto kept = [](std::size_t used, std::size_t seen, const char* type) {
-    if (used) return std::string();
-    return "  (kept: " + std::to_string(seen) + " " + type + " readings, 30 needed)";
+    return used ? std::string() : "  (kept: " + tooFew(seen, type) + ")";
   };
   const std::string walls = kept(fit.wallReadings, fit.wallReadingsSeen, "wall");
   std::printf("%-20s %12.5f %12.5f%s\n", "range_std_m", prior.stdM, fit.model.stdM, walls.c_str());

@@ -37,9 +37,10 @@ struct OdometryCalibration
   /// False when the log turned too little (less than pi/2 in all) to estimate the turn terms:
   /// sigma_theta_per_rad is then the prior's and turnScaleError 0.
   bool turnsEstimated = true;
-  /// Per sigma of the model (in the order of slam::kOdometrySigmaKeys): the effective degrees of freedom the errors gave it (the
-  /// components it sets; against the smoother, the redundancy the fit left them), and whether
-  /// it was estimated: below 20, or a turn term with too little turning, it is the prior's.
+  /// Per sigma of the model (in the order of slam::kOdometrySigmaKeys): the effective degrees
+  /// of freedom the errors gave it (the components it sets; against the smoother, the
+  /// redundancy the fit left them), and whether it was estimated: below 20, or a turn term
+  /// with too little turning, it is the prior's.
   std::array<double, slam::kOdometrySigmas> degreesOfFreedom{};
   std::array<bool, slam::kOdometrySigmas> estimated{true, true, true, true, true, true};
   /// Odometry increments used: the steps minus one, less those of a robot standing still

@@ -30,6 +30,9 @@ struct RangeNoiseModel
   double sigma(double range, results::LandmarkType type) const;
 };
 
+/// The least readings of a type (walls, points) calibrateRangeNoise fits its terms to.
+inline constexpr std::size_t kLeastReadingsToFit = 30;
+
 /// What calibrateRangeNoise found.
 struct RangeCalibration
 {
@@ -38,7 +41,8 @@ struct RangeCalibration
   /// wall term the prior's.
   RangeNoiseModel model;
   std::size_t wallReadings = 0, pointReadings = 0;  ///< Used in the fit (0: that term kept).
-  /// With a residual, before outliers: fewer than 30 of a type leave its terms the prior's.
+  /// With a residual, before outliers: fewer than kLeastReadingsToFit of a type left after them
+  /// keep its terms the prior's.
   std::size_t wallReadingsSeen = 0, pointReadingsSeen = 0;
   /// Left out: more than 4 fitted sigmas off (an echo of something else than the landmark it
   /// updated: the smoother's robust loss bounds their weight, not their residual).
@@ -51,8 +55,9 @@ struct RangeCalibration
 
 /// Maximum-likelihood fit of RangeNoiseModel to the smoother's reading residuals
 /// (`residuals[i].row` indexes `readings`), each of expected square sigma^2 (1 - h): the
-/// estimating equations of calibrateOdometryNoiseFromResiduals. A type with fewer than 30
-/// readings keeps the prior's terms (a short log's odometry can still be calibrated).
+/// estimating equations of calibrateOdometryNoiseFromResiduals. A type with fewer than
+/// kLeastReadingsToFit readings keeps the prior's terms (a short log's odometry can still be
+/// calibrated).
 RangeCalibration calibrateRangeNoise(const std::vector<results::ReadingUpdate>& readings,
                                      const std::vector<ReadingResidual>& residuals,
                                      const RangeNoiseModel& prior);
