@@ -65,6 +65,23 @@ TEST(CliHelp, EveryCommandHasHelp)
   }
 }
 
+TEST(CliInfo, ReportsTheOdometrysMedianIncrement)
+{
+  // home_like drives at 0.15 m/s and turns in place at 15 deg/s, logged at 10 Hz: 15 mm and
+  // 1.5 degrees a step (its odometry's wheel scale errors are 0.5 % at most: 2 % bounds).
+  const auto info = runSonarslam("info --json " + sourcePath("datasets/home_like.rawlog"));
+  ASSERT_EQ(info.exitCode, 0) << info.output;
+  const auto json = nlohmann::json::parse(info.output);
+  EXPECT_NEAR(json["odometry_step_median_m"].get<double>(), 0.015, 0.0003);
+  EXPECT_NEAR(json["odometry_turn_step_median_deg"].get<double>(), 1.5, 0.03);
+  const auto text = runSonarslam("info " + sourcePath("datasets/home_like.rawlog"));
+  // The text gives it in millimetres.
+  const auto line = text.output.find("odometry steps:  median ");
+  ASSERT_NE(line, std::string::npos) << text.output;
+  EXPECT_NEAR(std::stod(text.output.substr(line + 24)), 15.0, 0.3) << text.output;
+  EXPECT_NE(text.output.find(" mm driven", line), std::string::npos) << text.output;
+}
+
 TEST(CliInfo, ReportsTheValuesADriverRepeated)
 {
   // pioneer_office fires its 8 sonars one every 40 ms (a 0.32 s cycle) and publishes at 10 Hz:

@@ -5,7 +5,10 @@
 #include <nlohmann/json.hpp>
 #include <sonarslam/io/rawlog_reader.h>
 
+#include <sonarslam/core/pose.h>
+
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -56,6 +59,29 @@ double pathLength(const std::vector<Step>& steps, bool useTruth)
   return length;
 }
 
+/// The median of `values` (0 for none).
+double median(std::vector<double> values)
+{
+  if (values.empty()) return 0.0;
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+/// The odometry's median increment: the distance of the steps that move, the turn of those
+/// that turn by more than 1 mrad (not a straight drive's heading noise). A linear
+/// [odometry_noise] holds at the increment it was calibrated at only.
+std::pair<double, double> medianIncrement(const std::vector<Step>& steps)
+{
+  std::vector<double> distances, turns;
+  for (std::size_t k = 1; k < steps.size(); ++k)
+  {
+    const Pose2 d = between(steps[k - 1].odometry, steps[k].odometry);
+    if (std::hypot(d.x, d.y) > 1e-6) distances.push_back(std::hypot(d.x, d.y));
+    if (std::abs(d.phi) > 1e-3) turns.push_back(std::abs(d.phi));
+  }
+  return {median(distances), median(turns)};
+}
+
 nlohmann::json describe(const io::Run& run)
 {
   const auto& steps = run.steps;
@@ -77,6 +103,9 @@ nlohmann::json describe(const io::Run& run)
   info["ground_truth"] = truth;
   info["embedded_scenario"] = run.summary.scenarioText.has_value();
   info["odometry_path_m"] = pathLength(steps, false);
+  const auto [stepDistance, stepTurn] = medianIncrement(steps);
+  info["odometry_step_median_m"] = stepDistance;
+  info["odometry_turn_step_median_deg"] = stepTurn * 180.0 / M_PI;
   if (truth) info["true_path_m"] = pathLength(steps, true);
   info["ranges"] = {{"readings", ranges.readings},
                     {"no_echo_fraction", 1.0 - double(ranges.echoes) / ranges.readings},
@@ -98,7 +127,11 @@ void printText(const nlohmann::json& info, const SonarRing& ring)
             << " Hz)\n"
             << "ground truth:    " << (info["ground_truth"] ? "yes" : "no")
             << (info["embedded_scenario"] ? " (scenario embedded)" : "") << "\n"
-            << "odometry path:   " << info["odometry_path_m"].get<double>() << " m\n";
+            << "odometry path:   " << info["odometry_path_m"].get<double>() << " m\n"
+            << "odometry steps:  median " << 1000 * info["odometry_step_median_m"].get<double>()
+            << " mm driven, " << info["odometry_turn_step_median_deg"].get<double>()
+            << " deg turned (where a step turns; a linear [odometry_noise] holds at the steps it "
+               "was calibrated on, growth = random_walk at any)\n";
   if (info.contains("true_path_m"))
     std::cout << "true path:       " << info["true_path_m"].get<double>() << " m\n";
   std::cout << "observations:\n";
