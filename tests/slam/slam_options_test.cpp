@@ -125,7 +125,9 @@ TEST(SlamOdometryNoise, ARandomWalksVarianceOverAMetreDoesNotDependOnHowThePathI
 
 TEST(SlamOdometryNoise, TheGrowthIsReadAndWrittenByItsWord)
 {
-  mrpt::config::CConfigFileMemory file(std::string("[odometry_noise]\ngrowth = random_walk\nsigma_xy_per_rad = 0.001\n"));
+  mrpt::config::CConfigFileMemory file(std::string(
+      "[odometry_noise]\ngrowth = random_walk\nsigma_xy_per_m = 0.0004\nsigma_xy_per_rad = 0.001\n"
+      "sigma_theta_per_rad = 0.0009\nsigma_theta_per_m = 0.002\nsigma_xy_min = 1e-5\nsigma_theta_min = 3e-5\n"));
   OdometryNoiseOptions o;
   o.loadFromConfigFile(file, "odometry_noise");
   EXPECT_EQ(o.model.growth, OdometryNoiseGrowth::RandomWalk);
@@ -133,6 +135,20 @@ TEST(SlamOdometryNoise, TheGrowthIsReadAndWrittenByItsWord)
   mrpt::config::CConfigFileMemory written;
   o.saveToConfigFile(written, "odometry_noise");
   EXPECT_EQ(written.read_string("odometry_noise", "growth", ""), "random_walk");
+  // A walk without its own sigmas would read the linear defaults as a walk's: refused, with
+  // the keys it lacks.
+  mrpt::config::CConfigFileMemory bare(std::string("[odometry_noise]\ngrowth = random_walk\nsigma_xy_per_m = 0.0004\n"));
+  try
+  {
+    o.loadFromConfigFile(bare, "odometry_noise");
+    FAIL() << "a walk without its sigmas accepted";
+  }
+  catch (const ConfigError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("missing: sigma_xy_per_rad, sigma_theta_per_rad"), std::string::npos)
+        << e.what();
+    EXPECT_EQ(std::string(e.what()).find("sigma_xy_per_m,"), std::string::npos) << e.what();
+  }
   mrpt::config::CConfigFileMemory bad(std::string("[odometry_noise]\ngrowth = sqrt\n"));
   try
   {
