@@ -43,10 +43,9 @@ enum Parameter
   kHeadingDrift,
   kParameters
 };
+static_assert(kLogThetaMin + 1 == static_cast<int>(slam::kOdometrySigmas),
+              "the sigmas come first, in the order of slam::kOdometrySigmaKeys");
 
-/// A sigma estimated from fewer effective degrees of freedom is kept at the prior's (from 20,
-/// a sigma's relative standard error is 1 / sqrt(2 x 20) = 16 % or less).
-constexpr double kMinDegreesOfFreedom = 20;
 
 /// Negative log-likelihood of the increment errors (constants dropped).
 struct NegativeLogLikelihood
@@ -270,13 +269,15 @@ void fit(const std::vector<IncrementError>& errors, const slam::OdometryNoiseMod
   // components the fit absorbed: fitted anyway, it drifts to 0 over the rounds, the fit
   // trusting the odometry more as it shrinks).
   std::vector<int> held;
-  if (!out.turnsEstimated) held = {kLogThetaPerRad, kTurnScale};
+  // The turn terms: sigma_theta_per_rad, sigma_xy_per_rad and the turn scale.
+  const auto turnTerm = [](int k) { return k == kLogThetaPerRad || k == kLogXyPerRad; };
+  if (!out.turnsEstimated) held = {kLogThetaPerRad, kLogXyPerRad, kTurnScale};
   out.degreesOfFreedom = degreesOfFreedom(errors, prior);
   for (int k = 0; k < static_cast<int>(slam::kOdometrySigmas); ++k)
   {
-    out.estimated[k] = out.degreesOfFreedom[k] >= kMinDegreesOfFreedom &&
-                       !(k == kLogThetaPerRad && !out.turnsEstimated);
-    if (!out.estimated[k] && !(k == kLogThetaPerRad && !out.turnsEstimated)) held.push_back(k);
+    const bool unturned = turnTerm(k) && !out.turnsEstimated;  // held above
+    out.estimated[k] = out.degreesOfFreedom[k] >= kMinDegreesOfFreedom && !unturned;
+    if (!out.estimated[k] && !unturned) held.push_back(k);
   }
   detail::minimiseNegativeLogLikelihood(function, parameters, kParameters, held, "odometry noise");
 

@@ -173,7 +173,12 @@ RangeCalibration calibrateRangeNoise(const std::vector<results::ReadingUpdate>& 
     }
     // a and b from walls only: the point term would take what they leave.
     const bool fitWalls = walls >= kLeastReadingsToFit, fitPoints = points >= kLeastReadingsToFit;
-    out.model = fitModel(used, out.model, fitWalls, fitPoints);
+    // A term not fitted this round is the prior's (an earlier round's fit of it would
+    // otherwise stand, reported as kept).
+    RangeNoiseModel start = out.model;
+    if (!fitWalls) start.stdM = prior.stdM, start.stdFraction = prior.stdFraction;
+    if (!fitPoints) start.pointExtraM = prior.pointExtraM;
+    out.model = fitModel(used, start, fitWalls, fitPoints);
     out.wallReadings = fitWalls ? walls : 0;
     out.pointReadings = fitPoints ? points : 0;
     std::vector<RangeError> kept;

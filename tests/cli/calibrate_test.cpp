@@ -122,7 +122,10 @@ TEST(CliCalibrate, ALogWithoutTruthIsCalibratedOnTheSmoothersResiduals)
   ASSERT_EQ(run.exitCode, 0) << run.output;
   EXPECT_NE(run.output.find("converged"), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find("NOT converged"), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("(kept: "), std::string::npos) << run.output;
+  // Kept for too few degrees of freedom (not the linear prior's zero sigma_xy_per_rad, which
+  // says "0 in the prior").
+  EXPECT_NE(run.output.find("effective degrees of freedom, 20 needed)"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("(kept: 0 in the prior)"), std::string::npos) << run.output;
   const std::size_t at = run.output.find("turn scale error ");
   ASSERT_NE(at, std::string::npos) << run.output;
   EXPECT_NEAR(std::stod(run.output.substr(at + 17)), -0.0045, 0.001) << run.output;

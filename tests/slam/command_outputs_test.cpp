@@ -266,8 +266,9 @@ TEST_F(SlamCommand, EffectiveConfigurationReadsBackStrictly)
   sonarslam::slam::OutputPoseOptions output;
   EXPECT_NO_THROW(output.loadFromConfigFile(config, "output_pose"));
   EXPECT_TRUE(config.keyExists("output_pose", "max_correction_m_per_m"));
-  for (const char* key : {"sigma_xy_per_m", "sigma_theta_per_rad", "sigma_theta_per_m", "sigma_xy_min", "sigma_theta_min"})
+  for (const char* key : sonarslam::slam::kOdometrySigmaKeys)
     EXPECT_TRUE(config.keyExists("odometry_noise", key)) << key;
+  EXPECT_TRUE(config.keyExists("odometry_noise", "growth"));
 }
 
 TEST_F(SlamCommand, BadInputExitsWithStatusTwo)

@@ -116,6 +116,10 @@ TEST(SlamOdometryNoise, ARandomWalksVarianceOverAMetreDoesNotDependOnHowThePathI
   // 0.01 x 0.5 + 0.02 x 0.25 = 0.01.
   EXPECT_NEAR(std::sqrt(walk.incrementCovariance(0.25, 0.0, 0.5)(2, 2)), std::sqrt(0.0001 + 0.00005), 1e-15);
   EXPECT_NEAR(std::sqrt(linear.incrementCovariance(0.25, 0.0, 0.5)(2, 2)), 0.01, 1e-15);
+  // Turning in place: linear's position sigma is sigma_xy_per_rad x |dtheta| (0.002 x 0.5), the
+  // walk's sqrt(0.002^2 x 0.5).
+  EXPECT_NEAR(std::sqrt(linear.incrementCovariance(0.0, 0.0, 0.5)(0, 0)), 0.001, 1e-15);
+  EXPECT_NEAR(std::sqrt(walk.incrementCovariance(0.0, 0.0, 0.5)(0, 0)), std::sqrt(0.000002), 1e-15);
   // Below the floors, the floors.
   walk.sigmaXyMin = 1e-3, walk.sigmaThetaMin = 2e-3;
   const Eigen::Matrix3d still = walk.incrementCovariance(0.0, 0.0, 0.0);
@@ -135,6 +139,11 @@ TEST(SlamOdometryNoise, TheGrowthIsReadAndWrittenByItsWord)
   mrpt::config::CConfigFileMemory written;
   o.saveToConfigFile(written, "odometry_noise");
   EXPECT_EQ(written.read_string("odometry_noise", "growth", ""), "random_walk");
+  // What it writes it reads back (a run's config.ini is a config).
+  OdometryNoiseOptions again;
+  again.loadFromConfigFile(written, "odometry_noise");
+  EXPECT_EQ(again.model.growth, o.model.growth);
+  EXPECT_EQ(again.model.sigmas(), o.model.sigmas());
   // A walk without its own sigmas would read the linear defaults as a walk's: refused, with
   // the keys it lacks.
   mrpt::config::CConfigFileMemory bare(std::string("[odometry_noise]\ngrowth = random_walk\nsigma_xy_per_m = 0.0004\n"));

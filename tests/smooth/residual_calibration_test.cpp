@@ -233,7 +233,7 @@ TEST(SmootherCalibration, RecoversTheOdometryAndRangeNoiseOfALogWithoutTruth)
 TEST(SmootherCalibration, TooFewReadingsKeepThePriorsRangeNoise)
 {
   // A log of 20 readings says too little of their noise (30 are needed): the prior's terms,
-  // exactly, with the count that was too small (a short real log, the Udacity one's 25 wall
+  // exactly, with the count that was too small (a short real log, the Udacity one's 24 wall
   // readings, still calibrates its odometry).
   const SmootherInput input = roomRun(robotModel(), 0.01, 7);
   SmootherResiduals residuals;

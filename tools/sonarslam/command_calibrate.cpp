@@ -1,6 +1,7 @@
 // sonarslam calibrate --rawlog FILE [--reference truth | --reference FILE.tum] [--config FILE]
 //                     [--growth linear|random_walk] [--out FILE.ini]
-// sonarslam calibrate --rawlog FILE --reference smoother --slam DIR [--config FILE] [--out FILE.ini]
+// sonarslam calibrate --rawlog FILE --reference smoother --slam DIR [--config FILE]
+//                     [--growth linear|random_walk] [--out FILE.ini]
 //
 // Calibration instead of tuning: estimates the [odometry_noise] sigmas (and reports the turn
 // scale error and the heading drift) of the robot that recorded FILE, from its odometry
@@ -49,6 +50,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <vector>
 
 namespace sonarslam::cli
 {
@@ -157,8 +159,9 @@ slam::OdometryNoiseModel inGrowth(slam::OdometryNoiseModel prior, slam::Odometry
     // walk's are the noise of 1 mm driven and of 1 mrad turned, below the increments of any
     // usual rate (fitted on one log, a floor takes up the moving increments' noise, which at
     // one rate and speed it explains as well as the walk does).
-    prior.sigmaXyMin = prior.sigmaXyPerM * std::sqrt(1e-3);
-    prior.sigmaThetaMin = prior.sigmaThetaPerRad * std::sqrt(1e-3);
+    // (A prior without the term keeps its floor: a floor must be positive.)
+    if (prior.sigmaXyPerM > 0) prior.sigmaXyMin = prior.sigmaXyPerM * std::sqrt(1e-3);
+    if (prior.sigmaThetaPerRad > 0) prior.sigmaThetaMin = prior.sigmaThetaPerRad * std::sqrt(1e-3);
   }
   return prior;
 }
@@ -281,7 +284,8 @@ std::string iniSection(const slam::OdometryNoiseModel& model, const smooth::Odom
   std::ostringstream text;
   text.precision(3);
   text << "; sonarslam calibrate --rawlog " << args.rawlog << " --reference " << args.reference
-       << (args.slamDir.empty() ? "" : " --slam " + args.slamDir) << "\n; " << fit.increments
+       << (args.slamDir.empty() ? "" : " --slam " + args.slamDir)
+       << (args.growth.empty() ? "" : " --growth " + args.growth) << "\n; " << fit.increments
        << " increments, " << fit.distanceM << " m, " << fit.turnedRad * 180 / M_PI << " deg turned; turn scale error " << fit.turnScaleError
        << " (the EKF estimates it: [slam] initial_sigma_turn_scale); heading drift "
        << fit.headingDrift
@@ -292,9 +296,9 @@ std::string iniSection(const slam::OdometryNoiseModel& model, const smooth::Odom
   for (std::size_t k = 0; k < slam::kOdometrySigmas; ++k)
     if (!fit.estimated[k]) kept += std::string(kept.empty() ? "" : ", ") + slam::kOdometrySigmaKeys[k];
   if (!kept.empty())
-    text << "; kept at the prior's (the log says too little of them: fewer than 20 effective "
-            "degrees of freedom, or too little turning): "
-         << kept << "\n";
+    text << "; kept at the prior's (0 in the prior, or the log says too little of them: fewer "
+            "than " << smooth::kMinDegreesOfFreedom << " effective degrees of freedom, or too little "
+            "turning): " << kept << "\n";
   if (range)
     text << "; " << range->wallReadings << " wall and " << range->pointReadings
          << " point readings (" << range->outliers << " outliers left out"
@@ -340,7 +344,7 @@ smooth::SmootherCalibration calibrateOnSmoother(const CalibrateArguments& args, 
           // The four sigmas that grow with the motion (the floors are in the final table).
           const auto sigmas = round.odometry.model.sigmas();
           std::cerr << "calibrate: solve " << round.rounds << ":";
-          for (std::size_t k = 0; k < 4; ++k)
+          for (std::size_t k = 0; k < slam::kOdometryGrowingSigmas; ++k)
             std::cerr << (k ? ", " : " ") << slam::kOdometrySigmaKeys[k] << " " << sigmas[k];
           if (round.range)
             std::cerr << ", range sigma sqrt(" << round.range->model.stdM << "^2 + ("
@@ -434,20 +438,24 @@ void calibrate(const CalibrateArguments& args)
   }
 
   // A sigma the log said too little about is the prior's (OdometryCalibration::estimated).
+  const auto priorSigmas = prior.sigmas(), fittedSigmas = fit.model.sigmas();
   const auto note = [&](std::size_t k) {
     if (fit.estimated[k]) return std::string();
-    if (slam::kOdometrySigmaKeys[k] == std::string("sigma_theta_per_rad") && !fit.turnsEstimated)
+    // A term the prior does not have gets no degrees of freedom (the linear default's
+    // sigma_xy_per_rad: its floor stands for it).
+    if (priorSigmas[k] == 0) return std::string("  (kept: 0 in the prior)");
+    const std::string key = slam::kOdometrySigmaKeys[k];
+    if ((key == "sigma_theta_per_rad" || key == "sigma_xy_per_rad") && !fit.turnsEstimated)
       return std::string("  (kept: too little turning)");
     char text[96];
-    std::snprintf(text, sizeof text, "  (kept: %.1f effective degrees of freedom, 20 needed)",
-                  fit.degreesOfFreedom[k]);
+    std::snprintf(text, sizeof text, "  (kept: %.1f effective degrees of freedom, %.0f needed)",
+                  fit.degreesOfFreedom[k], smooth::kMinDegreesOfFreedom);
     return std::string(text);
   };
   std::printf("%-20s %12s %12s\n", "[odometry_noise]", "prior", "fitted");
   std::printf("%-20s %25s\n", "growth", toString(prior.growth, slam::kOdometryNoiseGrowthNames).c_str());
-  const auto priorSigmas = prior.sigmas(), fittedSigmas = fit.model.sigmas();
   for (std::size_t k = 0; k < slam::kOdometrySigmas; ++k)
-    std::printf(k < 4 ? "%-20s %12.5f %12.5f%s\n" : "%-20s %12.2e %12.2e%s\n", slam::kOdometrySigmaKeys[k],
+    std::printf(k < slam::kOdometryGrowingSigmas ? "%-20s %12.5f %12.5f%s\n" : "%-20s %12.2e %12.2e%s\n", slam::kOdometrySigmaKeys[k],
                 priorSigmas[k], fittedSigmas[k], note(k).c_str());
   std::printf("turn scale error %.4f +- %.4f (%.2f %% of every turn); heading drift %.5f rad/m (%.2f "
               "deg per 10 m); normalised increment error, 3 when consistent: prior %.2f, fitted "
@@ -486,15 +494,20 @@ const CommandRegistration registration{"calibrate", [](CLI::App& program) {
                       "`run`) on --rawlog")
       ->check(CLI::ExistingDirectory);
   command->add_option("--config", args->config,
-                      "INI whose [odometry_noise] (and reading noise) is the prior (floors kept, "
-                      "table's first column); default with --slam: DIR/config.ini")
+                      "INI whose [odometry_noise] (and reading noise) is the prior (the table's "
+                      "first column; converted when --growth names the other form); default with "
+                      "--slam: DIR/config.ini")
       ->check(CLI::ExistingFile);
   command->add_option("--growth", args->growth,
                       "The model form to fit, [odometry_noise] growth: linear (an increment's "
                       "sigma in proportion to its length: holds at the log's rate only) or "
                       "random_walk (its variance in proportion: holds at any rate); default: "
                       "the prior's")
-      ->check(CLI::IsMember({"linear", "random_walk"}));
+      ->check(CLI::IsMember([] {
+        std::vector<std::string> words;
+        for (const auto& name : slam::kOdometryNoiseGrowthNames) words.emplace_back(name.word);
+        return words;
+      }()));
   command->add_option("--out", args->out, "Write the fitted INI sections here");
   command->add_flag("--allow-truncated", args->allowTruncated,
                     "Use a truncated rawlog up to its break instead of failing");

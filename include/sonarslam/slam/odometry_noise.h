@@ -68,8 +68,10 @@ void odometryIncrementSigmas(OdometryNoiseGrowth growth, double distance, double
   if (sigmaTheta < thetaMin) sigmaTheta = thetaMin;
 }
 
-/// The sigmas of OdometryNoiseModel by their INI keys, in the order of its members.
+/// The sigmas of OdometryNoiseModel by their INI keys, in the order of its members: the
+/// kOdometryGrowingSigmas that grow with the motion, then the two floors.
 inline constexpr std::size_t kOdometrySigmas = 6;
+inline constexpr std::size_t kOdometryGrowingSigmas = 4;
 inline constexpr const char* kOdometrySigmaKeys[kOdometrySigmas] = {
     "sigma_xy_per_m", "sigma_xy_per_rad", "sigma_theta_per_rad", "sigma_theta_per_m",
     "sigma_xy_min",   "sigma_theta_min"};

@@ -17,11 +17,15 @@ namespace sonarslam::smooth
 {
 struct IncrementResidual;  // smoother.h
 
+/// A sigma estimated from fewer effective degrees of freedom is kept at the prior's (from 20,
+/// a sigma's relative standard error is 1 / sqrt(2 x 20) = 16 % or less).
+inline constexpr double kMinDegreesOfFreedom = 20;
+
 /// What calibrateOdometryNoise found.
 struct OdometryCalibration
 {
-  /// The fitted model, all five sigmas (the floors from the increments too short for the
-  /// per-metre and per-radian terms, such as the slip of a turn in place).
+  /// The fitted model, all six sigmas (the floors from the increments too short for the
+  /// per-metre and per-radian terms; its growth the prior's).
   slam::OdometryNoiseModel model;
   /// The odometry's turns are (1 + turnScaleError) times too small: the reference turns by
   /// dtheta (1 + turnScaleError) where the odometry says dtheta (the sign convention of the
@@ -35,14 +39,14 @@ struct OdometryCalibration
   /// state, [slam] initial_sigma_heading_drift).
   double headingDrift = 0;
   /// False when the log turned too little (less than pi/2 in all) to estimate the turn terms:
-  /// sigma_theta_per_rad is then the prior's and turnScaleError 0.
+  /// sigma_theta_per_rad and sigma_xy_per_rad are then the prior's and turnScaleError 0.
   bool turnsEstimated = true;
   /// Per sigma of the model (in the order of slam::kOdometrySigmaKeys): the effective degrees
   /// of freedom the errors gave it (the components it sets; against the smoother, the
   /// redundancy the fit left them), and whether it was estimated: below 20, or a turn term
   /// with too little turning, it is the prior's.
   std::array<double, slam::kOdometrySigmas> degreesOfFreedom{};
-  std::array<bool, slam::kOdometrySigmas> estimated{true, true, true, true, true, true};
+  std::array<bool, slam::kOdometrySigmas> estimated{};
   /// Odometry increments used: the steps minus one, less those of a robot standing still
   /// (no motion read, no error made: they say nothing about the noise).
   std::size_t increments = 0;
