@@ -166,9 +166,8 @@ RangeCalibration calibrateRangeNoise(const std::vector<results::ReadingUpdate>& 
     const std::size_t points = used.size() - walls;
     if (walls < kLeastReadingsToFit && points < kLeastReadingsToFit)
     {
-      // Too few of either: the prior's terms, none refused.
+      // Too few of either (from the start, or once the outliers are out): the prior's terms.
       out.model = prior, out.wallReadings = out.pointReadings = 0;
-      used = all;
       break;
     }
     // a and b from walls only: the point term would take what they leave.
