@@ -376,7 +376,7 @@ TEST(SlamCylinder, WithReadingUpdatesAThinPolesRadiusIsTheReadingsAndAColumnsThe
   options.initialSigmaTurnScale = 1e-7;
   options.initialSigmaRangeScale = 1e-9;
   ColumnSensing sensing;
-  sensing.odometryNoise.sigmaXyPerM = sensing.odometryNoise.sigmaXyMin = 0;
+  sensing.odometryNoise.sigmaXyPerM = sensing.odometryNoise.sigmaXyPerRad = sensing.odometryNoise.sigmaXyMin = 0;
   sensing.odometryNoise.sigmaThetaPerRad = sensing.odometryNoise.sigmaThetaPerM = 0;
   sensing.odometryNoise.sigmaThetaMin = 0;
   sensing.leftReading = true;

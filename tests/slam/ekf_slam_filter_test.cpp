@@ -38,7 +38,9 @@ SlamOptions featureStreamOptions()
 OdometryNoiseModel syntheticOdometryModel()
 {
   OdometryNoiseModel m;
+  m.growth = OdometryNoiseGrowth::Linear;  // per step, as the synthetic odometry errs
   m.sigmaXyPerM = 0.04;
+  m.sigmaXyPerRad = 0.0;
   m.sigmaXyMin = 0.002;
   m.sigmaThetaPerRad = 0.0;
   m.sigmaThetaPerM = 0.0;
@@ -659,7 +661,9 @@ TEST(SlamEkfFilter, AnAmbiguousWallPieceGrowsTheLineItRetracesSoNoDuplicateStart
     // Nearly exact odometry (as it is, apart from the jump), so that the robot's sigma stays
     // far below the wall's 1 cm and the innovation stays in the ambiguous band.
     OdometryNoiseModel odometry;
+    odometry.growth = OdometryNoiseGrowth::Linear;  // per 0.1 m step, as the arithmetic above
     odometry.sigmaXyPerM = odometry.sigmaThetaPerM = odometry.sigmaThetaPerRad = 1e-4;
+    odometry.sigmaXyPerRad = 0, odometry.sigmaXyMin = 3e-5, odometry.sigmaThetaMin = 1e-4;
     EkfSlamFilter filter(options, odometry);
     filter.start(Pose2(0, 0, 0));
     for (std::size_t step = 0; step <= 45; ++step)
@@ -1118,9 +1122,12 @@ TEST(SlamEkfFilter, LocalMapMatchRecognisesADriftedReturn)
     options.localMatchRevisitTravelM = 1.0;
     options.mergeDuplicates = false;
     OdometryNoiseModel odometry;
+    odometry.growth = OdometryNoiseGrowth::Linear;
     odometry.sigmaXyPerM = 0.01;
+    odometry.sigmaXyPerRad = 0.0;
     odometry.sigmaThetaPerM = 0.002;
     odometry.sigmaThetaPerRad = 0.01;
+    odometry.sigmaXyMin = 3e-5, odometry.sigmaThetaMin = 1e-4;
     EkfSlamFilter filter(options, odometry);
     filter.start(Pose2(0, 0, 0));
     Pose2 truth(0, 0, 0);
@@ -1379,7 +1386,7 @@ TEST(SlamEkfFilter, ReadingsFromDifferentPositionsAddTheirInformationToAPoint)
   options.initialSigmaTurnScale = 1e-7;
   options.initialSigmaRangeScale = 1e-9;  // ranges of known scale: the information sum is exact
   OdometryNoiseModel still;
-  still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
+  still.sigmaXyPerM = still.sigmaXyPerRad = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
   EkfSlamFilter filter(options, still);
   filter.start(Pose2(0, 0, 0));
   const Eigen::Vector2d pole(3.0, 0.75);
@@ -1513,7 +1520,7 @@ SlamOptions localMatchWallReadingOptions()
 OdometryNoiseModel exactOdometry()
 {
   OdometryNoiseModel m;
-  m.sigmaXyPerM = m.sigmaXyMin = m.sigmaThetaPerRad = m.sigmaThetaPerM = m.sigmaThetaMin = 0;
+  m.sigmaXyPerM = m.sigmaXyPerRad = m.sigmaXyMin = m.sigmaThetaPerRad = m.sigmaThetaPerM = m.sigmaThetaMin = 0;
   return m;
 }
 
@@ -1545,7 +1552,7 @@ TEST(SlamEkfFilter, WallReadingsFromDifferentPositionsAddTheirInformationToAWall
   results::Landmark wall = wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, 3.0));
   wall.covariance = P0;
   OdometryNoiseModel still;
-  still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
+  still.sigmaXyPerM = still.sigmaXyPerRad = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
   for (const LineUpdates mode : {LineUpdates::Readings, LineUpdates::Features})
   {
     SlamOptions options = wallReadingOptions();
@@ -1679,7 +1686,7 @@ TEST(SlamEkfFilter, AWallReadingBeyondItsExtentNearASeenOpeningDoesNotUpdate)
     options.wallOpeningDepthM = openingDepth;
     options.wallOpeningMarginM = 0.15;
     OdometryNoiseModel still;
-    still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
+    still.sigmaXyPerM = still.sigmaXyPerRad = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
     EkfSlamFilter filter(options, still);
     filter.start(Pose2(0, 0, 0));
     filter.addMap({wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, 0.0))}, false);
@@ -2051,7 +2058,7 @@ TEST(SlamEkfFilter, WallReadingsAtDifferentRangesEstimateTheRangeScale)
   options.initialSigmaTurnScale = 1e-9;
   options.initialSigmaRangeScale = sigma0;
   OdometryNoiseModel still;
-  still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
+  still.sigmaXyPerM = still.sigmaXyPerRad = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
   EkfSlamFilter filter(options, still);
   filter.start(Pose2(0, 0, 0));
   results::Landmark wall = wallLandmark(2.0, 0.0, Point2(2.0, -1.0), Point2(2.0, 1.0));
@@ -2127,7 +2134,7 @@ TEST(SlamEkfFilter, WallReadingsGiveTheSameWallWhereverTheWorldsOriginIs)
   // an origin 20 m away, was not the same (home_like moved 20 m broke, ATE 2-5 -> 4-285 mm).
   const double sigma = 0.008, sigmaAlpha = 0.08;
   OdometryNoiseModel still;
-  still.sigmaXyPerM = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
+  still.sigmaXyPerM = still.sigmaXyPerRad = still.sigmaXyMin = still.sigmaThetaPerRad = still.sigmaThetaPerM = still.sigmaThetaMin = 0;
   struct Result
   {
     Eigen::Vector2d wall;

@@ -62,8 +62,20 @@ NoisyOdometry simulate(const slam::OdometryNoiseModel& model, double turnScaleEr
 slam::OdometryNoiseModel truthModel()
 {
   slam::OdometryNoiseModel model;
+  model.growth = slam::OdometryNoiseGrowth::Linear, model.sigmaXyPerRad = 0;
   model.sigmaXyPerM = 0.008, model.sigmaThetaPerRad = 0.02, model.sigmaThetaPerM = 0.03;
   model.sigmaXyMin = 2e-4, model.sigmaThetaMin = 3e-4;
+  return model;
+}
+
+/// A linear prior away from the truth (config/default.ini's sigmas as they were written, before
+/// they were converted to a random walk): the fit keeps the prior's growth.
+slam::OdometryNoiseModel linearPrior()
+{
+  slam::OdometryNoiseModel model;
+  model.growth = slam::OdometryNoiseGrowth::Linear, model.sigmaXyPerRad = 0;
+  model.sigmaXyPerM = 0.003, model.sigmaThetaPerRad = 0.005, model.sigmaThetaPerM = 0.015;
+  model.sigmaXyMin = 3e-5, model.sigmaThetaMin = 1e-4;
   return model;
 }
 
@@ -73,7 +85,7 @@ TEST(OdometryCalibration, RecoversTheModelAndTurnScaleTheOdometryWasMadeWith)
   // standard error is below 1 %; 5 % bounds are over five standard errors.
   const auto model = truthModel();
   const auto data = simulate(model, -0.012, 40000, 7);
-  const auto fit = calibrateOdometryNoise(data.odometry, data.reference, slam::OdometryNoiseModel{});
+  const auto fit = calibrateOdometryNoise(data.odometry, data.reference, linearPrior());
   EXPECT_NEAR(fit.model.sigmaXyPerM, model.sigmaXyPerM, 0.05 * model.sigmaXyPerM);
   EXPECT_NEAR(fit.model.sigmaThetaPerRad, model.sigmaThetaPerRad, 0.05 * model.sigmaThetaPerRad);
   EXPECT_NEAR(fit.model.sigmaThetaPerM, model.sigmaThetaPerM, 0.05 * model.sigmaThetaPerM);
@@ -131,7 +143,7 @@ TEST(OdometryCalibration, TheTurnScalesStandardErrorIsItsSpreadOverLogsOfTheRobo
   const auto model = truthModel();
   {
     const auto data = simulate(model, -0.012, 40000, 7);
-    const auto fit = calibrateOdometryNoise(data.odometry, data.reference, slam::OdometryNoiseModel{});
+    const auto fit = calibrateOdometryNoise(data.odometry, data.reference, linearPrior());
     EXPECT_NEAR(fit.turnScaleErrorSigma, fit.model.sigmaThetaPerRad / std::sqrt(15000.0), 1e-9);
   }
   // And it is what the estimate spreads by: 40 logs of 4000 steps (1500 turn steps: b / 38.7
@@ -142,7 +154,7 @@ TEST(OdometryCalibration, TheTurnScalesStandardErrorIsItsSpreadOverLogsOfTheRobo
   for (int seed = 0; seed < logs; ++seed)
   {
     const auto data = simulate(model, -0.012, 4000, 100 + seed);
-    const auto fit = calibrateOdometryNoise(data.odometry, data.reference, slam::OdometryNoiseModel{});
+    const auto fit = calibrateOdometryNoise(data.odometry, data.reference, linearPrior());
     sum += fit.turnScaleError;
     squares += fit.turnScaleError * fit.turnScaleError;
     standardError += fit.turnScaleErrorSigma / logs;
@@ -163,14 +175,14 @@ TEST(OdometryCalibration, RecoversTheHeadingDriftOfUnequalWheels)
   // without the drift (the test above).
   const auto model = truthModel();
   const auto data = simulate(model, -0.012, 40000, 11, 0.005);
-  const auto fit = calibrateOdometryNoise(data.odometry, data.reference, slam::OdometryNoiseModel{});
+  const auto fit = calibrateOdometryNoise(data.odometry, data.reference, linearPrior());
   EXPECT_NEAR(fit.headingDrift, 0.005, 1e-3);
   EXPECT_NEAR(fit.turnScaleError, -0.012, 1e-3);
   EXPECT_NEAR(fit.model.sigmaThetaPerM, model.sigmaThetaPerM, 0.05 * model.sigmaThetaPerM);
   // Without drift in the odometry the fit finds none.
   const auto straight = simulate(model, -0.012, 40000, 11);
   EXPECT_NEAR(calibrateOdometryNoise(straight.odometry, straight.reference,
-                                     slam::OdometryNoiseModel{})
+                                     linearPrior())
                   .headingDrift,
               0.0, 1e-3);
 }

@@ -116,6 +116,7 @@ SmootherInput roomRun(const slam::OdometryNoiseModel& odometry, double rangeSigm
 slam::OdometryNoiseModel robotModel()
 {
   slam::OdometryNoiseModel model;
+  model.growth = slam::OdometryNoiseGrowth::Linear, model.sigmaXyPerRad = 0;
   model.sigmaXyPerM = 0.03, model.sigmaThetaPerRad = 0.05, model.sigmaThetaPerM = 0.02;
   model.sigmaXyMin = 1e-4, model.sigmaThetaMin = 1e-4;
   return model;

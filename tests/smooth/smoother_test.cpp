@@ -53,7 +53,9 @@ SmootherInput twoPoseProblem()
   SmootherInput input;
   input.odometry = {{0, 0, 0}, {1, 0, 0}};
   input.initialPoses = {{0, 0, 0}, {1.3, -0.1, 0.05}};  // the EKF's guess, off
+  input.odometryNoise.growth = slam::OdometryNoiseGrowth::Linear;
   input.odometryNoise.sigmaXyPerM = 0.1;                 // 0.1 m over the 1 m increment
+  input.odometryNoise.sigmaXyPerRad = 0.0;
   input.odometryNoise.sigmaThetaPerM = 0.0;
   input.odometryNoise.sigmaThetaPerRad = 0.0;
   input.odometryNoise.sigmaThetaMin = 0.01;
