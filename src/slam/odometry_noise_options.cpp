@@ -8,7 +8,6 @@ void OdometryNoiseOptions::loadFromConfigFile(const mrpt::config::CConfigFileBas
                                               const std::string& section)
 {
   OptionReader in(source, section);
-  const OdometryNoiseGrowth before = model.growth;
   model.growth = in.choice("growth", model.growth, kOdometryNoiseGrowthNames);
   model.sigmaXyPerM = in.real("sigma_xy_per_m", model.sigmaXyPerM, 0.0, 10.0);
   model.sigmaXyPerRad = in.real("sigma_xy_per_rad", model.sigmaXyPerRad, 0.0, 10.0);
@@ -17,29 +16,19 @@ void OdometryNoiseOptions::loadFromConfigFile(const mrpt::config::CConfigFileBas
   model.sigmaXyMin = in.real("sigma_xy_min", model.sigmaXyMin, 0.0, 10.0);
   model.sigmaThetaMin = in.real("sigma_theta_min", model.sigmaThetaMin, 0.0, 10.0);
   in.rejectUnknownKeys();
-  std::string given, missing;  // the sigmas' keys the section has, and those it lacks
-  for (const char* key : kOdometrySigmaKeys)
+  // The sigmas' defaults are a linear model's: read as a walk's they would mean other noise
+  // (sigma_xy_per_m 0.003 per increment of 1.5 cm is 4.5e-5 m; per metre of a walk, 3.7e-4 m
+  // over the same 1.5 cm), so a walk states all of its own.
+  if (model.growth == OdometryNoiseGrowth::RandomWalk)
   {
-    std::string& list = in.present(key) ? given : missing;
-    list += (list.empty() ? "" : ", ") + std::string(key);
+    std::string missing;
+    for (const char* key : kOdometrySigmaKeys)
+      if (!in.present(key)) missing += std::string(missing.empty() ? "" : ", ") + key;
+    if (!missing.empty())
+      throw ConfigError(in.where("growth") + " = random_walk needs its own sigmas (the defaults are "
+                        "a linear model's); missing: " + missing +
+                        ". `sonarslam calibrate --growth random_walk` fits and writes them");
   }
-  // The same number means other noise under the two forms (0.003 per metre of a linear model is
-  // 6e-5 m over a 2 cm increment, of a walk 4.2e-4 m), and a file written before the default
-  // became the walk meant linear: sigmas without their growth are refused, not guessed.
-  if (!given.empty() && !in.present("growth"))
-    throw ConfigError(in.where(given.substr(0, given.find(','))) + ": sigmas (" + given +
-                      ") without growth, which says what they mean: growth = random_walk (the "
-                      "default: the sigmas of one metre driven and one radian turned) or growth = "
-                      "linear (the sigmas of one increment, what files written before the walk became "
-                      "the default meant)");
-  // Missing sigmas take the values of the form read over, which under another form would mean
-  // other noise: that form states all of its own.
-  if (model.growth != before && !missing.empty())
-    throw ConfigError(in.where("growth") + " = " + toString(model.growth, kOdometryNoiseGrowthNames) +
-                      " needs its own sigmas (the defaults are a " +
-                      toString(before, kOdometryNoiseGrowthNames) + " model's); missing: " + missing +
-                      ". `sonarslam calibrate --growth " + toString(model.growth, kOdometryNoiseGrowthNames) +
-                      "` fits and writes them");
   if (model.sigmaXyMin <= 0.0 || model.sigmaThetaMin <= 0.0)
     throw ConfigError(in.where("sigma_xy_min / sigma_theta_min") +
                       ": the floors must be positive, or a standing robot would get a "

@@ -28,13 +28,12 @@ double valueIn(const std::string& ini, const std::string& key)
 TEST(CliCalibrate, RecoversHomeLikesOdometryAgainstItsTruth)
 {
   // config/default.ini's [odometry_noise] was measured by hand on simulated home_like against
-  // its truth as a linear model (sigma_xy_per_m 0.003, sigma_theta_per_rad 0.005,
-  // sigma_theta_per_m 0.015), which --growth linear fits (from the walk the file holds now); the
+  // its truth (sigma_xy_per_m 0.003, sigma_theta_per_rad 0.005, sigma_theta_per_m 0.015); the
   // scenario's wheelbase is 0.5 % longer than the odometry assumes, so the odometry turns
   // 1.005x too far: turn scale error 1 / 1.005 - 1 = -0.0050.
   const auto dir = freshFolder("calibrate_home_like");
   const auto run = runSonarslam("calibrate --rawlog " + sourcePath("datasets/home_like.rawlog") +
-                                " --growth linear --out " + dir + "/noise.ini");
+                                " --out " + dir + "/noise.ini");
   ASSERT_EQ(run.exitCode, 0) << run.output;
   EXPECT_NEAR(valueIn(dir + "/noise.ini", "sigma_xy_per_m"), 0.003, 0.0015) << run.output;
   EXPECT_NEAR(valueIn(dir + "/noise.ini", "sigma_theta_per_rad"), 0.005, 0.0015) << run.output;
@@ -116,8 +115,6 @@ TEST(CliCalibrate, ALogWithoutTruthIsCalibratedOnTheSmoothersResiduals)
     };
     ASSERT_EQ(replaceAll("\nrange_std_m = 0.002\n", "\nrange_std_m = 0.004\n"), 2u);
     ASSERT_EQ(replaceAll("\nrange_std_fraction = 0.005\n", "\nrange_std_fraction = 0.01\n"), 2u);
-    // No position noise per radian in the prior, which calibrate keeps and says so.
-    ASSERT_EQ(replaceAll("\nsigma_xy_per_rad = 0.00016\n", "\nsigma_xy_per_rad = 0\n"), 1u);
     std::ofstream(dir + "/prior.ini") << prior;
   }
   const auto run = runSonarslam("calibrate --rawlog " + poles + " --reference smoother --config " + dir +
@@ -125,8 +122,8 @@ TEST(CliCalibrate, ALogWithoutTruthIsCalibratedOnTheSmoothersResiduals)
   ASSERT_EQ(run.exitCode, 0) << run.output;
   EXPECT_NE(run.output.find("converged"), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find("NOT converged"), std::string::npos) << run.output;
-  // Kept for too few degrees of freedom (not the prior's zero sigma_xy_per_rad, which says
-  // "0 in the prior").
+  // Kept for too few degrees of freedom (not the linear prior's zero sigma_xy_per_rad, which
+  // says "0 in the prior").
   EXPECT_NE(run.output.find("effective degrees of freedom, 20 needed)"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("(kept: 0 in the prior)"), std::string::npos) << run.output;
   const std::size_t at = run.output.find("turn scale error ");

@@ -66,12 +66,7 @@ TEST(SlamOptions, UnknownKeysAndOutOfRangeValuesAreErrors)
 
 TEST(SlamOdometryNoise, ModelFollowsItsFormula)
 {
-  // The linear form (a walk's formula is the next test's): 0.003 m/m, 0.005 rad/rad,
-  // 0.015 rad/m, floors 3e-5 m, 1e-4 rad.
-  OdometryNoiseModel m;
-  m.growth = OdometryNoiseGrowth::Linear;
-  m.sigmaXyPerM = 0.003, m.sigmaXyPerRad = 0.0, m.sigmaThetaPerRad = 0.005, m.sigmaThetaPerM = 0.015;
-  m.sigmaXyMin = 0.00003, m.sigmaThetaMin = 0.0001;
+  OdometryNoiseModel m;  // 0.003 m/m, 0.005 rad/rad, 0.015 rad/m, floors 3e-5 m, 1e-4 rad
   // 1 m straight: sigma_xy = 0.003, sigma_theta = 0.015.
   const Eigen::Matrix3d c = m.incrementCovariance(0.6, 0.8, 0.0);
   EXPECT_NEAR(std::sqrt(c(0, 0)), 0.003, 1e-15);
@@ -149,40 +144,19 @@ TEST(SlamOdometryNoise, TheGrowthIsReadAndWrittenByItsWord)
   again.loadFromConfigFile(written, "odometry_noise");
   EXPECT_EQ(again.model.growth, o.model.growth);
   EXPECT_EQ(again.model.sigmas(), o.model.sigmas());
-  // Linear without its own sigmas would read the walk's defaults as a linear model's: refused,
-  // with the keys it lacks.
-  mrpt::config::CConfigFileMemory bare(std::string("[odometry_noise]\ngrowth = linear\nsigma_xy_per_m = 0.003\n"));
+  // A walk without its own sigmas would read the linear defaults as a walk's: refused, with
+  // the keys it lacks.
+  mrpt::config::CConfigFileMemory bare(std::string("[odometry_noise]\ngrowth = random_walk\nsigma_xy_per_m = 0.0004\n"));
   try
   {
     o.loadFromConfigFile(bare, "odometry_noise");
-    FAIL() << "a linear model without its sigmas accepted";
+    FAIL() << "a walk without its sigmas accepted";
   }
   catch (const ConfigError& e)
   {
     EXPECT_NE(std::string(e.what()).find("missing: sigma_xy_per_rad, sigma_theta_per_rad"), std::string::npos)
         << e.what();
     EXPECT_EQ(std::string(e.what()).find("sigma_xy_per_m,"), std::string::npos) << e.what();
-  }
-  // The default's form with some of its sigmas: the others are the defaults.
-  mrpt::config::CConfigFileMemory some(std::string("[odometry_noise]\ngrowth = random_walk\nsigma_xy_per_m = 0.0005\n"));
-  OdometryNoiseOptions walk;
-  walk.loadFromConfigFile(some, "odometry_noise");
-  EXPECT_EQ(walk.model.sigmaXyPerM, 0.0005);
-  EXPECT_EQ(walk.model.sigmaThetaPerM, OdometryNoiseModel{}.sigmaThetaPerM);
-  // Sigmas without growth: a file written when linear was the default. Read as the walk they
-  // would mean other noise, silently; refused, naming the key and the two words.
-  mrpt::config::CConfigFileMemory old(std::string("[odometry_noise]\nsigma_xy_per_m = 0.006\nsigma_theta_per_m = 0.03\n"));
-  try
-  {
-    OdometryNoiseOptions fresh;
-    fresh.loadFromConfigFile(old, "odometry_noise");
-    FAIL() << "sigmas without growth accepted";
-  }
-  catch (const ConfigError& e)
-  {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("sigma_xy_per_m, sigma_theta_per_m) without growth"), std::string::npos) << what;
-    EXPECT_NE(what.find("growth = linear"), std::string::npos) << what;
   }
   mrpt::config::CConfigFileMemory bad(std::string("[odometry_noise]\ngrowth = sqrt\n"));
   try

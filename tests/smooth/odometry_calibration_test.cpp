@@ -68,8 +68,8 @@ slam::OdometryNoiseModel truthModel()
   return model;
 }
 
-/// A linear prior away from the truth (config/default.ini's sigmas as they were written, before
-/// they were converted to a random walk): the fit keeps the prior's growth.
+/// A linear prior away from the truth (config/default.ini's sigmas), stated rather than taken
+/// from the defaults: the fit keeps the prior's growth.
 slam::OdometryNoiseModel linearPrior()
 {
   slam::OdometryNoiseModel model;

@@ -455,7 +455,7 @@ void calibrate(const CalibrateArguments& args)
   std::printf("%-20s %12s %12s\n", "[odometry_noise]", "prior", "fitted");
   std::printf("%-20s %25s\n", "growth", toString(prior.growth, slam::kOdometryNoiseGrowthNames).c_str());
   for (std::size_t k = 0; k < slam::kOdometrySigmas; ++k)
-    std::printf(k < slam::kOdometryGrowingSigmas ? "%-20s %12.5f %12.5f%s\n" : "%-20s %12.2e %12.2e%s\n", slam::kOdometrySigmaKeys[k],
+    std::printf(k < slam::kOdometryGrowingSigmas ? "%-20s %12.4g %12.4g%s\n" : "%-20s %12.2e %12.2e%s\n", slam::kOdometrySigmaKeys[k],
                 priorSigmas[k], fittedSigmas[k], note(k).c_str());
   std::printf("turn scale error %.4f +- %.4f (%.2f %% of every turn); heading drift %.5f rad/m (%.2f "
               "deg per 10 m); normalised increment error, 3 when consistent: prior %.2f, fitted "

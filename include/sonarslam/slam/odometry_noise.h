@@ -82,24 +82,20 @@ inline constexpr const char* kOdometrySigmaKeys[kOdometrySigmas] = {
 /// config/default.ini.
 struct OdometryNoiseModel
 {
-  // The defaults are a random walk: the sigmas of one metre driven and one radian turned,
-  // which hold at any log rate. They are the noise measured on the simulated home_like odometry
-  // against truth (as per-increment sigmas: 0.003 m and 0.015 rad per metre, 0.005 rad per
-  // radian, floors 3e-5 m and 1e-4 rad; the systematic 0.5 % wheelbase error is not noise:
-  // EkfSlamFilter estimates it, its turn scale state), converted to a walk at an increment of
-  // 2 cm and 2 degrees (the 0.2 m/s of poles, column and office at 10 Hz), the floors those of
-  // 1 mm driven and 1 mrad turned, as `sonarslam calibrate --growth random_walk` converts a
-  // prior (see config/default.ini).
-  OdometryNoiseGrowth growth = OdometryNoiseGrowth::RandomWalk;  ///< growth.
-  /// sigma_xy_per_m: position noise of a metre driven (a walk: m per sqrt(m); linear: m per m).
-  double sigmaXyPerM = 0.000424;
-  /// sigma_xy_per_rad: position noise of a radian turned (a turn in place slips the wheels too).
-  double sigmaXyPerRad = 0.00016;
-  /// sigma_theta_per_rad: heading noise of a radian turned, the random part only.
-  double sigmaThetaPerRad = 0.000934;
-  double sigmaThetaPerM = 0.00212;   ///< sigma_theta_per_m: heading noise of a metre driven.
-  double sigmaXyMin = 0.0000134;     ///< sigma_xy_min: floor of an increment's position sigma (m).
-  double sigmaThetaMin = 0.0000295;  ///< sigma_theta_min: floor of its heading sigma (rad).
+  // The defaults are what the simulated home_like odometry does per 0.1 s step (measured
+  // against truth over five seeds, see config/default.ini): 1.5 cm straight steps err by
+  // 4.4e-5 m along and 2.2e-4 rad in heading; 1.5-degree turn-in-place steps by 2.6e-5 m and
+  // 1.3e-4 rad about a mean of 1.3e-4 rad, the systematic 0.5 % wheelbase error, which is
+  // not noise: EkfSlamFilter estimates it (its turn scale state).
+  OdometryNoiseGrowth growth = OdometryNoiseGrowth::Linear;  ///< growth.
+  double sigmaXyPerM = 0.003;      ///< sigma_xy_per_m: metres of position noise per metre.
+  /// sigma_xy_per_rad: metres of position noise per radian turned (0: the floor stands for it).
+  double sigmaXyPerRad = 0.0;
+  /// sigma_theta_per_rad: radians per radian turned, the random part only (1.3e-4 / 0.026).
+  double sigmaThetaPerRad = 0.005;
+  double sigmaThetaPerM = 0.015;   ///< sigma_theta_per_m: radians of heading noise per metre.
+  double sigmaXyMin = 0.00003;     ///< sigma_xy_min: floor for short increments (m).
+  double sigmaThetaMin = 0.0001;   ///< sigma_theta_min: floor for short increments (rad).
 
   /// Standard deviation of each position component of an increment turning `dtheta` over
   /// `distance`.
