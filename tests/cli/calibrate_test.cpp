@@ -45,6 +45,36 @@ TEST(CliCalibrate, RecoversHomeLikesOdometryAgainstItsTruth)
   EXPECT_EQ(slam.exitCode, 0) << slam.output;
 }
 
+TEST(CliCalibrate, FitsHomeLikesWheelSlipAsARandomWalk)
+{
+  // The simulator's wheel slip is a random walk (src/sim/odometry_model.cpp): each wheel's
+  // reading errs by k sqrt(|its travel|), home_like's k = wheel_noise = 0.0005 on a nominal
+  // wheelbase b = 0.4 m (true 0.402 m). Driving d straight, the distance errs by k sqrt(d / 2)
+  // and the heading by k sqrt(2 d) / b; the model's one position sigma serves x and y, and the
+  // lateral error is nil (a heading error of 2e-4 rad over half of a 1.5 cm step), so
+  // sigma_xy_per_m^2 = (k^2 / 2) / 2: k / 2 = 2.5e-4, and sigma_theta_per_m = k sqrt(2) / b =
+  // 1.77e-3. Turning a in place, each wheel travels a 0.402 / 2: the heading errs by
+  // k sqrt(0.402 a) / b, sigma_theta_per_rad = 7.93e-4, and the position by half of
+  // k sqrt(0.402 a) along the heading, sigma_xy_per_rad = k sqrt(0.402) / (2 sqrt(2)) =
+  // 1.12e-4. The fit starts from default.ini's linear sigmas converted at the log's 1.5 cm
+  // steps (0.00037, ...). Bounds 10 %: about 3000 straight and 1500 turning increments give
+  // relative standard errors of 1-2 %, and the isotropic position sigma is a model's
+  // approximation.
+  const auto dir = freshFolder("calibrate_home_like_walk");
+  const auto run = runSonarslam("calibrate --rawlog " + sourcePath("datasets/home_like.rawlog") +
+                                " --growth random_walk --out " + dir + "/noise.ini");
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  EXPECT_NEAR(valueIn(dir + "/noise.ini", "sigma_xy_per_m"), 2.5e-4, 2.5e-5) << run.output;
+  EXPECT_NEAR(valueIn(dir + "/noise.ini", "sigma_theta_per_m"), 1.77e-3, 1.77e-4) << run.output;
+  EXPECT_NEAR(valueIn(dir + "/noise.ini", "sigma_theta_per_rad"), 7.93e-4, 7.93e-5) << run.output;
+  EXPECT_NEAR(valueIn(dir + "/noise.ini", "sigma_xy_per_rad"), 1.12e-4, 1.12e-5) << run.output;
+  mrpt::config::CConfigFile file(dir + "/noise.ini");
+  EXPECT_EQ(file.read_string("odometry_noise", "growth", ""), "random_walk");
+  // And the fitted walk explains the increments' errors: a normalised increment error of 3.00,
+  // a consistent model's 3.
+  EXPECT_NE(run.output.find("fitted 3.00"), std::string::npos) << run.output;
+}
+
 TEST(CliCalibrate, ATrajectoryFileServesAsTheReference)
 {
   // The truth as a TUM file is the same reference as --reference truth: the same fit, to the

@@ -239,5 +239,45 @@ TEST(OdometryCalibration, MismatchedOrDegenerateInputIsRefusedWithTheReason)
   EXPECT_THROW(calibrateOdometryNoise(few, fewReference, {}), CalibrationError);
 }
 
+
+TEST(OdometryCalibration, APriorInTheOtherGrowthIsTheSamePerIncrementAtTheLogsMedianIncrement)
+{
+  // A log of 4 cm straight increments, 0.05 rad turns in place and a few standing steps: the
+  // median moving increment is 4 cm, the median turn 0.05 rad. Converted to a walk there, the
+  // linear prior gives every such increment the sigmas it gave it; converted back, the same.
+  std::vector<Pose2> odometry{{0, 0, 0}};
+  const auto step = [&](double forward, double turn) {
+    const Pose2& p = odometry.back();
+    odometry.push_back({p.x + forward * std::cos(p.phi), p.y + forward * std::sin(p.phi), p.phi + turn});
+  };
+  for (int k = 0; k < 30; ++k) step(0.04, 0.0);
+  for (int k = 0; k < 10; ++k) step(0.0, 0.05);
+  for (int k = 0; k < 5; ++k) step(0.0, 0.0);
+  const auto linear = linearPrior();  // 0.003 m/m, 0, 0.005 rad/rad, 0.015 rad/m, 3e-5 m, 1e-4 rad
+  const auto walk = inGrowth(linear, slam::OdometryNoiseGrowth::RandomWalk, odometry);
+  EXPECT_EQ(walk.growth, slam::OdometryNoiseGrowth::RandomWalk);
+  EXPECT_NEAR(walk.sigmaXyPerM, 0.003 * std::sqrt(0.04), 1e-15);
+  EXPECT_NEAR(walk.sigmaXy(0.04, 0.0), linear.sigmaXy(0.04, 0.0), 1e-15);            // 1.2e-4 m
+  EXPECT_NEAR(walk.sigmaTheta(0.04, 0.0), linear.sigmaTheta(0.04, 0.0), 1e-15);      // 6e-4 rad
+  EXPECT_NEAR(walk.sigmaTheta(0.0, 0.05), linear.sigmaTheta(0.0, 0.05), 1e-15);      // 2.5e-4 rad
+  // The turn's position noise was the floor's: the walk's is the floor at the median turn.
+  EXPECT_NEAR(walk.sigmaXy(0.0, 0.05), linear.sigmaXyMin, 1e-15);
+  // The floors: the walk's noise over 1 mm driven and 1 mrad turned.
+  EXPECT_NEAR(walk.sigmaXyMin, walk.sigmaXyPerM * std::sqrt(1e-3), 1e-15);
+  EXPECT_NEAR(walk.sigmaThetaMin, walk.sigmaThetaPerRad * std::sqrt(1e-3), 1e-15);
+  // Back to linear at the same increments: the growing terms are the prior's again, and the
+  // turn's position noise is now its own term, 3e-5 m at 0.05 rad.
+  const auto back = inGrowth(walk, slam::OdometryNoiseGrowth::Linear, odometry);
+  EXPECT_NEAR(back.sigmaXyPerM, 0.003, 1e-15);
+  EXPECT_NEAR(back.sigmaThetaPerRad, 0.005, 1e-15);
+  EXPECT_NEAR(back.sigmaThetaPerM, 0.015, 1e-15);
+  EXPECT_NEAR(back.sigmaXy(0.0, 0.05), 3e-5, 1e-15);
+  // The same form is the prior itself.
+  EXPECT_EQ(inGrowth(linear, slam::OdometryNoiseGrowth::Linear, odometry).sigmas(), linear.sigmas());
+  // Without turns, the turn terms convert at 1 rad, where the forms agree.
+  const std::vector<Pose2> straight(odometry.begin(), odometry.begin() + 31);
+  EXPECT_NEAR(inGrowth(linear, slam::OdometryNoiseGrowth::RandomWalk, straight).sigmaThetaPerRad, 0.005, 1e-15);
+}
+
 }  // namespace
 }  // namespace sonarslam::smooth

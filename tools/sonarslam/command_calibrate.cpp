@@ -114,58 +114,6 @@ slam::OdometryNoiseModel priorModel(const std::string& path)
   return options.model;
 }
 
-/// `prior` in the form `growth`, equal to it per increment at this log's median increment: an
-/// increment d long has sigma sigma_per_m * d under linear, sigma_per_m * sqrt(d) under
-/// random_walk (and per radian likewise, at the median turn of the increments whose heading
-/// sigma is mostly the turn's). The fit starts from it, and a sigma the log says too little
-/// about stays it.
-slam::OdometryNoiseModel inGrowth(slam::OdometryNoiseModel prior, slam::OdometryNoiseGrowth growth,
-                                  const std::vector<Pose2>& odometry)
-{
-  if (prior.growth == growth) return prior;
-  std::vector<double> distances, turns;
-  for (std::size_t k = 1; k < odometry.size(); ++k)
-  {
-    const Pose2 d = between(odometry[k - 1], odometry[k]);
-    const double distance = std::hypot(d.x, d.y), turn = std::abs(d.phi);
-    if (distance > 1e-6) distances.push_back(distance);
-    // The turns of the increments whose heading sigma is the turn's more than the distance's
-    // (not the straight drive's small heading noise).
-    const bool linear = prior.growth == slam::OdometryNoiseGrowth::Linear;
-    const double perRadPart = prior.sigmaThetaPerRad * (linear ? turn : std::sqrt(turn));
-    const double perMPart = prior.sigmaThetaPerM * (linear ? distance : std::sqrt(distance));
-    if (turn > 1e-6 && perRadPart > perMPart) turns.push_back(turn);
-  }
-  const auto median = [](std::vector<double> v) {
-    if (v.empty()) return 1.0;  // no such increments: the two forms agree at 1
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
-  // linear -> random_walk multiplies by sqrt(d), the other way divides.
-  const bool toWalk = growth == slam::OdometryNoiseGrowth::RandomWalk;
-  const double perM = toWalk ? std::sqrt(median(distances)) : 1.0 / std::sqrt(median(distances));
-  const double perRad = toWalk ? std::sqrt(median(turns)) : 1.0 / std::sqrt(median(turns));
-  prior.growth = growth;
-  prior.sigmaXyPerM *= perM;
-  prior.sigmaThetaPerM *= perM;
-  prior.sigmaThetaPerRad *= perRad;
-  prior.sigmaXyPerRad *= perRad;
-  if (toWalk)
-  {
-    // A linear prior without a turn's position noise let the floor stand for it: the walk
-    // starts with the floor's sigma at the median turn.
-    if (prior.sigmaXyPerRad == 0) prior.sigmaXyPerRad = prior.sigmaXyMin / std::sqrt(median(turns));
-    // The floors are a standing robot's, and a floor per increment grows with the rate: the
-    // walk's are the noise of 1 mm driven and of 1 mrad turned, below the increments of any
-    // usual rate (fitted on one log, a floor takes up the moving increments' noise, which at
-    // one rate and speed it explains as well as the walk does).
-    // (A prior without the term keeps its floor: a floor must be positive.)
-    if (prior.sigmaXyPerM > 0) prior.sigmaXyMin = prior.sigmaXyPerM * std::sqrt(1e-3);
-    if (prior.sigmaThetaPerRad > 0) prior.sigmaThetaMin = prior.sigmaThetaPerRad * std::sqrt(1e-3);
-  }
-  return prior;
-}
-
 /// The reference pose of every step: the log's truth, or the TUM file's pose stamped with the
 /// step's time (within a millisecond: the smoother writes its poses at the steps' times).
 std::vector<Pose2> referencePoses(const CalibrateArguments& args, const std::vector<Step>& steps)
@@ -412,7 +360,7 @@ void calibrate(const CalibrateArguments& args)
   std::vector<Pose2> odometry;
   for (const auto& step : run.steps) odometry.push_back(step.odometry);
   if (!args.growth.empty())
-    prior = inGrowth(prior, *fromString(args.growth, slam::kOdometryNoiseGrowthNames), odometry);
+    prior = smooth::inGrowth(prior, *fromString(args.growth, slam::kOdometryNoiseGrowthNames), odometry);
 
   smooth::OdometryCalibration fit;
   std::optional<smooth::RangeCalibration> range;

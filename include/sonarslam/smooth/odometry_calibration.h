@@ -66,6 +66,20 @@ struct CalibrationError : std::runtime_error
   using std::runtime_error::runtime_error;
 };
 
+/// `prior` in the form `growth` (itself when it has that form), equal to it per increment at
+/// the median increment of `odometry`: an increment d long has sigma sigma_per_m d under
+/// linear and sigma_per_m sqrt(d) under random_walk, so a per-metre sigma is multiplied by
+/// sqrt(d) to a walk and divided by it to linear; the per-radian ones likewise at the median
+/// turn of the increments whose heading sigma is mostly their turn's. To a walk, a
+/// sigma_xy_per_rad of 0 becomes the floor sigma_xy_min at the median turn (the floor stood for
+/// it), and the floors become the walk's noise over 1 mm driven and 1 mrad turned: a floor is
+/// per increment and so grows with the rate, and fitted on one log it takes up the moving
+/// increments' noise (at one rate and speed it explains them as well as the walk does). A log
+/// without moving (turning) increments converts at 1 m (1 rad), where the two forms agree.
+/// `sonarslam calibrate --growth` starts its fit from this.
+slam::OdometryNoiseModel inGrowth(slam::OdometryNoiseModel prior, slam::OdometryNoiseGrowth growth,
+                                  const std::vector<Pose2>& odometry);
+
 /// Maximum-likelihood fit of the model of slam::OdometryNoiseModel (independent Gaussian
 /// errors per increment, sigma_xy = max(floor, a d), sigma_theta = max(floor, b |dtheta| + c d))
 /// and of the turn scale error to the errors of the odometry increments against the reference
