@@ -28,12 +28,13 @@ double valueIn(const std::string& ini, const std::string& key)
 TEST(CliCalibrate, RecoversHomeLikesOdometryAgainstItsTruth)
 {
   // config/default.ini's [odometry_noise] was measured by hand on simulated home_like against
-  // its truth (sigma_xy_per_m 0.003, sigma_theta_per_rad 0.005, sigma_theta_per_m 0.015); the
+  // its truth as a linear model (sigma_xy_per_m 0.003, sigma_theta_per_rad 0.005,
+  // sigma_theta_per_m 0.015), the form --growth linear fits (the default is a walk); the
   // scenario's wheelbase is 0.5 % longer than the odometry assumes, so the odometry turns
   // 1.005x too far: turn scale error 1 / 1.005 - 1 = -0.0050.
   const auto dir = freshFolder("calibrate_home_like");
   const auto run = runSonarslam("calibrate --rawlog " + sourcePath("datasets/home_like.rawlog") +
-                                " --out " + dir + "/noise.ini");
+                                " --growth linear --out " + dir + "/noise.ini");
   ASSERT_EQ(run.exitCode, 0) << run.output;
   EXPECT_NEAR(valueIn(dir + "/noise.ini", "sigma_xy_per_m"), 0.003, 0.0015) << run.output;
   EXPECT_NEAR(valueIn(dir + "/noise.ini", "sigma_theta_per_rad"), 0.005, 0.0015) << run.output;
@@ -147,8 +148,10 @@ TEST(CliCalibrate, ALogWithoutTruthIsCalibratedOnTheSmoothersResiduals)
     ASSERT_EQ(replaceAll("\nrange_std_fraction = 0.005\n", "\nrange_std_fraction = 0.01\n"), 2u);
     std::ofstream(dir + "/prior.ini") << prior;
   }
+  // Linear, the prior's form: its zero sigma_xy_per_rad stays zero (a walk would start it at the
+  // floor's value).
   const auto run = runSonarslam("calibrate --rawlog " + poles + " --reference smoother --config " + dir +
-                                "/prior.ini --slam " + dir + "/run --out " + dir + "/noise.ini");
+                                "/prior.ini --slam " + dir + "/run --growth linear --out " + dir + "/noise.ini");
   ASSERT_EQ(run.exitCode, 0) << run.output;
   EXPECT_NE(run.output.find("converged"), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find("NOT converged"), std::string::npos) << run.output;
@@ -203,7 +206,7 @@ TEST(CliCalibrate, ALogWithoutTruthIsCalibratedOnTheSmoothersResiduals)
     std::ofstream(dir + "/oc.ini") << config;
   }
   const auto oc = runSonarslam("calibrate --rawlog " + poles + " --reference smoother --config " + dir +
-                               "/oc.ini --slam " + dir + "/run --out " + dir + "/noise_oc.ini");
+                               "/oc.ini --slam " + dir + "/run --growth linear --out " + dir + "/noise_oc.ini");
   ASSERT_EQ(oc.exitCode, 0) << oc.output;
   mrpt::config::CConfigFile written(dir + "/noise_oc.ini");
   EXPECT_EQ(written.read_double("line_detector", "range_std_m", -1.0, true), a);

@@ -19,6 +19,8 @@
 //             fit stops moving. The readings' range noise ([line_detector] range_std_m,
 //             range_std_fraction; [slam] point_range_std_m) is fitted the same way from the
 //             readings that updated landmarks (readings.csv).
+// It fits the odometry noise as a random walk (its sigmas hold at any log rate) unless told
+// --growth linear, starting from the prior converted at the log's median increment.
 // The turn scale error it measures becomes [slam] initial_turn_scale and initial_sigma_turn_scale
 // (its standard error, at least kTurnScaleSigmaFloor), the filter's and the smoother's prior.
 // Writes the fitted sections to --out (atomically), else prints them; the table on stdout
@@ -59,8 +61,10 @@ namespace
 struct CalibrateArguments
 {
   std::string rawlog, reference = "truth", config, out, slamDir;
-  /// The model form to fit (`[odometry_noise] growth`); empty: the prior's.
-  std::string growth;
+  /// The model form to fit (`[odometry_noise] growth`): a random walk's sigmas hold at any log
+  /// rate, and at the calibration log's own the two forms are the same filter
+  /// (docs/calibration.md "The noise's growth").
+  std::string growth = "random_walk";
   bool allowTruncated = false;
   /// The INI the priors come from: --config, else the slam run's effective one, else none.
   std::string priorConfig() const
@@ -233,7 +237,7 @@ std::string iniSection(const slam::OdometryNoiseModel& model, const smooth::Odom
   text.precision(3);
   text << "; sonarslam calibrate --rawlog " << args.rawlog << " --reference " << args.reference
        << (args.slamDir.empty() ? "" : " --slam " + args.slamDir)
-       << (args.growth.empty() ? "" : " --growth " + args.growth) << "\n; " << fit.increments
+       << " --growth " << args.growth << "\n; " << fit.increments
        << " increments, " << fit.distanceM << " m, " << fit.turnedRad * 180 / M_PI << " deg turned; turn scale error " << fit.turnScaleError
        << " (the EKF estimates it: [slam] initial_sigma_turn_scale); heading drift "
        << fit.headingDrift
@@ -359,8 +363,7 @@ void calibrate(const CalibrateArguments& args)
   }
   std::vector<Pose2> odometry;
   for (const auto& step : run.steps) odometry.push_back(step.odometry);
-  if (!args.growth.empty())
-    prior = smooth::inGrowth(prior, *fromString(args.growth, slam::kOdometryNoiseGrowthNames), odometry);
+  prior = smooth::inGrowth(prior, *fromString(args.growth, slam::kOdometryNoiseGrowthNames), odometry);
 
   smooth::OdometryCalibration fit;
   std::optional<smooth::RangeCalibration> range;
@@ -449,8 +452,8 @@ const CommandRegistration registration{"calibrate", [](CLI::App& program) {
   command->add_option("--growth", args->growth,
                       "The model form to fit, [odometry_noise] growth: linear (an increment's "
                       "sigma in proportion to its length: holds at the log's rate only) or "
-                      "random_walk (its variance in proportion: holds at any rate); default: "
-                      "the prior's")
+                      "random_walk (its variance in proportion: holds at any rate; the default). "
+                      "A prior of the other form is converted at the log's median increment")
       ->check(CLI::IsMember([] {
         std::vector<std::string> words;
         for (const auto& name : slam::kOdometryNoiseGrowthNames) words.emplace_back(name.word);
