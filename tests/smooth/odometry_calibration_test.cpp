@@ -3,6 +3,7 @@
 
 #include <sonarslam/core/angle.h>
 #include <sonarslam/smooth/odometry_calibration.h>
+#include "linear_odometry_model.h"
 
 #include <gtest/gtest.h>
 
@@ -57,27 +58,11 @@ NoisyOdometry simulate(const slam::OdometryNoiseModel& model, double turnScaleEr
   return out;
 }
 
-/// The simulated odometry's noise (linear growth, no position noise per radian: the floor
-/// stands for it).
-slam::OdometryNoiseModel truthModel()
-{
-  slam::OdometryNoiseModel model;
-  model.growth = slam::OdometryNoiseGrowth::Linear, model.sigmaXyPerRad = 0;
-  model.sigmaXyPerM = 0.008, model.sigmaThetaPerRad = 0.02, model.sigmaThetaPerM = 0.03;
-  model.sigmaXyMin = 2e-4, model.sigmaThetaMin = 3e-4;
-  return model;
-}
+/// The simulated odometry's noise.
+slam::OdometryNoiseModel truthModel() { return testing::linearOdometryModel(0.008, 0.02, 0.03, 2e-4, 3e-4); }
 
-/// A linear prior away from the truth (config/default.ini's sigmas), stated rather than taken
-/// from the defaults: the fit keeps the prior's growth.
-slam::OdometryNoiseModel linearPrior()
-{
-  slam::OdometryNoiseModel model;
-  model.growth = slam::OdometryNoiseGrowth::Linear, model.sigmaXyPerRad = 0;
-  model.sigmaXyPerM = 0.003, model.sigmaThetaPerRad = 0.005, model.sigmaThetaPerM = 0.015;
-  model.sigmaXyMin = 3e-5, model.sigmaThetaMin = 1e-4;
-  return model;
-}
+/// A prior away from the truth (config/default.ini's sigmas): the fit keeps the prior's growth.
+slam::OdometryNoiseModel linearPrior() { return testing::linearOdometryModel(0.003, 0.005, 0.015, 3e-5, 1e-4); }
 
 TEST(OdometryCalibration, RecoversTheModelAndTurnScaleTheOdometryWasMadeWith)
 {

@@ -4,6 +4,7 @@
 
 #include <sonarslam/core/angle.h>
 #include <sonarslam/smooth/residual_calibration.h>
+#include "linear_odometry_model.h"
 
 #include <gtest/gtest.h>
 
@@ -112,15 +113,8 @@ SmootherInput roomRun(const slam::OdometryNoiseModel& odometry, double rangeSigm
   return input;
 }
 
-/// The test robot's odometry noise (linear growth).
-slam::OdometryNoiseModel robotModel()
-{
-  slam::OdometryNoiseModel model;
-  model.growth = slam::OdometryNoiseGrowth::Linear, model.sigmaXyPerRad = 0;
-  model.sigmaXyPerM = 0.03, model.sigmaThetaPerRad = 0.05, model.sigmaThetaPerM = 0.02;
-  model.sigmaXyMin = 1e-4, model.sigmaThetaMin = 1e-4;
-  return model;
-}
+/// The test robot's odometry noise.
+slam::OdometryNoiseModel robotModel() { return testing::linearOdometryModel(0.03, 0.05, 0.02, 1e-4, 1e-4); }
 
 SmootherOptions plainLeastSquares()
 {
