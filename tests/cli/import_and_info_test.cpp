@@ -65,6 +65,25 @@ TEST(CliHelp, EveryCommandHasHelp)
   }
 }
 
+TEST(CliHelp, AWrongCommandLineExitsWithTwoAsBadInputDoes)
+{
+  // CLI11 has codes of its own (105 for a failed check such as a missing file, 106 for an
+  // unknown option); the program gives every wrong command line the 2 of a bad input file,
+  // with CLI11's message naming the option, and --help stays 0.
+  const auto unknown = runSonarslam("slam --rawlog " + sourcePath("datasets/poles.rawlog") +
+                                    " --out /tmp/never --bogus");
+  EXPECT_EQ(unknown.exitCode, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("--bogus"), std::string::npos) << unknown.output;
+  const auto missing = runSonarslam("slam --rawlog /nonexistent.rawlog --out /tmp/never");
+  EXPECT_EQ(missing.exitCode, 2) << missing.output;
+  EXPECT_NE(missing.output.find("/nonexistent.rawlog"), std::string::npos) << missing.output;
+  const auto word = runSonarslam("calibrate --rawlog " + sourcePath("datasets/poles.rawlog") + " --growth sqrt");
+  EXPECT_EQ(word.exitCode, 2) << word.output;
+  EXPECT_NE(word.output.find("sqrt"), std::string::npos) << word.output;
+  EXPECT_EQ(runSonarslam("slam --help").exitCode, 0);
+  EXPECT_EQ(runSonarslam("").exitCode, 2);  // no command
+}
+
 TEST(CliInfo, ReportsTheOdometrysMedianIncrement)
 {
   // home_like drives at 0.15 m/s and turns in place at 15 deg/s, logged at 10 Hz: 15 mm and

@@ -40,7 +40,10 @@ int main(int argc, char** argv)
   }
   catch (const CLI::ParseError& e)
   {
-    return program.exit(e);
+    // --help is a ParseError too (exit 0). Every other, a wrong option or a missing file named
+    // on the command line, is the caller's mistake like a UsageError: exit 2, not CLI11's own
+    // codes (105 for a failed check), so that a script tells usage from failure by one code.
+    return program.exit(e) == 0 ? 0 : 2;
   }
   catch (const UsageError& e)
   {
