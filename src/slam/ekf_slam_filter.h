@@ -276,6 +276,31 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
     Update
   };
 
+  /// Why the local-map match is tried in a step: not at all, the robot's position sigma, a
+  /// wall that lost the robot, or a return to a landmark of the local group.
+  enum class LocalMatchTrigger
+  {
+    None,
+    Sigma,
+    LostWall,
+    Return
+  };
+  /// The merge constraint g(y_a, y_b) = 0 of "a and b are one landmark": its value d, its
+  /// Jacobians with respect to the state's entries of a and of b (for points I and -I) and the
+  /// covariance R of what it takes as known (a cylinder's radius). Lines are compared in the
+  /// filter frame in a's writing (inWritingOf): b's (rho, alpha) or (-rho, alpha + pi).
+  /// Cylinders (point_model = cylinder) are compared by their surface points facing the views
+  /// of the one with the smaller radius: a state holds a centre once its radius is trusted and
+  /// the surface point seen until then, so a column mapped once from each side (office: its
+  /// centre with r = 0.17-0.26 m, and a point on the far side with r = 0) is one cylinder.
+  struct MergeConstraint
+  {
+    Vector2 d;
+    Matrix2 Ha, Hb;
+    Matrix2 R = Matrix2::Zero();
+  };
+
+  // The state, its charts and the predicted measurements; one step (ekf_slam_filter.cpp).
   static std::size_t landmarkOffset(std::size_t index) { return kVehicleSize + 2 * index; }
   Eigen::Vector3d robotState() const;
   /// Landmark `index` in the filter frame: a point (x, y), a wall (rho, alpha).
@@ -296,159 +321,24 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// sighting of the tentative `candidate` by the tentative list's own test.
   bool sightedBy(const TentativeLandmark& candidate, const std::vector<Measurement>& measurements,
                  const std::vector<Segment>& segments, std::size_t count) const;
-  void forbidDistantWallPieces(AssociationProblem& problem, const std::vector<Segment>& segments) const;
-  /// Chooses the updates among the pairings: at most the configured number of points and lines
-  /// or, with `everyPairing` (an accepted local-map match), all of them.
-  void chooseUpdates(const AssociationProblem& problem, const JcbbResult& result, StepReport& report,
-                     bool everyPairing);
-  double correlationFactor(const LandmarkInfo& landmark) const;
-  /// Over how much travel one landmark type's features err alike ([slam]
-  /// point_correlation_travel_m, line_correlation_travel_m; 0 = independent).
-  double correlationTravel(results::LandmarkType type) const;
-  /// Records an update of `landmark` at the current travel for correlationFactor.
-  void recordUpdateTravel(LandmarkInfo& landmark) const;
-  /// Whether readings update point landmarks (point_updates = readings) and walls
-  /// (line_updates = readings).
-  bool pointReadings() const;
-  bool lineReadings() const;
-  /// Whether readings update point landmark `index` (point_updates = readings, unless it is a
-  /// cylinder thicker than point_readings_max_radius_m, which its features update).
-  bool pointUpdatedByReadings(std::size_t index) const;
-  /// The factor of a reading of point landmark `index` for point_reading_correlation_travel_m.
-  double readingCorrelationFactor(std::size_t index) const;
-  /// The covariance the smoother is given for an update's sighting (finishStep).
-  Matrix2 smootherCovariance(const PendingUpdate& u) const;
-  /// The predicted range of `reading` off landmark `index` (a point or a wall), with the Jacobians at the
-  /// configured linearisation point (SlamOptions::jacobians).
-  PredictedRange predictReading(std::size_t index, const detect::RangeReading& reading) const;
-  /// Every landmark's alpha (0 for points), before an update, for turnWallsAboutThemselves
-  /// (empty unless jacobians = current, the only scheme that turns them).
-  std::vector<double> lineDirections() const;
-  /// After an update that turned walls (their alpha from `alphaBefore`): each turned about the
-  /// middle of its seen extent, with jacobians = current (see the definition).
-  void turnWallsAboutThemselves(const std::vector<double>& alphaBefore);
-  /// [slam] right_angle_sigma_deg: each wall, once its seen extent is long enough, gets the
-  /// constraint that it meets the map's first such wall at a multiple of 90 degrees.
-  void squareWalls(StepReport& report);
-  /// A scalar measurement of the walls' parameters alone, a structural prior (right angles,
-  /// slabs): with a = P H^T, S = H P H^T + sigma^2 and innovation nu, x += a nu / S and
-  /// P -= a a^T / S when nu^2 / S passes the 1-dof chi-square gate at `gateProbability` (1 = no
-  /// gate; then true), the walls turned about themselves after (jacobians = current).
-  bool wallPriorUpdate(const Eigen::VectorXd& a, double S, double nu, double gateProbability);
-  /// [slam] slab_max_thickness_m: each wall, once its seen extent is long enough, gets the
-  /// constraint that it lies slab_thickness_m behind the other face of its slab.
-  void slabWalls(StepReport& report);
-  /// How far the middle of wall `j`'s seen extent, taken onto the line `lineJ`, lies behind
-  /// the line `lineK` (whose seen side is `facingK`): a slab's thickness, for slabWalls.
-  double slabThickness(const Vector2& lineJ, const Vector2& middleJ, const Vector2& lineK,
-                       const Vector2& facingK) const;
-  /// The landmark `reading` hits, if it pairs with one (see SlamOptions::pointUpdates and
-  /// lineUpdates); only landmarks below `mapped` (those mapped before this step) are candidates.
-  /// When the echo is an updatable wall's but fails the gate against it, `gateRefusedWall`
-  /// (if given) is set to that wall.
-  std::optional<ReadingPairing> pairReading(std::size_t readingIndex, const detect::RangeReading& reading,
-                                            std::size_t mapped,
-                                            std::optional<std::size_t>* gateRefusedWall = nullptr) const;
-  /// Whether `position` (world) lies on the side wall `index` was seen from
-  /// (LandmarkInfo::facing; true when that is unknown).
-  bool onSeenSide(std::size_t index, const Vector2& position) const;
-  /// The stretch of wall `index` inside the cone of `reading`'s beam, with the foot of the
-  /// transducer's normal (a wall-lobe echo comes from outside the cone), at the current estimate.
-  Segment wallFootprint(std::size_t index, const detect::RangeReading& reading) const;
-  /// Records a reading of transducer `sensor` that hit wall `index` with beam `footprint`:
-  /// returns whether the transducer's previous reading of the wall failed the gate with a
-  /// beam overlapping this one (along the wall), and keeps this one's footprint when it
-  /// failed the gate itself (`refused`) (LandmarkInfo::refusedBeams).
-  bool followsRefusedBeam(std::size_t index, std::size_t sensor, const Segment& footprint, bool refused);
-  /// Wall openings (SlamOptions::wallOpeningDepthM): whether a reading of wall `index` with
-  /// beam `footprint` and normal foot `foot` is held, its foot beyond the wall's seen extent
-  /// and its footprint within wall_opening_margin_m of an opening (along the wall); and
-  /// (addOpening) the recording of a long reading's footprint as an opening, joined with
-  /// those it overlaps.
-  bool nearOpening(std::size_t index, const Segment& footprint, const Vector2& foot) const;
-  /// The foot of the normal from `reading`'s transducer onto wall `index` (current estimate).
-  Vector2 wallFoot(std::size_t index, const detect::RangeReading& reading) const;
-  /// Whether the normal from `reading`'s transducer onto wall `index` lies inside its cone.
-  bool normalInCone(std::size_t index, const detect::RangeReading& reading) const;
-  void addOpening(std::size_t index, const Segment& footprint);
-  /// Lost walls (SlamOptions::localMatchLostWallTravelM): records a reading of wall `index` that
-  /// failed the gate when it fits the match's widened covariance; and (wallLost) whether those
-  /// readings say the wall has lost the robot.
-  void recordLostWallReading(std::size_t index, const detect::RangeReading& reading);
-  bool wallLost(std::size_t index) const;
-  /// SlamOptions::lostWallsSigmaXyM: grows the robot's covariance when enough walls of the
-  /// local group have lost it at once, and counts it (lostWallGrowths()).
-  void growCovarianceForLostWalls();
-  /// Pairs the step's readings that no updated wall used (`wallSensor`, by ring index) with
-  /// the landmarks mapped before this step, keeps a jointly compatible set and updates
-  /// the filter with each, one scalar update at a time.
-  void updateWithReadings(const detect::StepFeatures& features, const std::vector<bool>& wallSensor,
-                          std::size_t mapped, StepReport& report);
-  /// The sensors of the line features that updated a wall this step (by ring index).
-  std::vector<bool> wallSensorsUsed(const detect::StepFeatures& features, std::size_t ownMeasurements) const;
-  void computeWhitening(const AssociationProblem& problem);
-  /// Unpaired measurements among the first `ownMeasurements` (the step's own, not the local
-  /// map's candidates) go to the tentative list or, confirmed, into the map.
-  void handleUnpaired(const AssociationProblem& problem, const JcbbResult& result,
-                      const std::vector<Segment>& segments, StepReport& report,
-                      std::size_t ownMeasurements);
-  /// The map line an unpaired wall piece retraces (see retrace_line_rho_gate_m), if any.
-  std::optional<std::size_t> retracedMapLine(const Vector2& worldLine, const Segment& worldSegment) const;
-  /// True when the piece `segment` on world line `line` lies on the wall `wall` seen over
-  /// `wallExtent` (the retrace gates and line_extent_gap_m).
-  bool onWall(const Vector2& wall, const Segment& wallExtent, const Vector2& line, const Segment& segment) const;
-  void finishStep(StepReport& report);
-  void growPairedLineExtents(const AssociationProblem& problem, const JcbbResult& result,
-                             const std::vector<Segment>& segments);
   /// The divergence guard: the quick check after the prediction, after the step the quick
   /// check and this step's share of the full one (DivergenceGuard).
   void checkHealth(bool stepDone);
-  /// Whether the local-map match should run this step (see SlamOptions::localMatch).
-  /// Why the local-map match is tried in a step: not at all, the robot's position sigma, a
-  /// wall that lost the robot, or a return to a landmark of the local group.
-  enum class LocalMatchTrigger
-  {
-    None,
-    Sigma,
-    LostWall,
-    Return
-  };
-  LocalMatchTrigger localMatchWanted(const AssociationProblem& problem, const JcbbResult& result) const;
-  /// local_match_requires_return: whether an accepted match's pairings recognise a return, a
-  /// landmark last seen local_match_revisit_travel_m ago or more that the step's own
-  /// association did not pair with the same measurement.
-  bool recognisesReturn(const JcbbResult& stepResult, const JcbbResult& localResult,
-                        const std::vector<LandmarkPrediction>& group) const;
-  /// The landmarks (indices) within local_match_radius_m of the robot.
-  std::vector<std::size_t> localGroup() const;
-  /// Marks the landmarks paired in this step as seen.
-  void markSeen(const AssociationProblem& problem, const JcbbResult& result);
-  /// Merges duplicate landmarks (see SlamOptions::mergeDuplicates), lines whose extents lie
-  /// within `lineGapM` along the line; returns the merges.
-  std::vector<results::LandmarkMerge> mergeDuplicates(double lineGapM);
-  /// The merge constraint g(y_a, y_b) = 0 of "a and b are one landmark": its value d, its
-  /// Jacobians with respect to the state's entries of a and of b (for points I and -I) and the
-  /// covariance R of what it takes as known (a cylinder's radius). Lines are compared in the
-  /// filter frame in a's writing (inWritingOf): b's (rho, alpha) or (-rho, alpha + pi).
-  /// Cylinders (point_model = cylinder) are compared by their surface points facing the views
-  /// of the one with the smaller radius: a state holds a centre once its radius is trusted and
-  /// the surface point seen until then, so a column mapped once from each side (office: its
-  /// centre with r = 0.17-0.26 m, and a point on the far side with r = 0) is one cylinder.
-  struct MergeConstraint
-  {
-    Vector2 d;
-    Matrix2 Ha, Hb;
-    Matrix2 R = Matrix2::Zero();
-  };
-  MergeConstraint mergeConstraint(std::size_t a, std::size_t b) const;
-  /// A point landmark's radius and its sigma as its state entry stands with them: (0, 0) for
-  /// the surface point seen (lines, point_model = point, a cylinder before a fit is trusted).
-  std::pair<double, double> stateRadius(std::size_t index) const;
-  /// Whether landmarks a and b pass the merge test (`gate`: merge_chi2_probability's 2-dof
-  /// quantile), and their squared distance if so.
-  std::optional<double> mergeDistance(std::size_t a, std::size_t b, double lineGapM, double gate) const;
-  /// Applies "landmark `absorbed` equals landmark `into`" and removes `absorbed` from the state.
-  void mergeInto(std::size_t into, std::size_t absorbed);
+  /// Puts the frozen map's means and covariances back (see addMap).
+  void restoreFrozenMap();
+  /// The state's entries of landmark `index`: landmarkState's, a wall written about its anchor.
+  Vector2 anchoredState(std::size_t index) const;
+  /// Where a wall confirmed now is written about (LandmarkInfo::anchor).
+  Vector2 newWallAnchor() const;
+  /// d(filter-frame landmark) / d(state entries) of landmark `index` at direction `alpha`
+  /// (the identity for points and unanchored walls).
+  Matrix2 anchorJacobian(std::size_t index, double alpha) const;
+  /// The landmarks in the filter's frame (landmarks() gives them in the world's).
+  std::vector<results::Landmark> filterFrameLandmarks() const;
+  /// A landmark from the filter's frame into the world's (`toWorld`) or back.
+  results::Landmark shifted(results::Landmark landmark, bool toWorld) const;
+
+  // Cylinder landmarks (ekf_slam_cylinders.cpp).
   /// Whether point landmarks are cylinders (point_model = cylinder).
   bool cylinders() const { return options_.pointModel == PointModel::Cylinder; }
   /// Where a cylinder's surface point is seen from, in the robot frame (cylinder_view_lag_m).
@@ -495,9 +385,147 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// become sightings of their landmarks, whose radii are refitted.
   void updateRadii(const AssociationProblem& problem, const JcbbResult& result,
                    std::size_t ownMeasurements);
-  /// Puts the frozen map's means and covariances back (see addMap).
-  void restoreFrozenMap();
 
+  // Updates with raw readings (ekf_slam_readings.cpp).
+  /// Whether readings update point landmarks (point_updates = readings) and walls
+  /// (line_updates = readings).
+  bool pointReadings() const;
+  bool lineReadings() const;
+  /// Whether readings update point landmark `index` (point_updates = readings, unless it is a
+  /// cylinder thicker than point_readings_max_radius_m, which its features update).
+  bool pointUpdatedByReadings(std::size_t index) const;
+  /// The factor of a reading of point landmark `index` for point_reading_correlation_travel_m.
+  double readingCorrelationFactor(std::size_t index) const;
+  /// The predicted range of `reading` off landmark `index` (a point or a wall), with the Jacobians at the
+  /// configured linearisation point (SlamOptions::jacobians).
+  PredictedRange predictReading(std::size_t index, const detect::RangeReading& reading) const;
+  /// The landmark `reading` hits, if it pairs with one (see SlamOptions::pointUpdates and
+  /// lineUpdates); only landmarks below `mapped` (those mapped before this step) are candidates.
+  /// When the echo is an updatable wall's but fails the gate against it, `gateRefusedWall`
+  /// (if given) is set to that wall.
+  std::optional<ReadingPairing> pairReading(std::size_t readingIndex, const detect::RangeReading& reading,
+                                            std::size_t mapped,
+                                            std::optional<std::size_t>* gateRefusedWall = nullptr) const;
+  /// Whether `position` (world) lies on the side wall `index` was seen from
+  /// (LandmarkInfo::facing; true when that is unknown).
+  bool onSeenSide(std::size_t index, const Vector2& position) const;
+  /// The stretch of wall `index` inside the cone of `reading`'s beam, with the foot of the
+  /// transducer's normal (a wall-lobe echo comes from outside the cone), at the current estimate.
+  Segment wallFootprint(std::size_t index, const detect::RangeReading& reading) const;
+  /// Records a reading of transducer `sensor` that hit wall `index` with beam `footprint`:
+  /// returns whether the transducer's previous reading of the wall failed the gate with a
+  /// beam overlapping this one (along the wall), and keeps this one's footprint when it
+  /// failed the gate itself (`refused`) (LandmarkInfo::refusedBeams).
+  bool followsRefusedBeam(std::size_t index, std::size_t sensor, const Segment& footprint, bool refused);
+  /// Wall openings (SlamOptions::wallOpeningDepthM): whether a reading of wall `index` with
+  /// beam `footprint` and normal foot `foot` is held, its foot beyond the wall's seen extent
+  /// and its footprint within wall_opening_margin_m of an opening (along the wall); and
+  /// (addOpening) the recording of a long reading's footprint as an opening, joined with
+  /// those it overlaps.
+  bool nearOpening(std::size_t index, const Segment& footprint, const Vector2& foot) const;
+  /// The foot of the normal from `reading`'s transducer onto wall `index` (current estimate).
+  Vector2 wallFoot(std::size_t index, const detect::RangeReading& reading) const;
+  /// Whether the normal from `reading`'s transducer onto wall `index` lies inside its cone.
+  bool normalInCone(std::size_t index, const detect::RangeReading& reading) const;
+  void addOpening(std::size_t index, const Segment& footprint);
+  /// Lost walls (SlamOptions::localMatchLostWallTravelM): records a reading of wall `index` that
+  /// failed the gate when it fits the match's widened covariance; and (wallLost) whether those
+  /// readings say the wall has lost the robot.
+  void recordLostWallReading(std::size_t index, const detect::RangeReading& reading);
+  bool wallLost(std::size_t index) const;
+  /// SlamOptions::lostWallsSigmaXyM: grows the robot's covariance when enough walls of the
+  /// local group have lost it at once, and counts it (lostWallGrowths()).
+  void growCovarianceForLostWalls();
+  /// Pairs the step's readings that no updated wall used (`wallSensor`, by ring index) with
+  /// the landmarks mapped before this step, keeps a jointly compatible set and updates
+  /// the filter with each, one scalar update at a time.
+  void updateWithReadings(const detect::StepFeatures& features, const std::vector<bool>& wallSensor,
+                          std::size_t mapped, StepReport& report);
+  /// The sensors of the line features that updated a wall this step (by ring index).
+  std::vector<bool> wallSensorsUsed(const detect::StepFeatures& features, std::size_t ownMeasurements) const;
+
+  // The walls' geometry priors (ekf_slam_walls.cpp).
+  /// Every landmark's alpha (0 for points), before an update, for turnWallsAboutThemselves
+  /// (empty unless jacobians = current, the only scheme that turns them).
+  std::vector<double> lineDirections() const;
+  /// After an update that turned walls (their alpha from `alphaBefore`): each turned about the
+  /// middle of its seen extent, with jacobians = current (see the definition).
+  void turnWallsAboutThemselves(const std::vector<double>& alphaBefore);
+  /// [slam] right_angle_sigma_deg: each wall, once its seen extent is long enough, gets the
+  /// constraint that it meets the map's first such wall at a multiple of 90 degrees.
+  void squareWalls(StepReport& report);
+  /// A scalar measurement of the walls' parameters alone, a structural prior (right angles,
+  /// slabs): with a = P H^T, S = H P H^T + sigma^2 and innovation nu, x += a nu / S and
+  /// P -= a a^T / S when nu^2 / S passes the 1-dof chi-square gate at `gateProbability` (1 = no
+  /// gate; then true), the walls turned about themselves after (jacobians = current).
+  bool wallPriorUpdate(const Eigen::VectorXd& a, double S, double nu, double gateProbability);
+  /// [slam] slab_max_thickness_m: each wall, once its seen extent is long enough, gets the
+  /// constraint that it lies slab_thickness_m behind the other face of its slab.
+  void slabWalls(StepReport& report);
+  /// How far the middle of wall `j`'s seen extent, taken onto the line `lineJ`, lies behind
+  /// the line `lineK` (whose seen side is `facingK`): a slab's thickness, for slabWalls.
+  double slabThickness(const Vector2& lineJ, const Vector2& middleJ, const Vector2& lineK,
+                       const Vector2& facingK) const;
+
+  // What a step's pairing becomes (ekf_slam_association.cpp).
+  void forbidDistantWallPieces(AssociationProblem& problem, const std::vector<Segment>& segments) const;
+  /// Chooses the updates among the pairings: at most the configured number of points and lines
+  /// or, with `everyPairing` (an accepted local-map match), all of them.
+  void chooseUpdates(const AssociationProblem& problem, const JcbbResult& result, StepReport& report,
+                     bool everyPairing);
+  double correlationFactor(const LandmarkInfo& landmark) const;
+  /// Over how much travel one landmark type's features err alike ([slam]
+  /// point_correlation_travel_m, line_correlation_travel_m; 0 = independent).
+  double correlationTravel(results::LandmarkType type) const;
+  /// Records an update of `landmark` at the current travel for correlationFactor.
+  void recordUpdateTravel(LandmarkInfo& landmark) const;
+  /// The covariance the smoother is given for an update's sighting (finishStep).
+  Matrix2 smootherCovariance(const PendingUpdate& u) const;
+  void computeWhitening(const AssociationProblem& problem);
+  /// Unpaired measurements among the first `ownMeasurements` (the step's own, not the local
+  /// map's candidates) go to the tentative list or, confirmed, into the map.
+  void handleUnpaired(const AssociationProblem& problem, const JcbbResult& result,
+                      const std::vector<Segment>& segments, StepReport& report,
+                      std::size_t ownMeasurements);
+  /// The map line an unpaired wall piece retraces (see retrace_line_rho_gate_m), if any.
+  std::optional<std::size_t> retracedMapLine(const Vector2& worldLine, const Segment& worldSegment) const;
+  /// True when the piece `segment` on world line `line` lies on the wall `wall` seen over
+  /// `wallExtent` (the retrace gates and line_extent_gap_m).
+  bool onWall(const Vector2& wall, const Segment& wallExtent, const Vector2& line, const Segment& segment) const;
+  void finishStep(StepReport& report);
+  void growPairedLineExtents(const AssociationProblem& problem, const JcbbResult& result,
+                             const std::vector<Segment>& segments);
+  /// The robot part of the local match's widening on the variance of h (zero for a wall the
+  /// match did not recognise this step), and on the covariance of two such readings.
+  double matchWidening(std::size_t landmark, const PredictedRange& h) const;
+  double matchWidening(std::size_t a, const PredictedRange& ha, std::size_t b, const PredictedRange& hb) const;
+
+  // The local match and merging duplicates (ekf_slam_map_upkeep.cpp).
+  /// Whether the local-map match should run this step (see SlamOptions::localMatch).
+  LocalMatchTrigger localMatchWanted(const AssociationProblem& problem, const JcbbResult& result) const;
+  /// local_match_requires_return: whether an accepted match's pairings recognise a return, a
+  /// landmark last seen local_match_revisit_travel_m ago or more that the step's own
+  /// association did not pair with the same measurement.
+  bool recognisesReturn(const JcbbResult& stepResult, const JcbbResult& localResult,
+                        const std::vector<LandmarkPrediction>& group) const;
+  /// The landmarks (indices) within local_match_radius_m of the robot.
+  std::vector<std::size_t> localGroup() const;
+  /// Marks the landmarks paired in this step as seen.
+  void markSeen(const AssociationProblem& problem, const JcbbResult& result);
+  /// Merges duplicate landmarks (see SlamOptions::mergeDuplicates), lines whose extents lie
+  /// within `lineGapM` along the line; returns the merges.
+  std::vector<results::LandmarkMerge> mergeDuplicates(double lineGapM);
+  MergeConstraint mergeConstraint(std::size_t a, std::size_t b) const;
+  /// A point landmark's radius and its sigma as its state entry stands with them: (0, 0) for
+  /// the surface point seen (lines, point_model = point, a cylinder before a fit is trusted).
+  std::pair<double, double> stateRadius(std::size_t index) const;
+  /// Whether landmarks a and b pass the merge test (`gate`: merge_chi2_probability's 2-dof
+  /// quantile), and their squared distance if so.
+  std::optional<double> mergeDistance(std::size_t a, std::size_t b, double lineGapM, double gate) const;
+  /// Applies "landmark `absorbed` equals landmark `into`" and removes `absorbed` from the state.
+  void mergeInto(std::size_t into, std::size_t absorbed);
+
+  // The filter's state besides CKalmanFilterCapable's.
   SlamOptions options_;
   OdometryNoiseModel odometryNoise_;
   TentativeLandmarks tentative_;
@@ -519,18 +547,6 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// From the start the lever arms are the robot's own travel, as for a log whose odometry
   /// starts at zero.
   Vector2 origin_ = Vector2::Zero();
-  /// The state's entries of landmark `index`: landmarkState's, a wall written about its anchor.
-  Vector2 anchoredState(std::size_t index) const;
-  /// Where a wall confirmed now is written about (LandmarkInfo::anchor).
-  Vector2 newWallAnchor() const;
-  /// d(filter-frame landmark) / d(state entries) of landmark `index` at direction `alpha`
-  /// (the identity for points and unanchored walls).
-  Matrix2 anchorJacobian(std::size_t index, double alpha) const;
-  /// The landmarks in the filter's frame (landmarks() gives them in the world's).
-  std::vector<results::Landmark> filterFrameLandmarks() const;
-  /// A landmark from the filter's frame into the world's (`toWorld`) or back.
-  results::Landmark shifted(results::Landmark landmark, bool toWorld) const;
-
   // State of the step being processed.
   Phase phase_ = Phase::Predict;
   Eigen::Vector3d increment_ = Eigen::Vector3d::Zero();
@@ -551,10 +567,6 @@ class EkfSlamFilter : public mrpt::bayes::CKalmanFilterCapable<6, 2, 2, 3>
   /// Walls an accepted local-map match recognised this step, whose readings are gated with the
   /// match's widened robot covariance (SlamOptions::localMatchGatesWallReadings).
   std::vector<std::size_t> matchedWalls_;
-  /// The robot part of the local match's widening on the variance of h (zero for a wall the
-  /// match did not recognise this step), and on the covariance of two such readings.
-  double matchWidening(std::size_t landmark, const PredictedRange& h) const;
-  double matchWidening(std::size_t a, const PredictedRange& ha, std::size_t b, const PredictedRange& hb) const;
   std::map<std::size_t, std::size_t> updateOfLandmark_;  ///< landmark index -> updates_ index
   std::vector<std::pair<std::size_t, std::size_t>> updatePairs_;  ///< (measurement, prediction)
   std::vector<PendingLandmark> newLandmarks_;
