@@ -80,9 +80,10 @@ struct CalibrationError : std::runtime_error
 slam::OdometryNoiseModel inGrowth(slam::OdometryNoiseModel prior, slam::OdometryNoiseGrowth growth,
                                   const std::vector<Pose2>& odometry);
 
-/// Maximum-likelihood fit of the model of slam::OdometryNoiseModel (independent Gaussian
-/// errors per increment, sigma_xy = max(floor, a d), sigma_theta = max(floor, b |dtheta| + c d))
-/// and of the turn scale error to the errors of the odometry increments against the reference
+/// Maximum-likelihood fit of the model of slam::OdometryNoiseModel in the prior's growth
+/// (independent Gaussian errors per increment with the sigmas of slam::odometryIncrementSigmas,
+/// linear or a random walk; inGrowth converts a prior of the other form) and of the turn scale
+/// error to the errors of the odometry increments against the reference
 /// increments (Ceres, as a gradient problem over log-sigmas). `odometry[k]` and `reference[k]`
 /// are the poses of the same step k. Throws CalibrationError for different lengths, fewer than
 /// 20 increments or less than 1 m of travel; with less than pi/2 turned the turn terms are
